@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.22)
+project(betty VERSION 0.1.0 DESCRIPTION "Task-and-motion planner for sequential tool use" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BETTY_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(BETTY_BUILD_BENCH "Build the benchmark programs" ON)
+option(BETTY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(BETTY_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The whole tool chain is found from day one, so a missing package fails at configure time.
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(ccd REQUIRED)
+find_package(octomap REQUIRED)
+find_package(fcl REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+# Shared data (IPC benchmarks with reference results) lives beside the project folder.
+set(BETTY_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH "Folder with benchmarks/")
+
+add_subdirectory(pddl)
+add_subdirectory(planner)
+add_subdirectory(validator)
+add_subdirectory(tools)
+if(BETTY_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(BETTY_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

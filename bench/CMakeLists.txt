@@ -1,0 +1,2 @@
+add_executable(ground_bench ground_bench.cc)
+target_link_libraries(ground_bench PRIVATE betty_planner)

@@ -1,0 +1,84 @@
+// The ground planning task that search and heuristics work on.
+//
+// A task is propositional: facts are numbered 0..num_facts()-1. Facts are either *basic* (changed
+// by operators) or *derived* (computed from the basic facts by the axioms, in strata). A state
+// assigns true/false to every fact; derived facts are a function of the basic ones.
+//
+//   Operator   precondition: facts that must be true (pre_pos) and false (pre_neg);
+//              effects: each effect has its own condition (empty = unconditional) and either adds
+//              or deletes one basic fact. Conditions are evaluated in the state before the step;
+//              PDDL's rule holds: if a fact is both added and deleted, it ends up true.
+//   Axiom      head :- body_pos, not body_neg. Axioms of stratum k may test derived facts of
+//              stratum k positively and of strata < k negatively. Derived facts are false unless
+//              an axiom makes them true (least fixpoint per stratum).
+//   Goal       facts that must be true / false at the end.
+//
+// Facts keep their lifted origin (predicate and objects) so that plans and diagnostics can name
+// them. Auxiliary derived facts created while compiling complex conditions have predicate -1 and
+// a descriptive name.
+//
+// A Task is an immutable value after grounding; search keeps its own per-node data elsewhere.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace betty::pddl {
+struct Domain;
+struct Problem;
+}  // namespace betty::pddl
+
+namespace betty::planner {
+
+using FactId = uint32_t;
+
+struct FactInfo {
+  int predicate = -1;     // -1 for auxiliary facts
+  std::vector<int> args;  // object indices
+  bool derived = false;
+  std::string aux_name;   // only for auxiliary facts
+};
+
+struct Effect {
+  std::vector<FactId> cond_pos, cond_neg;
+  FactId fact;
+  bool add;
+};
+
+struct Operator {
+  int action = -1;            // index into Domain::actions
+  std::vector<int> args;      // objects bound to the action's parameters
+  std::vector<FactId> pre_pos, pre_neg;
+  std::vector<Effect> effects;
+  int64_t cost = 1;
+};
+
+struct Axiom {
+  FactId head;
+  std::vector<FactId> body_pos, body_neg;
+  int stratum = 0;
+};
+
+struct Task {
+  const pddl::Domain* domain = nullptr;
+  const pddl::Problem* problem = nullptr;
+
+  std::vector<FactInfo> facts;
+  std::vector<Operator> operators;
+  std::vector<Axiom> axioms;  // sorted by stratum
+  int num_strata = 0;
+  std::vector<FactId> init;   // basic facts true initially
+  std::vector<FactId> goal_pos, goal_neg;
+  bool unit_cost = true;      // no (:metric minimize (total-cost)): every operator costs 1
+  bool goal_unreachable = false;  // grounding proved the goal unreachable
+
+  size_t num_facts() const { return facts.size(); }
+  bool has_axioms() const { return !axioms.empty(); }
+  bool has_conditional_effects() const;
+
+  std::string fact_name(FactId f) const;     // "(on a b)"
+  std::string operator_name(size_t op) const;  // "(pick-up a)", as in plan files
+};
+
+}  // namespace betty::planner

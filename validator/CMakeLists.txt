@@ -1,0 +1,2 @@
+add_library(betty_validator validator.cc)
+target_link_libraries(betty_validator PUBLIC betty_pddl)

@@ -1,0 +1,527 @@
+#include "validator/validator.h"
+
+#include <algorithm>
+#include <functional>
+#include <unordered_set>
+
+#include "pddl/lexer.h"
+#include "pddl/printer.h"
+
+namespace betty::validator {
+
+namespace {
+
+using pddl::Formula;
+using pddl::Term;
+using AtomKey = std::vector<int32_t>;  // predicate, then objects
+
+struct KeyHash {
+  size_t operator()(const AtomKey& k) const {
+    uint64_t h = 1469598103934665603ull;
+    for (int32_t x : k) {
+      h ^= static_cast<uint32_t>(x);
+      h *= 1099511628211ull;
+    }
+    return static_cast<size_t>(h ^ (h >> 29));
+  }
+};
+using AtomSet = std::unordered_set<AtomKey, KeyHash>;
+
+// A derived-predicate rule instantiated for one head atom: a small tree over ground atoms.
+struct GNode {
+  enum class Kind : uint8_t { kTrue, kFalse, kAtom, kNegAtom, kAnd, kOr };
+  Kind kind = Kind::kTrue;
+  AtomKey atom;
+  std::vector<GNode> ch;
+};
+
+class Executor {
+ public:
+  Executor(const pddl::Domain& d, const pddl::Problem& p) : d_(d), p_(p) {
+    fluent_.assign(d.predicates.size(), 0);
+    std::function<void(const pddl::Effect&)> mark = [&](const pddl::Effect& e) {
+      if (e.kind == pddl::Effect::Kind::kAdd || e.kind == pddl::Effect::Kind::kDelete) fluent_[e.predicate] = 1;
+      for (const auto& s : e.sub) mark(s);
+    };
+    for (const auto& a : d.actions) mark(a.effect);
+    for (size_t i = 0; i < d.predicates.size(); ++i) {
+      if (d.predicates[i].derived) fluent_[i] = 1;
+    }
+    for (const auto& a : p.init) {
+      AtomKey k{a.predicate};
+      k.insert(k.end(), a.args.begin(), a.args.end());
+      if (fluent_[a.predicate]) {
+        state_.insert(k);
+      } else {
+        static_.insert(std::move(k));
+      }
+    }
+    for (const auto& v : p.init_values) {
+      AtomKey k{v.function};
+      k.insert(k.end(), v.args.begin(), v.args.end());
+      values_.emplace_back(std::move(k), v.value);
+    }
+    std::sort(values_.begin(), values_.end());
+    prepare_derived();
+    compute_derived();
+  }
+
+  // Returns an empty string if the step applies (and applies it), else the reason it does not.
+  std::string apply(const PlanStep& step, int64_t& cost) {
+    auto it = d_.action_index.find(step.action);
+    if (it == d_.action_index.end()) return "unknown action " + pddl::quote(step.action);
+    const pddl::Action& a = d_.actions[it->second];
+    if (static_cast<int>(step.args.size()) != a.num_params) {
+      return "action " + pddl::quote(a.name) + " takes " + std::to_string(a.num_params) +
+             " argument(s), the plan gives " + std::to_string(step.args.size());
+    }
+    std::vector<int> bind(a.variables.size(), -1);
+    for (int i = 0; i < a.num_params; ++i) {
+      auto o = p_.object_index.find(step.args[i]);
+      if (o == p_.object_index.end()) return "unknown object " + pddl::quote(step.args[i]);
+      if (!has_type(o->second, a.variables[i].types)) {
+        return "object " + pddl::quote(step.args[i]) + " does not have the type of parameter " +
+               a.variables[i].name;
+      }
+      bind[i] = o->second;
+    }
+    vars_ = &a.variables;
+    if (!holds(a.precondition, bind)) {
+      return "precondition not satisfied: " + first_failure(a.precondition, bind, a.variables);
+    }
+    std::vector<AtomKey> adds, dels;
+    int64_t step_cost = 0;
+    collect_effects(a.effect, bind, adds, dels, step_cost);
+    for (const auto& k : dels) state_.erase(k);
+    for (auto& k : adds) state_.insert(std::move(k));
+    cost += p_.minimize_total_cost ? step_cost : 1;
+    compute_derived();
+    return {};
+  }
+
+  std::string check_goal() {
+    std::vector<int> bind(p_.goal_variables.size(), -1);
+    vars_ = &p_.goal_variables;
+    if (holds(p_.goal, bind)) return {};
+    return "goal not satisfied: " + first_failure(p_.goal, bind, p_.goal_variables);
+  }
+
+ private:
+  bool has_type(int obj, const std::vector<int>& types) const {
+    for (int t : types) {
+      const auto& v = p_.objects_of_type[t];
+      if (std::binary_search(v.begin(), v.end(), obj)) return true;
+    }
+    return false;
+  }
+
+  AtomKey key(int pred, const std::vector<Term>& args, const std::vector<int>& bind) const {
+    AtomKey k{pred};
+    for (const Term& t : args) k.push_back(t.kind == Term::Kind::kObject ? t.index : bind[t.index]);
+    return k;
+  }
+
+  bool atom_true(const AtomKey& k) const {
+    if (!fluent_[k[0]]) return static_.count(k) > 0;
+    if (d_.predicates[k[0]].derived) return derived_.count(k) > 0;
+    return state_.count(k) > 0;
+  }
+
+  template <typename Body>
+  bool quantify(const Formula& f, std::vector<int>& bind, bool exists, Body body) const {
+    size_t n = f.vars.size();
+    std::vector<std::vector<int>> doms(n);
+    for (size_t i = 0; i < n; ++i) doms[i] = p_.objects_of((*vars_)[f.vars[i]].types);
+    for (auto& dv : doms) {
+      if (dv.empty()) return !exists;
+    }
+    std::vector<size_t> idx(n, 0);
+    bool result = !exists;
+    while (true) {
+      for (size_t i = 0; i < n; ++i) bind[f.vars[i]] = doms[i][idx[i]];
+      if (body() == exists) {
+        result = exists;
+        break;
+      }
+      size_t i = 0;
+      while (i < n && ++idx[i] == doms[i].size()) idx[i++] = 0;
+      if (i == n) break;
+    }
+    for (size_t i = 0; i < n; ++i) bind[f.vars[i]] = -1;
+    return result;
+  }
+
+  bool holds(const Formula& f, std::vector<int>& bind) const {
+    using K = Formula::Kind;
+    auto val = [&](const Term& t) { return t.kind == Term::Kind::kObject ? t.index : bind[t.index]; };
+    switch (f.kind) {
+      case K::kTrue:
+        return true;
+      case K::kFalse:
+        return false;
+      case K::kAtom:
+        return atom_true(key(f.predicate, f.args, bind));
+      case K::kEqual:
+        return val(f.args[0]) == val(f.args[1]);
+      case K::kNot:
+        return !holds(f.sub[0], bind);
+      case K::kAnd:
+        for (const Formula& s : f.sub) {
+          if (!holds(s, bind)) return false;
+        }
+        return true;
+      case K::kOr:
+        for (const Formula& s : f.sub) {
+          if (holds(s, bind)) return true;
+        }
+        return false;
+      case K::kImply:
+        return !holds(f.sub[0], bind) || holds(f.sub[1], bind);
+      case K::kExists:
+      case K::kForall:
+        return quantify(f, bind, f.kind == K::kExists, [&] { return holds(f.sub[0], bind); });
+    }
+    return false;
+  }
+
+  std::string first_failure(const Formula& f, std::vector<int>& bind, const std::vector<pddl::Variable>& vars) {
+    if (f.kind == Formula::Kind::kAnd) {
+      for (const Formula& s : f.sub) {
+        if (!holds(s, bind)) return first_failure(s, bind, vars);
+      }
+    }
+    return pddl::to_pddl(f, d_, &p_, vars, &bind);
+  }
+
+  void collect_effects(const pddl::Effect& e, std::vector<int>& bind, std::vector<AtomKey>& adds,
+                       std::vector<AtomKey>& dels, int64_t& cost) {
+    using K = pddl::Effect::Kind;
+    switch (e.kind) {
+      case K::kAnd:
+        for (const auto& s : e.sub) collect_effects(s, bind, adds, dels, cost);
+        return;
+      case K::kAdd:
+        adds.push_back(key(e.predicate, e.args, bind));
+        return;
+      case K::kDelete:
+        dels.push_back(key(e.predicate, e.args, bind));
+        return;
+      case K::kWhen:
+        if (holds(e.condition, bind)) collect_effects(e.sub[0], bind, adds, dels, cost);
+        return;
+      case K::kForall: {
+        Formula q;
+        q.vars = e.vars;
+        quantify(q, bind, false, [&] {
+          collect_effects(e.sub[0], bind, adds, dels, cost);
+          return true;
+        });
+        return;
+      }
+      case K::kIncrease: {
+        if (e.increase_function < 0) {
+          cost += e.increase_value;
+          return;
+        }
+        AtomKey k = key(e.increase_function, e.args, bind);
+        auto it = std::lower_bound(values_.begin(), values_.end(), std::make_pair(k, INT64_MIN));
+        if (it != values_.end() && it->first == k) cost += it->second;
+        else undefined_cost_ = true;
+        return;
+      }
+    }
+  }
+
+  // ---- derived predicates ----
+  GNode ground(const Formula& f, std::vector<int>& bind) {
+    using K = Formula::Kind;
+    auto val = [&](const Term& t) { return t.kind == Term::Kind::kObject ? t.index : bind[t.index]; };
+    GNode g;
+    auto constant = [](bool b) {
+      GNode c;
+      c.kind = b ? GNode::Kind::kTrue : GNode::Kind::kFalse;
+      return c;
+    };
+    switch (f.kind) {
+      case K::kTrue:
+        return constant(true);
+      case K::kFalse:
+        return constant(false);
+      case K::kEqual:
+        return constant(val(f.args[0]) == val(f.args[1]));
+      case K::kAtom: {
+        AtomKey k = key(f.predicate, f.args, bind);
+        if (!fluent_[f.predicate]) return constant(static_.count(k) > 0);
+        g.kind = GNode::Kind::kAtom;
+        g.atom = std::move(k);
+        return g;
+      }
+      case K::kNot: {
+        GNode s = ground(f.sub[0], bind);
+        return negate(std::move(s));
+      }
+      case K::kImply: {
+        Formula o;
+        o.kind = K::kOr;
+        Formula n;
+        n.kind = K::kNot;
+        n.sub.push_back(f.sub[0]);
+        o.sub.push_back(std::move(n));
+        o.sub.push_back(f.sub[1]);
+        return ground(o, bind);
+      }
+      case K::kAnd:
+      case K::kOr:
+      case K::kExists:
+      case K::kForall: {
+        bool conj = f.kind == K::kAnd || f.kind == K::kForall;
+        g.kind = conj ? GNode::Kind::kAnd : GNode::Kind::kOr;
+        bool decided = false;
+        auto absorb = [&](GNode c) {
+          if (c.kind == (conj ? GNode::Kind::kTrue : GNode::Kind::kFalse)) return true;
+          if (c.kind == (conj ? GNode::Kind::kFalse : GNode::Kind::kTrue)) {
+            decided = true;
+            return false;
+          }
+          g.ch.push_back(std::move(c));
+          return true;
+        };
+        if (f.kind == K::kAnd || f.kind == K::kOr) {
+          for (const Formula& s : f.sub) {
+            if (!absorb(ground(s, bind))) break;
+          }
+        } else {
+          quantify(f, bind, true, [&] { return !absorb(ground(f.sub[0], bind)); });
+        }
+        if (decided) return constant(!conj);
+        if (g.ch.empty()) return constant(conj);
+        if (g.ch.size() == 1) return std::move(g.ch[0]);
+        return g;
+      }
+    }
+    return g;
+  }
+
+  static GNode negate(GNode g) {
+    switch (g.kind) {
+      case GNode::Kind::kTrue:
+        g.kind = GNode::Kind::kFalse;
+        return g;
+      case GNode::Kind::kFalse:
+        g.kind = GNode::Kind::kTrue;
+        return g;
+      case GNode::Kind::kAtom:
+        g.kind = GNode::Kind::kNegAtom;
+        return g;
+      case GNode::Kind::kNegAtom:
+        g.kind = GNode::Kind::kAtom;
+        return g;
+      case GNode::Kind::kAnd:
+      case GNode::Kind::kOr:
+        g.kind = g.kind == GNode::Kind::kAnd ? GNode::Kind::kOr : GNode::Kind::kAnd;
+        for (auto& c : g.ch) c = negate(std::move(c));
+        return g;
+    }
+    return g;
+  }
+
+  bool eval(const GNode& g) const {
+    switch (g.kind) {
+      case GNode::Kind::kTrue:
+        return true;
+      case GNode::Kind::kFalse:
+        return false;
+      case GNode::Kind::kAtom:
+        return atom_true(g.atom);
+      case GNode::Kind::kNegAtom:
+        return !atom_true(g.atom);
+      case GNode::Kind::kAnd:
+        for (const auto& c : g.ch) {
+          if (!eval(c)) return false;
+        }
+        return true;
+      case GNode::Kind::kOr:
+        for (const auto& c : g.ch) {
+          if (eval(c)) return true;
+        }
+        return false;
+    }
+    return false;
+  }
+
+  static void derived_deps(const Formula& f, const pddl::Domain& d, bool neg, std::vector<std::pair<int, bool>>& out) {
+    if (f.kind == Formula::Kind::kAtom && d.predicates[f.predicate].derived) out.emplace_back(f.predicate, neg);
+    bool flip = f.kind == Formula::Kind::kNot;
+    for (size_t i = 0; i < f.sub.size(); ++i) {
+      bool sub_neg = flip ? !neg : neg;
+      if (f.kind == Formula::Kind::kImply && i == 0) sub_neg = !neg;
+      derived_deps(f.sub[i], d, sub_neg, out);
+    }
+  }
+
+  void prepare_derived() {
+    size_t np = d_.predicates.size();
+    std::vector<int> stratum(np, 0);
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (const auto& r : d_.derived_rules) {
+        std::vector<std::pair<int, bool>> deps;
+        derived_deps(r.body, d_, false, deps);
+        for (auto [q, neg] : deps) {
+          int need = stratum[q] + (neg ? 1 : 0);
+          if (stratum[r.predicate] < need && need <= static_cast<int>(np)) {
+            stratum[r.predicate] = need;
+            changed = true;
+          }
+        }
+      }
+    }
+    for (const auto& r : d_.derived_rules) {
+      vars_ = &r.variables;
+      size_t arity = d_.predicates[r.predicate].params.size();
+      std::vector<std::vector<int>> doms(arity);
+      bool empty = false;
+      for (size_t i = 0; i < arity; ++i) {
+        doms[i] = p_.objects_of(r.variables[i].types);
+        if (doms[i].empty()) empty = true;
+      }
+      if (empty) continue;
+      std::vector<size_t> idx(arity, 0);
+      std::vector<int> bind(r.variables.size(), -1);
+      while (true) {
+        for (size_t i = 0; i < arity; ++i) bind[i] = doms[i][idx[i]];
+        GNode g = ground(r.body, bind);
+        if (g.kind != GNode::Kind::kFalse) {
+          AtomKey head{r.predicate};
+          for (size_t i = 0; i < arity; ++i) head.push_back(bind[i]);
+          rules_.push_back({stratum[r.predicate], std::move(head), std::move(g)});
+        }
+        size_t i = 0;
+        while (i < arity && ++idx[i] == doms[i].size()) idx[i++] = 0;
+        if (i == arity) break;
+      }
+    }
+    std::stable_sort(rules_.begin(), rules_.end(),
+                     [](const DerivedRule& a, const DerivedRule& b) { return a.stratum < b.stratum; });
+  }
+
+  void compute_derived() {
+    derived_.clear();
+    size_t begin = 0;
+    while (begin < rules_.size()) {
+      size_t end = begin;
+      while (end < rules_.size() && rules_[end].stratum == rules_[begin].stratum) ++end;
+      for (bool changed = true; changed;) {
+        changed = false;
+        for (size_t i = begin; i < end; ++i) {
+          if (derived_.count(rules_[i].head)) continue;
+          if (eval(rules_[i].body)) {
+            derived_.insert(rules_[i].head);
+            changed = true;
+          }
+        }
+      }
+      begin = end;
+    }
+  }
+
+  struct DerivedRule {
+    int stratum;
+    AtomKey head;
+    GNode body;
+  };
+
+  const pddl::Domain& d_;
+  const pddl::Problem& p_;
+  const std::vector<pddl::Variable>* vars_ = nullptr;
+  std::vector<char> fluent_;
+  AtomSet static_, state_, derived_;
+  std::vector<std::pair<AtomKey, int64_t>> values_;
+  std::vector<DerivedRule> rules_;
+
+ public:
+  bool undefined_cost_ = false;
+};
+
+}  // namespace
+
+Plan parse_plan(const std::string& text, const std::string& file) {
+  Plan plan;
+  plan.file = file;
+  // An empty plan (only comments) is a valid plan file.
+  bool only_space = true;
+  {
+    bool comment = false;
+    for (char c : text) {
+      if (comment) {
+        if (c == '\n') comment = false;
+        continue;
+      }
+      if (c == ';') comment = true;
+      else if (!std::isspace(static_cast<unsigned char>(c))) only_space = false;
+    }
+  }
+  if (only_space) return plan;
+  pddl::LexedFile lf = pddl::lex(file, text);
+  const auto& t = lf.tokens;
+  size_t i = 0;
+  while (t[i].kind != pddl::TokenKind::kEnd) {
+    if (t[i].kind == pddl::TokenKind::kNumber && i + 1 < t.size() && t[i].text.back() == ':') {
+      ++i;  // a time stamp "0.000:" as temporal planners print
+      continue;
+    }
+    if (t[i].kind != pddl::TokenKind::kOpen) {
+      throw pddl::InputError(file, t[i].loc, "expected '(' to start a plan step");
+    }
+    PlanStep step;
+    step.loc = t[i].loc;
+    ++i;
+    if (t[i].kind != pddl::TokenKind::kName) throw pddl::InputError(file, t[i].loc, "expected an action name");
+    step.action = std::string(t[i++].text);
+    while (t[i].kind == pddl::TokenKind::kName || t[i].kind == pddl::TokenKind::kNumber) {
+      step.args.emplace_back(t[i++].text);
+    }
+    if (t[i].kind != pddl::TokenKind::kClose) {
+      throw pddl::InputError(file, t[i].loc, "expected an object name or ')' in a plan step");
+    }
+    ++i;
+    plan.steps.push_back(std::move(step));
+  }
+  return plan;
+}
+
+Plan parse_plan_file(const std::string& path) { return parse_plan(pddl::read_file(path), path); }
+
+Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const Plan& plan) {
+  Result r;
+  r.unit_cost = !problem.minimize_total_cost;
+  Executor ex(domain, problem);
+  for (size_t i = 0; i < plan.steps.size(); ++i) {
+    const PlanStep& s = plan.steps[i];
+    std::string why = ex.apply(s, r.cost);
+    if (!why.empty()) {
+      r.failed_step = static_cast<int>(i);
+      std::string text = "(" + s.action;
+      for (const auto& a : s.args) text += " " + a;
+      text += ")";
+      r.message = pddl::format_position(plan.file, s.loc) + "step " + std::to_string(i + 1) + " " + text +
+                  ": " + why;
+      return r;
+    }
+    if (ex.undefined_cost_) {
+      r.failed_step = static_cast<int>(i);
+      r.message = pddl::format_position(plan.file, s.loc) + "step " + std::to_string(i + 1) +
+                  ": its cost is not defined in :init";
+      return r;
+    }
+  }
+  std::string why = ex.check_goal();
+  if (!why.empty()) {
+    r.message = "after " + std::to_string(plan.steps.size()) + " step(s): " + why;
+    return r;
+  }
+  r.valid = true;
+  return r;
+}
+
+}  // namespace betty::validator

@@ -1,0 +1,48 @@
+// betty's plan validator.
+//
+// It executes a sequential plan on the *lifted* task, directly from the parsed domain and problem,
+// with PDDL's full semantics: typed parameters, quantified and disjunctive conditions, equality,
+// conditional effects (conditions read the state before the step; deletes apply before adds),
+// derived predicates (stratified least fixpoint, recomputed in every state) and action costs.
+// It shares no code with grounding or search, so it also checks them.
+//
+//   auto plan = validator::parse_plan_file("sas_plan");
+//   validator::Result r = validator::validate(domain, problem, plan);
+//   if (!r.valid) std::cerr << r.message << "\n";
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pddl/ast.h"
+
+namespace betty::validator {
+
+struct PlanStep {
+  std::string action;
+  std::vector<std::string> args;
+  pddl::SourceLocation loc;
+};
+
+struct Plan {
+  std::string file;
+  std::vector<PlanStep> steps;
+};
+
+// Plan files hold one "(action arg...)" per step; ';' starts a comment. Throws pddl::InputError
+// on text that is not such a list.
+Plan parse_plan(const std::string& text, const std::string& file = "plan");
+Plan parse_plan_file(const std::string& path);
+
+struct Result {
+  bool valid = false;
+  int64_t cost = 0;         // total-cost under the metric, else the number of steps
+  bool unit_cost = true;    // no (:metric minimize (total-cost))
+  int failed_step = -1;     // 0-based; -1 when valid or when the goal failed
+  std::string message;      // why it is invalid (names the step and the condition)
+};
+
+Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const Plan& plan);
+
+}  // namespace betty::validator
