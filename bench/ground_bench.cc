@@ -1,1 +1,100 @@
-int main() { return 0; }
+// Grounding benchmark: for every instance of the shared benchmark set, parse and ground it and
+// print the time beside Fast Downward's translator time (reference.tsv: fd_translate_s, which
+// covers parsing, normalising and grounding) with the ratio betty / Fast Downward.
+//
+//   ground_bench [BENCHMARKS_DIR] [--repeat N]
+//
+// Each instance is parsed and grounded N times (default 3) and the fastest run is reported, to
+// damp the noise of a shared machine. The last line is the summary: median and worst ratio.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "pddl/parser.h"
+#include "planner/grounder.h"
+
+namespace {
+
+struct Row {
+  std::string domain, problem;
+  double fd_s;
+};
+
+std::vector<Row> read_reference(const std::string& dir) {
+  std::ifstream in(dir + "/reference.tsv");
+  std::vector<Row> rows;
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> cols;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, '\t')) cols.push_back(c);
+    if (cols.size() < 7) continue;
+    rows.push_back({cols[1], cols[2], cols[6].empty() ? 0.0 : std::stod(cols[6])});
+  }
+  return rows;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string dir = BETTY_BENCHMARKS_DIR;
+  int repeat = 3;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--repeat") == 0 && i + 1 < argc) {
+      repeat = std::max(1, std::atoi(argv[++i]));
+    } else {
+      dir = argv[i];
+    }
+  }
+  auto rows = read_reference(dir);
+  if (rows.empty()) {
+    std::fprintf(stderr, "no instances found in %s/reference.tsv\n", dir.c_str());
+    return 1;
+  }
+  std::printf("%-48s %8s %8s %7s %10s %10s %7s\n", "instance", "facts", "ops", "axioms", "betty_s", "fd_s",
+              "ratio");
+  std::vector<double> ratios;
+  std::string worst;
+  double worst_ratio = 0;
+  for (const Row& r : rows) {
+    double best = 1e30;
+    size_t facts = 0, ops = 0, axioms = 0;
+    try {
+      for (int k = 0; k < repeat; ++k) {
+        auto t0 = std::chrono::steady_clock::now();
+        betty::pddl::Domain d = betty::pddl::parse_domain_file(dir + "/" + r.domain);
+        betty::pddl::Problem p = betty::pddl::parse_problem_file(dir + "/" + r.problem, d);
+        betty::planner::Task task = betty::planner::ground(d, p);
+        double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        best = std::min(best, s);
+        facts = task.num_facts();
+        ops = task.operators.size();
+        axioms = task.axioms.size();
+      }
+    } catch (const std::exception& e) {
+      std::printf("%-48s error: %s\n", r.problem.c_str(), e.what());
+      continue;
+    }
+    double ratio = r.fd_s > 0 ? best / r.fd_s : 0;
+    ratios.push_back(ratio);
+    if (ratio > worst_ratio) {
+      worst_ratio = ratio;
+      worst = r.problem;
+    }
+    std::printf("%-48s %8zu %8zu %7zu %10.5f %10.3f %7.3f\n", r.problem.c_str(), facts, ops, axioms, best, r.fd_s,
+                ratio);
+  }
+  std::sort(ratios.begin(), ratios.end());
+  double median = ratios.empty() ? 0 : ratios.size() % 2 ? ratios[ratios.size() / 2]
+                                                         : (ratios[ratios.size() / 2 - 1] + ratios[ratios.size() / 2]) / 2;
+  std::printf("summary: %zu instances, median ratio %.3f, worst ratio %.3f (%s)\n", ratios.size(), median,
+              worst_ratio, worst.c_str());
+  return 0;
+}
