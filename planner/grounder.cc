@@ -305,15 +305,20 @@ class Grounder {
     std::vector<std::pair<int, std::vector<Term>>> atoms;
     std::vector<std::pair<Term, Term>> eqs, neqs;
     std::vector<int> quantified;  // existential variables that the atoms use
-    bool dead = false;
+    void merge(const Collected& o) {
+      atoms.insert(atoms.end(), o.atoms.begin(), o.atoms.end());
+      eqs.insert(eqs.end(), o.eqs.begin(), o.eqs.end());
+      neqs.insert(neqs.end(), o.neqs.begin(), o.neqs.end());
+      quantified.insert(quantified.end(), o.quantified.begin(), o.quantified.end());
+    }
   };
-  void collect(const Nnf& n, Collected& c);
+  std::vector<Collected> collect(const Nnf& n);
   // Builds a rule: substitutes equalities, adds type atoms. `vars` is the variable table.
   void make_rule(DAtom head_template, const std::vector<Term>& head_args,
                  const std::vector<pddl::Variable>& vars, const std::vector<int>& typed_vars,
                  Collected c, std::vector<DAtom> extra_body);
   void add_effect_rules(const pddl::Effect& e, int action_pred, const pddl::Action& a,
-                        std::vector<int> forall_vars, Collected cond);
+                        std::vector<int> forall_vars, std::vector<Collected> cond);
 
   // ---- instantiation ----
   int64_t lookup(int pred, const std::vector<Term>& args, const std::vector<int>& bind);
@@ -367,37 +372,74 @@ int Grounder::type_predicate(const std::vector<int>& types) {
   return id;
 }
 
-void Grounder::collect(const Nnf& n, Collected& c) {
+// Relaxed alternatives of a condition: a bounded DNF of its positive atoms and equalities.
+// Negative literals and universal quantifiers are relaxed away; a disjunction becomes one
+// alternative per disjunct, and a conjunction the product of its parts' alternatives. Where the
+// count would pass kMaxAlternatives, the part is relaxed away instead (still an over-approximation).
+std::vector<Grounder::Collected> Grounder::collect(const Nnf& n) {
   using K = Nnf::Kind;
+  constexpr size_t kMaxAlternatives = 16;
   switch (n.kind) {
     case K::kFalse:
-      c.dead = true;
-      return;
-    case K::kAtom:
+      return {};
+    case K::kAtom: {
+      Collected c;
       c.atoms.emplace_back(n.predicate, n.args);
-      return;
-    case K::kEq:
+      return {c};
+    }
+    case K::kEq: {
+      Collected c;
       c.eqs.emplace_back(n.args[0], n.args[1]);
-      return;
-    case K::kNeq:
+      return {c};
+    }
+    case K::kNeq: {
+      Collected c;
       c.neqs.emplace_back(n.args[0], n.args[1]);
-      return;
-    case K::kAnd:
-      for (const Nnf& s : n.sub) collect(s, c);
-      return;
-    case K::kExists:
-      c.quantified.insert(c.quantified.end(), n.vars.begin(), n.vars.end());
-      collect(n.sub[0], c);
-      return;
-    default:  // negative literals, disjunctions, universal quantifiers: relaxed away
-      return;
+      return {c};
+    }
+    case K::kAnd: {
+      std::vector<Collected> acc(1);
+      for (const Nnf& s : n.sub) {
+        std::vector<Collected> part = collect(s);
+        if (part.empty()) return {};
+        if (part.size() == 1) {
+          for (Collected& a : acc) a.merge(part[0]);
+          continue;
+        }
+        if (acc.size() * part.size() > kMaxAlternatives) continue;  // relax this part away
+        std::vector<Collected> next;
+        for (const Collected& a : acc) {
+          for (const Collected& b : part) {
+            next.push_back(a);
+            next.back().merge(b);
+          }
+        }
+        acc = std::move(next);
+      }
+      return acc;
+    }
+    case K::kOr: {
+      std::vector<Collected> out;
+      for (const Nnf& s : n.sub) {
+        std::vector<Collected> part = collect(s);
+        out.insert(out.end(), part.begin(), part.end());
+        if (out.size() > kMaxAlternatives) return {Collected{}};
+      }
+      return out;
+    }
+    case K::kExists: {
+      std::vector<Collected> out = collect(n.sub[0]);
+      for (Collected& c : out) c.quantified.insert(c.quantified.end(), n.vars.begin(), n.vars.end());
+      return out;
+    }
+    default:  // true, negative literals, universal quantifiers: relaxed away
+      return {Collected{}};
   }
 }
 
 void Grounder::make_rule(DAtom head, const std::vector<Term>& head_args,
                          const std::vector<pddl::Variable>& vars, const std::vector<int>& typed_vars,
                          Collected c, std::vector<DAtom> extra_body) {
-  if (c.dead) return;
   int nv = static_cast<int>(vars.size());
   // Union-find over variables; a class may be bound to one object.
   std::vector<int> parent(nv);
@@ -509,7 +551,7 @@ void Grounder::make_rule(DAtom head, const std::vector<Term>& head_args,
 }
 
 void Grounder::add_effect_rules(const pddl::Effect& e, int action_pred, const pddl::Action& a,
-                                std::vector<int> forall_vars, Collected cond) {
+                                std::vector<int> forall_vars, std::vector<Collected> cond) {
   using K = pddl::Effect::Kind;
   switch (e.kind) {
     case K::kAnd:
@@ -520,16 +562,21 @@ void Grounder::add_effect_rules(const pddl::Effect& e, int action_pred, const pd
       add_effect_rules(e.sub[0], action_pred, a, forall_vars, cond);
       return;
     case K::kWhen: {
-      const Nnf& n = when_cond_.at(&e);
-      collect(n, cond);
-      add_effect_rules(e.sub[0], action_pred, a, forall_vars, cond);
+      std::vector<Collected> part = collect(when_cond_.at(&e));
+      std::vector<Collected> next;
+      for (const Collected& x : cond) {
+        for (const Collected& y : part) {
+          next.push_back(x);
+          next.back().merge(y);
+        }
+      }
+      add_effect_rules(e.sub[0], action_pred, a, forall_vars, std::move(next));
       return;
     }
     case K::kAdd: {
       DAtom action_atom{action_pred, {}};
       for (int i = 0; i < a.num_params; ++i) action_atom.args.push_back(i);
-      std::vector<int> typed = forall_vars;
-      make_rule({e.predicate, {}}, e.args, a.variables, typed, cond, {action_atom});
+      for (const Collected& c : cond) make_rule({e.predicate, {}}, e.args, a.variables, forall_vars, c, {action_atom});
       return;
     }
     default:
@@ -891,28 +938,28 @@ Task Grounder::run(GroundingStats* stats) {
   // so action atoms get the placeholder -1 - action and are patched afterwards.
   for (size_t ai = 0; ai < d_.actions.size(); ++ai) {
     const auto& a = d_.actions[ai];
-    Collected c;
-    collect(action_pre_[ai], c);
     std::vector<Term> head_args;
     std::vector<int> typed;
     for (int i = 0; i < a.num_params; ++i) {
       head_args.push_back({Term::Kind::kVariable, i});
       typed.push_back(i);
     }
-    make_rule({-1 - static_cast<int>(ai), {}}, head_args, a.variables, typed, c, {});
-    add_effect_rules(a.effect, -1 - static_cast<int>(ai), a, {}, Collected{});
+    for (const Collected& c : collect(action_pre_[ai])) {
+      make_rule({-1 - static_cast<int>(ai), {}}, head_args, a.variables, typed, c, {});
+    }
+    add_effect_rules(a.effect, -1 - static_cast<int>(ai), a, {}, {Collected{}});
   }
   for (size_t r = 0; r < d_.derived_rules.size(); ++r) {
     const auto& rule = d_.derived_rules[r];
-    Collected c;
-    collect(rule_body_[r], c);
     std::vector<Term> head_args;
     std::vector<int> typed;
     for (size_t i = 0; i < d_.predicates[rule.predicate].params.size(); ++i) {
       head_args.push_back({Term::Kind::kVariable, static_cast<int>(i)});
       typed.push_back(static_cast<int>(i));
     }
-    make_rule({rule.predicate, {}}, head_args, rule.variables, typed, c, {});
+    for (const Collected& c : collect(rule_body_[r])) {
+      make_rule({rule.predicate, {}}, head_args, rule.variables, typed, c, {});
+    }
   }
   first_action_pred_ = num_domain_preds_ + static_cast<int>(type_pred_types_.size());
   int num_preds = first_action_pred_ + static_cast<int>(d_.actions.size());

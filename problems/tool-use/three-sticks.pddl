@@ -1,0 +1,10 @@
+; A chain of three tools: each stick only reaches the next, longer one.
+(define (problem three-sticks)
+  (:domain tool-use)
+  (:objects s1 s2 s3 - tool meat - food)
+  (:init (beak-free)
+         (in-reach s1)
+         (long-enough s1 s2)
+         (long-enough s2 s3)
+         (long-enough s3 meat))
+  (:goal (eaten meat)))

@@ -1,0 +1,244 @@
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "pddl/parser.h"
+
+namespace betty::pddl {
+namespace {
+
+const char* kBlocks = R"(
+(define (domain Blocks)
+  (:requirements :strips :typing)
+  (:types block)
+  (:predicates (on ?x - block ?y - block) (ontable ?x - block) (clear ?x - block)
+               (handempty) (holding ?x - block))
+  (:action pick-up
+    :parameters (?x - block)
+    :precondition (and (clear ?x) (ontable ?x) (handempty))
+    :effect (and (not (ontable ?x)) (not (clear ?x)) (not (handempty)) (holding ?x)))
+  (:action STACK
+    :parameters (?x - block ?y - block)
+    :precondition (and (holding ?x) (clear ?y))
+    :effect (and (not (holding ?x)) (not (clear ?y)) (clear ?x) (handempty) (on ?x ?y))))
+)";
+
+const char* kBlocksProblem = R"(
+(define (problem p1) (:domain blocks)
+  (:objects a b - block)
+  (:init (clear a) (clear b) (ontable a) (ontable b) (handempty))
+  (:goal (on a b)))
+)";
+
+// Expects parsing to fail with a message containing `needle` at line:column `pos` (e.g. "3:5").
+void expect_domain_error(const std::string& text, const std::string& needle, const std::string& pos = "",
+                         ErrorCategory cat = ErrorCategory::kInput) {
+  try {
+    parse_domain_string(text, "d.pddl");
+    FAIL() << "expected an error containing '" << needle << "'";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    if (!pos.empty()) {
+      EXPECT_NE(std::string(e.what()).find("d.pddl:" + pos + ":"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(e.category(), cat) << e.what();
+  }
+}
+
+void expect_problem_error(const std::string& domain, const std::string& problem, const std::string& needle,
+                          ErrorCategory cat = ErrorCategory::kInput) {
+  Domain d = parse_domain_string(domain, "d.pddl");
+  try {
+    parse_problem_string(problem, d, "p.pddl");
+    FAIL() << "expected an error containing '" << needle << "'";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("p.pddl:"), std::string::npos) << e.what();
+    EXPECT_EQ(e.category(), cat) << e.what();
+  }
+}
+
+TEST(Parser, ParsesTypedStripsDomainCaseInsensitively) {
+  Domain d = parse_domain_string(kBlocks);
+  EXPECT_EQ(d.name, "blocks");
+  ASSERT_EQ(d.types.size(), 2u);
+  EXPECT_EQ(d.types[1].name, "block");
+  EXPECT_EQ(d.predicates.size(), 5u);
+  ASSERT_EQ(d.actions.size(), 2u);
+  EXPECT_EQ(d.actions[1].name, "stack");
+  EXPECT_EQ(d.actions[1].num_params, 2);
+  EXPECT_EQ(d.actions[0].precondition.kind, Formula::Kind::kAnd);
+  EXPECT_EQ(d.actions[0].precondition.sub.size(), 3u);
+  EXPECT_EQ(d.actions[0].effect.sub.size(), 4u);
+  EXPECT_TRUE(d.warnings.empty());
+  Problem p = parse_problem_string(kBlocksProblem, d);
+  EXPECT_EQ(p.objects.size(), 2u);
+  EXPECT_EQ(p.init.size(), 5u);
+  EXPECT_EQ(p.objects_of_type[1].size(), 2u);
+  EXPECT_EQ(p.objects_of_type[0].size(), 2u);
+}
+
+TEST(Parser, ParsesAdlFeatures) {
+  const char* text = R"(
+  (define (domain adl)
+    (:requirements :adl :derived-predicates :action-costs)
+    (:types room ball - object red-ball - ball)
+    (:constants home - room)
+    (:predicates (at ?b - ball ?r - room) (robot ?r - room) (done) (near ?r - room))
+    (:functions (total-cost) - number (dist ?a ?b - room) - number)
+    (:derived (near ?r - room) (or (robot ?r) (exists (?b - ball) (at ?b ?r))))
+    (:action sweep
+      :parameters (?r - (either room))
+      :precondition (and (imply (robot home) (not (= ?r home)))
+                         (forall (?b - red-ball) (or (at ?b ?r) (not (at ?b home)))))
+      :effect (and (forall (?b - ball) (when (at ?b ?r) (and (not (at ?b ?r)) (at ?b home))))
+                   (increase (total-cost) (dist ?r home)))))
+  )";
+  Domain d = parse_domain_string(text);
+  EXPECT_EQ(d.types.size(), 4u);
+  EXPECT_TRUE(d.is_subtype(d.type_index.at("red-ball"), d.type_index.at("ball")));
+  EXPECT_FALSE(d.is_subtype(d.type_index.at("ball"), d.type_index.at("red-ball")));
+  EXPECT_TRUE(d.predicates[d.predicate_index.at("near")].derived);
+  ASSERT_EQ(d.derived_rules.size(), 1u);
+  EXPECT_EQ(d.derived_rules[0].body.kind, Formula::Kind::kOr);
+  const Action& a = d.actions[0];
+  // one parameter plus the two quantified ?b variables
+  EXPECT_EQ(a.variables.size(), 3u);
+  EXPECT_EQ(a.effect.sub[0].kind, Effect::Kind::kForall);
+  EXPECT_EQ(a.effect.sub[0].sub[0].kind, Effect::Kind::kWhen);
+  EXPECT_EQ(a.effect.sub[1].kind, Effect::Kind::kIncrease);
+  EXPECT_EQ(a.effect.sub[1].increase_function, d.function_index.at("dist"));
+  EXPECT_TRUE(d.warnings.empty());
+}
+
+TEST(Parser, WarnsAboutUndeclaredRequirements) {
+  const char* text = R"(
+  (define (domain w) (:requirements :strips)
+    (:predicates (p ?x) (q ?x))
+    (:action a :parameters (?x) :precondition (and (not (p ?x)) (or (q ?x) (= ?x ?x)))
+      :effect (p ?x)))
+  )";
+  Domain d = parse_domain_string(text);
+  std::string all;
+  for (const auto& w : d.warnings) all += w.to_string() + "\n";
+  EXPECT_NE(all.find(":negative-preconditions"), std::string::npos) << all;
+  EXPECT_NE(all.find(":disjunctive-preconditions"), std::string::npos) << all;
+  EXPECT_NE(all.find(":equality"), std::string::npos) << all;
+  EXPECT_NE(all.find("domain.pddl:4:"), std::string::npos) << all;
+}
+
+TEST(Parser, PredicateDeclarationsMayRepeatPlaceholderNames) {
+  Domain d = parse_domain_string("(define (domain x) (:predicates (in ?o ?o)))");
+  EXPECT_EQ(d.predicates[0].params.size(), 2u);
+}
+
+TEST(ParserErrors, UnbalancedParentheses) {
+  expect_domain_error("(define (domain x) (:predicates (p))", "unbalanced '('", "1:1");
+  expect_domain_error("(define (domain x)))", "unbalanced ')'", "1:20");
+}
+
+TEST(ParserErrors, UnknownNamesAndArity) {
+  const std::string head = "(define (domain x) (:types t) (:constants c - t) (:predicates (p ?a - t))\n";
+  expect_domain_error(head + "(:action a :parameters (?x - t) :precondition (q ?x) :effect (p ?x)))", "unknown predicate 'q'",
+                      "2:48");
+  expect_domain_error(head + "(:action a :parameters (?x - t) :precondition (p ?x ?x) :effect (p ?x)))",
+                      "takes 1 argument(s), given 2", "2:47");
+  expect_domain_error(head + "(:action a :parameters (?x - t) :precondition (p ?y) :effect (p ?x)))",
+                      "undeclared variable '?y'", "2:50");
+  expect_domain_error(head + "(:action a :parameters (?x - u) :precondition (p ?x) :effect (p ?x)))",
+                      "undeclared type 'u'", "2:30");
+  expect_domain_error(head + "(:action a :parameters (?x - t) :precondition (p d) :effect (p ?x)))",
+                      "undeclared constant 'd'", "2:50");
+  expect_domain_error(head + "(:action a :parameters (?x ?x) :effect (p ?x)))", "duplicate variable '?x'");
+  expect_domain_error(head + "(:action a :effect (p c)) (:action a :effect (p c)))", "action 'a' is declared twice");
+  expect_domain_error("(define (domain x) (:predicates (p) (p)))", "predicate 'p' is declared twice");
+  expect_domain_error("(define (domain x) (:types a - b b - a))", "its own ancestor");
+}
+
+TEST(ParserErrors, DerivedPredicateInEffect) {
+  expect_domain_error(
+      "(define (domain x) (:requirements :derived-predicates) (:predicates (p) (q))\n"
+      "(:derived (q) (p)) (:action a :effect (q)))",
+      "derived predicate 'q' cannot be changed by an effect", "2:39");
+}
+
+TEST(ParserErrors, UnsupportedRequirementsAndFeatures) {
+  expect_domain_error("(define (domain x) (:requirements :strips :durative-actions))", "':durative-actions' is not supported",
+                      "1:43", ErrorCategory::kUnsupported);
+  expect_domain_error("(define (domain x) (:requirements :fluents))", "not supported", "1:35",
+                      ErrorCategory::kUnsupported);
+  expect_domain_error("(define (domain x) (:durative-action a))", "not supported", "", ErrorCategory::kUnsupported);
+  expect_domain_error(
+      "(define (domain x) (:functions (fuel)) (:predicates (p))"
+      "(:action a :effect (decrease (fuel) 1)))",
+      "numeric effect 'decrease' is not supported", "", ErrorCategory::kUnsupported);
+  expect_domain_error("(define (domain x) (:requirements :teleportation))", "unknown requirement");
+}
+
+TEST(ParserErrors, EmptyGarbageAndNulBytes) {
+  expect_domain_error("", "file is empty");
+  expect_domain_error("   ; only a comment\n", "file is empty");
+  expect_domain_error(std::string("(define (domain x)\0)", 20), "NUL byte", "1:19");
+  expect_domain_error("\x7f\x45\x4c\x46\x02\x01", "unexpected byte 0x7f", "1:1");
+  expect_domain_error("(define (domain x) (:predicates (p \xc3\xa9)))", "unexpected byte 0xc3", "1:36");
+  expect_domain_error("(define (problem x))", "this is a problem file", "1:10");
+}
+
+TEST(ParserErrors, DeepNestingIsAnErrorNotAStackOverflow) {
+  std::string deep = "(define (domain x) (:predicates (p)) (:action a :precondition ";
+  deep += std::string(1 << 20, '(');
+  deep += std::string(1 << 20, ')');
+  deep += " :effect (p)))";
+  expect_domain_error(deep, "nested deeper than 1000 levels", "1:1061");
+  // Just below the limit is fine for the lexer; the parser reports the empty condition nest.
+  std::string ok = "(define (domain x) (:predicates (p)) (:action a :precondition ";
+  for (int i = 0; i < 900; ++i) ok += "(and ";
+  ok += "(p)";
+  ok += std::string(900, ')');
+  ok += " :effect (p)))";
+  Domain d = parse_domain_string(ok);
+  EXPECT_EQ(d.actions.size(), 1u);
+}
+
+TEST(ParserErrors, HugeIdentifierIsRefusedWithAShortMessage) {
+  std::string text = "(define (domain " + std::string(5 << 20, 'a') + "))";
+  try {
+    parse_domain_string(text, "d.pddl");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("longer than 4096"), std::string::npos);
+    EXPECT_LT(std::string(e.what()).size(), 200u);
+  }
+}
+
+TEST(ParserErrors, ProblemErrors) {
+  expect_problem_error(kBlocks, "(define (problem p) (:domain other) (:goal (handempty)))",
+                       "problem is for domain 'other', but the domain file defines 'blocks'");
+  expect_problem_error(kBlocks, "(define (problem p) (:domain blocks) (:objects a - blok) (:goal (handempty)))",
+                       "undeclared type 'blok'");
+  expect_problem_error(kBlocks, "(define (problem p) (:domain blocks) (:init (clear z)) (:goal (handempty)))",
+                       "undeclared object 'z'");
+  expect_problem_error(kBlocks, "(define (problem p) (:domain blocks) (:objects a a - block) (:goal (handempty)))",
+                       "object 'a' is declared twice");
+  expect_problem_error(kBlocks, "(define (problem p) (:domain blocks) (:init (handempty x)) (:goal (handempty)))",
+                       "undeclared object 'x'");
+  expect_problem_error(kBlocks, "(define (problem p) (:domain blocks) (:init (handempty)))", "no (:goal");
+  expect_problem_error(kBlocks, "(define (problem p) (:domain blocks) (:goal (flying)))", "unknown predicate 'flying'");
+  expect_problem_error(kBlocks, "(define (problem p) (:domain blocks) (:init (at 10 (handempty))) (:goal (handempty)))",
+                       "timed initial literals are not supported", ErrorCategory::kUnsupported);
+  expect_problem_error(kBlocks, "(define (problem p) (:domain blocks) (:goal (handempty)) (:metric maximize (x)))",
+                       "only (:metric minimize (total-cost))", ErrorCategory::kUnsupported);
+}
+
+TEST(Parser, HundredsOfThousandsOfObjects) {
+  std::string prob = "(define (problem big) (:domain blocks) (:objects";
+  for (int i = 0; i < 300000; ++i) prob += " b" + std::to_string(i);
+  prob += " - block) (:init (handempty)) (:goal (handempty)))";
+  Domain d = parse_domain_string(kBlocks);
+  Problem p = parse_problem_string(prob, d);
+  EXPECT_EQ(p.objects.size(), 300000u);
+  EXPECT_EQ(p.objects_of_type[1].size(), 300000u);
+}
+
+}  // namespace
+}  // namespace betty::pddl
