@@ -1,2 +1,9 @@
-add_library(betty_planner grounder.cc)
+add_library(betty_planner
+  grounder.cc
+  state.cc
+  successors.cc
+  heuristics/basic.cc
+  heuristics/relaxation.cc
+  heuristics/lmcut.cc
+  search/search.cc)
 target_link_libraries(betty_planner PUBLIC betty_pddl)

@@ -7,6 +7,7 @@
 
 #include "pddl/parser.h"
 #include "planner/grounder.h"
+#include "tools/plan_command.h"
 #include "tools/exit_codes.h"
 #include "validator/validator.h"
 
@@ -108,6 +109,9 @@ int main(int argc, char** argv) {
   validate->add_option("problem", problem, "Problem file")->required();
   validate->add_option("plan", plan_file, "Plan file (IPC format)")->required();
 
+  cli::PlanOptions plan_opts;
+  auto* plan = cli::add_plan_command(app, plan_opts);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -117,6 +121,7 @@ int main(int argc, char** argv) {
   try {
     if (*ground) return cli::run_ground(domain, problem, list);
     if (*validate) return cli::run_validate(domain, problem, plan_file);
+    if (*plan) return cli::run_plan(plan_opts);
   } catch (const pddl::InputError& e) {
     std::cerr << e.what() << "\n";
     return e.category() == pddl::ErrorCategory::kUnsupported ? exit_code::kUnsupported : exit_code::kInputError;

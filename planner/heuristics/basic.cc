@@ -1,0 +1,68 @@
+// Blind and goal-count heuristics, and the factory of all heuristics.
+#include <algorithm>
+
+#include "planner/heuristics/heuristic.h"
+#include "planner/heuristics/lmcut.h"
+#include "planner/heuristics/relaxation.h"
+#include "planner/state.h"
+
+namespace betty::planner {
+
+namespace {
+
+bool is_goal(const Task& task, const uint64_t* bits) {
+  for (FactId f : task.goal_pos) {
+    if (!test_bit(bits, f)) return false;
+  }
+  for (FactId f : task.goal_neg) {
+    if (test_bit(bits, f)) return false;
+  }
+  return true;
+}
+
+class BlindHeuristic : public Heuristic {
+ public:
+  BlindHeuristic(const Task& task, CostType cost_type) : task_(task) {
+    for (const Operator& op : task.operators) min_cost_ = std::min(min_cost_, adjusted_cost(op.cost, cost_type));
+    if (task.operators.empty()) min_cost_ = 0;
+  }
+  int64_t evaluate(const uint64_t* bits, std::vector<uint32_t>*) override {
+    return is_goal(task_, bits) ? 0 : min_cost_;
+  }
+  bool admissible() const override { return true; }
+  std::string name() const override { return "blind"; }
+
+ private:
+  const Task& task_;
+  int64_t min_cost_ = kDeadEnd;
+};
+
+class GoalCountHeuristic : public Heuristic {
+ public:
+  explicit GoalCountHeuristic(const Task& task) : task_(task) {}
+  int64_t evaluate(const uint64_t* bits, std::vector<uint32_t>*) override {
+    int64_t h = 0;
+    for (FactId f : task_.goal_pos) h += test_bit(bits, f) ? 0 : 1;
+    for (FactId f : task_.goal_neg) h += test_bit(bits, f) ? 1 : 0;
+    return h;
+  }
+  bool admissible() const override { return false; }
+  std::string name() const override { return "goalcount"; }
+
+ private:
+  const Task& task_;
+};
+
+}  // namespace
+
+std::unique_ptr<Heuristic> make_heuristic(const std::string& name, const Task& task, CostType cost_type) {
+  if (name == "blind") return std::make_unique<BlindHeuristic>(task, cost_type);
+  if (name == "goalcount") return std::make_unique<GoalCountHeuristic>(task);
+  if (name == "hmax") return std::make_unique<RelaxationHeuristic>(task, cost_type, RelaxationHeuristic::Kind::kMax);
+  if (name == "hadd") return std::make_unique<RelaxationHeuristic>(task, cost_type, RelaxationHeuristic::Kind::kAdd);
+  if (name == "ff") return std::make_unique<RelaxationHeuristic>(task, cost_type, RelaxationHeuristic::Kind::kFF);
+  if (name == "lmcut") return std::make_unique<LmCutHeuristic>(task, cost_type);
+  return nullptr;
+}
+
+}  // namespace betty::planner

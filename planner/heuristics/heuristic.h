@@ -1,0 +1,60 @@
+// The heuristic interface and the available heuristics.
+//
+// A heuristic maps a packed state (planner/state.h) to an estimate of the remaining cost, or to
+// `kDeadEnd` when it proves no plan exists from there. Heuristics see the Task read-only and keep
+// their own scratch memory, reused across calls: evaluation allocates nothing.
+//
+// How each one treats the richer parts of PDDL (docs/search.md repeats this for users):
+//
+//   blind       0 in goal states, else the cheapest operator cost. Admissible.
+//   goalcount   number of unsatisfied goal literals. Not admissible (an operator may achieve several).
+//   hmax        delete relaxation, max over preconditions. Admissible.
+//   hadd        delete relaxation, sum over preconditions. Not admissible.
+//   ff          relaxed plan extracted from h_add's best supporters; cost of its operators, each
+//               counted once. Not admissible. Provides preferred operators (helpful actions): the
+//               relaxed plan's operators that are applicable in the state.
+//   lmcut       landmark-cut over the delete relaxation. Admissible.
+//
+// Delete relaxation here: negative conditions are ignored, each conditional effect becomes its own
+// relaxed operator whose precondition adds the effect condition, and axioms are relaxed operators
+// of cost 0. This over-approximates what is reachable, so hmax and lmcut stay admissible on tasks
+// with conditional effects and derived predicates. In lmcut the relaxed operators that stem from
+// one operator share that operator's cost: a cut reduces the shared cost once, which keeps the
+// cost partitioning admissible (a plain split would count one operator's cost several times).
+//
+// Cost types: heuristics estimate with the operators' costs as the task defines them (`kNormal`),
+// every cost 1 (`kOne`) or cost + 1 (`kPlusOne`), chosen by the search configuration.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "planner/task.h"
+
+namespace betty::planner {
+
+enum class CostType { kNormal, kOne, kPlusOne };
+
+class Heuristic {
+ public:
+  static constexpr int64_t kDeadEnd = std::numeric_limits<int64_t>::max();
+
+  virtual ~Heuristic() = default;
+  // Estimates the cost from `bits`. When `preferred` is given and the heuristic provides preferred
+  // operators, it is filled with candidate operator ids (the search keeps the applicable ones).
+  virtual int64_t evaluate(const uint64_t* bits, std::vector<uint32_t>* preferred) = 0;
+  virtual bool admissible() const = 0;
+  virtual bool provides_preferred() const { return false; }
+  virtual std::string name() const = 0;
+};
+
+// Creates a heuristic by name ("blind", "goalcount", "hmax", "hadd", "ff", "lmcut"); returns
+// nullptr for an unknown name.
+std::unique_ptr<Heuristic> make_heuristic(const std::string& name, const Task& task, CostType cost_type);
+
+int64_t adjusted_cost(int64_t cost, CostType type);
+
+}  // namespace betty::planner

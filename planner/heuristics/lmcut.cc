@@ -1,0 +1,156 @@
+#include "planner/heuristics/lmcut.h"
+
+#include <algorithm>
+
+#include "planner/state.h"
+
+namespace betty::planner {
+
+LmCutHeuristic::LmCutHeuristic(const Task& task, CostType cost_type) : task_(task), rt_(task, cost_type) {
+  base_cost_.resize(task.operators.size());
+  for (size_t o = 0; o < task.operators.size(); ++o) base_cost_[o] = adjusted_cost(task.operators[o].cost, cost_type);
+  remaining_ = base_cost_;
+  reduced_stamp_.assign(task.operators.size(), 0);
+  hmax_.assign(rt_.num_props, 0);
+  status_.assign(rt_.num_props, kUnreached);
+  unsatisfied_.assign(rt_.ops.size(), 0);
+  supporter_.assign(rt_.ops.size(), -1);
+}
+
+void LmCutHeuristic::push(int64_t c, uint32_t p) {
+  size_t b = static_cast<size_t>(c);
+  if (b >= buckets_.size()) buckets_.resize(b + 1);
+  buckets_[b].push_back(p);
+  ++queued_;
+}
+
+bool LmCutHeuristic::pop(int64_t& c, uint32_t& p) {
+  if (queued_ == 0) return false;
+  while (buckets_[current_bucket_].empty()) ++current_bucket_;
+  p = buckets_[current_bucket_].back();
+  buckets_[current_bucket_].pop_back();
+  c = static_cast<int64_t>(current_bucket_);
+  --queued_;
+  return true;
+}
+
+void LmCutHeuristic::first_exploration(const uint64_t*) {
+  std::fill(hmax_.begin(), hmax_.end(), kDeadEnd);
+  std::fill(status_.begin(), status_.end(), kUnreached);
+  for (uint32_t u = 0; u < rt_.ops.size(); ++u) {
+    unsatisfied_[u] = static_cast<int32_t>(rt_.ops[u].pre_end - rt_.ops[u].pre_begin);
+    supporter_[u] = -1;
+  }
+  current_bucket_ = 0;
+  for (uint32_t p : state_props_) {
+    hmax_[p] = 0;
+    push(0, p);
+  }
+  int64_t c;
+  uint32_t p;
+  while (pop(c, p)) {
+    if (c > hmax_[p] || status_[p] == kReached) continue;
+    status_[p] = kReached;
+    for (uint32_t i = rt_.precondition_of_begin[p]; i < rt_.precondition_of_begin[p + 1]; ++i) {
+      uint32_t u = rt_.precondition_of[i];
+      if (--unsatisfied_[u] != 0) continue;
+      supporter_[u] = static_cast<int32_t>(p);
+      const RelaxedTask::Op& op = rt_.ops[u];
+      int64_t nc = c + op_cost(u);
+      for (uint32_t j = op.eff_begin; j < op.eff_end; ++j) {
+        uint32_t e = rt_.eff[j];
+        if (nc < hmax_[e]) {
+          hmax_[e] = nc;
+          push(nc, e);
+        }
+      }
+    }
+  }
+  // Leave the queue empty for the next run.
+  for (auto& b : buckets_) b.clear();
+  queued_ = 0;
+}
+
+void LmCutHeuristic::mark_goal_zone() {
+  stack_.clear();
+  stack_.push_back(rt_.goal_prop);
+  while (!stack_.empty()) {
+    uint32_t p = stack_.back();
+    stack_.pop_back();
+    if (status_[p] == kGoalZone) continue;
+    status_[p] = kGoalZone;
+    for (uint32_t i = rt_.achievers_begin[p]; i < rt_.achievers_begin[p + 1]; ++i) {
+      uint32_t u = rt_.achievers[i];
+      if (op_cost(u) == 0 && supporter_[u] >= 0) stack_.push_back(static_cast<uint32_t>(supporter_[u]));
+    }
+  }
+}
+
+void LmCutHeuristic::find_cut(const uint64_t*) {
+  cut_.clear();
+  stack_.clear();
+  for (uint32_t p : state_props_) {
+    status_[p] = kBeforeGoalZone;
+    stack_.push_back(p);
+  }
+  while (!stack_.empty()) {
+    uint32_t p = stack_.back();
+    stack_.pop_back();
+    for (uint32_t i = rt_.precondition_of_begin[p]; i < rt_.precondition_of_begin[p + 1]; ++i) {
+      uint32_t u = rt_.precondition_of[i];
+      if (supporter_[u] != static_cast<int32_t>(p)) continue;
+      const RelaxedTask::Op& op = rt_.ops[u];
+      bool into_goal_zone = false;
+      for (uint32_t j = op.eff_begin; j < op.eff_end; ++j) {
+        if (status_[rt_.eff[j]] == kGoalZone) {
+          into_goal_zone = true;
+          break;
+        }
+      }
+      if (into_goal_zone) {
+        cut_.push_back(u);
+        continue;
+      }
+      for (uint32_t j = op.eff_begin; j < op.eff_end; ++j) {
+        uint32_t e = rt_.eff[j];
+        if (status_[e] != kBeforeGoalZone) {
+          status_[e] = kBeforeGoalZone;
+          stack_.push_back(e);
+        }
+      }
+    }
+  }
+}
+
+int64_t LmCutHeuristic::evaluate(const uint64_t* bits, std::vector<uint32_t>*) {
+  state_props_.clear();
+  uint32_t nf = static_cast<uint32_t>(task_.num_facts());
+  for (uint32_t f = 0; f < nf; ++f) {
+    if (test_bit(bits, f)) state_props_.push_back(f);
+  }
+  state_props_.push_back(rt_.true_prop);
+  std::copy(base_cost_.begin(), base_cost_.end(), remaining_.begin());
+  first_exploration(bits);
+  if (hmax_[rt_.goal_prop] == kDeadEnd) return kDeadEnd;
+  int64_t h = 0;
+  while (hmax_[rt_.goal_prop] != 0) {
+    mark_goal_zone();
+    find_cut(bits);
+    int64_t m = kDeadEnd;
+    for (uint32_t u : cut_) m = std::min(m, op_cost(u));
+    if (cut_.empty() || m <= 0) break;  // cannot happen for a correct cut; guards termination
+    h += m;
+    ++stamp_;
+    for (uint32_t u : cut_) {
+      int32_t s = rt_.ops[u].source;
+      if (s >= 0 && reduced_stamp_[s] != stamp_) {
+        reduced_stamp_[s] = stamp_;
+        remaining_[s] -= m;
+      }
+    }
+    first_exploration(bits);
+  }
+  return h;
+}
+
+}  // namespace betty::planner

@@ -1,0 +1,53 @@
+// LM-cut (Helmert & Domshlak 2009), over the delete relaxation of planner/heuristics/relaxation.h.
+//
+// Per state: compute h_max with precondition choice (each relaxed operator remembers the
+// precondition reached last, which has maximal h_max); while the goal's h_max is positive, find
+// the goal zone (propositions that reach the goal through zero-cost operators' chosen
+// preconditions), collect the cut (operators from the part reachable from the state without
+// entering the goal zone into the goal zone), add the cut's minimum cost to h and subtract it from
+// every operator in the cut, then update h_max.
+//
+// Extension to conditional effects and axioms: relaxed operators that stem from one task operator
+// share one remaining cost; a cut reduces each task operator at most once (see heuristic.h for
+// why that stays admissible). Axioms are free relaxed operators. Negative conditions are ignored.
+#pragma once
+
+#include <vector>
+
+#include "planner/heuristics/relaxation.h"
+
+namespace betty::planner {
+
+class LmCutHeuristic : public Heuristic {
+ public:
+  LmCutHeuristic(const Task& task, CostType cost_type);
+  int64_t evaluate(const uint64_t* bits, std::vector<uint32_t>* preferred) override;
+  bool admissible() const override { return true; }
+  std::string name() const override { return "lmcut"; }
+
+ private:
+  enum Status : uint8_t { kUnreached, kReached, kGoalZone, kBeforeGoalZone };
+  int64_t op_cost(uint32_t u) const {
+    int32_t s = rt_.ops[u].source;
+    return s < 0 ? 0 : remaining_[s];
+  }
+  void first_exploration(const uint64_t* bits);
+  void mark_goal_zone();
+  void find_cut(const uint64_t* bits);
+  void push(int64_t c, uint32_t p);
+  bool pop(int64_t& c, uint32_t& p);
+
+  const Task& task_;
+  RelaxedTask rt_;
+  std::vector<int64_t> base_cost_, remaining_;  // per task operator
+  std::vector<uint32_t> reduced_stamp_;
+  uint32_t stamp_ = 0;
+  std::vector<int64_t> hmax_;
+  std::vector<uint8_t> status_;
+  std::vector<int32_t> unsatisfied_, supporter_;
+  std::vector<std::vector<uint32_t>> buckets_;  // bucket queue, LIFO within a bucket
+  size_t current_bucket_ = 0, queued_ = 0;
+  std::vector<uint32_t> stack_, cut_, state_props_;
+};
+
+}  // namespace betty::planner

@@ -1,0 +1,190 @@
+#include "planner/heuristics/relaxation.h"
+
+#include <algorithm>
+
+#include "planner/state.h"
+
+namespace betty::planner {
+
+namespace {
+
+void build_csr(uint32_t n, const std::vector<std::pair<uint32_t, uint32_t>>& pairs, std::vector<uint32_t>& begin,
+               std::vector<uint32_t>& items) {
+  begin.assign(n + 1, 0);
+  for (auto& [k, v] : pairs) ++begin[k + 1];
+  for (uint32_t i = 0; i < n; ++i) begin[i + 1] += begin[i];
+  items.assign(pairs.size(), 0);
+  std::vector<uint32_t> fill(begin.begin(), begin.end() - 1);
+  for (auto& [k, v] : pairs) items[fill[k]++] = v;
+}
+
+}  // namespace
+
+int64_t adjusted_cost(int64_t cost, CostType type) {
+  switch (type) {
+    case CostType::kNormal:
+      return cost;
+    case CostType::kOne:
+      return 1;
+    case CostType::kPlusOne:
+      return cost + 1;
+  }
+  return cost;
+}
+
+RelaxedTask::RelaxedTask(const Task& task, CostType cost_type) {
+  uint32_t nf = static_cast<uint32_t>(task.num_facts());
+  goal_prop = nf;
+  true_prop = nf + 1;
+  num_props = nf + 2;
+  auto add_op = [&](std::vector<uint32_t> p, const std::vector<uint32_t>& e, int32_t source, int64_t cost) {
+    std::sort(p.begin(), p.end());
+    p.erase(std::unique(p.begin(), p.end()), p.end());
+    if (p.empty()) p.push_back(true_prop);
+    Op op;
+    op.pre_begin = static_cast<uint32_t>(pre.size());
+    pre.insert(pre.end(), p.begin(), p.end());
+    op.pre_end = static_cast<uint32_t>(pre.size());
+    op.eff_begin = static_cast<uint32_t>(eff.size());
+    eff.insert(eff.end(), e.begin(), e.end());
+    op.eff_end = static_cast<uint32_t>(eff.size());
+    op.source = source;
+    op.cost = cost;
+    ops.push_back(op);
+  };
+  for (uint32_t o = 0; o < task.operators.size(); ++o) {
+    const Operator& op = task.operators[o];
+    int64_t c = adjusted_cost(op.cost, cost_type);
+    std::vector<uint32_t> unconditional;
+    for (const Effect& e : op.effects) {
+      if (!e.add) continue;
+      if (e.cond_pos.empty() && e.cond_neg.empty()) {
+        unconditional.push_back(e.fact);
+      } else {
+        std::vector<uint32_t> p(op.pre_pos.begin(), op.pre_pos.end());
+        p.insert(p.end(), e.cond_pos.begin(), e.cond_pos.end());
+        add_op(std::move(p), {e.fact}, static_cast<int32_t>(o), c);
+      }
+    }
+    if (!unconditional.empty()) {
+      std::sort(unconditional.begin(), unconditional.end());
+      unconditional.erase(std::unique(unconditional.begin(), unconditional.end()), unconditional.end());
+      add_op(std::vector<uint32_t>(op.pre_pos.begin(), op.pre_pos.end()), unconditional, static_cast<int32_t>(o), c);
+    }
+  }
+  for (const Axiom& a : task.axioms) add_op(std::vector<uint32_t>(a.body_pos.begin(), a.body_pos.end()), {a.head}, -1, 0);
+  add_op(std::vector<uint32_t>(task.goal_pos.begin(), task.goal_pos.end()), {goal_prop}, -1, 0);
+
+  std::vector<std::pair<uint32_t, uint32_t>> pre_pairs, eff_pairs;
+  for (uint32_t u = 0; u < ops.size(); ++u) {
+    for (uint32_t i = ops[u].pre_begin; i < ops[u].pre_end; ++i) pre_pairs.emplace_back(pre[i], u);
+    for (uint32_t i = ops[u].eff_begin; i < ops[u].eff_end; ++i) eff_pairs.emplace_back(eff[i], u);
+  }
+  build_csr(num_props, pre_pairs, precondition_of_begin, precondition_of);
+  build_csr(num_props, eff_pairs, achievers_begin, achievers);
+}
+
+RelaxationHeuristic::RelaxationHeuristic(const Task& task, CostType cost_type, Kind kind)
+    : task_(task), rt_(task, cost_type), kind_(kind) {
+  cost_.assign(rt_.num_props, 0);
+  supporter_.assign(rt_.num_props, -1);
+  unsatisfied_.assign(rt_.ops.size(), 0);
+  acc_.assign(rt_.ops.size(), 0);
+  marked_op_.assign(task.operators.size(), 0);
+  marked_prop_.assign(rt_.num_props, 0);
+}
+
+std::string RelaxationHeuristic::name() const {
+  switch (kind_) {
+    case Kind::kMax:
+      return "hmax";
+    case Kind::kAdd:
+      return "hadd";
+    case Kind::kFF:
+      return "ff";
+  }
+  return "";
+}
+
+void RelaxationHeuristic::explore(const uint64_t* bits) {
+  constexpr int64_t kInf = Heuristic::kDeadEnd;
+  std::fill(cost_.begin(), cost_.end(), kInf);
+  std::fill(supporter_.begin(), supporter_.end(), -1);
+  for (uint32_t u = 0; u < rt_.ops.size(); ++u) {
+    unsatisfied_[u] = static_cast<int32_t>(rt_.ops[u].pre_end - rt_.ops[u].pre_begin);
+    acc_[u] = 0;
+  }
+  heap_.clear();
+  auto push = [&](int64_t c, uint32_t p) {
+    heap_.emplace_back(c, p);
+    std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+  };
+  uint32_t nf = static_cast<uint32_t>(task_.num_facts());
+  for (uint32_t f = 0; f < nf; ++f) {
+    if (test_bit(bits, f)) {
+      cost_[f] = 0;
+      push(0, f);
+    }
+  }
+  cost_[rt_.true_prop] = 0;
+  push(0, rt_.true_prop);
+  bool is_max = kind_ == Kind::kMax;
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
+    auto [c, p] = heap_.back();
+    heap_.pop_back();
+    if (c > cost_[p]) continue;
+    if (p == rt_.goal_prop) break;  // everything the goal depends on is final
+    for (uint32_t i = rt_.precondition_of_begin[p]; i < rt_.precondition_of_begin[p + 1]; ++i) {
+      uint32_t u = rt_.precondition_of[i];
+      acc_[u] = is_max ? std::max(acc_[u], c) : acc_[u] + c;
+      if (--unsatisfied_[u] != 0) continue;
+      const RelaxedTask::Op& op = rt_.ops[u];
+      int64_t nc = acc_[u] + op.cost;
+      for (uint32_t j = op.eff_begin; j < op.eff_end; ++j) {
+        uint32_t e = rt_.eff[j];
+        if (nc < cost_[e]) {
+          cost_[e] = nc;
+          supporter_[e] = static_cast<int32_t>(u);
+          push(nc, e);
+        }
+      }
+    }
+  }
+}
+
+int64_t RelaxationHeuristic::evaluate(const uint64_t* bits, std::vector<uint32_t>* preferred) {
+  explore(bits);
+  int64_t goal = cost_[rt_.goal_prop];
+  if (goal == Heuristic::kDeadEnd) return Heuristic::kDeadEnd;
+  if (kind_ != Kind::kFF) return goal;
+  // Relaxed plan from the best supporters, each task operator counted once.
+  int64_t h = 0;
+  stack_.clear();
+  stack_.push_back(rt_.goal_prop);
+  marked_list_.clear();
+  while (!stack_.empty()) {
+    uint32_t p = stack_.back();
+    stack_.pop_back();
+    if (marked_prop_[p]) continue;
+    marked_prop_[p] = 1;
+    marked_list_.push_back(p);
+    int32_t u = supporter_[p];
+    if (u < 0) continue;  // true in the state
+    const RelaxedTask::Op& op = rt_.ops[u];
+    for (uint32_t i = op.pre_begin; i < op.pre_end; ++i) stack_.push_back(rt_.pre[i]);
+    if (op.source >= 0 && !marked_op_[op.source]) {
+      marked_op_[op.source] = 1;
+      h += op.cost;
+      if (preferred && acc_[u] == 0) preferred->push_back(static_cast<uint32_t>(op.source));
+    }
+  }
+  for (uint32_t p : marked_list_) {
+    marked_prop_[p] = 0;
+    int32_t u = supporter_[p];
+    if (u >= 0 && rt_.ops[u].source >= 0) marked_op_[rt_.ops[u].source] = 0;
+  }
+  return h;
+}
+
+}  // namespace betty::planner

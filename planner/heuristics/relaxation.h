@@ -1,0 +1,68 @@
+// The delete relaxation shared by h_max, h_add, h_FF and LM-cut.
+//
+// Propositions are the task's facts, then one artificial "goal" proposition and one artificial
+// "true" proposition that holds in every state (the precondition of otherwise unconditioned
+// relaxed operators, so that every relaxed operator has at least one precondition).
+// Relaxed (unary-effect or multi-effect) operators:
+//   - per operator: one with its positive precondition and all unconditional add effects;
+//   - per conditional add effect: one with precondition + effect condition and that add;
+//   - per axiom: one with the positive body and the head, cost 0;
+//   - the goal operator: the positive goal facts -> the goal proposition, cost 0.
+// `source` names the task operator a relaxed operator stems from (-1 for axioms and the goal).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "planner/heuristics/heuristic.h"
+#include "planner/task.h"
+
+namespace betty::planner {
+
+struct RelaxedTask {
+  struct Op {
+    uint32_t pre_begin, pre_end;  // into pre
+    uint32_t eff_begin, eff_end;  // into eff
+    int32_t source;               // task operator, or -1
+    int64_t cost;                 // adjusted cost of the source (0 for axioms and the goal)
+  };
+  uint32_t num_props = 0;
+  uint32_t goal_prop = 0, true_prop = 0;
+  std::vector<Op> ops;
+  std::vector<uint32_t> pre, eff;
+  std::vector<uint32_t> precondition_of_begin;  // CSR: props -> ops with it as precondition
+  std::vector<uint32_t> precondition_of;
+  std::vector<uint32_t> achievers_begin;        // CSR: props -> ops that add it
+  std::vector<uint32_t> achievers;
+
+  RelaxedTask(const Task& task, CostType cost_type);
+};
+
+// h_max, h_add and h_FF: one generalized Dijkstra exploration, parameterised.
+class RelaxationHeuristic : public Heuristic {
+ public:
+  enum class Kind { kMax, kAdd, kFF };
+  RelaxationHeuristic(const Task& task, CostType cost_type, Kind kind);
+
+  int64_t evaluate(const uint64_t* bits, std::vector<uint32_t>* preferred) override;
+  bool admissible() const override { return kind_ == Kind::kMax; }
+  bool provides_preferred() const override { return kind_ == Kind::kFF; }
+  std::string name() const override;
+
+ private:
+  void explore(const uint64_t* bits);
+
+  const Task& task_;
+  RelaxedTask rt_;
+  Kind kind_;
+  std::vector<int64_t> cost_;        // per proposition
+  std::vector<int32_t> supporter_;   // per proposition: relaxed op, or -1
+  std::vector<int32_t> unsatisfied_; // per relaxed op
+  std::vector<int64_t> acc_;         // per relaxed op: max or sum of precondition costs
+  std::vector<std::pair<int64_t, uint32_t>> heap_;
+  std::vector<char> marked_op_;      // per task operator (FF)
+  std::vector<char> marked_prop_;
+  std::vector<uint32_t> stack_, marked_list_;
+};
+
+}  // namespace betty::planner

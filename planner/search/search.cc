@@ -1,0 +1,376 @@
+#include "planner/search/search.h"
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <ostream>
+#include <queue>
+
+#include "planner/state.h"
+#include "planner/successors.h"
+
+namespace betty::planner {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr int64_t kInf = Heuristic::kDeadEnd;
+
+size_t resident_bytes() {
+  std::ifstream statm("/proc/self/statm");
+  size_t pages = 0, resident = 0;
+  statm >> pages >> resident;
+  return resident * static_cast<size_t>(sysconf(_SC_PAGESIZE));
+}
+
+// What every algorithm shares: the registry, successor generation, per-state node data, limits
+// and progress reports.
+class Engine {
+ public:
+  Engine(const Task& task, const SearchOptions& opt)
+      : task_(task),
+        opt_(opt),
+        axioms_(task),
+        registry_(task),
+        successors_(task),
+        heuristic_(make_heuristic(opt.heuristic, task, opt.heuristic_cost_type)),
+        start_(Clock::now()) {
+    size_t w = registry_.words();
+    goal_pos_.assign(w, 0);
+    goal_neg_.assign(w, 0);
+    for (FactId f : task.goal_pos) set_bit(goal_pos_.data(), f);
+    for (FactId f : task.goal_neg) set_bit(goal_neg_.data(), f);
+    buffer_.assign(w, 0);
+  }
+
+  SearchResult run() {
+    SearchResult r;
+    try {
+      if (task_.goal_unreachable) {
+        r.status = SearchStatus::kUnsolvable;
+      } else if (opt_.algorithm == SearchAlgorithm::kLazyGreedy) {
+        r.status = lazy();
+      } else {
+        r.status = eager();
+      }
+    } catch (const std::bad_alloc&) {
+      r.status = SearchStatus::kOutOfMemory;
+    }
+    stats_.search_seconds = elapsed();
+    stats_.states = registry_.size();
+    if (r.status == SearchStatus::kSolved) {
+      r.plan = extract_plan(goal_state_);
+      for (uint32_t op : r.plan) r.cost += task_.operators[op].cost;
+    }
+    r.stats = stats_;
+    if (opt_.progress) report(true);
+    return r;
+  }
+
+ private:
+  // ---- node data ----
+  struct Node {
+    int64_t g = kInf;
+    int64_t h = -1;  // -1: not evaluated
+    StateId parent = kNoState;
+    uint32_t op = 0;
+    bool closed = false;
+    bool dead = false;
+  };
+  Node& node(StateId id) {
+    if (id >= nodes_.size()) nodes_.resize(std::max<size_t>(id + 1, nodes_.size() * 2));
+    return nodes_[id];
+  }
+
+  bool is_goal(const uint64_t* bits) const {
+    for (size_t i = 0; i < goal_pos_.size(); ++i) {
+      if ((bits[i] & goal_pos_[i]) != goal_pos_[i] || (bits[i] & goal_neg_[i]) != 0) return false;
+    }
+    return true;
+  }
+
+  // Successor of `parent` by `op`, interned.
+  std::pair<StateId, bool> successor(StateId parent, uint32_t op) {
+    successors_.apply(op, registry_.bits(parent), buffer_.data());
+    axioms_.evaluate(buffer_.data());
+    ++stats_.generated;
+    return registry_.insert(buffer_.data());
+  }
+
+  int64_t evaluate(StateId id, std::vector<uint32_t>* preferred) {
+    ++stats_.evaluated;
+    if (preferred) preferred->clear();
+    return heuristic_->evaluate(registry_.bits(id), preferred);
+  }
+
+  std::vector<uint32_t> extract_plan(StateId goal) {
+    std::vector<uint32_t> plan;
+    for (StateId s = goal; nodes_[s].parent != kNoState; s = nodes_[s].parent) plan.push_back(nodes_[s].op);
+    std::reverse(plan.begin(), plan.end());
+    return plan;
+  }
+
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+
+  // Called once per expansion; false when a limit is reached (status set).
+  bool within_limits(SearchStatus& status) {
+    if ((stats_.expanded & 255) != 0) return true;
+    double t = elapsed();
+    if (t > opt_.time_limit_seconds) {
+      status = SearchStatus::kOutOfTime;
+      return false;
+    }
+    if (opt_.memory_limit_bytes && (stats_.expanded & 4095) == 0 && resident_bytes() > opt_.memory_limit_bytes) {
+      status = SearchStatus::kOutOfMemory;
+      return false;
+    }
+    if (opt_.progress && t - last_report_ > 5.0) report(false);
+    return true;
+  }
+
+  void report(bool final) {
+    last_report_ = elapsed();
+    if (!opt_.progress) return;
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "[t=%.2fs] %s%llu expanded, %llu evaluated, %llu generated, %zu states, best h=%lld, g=%lld\n",
+                  last_report_, final ? "search done: " : "", static_cast<unsigned long long>(stats_.expanded),
+                  static_cast<unsigned long long>(stats_.evaluated), static_cast<unsigned long long>(stats_.generated),
+                  registry_.size(), static_cast<long long>(best_h_), static_cast<long long>(best_h_g_));
+    *opt_.progress << line << std::flush;
+  }
+
+  void note_progress(int64_t h, int64_t g, const char* what) {
+    double t = elapsed();
+    if (!opt_.progress || t - last_report_ < 0.5) return;
+    last_report_ = t;
+    char line[256];
+    std::snprintf(line, sizeof line, "[t=%.2fs] %s %lld (g=%lld), %llu expanded, %llu evaluated\n", t, what,
+                  static_cast<long long>(h), static_cast<long long>(g),
+                  static_cast<unsigned long long>(stats_.expanded), static_cast<unsigned long long>(stats_.evaluated));
+    *opt_.progress << line << std::flush;
+  }
+
+  // ---- eager best-first search ----
+  struct Entry {
+    int64_t key, tie;
+    uint64_t seq;
+    StateId id;
+    int64_t g;
+    bool operator>(const Entry& o) const {
+      if (key != o.key) return key > o.key;
+      if (tie != o.tie) return tie > o.tie;
+      return seq > o.seq;
+    }
+  };
+
+  SearchStatus eager() {
+    bool greedy = opt_.algorithm == SearchAlgorithm::kEagerGreedy;
+    int64_t w = opt_.algorithm == SearchAlgorithm::kWeightedAStar ? opt_.weight : 1;
+    bool reopen = !greedy;
+    auto key_of = [&](int64_t g, int64_t h) -> std::pair<int64_t, int64_t> {
+      if (greedy) return {h, 0};
+      return {g + w * h, h};
+    };
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+    uint64_t seq = 0;
+    auto [init, fresh] = registry_.insert(registry_.initial_bits(axioms_).data());
+    (void)fresh;
+    Node& n0 = node(init);
+    n0.g = 0;
+    n0.h = evaluate(init, nullptr);
+    stats_.initial_h = n0.h;
+    if (n0.h == kInf) return SearchStatus::kUnsolvable;
+    best_h_ = n0.h;
+    auto k0 = key_of(0, n0.h);
+    open.push({k0.first, k0.second, seq++, init, 0});
+    int64_t current_f = -1;
+    std::vector<uint32_t> ops;
+    SearchStatus status = SearchStatus::kUnsolvable;
+    while (!open.empty()) {
+      Entry e = open.top();
+      open.pop();
+      Node& n = node(e.id);
+      if (n.closed || e.g != n.g) continue;  // stale entry
+      if (!within_limits(status)) return status;
+      if (!greedy && e.key > current_f) {
+        if (current_f >= 0) stats_.expanded_until_last_jump = stats_.expanded;
+        current_f = e.key;
+        note_progress(current_f, n.g, "f =");
+      }
+      n.closed = true;
+      if (is_goal(registry_.bits(e.id))) {
+        goal_state_ = e.id;
+        return SearchStatus::kSolved;
+      }
+      ++stats_.expanded;
+      if (n.h < best_h_) {
+        best_h_ = n.h;
+        best_h_g_ = n.g;
+        if (greedy) note_progress(n.h, n.g, "best h =");
+      }
+      int64_t g = n.g;
+      successors_.applicable(registry_.bits(e.id), ops);
+      for (uint32_t op : ops) {
+        auto [s, is_new] = successor(e.id, op);
+        int64_t ng = g + task_.operators[op].cost;
+        Node& m = node(s);
+        if (m.dead) continue;
+        if (!is_new) {
+          if (ng >= m.g) continue;
+          if (m.closed) {
+            if (!reopen) continue;
+            m.closed = false;
+            ++stats_.reopened;
+          }
+        }
+        m.g = ng;
+        m.parent = e.id;
+        m.op = op;
+        if (m.h < 0) {
+          m.h = evaluate(s, nullptr);
+          if (m.h == kInf) {
+            m.dead = true;
+            ++stats_.dead_ends;
+            continue;
+          }
+        }
+        auto k = key_of(ng, m.h);
+        open.push({k.first, k.second, seq++, s, ng});
+      }
+    }
+    return SearchStatus::kUnsolvable;
+  }
+
+  // ---- lazy greedy best-first search ----
+  struct LazyEntry {
+    int64_t key;
+    uint64_t seq;
+    StateId parent;
+    uint32_t op;
+    bool operator>(const LazyEntry& o) const { return key != o.key ? key > o.key : seq > o.seq; }
+  };
+
+  SearchStatus lazy() {
+    bool use_preferred = opt_.preferred_operators && heuristic_->provides_preferred();
+    using Queue = std::priority_queue<LazyEntry, std::vector<LazyEntry>, std::greater<>>;
+    Queue lists[2];  // 0: all successors, 1: preferred successors
+    int64_t priority[2] = {0, 0};
+    uint64_t seq = 0;
+    auto [init, fresh] = registry_.insert(registry_.initial_bits(axioms_).data());
+    (void)fresh;
+    node(init).g = 0;
+    StateId current = init;
+    std::vector<uint32_t> ops, preferred, pref_applicable;
+    bool first = true;
+    SearchStatus status = SearchStatus::kUnsolvable;
+    while (true) {
+      Node& n = node(current);
+      if (!n.closed) {
+        if (!within_limits(status)) return status;
+        int64_t h = evaluate(current, use_preferred ? &preferred : nullptr);
+        n.h = h;
+        if (first) {
+          stats_.initial_h = h;
+          best_h_ = h;
+          first = false;
+        }
+        n.closed = true;
+        if (h == kInf) {
+          n.dead = true;
+          ++stats_.dead_ends;
+        } else {
+          if (is_goal(registry_.bits(current))) {
+            goal_state_ = current;
+            return SearchStatus::kSolved;
+          }
+          ++stats_.expanded;
+          if (h < best_h_) {
+            best_h_ = h;
+            best_h_g_ = n.g;
+            note_progress(h, n.g, "best h =");
+            if (use_preferred) priority[1] -= opt_.boost;
+          }
+          successors_.applicable(registry_.bits(current), ops);
+          if (use_preferred) {
+            std::sort(preferred.begin(), preferred.end());
+            pref_applicable.clear();
+            std::set_intersection(ops.begin(), ops.end(), preferred.begin(), preferred.end(),
+                                  std::back_inserter(pref_applicable));
+          }
+          for (uint32_t op : ops) lists[0].push({h, seq++, current, op});
+          for (uint32_t op : pref_applicable) lists[1].push({h, seq++, current, op});
+        }
+      }
+      // Next (parent, operator) pair: the non-empty list with the lowest priority.
+      bool found = false;
+      while (!found) {
+        int pick;
+        if (lists[0].empty() && lists[1].empty()) return SearchStatus::kUnsolvable;
+        if (lists[1].empty()) {
+          pick = 0;
+        } else if (lists[0].empty()) {
+          pick = 1;
+        } else {
+          pick = priority[1] < priority[0] ? 1 : 0;
+        }
+        LazyEntry e = lists[pick].top();
+        lists[pick].pop();
+        ++priority[pick];
+        int64_t parent_g = nodes_[e.parent].g;
+        auto [s, is_new] = successor(e.parent, e.op);
+        Node& m = node(s);
+        if (!is_new && m.closed) continue;
+        if (is_new) {
+          m.g = parent_g + task_.operators[e.op].cost;
+          m.parent = e.parent;
+          m.op = e.op;
+        }
+        current = s;
+        found = true;
+      }
+    }
+  }
+
+  const Task& task_;
+  const SearchOptions& opt_;
+  AxiomEvaluator axioms_;
+  StateRegistry registry_;
+  SuccessorGenerator successors_;
+  std::unique_ptr<Heuristic> heuristic_;
+  std::vector<Node> nodes_;
+  std::vector<uint64_t> goal_pos_, goal_neg_, buffer_;
+  StateId goal_state_ = kNoState;
+  SearchStatistics stats_;
+  Clock::time_point start_;
+  double last_report_ = 0;
+  int64_t best_h_ = kInf, best_h_g_ = 0;
+};
+
+}  // namespace
+
+std::string check_options(const SearchOptions& o) {
+  static const char* kKnown[] = {"blind", "goalcount", "hmax", "hadd", "ff", "lmcut"};
+  if (std::find(std::begin(kKnown), std::end(kKnown), o.heuristic) == std::end(kKnown)) {
+    return "unknown heuristic '" + o.heuristic + "' (known: blind, goalcount, hmax, hadd, ff, lmcut)";
+  }
+  if (o.algorithm == SearchAlgorithm::kWeightedAStar && o.weight < 1) return "the weight must be at least 1";
+  if (o.algorithm == SearchAlgorithm::kAStar) {
+    bool admissible = o.heuristic == "blind" || o.heuristic == "hmax" || o.heuristic == "lmcut";
+    if (!admissible) {
+      return "A* guarantees optimal plans only with an admissible heuristic (blind, hmax, lmcut); '" + o.heuristic +
+             "' is not admissible: use wastar(" + o.heuristic + ", W) or gbfs/lazy_gbfs for satisficing search";
+    }
+    if (o.heuristic_cost_type != CostType::kNormal) return "A* needs the heuristic to use the task's own costs";
+  }
+  if (!(o.time_limit_seconds > 0)) return "the time limit must be positive";
+  return {};
+}
+
+SearchResult search(const Task& task, const SearchOptions& options) { return Engine(task, options).run(); }
+
+}  // namespace betty::planner

@@ -1,0 +1,214 @@
+#include "tools/plan_command.h"
+
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "pddl/parser.h"
+#include "planner/grounder.h"
+#include "planner/search/search.h"
+#include "tools/exit_codes.h"
+#include "validator/validator.h"
+
+namespace betty::cli {
+
+void print_warnings(const pddl::Domain& d, const pddl::Problem* p);
+
+namespace {
+
+bool parse_scaled(const std::string& text, double& value, char default_unit, const std::string& units,
+                  const double* scales) {
+  if (text.empty()) return false;
+  size_t pos = 0;
+  double v;
+  try {
+    v = std::stod(text, &pos);
+  } catch (...) {
+    return false;
+  }
+  std::string rest = text.substr(pos);
+  char unit = rest.empty() ? default_unit : rest[0];
+  if (rest.size() > 1) return false;
+  size_t u = units.find(static_cast<char>(std::tolower(unit)));
+  if (u == std::string::npos || !(v > 0) || !std::isfinite(v)) return false;
+  value = v * scales[u];
+  return true;
+}
+
+}  // namespace
+
+bool parse_duration(const std::string& text, double& seconds) {
+  static const double scales[] = {1, 60, 3600};
+  return parse_scaled(text, seconds, 's', "smh", scales);
+}
+
+bool parse_memory(const std::string& text, size_t& bytes) {
+  static const double scales[] = {1024.0, 1024.0 * 1024, 1024.0 * 1024 * 1024};
+  double v;
+  if (!parse_scaled(text, v, 'm', "kmg", scales)) return false;
+  bytes = static_cast<size_t>(v);
+  return bytes > 0;
+}
+
+CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
+  auto* plan = app.add_subcommand("plan", "Find a plan; write it (after validating it) to the plan file");
+  plan->add_option("domain", o.domain, "Domain file")->required();
+  plan->add_option("problem", o.problem, "Problem file")->required();
+  plan->add_option("--search", o.search,
+                   "astar | wastar | gbfs | lazy_gbfs (default lazy_gbfs: lazy greedy best-first with preferred "
+                   "operators)");
+  plan->add_option("--heuristic", o.heuristic,
+                   "blind | goalcount | hmax | hadd | ff | lmcut (default: ff for greedy and wastar, lmcut for astar)");
+  plan->add_option("--weight", o.weight, "Weight of wastar (default 2)");
+  plan->add_option("--heuristic-costs", o.heuristic_costs,
+                   "normal | one | plusone: costs the heuristic sees (default: one for greedy searches, normal "
+                   "otherwise)");
+  plan->add_flag("--no-preferred", o.no_preferred, "Do not use preferred operators in greedy search");
+  plan->add_option("--plan-file", o.plan_file, "Where the plan goes (default sas_plan)");
+  plan->add_option("--time-limit", o.time_limit, "Wall-clock limit for the whole run: 30, 30s, 5m, 1h");
+  plan->add_option("--memory-limit", o.memory_limit, "Memory limit: 512 (MiB), 512M, 2G");
+  plan->add_flag("--quiet", o.quiet, "No progress lines on stderr");
+  return plan;
+}
+
+int run_plan(const PlanOptions& o) {
+  auto t0 = std::chrono::steady_clock::now();
+  auto since_start = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+
+  planner::SearchOptions so;
+  if (o.search == "astar") {
+    so.algorithm = planner::SearchAlgorithm::kAStar;
+  } else if (o.search == "wastar") {
+    so.algorithm = planner::SearchAlgorithm::kWeightedAStar;
+  } else if (o.search == "gbfs") {
+    so.algorithm = planner::SearchAlgorithm::kEagerGreedy;
+  } else if (o.search == "lazy_gbfs") {
+    so.algorithm = planner::SearchAlgorithm::kLazyGreedy;
+  } else {
+    std::cerr << "error: unknown search '" << o.search << "' (known: astar, wastar, gbfs, lazy_gbfs)\n";
+    return exit_code::kUsageError;
+  }
+  bool greedy = so.algorithm == planner::SearchAlgorithm::kEagerGreedy ||
+                so.algorithm == planner::SearchAlgorithm::kLazyGreedy;
+  so.heuristic = !o.heuristic.empty() ? o.heuristic : so.algorithm == planner::SearchAlgorithm::kAStar ? "lmcut" : "ff";
+  so.weight = o.weight;
+  so.preferred_operators = !o.no_preferred;
+  std::string costs = !o.heuristic_costs.empty() ? o.heuristic_costs : greedy ? "one" : "normal";
+  if (costs == "normal") {
+    so.heuristic_cost_type = planner::CostType::kNormal;
+  } else if (costs == "one") {
+    so.heuristic_cost_type = planner::CostType::kOne;
+  } else if (costs == "plusone") {
+    so.heuristic_cost_type = planner::CostType::kPlusOne;
+  } else {
+    std::cerr << "error: --heuristic-costs takes normal, one or plusone, not '" << costs << "'\n";
+    return exit_code::kUsageError;
+  }
+  double time_limit = std::numeric_limits<double>::infinity();
+  if (!o.time_limit.empty() && !parse_duration(o.time_limit, time_limit)) {
+    std::cerr << "error: --time-limit '" << o.time_limit << "' is not a positive duration (e.g. 30, 30s, 5m)\n";
+    return exit_code::kUsageError;
+  }
+  size_t memory_limit = 0;
+  if (!o.memory_limit.empty() && !parse_memory(o.memory_limit, memory_limit)) {
+    std::cerr << "error: --memory-limit '" << o.memory_limit << "' is not a positive size (e.g. 512M, 2G)\n";
+    return exit_code::kUsageError;
+  }
+  so.time_limit_seconds = time_limit;
+  so.memory_limit_bytes = memory_limit;
+  if (std::string why = planner::check_options(so); !why.empty()) {
+    std::cerr << "error: " << why << "\n";
+    return exit_code::kUsageError;
+  }
+  if (memory_limit) {
+    // A hard ceiling a little above the limit: allocations beyond it fail (std::bad_alloc) instead of
+    // driving the machine into swap. The search also watches its resident size against the limit.
+    rlimit rl;
+    rl.rlim_cur = rl.rlim_max = memory_limit + memory_limit / 2 + (256u << 20);
+    setrlimit(RLIMIT_AS, &rl);
+  }
+
+  pddl::Domain d = pddl::parse_domain_file(o.domain);
+  pddl::Problem p = pddl::parse_problem_file(o.problem, d);
+  print_warnings(d, &p);
+  planner::GroundingStats gs;
+  planner::Task task = planner::ground(d, p, &gs);
+  std::fprintf(stderr, "grounded: %zu facts, %zu operators, %zu axioms in %.3f s\n", task.num_facts(),
+               task.operators.size(), task.axioms.size(), gs.seconds);
+  if (since_start() > time_limit) {
+    std::fprintf(stderr, "out of time while grounding\n");
+    return exit_code::kOutOfTime;
+  }
+  so.time_limit_seconds = time_limit - since_start();
+  if (!o.quiet) so.progress = &std::cerr;
+  std::fprintf(stderr, "search: %s with %s (heuristic costs: %s)\n", o.search.c_str(), so.heuristic.c_str(),
+               costs.c_str());
+
+  planner::SearchResult r = planner::search(task, so);
+  rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  const auto& st = r.stats;
+  std::printf("expanded: %llu\nevaluated: %llu\ngenerated: %llu\nreopened: %llu\ndead ends: %llu\n",
+              static_cast<unsigned long long>(st.expanded), static_cast<unsigned long long>(st.evaluated),
+              static_cast<unsigned long long>(st.generated), static_cast<unsigned long long>(st.reopened),
+              static_cast<unsigned long long>(st.dead_ends));
+  std::printf("initial h: %lld\n", static_cast<long long>(st.initial_h));
+  if (so.algorithm == planner::SearchAlgorithm::kAStar) {
+    std::printf("expanded until last jump: %llu\n", static_cast<unsigned long long>(st.expanded_until_last_jump));
+  }
+  std::printf("states: %zu\nsearch time: %.3f s\ntotal time: %.3f s\npeak memory: %ld KB\n", st.states,
+              st.search_seconds, since_start(), ru.ru_maxrss);
+
+  switch (r.status) {
+    case planner::SearchStatus::kSolved:
+      break;
+    case planner::SearchStatus::kUnsolvable:
+      std::printf("result: unsolvable (the search space was exhausted)\n");
+      return exit_code::kUnsolvable;
+    case planner::SearchStatus::kUnsolvedIncomplete:
+      std::printf("result: no plan found (incomplete search)\n");
+      return exit_code::kUnsolvedIncomplete;
+    case planner::SearchStatus::kOutOfTime:
+      std::printf("result: out of time\n");
+      return exit_code::kOutOfTime;
+    case planner::SearchStatus::kOutOfMemory:
+      std::printf("result: out of memory\n");
+      return exit_code::kOutOfMemory;
+  }
+
+  // Validate against the lifted task before anything is written.
+  validator::Plan vp;
+  vp.file = o.plan_file;
+  std::string text;
+  for (uint32_t op : r.plan) {
+    const planner::Operator& x = task.operators[op];
+    validator::PlanStep step;
+    step.action = d.actions[x.action].name;
+    for (int a : x.args) step.args.push_back(p.objects[a].name);
+    vp.steps.push_back(step);
+    text += task.operator_name(op) + "\n";
+  }
+  validator::Result vr = validator::validate(d, p, vp);
+  if (!vr.valid || vr.cost != r.cost) {
+    std::cerr << "critical error: the plan found does not validate (" << (vr.valid ? "cost differs" : vr.message)
+              << "); nothing written\n";
+    return exit_code::kCriticalError;
+  }
+  text += "; cost = " + std::to_string(r.cost) + (task.unit_cost ? " (unit cost)\n" : " (general cost)\n");
+  std::ofstream out(o.plan_file);
+  out << text;
+  out.close();
+  if (!out) {
+    std::cerr << "error: cannot write the plan to " << o.plan_file << "\n";
+    return exit_code::kCriticalError;
+  }
+  std::printf("plan length: %zu\nplan cost: %lld\nresult: solved, plan validated and written to %s\n", r.plan.size(),
+              static_cast<long long>(r.cost), o.plan_file.c_str());
+  return exit_code::kSuccess;
+}
+
+}  // namespace betty::cli

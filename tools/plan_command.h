@@ -1,0 +1,29 @@
+// `betty plan`: ground, search, validate, write the plan.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace betty::cli {
+
+struct PlanOptions {
+  std::string domain, problem;
+  std::string search = "lazy_gbfs";
+  std::string heuristic;  // empty: the algorithm's default
+  int weight = 2;
+  std::string plan_file = "sas_plan";
+  std::string time_limit, memory_limit;
+  std::string heuristic_costs;  // empty: the algorithm's default
+  bool no_preferred = false;
+  bool quiet = false;
+};
+
+CLI::App* add_plan_command(CLI::App& app, PlanOptions& options);
+int run_plan(const PlanOptions& options);
+
+// Parses "30", "30s", "2m", "1h" (seconds) and "512", "512M", "2G", "100K" (bytes; plain numbers
+// are MiB). Return false on malformed or non-positive values.
+bool parse_duration(const std::string& text, double& seconds);
+bool parse_memory(const std::string& text, size_t& bytes);
+
+}  // namespace betty::cli
