@@ -62,7 +62,8 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
                    "astar | wastar | gbfs | lazy_gbfs (default lazy_gbfs: lazy greedy best-first with preferred "
                    "operators)");
   plan->add_option("--heuristic", o.heuristic,
-                   "blind | goalcount | hmax | hadd | ff | lmcut (default: ff for greedy and wastar, lmcut for astar)");
+                   "blind | goalcount | hmax | hadd | ff | lmcut; lazy_gbfs takes a comma-separated list whose "
+                   "heuristics alternate (default: ff,goalcount for lazy_gbfs, ff for gbfs and wastar, lmcut for astar)");
   plan->add_option("--weight", o.weight, "Weight of wastar (default 2)");
   plan->add_option("--heuristic-costs", o.heuristic_costs,
                    "normal | one | plusone: costs the heuristic sees (default: one for greedy searches, normal "
@@ -94,7 +95,21 @@ int run_plan(const PlanOptions& o) {
   }
   bool greedy = so.algorithm == planner::SearchAlgorithm::kEagerGreedy ||
                 so.algorithm == planner::SearchAlgorithm::kLazyGreedy;
-  so.heuristic = !o.heuristic.empty() ? o.heuristic : so.algorithm == planner::SearchAlgorithm::kAStar ? "lmcut" : "ff";
+  std::string heuristics = !o.heuristic.empty()                                  ? o.heuristic
+                           : so.algorithm == planner::SearchAlgorithm::kAStar      ? "lmcut"
+                           : so.algorithm == planner::SearchAlgorithm::kLazyGreedy ? "ff,goalcount"
+                                                                                   : "ff";
+  for (size_t start = 0; start <= heuristics.size();) {
+    size_t comma = heuristics.find(',', start);
+    std::string name = heuristics.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (start == 0) {
+      so.heuristic = name;
+    } else {
+      so.secondary_heuristics.push_back(name);
+    }
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
   so.weight = o.weight;
   so.preferred_operators = !o.no_preferred;
   std::string costs = !o.heuristic_costs.empty() ? o.heuristic_costs : greedy ? "one" : "normal";
@@ -145,7 +160,7 @@ int run_plan(const PlanOptions& o) {
   }
   so.time_limit_seconds = time_limit - since_start();
   if (!o.quiet) so.progress = &std::cerr;
-  std::fprintf(stderr, "search: %s with %s (heuristic costs: %s)\n", o.search.c_str(), so.heuristic.c_str(),
+  std::fprintf(stderr, "search: %s with %s (heuristic costs: %s)\n", o.search.c_str(), heuristics.c_str(),
                costs.c_str());
 
   planner::SearchResult r = planner::search(task, so);

@@ -15,6 +15,17 @@ LmCutHeuristic::LmCutHeuristic(const Task& task, CostType cost_type) : task_(tas
   status_.assign(rt_.num_props, kUnreached);
   unsatisfied_.assign(rt_.ops.size(), 0);
   supporter_.assign(rt_.ops.size(), -1);
+  supporter_cost_.assign(rt_.ops.size(), 0);
+  ops_of_source_begin_.assign(task.operators.size() + 1, 0);
+  for (const auto& op : rt_.ops) {
+    if (op.source >= 0) ++ops_of_source_begin_[op.source + 1];
+  }
+  for (size_t s = 0; s < task.operators.size(); ++s) ops_of_source_begin_[s + 1] += ops_of_source_begin_[s];
+  ops_of_source_.assign(ops_of_source_begin_.back(), 0);
+  std::vector<uint32_t> fill(ops_of_source_begin_.begin(), ops_of_source_begin_.end() - 1);
+  for (uint32_t u = 0; u < rt_.ops.size(); ++u) {
+    if (rt_.ops[u].source >= 0) ops_of_source_[fill[rt_.ops[u].source]++] = u;
+  }
 }
 
 void LmCutHeuristic::push(int64_t c, uint32_t p) {
@@ -55,6 +66,7 @@ void LmCutHeuristic::first_exploration(const uint64_t*) {
       uint32_t u = rt_.precondition_of[i];
       if (--unsatisfied_[u] != 0) continue;
       supporter_[u] = static_cast<int32_t>(p);
+      supporter_cost_[u] = c;
       const RelaxedTask::Op& op = rt_.ops[u];
       int64_t nc = c + op_cost(u);
       for (uint32_t j = op.eff_begin; j < op.eff_end; ++j) {
@@ -69,6 +81,59 @@ void LmCutHeuristic::first_exploration(const uint64_t*) {
   // Leave the queue empty for the next run.
   for (auto& b : buckets_) b.clear();
   queued_ = 0;
+}
+
+// After a cut lowered some costs, only h_max values downstream of the cheaper operators can drop.
+// Seeds the queue with the effects of every relaxed operator whose (shared) cost was reduced and
+// propagates the decreases, re-choosing the precondition of operators whose chosen one got cheaper.
+void LmCutHeuristic::incremental_exploration() {
+  current_bucket_ = 0;
+  for (uint32_t s : reduced_sources_) {
+    for (uint32_t i = ops_of_source_begin_[s]; i < ops_of_source_begin_[s + 1]; ++i) {
+      uint32_t u = ops_of_source_[i];
+      if (unsatisfied_[u] != 0) continue;
+      int64_t nc = supporter_cost_[u] + op_cost(u);
+      const RelaxedTask::Op& op = rt_.ops[u];
+      for (uint32_t j = op.eff_begin; j < op.eff_end; ++j) {
+        uint32_t e = rt_.eff[j];
+        if (nc < hmax_[e]) {
+          hmax_[e] = nc;
+          push(nc, e);
+        }
+      }
+    }
+  }
+  int64_t c;
+  uint32_t p;
+  while (pop(c, p)) {
+    if (c > hmax_[p]) continue;
+    for (uint32_t i = rt_.precondition_of_begin[p]; i < rt_.precondition_of_begin[p + 1]; ++i) {
+      uint32_t u = rt_.precondition_of[i];
+      if (supporter_[u] != static_cast<int32_t>(p) || supporter_cost_[u] <= c) continue;
+      const RelaxedTask::Op& op = rt_.ops[u];
+      int64_t old_cost = supporter_cost_[u];
+      uint32_t best = p;  // the old choice stays while it is still maximal
+      for (uint32_t j = op.pre_begin; j < op.pre_end; ++j) {
+        if (hmax_[rt_.pre[j]] > hmax_[best]) best = rt_.pre[j];
+      }
+      supporter_[u] = static_cast<int32_t>(best);
+      supporter_cost_[u] = hmax_[best];
+      if (supporter_cost_[u] == old_cost) continue;
+      int64_t nc = supporter_cost_[u] + op_cost(u);
+      for (uint32_t j = op.eff_begin; j < op.eff_end; ++j) {
+        uint32_t e = rt_.eff[j];
+        if (nc < hmax_[e]) {
+          hmax_[e] = nc;
+          push(nc, e);
+        }
+      }
+    }
+  }
+  for (auto& b : buckets_) b.clear();
+  queued_ = 0;
+  for (uint8_t& st : status_) {
+    if (st != kUnreached) st = kReached;
+  }
 }
 
 void LmCutHeuristic::mark_goal_zone() {
@@ -124,9 +189,11 @@ void LmCutHeuristic::find_cut(const uint64_t*) {
 
 int64_t LmCutHeuristic::evaluate(const uint64_t* bits, std::vector<uint32_t>*) {
   state_props_.clear();
-  uint32_t nf = static_cast<uint32_t>(task_.num_facts());
-  for (uint32_t f = 0; f < nf; ++f) {
-    if (test_bit(bits, f)) state_props_.push_back(f);
+  size_t words = (task_.num_facts() + 63) / 64;
+  for (size_t w = 0; w < words; ++w) {
+    for (uint64_t word = bits[w]; word; word &= word - 1) {
+      state_props_.push_back(static_cast<uint32_t>(w * 64 + __builtin_ctzll(word)));
+    }
   }
   state_props_.push_back(rt_.true_prop);
   std::copy(base_cost_.begin(), base_cost_.end(), remaining_.begin());
@@ -141,14 +208,16 @@ int64_t LmCutHeuristic::evaluate(const uint64_t* bits, std::vector<uint32_t>*) {
     if (cut_.empty() || m <= 0) break;  // cannot happen for a correct cut; guards termination
     h += m;
     ++stamp_;
+    reduced_sources_.clear();
     for (uint32_t u : cut_) {
       int32_t s = rt_.ops[u].source;
       if (s >= 0 && reduced_stamp_[s] != stamp_) {
         reduced_stamp_[s] = stamp_;
         remaining_[s] -= m;
+        reduced_sources_.push_back(static_cast<uint32_t>(s));
       }
     }
-    first_exploration(bits);
+    incremental_exploration();
   }
   return h;
 }

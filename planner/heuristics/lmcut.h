@@ -32,6 +32,7 @@ class LmCutHeuristic : public Heuristic {
     return s < 0 ? 0 : remaining_[s];
   }
   void first_exploration(const uint64_t* bits);
+  void incremental_exploration();
   void mark_goal_zone();
   void find_cut(const uint64_t* bits);
   void push(int64_t c, uint32_t p);
@@ -44,7 +45,10 @@ class LmCutHeuristic : public Heuristic {
   uint32_t stamp_ = 0;
   std::vector<int64_t> hmax_;
   std::vector<uint8_t> status_;
-  std::vector<int32_t> unsatisfied_, supporter_;
+  std::vector<int32_t> unsatisfied_, supporter_;  // per relaxed op; supporter: chosen precondition
+  std::vector<int64_t> supporter_cost_;          // per relaxed op: h_max of the chosen precondition
+  std::vector<uint32_t> ops_of_source_begin_, ops_of_source_;  // CSR: task op -> its relaxed ops
+  std::vector<uint32_t> reduced_sources_;
   std::vector<std::vector<uint32_t>> buckets_;  // bucket queue, LIFO within a bucket
   size_t current_bucket_ = 0, queued_ = 0;
   std::vector<uint32_t> stack_, cut_, state_props_;

@@ -39,6 +39,9 @@ class Engine {
         successors_(task),
         heuristic_(make_heuristic(opt.heuristic, task, opt.heuristic_cost_type)),
         start_(Clock::now()) {
+    for (const std::string& name : opt.secondary_heuristics) {
+      secondary_.push_back(make_heuristic(name, task, opt.heuristic_cost_type));
+    }
     size_t w = registry_.words();
     goal_pos_.assign(w, 0);
     goal_neg_.assign(w, 0);
@@ -255,11 +258,15 @@ class Engine {
     bool operator>(const LazyEntry& o) const { return key != o.key ? key > o.key : seq > o.seq; }
   };
 
+  // Lists: for each heuristic k (0 = the primary) a list of all successors keyed by h_k, then,
+  // with preferred operators, a list of preferred successors keyed by each h_k.
   SearchStatus lazy() {
     bool use_preferred = opt_.preferred_operators && heuristic_->provides_preferred();
+    size_t nh = 1 + secondary_.size();
     using Queue = std::priority_queue<LazyEntry, std::vector<LazyEntry>, std::greater<>>;
-    Queue lists[2];  // 0: all successors, 1: preferred successors
-    int64_t priority[2] = {0, 0};
+    std::vector<Queue> lists(use_preferred ? 2 * nh : nh);
+    std::vector<int64_t> priority(lists.size(), 0);
+    std::vector<int64_t> hs(nh), best(nh, kInf);
     uint64_t seq = 0;
     auto [init, fresh] = registry_.insert(registry_.initial_bits(axioms_).data());
     (void)fresh;
@@ -272,15 +279,20 @@ class Engine {
       Node& n = node(current);
       if (!n.closed) {
         if (!within_limits(status)) return status;
-        int64_t h = evaluate(current, use_preferred ? &preferred : nullptr);
-        n.h = h;
+        hs[0] = evaluate(current, use_preferred ? &preferred : nullptr);
+        bool dead = hs[0] == kInf;
+        for (size_t k = 1; k < nh && !dead; ++k) {
+          hs[k] = secondary_[k - 1]->evaluate(registry_.bits(current), nullptr);
+          dead = hs[k] == kInf;
+        }
+        n.h = hs[0];
         if (first) {
-          stats_.initial_h = h;
-          best_h_ = h;
+          stats_.initial_h = hs[0];
+          best_h_ = hs[0];
           first = false;
         }
         n.closed = true;
-        if (h == kInf) {
+        if (dead) {
           n.dead = true;
           ++stats_.dead_ends;
         } else {
@@ -289,11 +301,20 @@ class Engine {
             return SearchStatus::kSolved;
           }
           ++stats_.expanded;
-          if (h < best_h_) {
-            best_h_ = h;
+          bool progress = false;
+          for (size_t k = 0; k < nh; ++k) {
+            if (hs[k] < best[k]) {
+              best[k] = hs[k];
+              progress = true;
+            }
+          }
+          if (hs[0] < best_h_) {
+            best_h_ = hs[0];
             best_h_g_ = n.g;
-            note_progress(h, n.g, "best h =");
-            if (use_preferred) priority[1] -= opt_.boost;
+            note_progress(hs[0], n.g, "best h =");
+          }
+          if (progress && use_preferred) {
+            for (size_t k = nh; k < lists.size(); ++k) priority[k] -= opt_.boost;
           }
           successors_.applicable(registry_.bits(current), ops);
           if (use_preferred) {
@@ -302,22 +323,22 @@ class Engine {
             std::set_intersection(ops.begin(), ops.end(), preferred.begin(), preferred.end(),
                                   std::back_inserter(pref_applicable));
           }
-          for (uint32_t op : ops) lists[0].push({h, seq++, current, op});
-          for (uint32_t op : pref_applicable) lists[1].push({h, seq++, current, op});
+          for (size_t k = 0; k < nh; ++k) {
+            for (uint32_t op : ops) lists[k].push({hs[k], seq++, current, op});
+            if (use_preferred) {
+              for (uint32_t op : pref_applicable) lists[nh + k].push({hs[k], seq++, current, op});
+            }
+          }
         }
       }
-      // Next (parent, operator) pair: the non-empty list with the lowest priority.
+      // Next (parent, operator) pair: the non-empty list with the lowest priority, first on ties.
       bool found = false;
       while (!found) {
-        int pick;
-        if (lists[0].empty() && lists[1].empty()) return SearchStatus::kUnsolvable;
-        if (lists[1].empty()) {
-          pick = 0;
-        } else if (lists[0].empty()) {
-          pick = 1;
-        } else {
-          pick = priority[1] < priority[0] ? 1 : 0;
+        int pick = -1;
+        for (size_t k = 0; k < lists.size(); ++k) {
+          if (!lists[k].empty() && (pick < 0 || priority[k] < priority[pick])) pick = static_cast<int>(k);
         }
+        if (pick < 0) return SearchStatus::kUnsolvable;
         LazyEntry e = lists[pick].top();
         lists[pick].pop();
         ++priority[pick];
@@ -342,6 +363,7 @@ class Engine {
   StateRegistry registry_;
   SuccessorGenerator successors_;
   std::unique_ptr<Heuristic> heuristic_;
+  std::vector<std::unique_ptr<Heuristic>> secondary_;  // lazy greedy search: one more open list each
   std::vector<Node> nodes_;
   std::vector<uint64_t> goal_pos_, goal_neg_, buffer_;
   StateId goal_state_ = kNoState;
@@ -355,8 +377,15 @@ class Engine {
 
 std::string check_options(const SearchOptions& o) {
   static const char* kKnown[] = {"blind", "goalcount", "hmax", "hadd", "ff", "lmcut"};
-  if (std::find(std::begin(kKnown), std::end(kKnown), o.heuristic) == std::end(kKnown)) {
-    return "unknown heuristic '" + o.heuristic + "' (known: blind, goalcount, hmax, hadd, ff, lmcut)";
+  std::vector<std::string> all{o.heuristic};
+  all.insert(all.end(), o.secondary_heuristics.begin(), o.secondary_heuristics.end());
+  for (const std::string& h : all) {
+    if (std::find(std::begin(kKnown), std::end(kKnown), h) == std::end(kKnown)) {
+      return "unknown heuristic '" + h + "' (known: blind, goalcount, hmax, hadd, ff, lmcut)";
+    }
+  }
+  if (!o.secondary_heuristics.empty() && o.algorithm != SearchAlgorithm::kLazyGreedy) {
+    return "several heuristics (alternating open lists) are supported by lazy_gbfs only";
   }
   if (o.algorithm == SearchAlgorithm::kWeightedAStar && o.weight < 1) return "the weight must be at least 1";
   if (o.algorithm == SearchAlgorithm::kAStar) {

@@ -12,9 +12,10 @@
 //   kWeightedAStar  eager, f = g + w * h, same tie-breaking and reopening.
 //   kEagerGreedy    eager, ordered by h, first in first out; no reopening.
 //   kLazyGreedy     lazy (successors are evaluated when taken from the open list, with their
-//                   parent's h as key), optionally with a second open list of preferred
-//                   successors; the lists alternate, and every new best h boosts the preferred
-//                   list by `boost` extra turns (as in LAMA's first iteration).
+//                   parent's h as key). One open list per heuristic and, with preferred
+//                   operators, one list of preferred successors per heuristic; the lists take
+//                   turns (lowest priority first), and every new best value of any heuristic
+//                   boosts the preferred lists by `boost` turns (as in LAMA's first iteration).
 // Goal tests happen on expansion. The search is deterministic: same task, same options, same plan.
 //
 // Every algorithm is complete on finite tasks: exhausting the space proves unsolvability.
@@ -36,6 +37,9 @@ enum class SearchAlgorithm { kAStar, kWeightedAStar, kEagerGreedy, kLazyGreedy }
 struct SearchOptions {
   SearchAlgorithm algorithm = SearchAlgorithm::kLazyGreedy;
   std::string heuristic = "ff";
+  // kLazyGreedy: further heuristics, each with its own open list(s) in the alternation (as LAMA
+  // alternates h_FF with its landmark heuristic). Preferred operators come from `heuristic`.
+  std::vector<std::string> secondary_heuristics;
   int weight = 1;                      // kWeightedAStar
   bool preferred_operators = true;     // greedy searches, with a heuristic that provides them
   int boost = 1000;                    // kLazyGreedy with preferred operators
