@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
-# Sets up and builds betty, then runs the main job on the shipped crow scenario (Betty's
-# two-stick task): ground the task and validate the seven-step plan.
+# Sets up and builds betty, then runs the main job: plan Betty's two-stick task (a short stick
+# fetches a long stick that fetches the meat), validate the plan and show it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh >/dev/null
 domain=domains/tool-use/domain.pddl
 problem=problems/tool-use/two-sticks.pddl
-echo "== betty ground $domain $problem"
-build/tools/betty ground "$domain" "$problem"
-echo "== betty validate $domain $problem problems/tool-use/two-sticks.plan"
-cat problems/tool-use/two-sticks.plan
-build/tools/betty validate "$domain" "$problem" problems/tool-use/two-sticks.plan
+plan=build/two-sticks.plan
+echo "== betty plan $domain $problem --plan-file $plan"
+build/tools/betty plan "$domain" "$problem" --plan-file "$plan"
+echo "== the plan"
+cat "$plan"
+echo "== betty validate $domain $problem $plan"
+build/tools/betty validate "$domain" "$problem" "$plan"

@@ -143,6 +143,58 @@ TEST(Cli, UsageErrors) {
   EXPECT_NE(res.output.find("ground"), std::string::npos);
 }
 
+TEST(Cli, PlanWritesAValidatedPlan) {
+  std::string dir = kSource + "/domains/tool-use/";
+  std::string plan = (fs::temp_directory_path() / "betty_cli_test" / "two-sticks.plan").string();
+  fs::create_directories(fs::path(plan).parent_path());
+  fs::remove(plan);
+  std::string problem = kSource + "/problems/tool-use/two-sticks.pddl";
+  Outcome res = run("plan " + dir + "domain.pddl " + problem + " --plan-file " + plan);
+  EXPECT_EQ(res.code, 0) << res.output;
+  EXPECT_NE(res.output.find("plan length: 7"), std::string::npos) << res.output;
+  EXPECT_NE(res.output.find("expanded: "), std::string::npos) << res.output;
+  EXPECT_NE(res.output.find("peak memory: "), std::string::npos) << res.output;
+  res = run("validate " + dir + "domain.pddl " + problem + " " + plan);
+  EXPECT_EQ(res.code, 0) << res.output;
+  std::ifstream in(plan);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("(pick-up short-stick)\n"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("; cost = 7 (unit cost)"), std::string::npos) << text.str();
+
+  // Optimal planning on the wire-hook scenario: A* with LM-cut.
+  res = run("plan " + dir + "domain.pddl " + kSource + "/problems/tool-use/wire-hook.pddl --search astar --plan-file " +
+            plan);
+  EXPECT_EQ(res.code, 0) << res.output;
+  EXPECT_NE(res.output.find("plan cost: 6"), std::string::npos) << res.output;
+}
+
+TEST(Cli, PlanExitCodes) {
+  std::string dom = temp_file("lock_domain.pddl",
+                              "(define (domain lock) (:requirements :strips :negative-preconditions)\n"
+                              "(:predicates (a) (b) (locked))\n"
+                              "(:action go :precondition (and (a) (not (locked))) :effect (b)))");
+  std::string unsolvable = temp_file("lock_problem.pddl", "(define (problem p) (:domain lock) (:init (a) (locked)) (:goal (b)))");
+  Outcome res = run("plan " + dom + " " + unsolvable + " --plan-file /dev/null");
+  EXPECT_EQ(res.code, 11) << res.output;
+  EXPECT_NE(res.output.find("unsolvable"), std::string::npos) << res.output;
+
+  std::string g = kBench + "/gripper/";
+  res = run("plan " + g + "domain.pddl " + g + "prob20.pddl --search astar --heuristic blind --time-limit 0.5 --plan-file /dev/null");
+  EXPECT_EQ(res.code, 23) << res.output;
+  EXPECT_NE(res.output.find("out of time"), std::string::npos) << res.output;
+
+  res = run("plan " + g + "domain.pddl " + g + "prob03.pddl --search astar --heuristic ff");
+  EXPECT_EQ(res.code, 36) << res.output;
+  EXPECT_NE(res.output.find("not admissible"), std::string::npos) << res.output;
+  res = run("plan " + g + "domain.pddl " + g + "prob03.pddl --time-limit -3");
+  EXPECT_EQ(res.code, 36) << res.output;
+  res = run("plan " + g + "domain.pddl " + g + "prob03.pddl --memory-limit lots");
+  EXPECT_EQ(res.code, 36) << res.output;
+  res = run("plan " + g + "domain.pddl " + g + "prob03.pddl --search dfs");
+  EXPECT_EQ(res.code, 36) << res.output;
+}
+
 TEST(Cli, ShippedToolUseExampleValidates) {
   std::string dir = kSource + "/domains/tool-use/";
   Outcome res = run("validate " + dir + "domain.pddl " + kSource + "/problems/tool-use/two-sticks.pddl " + kSource +

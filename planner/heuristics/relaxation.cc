@@ -114,10 +114,37 @@ void RelaxationHeuristic::explore(const uint64_t* bits) {
     unsatisfied_[u] = static_cast<int32_t>(rt_.ops[u].pre_end - rt_.ops[u].pre_begin);
     acc_[u] = 0;
   }
+  // Costs are non-negative integers and pops never decrease: a bucket queue, with a heap for
+  // keys too large for buckets (large general costs under h_add).
+  constexpr int64_t kMaxBucket = 1 << 16;
   heap_.clear();
+  size_t current = 0, in_buckets = 0;
   auto push = [&](int64_t c, uint32_t p) {
-    heap_.emplace_back(c, p);
-    std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+    if (c < kMaxBucket) {
+      size_t b = static_cast<size_t>(c);
+      if (b >= buckets_.size()) buckets_.resize(b + 1);
+      buckets_[b].push_back(p);
+      ++in_buckets;
+    } else {
+      heap_.emplace_back(c, p);
+      std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+    }
+  };
+  auto pop = [&](int64_t& c, uint32_t& p) {
+    if (in_buckets) {
+      while (buckets_[current].empty()) ++current;
+      p = buckets_[current].back();
+      buckets_[current].pop_back();
+      c = static_cast<int64_t>(current);
+      --in_buckets;
+      return true;
+    }
+    if (heap_.empty()) return false;
+    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
+    c = heap_.back().first;
+    p = heap_.back().second;
+    heap_.pop_back();
+    return true;
   };
   uint32_t nf = static_cast<uint32_t>(task_.num_facts());
   for (uint32_t f = 0; f < nf; ++f) {
@@ -129,10 +156,9 @@ void RelaxationHeuristic::explore(const uint64_t* bits) {
   cost_[rt_.true_prop] = 0;
   push(0, rt_.true_prop);
   bool is_max = kind_ == Kind::kMax;
-  while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
-    auto [c, p] = heap_.back();
-    heap_.pop_back();
+  int64_t c;
+  uint32_t p;
+  while (pop(c, p)) {
     if (c > cost_[p]) continue;
     if (p == rt_.goal_prop) break;  // everything the goal depends on is final
     for (uint32_t i = rt_.precondition_of_begin[p]; i < rt_.precondition_of_begin[p + 1]; ++i) {
@@ -150,6 +176,10 @@ void RelaxationHeuristic::explore(const uint64_t* bits) {
         }
       }
     }
+  }
+  for (size_t b = current; b < buckets_.size() && in_buckets; ++b) {
+    in_buckets -= buckets_[b].size();
+    buckets_[b].clear();
   }
 }
 

@@ -60,6 +60,7 @@ class RelaxationHeuristic : public Heuristic {
   std::vector<int32_t> unsatisfied_; // per relaxed op
   std::vector<int64_t> acc_;         // per relaxed op: max or sum of precondition costs
   std::vector<std::pair<int64_t, uint32_t>> heap_;
+  std::vector<std::vector<uint32_t>> buckets_;
   std::vector<char> marked_op_;      // per task operator (FF)
   std::vector<char> marked_prop_;
   std::vector<uint32_t> stack_, marked_list_;

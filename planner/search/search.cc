@@ -60,6 +60,8 @@ class Engine {
       } else {
         r.status = eager();
       }
+    } catch (const LimitReached& limit) {
+      r.status = limit.status;
     } catch (const std::bad_alloc&) {
       r.status = SearchStatus::kOutOfMemory;
     }
@@ -105,6 +107,7 @@ class Engine {
   }
 
   int64_t evaluate(StateId id, std::vector<uint32_t>* preferred) {
+    check_limits();
     ++stats_.evaluated;
     if (preferred) preferred->clear();
     return heuristic_->evaluate(registry_.bits(id), preferred);
@@ -119,20 +122,19 @@ class Engine {
 
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
 
-  // Called once per expansion; false when a limit is reached (status set).
-  bool within_limits(SearchStatus& status) {
-    if ((stats_.expanded & 255) != 0) return true;
+  // Thrown out of the search loops when a limit is reached; run() turns it into the status.
+  struct LimitReached {
+    SearchStatus status;
+  };
+
+  // Called before every expansion and evaluation. Reading the clock costs far less than either.
+  void check_limits() {
     double t = elapsed();
-    if (t > opt_.time_limit_seconds) {
-      status = SearchStatus::kOutOfTime;
-      return false;
-    }
-    if (opt_.memory_limit_bytes && (stats_.expanded & 4095) == 0 && resident_bytes() > opt_.memory_limit_bytes) {
-      status = SearchStatus::kOutOfMemory;
-      return false;
+    if (t > opt_.time_limit_seconds) throw LimitReached{SearchStatus::kOutOfTime};
+    if (opt_.memory_limit_bytes && ++memory_checks_ % 1024 == 0 && resident_bytes() > opt_.memory_limit_bytes) {
+      throw LimitReached{SearchStatus::kOutOfMemory};
     }
     if (opt_.progress && t - last_report_ > 5.0) report(false);
-    return true;
   }
 
   void report(bool final) {
@@ -193,13 +195,12 @@ class Engine {
     open.push({k0.first, k0.second, seq++, init, 0});
     int64_t current_f = -1;
     std::vector<uint32_t> ops;
-    SearchStatus status = SearchStatus::kUnsolvable;
     while (!open.empty()) {
       Entry e = open.top();
       open.pop();
       Node& n = node(e.id);
       if (n.closed || e.g != n.g) continue;  // stale entry
-      if (!within_limits(status)) return status;
+      check_limits();
       if (!greedy && e.key > current_f) {
         if (current_f >= 0) stats_.expanded_until_last_jump = stats_.expanded;
         current_f = e.key;
@@ -274,11 +275,9 @@ class Engine {
     StateId current = init;
     std::vector<uint32_t> ops, preferred, pref_applicable;
     bool first = true;
-    SearchStatus status = SearchStatus::kUnsolvable;
     while (true) {
       Node& n = node(current);
       if (!n.closed) {
-        if (!within_limits(status)) return status;
         hs[0] = evaluate(current, use_preferred ? &preferred : nullptr);
         bool dead = hs[0] == kInf;
         for (size_t k = 1; k < nh && !dead; ++k) {
@@ -370,6 +369,7 @@ class Engine {
   SearchStatistics stats_;
   Clock::time_point start_;
   double last_report_ = 0;
+  uint64_t memory_checks_ = 0;
   int64_t best_h_ = kInf, best_h_g_ = 0;
 };
 

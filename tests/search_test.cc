@@ -1,0 +1,335 @@
+// Search and heuristic tests against the shared benchmarks' reference results and against h*.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <memory>
+#include <random>
+#include <sstream>
+
+#include "pddl/parser.h"
+#include "planner/grounder.h"
+#include "planner/heuristics/heuristic.h"
+#include "planner/search/search.h"
+#include "planner/state.h"
+#include "planner/successors.h"
+#include "validator/validator.h"
+
+namespace betty::planner {
+namespace {
+
+const std::string kBench = BETTY_BENCHMARKS_DIR;
+
+struct Loaded {
+  pddl::Domain d;
+  pddl::Problem p;
+  Task t;
+};
+
+std::unique_ptr<Loaded> load_files(const std::string& domain, const std::string& problem) {
+  auto l = std::make_unique<Loaded>();
+  l->d = pddl::parse_domain_file(domain);
+  l->p = pddl::parse_problem_file(problem, l->d);
+  l->t = ground(l->d, l->p);
+  return l;
+}
+
+std::unique_ptr<Loaded> load_strings(const std::string& domain, const std::string& problem) {
+  auto l = std::make_unique<Loaded>();
+  l->d = pddl::parse_domain_string(domain);
+  l->p = pddl::parse_problem_string(problem, l->d);
+  l->t = ground(l->d, l->p);
+  return l;
+}
+
+std::vector<std::map<std::string, std::string>> reference() {
+  std::ifstream in(kBench + "/reference.tsv");
+  std::vector<std::map<std::string, std::string>> rows;
+  std::string line;
+  std::getline(in, line);
+  auto split = [](const std::string& s) {
+    std::vector<std::string> out;
+    size_t start = 0;
+    while (true) {
+      size_t tab = s.find('\t', start);
+      out.push_back(s.substr(start, tab == std::string::npos ? std::string::npos : tab - start));
+      if (tab == std::string::npos) return out;
+      start = tab + 1;
+    }
+  };
+  std::vector<std::string> header = split(line);
+  while (std::getline(in, line)) {
+    auto cols = split(line);
+    std::map<std::string, std::string> row;
+    for (size_t i = 0; i < header.size() && i < cols.size(); ++i) row[header[i]] = cols[i];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// Runs the search and checks the plan with the lifted validator.
+SearchResult solve(const Loaded& l, SearchOptions o) {
+  SearchResult r = search(l.t, o);
+  if (r.status == SearchStatus::kSolved) {
+    validator::Plan plan;
+    for (uint32_t op : r.plan) {
+      validator::PlanStep s;
+      s.action = l.d.actions[l.t.operators[op].action].name;
+      for (int a : l.t.operators[op].args) s.args.push_back(l.p.objects[a].name);
+      plan.steps.push_back(s);
+    }
+    validator::Result v = validator::validate(l.d, l.p, plan);
+    EXPECT_TRUE(v.valid) << v.message;
+    EXPECT_EQ(v.cost, r.cost);
+  }
+  return r;
+}
+
+SearchOptions astar(const std::string& h) {
+  SearchOptions o;
+  o.algorithm = SearchAlgorithm::kAStar;
+  o.heuristic = h;
+  return o;
+}
+
+// Optimal costs of Fast Downward's astar(lmcut()) for the instances it solved quickly.
+TEST(Search, OptimalConfigurationsMatchReferenceCosts) {
+  int checked = 0;
+  for (const auto& row : reference()) {
+    if (row.at("fd_opt_status") != "solved" || std::stod(row.at("fd_opt_search_s")) > 0.3) continue;
+    auto l = load_files(kBench + "/" + row.at("domain_file"), kBench + "/" + row.at("problem_file"));
+    int64_t expected = std::stoll(row.at("fd_opt_cost"));
+    SearchResult r = solve(*l, astar("lmcut"));
+    ASSERT_EQ(r.status, SearchStatus::kSolved) << row.at("problem_file");
+    EXPECT_EQ(r.cost, expected) << row.at("problem_file");
+    ++checked;
+  }
+  EXPECT_GE(checked, 8);
+}
+
+TEST(Search, HmaxAndBlindFindTheSameOptimalCosts) {
+  for (const char* p : {"blocks/probBLOCKS-6-0.pddl", "depot/p02.pddl", "gripper/prob03.pddl", "miconic/s5-0.pddl"}) {
+    std::string dir = std::string(p).substr(0, std::string(p).find('/'));
+    auto l = load_files(kBench + "/" + dir + "/domain.pddl", kBench + "/" + p);
+    int64_t lmcut = solve(*l, astar("lmcut")).cost;
+    SearchResult hmax = solve(*l, astar("hmax"));
+    SearchResult blind = solve(*l, astar("blind"));
+    ASSERT_EQ(hmax.status, SearchStatus::kSolved) << p;
+    ASSERT_EQ(blind.status, SearchStatus::kSolved) << p;
+    EXPECT_EQ(hmax.cost, lmcut) << p;
+    EXPECT_EQ(blind.cost, lmcut) << p;
+    EXPECT_LE(solve(*l, astar("lmcut")).stats.expanded, blind.stats.expanded) << p;
+  }
+}
+
+TEST(Search, OptimalWithConditionalEffectsAndDerivedPredicates) {
+  // miconic-fulladl: conditional effects, quantified preconditions compiled into axioms.
+  auto l = load_files(kBench + "/miconic-fulladl/domain.pddl", kBench + "/miconic-fulladl/f10-0.pddl");
+  SearchResult blind = solve(*l, astar("blind"));
+  SearchResult lmcut = solve(*l, astar("lmcut"));
+  ASSERT_EQ(blind.status, SearchStatus::kSolved);
+  ASSERT_EQ(lmcut.status, SearchStatus::kSolved);
+  EXPECT_EQ(lmcut.cost, blind.cost);
+  EXPECT_GT(lmcut.stats.initial_h, 0);
+}
+
+TEST(Search, LmCutInitialValuesAgreeWithFastDownward) {
+  int recorded = 0, equal = 0;
+  for (const auto& row : reference()) {
+    if (row.at("fd_lmcut_init_h").empty()) continue;
+    auto l = load_files(kBench + "/" + row.at("domain_file"), kBench + "/" + row.at("problem_file"));
+    AxiomEvaluator axioms(l->t);
+    StateRegistry reg(l->t);
+    auto init = reg.initial_bits(axioms);
+    auto h = make_heuristic("lmcut", l->t, CostType::kNormal);
+    int64_t ours = h->evaluate(init.data(), nullptr);
+    int64_t fd = std::stoll(row.at("fd_lmcut_init_h"));
+    ++recorded;
+    equal += ours == fd ? 1 : 0;
+    // LM-cut's value depends on how ties in the precondition choice are broken, which follows the
+    // order of facts; Fast Downward's finite-domain encoding orders them differently.
+    EXPECT_LE(std::abs(ours - fd), 1) << row.at("problem_file");
+    if (!row.at("fd_opt_cost").empty()) EXPECT_LE(ours, std::stoll(row.at("fd_opt_cost"))) << row.at("problem_file");
+  }
+  EXPECT_EQ(recorded, 24);
+  EXPECT_GE(equal, 20);
+}
+
+// h* by blind A* from `bits` (a copy of the task with that initial state).
+int64_t optimal_cost_from(const Task& task, const uint64_t* bits) {
+  Task copy = task;
+  copy.init.clear();
+  for (FactId f = 0; f < task.num_facts(); ++f) {
+    if (!task.facts[f].derived && test_bit(bits, f)) copy.init.push_back(f);
+  }
+  SearchResult r = search(copy, astar("blind"));
+  return r.status == SearchStatus::kSolved ? r.cost : Heuristic::kDeadEnd;
+}
+
+// On states sampled by random walks: hmax <= lmcut <= h*, and blind <= h*.
+void check_heuristic_order(const Task& task, int samples, int walk) {
+  AxiomEvaluator axioms(task);
+  StateRegistry reg(task);
+  SuccessorGenerator gen(task);
+  auto hmax = make_heuristic("hmax", task, CostType::kNormal);
+  auto lmcut = make_heuristic("lmcut", task, CostType::kNormal);
+  auto blind = make_heuristic("blind", task, CostType::kNormal);
+  std::mt19937 rng(12345);
+  std::vector<uint32_t> ops;
+  for (int s = 0; s < samples; ++s) {
+    std::vector<uint64_t> bits = reg.initial_bits(axioms), next(bits.size());
+    int steps = static_cast<int>(rng() % (walk + 1));
+    for (int k = 0; k < steps; ++k) {
+      gen.applicable(bits.data(), ops);
+      if (ops.empty()) break;
+      gen.apply(ops[rng() % ops.size()], bits.data(), next.data());
+      axioms.evaluate(next.data());
+      bits.swap(next);
+    }
+    int64_t star = optimal_cost_from(task, bits.data());
+    int64_t hm = hmax->evaluate(bits.data(), nullptr), lc = lmcut->evaluate(bits.data(), nullptr);
+    EXPECT_LE(hm, lc) << "sample " << s;
+    EXPECT_LE(blind->evaluate(bits.data(), nullptr), star) << "sample " << s;
+    if (star == Heuristic::kDeadEnd) {
+      continue;  // a dead end: any value is admissible
+    }
+    EXPECT_LE(lc, star) << "sample " << s;
+  }
+}
+
+TEST(Heuristics, HmaxBelowLmCutBelowOptimalOnSampledStates) {
+  auto blocks = load_files(kBench + "/blocks/domain.pddl", kBench + "/blocks/probBLOCKS-6-0.pddl");
+  check_heuristic_order(blocks->t, 25, 20);
+  auto depot = load_files(kBench + "/depot/domain.pddl", kBench + "/depot/p02.pddl");
+  check_heuristic_order(depot->t, 15, 15);
+}
+
+TEST(Heuristics, AdmissibleWithConditionalEffectsAndAxioms) {
+  // A lift whose stop action serves, with conditional effects, every passenger for that floor;
+  // `all-served` is derived. Shared costs keep LM-cut admissible here.
+  const char* domain = R"(
+  (define (domain lift) (:requirements :adl :derived-predicates)
+    (:types floor passenger)
+    (:predicates (lift-at ?f - floor) (boarded ?p - passenger) (served ?p - passenger)
+                 (destin ?p - passenger ?f - floor) (origin ?p - passenger ?f - floor) (next ?a ?b - floor)
+                 (all-served))
+    (:derived (all-served) (forall (?p - passenger) (served ?p)))
+    (:action stop :parameters (?f - floor) :precondition (lift-at ?f)
+      :effect (and (forall (?p - passenger) (when (and (boarded ?p) (destin ?p ?f))
+                                               (and (served ?p) (not (boarded ?p)))))
+                   (forall (?p - passenger) (when (and (origin ?p ?f) (not (served ?p))) (boarded ?p)))))
+    (:action move :parameters (?a ?b - floor) :precondition (and (lift-at ?a) (or (next ?a ?b) (next ?b ?a)))
+      :effect (and (lift-at ?b) (not (lift-at ?a)))))
+  )";
+  const char* problem = R"(
+  (define (problem p) (:domain lift)
+    (:objects f1 f2 f3 f4 - floor p1 p2 p3 p4 - passenger)
+    (:init (lift-at f2) (next f1 f2) (next f2 f3) (next f3 f4)
+           (origin p1 f1) (destin p1 f4) (origin p2 f4) (destin p2 f1)
+           (origin p3 f2) (destin p3 f3) (origin p4 f3) (destin p4 f1))
+    (:goal (all-served))))";
+  auto l = load_strings(domain, problem);
+  ASSERT_TRUE(l->t.has_conditional_effects());
+  ASSERT_TRUE(l->t.has_axioms());
+  check_heuristic_order(l->t, 30, 12);
+  SearchResult blind = solve(*l, astar("blind"));
+  SearchResult lmcut = solve(*l, astar("lmcut"));
+  SearchResult hmax = solve(*l, astar("hmax"));
+  ASSERT_EQ(blind.status, SearchStatus::kSolved);
+  EXPECT_EQ(lmcut.cost, blind.cost);
+  EXPECT_EQ(hmax.cost, blind.cost);
+}
+
+TEST(Search, EverySatisficingConfigurationFindsValidPlans) {
+  struct Config {
+    SearchAlgorithm algorithm;
+    std::string heuristic;
+    std::vector<std::string> secondary;
+  };
+  std::vector<Config> configs = {{SearchAlgorithm::kLazyGreedy, "ff", {"goalcount"}},
+                                 {SearchAlgorithm::kLazyGreedy, "ff", {}},
+                                 {SearchAlgorithm::kEagerGreedy, "ff", {}},
+                                 {SearchAlgorithm::kEagerGreedy, "goalcount", {}},
+                                 {SearchAlgorithm::kWeightedAStar, "hadd", {}}};
+  for (const char* p : {"blocks/probBLOCKS-8-0.pddl", "logistics00/probLOGISTICS-8-0.pddl",
+                        "elevators-sat08-strips/p03.pddl", "miconic-fulladl/f10-0.pddl",
+                        "psr-middle/p10-s45-n3-l5-f30.pddl", "visitall-sat11-strips/problem12.pddl"}) {
+    std::string dir = std::string(p).substr(0, std::string(p).find('/'));
+    auto l = load_files(kBench + "/" + dir + "/domain.pddl", kBench + "/" + p);
+    for (const Config& c : configs) {
+      SearchOptions o;
+      o.algorithm = c.algorithm;
+      o.heuristic = c.heuristic;
+      o.secondary_heuristics = c.secondary;
+      o.weight = 3;
+      o.heuristic_cost_type = CostType::kOne;
+      o.time_limit_seconds = 20;
+      SearchResult r = solve(*l, o);
+      EXPECT_EQ(r.status, SearchStatus::kSolved) << p << " " << c.heuristic;
+      EXPECT_GT(r.plan.size(), 0u);
+    }
+  }
+}
+
+TEST(Search, DeterministicPlans) {
+  auto l = load_files(kBench + "/logistics00/domain.pddl", kBench + "/logistics00/probLOGISTICS-10-0.pddl");
+  SearchOptions o;
+  o.secondary_heuristics = {"goalcount"};
+  SearchResult a = solve(*l, o), b = solve(*l, o);
+  EXPECT_EQ(a.plan, b.plan);
+  EXPECT_EQ(a.stats.expanded, b.stats.expanded);
+}
+
+const char* kTiny = R"(
+(define (domain tiny) (:requirements :strips :negative-preconditions)
+  (:predicates (a) (b) (c) (locked))
+  (:action ab :precondition (a) :effect (and (b) (not (a))))
+  (:action bc :precondition (and (b) (not (locked))) :effect (c))
+  (:action lock :precondition (b) :effect (locked)))
+)";
+
+TEST(Search, UnsolvableTasksAreProvedUnsolvable) {
+  // (c) needs bc, which needs "not locked"; here locked holds initially and nothing unlocks.
+  auto l = load_strings(kTiny, "(define (problem p) (:domain tiny) (:init (a) (locked)) (:goal (c)))");
+  for (SearchAlgorithm a : {SearchAlgorithm::kAStar, SearchAlgorithm::kEagerGreedy, SearchAlgorithm::kLazyGreedy}) {
+    SearchOptions o;
+    o.algorithm = a;
+    o.heuristic = a == SearchAlgorithm::kAStar ? "lmcut" : "ff";
+    EXPECT_EQ(search(l->t, o).status, SearchStatus::kUnsolvable);
+  }
+  // Relaxed-unreachable goal: the heuristic proves it at once.
+  auto m = load_strings(kTiny, "(define (problem p) (:domain tiny) (:init (b)) (:goal (a)))");
+  SearchResult r = search(m->t, astar("lmcut"));
+  EXPECT_EQ(r.status, SearchStatus::kUnsolvable);
+  EXPECT_LE(r.stats.expanded, 1u);
+}
+
+TEST(Search, NegativePreconditionsAreRespected) {
+  auto l = load_strings(kTiny, "(define (problem p) (:domain tiny) (:init (a)) (:goal (and (c) (locked))))");
+  SearchResult r = solve(*l, astar("blind"));
+  ASSERT_EQ(r.status, SearchStatus::kSolved);
+  EXPECT_EQ(r.cost, 3);  // ab, bc, then lock (locking before bc would block it)
+  EXPECT_EQ(l->t.operator_name(r.plan.back()), "(lock)");
+}
+
+TEST(Search, TimeLimitIsHonoured) {
+  auto l = load_files(kBench + "/gripper/domain.pddl", kBench + "/gripper/prob12.pddl");
+  SearchOptions o = astar("blind");
+  o.time_limit_seconds = 0.2;
+  SearchResult r = search(l->t, o);
+  EXPECT_EQ(r.status, SearchStatus::kOutOfTime);
+}
+
+TEST(Search, InadmissibleHeuristicsAreRefusedForAStar) {
+  EXPECT_NE(check_options(astar("ff")).find("not admissible"), std::string::npos);
+  EXPECT_NE(check_options(astar("goalcount")).find("not admissible"), std::string::npos);
+  EXPECT_EQ(check_options(astar("lmcut")), "");
+  EXPECT_NE(check_options(astar("nonsense")).find("unknown heuristic"), std::string::npos);
+  SearchOptions o;
+  o.algorithm = SearchAlgorithm::kEagerGreedy;
+  o.secondary_heuristics = {"goalcount"};
+  EXPECT_NE(check_options(o).find("lazy_gbfs only"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace betty::planner
