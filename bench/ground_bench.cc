@@ -58,8 +58,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "no instances found in %s/reference.tsv\n", dir.c_str());
     return 1;
   }
-  std::printf("%-48s %8s %8s %7s %10s %10s %7s\n", "instance", "facts", "ops", "axioms", "betty_s", "fd_s",
-              "ratio");
+  std::printf("%-48s %8s %8s %7s %10s %10s %7s\n", "instance", "facts", "ops", "axioms", "betty_s",
+              "fd_s", "ratio");
   std::vector<double> ratios;
   std::string worst;
   double worst_ratio = 0;
@@ -88,13 +88,15 @@ int main(int argc, char** argv) {
       worst_ratio = ratio;
       worst = r.problem;
     }
-    std::printf("%-48s %8zu %8zu %7zu %10.5f %10.3f %7.3f\n", r.problem.c_str(), facts, ops, axioms, best, r.fd_s,
-                ratio);
+    std::printf("%-48s %8zu %8zu %7zu %10.5f %10.3f %7.3f\n", r.problem.c_str(), facts, ops, axioms,
+                best, r.fd_s, ratio);
   }
   std::sort(ratios.begin(), ratios.end());
-  double median = ratios.empty() ? 0 : ratios.size() % 2 ? ratios[ratios.size() / 2]
-                                                         : (ratios[ratios.size() / 2 - 1] + ratios[ratios.size() / 2]) / 2;
-  std::printf("summary: %zu instances, median ratio %.3f, worst ratio %.3f (%s)\n", ratios.size(), median,
-              worst_ratio, worst.c_str());
+  double median = ratios.empty() ? 0
+                  : ratios.size() % 2
+                      ? ratios[ratios.size() / 2]
+                      : (ratios[ratios.size() / 2 - 1] + ratios[ratios.size() / 2]) / 2;
+  std::printf("summary: %zu instances, median ratio %.3f, worst ratio %.3f (%s)\n", ratios.size(),
+              median, worst_ratio, worst.c_str());
   return 0;
 }

@@ -36,7 +36,9 @@ std::vector<std::string> split(const std::string& line) {
   return cols;
 }
 
-double num(const std::string& s) { return s.empty() ? -1 : std::atof(s.c_str()); }
+double num(const std::string& s) {
+  return s.empty() ? -1 : std::atof(s.c_str());
+}
 
 // Value after "key: " in betty's output, or -1.
 double field(const std::string& out, const std::string& key) {
@@ -84,28 +86,31 @@ int main(int argc, char** argv) {
   std::map<std::string, size_t> col;
   for (size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
   std::string args = optimal ? " --search astar --heuristic lmcut" : "";
-  std::printf("config: %s (betty plan%s%s), limit %.0f s per instance\n", config.c_str(), args.c_str(), extra.c_str(),
-              limit);
+  std::printf("config: %s (betty plan%s%s), limit %.0f s per instance\n", config.c_str(),
+              args.c_str(), extra.c_str(), limit);
   if (optimal) {
-    std::printf("%-44s %6s %6s %10s %10s %9s %9s %8s %8s %7s\n", "instance", "cost", "fd", "exp_lj", "fd_exp_lj", "exp/s",
-                "fd_exp/s", "time_s", "fd_s", "ratio");
+    std::printf("%-44s %6s %6s %10s %10s %9s %9s %8s %8s %7s\n", "instance", "cost", "fd", "exp_lj",
+                "fd_exp_lj", "exp/s", "fd_exp/s", "time_s", "fd_s", "ratio");
   } else {
-    std::printf("%-44s %6s %6s %10s %10s %8s %8s %7s\n", "instance", "cost", "fd", "expanded", "fd_exp", "time_s", "fd_s",
-                "ratio");
+    std::printf("%-44s %6s %6s %10s %10s %8s %8s %7s\n", "instance", "cost", "fd", "expanded",
+                "fd_exp", "time_s", "fd_s", "ratio");
   }
-  int solved = 0, fd_solved = 0, both = 0, same_cost = 0, cost_mismatch = 0, fewer_exp = 0, faster_eps = 0, compared = 0;
+  int solved = 0, fd_solved = 0, both = 0, same_cost = 0, cost_mismatch = 0, fewer_exp = 0,
+      faster_eps = 0, compared = 0;
   std::vector<double> ratios;
   while (std::getline(in, line)) {
     auto c = split(line);
     std::string problem = c[col["problem_file"]];
     if (!only.empty() && problem.find(only) == std::string::npos) continue;
-    std::string status = optimal ? c[col["fd_opt_status"]] : (c[col["fd_lama_solved"]] == "y" ? "solved" : "");
+    std::string status =
+        optimal ? c[col["fd_opt_status"]] : (c[col["fd_lama_solved"]] == "y" ? "solved" : "");
     if (optimal && status == "not run") continue;
     bool fd_ok = status == "solved";
     fd_solved += fd_ok ? 1 : 0;
-    std::string cmd = betty + " plan " + dir + "/" + c[col["domain_file"]] + " " + dir + "/" + problem + args + extra +
-                      " --quiet --plan-file /tmp/betty_search_bench.plan --time-limit " + std::to_string(limit) +
-                      " 2>/dev/null";
+    std::string cmd = betty + " plan " + dir + "/" + c[col["domain_file"]] + " " + dir + "/" +
+                      problem + args + extra +
+                      " --quiet --plan-file /tmp/betty_search_bench.plan --time-limit " +
+                      std::to_string(limit) + " 2>/dev/null";
     auto t0 = std::chrono::steady_clock::now();
     FILE* pipe = popen(cmd.c_str(), "r");
     std::string out = "\n";
@@ -120,7 +125,8 @@ int main(int argc, char** argv) {
     double cost = field(out, "plan cost");
     double fd_cost = num(c[col[optimal ? "fd_opt_cost" : "fd_lama_cost"]]);
     double fd_s = num(c[col[optimal ? "fd_opt_wall_s" : "fd_lama_wall_s"]]);
-    std::string costs = ok ? std::to_string(static_cast<long long>(cost)) : "rc=" + std::to_string(code);
+    std::string costs =
+        ok ? std::to_string(static_cast<long long>(cost)) : "rc=" + std::to_string(code);
     std::string fdc = fd_ok ? std::to_string(static_cast<long long>(fd_cost)) : "-";
     double ratio = ok && fd_ok && fd_s > 0 ? wall / fd_s : -1;
     if (ok && fd_ok) {
@@ -135,8 +141,10 @@ int main(int argc, char** argv) {
       }
     }
     if (optimal) {
-      double lj = field(out, "expanded until last jump"), exp = field(out, "expanded"), st = field(out, "search time");
-      double fd_lj = num(c[col["fd_opt_expansions_until_last_jump"]]), fd_exp = num(c[col["fd_opt_expansions"]]);
+      double lj = field(out, "expanded until last jump"), exp = field(out, "expanded"),
+             st = field(out, "search time");
+      double fd_lj = num(c[col["fd_opt_expansions_until_last_jump"]]),
+             fd_exp = num(c[col["fd_opt_expansions"]]);
       double fd_st = num(c[col["fd_opt_search_s"]]);
       double eps = st > 0.05 ? exp / st : -1, fd_eps = fd_st > 0.05 ? fd_exp / fd_st : -1;
       if (ok && fd_ok) {
@@ -146,22 +154,28 @@ int main(int argc, char** argv) {
           faster_eps += eps >= fd_eps ? 1 : 0;
         }
       }
-      std::printf("%-44s %6s %6s %10.0f %10.0f %9.0f %9.0f %8.2f %8.2f %7.3f\n", problem.c_str(), costs.c_str(), fdc.c_str(),
-                  ok ? lj : -1, fd_lj, eps, fd_eps, wall, fd_s, ratio);
+      std::printf("%-44s %6s %6s %10.0f %10.0f %9.0f %9.0f %8.2f %8.2f %7.3f\n", problem.c_str(),
+                  costs.c_str(), fdc.c_str(), ok ? lj : -1, fd_lj, eps, fd_eps, wall, fd_s, ratio);
     } else {
-      std::printf("%-44s %6s %6s %10.0f %10.0f %8.2f %8.2f %7.3f\n", problem.c_str(), costs.c_str(), fdc.c_str(),
-                  ok ? field(out, "expanded") : -1, num(c[col["fd_lama_expansions"]]), wall, fd_s, ratio);
+      std::printf("%-44s %6s %6s %10.0f %10.0f %8.2f %8.2f %7.3f\n", problem.c_str(), costs.c_str(),
+                  fdc.c_str(), ok ? field(out, "expanded") : -1, num(c[col["fd_lama_expansions"]]),
+                  wall, fd_s, ratio);
     }
     std::fflush(stdout);
   }
   if (optimal) {
     std::printf(
-        "summary: solved %d (FD %d), both %d, same optimal cost %d, different cost %d, expansions until last jump <= "
+        "summary: solved %d (FD %d), both %d, same optimal cost %d, different cost %d, expansions "
+        "until last jump <= "
         "FD on %d of %d, expansions/s >= FD on %d of %d timed, median time ratio %.3f\n",
-        solved, fd_solved, both, same_cost, cost_mismatch, fewer_exp, both, faster_eps, compared, median(ratios));
+        solved, fd_solved, both, same_cost, cost_mismatch, fewer_exp, both, faster_eps, compared,
+        median(ratios));
   } else {
-    std::printf("summary: solved %d (FD lama-first %d), both %d, median end-to-end time ratio %.3f, worst %.3f\n", solved,
-                fd_solved, both, median(ratios), ratios.empty() ? 0 : *std::max_element(ratios.begin(), ratios.end()));
+    std::printf(
+        "summary: solved %d (FD lama-first %d), both %d, median end-to-end time ratio %.3f, worst "
+        "%.3f\n",
+        solved, fd_solved, both, median(ratios),
+        ratios.empty() ? 0 : *std::max_element(ratios.begin(), ratios.end()));
   }
   return 0;
 }

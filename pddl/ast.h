@@ -37,25 +37,36 @@ struct Variable {
 };
 
 struct Formula {
-  enum class Kind : uint8_t { kTrue, kFalse, kAtom, kEqual, kNot, kAnd, kOr, kImply, kExists, kForall };
+  enum class Kind : uint8_t {
+    kTrue,
+    kFalse,
+    kAtom,
+    kEqual,
+    kNot,
+    kAnd,
+    kOr,
+    kImply,
+    kExists,
+    kForall
+  };
   Kind kind = Kind::kTrue;
-  int predicate = -1;       // kAtom
-  std::vector<Term> args;   // kAtom (predicate arguments), kEqual (two terms)
-  std::vector<Formula> sub; // kNot: 1, kAnd/kOr: any, kImply: 2, quantifiers: 1 (the body)
-  std::vector<int> vars;    // quantifiers: variable indices
+  int predicate = -1;        // kAtom
+  std::vector<Term> args;    // kAtom (predicate arguments), kEqual (two terms)
+  std::vector<Formula> sub;  // kNot: 1, kAnd/kOr: any, kImply: 2, quantifiers: 1 (the body)
+  std::vector<int> vars;     // quantifiers: variable indices
   SourceLocation loc;
 };
 
 struct Effect {
   enum class Kind : uint8_t { kAnd, kAdd, kDelete, kWhen, kForall, kIncrease };
   Kind kind = Kind::kAnd;
-  int predicate = -1;        // kAdd, kDelete
-  std::vector<Term> args;    // kAdd, kDelete; kIncrease: arguments of the cost function
-  std::vector<Effect> sub;   // kAnd: children; kWhen, kForall: exactly one
-  Formula condition;         // kWhen
-  std::vector<int> vars;     // kForall
-  int64_t increase_value = 0;   // kIncrease with a constant
-  int increase_function = -1;   // kIncrease with a function term (index into Domain::functions)
+  int predicate = -1;          // kAdd, kDelete
+  std::vector<Term> args;      // kAdd, kDelete; kIncrease: arguments of the cost function
+  std::vector<Effect> sub;     // kAnd: children; kWhen, kForall: exactly one
+  Formula condition;           // kWhen
+  std::vector<int> vars;       // kForall
+  int64_t increase_value = 0;  // kIncrease with a constant
+  int increase_function = -1;  // kIncrease with a function term (index into Domain::functions)
   SourceLocation loc;
 };
 
@@ -115,14 +126,15 @@ struct Domain {
   std::vector<TypeDecl> types;  // types[0] is "object"
   std::vector<ObjectDecl> constants;
   std::vector<PredicateDecl> predicates;
-  std::vector<FunctionDecl> functions;  // "total-cost" is functions[total_cost_function] if declared
+  std::vector<FunctionDecl>
+      functions;  // "total-cost" is functions[total_cost_function] if declared
   int total_cost_function = -1;
   std::vector<Action> actions;
   std::vector<DerivedRule> derived_rules;
   std::vector<Warning> warnings;
 
-  std::unordered_map<std::string, int> type_index, constant_index, predicate_index,
-      function_index, action_index;
+  std::unordered_map<std::string, int> type_index, constant_index, predicate_index, function_index,
+      action_index;
 
   // True if `type` equals `ancestor` or is a (transitive) subtype of it.
   bool is_subtype(int type, int ancestor) const;

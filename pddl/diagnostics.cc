@@ -23,7 +23,9 @@ InputError::InputError(std::string file, SourceLocation loc, std::string message
       message_(std::move(message)),
       category_(category) {}
 
-std::string Warning::to_string() const { return format_position(file, loc) + "warning: " + message; }
+std::string Warning::to_string() const {
+  return format_position(file, loc) + "warning: " + message;
+}
 
 std::string quote(std::string_view name) {
   constexpr size_t kMax = 64;

@@ -78,7 +78,9 @@ LexedFile lex(std::string file, std::string text) {
   auto loc_at = [&](size_t pos) {
     return SourceLocation{line, static_cast<uint32_t>(pos - line_start + 1)};
   };
-  auto fail = [&](size_t pos, const std::string& msg) { throw InputError(out.file, loc_at(pos), msg); };
+  auto fail = [&](size_t pos, const std::string& msg) {
+    throw InputError(out.file, loc_at(pos), msg);
+  };
   out.tokens.reserve(n / 4 + 1);
   while (i < n) {
     unsigned char c = static_cast<unsigned char>(s[i]);
@@ -134,15 +136,15 @@ LexedFile lex(std::string file, std::string text) {
     TokenKind kind = TokenKind::kName;
     if (variable) {
       kind = TokenKind::kVariable;
-    } else if ((c >= '0' && c <= '9') ||
-               ((c == '-' || c == '.') && text_view.size() > 1 && text_view[1] >= '0' &&
-                text_view[1] <= '9')) {
+    } else if ((c >= '0' && c <= '9') || ((c == '-' || c == '.') && text_view.size() > 1 &&
+                                          text_view[1] >= '0' && text_view[1] <= '9')) {
       kind = TokenKind::kNumber;
     }
     out.tokens.push_back({kind, text_view, loc_at(start)});
   }
   if (!open.empty()) {
-    throw InputError(out.file, open.back(), "unbalanced '(': not closed before the end of the file");
+    throw InputError(out.file, open.back(),
+                     "unbalanced '(': not closed before the end of the file");
   }
   if (out.tokens.empty()) throw InputError(out.file, {}, "file is empty (no PDDL definition)");
   out.tokens.push_back({TokenKind::kEnd, std::string_view(), loc_at(i)});

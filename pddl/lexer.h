@@ -25,7 +25,7 @@ struct Token {
 
 struct LexedFile {
   std::string file;
-  std::string buffer;  // lower-cased input; tokens point into it
+  std::string buffer;         // lower-cased input; tokens point into it
   std::vector<Token> tokens;  // always ends with a kEnd token
 };
 

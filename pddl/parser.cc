@@ -57,15 +57,18 @@ class Parser {
   }
   void expect_open(const char* what) {
     const Token& t = next();
-    if (t.kind != TokenKind::kOpen) fail(t.loc, std::string("expected '(' ") + what + ", found " + describe(t));
+    if (t.kind != TokenKind::kOpen)
+      fail(t.loc, std::string("expected '(' ") + what + ", found " + describe(t));
   }
   void expect_close(const char* what) {
     const Token& t = next();
-    if (t.kind != TokenKind::kClose) fail(t.loc, std::string("expected ')' ") + what + ", found " + describe(t));
+    if (t.kind != TokenKind::kClose)
+      fail(t.loc, std::string("expected ')' ") + what + ", found " + describe(t));
   }
   const Token& expect_name(const char* what) {
     const Token& t = next();
-    if (t.kind != TokenKind::kName) fail(t.loc, std::string("expected ") + what + ", found " + describe(t));
+    if (t.kind != TokenKind::kName)
+      fail(t.loc, std::string("expected ") + what + ", found " + describe(t));
     return t;
   }
   void expect_keyword(std::string_view kw) {
@@ -134,7 +137,8 @@ std::vector<Parser::RawTyped> Parser::typed_list(TokenKind item_kind, const char
     const Token& t = peek();
     if (t.kind == TokenKind::kName && t.text == "-") {
       next();
-      if (untyped_from == out.size()) fail(t.loc, std::string("'-' without ") + what + " before it");
+      if (untyped_from == out.size())
+        fail(t.loc, std::string("'-' without ") + what + " before it");
       usage_.mark(usage_.typing, t.loc);
       std::vector<const Token*> types;
       if (peek().kind == TokenKind::kOpen) {
@@ -219,10 +223,11 @@ void Parser::requirements(Requirements& req, SourceLocation) {
           req.equality = req.existential_preconditions = req.universal_preconditions =
               req.conditional_effects = true;
     } else if (r == ":durative-actions" || r == ":duration-inequalities" || r == ":fluents" ||
-               r == ":numeric-fluents" || r == ":object-fluents" || r == ":timed-initial-literals" ||
-               r == ":preferences" || r == ":constraints" || r == ":continuous-effects" ||
-               r == ":time") {
-      fail(t.loc, "requirement " + quote(r) + " is not supported (see docs/pddl.md for the fragment)",
+               r == ":numeric-fluents" || r == ":object-fluents" ||
+               r == ":timed-initial-literals" || r == ":preferences" || r == ":constraints" ||
+               r == ":continuous-effects" || r == ":time") {
+      fail(t.loc,
+           "requirement " + quote(r) + " is not supported (see docs/pddl.md for the fragment)",
            kUnsupported);
     } else {
       fail(t.loc, "unknown requirement " + quote(r));
@@ -271,7 +276,8 @@ void Parser::types_section() {
   std::function<void(int)> visit = [&](int t) {
     state[t] = 1;
     for (int p : d.types[t].parents) {
-      if (state[p] == 1) fail(d.types[t].loc, "type " + quote(d.types[t].name) + " is its own ancestor");
+      if (state[p] == 1)
+        fail(d.types[t].loc, "type " + quote(d.types[t].name) + " is its own ancestor");
       if (state[p] == 0) visit(p);
     }
     state[t] = 2;
@@ -286,7 +292,8 @@ void Parser::constants_section() {
   auto raw = typed_list(TokenKind::kName, "a constant name");
   for (auto& r : raw) {
     std::string name(r.name->text);
-    if (d.constant_index.count(name)) fail(r.name->loc, "constant " + quote(name) + " is declared twice");
+    if (d.constant_index.count(name))
+      fail(r.name->loc, "constant " + quote(name) + " is declared twice");
     d.constant_index.emplace(name, static_cast<int>(d.constants.size()));
     d.constants.push_back({name, resolve_types(r.types), r.name->loc});
   }
@@ -413,7 +420,8 @@ std::vector<int> Parser::bind_variables(const std::vector<Variable>& vars, Sourc
 
 Formula Parser::goal_description(int depth) {
   const Token& open = next();
-  if (open.kind != TokenKind::kOpen) fail(open.loc, "expected '(' to start a condition, found " + describe(open));
+  if (open.kind != TokenKind::kOpen)
+    fail(open.loc, "expected '(' to start a condition, found " + describe(open));
   Formula f;
   f.loc = open.loc;
   if (at_close()) {  // "()" is the empty conjunction
@@ -422,7 +430,8 @@ Formula Parser::goal_description(int depth) {
     return f;
   }
   const Token& head = next();
-  if (head.kind != TokenKind::kName) fail(head.loc, "expected a predicate or connective, found " + describe(head));
+  if (head.kind != TokenKind::kName)
+    fail(head.loc, "expected a predicate or connective, found " + describe(head));
   std::string_view h = head.text;
   if (h == "and" || h == "or") {
     f.kind = h == "and" ? Formula::Kind::kAnd : Formula::Kind::kOr;
@@ -452,7 +461,8 @@ Formula Parser::goal_description(int depth) {
     size_t mark = scope_.visible.size();
     size_t k = 0;
     for (size_t i = first; k < vars.size(); ++i) {
-      if (tokens_[i].kind == TokenKind::kVariable) scope_.visible.emplace_back(tokens_[i].text, f.vars[k++]);
+      if (tokens_[i].kind == TokenKind::kVariable)
+        scope_.visible.emplace_back(tokens_[i].text, f.vars[k++]);
     }
     f.sub.push_back(goal_description(depth + 1));
     scope_.visible.resize(mark);
@@ -478,7 +488,8 @@ Effect Parser::literal_effect(SourceLocation loc, bool negated) {
 
 Effect Parser::effect(int depth, bool allow_cost) {
   const Token& open = next();
-  if (open.kind != TokenKind::kOpen) fail(open.loc, "expected '(' to start an effect, found " + describe(open));
+  if (open.kind != TokenKind::kOpen)
+    fail(open.loc, "expected '(' to start an effect, found " + describe(open));
   Effect e;
   e.loc = open.loc;
   if (at_close()) {
@@ -509,7 +520,8 @@ Effect Parser::effect(int depth, bool allow_cost) {
     size_t mark = scope_.visible.size();
     size_t k = 0;
     for (size_t i = first; k < vars.size(); ++i) {
-      if (tokens_[i].kind == TokenKind::kVariable) scope_.visible.emplace_back(tokens_[i].text, e.vars[k++]);
+      if (tokens_[i].kind == TokenKind::kVariable)
+        scope_.visible.emplace_back(tokens_[i].text, e.vars[k++]);
     }
     e.sub.push_back(effect(depth + 1, allow_cost));
     scope_.visible.resize(mark);
@@ -533,7 +545,8 @@ Effect Parser::effect(int depth, bool allow_cost) {
     expect_open("before 'total-cost'");
     const Token& fn = expect_name("'total-cost'");
     if (fn.text != "total-cost") {
-      fail(fn.loc, "only (increase (total-cost) ...) is supported, not numeric fluent " + quote(fn.text),
+      fail(fn.loc,
+           "only (increase (total-cost) ...) is supported, not numeric fluent " + quote(fn.text),
            kUnsupported);
     }
     if (d_->total_cost_function < 0) fail(fn.loc, "'total-cost' is not declared in :functions");
@@ -553,7 +566,8 @@ Effect Parser::effect(int depth, bool allow_cost) {
       const Token& f = expect_name("a cost function name");
       auto it = d_->function_index.find(std::string(f.text));
       if (it == d_->function_index.end()) fail(f.loc, "unknown function " + quote(f.text));
-      if (it->second == d_->total_cost_function) fail(f.loc, "total-cost cannot be increased by itself");
+      if (it->second == d_->total_cost_function)
+        fail(f.loc, "total-cost cannot be increased by itself");
       e.increase_function = it->second;
       while (!at_close()) e.args.push_back(term("as a function argument"));
       next();
@@ -600,7 +614,8 @@ void Parser::action_section() {
       a.num_params = static_cast<int>(a.variables.size());
       int k = 0;
       for (size_t i = first; k < a.num_params; ++i) {
-        if (tokens_[i].kind == TokenKind::kVariable) scope_.visible.emplace_back(tokens_[i].text, k++);
+        if (tokens_[i].kind == TokenKind::kVariable)
+          scope_.visible.emplace_back(tokens_[i].text, k++);
       }
     } else if (key.text == ":precondition") {
       if (seen_pre) fail(key.loc, "duplicate ':precondition'");
@@ -639,12 +654,14 @@ void Parser::derived_section() {
   next();
   const PredicateDecl& p = d.predicates[r.predicate];
   if (r.variables.size() != p.params.size()) {
-    fail(name.loc, "derived predicate " + quote(p.name) + " takes " + std::to_string(p.params.size()) +
-                       " argument(s), the rule has " + std::to_string(r.variables.size()));
+    fail(name.loc, "derived predicate " + quote(p.name) + " takes " +
+                       std::to_string(p.params.size()) + " argument(s), the rule has " +
+                       std::to_string(r.variables.size()));
   }
   size_t k = 0;
   for (size_t i = first; k < r.variables.size(); ++i) {
-    if (tokens_[i].kind == TokenKind::kVariable) scope_.visible.emplace_back(tokens_[i].text, static_cast<int>(k++));
+    if (tokens_[i].kind == TokenKind::kVariable)
+      scope_.visible.emplace_back(tokens_[i].text, static_cast<int>(k++));
   }
   in_precondition_ = true;
   r.body = goal_description(0);
@@ -657,7 +674,8 @@ void Parser::derived_section() {
 void Parser::emit_requirement_warnings(const Requirements& req, std::vector<Warning>& out) {
   auto check = [&](const std::optional<SourceLocation>& used, bool declared, const char* name) {
     if (used && !declared) {
-      out.push_back({file_.file, *used, std::string("uses ") + name + " without declaring it in :requirements"});
+      out.push_back({file_.file, *used,
+                     std::string("uses ") + name + " without declaring it in :requirements"});
     }
   };
   check(usage_.typing, req.typing, ":typing");
@@ -674,7 +692,8 @@ void Parser::emit_requirement_warnings(const Requirements& req, std::vector<Warn
 void Parser::finish_domain_checks() {
   for (auto& [loc, pred] : effect_atoms_) {
     if (d_->predicates[pred].derived) {
-      fail(loc, "derived predicate " + quote(d_->predicates[pred].name) + " cannot be changed by an effect");
+      fail(loc, "derived predicate " + quote(d_->predicates[pred].name) +
+                    " cannot be changed by an effect");
     }
   }
 }
@@ -727,7 +746,8 @@ Domain Parser::domain() {
     expect_close("to end the section");
   }
   next();
-  if (peek().kind != TokenKind::kEnd) fail(peek().loc, "unexpected " + describe(peek()) + " after the domain definition");
+  if (peek().kind != TokenKind::kEnd)
+    fail(peek().loc, "unexpected " + describe(peek()) + " after the domain definition");
   finish_domain_checks();
   if (!d.requirements.strips && !d.requirements.typing && !d.requirements.action_costs) {
     // No requirements line: STRIPS is implied. Nothing to warn about beyond usage checks.
@@ -774,8 +794,8 @@ Problem Parser::problem(const Domain& domain) {
       const Token& dn = expect_name("the domain name");
       p.domain_name = std::string(dn.text);
       if (p.domain_name != domain.name) {
-        fail(dn.loc, "problem is for domain " + quote(p.domain_name) + ", but the domain file defines " +
-                         quote(domain.name));
+        fail(dn.loc, "problem is for domain " + quote(p.domain_name) +
+                         ", but the domain file defines " + quote(domain.name));
       }
     } else if (s == ":requirements") {
       requirements(req, sec.loc);
@@ -787,7 +807,9 @@ Problem Parser::problem(const Domain& domain) {
         auto it = p.object_index.find(name);
         if (it != p.object_index.end()) {
           if (it->second < static_cast<int>(domain.constants.size())) {
-            p.warnings.push_back({file_.file, r.name->loc, "object " + quote(name) + " is already a constant of the domain"});
+            p.warnings.push_back(
+                {file_.file, r.name->loc,
+                 "object " + quote(name) + " is already a constant of the domain"});
             continue;
           }
           fail(r.name->loc, "object " + quote(name) + " is declared twice");
@@ -815,12 +837,15 @@ Problem Parser::problem(const Domain& domain) {
           next();
           const FunctionDecl& fd = domain.functions[v.function];
           if (v.args.size() != fd.params.size()) {
-            fail(fn.loc, "function " + quote(fd.name) + " takes " + std::to_string(fd.params.size()) +
-                             " argument(s), given " + std::to_string(v.args.size()));
+            fail(fn.loc, "function " + quote(fd.name) + " takes " +
+                             std::to_string(fd.params.size()) + " argument(s), given " +
+                             std::to_string(v.args.size()));
           }
           const Token& num = next();
-          if (num.kind != TokenKind::kNumber) fail(num.loc, "expected a number, found " + describe(num));
-          auto [ptr, ec] = std::from_chars(num.text.data(), num.text.data() + num.text.size(), v.value);
+          if (num.kind != TokenKind::kNumber)
+            fail(num.loc, "expected a number, found " + describe(num));
+          auto [ptr, ec] =
+              std::from_chars(num.text.data(), num.text.data() + num.text.size(), v.value);
           if (ec != std::errc() || ptr != num.text.data() + num.text.size()) {
             fail(num.loc, "function value " + quote(num.text) + " is not an integer", kUnsupported);
           }
@@ -839,9 +864,11 @@ Problem Parser::problem(const Domain& domain) {
           fail(head.loc, "timed initial literals are not supported", kUnsupported);
         }
         auto it = domain.predicate_index.find(std::string(head.text));
-        if (it == domain.predicate_index.end()) fail(head.loc, "unknown predicate " + quote(head.text));
+        if (it == domain.predicate_index.end())
+          fail(head.loc, "unknown predicate " + quote(head.text));
         const PredicateDecl& pd = domain.predicates[it->second];
-        if (pd.derived) fail(head.loc, "derived predicate " + quote(pd.name) + " cannot be in :init");
+        if (pd.derived)
+          fail(head.loc, "derived predicate " + quote(pd.name) + " cannot be in :init");
         InitAtom a;
         a.predicate = it->second;
         while (!at_close()) {
@@ -854,8 +881,9 @@ Problem Parser::problem(const Domain& domain) {
           a.args.push_back(oi->second);
         }
         if (a.args.size() != pd.params.size()) {
-          fail(head.loc, "predicate " + quote(pd.name) + " takes " + std::to_string(pd.params.size()) +
-                             " argument(s), given " + std::to_string(a.args.size()));
+          fail(head.loc, "predicate " + quote(pd.name) + " takes " +
+                             std::to_string(pd.params.size()) + " argument(s), given " +
+                             std::to_string(a.args.size()));
         }
         next();
         p.init.push_back(std::move(a));
@@ -869,10 +897,12 @@ Problem Parser::problem(const Domain& domain) {
       scope_ = {nullptr, {}};
     } else if (s == ":metric") {
       const Token& dir = expect_name("'minimize'");
-      if (dir.text != "minimize") fail(dir.loc, "only (:metric minimize (total-cost)) is supported", kUnsupported);
+      if (dir.text != "minimize")
+        fail(dir.loc, "only (:metric minimize (total-cost)) is supported", kUnsupported);
       expect_open("before 'total-cost'");
       const Token& fn = expect_name("'total-cost'");
-      if (fn.text != "total-cost") fail(fn.loc, "only (:metric minimize (total-cost)) is supported", kUnsupported);
+      if (fn.text != "total-cost")
+        fail(fn.loc, "only (:metric minimize (total-cost)) is supported", kUnsupported);
       expect_close("after 'total-cost'");
       if (domain.total_cost_function < 0) fail(fn.loc, "the domain does not declare 'total-cost'");
       p.minimize_total_cost = true;
@@ -884,7 +914,8 @@ Problem Parser::problem(const Domain& domain) {
     expect_close("to end the section");
   }
   const Token& end = next();
-  if (peek().kind != TokenKind::kEnd) fail(peek().loc, "unexpected " + describe(peek()) + " after the problem definition");
+  if (peek().kind != TokenKind::kEnd)
+    fail(peek().loc, "unexpected " + describe(peek()) + " after the problem definition");
   if (p.domain_name.empty()) fail(end.loc, "problem has no (:domain ...) section");
   if (!seen_goal) fail(end.loc, "problem has no (:goal ...) section");
 
@@ -938,8 +969,12 @@ std::vector<int> Problem::objects_of(const std::vector<int>& types) const {
   return out;
 }
 
-Domain parse_domain(const LexedFile& file) { return Parser(file).domain(); }
-Problem parse_problem(const LexedFile& file, const Domain& domain) { return Parser(file).problem(domain); }
+Domain parse_domain(const LexedFile& file) {
+  return Parser(file).domain();
+}
+Problem parse_problem(const LexedFile& file, const Domain& domain) {
+  return Parser(file).problem(domain);
+}
 
 Domain parse_domain_file(const std::string& path) {
   LexedFile lf = lex(path, read_file(path));
@@ -956,7 +991,8 @@ Domain parse_domain_string(const std::string& text, const std::string& file) {
   return parse_domain(lf);
 }
 
-Problem parse_problem_string(const std::string& text, const Domain& domain, const std::string& file) {
+Problem parse_problem_string(const std::string& text, const Domain& domain,
+                             const std::string& file) {
   LexedFile lf = lex(file, text);
   return parse_problem(lf, domain);
 }

@@ -11,7 +11,8 @@ struct Printer {
   const std::vector<int>* binding;
 
   std::string term(const Term& t) const {
-    if (t.kind == Term::Kind::kObject) return p ? p->objects[t.index].name : d.constants[t.index].name;
+    if (t.kind == Term::Kind::kObject)
+      return p ? p->objects[t.index].name : d.constants[t.index].name;
     if (binding && t.index < static_cast<int>(binding->size()) && (*binding)[t.index] >= 0 && p) {
       return p->objects[(*binding)[t.index]].name;
     }
@@ -61,8 +62,8 @@ struct Printer {
         return "(imply " + formula(f.sub[0]) + " " + formula(f.sub[1]) + ")";
       case K::kExists:
       case K::kForall:
-        return std::string(f.kind == K::kExists ? "(exists " : "(forall ") + var_list(f.vars) + " " +
-               formula(f.sub[0]) + ")";
+        return std::string(f.kind == K::kExists ? "(exists " : "(forall ") + var_list(f.vars) +
+               " " + formula(f.sub[0]) + ")";
     }
     return "";
   }

@@ -21,7 +21,18 @@ using pddl::Term;
 // Negation normal form
 
 struct Nnf {
-  enum class Kind : uint8_t { kTrue, kFalse, kAtom, kNegAtom, kEq, kNeq, kAnd, kOr, kExists, kForall };
+  enum class Kind : uint8_t {
+    kTrue,
+    kFalse,
+    kAtom,
+    kNegAtom,
+    kEq,
+    kNeq,
+    kAnd,
+    kOr,
+    kExists,
+    kForall
+  };
   Kind kind = Kind::kTrue;
   int predicate = -1;
   std::vector<Term> args;
@@ -90,8 +101,12 @@ bool is_literal_conjunction(const Nnf& n) {
 
 // A term of a rule: >= 0 is a variable, < 0 is the object -(t + 1).
 using DTerm = int32_t;
-inline DTerm object_term(int obj) { return -(obj + 1); }
-inline int term_object(DTerm t) { return -t - 1; }
+inline DTerm object_term(int obj) {
+  return -(obj + 1);
+}
+inline int term_object(DTerm t) {
+  return -t - 1;
+}
 
 struct DAtom {
   int pred;
@@ -286,7 +301,9 @@ struct GNode {
   std::vector<GNode> ch;
 };
 
-GNode g_true() { return {}; }
+GNode g_true() {
+  return {};
+}
 GNode g_false() {
   GNode g;
   g.kind = GNode::Kind::kFalse;
@@ -321,6 +338,26 @@ class Grounder {
                         std::vector<int> forall_vars, std::vector<Collected> cond);
 
   // ---- instantiation ----
+  // Binds `vars` to every combination of objects of their types and calls `body` (which returns
+  // false to stop early); leaves the variables unbound afterwards.
+  template <typename Body>
+  void for_each_binding(const std::vector<int>& vars, std::vector<int>& bind, Body body) {
+    size_t k = vars.size();
+    std::vector<std::vector<int>> domains(k);
+    for (size_t i = 0; i < k; ++i) {
+      domains[i] = p_.objects_of(d_vars_->at(vars[i]).types);
+      if (domains[i].empty()) return;
+    }
+    std::vector<size_t> idx(k, 0);
+    while (true) {
+      for (size_t i = 0; i < k; ++i) bind[vars[i]] = domains[i][idx[i]];
+      if (!body()) break;
+      size_t i = 0;
+      while (i < k && ++idx[i] == domains[i].size()) idx[i++] = 0;
+      if (i == k) break;
+    }
+    for (size_t i = 0; i < k; ++i) bind[vars[i]] = -1;
+  }
   int64_t lookup(int pred, const std::vector<Term>& args, const std::vector<int>& bind);
   GNode eval(const Nnf& n, std::vector<int>& bind);
   bool ground_literals(const Nnf& n, const std::vector<int>& bind, std::vector<FactId>& pos,
@@ -345,8 +382,8 @@ class Grounder {
   std::vector<Nnf> action_pre_;
   std::vector<char> action_simple_;
   std::unordered_map<const pddl::Effect*, Nnf> when_cond_;
-  std::vector<Nnf> rule_body_;                     // per derived rule: NNF of its body
-  std::vector<std::vector<int>> derived_rule_index_;  // per predicate: its derived rules
+  std::vector<Nnf> rule_body_;                           // per derived rule: NNF of its body
+  std::vector<std::vector<int>> derived_rule_index_;     // per predicate: its derived rules
   const std::vector<pddl::Variable>* d_vars_ = nullptr;  // variable table of what is instantiated
   std::vector<int> pred_stratum_;
 
@@ -375,7 +412,8 @@ int Grounder::type_predicate(const std::vector<int>& types) {
 // Relaxed alternatives of a condition: a bounded DNF of its positive atoms and equalities.
 // Negative literals and universal quantifiers are relaxed away; a disjunction becomes one
 // alternative per disjunct, and a conjunction the product of its parts' alternatives. Where the
-// count would pass kMaxAlternatives, the part is relaxed away instead (still an over-approximation).
+// count would pass kMaxAlternatives, the part is relaxed away instead (still an
+// over-approximation).
 std::vector<Grounder::Collected> Grounder::collect(const Nnf& n) {
   using K = Nnf::Kind;
   constexpr size_t kMaxAlternatives = 16;
@@ -429,7 +467,8 @@ std::vector<Grounder::Collected> Grounder::collect(const Nnf& n) {
     }
     case K::kExists: {
       std::vector<Collected> out = collect(n.sub[0]);
-      for (Collected& c : out) c.quantified.insert(c.quantified.end(), n.vars.begin(), n.vars.end());
+      for (Collected& c : out)
+        c.quantified.insert(c.quantified.end(), n.vars.begin(), n.vars.end());
       return out;
     }
     default:  // true, negative literals, universal quantifiers: relaxed away
@@ -438,14 +477,17 @@ std::vector<Grounder::Collected> Grounder::collect(const Nnf& n) {
 }
 
 void Grounder::make_rule(DAtom head, const std::vector<Term>& head_args,
-                         const std::vector<pddl::Variable>& vars, const std::vector<int>& typed_vars,
-                         Collected c, std::vector<DAtom> extra_body) {
+                         const std::vector<pddl::Variable>& vars,
+                         const std::vector<int>& typed_vars, Collected c,
+                         std::vector<DAtom> extra_body) {
   int nv = static_cast<int>(vars.size());
   // Union-find over variables; a class may be bound to one object.
   std::vector<int> parent(nv);
   std::iota(parent.begin(), parent.end(), 0);
   std::vector<int> bound_obj(nv, -1);
-  std::function<int(int)> find = [&](int x) { return parent[x] == x ? x : parent[x] = find(parent[x]); };
+  std::function<int(int)> find = [&](int x) {
+    return parent[x] == x ? x : parent[x] = find(parent[x]);
+  };
   for (auto& [a, b] : c.eqs) {
     if (a.kind == Term::Kind::kObject && b.kind == Term::Kind::kObject) {
       if (a.index != b.index) return;  // statically false
@@ -538,7 +580,8 @@ void Grounder::make_rule(DAtom head, const std::vector<Term>& head_args,
     // Types of all variables merged into this class.
     bool needs = !in_atom[v];
     for (int w = 0; w < nv; ++w) {
-      if (find(w) == v && typed[w] && !(vars[w].types.size() == 1 && vars[w].types[0] == 0)) needs = true;
+      if (find(w) == v && typed[w] && !(vars[w].types.size() == 1 && vars[w].types[0] == 0))
+        needs = true;
     }
     if (!needs) continue;
     for (int w = 0; w < nv; ++w) {
@@ -576,7 +619,8 @@ void Grounder::add_effect_rules(const pddl::Effect& e, int action_pred, const pd
     case K::kAdd: {
       DAtom action_atom{action_pred, {}};
       for (int i = 0; i < a.num_params; ++i) action_atom.args.push_back(i);
-      for (const Collected& c : cond) make_rule({e.predicate, {}}, e.args, a.variables, forall_vars, c, {action_atom});
+      for (const Collected& c : cond)
+        make_rule({e.predicate, {}}, e.args, a.variables, forall_vars, c, {action_atom});
       return;
     }
     default:
@@ -590,13 +634,16 @@ void Grounder::add_effect_rules(const pddl::Effect& e, int action_pred, const pd
 int64_t Grounder::lookup(int pred, const std::vector<Term>& args, const std::vector<int>& bind) {
   probe_.clear();
   probe_.push_back(pred);
-  for (const Term& t : args) probe_.push_back(t.kind == Term::Kind::kObject ? t.index : bind[t.index]);
+  for (const Term& t : args)
+    probe_.push_back(t.kind == Term::Kind::kObject ? t.index : bind[t.index]);
   return facts_->find(probe_);
 }
 
 GNode Grounder::eval(const Nnf& n, std::vector<int>& bind) {
   using K = Nnf::Kind;
-  auto value = [&](const Term& t) { return t.kind == Term::Kind::kObject ? t.index : bind[t.index]; };
+  auto value = [&](const Term& t) {
+    return t.kind == Term::Kind::kObject ? t.index : bind[t.index];
+  };
   switch (n.kind) {
     case K::kTrue:
       return g_true();
@@ -644,28 +691,12 @@ GNode Grounder::eval(const Nnf& n, std::vector<int>& bind) {
           }
         }
       } else {
-        // Expand the quantified variables over their objects, odometer style.
-        size_t k = n.vars.size();
-        std::vector<std::vector<int>> domains(k);
-        for (size_t i = 0; i < k; ++i) {
-          domains[i] = p_.objects_of(d_vars_->at(n.vars[i]).types);
-          if (domains[i].empty()) {
-            // Empty domain: exists is false, forall is true.
-            return conj ? g_true() : g_false();
-          }
-        }
-        std::vector<size_t> idx(k, 0);
-        while (true) {
-          for (size_t i = 0; i < k; ++i) bind[n.vars[i]] = domains[i][idx[i]];
-          if (!absorb(eval(n.sub[0], bind))) {
-            decided = true;
-            break;
-          }
-          size_t i = 0;
-          while (i < k && ++idx[i] == domains[i].size()) idx[i++] = 0;
-          if (i == k) break;
-        }
-        for (size_t i = 0; i < k; ++i) bind[n.vars[i]] = -1;
+        // An empty domain leaves `out` empty: exists is false, forall is true.
+        for_each_binding(n.vars, bind, [&] {
+          if (absorb(eval(n.sub[0], bind))) return true;
+          decided = true;
+          return false;
+        });
       }
       if (decided) return conj ? g_false() : g_true();
       if (out.ch.empty()) return conj ? g_true() : g_false();
@@ -680,7 +711,9 @@ bool Grounder::ground_literals(const Nnf& n, const std::vector<int>& bind, std::
                                std::vector<FactId>& neg) {
   using K = Nnf::Kind;
   auto one = [&](const Nnf& x) -> bool {
-    auto value = [&](const Term& t) { return t.kind == Term::Kind::kObject ? t.index : bind[t.index]; };
+    auto value = [&](const Term& t) {
+      return t.kind == Term::Kind::kObject ? t.index : bind[t.index];
+    };
     switch (x.kind) {
       case K::kTrue:
         return true;
@@ -773,7 +806,8 @@ FactId Grounder::make_aux(const GNode& g) {
     for (FactId x : neg) stratum = std::max(stratum, requirement(x, true));
   }
   fact_stratum_[f] = stratum;
-  for (auto& [pos, neg] : bodies) task_.axioms.push_back({f, std::move(pos), std::move(neg), stratum});
+  for (auto& [pos, neg] : bodies)
+    task_.axioms.push_back({f, std::move(pos), std::move(neg), stratum});
   return f;
 }
 
@@ -796,24 +830,12 @@ void Grounder::instantiate_effect(const pddl::Effect& e, std::vector<int>& bind,
     case K::kAnd:
       for (const auto& s : e.sub) instantiate_effect(s, bind, cpos, cneg, op, conditional);
       return;
-    case K::kForall: {
-      size_t k = e.vars.size();
-      std::vector<std::vector<int>> domains(k);
-      for (size_t i = 0; i < k; ++i) {
-        domains[i] = p_.objects_of(d_vars_->at(e.vars[i]).types);
-        if (domains[i].empty()) return;
-      }
-      std::vector<size_t> idx(k, 0);
-      while (true) {
-        for (size_t i = 0; i < k; ++i) bind[e.vars[i]] = domains[i][idx[i]];
+    case K::kForall:
+      for_each_binding(e.vars, bind, [&] {
         instantiate_effect(e.sub[0], bind, cpos, cneg, op, true);
-        size_t i = 0;
-        while (i < k && ++idx[i] == domains[i].size()) idx[i++] = 0;
-        if (i == k) break;
-      }
-      for (size_t i = 0; i < k; ++i) bind[e.vars[i]] = -1;
+        return true;
+      });
       return;
-    }
     case K::kWhen: {
       GNode g = eval(when_cond_.at(&e), bind);
       if (g.kind == GNode::Kind::kFalse) return;
@@ -827,8 +849,9 @@ void Grounder::instantiate_effect(const pddl::Effect& e, std::vector<int>& bind,
       int64_t id = lookup(e.predicate, e.args, bind);
       if (id < 0) {
         if (e.kind == K::kDelete) return;  // deleting what can never hold
-        throw pddl::InputError(d_.file, e.loc,
-                               "internal error: an add effect was not found reachable while grounding");
+        throw pddl::InputError(
+            d_.file, e.loc,
+            "internal error: an add effect was not found reachable while grounding");
       }
       Effect eff;
       eff.cond_pos = cpos;
@@ -840,7 +863,8 @@ void Grounder::instantiate_effect(const pddl::Effect& e, std::vector<int>& bind,
     }
     case K::kIncrease: {
       if (conditional) {
-        throw pddl::InputError(d_.file, e.loc, "a cost increase inside 'when' or 'forall' is not supported",
+        throw pddl::InputError(d_.file, e.loc,
+                               "a cost increase inside 'when' or 'forall' is not supported",
                                pddl::ErrorCategory::kUnsupported);
       }
       if (e.increase_function < 0) {
@@ -849,14 +873,16 @@ void Grounder::instantiate_effect(const pddl::Effect& e, std::vector<int>& bind,
       }
       probe_.clear();
       probe_.push_back(e.increase_function);
-      for (const Term& t : e.args) probe_.push_back(t.kind == Term::Kind::kObject ? t.index : bind[t.index]);
+      for (const Term& t : e.args)
+        probe_.push_back(t.kind == Term::Kind::kObject ? t.index : bind[t.index]);
       int64_t vid = cost_values_keys_.find(probe_);
       if (vid < 0) {
         std::string fn = "(" + d_.functions[e.increase_function].name;
         for (size_t i = 1; i < probe_.size(); ++i) fn += " " + p_.objects[probe_[i]].name;
         fn += ")";
-        throw pddl::InputError(p_.file, {}, "cost " + fn + " is used by action " +
-                                                  d_.actions[op.action].name + " but has no value in :init");
+        throw pddl::InputError(p_.file, {},
+                               "cost " + fn + " is used by action " + d_.actions[op.action].name +
+                                   " but has no value in :init");
       }
       op.cost += cost_values_[vid];
       return;
@@ -875,8 +901,9 @@ void Grounder::stratify() {
   };
   std::vector<Dep> deps;
   std::function<void(const Nnf&, int, pddl::SourceLocation)> walk = [&](const Nnf& n, int head,
-                                                                          pddl::SourceLocation loc) {
-    if ((n.kind == Nnf::Kind::kAtom || n.kind == Nnf::Kind::kNegAtom) && d_.predicates[n.predicate].derived) {
+                                                                        pddl::SourceLocation loc) {
+    if ((n.kind == Nnf::Kind::kAtom || n.kind == Nnf::Kind::kNegAtom) &&
+        d_.predicates[n.predicate].derived) {
       deps.push_back({head, n.predicate, n.kind == Nnf::Kind::kNegAtom, loc});
     }
     for (const Nnf& s : n.sub) walk(s, head, loc);
@@ -894,9 +921,10 @@ void Grounder::stratify() {
         pred_stratum_[dep.head] = need;
         changed = true;
         if (need > np) {
-          throw pddl::InputError(d_.file, dep.loc,
-                                 "derived predicate " + pddl::quote(d_.predicates[dep.head].name) +
-                                     " depends on its own negation (the axioms are not stratifiable)");
+          throw pddl::InputError(
+              d_.file, dep.loc,
+              "derived predicate " + pddl::quote(d_.predicates[dep.head].name) +
+                  " depends on its own negation (the axioms are not stratifiable)");
         }
       }
     }
@@ -913,7 +941,8 @@ Task Grounder::run(GroundingStats* stats) {
     if (pr.derived) fluent_[&pr - d_.predicates.data()] = 1;
   }
   std::function<void(const pddl::Effect&)> mark = [&](const pddl::Effect& e) {
-    if (e.kind == pddl::Effect::Kind::kAdd || e.kind == pddl::Effect::Kind::kDelete) fluent_[e.predicate] = 1;
+    if (e.kind == pddl::Effect::Kind::kAdd || e.kind == pddl::Effect::Kind::kDelete)
+      fluent_[e.predicate] = 1;
     for (const auto& s : e.sub) mark(s);
   };
   std::function<void(const pddl::Effect&)> nnf_whens = [&](const pddl::Effect& e) {
@@ -1095,7 +1124,8 @@ Task Grounder::run(GroundingStats* stats) {
                    [](const Axiom& a, const Axiom& b) { return a.stratum < b.stratum; });
   task_.num_strata = task_.axioms.empty() ? 0 : task_.axioms.back().stratum + 1;
   if (stats) {
-    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    stats->seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     stats->relaxed_facts = facts.size();
     stats->action_instances = instances;
     stats->auxiliary_facts = aux_fact_of_key_.size();

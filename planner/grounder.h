@@ -29,13 +29,14 @@ namespace betty::planner {
 
 struct GroundingStats {
   double seconds = 0;
-  size_t relaxed_facts = 0;    // facts of the Datalog fixpoint (atoms, types, action instances)
-  size_t action_instances = 0; // reachable action instances before instantiation
+  size_t relaxed_facts = 0;     // facts of the Datalog fixpoint (atoms, types, action instances)
+  size_t action_instances = 0;  // reachable action instances before instantiation
   size_t auxiliary_facts = 0;
 };
 
 // Throws pddl::InputError for problems only found while grounding (an undefined action cost, a
 // negative derived-predicate cycle).
-Task ground(const pddl::Domain& domain, const pddl::Problem& problem, GroundingStats* stats = nullptr);
+Task ground(const pddl::Domain& domain, const pddl::Problem& problem,
+            GroundingStats* stats = nullptr);
 
 }  // namespace betty::planner

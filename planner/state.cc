@@ -51,7 +51,8 @@ void AxiomEvaluator::evaluate(uint64_t* bits) {
         continue;
       }
       int32_t missing = 0;
-      for (uint32_t j = ax.pos_begin; j < ax.pos_end; ++j) missing += test_bit(bits, body_[j]) ? 0 : 1;
+      for (uint32_t j = ax.pos_begin; j < ax.pos_end; ++j)
+        missing += test_bit(bits, body_[j]) ? 0 : 1;
       counter_[i] = missing;
       if (missing == 0) queue_.push_back(ax.head);
     }

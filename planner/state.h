@@ -23,9 +23,15 @@ namespace betty::planner {
 using StateId = uint32_t;
 inline constexpr StateId kNoState = 0xffffffffu;
 
-inline bool test_bit(const uint64_t* bits, FactId f) { return (bits[f >> 6] >> (f & 63)) & 1; }
-inline void set_bit(uint64_t* bits, FactId f) { bits[f >> 6] |= uint64_t{1} << (f & 63); }
-inline void clear_bit(uint64_t* bits, FactId f) { bits[f >> 6] &= ~(uint64_t{1} << (f & 63)); }
+inline bool test_bit(const uint64_t* bits, FactId f) {
+  return (bits[f >> 6] >> (f & 63)) & 1;
+}
+inline void set_bit(uint64_t* bits, FactId f) {
+  bits[f >> 6] |= uint64_t{1} << (f & 63);
+}
+inline void clear_bit(uint64_t* bits, FactId f) {
+  bits[f >> 6] &= ~(uint64_t{1} << (f & 63));
+}
 
 // Computes derived facts: a least fixpoint per stratum, with counters (linear in the axioms).
 class AxiomEvaluator {
@@ -41,8 +47,8 @@ class AxiomEvaluator {
     uint32_t pos_begin, pos_end, neg_begin, neg_end;
   };
   std::vector<Ax> axioms_;
-  std::vector<FactId> body_;                 // all body facts, back to back
-  std::vector<uint32_t> stratum_begin_;      // axioms of stratum k: [begin[k], begin[k+1])
+  std::vector<FactId> body_;                     // all body facts, back to back
+  std::vector<uint32_t> stratum_begin_;          // axioms of stratum k: [begin[k], begin[k+1])
   std::vector<std::vector<uint32_t>> triggers_;  // fact -> axioms with it in the positive body
   std::vector<uint64_t> derived_mask_;
   std::vector<int32_t> counter_;

@@ -37,8 +37,9 @@ SuccessorGenerator::SuccessorGenerator(const Task& task) : words_((task.num_fact
     if (o.pre_pos.empty()) {
       unconditioned_.push_back(id);
     } else {
-      FactId best = *std::min_element(o.pre_pos.begin(), o.pre_pos.end(),
-                                      [&](FactId a, FactId b) { return occurrences[a] < occurrences[b]; });
+      FactId best = *std::min_element(o.pre_pos.begin(), o.pre_pos.end(), [&](FactId a, FactId b) {
+        return occurrences[a] < occurrences[b];
+      });
       watchers_[best].push_back(id);
     }
   }

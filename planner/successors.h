@@ -36,7 +36,7 @@ class SuccessorGenerator {
  private:
   struct Op {
     uint32_t pre_begin, pre_end, neg_begin, neg_end;  // into conds_
-    uint32_t eff_begin, eff_end;                       // into effects_
+    uint32_t eff_begin, eff_end;                      // into effects_
   };
   struct Eff {
     uint32_t cond_begin, cond_pos_end, cond_end;  // into conds_: positive, then negative
@@ -58,7 +58,7 @@ class SuccessorGenerator {
   std::vector<Eff> effects_;
   std::vector<FactId> conds_;
   std::vector<std::vector<uint32_t>> watchers_;  // fact -> operators filed under it
-  std::vector<uint32_t> unconditioned_;           // operators without positive preconditions
+  std::vector<uint32_t> unconditioned_;          // operators without positive preconditions
 };
 
 }  // namespace betty::planner

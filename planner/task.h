@@ -37,7 +37,7 @@ struct FactInfo {
   int predicate = -1;     // -1 for auxiliary facts
   std::vector<int> args;  // object indices
   bool derived = false;
-  std::string aux_name;   // only for auxiliary facts
+  std::string aux_name;  // only for auxiliary facts
 };
 
 struct Effect {
@@ -47,8 +47,8 @@ struct Effect {
 };
 
 struct Operator {
-  int action = -1;            // index into Domain::actions
-  std::vector<int> args;      // objects bound to the action's parameters
+  int action = -1;        // index into Domain::actions
+  std::vector<int> args;  // objects bound to the action's parameters
   std::vector<FactId> pre_pos, pre_neg;
   std::vector<Effect> effects;
   int64_t cost = 1;
@@ -68,16 +68,16 @@ struct Task {
   std::vector<Operator> operators;
   std::vector<Axiom> axioms;  // sorted by stratum
   int num_strata = 0;
-  std::vector<FactId> init;   // basic facts true initially
+  std::vector<FactId> init;  // basic facts true initially
   std::vector<FactId> goal_pos, goal_neg;
-  bool unit_cost = true;      // no (:metric minimize (total-cost)): every operator costs 1
+  bool unit_cost = true;          // no (:metric minimize (total-cost)): every operator costs 1
   bool goal_unreachable = false;  // grounding proved the goal unreachable
 
   size_t num_facts() const { return facts.size(); }
   bool has_axioms() const { return !axioms.empty(); }
   bool has_conditional_effects() const;
 
-  std::string fact_name(FactId f) const;     // "(on a b)"
+  std::string fact_name(FactId f) const;       // "(on a b)"
   std::string operator_name(size_t op) const;  // "(pick-up a)", as in plan files
 };
 

@@ -74,7 +74,8 @@ TEST(Cli, ValidatorVerdictsEqualVal) {
   ASSERT_GT(rows.size(), 400u) << "verdicts not found under " << kBench;
   int valid = 0, invalid = 0;
   for (const auto& r : rows) {
-    Outcome res = run("validate " + kBench + "/" + r[1] + " " + kBench + "/" + r[2] + " " + kBench + "/plans/" + r[3]);
+    Outcome res = run("validate " + kBench + "/" + r[1] + " " + kBench + "/" + r[2] + " " + kBench +
+                      "/plans/" + r[3]);
     const std::string& verdict = r[4];
     ASSERT_TRUE(res.code == 0 || res.code == 1) << r[3] << ": " << res.output;
     EXPECT_EQ(res.code == 0 ? "valid" : "invalid", verdict) << r[3] << ": " << res.output;
@@ -87,35 +88,43 @@ TEST(Cli, ValidatorVerdictsEqualVal) {
 TEST(Cli, ValidatorReportsCostOfReferencePlans) {
   // elevators p03: Fast Downward's lama-first plan has cost 130 (reference.tsv).
   Outcome res = run("validate " + kBench + "/elevators-sat08-strips/domain.pddl " + kBench +
-                "/elevators-sat08-strips/p03.pddl " + kBench + "/plans/elevators-sat08-strips/p03.lama.plan");
+                    "/elevators-sat08-strips/p03.pddl " + kBench +
+                    "/plans/elevators-sat08-strips/p03.lama.plan");
   EXPECT_EQ(res.code, 0) << res.output;
   EXPECT_NE(res.output.find("cost 130 (general cost)"), std::string::npos) << res.output;
 }
 
 TEST(Cli, InputErrorsHaveLocationsAndExitCodes) {
-  std::string dom = temp_file("bad_domain.pddl", "(define (domain x)\n  (:predicates (p))\n  (:action a :effect (q)))\n");
+  std::string dom = temp_file(
+      "bad_domain.pddl", "(define (domain x)\n  (:predicates (p))\n  (:action a :effect (q)))\n");
   std::string prob = temp_file("prob.pddl", "(define (problem y) (:domain x) (:goal (p)))");
   Outcome res = run("ground " + dom + " " + prob);
   EXPECT_EQ(res.code, 31) << res.output;
-  EXPECT_NE(res.output.find("bad_domain.pddl:3:23: error: unknown predicate 'q'"), std::string::npos) << res.output;
+  EXPECT_NE(res.output.find("bad_domain.pddl:3:23: error: unknown predicate 'q'"),
+            std::string::npos)
+      << res.output;
 
   res = run("ground " + dom + ".missing " + prob);
   EXPECT_EQ(res.code, 31) << res.output;
   EXPECT_NE(res.output.find("cannot open file"), std::string::npos) << res.output;
 
-  std::string unsup = temp_file("unsup.pddl", "(define (domain x) (:requirements :durative-actions))");
+  std::string unsup =
+      temp_file("unsup.pddl", "(define (domain x) (:requirements :durative-actions))");
   res = run("ground " + unsup + " " + prob);
   EXPECT_EQ(res.code, 34) << res.output;
-  EXPECT_NE(res.output.find("unsup.pddl:1:35: error: requirement ':durative-actions' is not supported"),
-            std::string::npos)
+  EXPECT_NE(
+      res.output.find("unsup.pddl:1:35: error: requirement ':durative-actions' is not supported"),
+      std::string::npos)
       << res.output;
 
   std::string garbage = temp_file("garbage.pddl", std::string("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16));
   res = run("ground " + garbage + " " + prob);
   EXPECT_EQ(res.code, 31) << res.output;
-  EXPECT_NE(res.output.find("garbage.pddl:1:1: error: unexpected byte 0x89"), std::string::npos) << res.output;
+  EXPECT_NE(res.output.find("garbage.pddl:1:1: error: unexpected byte 0x89"), std::string::npos)
+      << res.output;
 
-  std::string good = temp_file("good.pddl", "(define (domain x) (:predicates (p)) (:action a :effect (p)))");
+  std::string good =
+      temp_file("good.pddl", "(define (domain x) (:predicates (p)) (:action a :effect (p)))");
   std::string other = temp_file("other.pddl", "(define (problem y) (:domain z) (:goal (p)))");
   res = run("ground " + good + " " + other);
   EXPECT_EQ(res.code, 31) << res.output;
@@ -163,24 +172,27 @@ TEST(Cli, PlanWritesAValidatedPlan) {
   EXPECT_NE(text.str().find("; cost = 7 (unit cost)"), std::string::npos) << text.str();
 
   // Optimal planning on the wire-hook scenario: A* with LM-cut.
-  res = run("plan " + dir + "domain.pddl " + kSource + "/problems/tool-use/wire-hook.pddl --search astar --plan-file " +
-            plan);
+  res = run("plan " + dir + "domain.pddl " + kSource +
+            "/problems/tool-use/wire-hook.pddl --search astar --plan-file " + plan);
   EXPECT_EQ(res.code, 0) << res.output;
   EXPECT_NE(res.output.find("plan cost: 6"), std::string::npos) << res.output;
 }
 
 TEST(Cli, PlanExitCodes) {
-  std::string dom = temp_file("lock_domain.pddl",
-                              "(define (domain lock) (:requirements :strips :negative-preconditions)\n"
-                              "(:predicates (a) (b) (locked))\n"
-                              "(:action go :precondition (and (a) (not (locked))) :effect (b)))");
-  std::string unsolvable = temp_file("lock_problem.pddl", "(define (problem p) (:domain lock) (:init (a) (locked)) (:goal (b)))");
+  std::string dom =
+      temp_file("lock_domain.pddl",
+                "(define (domain lock) (:requirements :strips :negative-preconditions)\n"
+                "(:predicates (a) (b) (locked))\n"
+                "(:action go :precondition (and (a) (not (locked))) :effect (b)))");
+  std::string unsolvable = temp_file(
+      "lock_problem.pddl", "(define (problem p) (:domain lock) (:init (a) (locked)) (:goal (b)))");
   Outcome res = run("plan " + dom + " " + unsolvable + " --plan-file /dev/null");
   EXPECT_EQ(res.code, 11) << res.output;
   EXPECT_NE(res.output.find("unsolvable"), std::string::npos) << res.output;
 
   std::string g = kBench + "/gripper/";
-  res = run("plan " + g + "domain.pddl " + g + "prob20.pddl --search astar --heuristic blind --time-limit 0.5 --plan-file /dev/null");
+  res = run("plan " + g + "domain.pddl " + g +
+            "prob20.pddl --search astar --heuristic blind --time-limit 0.5 --plan-file /dev/null");
   EXPECT_EQ(res.code, 23) << res.output;
   EXPECT_NE(res.output.find("out of time"), std::string::npos) << res.output;
 
@@ -197,8 +209,9 @@ TEST(Cli, PlanExitCodes) {
 
 TEST(Cli, ShippedToolUseExampleValidates) {
   std::string dir = kSource + "/domains/tool-use/";
-  Outcome res = run("validate " + dir + "domain.pddl " + kSource + "/problems/tool-use/two-sticks.pddl " + kSource +
-                "/problems/tool-use/two-sticks.plan");
+  Outcome res =
+      run("validate " + dir + "domain.pddl " + kSource + "/problems/tool-use/two-sticks.pddl " +
+          kSource + "/problems/tool-use/two-sticks.plan");
   EXPECT_EQ(res.code, 0) << res.output;
 }
 

@@ -1,4 +1,6 @@
 // Grounding tests on small tasks whose counts are worked out by hand in the comments.
+#include "planner/grounder.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -6,7 +8,6 @@
 #include <string>
 
 #include "pddl/parser.h"
-#include "planner/grounder.h"
 
 namespace betty::planner {
 namespace {
@@ -63,8 +64,9 @@ TEST(Grounder, ReachabilityPrunesAtomsAndOperators) {
       (:goal (at x b))))");
   const Task& t = *&l->t;
   // at-robby {a,b}, at x {a,b}, free {l,r}, carry x {l,r}; adjacent is static and folded away.
-  EXPECT_EQ(fact_names(t), (std::set<std::string>{"(at-robby a)", "(at-robby b)", "(at x a)", "(at x b)",
-                                                   "(free l)", "(free r)", "(carry x l)", "(carry x r)"}));
+  EXPECT_EQ(fact_names(t),
+            (std::set<std::string>{"(at-robby a)", "(at-robby b)", "(at x a)", "(at x b)",
+                                   "(free l)", "(free r)", "(carry x l)", "(carry x r)"}));
   // move a->b, b->a; pick and drop: 2 rooms x 2 grippers each.
   EXPECT_EQ(t.operators.size(), 10u);
   EXPECT_TRUE(operator_names(t).count("(move a b)"));
@@ -149,9 +151,11 @@ TEST(Grounder, DerivedPredicatesBecomeAxioms) {
       (:goal (reach n3))))");
   const Task& t = l->t;
   // start n1; reach n1..n3 (n4 has no start and no incoming edge); blocked n1..n3.
-  EXPECT_EQ(fact_names(t), (std::set<std::string>{"(start n1)", "(reach n1)", "(reach n2)", "(reach n3)",
-                                                   "(blocked n1)", "(blocked n2)", "(blocked n3)"}));
-  // reach n1 :- not blocked n1, start n1;  reach n2 :- not blocked n2, reach n1;  reach n3 likewise.
+  EXPECT_EQ(fact_names(t),
+            (std::set<std::string>{"(start n1)", "(reach n1)", "(reach n2)", "(reach n3)",
+                                   "(blocked n1)", "(blocked n2)", "(blocked n3)"}));
+  // reach n1 :- not blocked n1, start n1;  reach n2 :- not blocked n2, reach n1;  reach n3
+  // likewise.
   ASSERT_EQ(t.axioms.size(), 3u);
   for (const auto& ax : t.axioms) {
     EXPECT_EQ(ax.body_pos.size(), 1u);
@@ -204,7 +208,9 @@ TEST(Grounder, DisjunctionsBecomeAuxiliaryFacts) {
     (:action mk :parameters (?x) :precondition (p ?x) :effect (q ?x))
     (:action unp :parameters (?x) :precondition (p ?x) :effect (not (p ?x))))
   )";
-  auto l = load(domain, R"((define (problem x) (:domain d) (:objects o1 o2) (:init (p o1)) (:goal (done o1))))");
+  auto l =
+      load(domain,
+           R"((define (problem x) (:domain d) (:objects o1 o2) (:init (p o1)) (:goal (done o1))))");
   const Task& t = l->t;
   // Facts: p o1, q o1, done o1 (o2 has nothing), plus one auxiliary for (or (p o1) (q o1)).
   EXPECT_EQ(t.num_facts(), 4u);
@@ -237,7 +243,8 @@ TEST(Grounder, ActionCostsFromFunctions) {
   }
   pddl::Domain d = pddl::parse_domain_string(domain);
   pddl::Problem p = pddl::parse_problem_string(
-      "(define (problem x) (:domain c) (:objects a b - place) (:init (at a)) (:goal (at b)) (:metric minimize (total-cost)))",
+      "(define (problem x) (:domain c) (:objects a b - place) (:init (at a)) (:goal (at b)) "
+      "(:metric minimize (total-cost)))",
       d);
   EXPECT_THROW(ground(d, p), pddl::InputError);
 }

@@ -1,8 +1,8 @@
+#include "pddl/parser.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
-
-#include "pddl/parser.h"
 
 namespace betty::pddl {
 namespace {
@@ -31,8 +31,8 @@ const char* kBlocksProblem = R"(
 )";
 
 // Expects parsing to fail with a message containing `needle` at line:column `pos` (e.g. "3:5").
-void expect_domain_error(const std::string& text, const std::string& needle, const std::string& pos = "",
-                         ErrorCategory cat = ErrorCategory::kInput) {
+void expect_domain_error(const std::string& text, const std::string& needle,
+                         const std::string& pos = "", ErrorCategory cat = ErrorCategory::kInput) {
   try {
     parse_domain_string(text, "d.pddl");
     FAIL() << "expected an error containing '" << needle << "'";
@@ -45,8 +45,8 @@ void expect_domain_error(const std::string& text, const std::string& needle, con
   }
 }
 
-void expect_problem_error(const std::string& domain, const std::string& problem, const std::string& needle,
-                          ErrorCategory cat = ErrorCategory::kInput) {
+void expect_problem_error(const std::string& domain, const std::string& problem,
+                          const std::string& needle, ErrorCategory cat = ErrorCategory::kInput) {
   Domain d = parse_domain_string(domain, "d.pddl");
   try {
     parse_problem_string(problem, d, "p.pddl");
@@ -138,20 +138,28 @@ TEST(ParserErrors, UnbalancedParentheses) {
 }
 
 TEST(ParserErrors, UnknownNamesAndArity) {
-  const std::string head = "(define (domain x) (:types t) (:constants c - t) (:predicates (p ?a - t))\n";
-  expect_domain_error(head + "(:action a :parameters (?x - t) :precondition (q ?x) :effect (p ?x)))", "unknown predicate 'q'",
-                      "2:48");
-  expect_domain_error(head + "(:action a :parameters (?x - t) :precondition (p ?x ?x) :effect (p ?x)))",
-                      "takes 1 argument(s), given 2", "2:47");
-  expect_domain_error(head + "(:action a :parameters (?x - t) :precondition (p ?y) :effect (p ?x)))",
-                      "undeclared variable '?y'", "2:50");
-  expect_domain_error(head + "(:action a :parameters (?x - u) :precondition (p ?x) :effect (p ?x)))",
-                      "undeclared type 'u'", "2:30");
+  const std::string head =
+      "(define (domain x) (:types t) (:constants c - t) (:predicates (p ?a - t))\n";
+  expect_domain_error(
+      head + "(:action a :parameters (?x - t) :precondition (q ?x) :effect (p ?x)))",
+      "unknown predicate 'q'", "2:48");
+  expect_domain_error(
+      head + "(:action a :parameters (?x - t) :precondition (p ?x ?x) :effect (p ?x)))",
+      "takes 1 argument(s), given 2", "2:47");
+  expect_domain_error(
+      head + "(:action a :parameters (?x - t) :precondition (p ?y) :effect (p ?x)))",
+      "undeclared variable '?y'", "2:50");
+  expect_domain_error(
+      head + "(:action a :parameters (?x - u) :precondition (p ?x) :effect (p ?x)))",
+      "undeclared type 'u'", "2:30");
   expect_domain_error(head + "(:action a :parameters (?x - t) :precondition (p d) :effect (p ?x)))",
                       "undeclared constant 'd'", "2:50");
-  expect_domain_error(head + "(:action a :parameters (?x ?x) :effect (p ?x)))", "duplicate variable '?x'");
-  expect_domain_error(head + "(:action a :effect (p c)) (:action a :effect (p c)))", "action 'a' is declared twice");
-  expect_domain_error("(define (domain x) (:predicates (p) (p)))", "predicate 'p' is declared twice");
+  expect_domain_error(head + "(:action a :parameters (?x ?x) :effect (p ?x)))",
+                      "duplicate variable '?x'");
+  expect_domain_error(head + "(:action a :effect (p c)) (:action a :effect (p c)))",
+                      "action 'a' is declared twice");
+  expect_domain_error("(define (domain x) (:predicates (p) (p)))",
+                      "predicate 'p' is declared twice");
   expect_domain_error("(define (domain x) (:types a - b b - a))", "its own ancestor");
 }
 
@@ -163,11 +171,12 @@ TEST(ParserErrors, DerivedPredicateInEffect) {
 }
 
 TEST(ParserErrors, UnsupportedRequirementsAndFeatures) {
-  expect_domain_error("(define (domain x) (:requirements :strips :durative-actions))", "':durative-actions' is not supported",
-                      "1:43", ErrorCategory::kUnsupported);
+  expect_domain_error("(define (domain x) (:requirements :strips :durative-actions))",
+                      "':durative-actions' is not supported", "1:43", ErrorCategory::kUnsupported);
   expect_domain_error("(define (domain x) (:requirements :fluents))", "not supported", "1:35",
                       ErrorCategory::kUnsupported);
-  expect_domain_error("(define (domain x) (:durative-action a))", "not supported", "", ErrorCategory::kUnsupported);
+  expect_domain_error("(define (domain x) (:durative-action a))", "not supported", "",
+                      ErrorCategory::kUnsupported);
   expect_domain_error(
       "(define (domain x) (:functions (fuel)) (:predicates (p))"
       "(:action a :effect (decrease (fuel) 1)))",
@@ -180,7 +189,8 @@ TEST(ParserErrors, EmptyGarbageAndNulBytes) {
   expect_domain_error("   ; only a comment\n", "file is empty");
   expect_domain_error(std::string("(define (domain x)\0)", 20), "NUL byte", "1:19");
   expect_domain_error("\x7f\x45\x4c\x46\x02\x01", "unexpected byte 0x7f", "1:1");
-  expect_domain_error("(define (domain x) (:predicates (p \xc3\xa9)))", "unexpected byte 0xc3", "1:36");
+  expect_domain_error("(define (domain x) (:predicates (p \xc3\xa9)))", "unexpected byte 0xc3",
+                      "1:36");
   expect_domain_error("(define (problem x))", "this is a problem file", "1:10");
 }
 
@@ -214,20 +224,29 @@ TEST(ParserErrors, HugeIdentifierIsRefusedWithAShortMessage) {
 TEST(ParserErrors, ProblemErrors) {
   expect_problem_error(kBlocks, "(define (problem p) (:domain other) (:goal (handempty)))",
                        "problem is for domain 'other', but the domain file defines 'blocks'");
-  expect_problem_error(kBlocks, "(define (problem p) (:domain blocks) (:objects a - blok) (:goal (handempty)))",
-                       "undeclared type 'blok'");
-  expect_problem_error(kBlocks, "(define (problem p) (:domain blocks) (:init (clear z)) (:goal (handempty)))",
-                       "undeclared object 'z'");
-  expect_problem_error(kBlocks, "(define (problem p) (:domain blocks) (:objects a a - block) (:goal (handempty)))",
-                       "object 'a' is declared twice");
-  expect_problem_error(kBlocks, "(define (problem p) (:domain blocks) (:init (handempty x)) (:goal (handempty)))",
-                       "undeclared object 'x'");
-  expect_problem_error(kBlocks, "(define (problem p) (:domain blocks) (:init (handempty)))", "no (:goal");
-  expect_problem_error(kBlocks, "(define (problem p) (:domain blocks) (:goal (flying)))", "unknown predicate 'flying'");
-  expect_problem_error(kBlocks, "(define (problem p) (:domain blocks) (:init (at 10 (handempty))) (:goal (handempty)))",
-                       "timed initial literals are not supported", ErrorCategory::kUnsupported);
-  expect_problem_error(kBlocks, "(define (problem p) (:domain blocks) (:goal (handempty)) (:metric maximize (x)))",
-                       "only (:metric minimize (total-cost))", ErrorCategory::kUnsupported);
+  expect_problem_error(
+      kBlocks, "(define (problem p) (:domain blocks) (:objects a - blok) (:goal (handempty)))",
+      "undeclared type 'blok'");
+  expect_problem_error(
+      kBlocks, "(define (problem p) (:domain blocks) (:init (clear z)) (:goal (handempty)))",
+      "undeclared object 'z'");
+  expect_problem_error(
+      kBlocks, "(define (problem p) (:domain blocks) (:objects a a - block) (:goal (handempty)))",
+      "object 'a' is declared twice");
+  expect_problem_error(
+      kBlocks, "(define (problem p) (:domain blocks) (:init (handempty x)) (:goal (handempty)))",
+      "undeclared object 'x'");
+  expect_problem_error(kBlocks, "(define (problem p) (:domain blocks) (:init (handempty)))",
+                       "no (:goal");
+  expect_problem_error(kBlocks, "(define (problem p) (:domain blocks) (:goal (flying)))",
+                       "unknown predicate 'flying'");
+  expect_problem_error(
+      kBlocks,
+      "(define (problem p) (:domain blocks) (:init (at 10 (handempty))) (:goal (handempty)))",
+      "timed initial literals are not supported", ErrorCategory::kUnsupported);
+  expect_problem_error(
+      kBlocks, "(define (problem p) (:domain blocks) (:goal (handempty)) (:metric maximize (x)))",
+      "only (:metric minimize (total-cost))", ErrorCategory::kUnsupported);
 }
 
 TEST(Parser, HundredsOfThousandsOfObjects) {

@@ -1,4 +1,6 @@
 // Search and heuristic tests against the shared benchmarks' reference results and against h*.
+#include "planner/search/search.h"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -10,7 +12,6 @@
 #include "pddl/parser.h"
 #include "planner/grounder.h"
 #include "planner/heuristics/heuristic.h"
-#include "planner/search/search.h"
 #include "planner/state.h"
 #include "planner/successors.h"
 #include "validator/validator.h"
@@ -97,7 +98,8 @@ TEST(Search, OptimalConfigurationsMatchReferenceCosts) {
   int checked = 0;
   for (const auto& row : reference()) {
     if (row.at("fd_opt_status") != "solved" || std::stod(row.at("fd_opt_search_s")) > 0.3) continue;
-    auto l = load_files(kBench + "/" + row.at("domain_file"), kBench + "/" + row.at("problem_file"));
+    auto l =
+        load_files(kBench + "/" + row.at("domain_file"), kBench + "/" + row.at("problem_file"));
     int64_t expected = std::stoll(row.at("fd_opt_cost"));
     SearchResult r = solve(*l, astar("lmcut"));
     ASSERT_EQ(r.status, SearchStatus::kSolved) << row.at("problem_file");
@@ -108,7 +110,8 @@ TEST(Search, OptimalConfigurationsMatchReferenceCosts) {
 }
 
 TEST(Search, HmaxAndBlindFindTheSameOptimalCosts) {
-  for (const char* p : {"blocks/probBLOCKS-6-0.pddl", "depot/p02.pddl", "gripper/prob03.pddl", "miconic/s5-0.pddl"}) {
+  for (const char* p : {"blocks/probBLOCKS-6-0.pddl", "depot/p02.pddl", "gripper/prob03.pddl",
+                        "miconic/s5-0.pddl"}) {
     std::string dir = std::string(p).substr(0, std::string(p).find('/'));
     auto l = load_files(kBench + "/" + dir + "/domain.pddl", kBench + "/" + p);
     int64_t lmcut = solve(*l, astar("lmcut")).cost;
@@ -124,7 +127,8 @@ TEST(Search, HmaxAndBlindFindTheSameOptimalCosts) {
 
 TEST(Search, OptimalWithConditionalEffectsAndDerivedPredicates) {
   // miconic-fulladl: conditional effects, quantified preconditions compiled into axioms.
-  auto l = load_files(kBench + "/miconic-fulladl/domain.pddl", kBench + "/miconic-fulladl/f10-0.pddl");
+  auto l =
+      load_files(kBench + "/miconic-fulladl/domain.pddl", kBench + "/miconic-fulladl/f10-0.pddl");
   SearchResult blind = solve(*l, astar("blind"));
   SearchResult lmcut = solve(*l, astar("lmcut"));
   ASSERT_EQ(blind.status, SearchStatus::kSolved);
@@ -137,7 +141,8 @@ TEST(Search, LmCutInitialValuesAgreeWithFastDownward) {
   int recorded = 0, equal = 0;
   for (const auto& row : reference()) {
     if (row.at("fd_lmcut_init_h").empty()) continue;
-    auto l = load_files(kBench + "/" + row.at("domain_file"), kBench + "/" + row.at("problem_file"));
+    auto l =
+        load_files(kBench + "/" + row.at("domain_file"), kBench + "/" + row.at("problem_file"));
     AxiomEvaluator axioms(l->t);
     StateRegistry reg(l->t);
     auto init = reg.initial_bits(axioms);
@@ -149,7 +154,8 @@ TEST(Search, LmCutInitialValuesAgreeWithFastDownward) {
     // LM-cut's value depends on how ties in the precondition choice are broken, which follows the
     // order of facts; Fast Downward's finite-domain encoding orders them differently.
     EXPECT_LE(std::abs(ours - fd), 1) << row.at("problem_file");
-    if (!row.at("fd_opt_cost").empty()) EXPECT_LE(ours, std::stoll(row.at("fd_opt_cost"))) << row.at("problem_file");
+    if (!row.at("fd_opt_cost").empty())
+      EXPECT_LE(ours, std::stoll(row.at("fd_opt_cost"))) << row.at("problem_file");
   }
   EXPECT_EQ(recorded, 24);
   EXPECT_GE(equal, 20);
@@ -251,9 +257,10 @@ TEST(Search, EverySatisficingConfigurationFindsValidPlans) {
                                  {SearchAlgorithm::kEagerGreedy, "ff", {}},
                                  {SearchAlgorithm::kEagerGreedy, "goalcount", {}},
                                  {SearchAlgorithm::kWeightedAStar, "hadd", {}}};
-  for (const char* p : {"blocks/probBLOCKS-8-0.pddl", "logistics00/probLOGISTICS-8-0.pddl",
-                        "elevators-sat08-strips/p03.pddl", "miconic-fulladl/f10-0.pddl",
-                        "psr-middle/p10-s45-n3-l5-f30.pddl", "visitall-sat11-strips/problem12.pddl"}) {
+  for (const char* p :
+       {"blocks/probBLOCKS-8-0.pddl", "logistics00/probLOGISTICS-8-0.pddl",
+        "elevators-sat08-strips/p03.pddl", "miconic-fulladl/f10-0.pddl",
+        "psr-middle/p10-s45-n3-l5-f30.pddl", "visitall-sat11-strips/problem12.pddl"}) {
     std::string dir = std::string(p).substr(0, std::string(p).find('/'));
     auto l = load_files(kBench + "/" + dir + "/domain.pddl", kBench + "/" + p);
     for (const Config& c : configs) {
@@ -272,7 +279,8 @@ TEST(Search, EverySatisficingConfigurationFindsValidPlans) {
 }
 
 TEST(Search, DeterministicPlans) {
-  auto l = load_files(kBench + "/logistics00/domain.pddl", kBench + "/logistics00/probLOGISTICS-10-0.pddl");
+  auto l = load_files(kBench + "/logistics00/domain.pddl",
+                      kBench + "/logistics00/probLOGISTICS-10-0.pddl");
   SearchOptions o;
   o.secondary_heuristics = {"goalcount"};
   SearchResult a = solve(*l, o), b = solve(*l, o);
@@ -290,8 +298,10 @@ const char* kTiny = R"(
 
 TEST(Search, UnsolvableTasksAreProvedUnsolvable) {
   // (c) needs bc, which needs "not locked"; here locked holds initially and nothing unlocks.
-  auto l = load_strings(kTiny, "(define (problem p) (:domain tiny) (:init (a) (locked)) (:goal (c)))");
-  for (SearchAlgorithm a : {SearchAlgorithm::kAStar, SearchAlgorithm::kEagerGreedy, SearchAlgorithm::kLazyGreedy}) {
+  auto l =
+      load_strings(kTiny, "(define (problem p) (:domain tiny) (:init (a) (locked)) (:goal (c)))");
+  for (SearchAlgorithm a :
+       {SearchAlgorithm::kAStar, SearchAlgorithm::kEagerGreedy, SearchAlgorithm::kLazyGreedy}) {
     SearchOptions o;
     o.algorithm = a;
     o.heuristic = a == SearchAlgorithm::kAStar ? "lmcut" : "ff";
@@ -305,7 +315,8 @@ TEST(Search, UnsolvableTasksAreProvedUnsolvable) {
 }
 
 TEST(Search, NegativePreconditionsAreRespected) {
-  auto l = load_strings(kTiny, "(define (problem p) (:domain tiny) (:init (a)) (:goal (and (c) (locked))))");
+  auto l = load_strings(
+      kTiny, "(define (problem p) (:domain tiny) (:init (a)) (:goal (and (c) (locked))))");
   SearchResult r = solve(*l, astar("blind"));
   ASSERT_EQ(r.status, SearchStatus::kSolved);
   EXPECT_EQ(r.cost, 3);  // ab, bc, then lock (locking before bc would block it)

@@ -54,7 +54,8 @@ TEST_F(ValidatorTest, DerivedConditionFails) {
   Result r = run("(unlock b)\n(go a c)\n");
   EXPECT_FALSE(r.valid);
   EXPECT_EQ(r.failed_step, 1);
-  EXPECT_NE(r.message.find("plan:2:1: step 2 (go a c): precondition not satisfied: (connected c)"), std::string::npos)
+  EXPECT_NE(r.message.find("plan:2:1: step 2 (go a c): precondition not satisfied: (connected c)"),
+            std::string::npos)
       << r.message;
 }
 
@@ -76,7 +77,8 @@ TEST_F(ValidatorTest, BadStepsAreInvalidNotErrors) {
 
 TEST(Validator, TypesOfArgumentsAreChecked) {
   pddl::Domain d = pddl::parse_domain_string(
-      "(define (domain t) (:types a b) (:predicates (p ?x - a)) (:action act :parameters (?x - a) :effect (p ?x)))");
+      "(define (domain t) (:types a b) (:predicates (p ?x - a)) (:action act :parameters (?x - a) "
+      ":effect (p ?x)))");
   pddl::Problem p = pddl::parse_problem_string(
       "(define (problem q) (:domain t) (:objects x - a y - b) (:goal (p x)))", d);
   EXPECT_TRUE(validate(d, p, parse_plan("(act x)")).valid);

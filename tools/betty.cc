@@ -7,8 +7,8 @@
 
 #include "pddl/parser.h"
 #include "planner/grounder.h"
-#include "tools/plan_command.h"
 #include "tools/exit_codes.h"
+#include "tools/plan_command.h"
 #include "validator/validator.h"
 
 namespace betty::cli {
@@ -32,8 +32,8 @@ int run_ground(const std::string& domain_file, const std::string& problem_file, 
   for (const auto& f : task.facts) derived += f.derived ? 1 : 0;
   if (list) {
     for (size_t f = 0; f < task.num_facts(); ++f) {
-      std::cout << (task.facts[f].derived ? "derived " : "atom ") << task.fact_name(static_cast<planner::FactId>(f))
-                << "\n";
+      std::cout << (task.facts[f].derived ? "derived " : "atom ")
+                << task.fact_name(static_cast<planner::FactId>(f)) << "\n";
     }
     for (size_t o = 0; o < task.operators.size(); ++o) {
       const auto& op = task.operators[o];
@@ -63,26 +63,29 @@ int run_ground(const std::string& domain_file, const std::string& problem_file, 
     std::cout << "\n";
   }
   double parse_s = std::chrono::duration<double>(t1 - t0).count();
-  std::printf("facts: %zu (%zu derived, %zu auxiliary)\n", task.num_facts(), derived, stats.auxiliary_facts);
+  std::printf("facts: %zu (%zu derived, %zu auxiliary)\n", task.num_facts(), derived,
+              stats.auxiliary_facts);
   std::printf("operators: %zu (from %zu reachable action instances)\n", task.operators.size(),
               stats.action_instances);
   std::printf("axioms: %zu in %d strata\n", task.axioms.size(), task.num_strata);
   std::printf("relaxed reachability facts: %zu\n", stats.relaxed_facts);
   std::printf("costs: %s\n", task.unit_cost ? "unit" : "general (minimize total-cost)");
-  std::printf("goal: %s\n", task.goal_unreachable ? "unreachable (proved while grounding)" : "possibly reachable");
+  std::printf("goal: %s\n", task.goal_unreachable ? "unreachable (proved while grounding)"
+                                                  : "possibly reachable");
   std::printf("parse time: %.6f s\ngrounding time: %.6f s\n", parse_s, stats.seconds);
   return exit_code::kSuccess;
 }
 
-int run_validate(const std::string& domain_file, const std::string& problem_file, const std::string& plan_file) {
+int run_validate(const std::string& domain_file, const std::string& problem_file,
+                 const std::string& plan_file) {
   pddl::Domain d = pddl::parse_domain_file(domain_file);
   pddl::Problem p = pddl::parse_problem_file(problem_file, d);
   print_warnings(d, &p);
   validator::Plan plan = validator::parse_plan_file(plan_file);
   validator::Result r = validator::validate(d, p, plan);
   if (r.valid) {
-    std::printf("plan valid: %zu step(s), cost %lld (%s)\n", plan.steps.size(), static_cast<long long>(r.cost),
-                r.unit_cost ? "unit cost" : "general cost");
+    std::printf("plan valid: %zu step(s), cost %lld (%s)\n", plan.steps.size(),
+                static_cast<long long>(r.cost), r.unit_cost ? "unit cost" : "general cost");
     return exit_code::kSuccess;
   }
   std::printf("plan invalid: %s\n", r.message.c_str());
@@ -124,7 +127,8 @@ int main(int argc, char** argv) {
     if (*plan) return cli::run_plan(plan_opts);
   } catch (const pddl::InputError& e) {
     std::cerr << e.what() << "\n";
-    return e.category() == pddl::ErrorCategory::kUnsupported ? exit_code::kUnsupported : exit_code::kInputError;
+    return e.category() == pddl::ErrorCategory::kUnsupported ? exit_code::kUnsupported
+                                                             : exit_code::kInputError;
   } catch (const std::bad_alloc&) {
     std::cerr << "error: out of memory\n";
     return exit_code::kOutOfMemory;

@@ -20,8 +20,8 @@ void print_warnings(const pddl::Domain& d, const pddl::Problem* p);
 
 namespace {
 
-bool parse_scaled(const std::string& text, double& value, char default_unit, const std::string& units,
-                  const double* scales) {
+bool parse_scaled(const std::string& text, double& value, char default_unit,
+                  const std::string& units, const double* scales) {
   if (text.empty()) return false;
   size_t pos = 0;
   double v;
@@ -55,22 +55,29 @@ bool parse_memory(const std::string& text, size_t& bytes) {
 }
 
 CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
-  auto* plan = app.add_subcommand("plan", "Find a plan; write it (after validating it) to the plan file");
+  auto* plan =
+      app.add_subcommand("plan", "Find a plan; write it (after validating it) to the plan file");
   plan->add_option("domain", o.domain, "Domain file")->required();
   plan->add_option("problem", o.problem, "Problem file")->required();
-  plan->add_option("--search", o.search,
-                   "astar | wastar | gbfs | lazy_gbfs (default lazy_gbfs: lazy greedy best-first with preferred "
-                   "operators)");
-  plan->add_option("--heuristic", o.heuristic,
-                   "blind | goalcount | hmax | hadd | ff | lmcut; lazy_gbfs takes a comma-separated list whose "
-                   "heuristics alternate (default: ff,goalcount for lazy_gbfs, ff for gbfs and wastar, lmcut for astar)");
+  plan->add_option(
+      "--search", o.search,
+      "astar | wastar | gbfs | lazy_gbfs (default lazy_gbfs: lazy greedy best-first with preferred "
+      "operators)");
+  plan->add_option(
+      "--heuristic", o.heuristic,
+      "blind | goalcount | hmax | hadd | ff | lmcut; lazy_gbfs takes a comma-separated list whose "
+      "heuristics alternate (default: ff,goalcount for lazy_gbfs, ff for gbfs and wastar, lmcut "
+      "for astar)");
   plan->add_option("--weight", o.weight, "Weight of wastar (default 2)");
-  plan->add_option("--heuristic-costs", o.heuristic_costs,
-                   "normal | one | plusone: costs the heuristic sees (default: one for greedy searches, normal "
-                   "otherwise)");
-  plan->add_flag("--no-preferred", o.no_preferred, "Do not use preferred operators in greedy search");
+  plan->add_option(
+      "--heuristic-costs", o.heuristic_costs,
+      "normal | one | plusone: costs the heuristic sees (default: one for greedy searches, normal "
+      "otherwise)");
+  plan->add_flag("--no-preferred", o.no_preferred,
+                 "Do not use preferred operators in greedy search");
   plan->add_option("--plan-file", o.plan_file, "Where the plan goes (default sas_plan)");
-  plan->add_option("--time-limit", o.time_limit, "Wall-clock limit for the whole run: 30, 30s, 5m, 1h");
+  plan->add_option("--time-limit", o.time_limit,
+                   "Wall-clock limit for the whole run: 30, 30s, 5m, 1h");
   plan->add_option("--memory-limit", o.memory_limit, "Memory limit: 512 (MiB), 512M, 2G");
   plan->add_flag("--quiet", o.quiet, "No progress lines on stderr");
   return plan;
@@ -78,7 +85,9 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
 
 int run_plan(const PlanOptions& o) {
   auto t0 = std::chrono::steady_clock::now();
-  auto since_start = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  auto since_start = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
 
   planner::SearchOptions so;
   if (o.search == "astar") {
@@ -90,18 +99,20 @@ int run_plan(const PlanOptions& o) {
   } else if (o.search == "lazy_gbfs") {
     so.algorithm = planner::SearchAlgorithm::kLazyGreedy;
   } else {
-    std::cerr << "error: unknown search '" << o.search << "' (known: astar, wastar, gbfs, lazy_gbfs)\n";
+    std::cerr << "error: unknown search '" << o.search
+              << "' (known: astar, wastar, gbfs, lazy_gbfs)\n";
     return exit_code::kUsageError;
   }
   bool greedy = so.algorithm == planner::SearchAlgorithm::kEagerGreedy ||
                 so.algorithm == planner::SearchAlgorithm::kLazyGreedy;
-  std::string heuristics = !o.heuristic.empty()                                  ? o.heuristic
+  std::string heuristics = !o.heuristic.empty()                                    ? o.heuristic
                            : so.algorithm == planner::SearchAlgorithm::kAStar      ? "lmcut"
                            : so.algorithm == planner::SearchAlgorithm::kLazyGreedy ? "ff,goalcount"
                                                                                    : "ff";
   for (size_t start = 0; start <= heuristics.size();) {
     size_t comma = heuristics.find(',', start);
-    std::string name = heuristics.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    std::string name =
+        heuristics.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     if (start == 0) {
       so.heuristic = name;
     } else {
@@ -125,12 +136,14 @@ int run_plan(const PlanOptions& o) {
   }
   double time_limit = std::numeric_limits<double>::infinity();
   if (!o.time_limit.empty() && !parse_duration(o.time_limit, time_limit)) {
-    std::cerr << "error: --time-limit '" << o.time_limit << "' is not a positive duration (e.g. 30, 30s, 5m)\n";
+    std::cerr << "error: --time-limit '" << o.time_limit
+              << "' is not a positive duration (e.g. 30, 30s, 5m)\n";
     return exit_code::kUsageError;
   }
   size_t memory_limit = 0;
   if (!o.memory_limit.empty() && !parse_memory(o.memory_limit, memory_limit)) {
-    std::cerr << "error: --memory-limit '" << o.memory_limit << "' is not a positive size (e.g. 512M, 2G)\n";
+    std::cerr << "error: --memory-limit '" << o.memory_limit
+              << "' is not a positive size (e.g. 512M, 2G)\n";
     return exit_code::kUsageError;
   }
   so.time_limit_seconds = time_limit;
@@ -140,8 +153,9 @@ int run_plan(const PlanOptions& o) {
     return exit_code::kUsageError;
   }
   if (memory_limit) {
-    // A hard ceiling a little above the limit: allocations beyond it fail (std::bad_alloc) instead of
-    // driving the machine into swap. The search also watches its resident size against the limit.
+    // A hard ceiling a little above the limit: allocations beyond it fail (std::bad_alloc) instead
+    // of driving the machine into swap. The search also watches its resident size against the
+    // limit.
     rlimit rl;
     rl.rlim_cur = rl.rlim_max = memory_limit + memory_limit / 2 + (256u << 20);
     setrlimit(RLIMIT_AS, &rl);
@@ -152,31 +166,33 @@ int run_plan(const PlanOptions& o) {
   print_warnings(d, &p);
   planner::GroundingStats gs;
   planner::Task task = planner::ground(d, p, &gs);
-  std::fprintf(stderr, "grounded: %zu facts, %zu operators, %zu axioms in %.3f s\n", task.num_facts(),
-               task.operators.size(), task.axioms.size(), gs.seconds);
+  std::fprintf(stderr, "grounded: %zu facts, %zu operators, %zu axioms in %.3f s\n",
+               task.num_facts(), task.operators.size(), task.axioms.size(), gs.seconds);
   if (since_start() > time_limit) {
     std::fprintf(stderr, "out of time while grounding\n");
     return exit_code::kOutOfTime;
   }
   so.time_limit_seconds = time_limit - since_start();
   if (!o.quiet) so.progress = &std::cerr;
-  std::fprintf(stderr, "search: %s with %s (heuristic costs: %s)\n", o.search.c_str(), heuristics.c_str(),
-               costs.c_str());
+  std::fprintf(stderr, "search: %s with %s (heuristic costs: %s)\n", o.search.c_str(),
+               heuristics.c_str(), costs.c_str());
 
   planner::SearchResult r = planner::search(task, so);
   rusage ru;
   getrusage(RUSAGE_SELF, &ru);
   const auto& st = r.stats;
-  std::printf("expanded: %llu\nevaluated: %llu\ngenerated: %llu\nreopened: %llu\ndead ends: %llu\n",
-              static_cast<unsigned long long>(st.expanded), static_cast<unsigned long long>(st.evaluated),
-              static_cast<unsigned long long>(st.generated), static_cast<unsigned long long>(st.reopened),
-              static_cast<unsigned long long>(st.dead_ends));
+  std::printf(
+      "expanded: %llu\nevaluated: %llu\ngenerated: %llu\nreopened: %llu\ndead ends: %llu\n",
+      static_cast<unsigned long long>(st.expanded), static_cast<unsigned long long>(st.evaluated),
+      static_cast<unsigned long long>(st.generated), static_cast<unsigned long long>(st.reopened),
+      static_cast<unsigned long long>(st.dead_ends));
   std::printf("initial h: %lld\n", static_cast<long long>(st.initial_h));
   if (so.algorithm == planner::SearchAlgorithm::kAStar) {
-    std::printf("expanded until last jump: %llu\n", static_cast<unsigned long long>(st.expanded_until_last_jump));
+    std::printf("expanded until last jump: %llu\n",
+                static_cast<unsigned long long>(st.expanded_until_last_jump));
   }
-  std::printf("states: %zu\nsearch time: %.3f s\ntotal time: %.3f s\npeak memory: %ld KB\n", st.states,
-              st.search_seconds, since_start(), ru.ru_maxrss);
+  std::printf("states: %zu\nsearch time: %.3f s\ntotal time: %.3f s\npeak memory: %ld KB\n",
+              st.states, st.search_seconds, since_start(), ru.ru_maxrss);
 
   switch (r.status) {
     case planner::SearchStatus::kSolved:
@@ -209,11 +225,12 @@ int run_plan(const PlanOptions& o) {
   }
   validator::Result vr = validator::validate(d, p, vp);
   if (!vr.valid || vr.cost != r.cost) {
-    std::cerr << "critical error: the plan found does not validate (" << (vr.valid ? "cost differs" : vr.message)
-              << "); nothing written\n";
+    std::cerr << "critical error: the plan found does not validate ("
+              << (vr.valid ? "cost differs" : vr.message) << "); nothing written\n";
     return exit_code::kCriticalError;
   }
-  text += "; cost = " + std::to_string(r.cost) + (task.unit_cost ? " (unit cost)\n" : " (general cost)\n");
+  text += "; cost = " + std::to_string(r.cost) +
+          (task.unit_cost ? " (unit cost)\n" : " (general cost)\n");
   std::ofstream out(o.plan_file);
   out << text;
   out.close();
@@ -221,8 +238,9 @@ int run_plan(const PlanOptions& o) {
     std::cerr << "error: cannot write the plan to " << o.plan_file << "\n";
     return exit_code::kCriticalError;
   }
-  std::printf("plan length: %zu\nplan cost: %lld\nresult: solved, plan validated and written to %s\n", r.plan.size(),
-              static_cast<long long>(r.cost), o.plan_file.c_str());
+  std::printf(
+      "plan length: %zu\nplan cost: %lld\nresult: solved, plan validated and written to %s\n",
+      r.plan.size(), static_cast<long long>(r.cost), o.plan_file.c_str());
   return exit_code::kSuccess;
 }
 

@@ -40,7 +40,8 @@ class Executor {
   Executor(const pddl::Domain& d, const pddl::Problem& p) : d_(d), p_(p) {
     fluent_.assign(d.predicates.size(), 0);
     std::function<void(const pddl::Effect&)> mark = [&](const pddl::Effect& e) {
-      if (e.kind == pddl::Effect::Kind::kAdd || e.kind == pddl::Effect::Kind::kDelete) fluent_[e.predicate] = 1;
+      if (e.kind == pddl::Effect::Kind::kAdd || e.kind == pddl::Effect::Kind::kDelete)
+        fluent_[e.predicate] = 1;
       for (const auto& s : e.sub) mark(s);
     };
     for (const auto& a : d.actions) mark(a.effect);
@@ -153,7 +154,9 @@ class Executor {
 
   bool holds(const Formula& f, std::vector<int>& bind) const {
     using K = Formula::Kind;
-    auto val = [&](const Term& t) { return t.kind == Term::Kind::kObject ? t.index : bind[t.index]; };
+    auto val = [&](const Term& t) {
+      return t.kind == Term::Kind::kObject ? t.index : bind[t.index];
+    };
     switch (f.kind) {
       case K::kTrue:
         return true;
@@ -184,7 +187,8 @@ class Executor {
     return false;
   }
 
-  std::string first_failure(const Formula& f, std::vector<int>& bind, const std::vector<pddl::Variable>& vars) {
+  std::string first_failure(const Formula& f, std::vector<int>& bind,
+                            const std::vector<pddl::Variable>& vars) {
     if (f.kind == Formula::Kind::kAnd) {
       for (const Formula& s : f.sub) {
         if (!holds(s, bind)) return first_failure(s, bind, vars);
@@ -225,8 +229,10 @@ class Executor {
         }
         AtomKey k = key(e.increase_function, e.args, bind);
         auto it = std::lower_bound(values_.begin(), values_.end(), std::make_pair(k, INT64_MIN));
-        if (it != values_.end() && it->first == k) cost += it->second;
-        else undefined_cost_ = true;
+        if (it != values_.end() && it->first == k)
+          cost += it->second;
+        else
+          undefined_cost_ = true;
         return;
       }
     }
@@ -235,7 +241,9 @@ class Executor {
   // ---- derived predicates ----
   GNode ground(const Formula& f, std::vector<int>& bind) {
     using K = Formula::Kind;
-    auto val = [&](const Term& t) { return t.kind == Term::Kind::kObject ? t.index : bind[t.index]; };
+    auto val = [&](const Term& t) {
+      return t.kind == Term::Kind::kObject ? t.index : bind[t.index];
+    };
     GNode g;
     auto constant = [](bool b) {
       GNode c;
@@ -349,8 +357,10 @@ class Executor {
     return false;
   }
 
-  static void derived_deps(const Formula& f, const pddl::Domain& d, bool neg, std::vector<std::pair<int, bool>>& out) {
-    if (f.kind == Formula::Kind::kAtom && d.predicates[f.predicate].derived) out.emplace_back(f.predicate, neg);
+  static void derived_deps(const Formula& f, const pddl::Domain& d, bool neg,
+                           std::vector<std::pair<int, bool>>& out) {
+    if (f.kind == Formula::Kind::kAtom && d.predicates[f.predicate].derived)
+      out.emplace_back(f.predicate, neg);
     bool flip = f.kind == Formula::Kind::kNot;
     for (size_t i = 0; i < f.sub.size(); ++i) {
       bool sub_neg = flip ? !neg : neg;
@@ -401,8 +411,9 @@ class Executor {
         if (i == arity) break;
       }
     }
-    std::stable_sort(rules_.begin(), rules_.end(),
-                     [](const DerivedRule& a, const DerivedRule& b) { return a.stratum < b.stratum; });
+    std::stable_sort(rules_.begin(), rules_.end(), [](const DerivedRule& a, const DerivedRule& b) {
+      return a.stratum < b.stratum;
+    });
   }
 
   void compute_derived() {
@@ -457,8 +468,10 @@ Plan parse_plan(const std::string& text, const std::string& file) {
         if (c == '\n') comment = false;
         continue;
       }
-      if (c == ';') comment = true;
-      else if (!std::isspace(static_cast<unsigned char>(c))) only_space = false;
+      if (c == ';')
+        comment = true;
+      else if (!std::isspace(static_cast<unsigned char>(c)))
+        only_space = false;
     }
   }
   if (only_space) return plan;
@@ -476,7 +489,8 @@ Plan parse_plan(const std::string& text, const std::string& file) {
     PlanStep step;
     step.loc = t[i].loc;
     ++i;
-    if (t[i].kind != pddl::TokenKind::kName) throw pddl::InputError(file, t[i].loc, "expected an action name");
+    if (t[i].kind != pddl::TokenKind::kName)
+      throw pddl::InputError(file, t[i].loc, "expected an action name");
     step.action = std::string(t[i++].text);
     while (t[i].kind == pddl::TokenKind::kName || t[i].kind == pddl::TokenKind::kNumber) {
       step.args.emplace_back(t[i++].text);
@@ -490,7 +504,9 @@ Plan parse_plan(const std::string& text, const std::string& file) {
   return plan;
 }
 
-Plan parse_plan_file(const std::string& path) { return parse_plan(pddl::read_file(path), path); }
+Plan parse_plan_file(const std::string& path) {
+  return parse_plan(pddl::read_file(path), path);
+}
 
 Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const Plan& plan) {
   Result r;
@@ -504,8 +520,8 @@ Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const 
       std::string text = "(" + s.action;
       for (const auto& a : s.args) text += " " + a;
       text += ")";
-      r.message = pddl::format_position(plan.file, s.loc) + "step " + std::to_string(i + 1) + " " + text +
-                  ": " + why;
+      r.message = pddl::format_position(plan.file, s.loc) + "step " + std::to_string(i + 1) + " " +
+                  text + ": " + why;
       return r;
     }
     if (ex.undefined_cost_) {

@@ -37,10 +37,10 @@ Plan parse_plan_file(const std::string& path);
 
 struct Result {
   bool valid = false;
-  int64_t cost = 0;         // total-cost under the metric, else the number of steps
-  bool unit_cost = true;    // no (:metric minimize (total-cost))
-  int failed_step = -1;     // 0-based; -1 when valid or when the goal failed
-  std::string message;      // why it is invalid (names the step and the condition)
+  int64_t cost = 0;       // total-cost under the metric, else the number of steps
+  bool unit_cost = true;  // no (:metric minimize (total-cost))
+  int failed_step = -1;   // 0-based; -1 when valid or when the goal failed
+  std::string message;    // why it is invalid (names the step and the condition)
 };
 
 Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const Plan& plan);

@@ -23,7 +23,8 @@ bool is_goal(const Task& task, const uint64_t* bits) {
 class BlindHeuristic : public Heuristic {
  public:
   BlindHeuristic(const Task& task, CostType cost_type) : task_(task) {
-    for (const Operator& op : task.operators) min_cost_ = std::min(min_cost_, adjusted_cost(op.cost, cost_type));
+    for (const Operator& op : task.operators)
+      min_cost_ = std::min(min_cost_, adjusted_cost(op.cost, cost_type));
     if (task.operators.empty()) min_cost_ = 0;
   }
   int64_t evaluate(const uint64_t* bits, std::vector<uint32_t>*) override {
@@ -55,12 +56,16 @@ class GoalCountHeuristic : public Heuristic {
 
 }  // namespace
 
-std::unique_ptr<Heuristic> make_heuristic(const std::string& name, const Task& task, CostType cost_type) {
+std::unique_ptr<Heuristic> make_heuristic(const std::string& name, const Task& task,
+                                          CostType cost_type) {
   if (name == "blind") return std::make_unique<BlindHeuristic>(task, cost_type);
   if (name == "goalcount") return std::make_unique<GoalCountHeuristic>(task);
-  if (name == "hmax") return std::make_unique<RelaxationHeuristic>(task, cost_type, RelaxationHeuristic::Kind::kMax);
-  if (name == "hadd") return std::make_unique<RelaxationHeuristic>(task, cost_type, RelaxationHeuristic::Kind::kAdd);
-  if (name == "ff") return std::make_unique<RelaxationHeuristic>(task, cost_type, RelaxationHeuristic::Kind::kFF);
+  if (name == "hmax")
+    return std::make_unique<RelaxationHeuristic>(task, cost_type, RelaxationHeuristic::Kind::kMax);
+  if (name == "hadd")
+    return std::make_unique<RelaxationHeuristic>(task, cost_type, RelaxationHeuristic::Kind::kAdd);
+  if (name == "ff")
+    return std::make_unique<RelaxationHeuristic>(task, cost_type, RelaxationHeuristic::Kind::kFF);
   if (name == "lmcut") return std::make_unique<LmCutHeuristic>(task, cost_type);
   return nullptr;
 }

@@ -7,10 +7,10 @@
 // How each one treats the richer parts of PDDL (docs/search.md repeats this for users):
 //
 //   blind       0 in goal states, else the cheapest operator cost. Admissible.
-//   goalcount   number of unsatisfied goal literals. Not admissible (an operator may achieve several).
-//   hmax        delete relaxation, max over preconditions. Admissible.
-//   hadd        delete relaxation, sum over preconditions. Not admissible.
-//   ff          relaxed plan extracted from h_add's best supporters; cost of its operators, each
+//   goalcount   number of unsatisfied goal literals. Not admissible (an operator may achieve
+//   several). hmax        delete relaxation, max over preconditions. Admissible. hadd        delete
+//   relaxation, sum over preconditions. Not admissible. ff          relaxed plan extracted from
+//   h_add's best supporters; cost of its operators, each
 //               counted once. Not admissible. Provides preferred operators (helpful actions): the
 //               relaxed plan's operators that are applicable in the state.
 //   lmcut       landmark-cut over the delete relaxation. Admissible.
@@ -53,7 +53,8 @@ class Heuristic {
 
 // Creates a heuristic by name ("blind", "goalcount", "hmax", "hadd", "ff", "lmcut"); returns
 // nullptr for an unknown name.
-std::unique_ptr<Heuristic> make_heuristic(const std::string& name, const Task& task, CostType cost_type);
+std::unique_ptr<Heuristic> make_heuristic(const std::string& name, const Task& task,
+                                          CostType cost_type);
 
 int64_t adjusted_cost(int64_t cost, CostType type);
 

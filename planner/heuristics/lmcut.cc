@@ -6,9 +6,11 @@
 
 namespace betty::planner {
 
-LmCutHeuristic::LmCutHeuristic(const Task& task, CostType cost_type) : task_(task), rt_(task, cost_type) {
+LmCutHeuristic::LmCutHeuristic(const Task& task, CostType cost_type)
+    : task_(task), rt_(task, cost_type) {
   base_cost_.resize(task.operators.size());
-  for (size_t o = 0; o < task.operators.size(); ++o) base_cost_[o] = adjusted_cost(task.operators[o].cost, cost_type);
+  for (size_t o = 0; o < task.operators.size(); ++o)
+    base_cost_[o] = adjusted_cost(task.operators[o].cost, cost_type);
   remaining_ = base_cost_;
   reduced_stamp_.assign(task.operators.size(), 0);
   hmax_.assign(rt_.num_props, 0);
@@ -20,7 +22,8 @@ LmCutHeuristic::LmCutHeuristic(const Task& task, CostType cost_type) : task_(tas
   for (const auto& op : rt_.ops) {
     if (op.source >= 0) ++ops_of_source_begin_[op.source + 1];
   }
-  for (size_t s = 0; s < task.operators.size(); ++s) ops_of_source_begin_[s + 1] += ops_of_source_begin_[s];
+  for (size_t s = 0; s < task.operators.size(); ++s)
+    ops_of_source_begin_[s + 1] += ops_of_source_begin_[s];
   ops_of_source_.assign(ops_of_source_begin_.back(), 0);
   std::vector<uint32_t> fill(ops_of_source_begin_.begin(), ops_of_source_begin_.end() - 1);
   for (uint32_t u = 0; u < rt_.ops.size(); ++u) {
@@ -45,6 +48,17 @@ bool LmCutHeuristic::pop(int64_t& c, uint32_t& p) {
   return true;
 }
 
+void LmCutHeuristic::improve_effects(uint32_t u, int64_t cost) {
+  const RelaxedTask::Op& op = rt_.ops[u];
+  for (uint32_t j = op.eff_begin; j < op.eff_end; ++j) {
+    uint32_t e = rt_.eff[j];
+    if (cost < hmax_[e]) {
+      hmax_[e] = cost;
+      push(cost, e);
+    }
+  }
+}
+
 void LmCutHeuristic::first_exploration(const uint64_t*) {
   std::fill(hmax_.begin(), hmax_.end(), kDeadEnd);
   std::fill(status_.begin(), status_.end(), kUnreached);
@@ -67,15 +81,7 @@ void LmCutHeuristic::first_exploration(const uint64_t*) {
       if (--unsatisfied_[u] != 0) continue;
       supporter_[u] = static_cast<int32_t>(p);
       supporter_cost_[u] = c;
-      const RelaxedTask::Op& op = rt_.ops[u];
-      int64_t nc = c + op_cost(u);
-      for (uint32_t j = op.eff_begin; j < op.eff_end; ++j) {
-        uint32_t e = rt_.eff[j];
-        if (nc < hmax_[e]) {
-          hmax_[e] = nc;
-          push(nc, e);
-        }
-      }
+      improve_effects(u, c + op_cost(u));
     }
   }
   // Leave the queue empty for the next run.
@@ -91,16 +97,7 @@ void LmCutHeuristic::incremental_exploration() {
   for (uint32_t s : reduced_sources_) {
     for (uint32_t i = ops_of_source_begin_[s]; i < ops_of_source_begin_[s + 1]; ++i) {
       uint32_t u = ops_of_source_[i];
-      if (unsatisfied_[u] != 0) continue;
-      int64_t nc = supporter_cost_[u] + op_cost(u);
-      const RelaxedTask::Op& op = rt_.ops[u];
-      for (uint32_t j = op.eff_begin; j < op.eff_end; ++j) {
-        uint32_t e = rt_.eff[j];
-        if (nc < hmax_[e]) {
-          hmax_[e] = nc;
-          push(nc, e);
-        }
-      }
+      if (unsatisfied_[u] == 0) improve_effects(u, supporter_cost_[u] + op_cost(u));
     }
   }
   int64_t c;
@@ -118,15 +115,7 @@ void LmCutHeuristic::incremental_exploration() {
       }
       supporter_[u] = static_cast<int32_t>(best);
       supporter_cost_[u] = hmax_[best];
-      if (supporter_cost_[u] == old_cost) continue;
-      int64_t nc = supporter_cost_[u] + op_cost(u);
-      for (uint32_t j = op.eff_begin; j < op.eff_end; ++j) {
-        uint32_t e = rt_.eff[j];
-        if (nc < hmax_[e]) {
-          hmax_[e] = nc;
-          push(nc, e);
-        }
-      }
+      if (supporter_cost_[u] != old_cost) improve_effects(u, supporter_cost_[u] + op_cost(u));
     }
   }
   for (auto& b : buckets_) b.clear();
@@ -146,7 +135,8 @@ void LmCutHeuristic::mark_goal_zone() {
     status_[p] = kGoalZone;
     for (uint32_t i = rt_.achievers_begin[p]; i < rt_.achievers_begin[p + 1]; ++i) {
       uint32_t u = rt_.achievers[i];
-      if (op_cost(u) == 0 && supporter_[u] >= 0) stack_.push_back(static_cast<uint32_t>(supporter_[u]));
+      if (op_cost(u) == 0 && supporter_[u] >= 0)
+        stack_.push_back(static_cast<uint32_t>(supporter_[u]));
     }
   }
 }

@@ -33,6 +33,7 @@ class LmCutHeuristic : public Heuristic {
   }
   void first_exploration(const uint64_t* bits);
   void incremental_exploration();
+  void improve_effects(uint32_t op, int64_t cost);  // lowers the h_max of op's effects to cost
   void mark_goal_zone();
   void find_cut(const uint64_t* bits);
   void push(int64_t c, uint32_t p);
@@ -46,7 +47,7 @@ class LmCutHeuristic : public Heuristic {
   std::vector<int64_t> hmax_;
   std::vector<uint8_t> status_;
   std::vector<int32_t> unsatisfied_, supporter_;  // per relaxed op; supporter: chosen precondition
-  std::vector<int64_t> supporter_cost_;          // per relaxed op: h_max of the chosen precondition
+  std::vector<int64_t> supporter_cost_;  // per relaxed op: h_max of the chosen precondition
   std::vector<uint32_t> ops_of_source_begin_, ops_of_source_;  // CSR: task op -> its relaxed ops
   std::vector<uint32_t> reduced_sources_;
   std::vector<std::vector<uint32_t>> buckets_;  // bucket queue, LIFO within a bucket

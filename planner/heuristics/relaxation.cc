@@ -8,8 +8,8 @@ namespace betty::planner {
 
 namespace {
 
-void build_csr(uint32_t n, const std::vector<std::pair<uint32_t, uint32_t>>& pairs, std::vector<uint32_t>& begin,
-               std::vector<uint32_t>& items) {
+void build_csr(uint32_t n, const std::vector<std::pair<uint32_t, uint32_t>>& pairs,
+               std::vector<uint32_t>& begin, std::vector<uint32_t>& items) {
   begin.assign(n + 1, 0);
   for (auto& [k, v] : pairs) ++begin[k + 1];
   for (uint32_t i = 0; i < n; ++i) begin[i + 1] += begin[i];
@@ -37,7 +37,8 @@ RelaxedTask::RelaxedTask(const Task& task, CostType cost_type) {
   goal_prop = nf;
   true_prop = nf + 1;
   num_props = nf + 2;
-  auto add_op = [&](std::vector<uint32_t> p, const std::vector<uint32_t>& e, int32_t source, int64_t cost) {
+  auto add_op = [&](std::vector<uint32_t> p, const std::vector<uint32_t>& e, int32_t source,
+                    int64_t cost) {
     std::sort(p.begin(), p.end());
     p.erase(std::unique(p.begin(), p.end()), p.end());
     if (p.empty()) p.push_back(true_prop);
@@ -68,11 +69,14 @@ RelaxedTask::RelaxedTask(const Task& task, CostType cost_type) {
     }
     if (!unconditional.empty()) {
       std::sort(unconditional.begin(), unconditional.end());
-      unconditional.erase(std::unique(unconditional.begin(), unconditional.end()), unconditional.end());
-      add_op(std::vector<uint32_t>(op.pre_pos.begin(), op.pre_pos.end()), unconditional, static_cast<int32_t>(o), c);
+      unconditional.erase(std::unique(unconditional.begin(), unconditional.end()),
+                          unconditional.end());
+      add_op(std::vector<uint32_t>(op.pre_pos.begin(), op.pre_pos.end()), unconditional,
+             static_cast<int32_t>(o), c);
     }
   }
-  for (const Axiom& a : task.axioms) add_op(std::vector<uint32_t>(a.body_pos.begin(), a.body_pos.end()), {a.head}, -1, 0);
+  for (const Axiom& a : task.axioms)
+    add_op(std::vector<uint32_t>(a.body_pos.begin(), a.body_pos.end()), {a.head}, -1, 0);
   add_op(std::vector<uint32_t>(task.goal_pos.begin(), task.goal_pos.end()), {goal_prop}, -1, 0);
 
   std::vector<std::pair<uint32_t, uint32_t>> pre_pairs, eff_pairs;

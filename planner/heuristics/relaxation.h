@@ -32,7 +32,7 @@ struct RelaxedTask {
   std::vector<uint32_t> pre, eff;
   std::vector<uint32_t> precondition_of_begin;  // CSR: props -> ops with it as precondition
   std::vector<uint32_t> precondition_of;
-  std::vector<uint32_t> achievers_begin;        // CSR: props -> ops that add it
+  std::vector<uint32_t> achievers_begin;  // CSR: props -> ops that add it
   std::vector<uint32_t> achievers;
 
   RelaxedTask(const Task& task, CostType cost_type);
@@ -55,13 +55,13 @@ class RelaxationHeuristic : public Heuristic {
   const Task& task_;
   RelaxedTask rt_;
   Kind kind_;
-  std::vector<int64_t> cost_;        // per proposition
-  std::vector<int32_t> supporter_;   // per proposition: relaxed op, or -1
-  std::vector<int32_t> unsatisfied_; // per relaxed op
-  std::vector<int64_t> acc_;         // per relaxed op: max or sum of precondition costs
+  std::vector<int64_t> cost_;         // per proposition
+  std::vector<int32_t> supporter_;    // per proposition: relaxed op, or -1
+  std::vector<int32_t> unsatisfied_;  // per relaxed op
+  std::vector<int64_t> acc_;          // per relaxed op: max or sum of precondition costs
   std::vector<std::pair<int64_t, uint32_t>> heap_;
   std::vector<std::vector<uint32_t>> buckets_;
-  std::vector<char> marked_op_;      // per task operator (FF)
+  std::vector<char> marked_op_;  // per task operator (FF)
   std::vector<char> marked_prop_;
   std::vector<uint32_t> stack_, marked_list_;
 };

@@ -115,7 +115,8 @@ class Engine {
 
   std::vector<uint32_t> extract_plan(StateId goal) {
     std::vector<uint32_t> plan;
-    for (StateId s = goal; nodes_[s].parent != kNoState; s = nodes_[s].parent) plan.push_back(nodes_[s].op);
+    for (StateId s = goal; nodes_[s].parent != kNoState; s = nodes_[s].parent)
+      plan.push_back(nodes_[s].op);
     std::reverse(plan.begin(), plan.end());
     return plan;
   }
@@ -131,7 +132,8 @@ class Engine {
   void check_limits() {
     double t = elapsed();
     if (t > opt_.time_limit_seconds) throw LimitReached{SearchStatus::kOutOfTime};
-    if (opt_.memory_limit_bytes && ++memory_checks_ % 1024 == 0 && resident_bytes() > opt_.memory_limit_bytes) {
+    if (opt_.memory_limit_bytes && ++memory_checks_ % 1024 == 0 &&
+        resident_bytes() > opt_.memory_limit_bytes) {
       throw LimitReached{SearchStatus::kOutOfMemory};
     }
     if (opt_.progress && t - last_report_ > 5.0) report(false);
@@ -142,10 +144,13 @@ class Engine {
     if (!opt_.progress) return;
     char line[256];
     std::snprintf(line, sizeof line,
-                  "[t=%.2fs] %s%llu expanded, %llu evaluated, %llu generated, %zu states, best h=%lld, g=%lld\n",
-                  last_report_, final ? "search done: " : "", static_cast<unsigned long long>(stats_.expanded),
-                  static_cast<unsigned long long>(stats_.evaluated), static_cast<unsigned long long>(stats_.generated),
-                  registry_.size(), static_cast<long long>(best_h_), static_cast<long long>(best_h_g_));
+                  "[t=%.2fs] %s%llu expanded, %llu evaluated, %llu generated, %zu states, best "
+                  "h=%lld, g=%lld\n",
+                  last_report_, final ? "search done: " : "",
+                  static_cast<unsigned long long>(stats_.expanded),
+                  static_cast<unsigned long long>(stats_.evaluated),
+                  static_cast<unsigned long long>(stats_.generated), registry_.size(),
+                  static_cast<long long>(best_h_), static_cast<long long>(best_h_g_));
     *opt_.progress << line << std::flush;
   }
 
@@ -154,9 +159,10 @@ class Engine {
     if (!opt_.progress || t - last_report_ < 0.5) return;
     last_report_ = t;
     char line[256];
-    std::snprintf(line, sizeof line, "[t=%.2fs] %s %lld (g=%lld), %llu expanded, %llu evaluated\n", t, what,
-                  static_cast<long long>(h), static_cast<long long>(g),
-                  static_cast<unsigned long long>(stats_.expanded), static_cast<unsigned long long>(stats_.evaluated));
+    std::snprintf(line, sizeof line, "[t=%.2fs] %s %lld (g=%lld), %llu expanded, %llu evaluated\n",
+                  t, what, static_cast<long long>(h), static_cast<long long>(g),
+                  static_cast<unsigned long long>(stats_.expanded),
+                  static_cast<unsigned long long>(stats_.evaluated));
     *opt_.progress << line << std::flush;
   }
 
@@ -335,7 +341,8 @@ class Engine {
       while (!found) {
         int pick = -1;
         for (size_t k = 0; k < lists.size(); ++k) {
-          if (!lists[k].empty() && (pick < 0 || priority[k] < priority[pick])) pick = static_cast<int>(k);
+          if (!lists[k].empty() && (pick < 0 || priority[k] < priority[pick]))
+            pick = static_cast<int>(k);
         }
         if (pick < 0) return SearchStatus::kUnsolvable;
         LazyEntry e = lists[pick].top();
@@ -362,7 +369,8 @@ class Engine {
   StateRegistry registry_;
   SuccessorGenerator successors_;
   std::unique_ptr<Heuristic> heuristic_;
-  std::vector<std::unique_ptr<Heuristic>> secondary_;  // lazy greedy search: one more open list each
+  std::vector<std::unique_ptr<Heuristic>>
+      secondary_;  // lazy greedy search: one more open list each
   std::vector<Node> nodes_;
   std::vector<uint64_t> goal_pos_, goal_neg_, buffer_;
   StateId goal_state_ = kNoState;
@@ -387,19 +395,25 @@ std::string check_options(const SearchOptions& o) {
   if (!o.secondary_heuristics.empty() && o.algorithm != SearchAlgorithm::kLazyGreedy) {
     return "several heuristics (alternating open lists) are supported by lazy_gbfs only";
   }
-  if (o.algorithm == SearchAlgorithm::kWeightedAStar && o.weight < 1) return "the weight must be at least 1";
+  if (o.algorithm == SearchAlgorithm::kWeightedAStar && o.weight < 1)
+    return "the weight must be at least 1";
   if (o.algorithm == SearchAlgorithm::kAStar) {
     bool admissible = o.heuristic == "blind" || o.heuristic == "hmax" || o.heuristic == "lmcut";
     if (!admissible) {
-      return "A* guarantees optimal plans only with an admissible heuristic (blind, hmax, lmcut); '" + o.heuristic +
-             "' is not admissible: use wastar(" + o.heuristic + ", W) or gbfs/lazy_gbfs for satisficing search";
+      return "A* guarantees optimal plans only with an admissible heuristic (blind, hmax, lmcut); "
+             "'" +
+             o.heuristic + "' is not admissible: use wastar(" + o.heuristic +
+             ", W) or gbfs/lazy_gbfs for satisficing search";
     }
-    if (o.heuristic_cost_type != CostType::kNormal) return "A* needs the heuristic to use the task's own costs";
+    if (o.heuristic_cost_type != CostType::kNormal)
+      return "A* needs the heuristic to use the task's own costs";
   }
   if (!(o.time_limit_seconds > 0)) return "the time limit must be positive";
   return {};
 }
 
-SearchResult search(const Task& task, const SearchOptions& options) { return Engine(task, options).run(); }
+SearchResult search(const Task& task, const SearchOptions& options) {
+  return Engine(task, options).run();
+}
 
 }  // namespace betty::planner

@@ -1,8 +1,7 @@
 // Forward state-space search.
 //
-//   planner::SearchOptions opt;               // defaults: lazy greedy best-first with ff + preferred ops
-//   opt.algorithm = planner::SearchAlgorithm::kAStar;
-//   opt.heuristic = "lmcut";
+//   planner::SearchOptions opt;               // defaults: lazy greedy best-first with ff +
+//   preferred ops opt.algorithm = planner::SearchAlgorithm::kAStar; opt.heuristic = "lmcut";
 //   planner::SearchResult r = planner::search(task, opt);
 //   if (r.status == planner::SearchStatus::kSolved) ... r.plan (operator ids), r.cost
 //
@@ -40,13 +39,13 @@ struct SearchOptions {
   // kLazyGreedy: further heuristics, each with its own open list(s) in the alternation (as LAMA
   // alternates h_FF with its landmark heuristic). Preferred operators come from `heuristic`.
   std::vector<std::string> secondary_heuristics;
-  int weight = 1;                      // kWeightedAStar
-  bool preferred_operators = true;     // greedy searches, with a heuristic that provides them
-  int boost = 1000;                    // kLazyGreedy with preferred operators
+  int weight = 1;                   // kWeightedAStar
+  bool preferred_operators = true;  // greedy searches, with a heuristic that provides them
+  int boost = 1000;                 // kLazyGreedy with preferred operators
   CostType heuristic_cost_type = CostType::kNormal;
   double time_limit_seconds = std::numeric_limits<double>::infinity();
-  size_t memory_limit_bytes = 0;       // 0: none
-  std::ostream* progress = nullptr;    // progress lines, if given
+  size_t memory_limit_bytes = 0;     // 0: none
+  std::ostream* progress = nullptr;  // progress lines, if given
 };
 
 enum class SearchStatus { kSolved, kUnsolvable, kUnsolvedIncomplete, kOutOfTime, kOutOfMemory };
