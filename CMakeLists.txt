@@ -14,6 +14,10 @@ option(BETTY_BUILD_BENCH "Build the benchmark programs" ON)
 option(BETTY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 add_compile_options(-Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 reports -Wrestrict false positives inside libstdc++ string concatenation (GCC bug 105329).
+  add_compile_options(-Wno-restrict)
+endif()
 if(BETTY_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

@@ -154,8 +154,9 @@ TEST(Search, LmCutInitialValuesAgreeWithFastDownward) {
     // LM-cut's value depends on how ties in the precondition choice are broken, which follows the
     // order of facts; Fast Downward's finite-domain encoding orders them differently.
     EXPECT_LE(std::abs(ours - fd), 1) << row.at("problem_file");
-    if (!row.at("fd_opt_cost").empty())
+    if (!row.at("fd_opt_cost").empty()) {
       EXPECT_LE(ours, std::stoll(row.at("fd_opt_cost"))) << row.at("problem_file");
+    }
   }
   EXPECT_EQ(recorded, 24);
   EXPECT_GE(equal, 20);
