@@ -122,7 +122,7 @@ void RelaxationHeuristic::explore(const uint64_t* bits) {
   // keys too large for buckets (large general costs under h_add).
   constexpr int64_t kMaxBucket = 1 << 16;
   heap_.clear();
-  size_t current = 0, in_buckets = 0;
+  size_t current = 0, in_buckets = 0, head = 0;  // FIFO within the current bucket
   auto push = [&](int64_t c, uint32_t p) {
     if (c < kMaxBucket) {
       size_t b = static_cast<size_t>(c);
@@ -136,9 +136,12 @@ void RelaxationHeuristic::explore(const uint64_t* bits) {
   };
   auto pop = [&](int64_t& c, uint32_t& p) {
     if (in_buckets) {
-      while (buckets_[current].empty()) ++current;
-      p = buckets_[current].back();
-      buckets_[current].pop_back();
+      while (head == buckets_[current].size()) {
+        buckets_[current].clear();
+        head = 0;
+        ++current;
+      }
+      p = buckets_[current][head++];
       c = static_cast<int64_t>(current);
       --in_buckets;
       return true;
@@ -181,7 +184,11 @@ void RelaxationHeuristic::explore(const uint64_t* bits) {
       }
     }
   }
-  for (size_t b = current; b < buckets_.size() && in_buckets; ++b) {
+  if (current < buckets_.size()) {
+    in_buckets -= buckets_[current].size() - head;
+    buckets_[current].clear();
+  }
+  for (size_t b = current + 1; b < buckets_.size() && in_buckets; ++b) {
     in_buckets -= buckets_[b].size();
     buckets_[b].clear();
   }

@@ -258,11 +258,40 @@ class Engine {
 
   // ---- lazy greedy best-first search ----
   struct LazyEntry {
-    int64_t key;
-    uint64_t seq;
     StateId parent;
     uint32_t op;
-    bool operator>(const LazyEntry& o) const { return key != o.key ? key > o.key : seq > o.seq; }
+  };
+
+  // Open list for integer keys: one FIFO bucket per key, O(1) insertion and removal.
+  class BucketList {
+   public:
+    bool empty() const { return size_ == 0; }
+    void push(int64_t key, LazyEntry e) {
+      size_t k = static_cast<size_t>(key);
+      if (k >= buckets_.size()) buckets_.resize(k + 1);
+      buckets_[k].items.push_back(e);
+      if (k < min_) min_ = k;
+      ++size_;
+    }
+    LazyEntry pop() {
+      while (buckets_[min_].head == buckets_[min_].items.size()) ++min_;
+      Bucket& b = buckets_[min_];
+      LazyEntry e = b.items[b.head++];
+      if (b.head == b.items.size()) {
+        b.items.clear();
+        b.head = 0;
+      }
+      --size_;
+      return e;
+    }
+
+   private:
+    struct Bucket {
+      std::vector<LazyEntry> items;
+      size_t head = 0;
+    };
+    std::vector<Bucket> buckets_;
+    size_t min_ = 0, size_ = 0;
   };
 
   // Lists: for each heuristic k (0 = the primary) a list of all successors keyed by h_k, then,
@@ -270,11 +299,9 @@ class Engine {
   SearchStatus lazy() {
     bool use_preferred = opt_.preferred_operators && heuristic_->provides_preferred();
     size_t nh = 1 + secondary_.size();
-    using Queue = std::priority_queue<LazyEntry, std::vector<LazyEntry>, std::greater<>>;
-    std::vector<Queue> lists(use_preferred ? 2 * nh : nh);
+    std::vector<BucketList> lists(use_preferred ? 2 * nh : nh);
     std::vector<int64_t> priority(lists.size(), 0);
     std::vector<int64_t> hs(nh), best(nh, kInf);
-    uint64_t seq = 0;
     auto [init, fresh] = registry_.insert(registry_.initial_bits(axioms_).data());
     (void)fresh;
     node(init).g = 0;
@@ -329,9 +356,9 @@ class Engine {
                                   std::back_inserter(pref_applicable));
           }
           for (size_t k = 0; k < nh; ++k) {
-            for (uint32_t op : ops) lists[k].push({hs[k], seq++, current, op});
+            for (uint32_t op : ops) lists[k].push(hs[k], {current, op});
             if (use_preferred) {
-              for (uint32_t op : pref_applicable) lists[nh + k].push({hs[k], seq++, current, op});
+              for (uint32_t op : pref_applicable) lists[nh + k].push(hs[k], {current, op});
             }
           }
         }
@@ -345,8 +372,7 @@ class Engine {
             pick = static_cast<int>(k);
         }
         if (pick < 0) return SearchStatus::kUnsolvable;
-        LazyEntry e = lists[pick].top();
-        lists[pick].pop();
+        LazyEntry e = lists[pick].pop();
         ++priority[pick];
         int64_t parent_g = nodes_[e.parent].g;
         auto [s, is_new] = successor(e.parent, e.op);
