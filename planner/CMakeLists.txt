@@ -5,5 +5,6 @@ add_library(betty_planner
   heuristics/basic.cc
   heuristics/relaxation.cc
   heuristics/lmcut.cc
+  heuristics/landmarks.cc
   search/search.cc)
 target_link_libraries(betty_planner PUBLIC betty_pddl)

@@ -7,11 +7,13 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <set>
 #include <sstream>
 
 #include "pddl/parser.h"
 #include "planner/grounder.h"
 #include "planner/heuristics/heuristic.h"
+#include "planner/heuristics/landmarks.h"
 #include "planner/state.h"
 #include "planner/successors.h"
 #include "validator/validator.h"
@@ -253,7 +255,9 @@ TEST(Search, EverySatisficingConfigurationFindsValidPlans) {
     std::string heuristic;
     std::vector<std::string> secondary;
   };
-  std::vector<Config> configs = {{SearchAlgorithm::kLazyGreedy, "ff", {"goalcount"}},
+  std::vector<Config> configs = {{SearchAlgorithm::kLazyGreedy, "ff", {"lmcount"}},
+                                 {SearchAlgorithm::kLazyGreedy, "ff", {"goalcount"}},
+                                 {SearchAlgorithm::kLazyGreedy, "lmcount", {}},
                                  {SearchAlgorithm::kLazyGreedy, "ff", {}},
                                  {SearchAlgorithm::kEagerGreedy, "ff", {}},
                                  {SearchAlgorithm::kEagerGreedy, "goalcount", {}},
@@ -283,7 +287,7 @@ TEST(Search, DeterministicPlans) {
   auto l = load_files(kBench + "/logistics00/domain.pddl",
                       kBench + "/logistics00/probLOGISTICS-10-0.pddl");
   SearchOptions o;
-  o.secondary_heuristics = {"goalcount"};
+  o.secondary_heuristics = {"lmcount"};
   SearchResult a = solve(*l, o), b = solve(*l, o);
   EXPECT_EQ(a.plan, b.plan);
   EXPECT_EQ(a.stats.expanded, b.stats.expanded);
@@ -341,6 +345,71 @@ TEST(Search, InadmissibleHeuristicsAreRefusedForAStar) {
   o.algorithm = SearchAlgorithm::kEagerGreedy;
   o.secondary_heuristics = {"goalcount"};
   EXPECT_NE(check_options(o).find("lazy_gbfs only"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace betty::planner
+
+namespace betty::planner {
+namespace {
+
+TEST(Landmarks, ToolUseChainHasTheExpectedLandmarks) {
+  auto l = load_files(BETTY_SOURCE_DIR "/domains/tool-use/domain.pddl",
+                      BETTY_SOURCE_DIR "/problems/tool-use/three-sticks.pddl");
+  auto h = make_heuristic("lmcount", l->t, CostType::kOne);
+  auto* lm = dynamic_cast<LandmarkCountHeuristic*>(h.get());
+  ASSERT_NE(lm, nullptr);
+  std::set<std::string> names;
+  for (FactId f : lm->landmarks()) names.insert(l->t.fact_name(f));
+  // Every plan holds each stick in turn and brings s2, s3 and the meat within reach.
+  for (const char* f :
+       {"(holding s1)", "(holding s2)", "(holding s3)", "(in-reach s2)", "(in-reach s3)",
+        "(in-reach meat)", "(eaten meat)", "(beak-free)", "(in-reach s1)"}) {
+    EXPECT_TRUE(names.count(f)) << f;
+  }
+  // Orderings: (holding s3) needs (in-reach s3), which needs (holding s2).
+  auto index = [&](const std::string& n) {
+    for (size_t i = 0; i < lm->landmarks().size(); ++i) {
+      if (l->t.fact_name(lm->landmarks()[i]) == n) return static_cast<uint32_t>(i);
+    }
+    return uint32_t{0xffffffff};
+  };
+  const auto& preds = lm->predecessors()[index("(holding s3)")];
+  EXPECT_TRUE(std::count(preds.begin(), preds.end(), index("(in-reach s3)")));
+  EXPECT_TRUE(std::count(preds.begin(), preds.end(), index("(holding s2)")));
+  EXPECT_FALSE(std::count(preds.begin(), preds.end(), index("(eaten meat)")));
+}
+
+TEST(Landmarks, CountFollowsThePath) {
+  auto l = load_files(BETTY_SOURCE_DIR "/domains/tool-use/domain.pddl",
+                      BETTY_SOURCE_DIR "/problems/tool-use/two-sticks.pddl");
+  LandmarkCountHeuristic lm(l->t);
+  AxiomEvaluator axioms(l->t);
+  StateRegistry reg(l->t);
+  SuccessorGenerator gen(l->t);
+  auto [s0, fresh] = reg.insert(reg.initial_bits(axioms).data());
+  lm.notify_initial(s0, reg.bits(s0));
+  int64_t h0 = lm.evaluate_state(s0, reg.bits(s0), nullptr);
+  // Initially true landmarks (beak-free, in-reach short-stick) are accepted already.
+  EXPECT_EQ(h0, static_cast<int64_t>(lm.num_landmarks()) - 2);
+  std::vector<uint32_t> ops;
+  gen.applicable(reg.bits(s0), ops);
+  ASSERT_EQ(ops.size(), 1u);  // pick-up short-stick
+  std::vector<uint64_t> next(reg.words());
+  gen.apply(ops[0], reg.bits(s0), next.data());
+  auto [s1, fresh1] = reg.insert(next.data());
+  lm.notify_transition(s0, s1, reg.bits(s1), fresh1);
+  // (holding short-stick) is accepted now; (beak-free) is false again but is not a goal.
+  EXPECT_EQ(lm.evaluate_state(s1, reg.bits(s1), nullptr), h0 - 1);
+}
+
+TEST(Search, LandmarkAlternationSolvesTheSharedExamples) {
+  auto l = load_files(kBench + "/depot/domain.pddl", kBench + "/depot/p04.pddl");
+  SearchOptions o;
+  o.secondary_heuristics = {"lmcount"};
+  o.heuristic_cost_type = CostType::kOne;
+  SearchResult r = solve(*l, o);
+  EXPECT_EQ(r.status, SearchStatus::kSolved);
 }
 
 }  // namespace

@@ -65,7 +65,7 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
       "operators)");
   plan->add_option(
       "--heuristic", o.heuristic,
-      "blind | goalcount | hmax | hadd | ff | lmcut; lazy_gbfs takes a comma-separated list whose "
+      "blind | goalcount | hmax | hadd | ff | lmcut | lmcount; lazy_gbfs takes a comma-separated list whose "
       "heuristics alternate (default: ff,goalcount for lazy_gbfs, ff for gbfs and wastar, lmcut "
       "for astar)");
   plan->add_option("--weight", o.weight, "Weight of wastar (default 2)");
@@ -107,7 +107,7 @@ int run_plan(const PlanOptions& o) {
                 so.algorithm == planner::SearchAlgorithm::kLazyGreedy;
   std::string heuristics = !o.heuristic.empty()                                    ? o.heuristic
                            : so.algorithm == planner::SearchAlgorithm::kAStar      ? "lmcut"
-                           : so.algorithm == planner::SearchAlgorithm::kLazyGreedy ? "ff,goalcount"
+                           : so.algorithm == planner::SearchAlgorithm::kLazyGreedy ? "ff,lmcount"
                                                                                    : "ff";
   for (size_t start = 0; start <= heuristics.size();) {
     size_t comma = heuristics.find(',', start);

@@ -2,6 +2,7 @@
 #include <algorithm>
 
 #include "planner/heuristics/heuristic.h"
+#include "planner/heuristics/landmarks.h"
 #include "planner/heuristics/lmcut.h"
 #include "planner/heuristics/relaxation.h"
 #include "planner/state.h"
@@ -67,6 +68,7 @@ std::unique_ptr<Heuristic> make_heuristic(const std::string& name, const Task& t
   if (name == "ff")
     return std::make_unique<RelaxationHeuristic>(task, cost_type, RelaxationHeuristic::Kind::kFF);
   if (name == "lmcut") return std::make_unique<LmCutHeuristic>(task, cost_type);
+  if (name == "lmcount") return std::make_unique<LandmarkCountHeuristic>(task);
   return nullptr;
 }
 

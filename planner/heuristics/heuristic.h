@@ -14,6 +14,8 @@
 //               counted once. Not admissible. Provides preferred operators (helpful actions): the
 //               relaxed plan's operators that are applicable in the state.
 //   lmcut       landmark-cut over the delete relaxation. Admissible.
+//   lmcount     landmark counting (planner/heuristics/landmarks.h): fact landmarks of the delete
+//               relaxation, accepted along the path. Not admissible; path-dependent.
 //
 // Delete relaxation here: negative conditions are ignored, each conditional effect becomes its own
 // relaxed operator whose precondition adds the effect condition, and axioms are relaxed operators
@@ -49,10 +51,23 @@ class Heuristic {
   virtual bool admissible() const = 0;
   virtual bool provides_preferred() const { return false; }
   virtual std::string name() const = 0;
+
+  // Path-dependent heuristics (landmark counting) keep data per state (a StateId of the search's
+  // registry). The search reports the initial state and every transition to a state that is not
+  // yet closed, before evaluating it; `first_time` says the child was just reached for the first
+  // time. Others ignore these calls and evaluate the bits alone.
+  virtual bool path_dependent() const { return false; }
+  virtual void notify_initial(uint32_t /*id*/, const uint64_t* /*bits*/) {}
+  virtual void notify_transition(uint32_t /*parent*/, uint32_t /*child*/,
+                                 const uint64_t* /*child_bits*/, bool /*first_time*/) {}
+  virtual int64_t evaluate_state(uint32_t /*id*/, const uint64_t* bits,
+                                 std::vector<uint32_t>* preferred) {
+    return evaluate(bits, preferred);
+  }
 };
 
-// Creates a heuristic by name ("blind", "goalcount", "hmax", "hadd", "ff", "lmcut"); returns
-// nullptr for an unknown name.
+// Creates a heuristic by name ("blind", "goalcount", "hmax", "hadd", "ff", "lmcut", "lmcount");
+// returns nullptr for an unknown name.
 std::unique_ptr<Heuristic> make_heuristic(const std::string& name, const Task& task,
                                           CostType cost_type);
 

@@ -110,7 +110,22 @@ class Engine {
     check_limits();
     ++stats_.evaluated;
     if (preferred) preferred->clear();
-    return heuristic_->evaluate(registry_.bits(id), preferred);
+    return heuristic_->evaluate_state(id, registry_.bits(id), preferred);
+  }
+
+  // Reports the initial state or a transition to the path-dependent heuristics.
+  void notify(StateId parent, StateId child, bool first_time) {
+    const uint64_t* bits = registry_.bits(child);
+    auto one = [&](Heuristic& h) {
+      if (!h.path_dependent()) return;
+      if (parent == kNoState) {
+        h.notify_initial(child, bits);
+      } else {
+        h.notify_transition(parent, child, bits, first_time);
+      }
+    };
+    one(*heuristic_);
+    for (auto& h : secondary_) one(*h);
   }
 
   std::vector<uint32_t> extract_plan(StateId goal) {
@@ -191,6 +206,7 @@ class Engine {
     uint64_t seq = 0;
     auto [init, fresh] = registry_.insert(registry_.initial_bits(axioms_).data());
     (void)fresh;
+    notify(kNoState, init, true);
     Node& n0 = node(init);
     n0.g = 0;
     n0.h = evaluate(init, nullptr);
@@ -230,6 +246,7 @@ class Engine {
         int64_t ng = g + task_.operators[op].cost;
         Node& m = node(s);
         if (m.dead) continue;
+        if (!m.closed) notify(e.id, s, is_new);
         if (!is_new) {
           if (ng >= m.g) continue;
           if (m.closed) {
@@ -305,6 +322,7 @@ class Engine {
     auto [init, fresh] = registry_.insert(registry_.initial_bits(axioms_).data());
     (void)fresh;
     node(init).g = 0;
+    notify(kNoState, init, true);
     StateId current = init;
     std::vector<uint32_t> ops, preferred, pref_applicable;
     bool first = true;
@@ -314,7 +332,7 @@ class Engine {
         hs[0] = evaluate(current, use_preferred ? &preferred : nullptr);
         bool dead = hs[0] == kInf;
         for (size_t k = 1; k < nh && !dead; ++k) {
-          hs[k] = secondary_[k - 1]->evaluate(registry_.bits(current), nullptr);
+          hs[k] = secondary_[k - 1]->evaluate_state(current, registry_.bits(current), nullptr);
           dead = hs[k] == kInf;
         }
         n.h = hs[0];
@@ -378,6 +396,7 @@ class Engine {
         auto [s, is_new] = successor(e.parent, e.op);
         Node& m = node(s);
         if (!is_new && m.closed) continue;
+        notify(e.parent, s, is_new);
         if (is_new) {
           m.g = parent_g + task_.operators[e.op].cost;
           m.parent = e.parent;
@@ -410,12 +429,13 @@ class Engine {
 }  // namespace
 
 std::string check_options(const SearchOptions& o) {
-  static const char* kKnown[] = {"blind", "goalcount", "hmax", "hadd", "ff", "lmcut"};
+  static const char* kKnown[] = {"blind", "goalcount", "hmax", "hadd", "ff", "lmcut", "lmcount"};
   std::vector<std::string> all{o.heuristic};
   all.insert(all.end(), o.secondary_heuristics.begin(), o.secondary_heuristics.end());
   for (const std::string& h : all) {
     if (std::find(std::begin(kKnown), std::end(kKnown), h) == std::end(kKnown)) {
-      return "unknown heuristic '" + h + "' (known: blind, goalcount, hmax, hadd, ff, lmcut)";
+      return "unknown heuristic '" + h +
+             "' (known: blind, goalcount, hmax, hadd, ff, lmcut, lmcount)";
     }
   }
   if (!o.secondary_heuristics.empty() && o.algorithm != SearchAlgorithm::kLazyGreedy) {

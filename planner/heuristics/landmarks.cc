@@ -1,0 +1,182 @@
+#include "planner/heuristics/landmarks.h"
+
+#include <algorithm>
+#include <cstring>
+#include <deque>
+
+#include "planner/heuristics/relaxation.h"
+#include "planner/state.h"
+
+namespace betty::planner {
+
+namespace {
+
+// Label sets of more than this many bytes are not computed; the goal facts are the landmarks then.
+constexpr size_t kMaxLabelBytes = size_t{256} << 20;
+
+}  // namespace
+
+LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task) {
+  RelaxedTask rt(task, CostType::kOne);
+  const size_t np = rt.num_props, w = (np + 63) / 64;
+  std::vector<uint64_t> init((task.num_facts() + 63) / 64 + 1, 0);
+  {
+    AxiomEvaluator axioms(task);
+    for (FactId f : task.init) set_bit(init.data(), f);
+    axioms.evaluate(init.data());
+  }
+  std::vector<FactId> goal_landmarks;
+  if (np * w * 8 <= kMaxLabelBytes) {
+    std::vector<uint64_t> label(np * w, 0), scratch(w);
+    std::vector<char> assigned(np, 0), queued(np, 0);
+    std::vector<int32_t> unsatisfied(rt.ops.size());
+    for (size_t u = 0; u < rt.ops.size(); ++u)
+      unsatisfied[u] = static_cast<int32_t>(rt.ops[u].pre_end - rt.ops[u].pre_begin);
+    std::deque<uint32_t> queue;
+    auto assign = [&](uint32_t p) {
+      assigned[p] = 1;
+      for (uint32_t i = rt.precondition_of_begin[p]; i < rt.precondition_of_begin[p + 1]; ++i)
+        --unsatisfied[rt.precondition_of[i]];
+    };
+    auto enqueue = [&](uint32_t p) {
+      if (!queued[p]) {
+        queued[p] = 1;
+        queue.push_back(p);
+      }
+    };
+    for (uint32_t f = 0; f < task.num_facts(); ++f) {
+      if (test_bit(init.data(), f)) {
+        set_bit(&label[f * w], f);
+        assign(f);
+        enqueue(f);
+      }
+    }
+    set_bit(&label[rt.true_prop * w], rt.true_prop);
+    assign(rt.true_prop);
+    enqueue(rt.true_prop);
+    while (!queue.empty()) {
+      uint32_t p = queue.front();
+      queue.pop_front();
+      queued[p] = 0;
+      for (uint32_t i = rt.precondition_of_begin[p]; i < rt.precondition_of_begin[p + 1]; ++i) {
+        uint32_t u = rt.precondition_of[i];
+        if (unsatisfied[u] != 0) continue;
+        const RelaxedTask::Op& op = rt.ops[u];
+        std::fill(scratch.begin(), scratch.end(), 0);
+        for (uint32_t j = op.pre_begin; j < op.pre_end; ++j) {
+          const uint64_t* l = &label[static_cast<size_t>(rt.pre[j]) * w];
+          for (size_t k = 0; k < w; ++k) scratch[k] |= l[k];
+        }
+        for (uint32_t j = op.eff_begin; j < op.eff_end; ++j) {
+          uint32_t e = rt.eff[j];
+          uint64_t* l = &label[static_cast<size_t>(e) * w];
+          if (!assigned[e]) {
+            std::copy(scratch.begin(), scratch.end(), l);
+            set_bit(l, e);
+            assign(e);
+            enqueue(e);
+            continue;
+          }
+          bool changed = false;
+          for (size_t k = 0; k < w; ++k) {
+            uint64_t keep = scratch[k] | (k == e / 64 ? uint64_t{1} << (e % 64) : 0);
+            uint64_t next = l[k] & keep;
+            changed |= next != l[k];
+            l[k] = next;
+          }
+          if (changed) enqueue(e);
+        }
+      }
+    }
+    if (assigned[rt.goal_prop]) {
+      const uint64_t* goal = &label[static_cast<size_t>(rt.goal_prop) * w];
+      for (uint32_t f = 0; f < task.num_facts(); ++f) {
+        if (test_bit(goal, f)) landmarks_.push_back(f);
+      }
+      std::vector<int32_t> index(task.num_facts(), -1);
+      for (size_t i = 0; i < landmarks_.size(); ++i) index[landmarks_[i]] = static_cast<int32_t>(i);
+      preds_.assign(landmarks_.size(), {});
+      for (size_t i = 0; i < landmarks_.size(); ++i) {
+        const uint64_t* l = &label[static_cast<size_t>(landmarks_[i]) * w];
+        for (size_t j = 0; j < landmarks_.size(); ++j) {
+          if (j != i && test_bit(l, landmarks_[j])) preds_[i].push_back(static_cast<uint32_t>(j));
+        }
+      }
+    }
+  }
+  if (landmarks_.empty()) {  // labels too large, or the goal is relaxed-unreachable
+    landmarks_.assign(task.goal_pos.begin(), task.goal_pos.end());
+    preds_.assign(landmarks_.size(), {});
+  }
+  is_goal_.assign(landmarks_.size(), 0);
+  for (size_t i = 0; i < landmarks_.size(); ++i) {
+    is_goal_[i] =
+        std::find(task.goal_pos.begin(), task.goal_pos.end(), landmarks_[i]) != task.goal_pos.end();
+  }
+  words_ = std::max<size_t>(1, (landmarks_.size() + 63) / 64);
+  scratch_.assign(words_, 0);
+}
+
+uint64_t* LandmarkCountHeuristic::accepted(uint32_t id) {
+  if (id >= known_.size()) {
+    size_t n = std::max<size_t>(id + 1, known_.size() * 2);
+    known_.resize(n, 0);
+    accepted_.resize(n * words_, 0);
+  }
+  return &accepted_[static_cast<size_t>(id) * words_];
+}
+
+void LandmarkCountHeuristic::notify_initial(uint32_t id, const uint64_t* bits) {
+  uint64_t* acc = accepted(id);
+  std::fill(acc, acc + words_, 0);
+  for (size_t i = 0; i < landmarks_.size(); ++i) {
+    if (test_bit(bits, landmarks_[i])) set_bit(acc, static_cast<FactId>(i));
+  }
+  known_[id] = 1;
+}
+
+void LandmarkCountHeuristic::notify_transition(uint32_t parent, uint32_t child,
+                                               const uint64_t* child_bits, bool first_time) {
+  accepted(std::max(parent, child));  // grow once, so the pointers below stay valid
+  const uint64_t* from = accepted(parent);
+  std::copy(from, from + words_, scratch_.begin());
+  for (size_t i = 0; i < landmarks_.size(); ++i) {
+    if (test_bit(from, static_cast<FactId>(i)) || !test_bit(child_bits, landmarks_[i])) continue;
+    bool ready = true;
+    for (uint32_t j : preds_[i]) {
+      if (!test_bit(from, j)) {
+        ready = false;
+        break;
+      }
+    }
+    if (ready) set_bit(scratch_.data(), static_cast<FactId>(i));
+  }
+  uint64_t* to = accepted(child);
+  if (first_time || !known_[child]) {
+    std::copy(scratch_.begin(), scratch_.end(), to);
+    known_[child] = 1;
+  } else {
+    for (size_t k = 0; k < words_; ++k) to[k] &= scratch_[k];
+  }
+}
+
+int64_t LandmarkCountHeuristic::evaluate_state(uint32_t id, const uint64_t* bits,
+                                               std::vector<uint32_t>* preferred) {
+  if (id >= known_.size() || !known_[id]) return evaluate(bits, preferred);
+  const uint64_t* acc = accepted(id);
+  int64_t h = static_cast<int64_t>(landmarks_.size());
+  for (size_t k = 0; k < words_; ++k) h -= __builtin_popcountll(acc[k]);
+  for (size_t i = 0; i < landmarks_.size(); ++i) {
+    if (is_goal_[i] && test_bit(acc, static_cast<FactId>(i)) && !test_bit(bits, landmarks_[i])) ++h;
+  }
+  return h;
+}
+
+// Without path information: the landmarks that do not hold in the state.
+int64_t LandmarkCountHeuristic::evaluate(const uint64_t* bits, std::vector<uint32_t>*) {
+  int64_t h = 0;
+  for (FactId f : landmarks_) h += test_bit(bits, f) ? 0 : 1;
+  return h;
+}
+
+}  // namespace betty::planner

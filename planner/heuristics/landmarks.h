@@ -1,0 +1,61 @@
+// Fact landmarks and the landmark-count heuristic (in the spirit of LAMA's).
+//
+// Landmarks: facts that every plan makes true at some point. They are computed once, from the
+// initial state, by label propagation over the delete relaxation (planner/heuristics/relaxation.h):
+//
+//   LM(p) = {p}                                    for facts of the initial state
+//   LM(p) = {p} ∪ ⋂ over achievers a of p of ⋃ over preconditions q of a of LM(q)   otherwise
+//
+// iterated to the fixpoint (the sets only shrink once assigned). The landmarks are LM(goal); for a
+// landmark p, the other landmarks in LM(p) must be true before p (natural orderings).
+//
+// Counting is path-dependent: along the path to a state the search reports each transition, and a
+// landmark is *accepted* in a state when it was accepted in the parent, or it holds now and all its
+// ordered predecessors were accepted in the parent. When a state is reached again on another path,
+// its accepted set is the intersection. The value is
+//
+//   h(s) = |landmarks| - |accepted(s)| + |accepted goal landmarks false in s|
+//
+// (each landmark counts 1, as in LAMA's first iteration). Not admissible. A landmark that is not
+// accepted and not relaxed-reachable from s would prove a dead end; that test is left to the other
+// heuristics of the search.
+#pragma once
+
+#include <vector>
+
+#include "planner/heuristics/heuristic.h"
+
+namespace betty::planner {
+
+class LandmarkCountHeuristic : public Heuristic {
+ public:
+  explicit LandmarkCountHeuristic(const Task& task);
+
+  int64_t evaluate(const uint64_t* bits, std::vector<uint32_t>* preferred) override;
+  int64_t evaluate_state(uint32_t id, const uint64_t* bits,
+                         std::vector<uint32_t>* preferred) override;
+  bool admissible() const override { return false; }
+  bool path_dependent() const override { return true; }
+  void notify_initial(uint32_t id, const uint64_t* bits) override;
+  void notify_transition(uint32_t parent, uint32_t child, const uint64_t* child_bits,
+                         bool first_time) override;
+  std::string name() const override { return "lmcount"; }
+
+  size_t num_landmarks() const { return landmarks_.size(); }
+  // Fact ids of the landmarks, and for each its ordered predecessors (indices into landmarks()).
+  const std::vector<FactId>& landmarks() const { return landmarks_; }
+  const std::vector<std::vector<uint32_t>>& predecessors() const { return preds_; }
+
+ private:
+  uint64_t* accepted(uint32_t id);
+
+  std::vector<FactId> landmarks_;
+  std::vector<std::vector<uint32_t>> preds_;
+  std::vector<char> is_goal_;       // per landmark
+  size_t words_ = 0;                // of an accepted set
+  std::vector<uint64_t> accepted_;  // per state, words_ each
+  std::vector<char> known_;         // per state: accepted set assigned
+  std::vector<uint64_t> scratch_;
+};
+
+}  // namespace betty::planner
