@@ -15,3 +15,9 @@ target_compile_definitions(betty_cli_tests PRIVATE
   BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(betty_cli_tests betty)
 gtest_discover_tests(betty_cli_tests PROPERTIES TIMEOUT 600)
+
+# The geometric tool chain (Eigen, FCL, libccd, OctoMap, Ceres) in a file of its own: FCL's headers
+# are slow to compile and stay out of everything else.
+add_executable(betty_toolchain_tests toolchain_test.cc)
+target_link_libraries(betty_toolchain_tests PRIVATE fcl ccd octomap octomath Ceres::ceres Eigen3::Eigen GTest::gtest_main)
+gtest_discover_tests(betty_toolchain_tests)

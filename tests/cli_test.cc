@@ -196,6 +196,12 @@ TEST(Cli, PlanExitCodes) {
   EXPECT_EQ(res.code, 23) << res.output;
   EXPECT_NE(res.output.find("out of time"), std::string::npos) << res.output;
 
+  res = run("plan " + g + "domain.pddl " + g +
+            "prob20.pddl --search astar --heuristic blind --memory-limit 64M "
+            "--time-limit 120 --plan-file /dev/null");
+  EXPECT_EQ(res.code, 22) << res.output;
+  EXPECT_NE(res.output.find("out of memory"), std::string::npos) << res.output;
+
   res = run("plan " + g + "domain.pddl " + g + "prob03.pddl --search astar --heuristic ff");
   EXPECT_EQ(res.code, 36) << res.output;
   EXPECT_NE(res.output.find("not admissible"), std::string::npos) << res.output;

@@ -1,0 +1,4 @@
+add_executable(pddl_fuzz pddl_fuzz.cc)
+target_compile_options(pddl_fuzz PRIVATE -fsanitize=fuzzer)
+target_link_options(pddl_fuzz PRIVATE -fsanitize=fuzzer)
+target_link_libraries(pddl_fuzz PRIVATE betty_planner betty_validator)
