@@ -40,6 +40,7 @@ set(BETTY_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH "Folder 
 add_subdirectory(pddl)
 add_subdirectory(planner)
 add_subdirectory(validator)
+add_subdirectory(attachments)
 add_subdirectory(tools)
 if(BETTY_BUILD_BENCH)
   add_subdirectory(bench)

@@ -21,3 +21,22 @@ gtest_discover_tests(betty_cli_tests PROPERTIES TIMEOUT 600)
 add_executable(betty_toolchain_tests toolchain_test.cc)
 target_link_libraries(betty_toolchain_tests PRIVATE fcl ccd octomap octomath Ceres::ceres Eigen3::Eigen GTest::gtest_main)
 gtest_discover_tests(betty_toolchain_tests)
+
+# Plugins for the loader tests: one through the C++ wrapper, and broken ones (kinds 0-5).
+add_library(counter_plugin MODULE plugins/counter_plugin.cc)
+target_link_libraries(counter_plugin PRIVATE betty_plugin_api)
+set_target_properties(counter_plugin PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden)
+set(broken_plugin_defs "")
+foreach(kind RANGE 0 5)
+  add_library(broken_plugin_${kind} MODULE plugins/broken_plugins.cc)
+  target_compile_definitions(broken_plugin_${kind} PRIVATE BROKEN_KIND=${kind})
+  target_link_libraries(broken_plugin_${kind} PRIVATE betty_plugin_api)
+  list(APPEND broken_plugin_defs "BROKEN_PLUGIN_${kind}=\"$<TARGET_FILE:broken_plugin_${kind}>\"")
+endforeach()
+
+add_executable(betty_loader_tests loader_test.cc)
+target_link_libraries(betty_loader_tests PRIVATE betty_attachments GTest::gtest_main)
+target_compile_definitions(betty_loader_tests PRIVATE COUNTER_PLUGIN="$<TARGET_FILE:counter_plugin>" ${broken_plugin_defs})
+add_dependencies(betty_loader_tests counter_plugin broken_plugin_0 broken_plugin_1 broken_plugin_2 broken_plugin_3
+  broken_plugin_4 broken_plugin_5)
+gtest_discover_tests(betty_loader_tests)

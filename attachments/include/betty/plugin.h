@@ -1,0 +1,118 @@
+/* betty plugin API, ABI version 1: the whole contract between betty and a plugin.
+ *
+ * A plugin is a shared library that computes *attached predicates* and *attached effects* of a
+ * PDDL domain against a *world state*. betty finds it by file (`--plugin path.so`) or by name in
+ * the plugin path, opens it, and calls one `extern "C"` entry point:
+ *
+ *     const betty_plugin_info* betty_plugin_entry_v1(void);
+ *
+ * The returned struct (static storage, valid while the library is loaded) starts with the ABI
+ * version and the struct size; betty refuses a plugin whose version differs or whose struct is
+ * smaller than the one it knows. Only C types cross the boundary.
+ *
+ * World states. A world state is a byte string whose meaning only the plugin knows (poses, a grid,
+ * who holds what). betty interns it: equal bytes are the same world, so a plugin must encode a
+ * world canonically (the same world always as the same bytes). Byte strings handed to a plugin
+ * stay valid during the call only; a plugin copies what it keeps.
+ *
+ * Objects. `create` receives the task's object names once; predicates and effects then receive
+ * arguments as indices into that array.
+ *
+ * Predicates answer true or false for arguments and a world. Effects map a world to zero or more
+ * successor worlds, each with a non-negative cost, reported through `add`; zero outcomes mean the
+ * step is impossible in that world, several outcomes are alternatives (geometric backtracking).
+ * `check_transition` (optional) may reject a transition of a found plan, e.g. when no motion
+ * realises it; betty then forbids it and searches on.
+ *
+ * Errors. Every call returns BETTY_OK or BETTY_ERROR; on error it writes a message into `error`.
+ * A plugin must not let C++ exceptions or longjmp cross this boundary (the C++ wrapper in
+ * betty/plugin.hpp catches them for you).
+ *
+ * Capabilities. BETTY_CAP_DETERMINISTIC: answers depend only on the arguments and the world, so
+ * betty caches them. BETTY_CAP_THREAD_SAFE: calls may come from several threads at once.
+ * BETTY_CAP_RELAXED: the plugin's predicates have a relaxed (optimistic) form for heuristics.
+ *
+ * Example (C++, through the wrapper; see examples/ for a complete plugin):
+ *
+ *     #include <betty/plugin.hpp>
+ *     class Parity : public betty::Plugin {
+ *      public:
+ *       bool predicate(uint32_t, const int32_t* args, betty::World) override { return args[0] % 2 == 0; }
+ *     };
+ *     BETTY_PLUGIN(Parity, "parity", "1.0", BETTY_CAP_DETERMINISTIC,
+ *                  BETTY_PREDICATES({"even", 1}), BETTY_NO_EFFECTS)
+ */
+#ifndef BETTY_PLUGIN_H
+#define BETTY_PLUGIN_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define BETTY_PLUGIN_ABI_VERSION 1u
+#define BETTY_PLUGIN_ENTRY_NAME "betty_plugin_entry_v1"
+
+enum { BETTY_CAP_DETERMINISTIC = 1u, BETTY_CAP_THREAD_SAFE = 2u, BETTY_CAP_RELAXED = 4u };
+enum { BETTY_OK = 0, BETTY_ERROR = 1 };
+
+typedef struct betty_symbol {
+  const char* name; /* as in the domain, lower case */
+  uint32_t arity;
+} betty_symbol;
+
+typedef struct betty_bytes {
+  const uint8_t* data;
+  size_t size;
+} betty_bytes;
+
+#define BETTY_ERROR_CAPACITY 512
+typedef struct betty_error {
+  char message[BETTY_ERROR_CAPACITY]; /* NUL-terminated */
+} betty_error;
+
+typedef struct betty_option {
+  const char* key;
+  const char* value;
+} betty_option;
+
+/* Where a plugin reports world states (initial worlds, effect outcomes). */
+typedef struct betty_outcomes betty_outcomes;
+typedef void (*betty_add_outcome_fn)(betty_outcomes* sink, betty_bytes world, double cost);
+
+typedef struct betty_plugin_info {
+  uint32_t abi_version; /* BETTY_PLUGIN_ABI_VERSION */
+  uint32_t struct_size; /* sizeof(betty_plugin_info) */
+  const char* name;
+  const char* version;
+  uint32_t capabilities; /* BETTY_CAP_* */
+  uint32_t num_predicates;
+  const betty_symbol* predicates;
+  uint32_t num_effects;
+  const betty_symbol* effects;
+
+  /* Returns a new instance, or NULL with `error` set. */
+  void* (*create)(const betty_option* options, size_t num_options, const char* const* objects, size_t num_objects,
+                  betty_error* error);
+  void (*destroy)(void* instance);
+  /* Reports exactly one initial world through `add` (its cost is ignored). */
+  int (*initial_world)(void* instance, betty_outcomes* sink, betty_add_outcome_fn add, betty_error* error);
+  /* Sets *value to 0 or 1. `args` has the predicate's arity. */
+  int (*predicate)(void* instance, uint32_t predicate, const int32_t* args, betty_bytes world, int* value,
+                   betty_error* error);
+  /* Reports the successor worlds through `add`. */
+  int (*effect)(void* instance, uint32_t effect, const int32_t* args, betty_bytes world, betty_outcomes* sink,
+                betty_add_outcome_fn add, betty_error* error);
+  /* Optional (may be NULL): sets *accepted to 0 to reject the transition from -> to of a plan. */
+  int (*check_transition)(void* instance, betty_bytes from, betty_bytes to, int* accepted, betty_error* error);
+} betty_plugin_info;
+
+typedef const betty_plugin_info* (*betty_plugin_entry_fn)(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* BETTY_PLUGIN_H */

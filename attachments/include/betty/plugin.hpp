@@ -1,0 +1,197 @@
+// Header-only C++ wrapper over the C plugin ABI of betty/plugin.h.
+//
+// Write a class derived from betty::Plugin, declare its predicates and effects as arrays of
+// betty_symbol, and register it with one macro:
+//
+//   static const betty_symbol kPredicates[] = {{"even", 1}};
+//   class Parity : public betty::Plugin {
+//    public:
+//     bool predicate(uint32_t id, const int32_t* args, betty::World world) override {
+//       return args[0] % 2 == 0;
+//     }
+//   };
+//   BETTY_PLUGIN(Parity, "parity", "1.0", BETTY_CAP_DETERMINISTIC, kPredicates, BETTY_NO_SYMBOLS)
+//
+// The class is default-constructed, then configure() receives the options and object names.
+// Exceptions thrown by any method are caught at the boundary and reported to betty as errors
+// with their what() text; they never cross into the planner.
+#pragma once
+
+#include <betty/plugin.h>
+
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+#include <exception>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace betty {
+
+// A world state as the plugin sees it: the bytes it produced itself earlier.
+struct World {
+  const uint8_t* data = nullptr;
+  size_t size = 0;
+  std::string_view bytes() const { return {reinterpret_cast<const char*>(data), size}; }
+};
+
+// Collects the worlds an effect (or the initial world) produces.
+class Outcomes {
+ public:
+  Outcomes(betty_outcomes* sink, betty_add_outcome_fn add) : sink_(sink), add_(add) {}
+  void add(std::string_view world, double cost = 0.0) {
+    add_(sink_, betty_bytes{reinterpret_cast<const uint8_t*>(world.data()), world.size()}, cost);
+  }
+
+ private:
+  betty_outcomes* sink_;
+  betty_add_outcome_fn add_;
+};
+
+class Plugin {
+ public:
+  virtual ~Plugin() = default;
+  virtual void configure(const std::map<std::string, std::string>& /*options*/,
+                         const std::vector<std::string>& /*objects*/) {}
+  // The initial world; by default the empty byte string.
+  virtual std::string initial_world() { return {}; }
+  virtual bool predicate(uint32_t /*id*/, const int32_t* /*args*/, World /*world*/) {
+    throw std::logic_error("this plugin has no predicates");
+  }
+  virtual void effect(uint32_t /*id*/, const int32_t* /*args*/, World /*world*/,
+                      Outcomes& /*out*/) {
+    throw std::logic_error("this plugin has no effects");
+  }
+  virtual bool check_transition(World /*from*/, World /*to*/) { return true; }
+};
+
+namespace detail {
+
+inline void set_error(betty_error* error, const char* message) {
+  if (!error) return;
+  std::strncpy(error->message, message, BETTY_ERROR_CAPACITY - 1);
+  error->message[BETTY_ERROR_CAPACITY - 1] = '\0';
+}
+
+// Runs `body`, turning exceptions into BETTY_ERROR.
+template <typename Body>
+int guarded(betty_error* error, Body body) {
+  try {
+    body();
+    return BETTY_OK;
+  } catch (const std::exception& e) {
+    set_error(error, e.what());
+  } catch (...) {
+    set_error(error, "unknown exception");
+  }
+  return BETTY_ERROR;
+}
+
+template <typename T>
+struct Thunks {
+  static void* create(const betty_option* options, size_t num_options, const char* const* objects,
+                      size_t num_objects, betty_error* error) {
+    T* instance = nullptr;
+    int rc = guarded(error, [&] {
+      std::map<std::string, std::string> opts;
+      for (size_t i = 0; i < num_options; ++i) opts[options[i].key] = options[i].value;
+      std::vector<std::string> objs(objects, objects + num_objects);
+      instance = new T();
+      try {
+        instance->configure(opts, objs);
+      } catch (...) {
+        delete instance;
+        instance = nullptr;
+        throw;
+      }
+    });
+    return rc == BETTY_OK ? instance : nullptr;
+  }
+  static void destroy(void* instance) { delete static_cast<T*>(instance); }
+  static int initial_world(void* instance, betty_outcomes* sink, betty_add_outcome_fn add,
+                           betty_error* error) {
+    return guarded(error, [&] {
+      std::string w = static_cast<T*>(instance)->initial_world();
+      Outcomes(sink, add).add(w, 0.0);
+    });
+  }
+  static int predicate(void* instance, uint32_t id, const int32_t* args, betty_bytes world,
+                       int* value, betty_error* error) {
+    return guarded(error, [&] {
+      *value =
+          static_cast<T*>(instance)->predicate(id, args, World{world.data, world.size}) ? 1 : 0;
+    });
+  }
+  static int effect(void* instance, uint32_t id, const int32_t* args, betty_bytes world,
+                    betty_outcomes* sink, betty_add_outcome_fn add, betty_error* error) {
+    return guarded(error, [&] {
+      Outcomes out(sink, add);
+      static_cast<T*>(instance)->effect(id, args, World{world.data, world.size}, out);
+    });
+  }
+  static int check_transition(void* instance, betty_bytes from, betty_bytes to, int* accepted,
+                              betty_error* error) {
+    return guarded(error, [&] {
+      *accepted = static_cast<T*>(instance)->check_transition(World{from.data, from.size},
+                                                              World{to.data, to.size});
+    });
+  }
+};
+
+template <size_t N>
+constexpr uint32_t symbol_count(const betty_symbol (&)[N]) {
+  return static_cast<uint32_t>(N);
+}
+constexpr uint32_t symbol_count(std::nullptr_t) {
+  return 0;
+}
+template <size_t N>
+constexpr const betty_symbol* symbol_data(const betty_symbol (&a)[N]) {
+  return a;
+}
+constexpr const betty_symbol* symbol_data(std::nullptr_t) {
+  return nullptr;
+}
+
+template <typename T>
+betty_plugin_info make_info(const char* name, const char* version, uint32_t caps,
+                            const betty_symbol* preds, uint32_t num_preds, const betty_symbol* effs,
+                            uint32_t num_effs) {
+  betty_plugin_info info{};
+  info.abi_version = BETTY_PLUGIN_ABI_VERSION;
+  info.struct_size = sizeof(betty_plugin_info);
+  info.name = name;
+  info.version = version;
+  info.capabilities = caps;
+  info.num_predicates = num_preds;
+  info.predicates = preds;
+  info.num_effects = num_effs;
+  info.effects = effs;
+  info.create = &Thunks<T>::create;
+  info.destroy = &Thunks<T>::destroy;
+  info.initial_world = &Thunks<T>::initial_world;
+  info.predicate = &Thunks<T>::predicate;
+  info.effect = &Thunks<T>::effect;
+  info.check_transition = &Thunks<T>::check_transition;
+  return info;
+}
+
+}  // namespace detail
+}  // namespace betty
+
+#define BETTY_NO_SYMBOLS nullptr
+
+// Defines the plugin's entry point. PREDICATES and EFFECTS name arrays of betty_symbol (or are
+// BETTY_NO_SYMBOLS); predicate and effect ids passed to the class are indices into them.
+#define BETTY_PLUGIN(CLASS, NAME, VERSION, CAPABILITIES, PREDICATES, EFFECTS)             \
+  extern "C" __attribute__((visibility("default"))) const betty_plugin_info*              \
+  betty_plugin_entry_v1(void) {                                                           \
+    static const betty_plugin_info info = ::betty::detail::make_info<CLASS>(              \
+        NAME, VERSION, CAPABILITIES, ::betty::detail::symbol_data(PREDICATES),            \
+        ::betty::detail::symbol_count(PREDICATES), ::betty::detail::symbol_data(EFFECTS), \
+        ::betty::detail::symbol_count(EFFECTS));                                          \
+    return &info;                                                                         \
+  }

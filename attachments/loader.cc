@@ -1,0 +1,260 @@
+#include "attachments/loader.h"
+
+#include <dlfcn.h>
+#include <sys/stat.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <set>
+
+namespace betty::attachments {
+
+namespace {
+
+bool is_file(const std::string& p) {
+  struct stat st;
+  return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+std::string message_of(betty_error& e) {
+  e.message[BETTY_ERROR_CAPACITY - 1] = '\0';
+  return e.message[0] ? e.message : "(no message)";
+}
+
+void check_symbols(const std::string& where, const char* kind, const betty_symbol* symbols,
+                   uint32_t count) {
+  if (count == 0) return;
+  if (!symbols)
+    throw PluginError(where + ": declares " + std::to_string(count) + " " + kind + " but no table");
+  std::set<std::string> seen;
+  for (uint32_t i = 0; i < count; ++i) {
+    if (!symbols[i].name || !symbols[i].name[0]) {
+      throw PluginError(where + ": " + kind + " #" + std::to_string(i) + " has no name");
+    }
+    if (symbols[i].arity > 64) {
+      throw PluginError(where + ": " + kind + " '" + symbols[i].name + "' has arity " +
+                        std::to_string(symbols[i].arity));
+    }
+    if (!seen.insert(symbols[i].name).second) {
+      throw PluginError(where + ": " + kind + " '" + symbols[i].name + "' is declared twice");
+    }
+  }
+}
+
+// The sink betty hands to plugins: it copies every reported world.
+struct Sink {
+  std::vector<WorldOutcome> outcomes;
+};
+extern "C" void collect_outcome(betty_outcomes* sink, betty_bytes world, double cost) {
+  auto* s = reinterpret_cast<Sink*>(sink);
+  s->outcomes.push_back(
+      {std::string(reinterpret_cast<const char*>(world.data), world.data ? world.size : 0), cost});
+}
+
+}  // namespace
+
+std::unique_ptr<LoadedPlugin> LoadedPlugin::open(const std::string& path) {
+  if (!is_file(path)) throw PluginError("plugin file " + path + " does not exist");
+  void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!handle) {
+    const char* err = ::dlerror();
+    throw PluginError("cannot load plugin " + path + ": " + (err ? err : "unknown error"));
+  }
+  auto fail = [&](const std::string& msg) {
+    ::dlclose(handle);
+    throw PluginError("plugin " + path + ": " + msg);
+  };
+  void* sym = ::dlsym(handle, BETTY_PLUGIN_ENTRY_NAME);
+  if (!sym)
+    fail("no entry point " BETTY_PLUGIN_ENTRY_NAME
+         " (is it a betty plugin built with BETTY_PLUGIN?)");
+  auto entry = reinterpret_cast<betty_plugin_entry_fn>(sym);
+  const betty_plugin_info* info = entry();
+  if (!info) fail("the entry point returned no plugin info");
+  if (info->abi_version != BETTY_PLUGIN_ABI_VERSION) {
+    fail("built for plugin ABI version " + std::to_string(info->abi_version) + ", betty expects " +
+         std::to_string(BETTY_PLUGIN_ABI_VERSION) + "; rebuild it against this betty");
+  }
+  if (info->struct_size < sizeof(betty_plugin_info)) {
+    fail("its info struct has " + std::to_string(info->struct_size) + " bytes, expected " +
+         std::to_string(sizeof(betty_plugin_info)));
+  }
+  if (!info->name || !info->name[0]) fail("has no name");
+  if (!info->create || !info->destroy || !info->initial_world)
+    fail("lacks create, destroy or initial_world");
+  if (info->num_predicates && !info->predicate)
+    fail("declares predicates but no predicate function");
+  if (info->num_effects && !info->effect) fail("declares effects but no effect function");
+  try {
+    check_symbols("plugin " + path, "predicate", info->predicates, info->num_predicates);
+    check_symbols("plugin " + path, "effect", info->effects, info->num_effects);
+  } catch (...) {
+    ::dlclose(handle);
+    throw;
+  }
+  return std::unique_ptr<LoadedPlugin>(new LoadedPlugin(path, handle, info));
+}
+
+LoadedPlugin::~LoadedPlugin() {
+  if (handle_) ::dlclose(handle_);
+}
+
+int LoadedPlugin::predicate_index(std::string_view name) const {
+  for (uint32_t i = 0; i < info_->num_predicates; ++i) {
+    if (name == info_->predicates[i].name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int LoadedPlugin::effect_index(std::string_view name) const {
+  for (uint32_t i = 0; i < info_->num_effects; ++i) {
+    if (name == info_->effects[i].name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::string LoadedPlugin::describe() const {
+  return "plugin '" + std::string(info_->name) + "' (" + path_ + ")";
+}
+
+std::vector<std::string> plugin_path_from_environment() {
+  std::vector<std::string> dirs;
+  const char* env = std::getenv("BETTY_PLUGIN_PATH");
+  if (!env) return dirs;
+  std::string s = env;
+  size_t start = 0;
+  while (start <= s.size()) {
+    size_t colon = s.find(':', start);
+    std::string d = s.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
+    if (!d.empty()) dirs.push_back(d);
+    if (colon == std::string::npos) break;
+    start = colon + 1;
+  }
+  return dirs;
+}
+
+std::string find_plugin(const std::string& name, const std::vector<std::string>& search_path) {
+  if (name.find('/') != std::string::npos || is_file(name)) {
+    if (is_file(name)) return name;
+    throw PluginError("plugin file " + name + " does not exist");
+  }
+  std::string looked;
+  for (const std::string& dir : search_path) {
+    for (const std::string& file : {"lib" + name + ".so", name + ".so"}) {
+      std::string p = dir + "/" + file;
+      if (is_file(p)) return p;
+      looked += " " + p;
+    }
+  }
+  throw PluginError("no plugin named '" + name + "' in the plugin path" +
+                    (looked.empty()
+                         ? std::string(" (empty: set BETTY_PLUGIN_PATH or give --plugin FILE)")
+                         : " (looked for" + looked + ")"));
+}
+
+PluginInstance::PluginInstance(const LoadedPlugin& plugin,
+                               const std::vector<std::pair<std::string, std::string>>& options,
+                               const std::vector<std::string>& objects)
+    : plugin_(plugin), objects_(objects) {
+  std::vector<betty_option> opts;
+  for (const auto& [k, v] : options) opts.push_back({k.c_str(), v.c_str()});
+  std::vector<const char*> names;
+  for (const auto& o : objects_) names.push_back(o.c_str());
+  betty_error err{};
+  instance_ = plugin.info().create(opts.data(), opts.size(), names.data(), names.size(), &err);
+  if (!instance_) throw PluginError(plugin.describe() + " failed to start: " + message_of(err));
+}
+
+PluginInstance::~PluginInstance() {
+  if (instance_) plugin_.info().destroy(instance_);
+}
+
+std::string PluginInstance::call_text(const betty_symbol& s,
+                                      const std::vector<int32_t>& args) const {
+  std::string t = "(" + std::string(s.name);
+  for (int32_t a : args) {
+    t += " ";
+    t += a >= 0 && static_cast<size_t>(a) < objects_.size() ? objects_[a] : "#" + std::to_string(a);
+  }
+  return t + ")";
+}
+
+std::string PluginInstance::initial_world() {
+  Sink sink;
+  betty_error err{};
+  int rc = plugin_.info().initial_world(instance_, reinterpret_cast<betty_outcomes*>(&sink),
+                                        &collect_outcome, &err);
+  if (rc != BETTY_OK)
+    throw PluginError(plugin_.describe() + " failed to give an initial world: " + message_of(err));
+  if (sink.outcomes.size() != 1) {
+    throw PluginError(plugin_.describe() + " gave " + std::to_string(sink.outcomes.size()) +
+                      " initial worlds, expected exactly one");
+  }
+  return std::move(sink.outcomes[0].world);
+}
+
+bool PluginInstance::predicate(uint32_t id, const std::vector<int32_t>& args,
+                               std::string_view world) {
+  const betty_symbol& s = plugin_.info().predicates[id];
+  if (args.size() != s.arity) {
+    throw PluginError(plugin_.describe() + ": predicate " + call_text(s, args) + " needs " +
+                      std::to_string(s.arity) + " arguments");
+  }
+  int value = -1;
+  betty_error err{};
+  betty_bytes w{reinterpret_cast<const uint8_t*>(world.data()), world.size()};
+  int rc = plugin_.info().predicate(instance_, id, args.data(), w, &value, &err);
+  if (rc != BETTY_OK) {
+    throw PluginError(plugin_.describe() + " failed on predicate " + call_text(s, args) + ": " +
+                      message_of(err));
+  }
+  if (value != 0 && value != 1) {
+    throw PluginError(plugin_.describe() + " answered predicate " + call_text(s, args) + " with " +
+                      std::to_string(value) + ", not 0 or 1");
+  }
+  return value == 1;
+}
+
+std::vector<WorldOutcome> PluginInstance::effect(uint32_t id, const std::vector<int32_t>& args,
+                                                 std::string_view world) {
+  const betty_symbol& s = plugin_.info().effects[id];
+  if (args.size() != s.arity) {
+    throw PluginError(plugin_.describe() + ": effect " + call_text(s, args) + " needs " +
+                      std::to_string(s.arity) + " arguments");
+  }
+  Sink sink;
+  betty_error err{};
+  betty_bytes w{reinterpret_cast<const uint8_t*>(world.data()), world.size()};
+  int rc = plugin_.info().effect(instance_, id, args.data(), w,
+                                 reinterpret_cast<betty_outcomes*>(&sink), &collect_outcome, &err);
+  if (rc != BETTY_OK) {
+    throw PluginError(plugin_.describe() + " failed on effect " + call_text(s, args) + ": " +
+                      message_of(err));
+  }
+  for (const WorldOutcome& o : sink.outcomes) {
+    if (!std::isfinite(o.cost) || o.cost < 0) {
+      throw PluginError(plugin_.describe() + " gave effect " + call_text(s, args) + " the cost " +
+                        std::to_string(o.cost) + "; costs must be finite and non-negative");
+    }
+  }
+  return std::move(sink.outcomes);
+}
+
+bool PluginInstance::check_transition(std::string_view from, std::string_view to) {
+  if (!plugin_.info().check_transition) return true;
+  int accepted = -1;
+  betty_error err{};
+  betty_bytes f{reinterpret_cast<const uint8_t*>(from.data()), from.size()};
+  betty_bytes t{reinterpret_cast<const uint8_t*>(to.data()), to.size()};
+  int rc = plugin_.info().check_transition(instance_, f, t, &accepted, &err);
+  if (rc != BETTY_OK)
+    throw PluginError(plugin_.describe() + " failed to check a transition: " + message_of(err));
+  if (accepted != 0 && accepted != 1) {
+    throw PluginError(plugin_.describe() + " answered a transition check with " +
+                      std::to_string(accepted));
+  }
+  return accepted == 1;
+}
+
+}  // namespace betty::attachments

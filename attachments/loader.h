@@ -1,0 +1,92 @@
+// Host side of the plugin ABI (betty/plugin.h): opening plugins and calling them safely.
+//
+//   auto lib = attachments::LoadedPlugin::open("build/examples/libgrid.so");   // or find_plugin()
+//   attachments::PluginInstance grid(*lib, {{"map", "maze.txt"}}, object_names);
+//   std::string w0 = grid.initial_world();
+//   bool free = grid.predicate(lib->predicate_index("free"), {3}, w0);
+//
+// Everything a plugin can do wrong is a PluginError whose message names the plugin (file and
+// name), the call, and for predicates and effects the arguments: a missing file, a missing entry
+// point, an ABI mismatch, a malformed info struct, a failing or throwing call, or garbage answers
+// (a truth value other than 0/1, a negative or non-finite cost, not exactly one initial world).
+// The planner never crashes on these; it reports them with exit code 33.
+#pragma once
+
+#include <betty/plugin.h>
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace betty::attachments {
+
+class PluginError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class LoadedPlugin {
+ public:
+  // Opens the shared library and checks its info struct. Throws PluginError.
+  static std::unique_ptr<LoadedPlugin> open(const std::string& path);
+  ~LoadedPlugin();
+  LoadedPlugin(const LoadedPlugin&) = delete;
+  LoadedPlugin& operator=(const LoadedPlugin&) = delete;
+
+  const betty_plugin_info& info() const { return *info_; }
+  const std::string& path() const { return path_; }
+  std::string name() const { return info_->name; }
+  // Index of a predicate or effect by name, or -1.
+  int predicate_index(std::string_view name) const;
+  int effect_index(std::string_view name) const;
+  bool deterministic() const { return (info_->capabilities & BETTY_CAP_DETERMINISTIC) != 0; }
+  // "plugin 'grid' (build/libgrid.so)", for messages.
+  std::string describe() const;
+
+ private:
+  LoadedPlugin(std::string path, void* handle, const betty_plugin_info* info)
+      : path_(std::move(path)), handle_(handle), info_(info) {}
+  std::string path_;
+  void* handle_;
+  const betty_plugin_info* info_;
+};
+
+// Finds a plugin by name: NAME itself if it is a path to a file, else libNAME.so or NAME.so in the
+// directories of `search_path` (in order). Throws PluginError listing where it looked.
+std::string find_plugin(const std::string& name, const std::vector<std::string>& search_path);
+
+// The directories of the BETTY_PLUGIN_PATH environment variable (colon-separated).
+std::vector<std::string> plugin_path_from_environment();
+
+struct WorldOutcome {
+  std::string world;
+  double cost;
+};
+
+class PluginInstance {
+ public:
+  PluginInstance(const LoadedPlugin& plugin,
+                 const std::vector<std::pair<std::string, std::string>>& options,
+                 const std::vector<std::string>& objects);
+  ~PluginInstance();
+  PluginInstance(const PluginInstance&) = delete;
+  PluginInstance& operator=(const PluginInstance&) = delete;
+
+  std::string initial_world();
+  bool predicate(uint32_t id, const std::vector<int32_t>& args, std::string_view world);
+  std::vector<WorldOutcome> effect(uint32_t id, const std::vector<int32_t>& args,
+                                   std::string_view world);
+  // True when the plugin has no check or accepts the transition.
+  bool check_transition(std::string_view from, std::string_view to);
+
+ private:
+  std::string call_text(const betty_symbol& s, const std::vector<int32_t>& args) const;
+  const LoadedPlugin& plugin_;
+  std::vector<std::string> objects_;
+  void* instance_ = nullptr;
+};
+
+}  // namespace betty::attachments

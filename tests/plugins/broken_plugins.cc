@@ -1,0 +1,76 @@
+// Deliberately broken plugins, one per BROKEN_KIND, written against the raw C ABI.
+#include <betty/plugin.h>
+
+#include <cstring>
+
+namespace {
+
+const betty_symbol kPredicates[] = {{"p", 0}};
+const betty_symbol kEffects[] = {{"e", 0}};
+
+void* create(const betty_option*, size_t, const char* const*, size_t, betty_error*) {
+  static int instance;
+  return &instance;
+}
+void destroy(void*) {}
+int no_world(void*, betty_outcomes*, betty_add_outcome_fn, betty_error*) {
+  return BETTY_OK;
+}
+int garbage_predicate(void*, uint32_t, const int32_t*, betty_bytes, int* value, betty_error*) {
+  *value = 7;
+  return BETTY_OK;
+}
+int negative_cost(void*, uint32_t, const int32_t*, betty_bytes world, betty_outcomes* sink,
+                  betty_add_outcome_fn add, betty_error*) {
+  add(sink, world, -1.0);
+  return BETTY_OK;
+}
+[[maybe_unused]] void* refuse(const betty_option*, size_t, const char* const*, size_t,
+                              betty_error* error) {
+  std::strcpy(error->message, "no world file given");
+  return nullptr;
+}
+
+betty_plugin_info make() {
+  betty_plugin_info info{};
+  info.abi_version = BETTY_PLUGIN_ABI_VERSION;
+  info.struct_size = sizeof(betty_plugin_info);
+  info.name = "broken";
+  info.version = "0";
+  info.num_predicates = 1;
+  info.predicates = kPredicates;
+  info.num_effects = 1;
+  info.effects = kEffects;
+  info.create = &create;
+  info.destroy = &destroy;
+  info.initial_world = &no_world;
+  info.predicate = &garbage_predicate;
+  info.effect = &negative_cost;
+  return info;
+}
+
+}  // namespace
+
+#if BROKEN_KIND != 0  // kind 0: no entry point at all
+extern "C" __attribute__((visibility("default"))) const betty_plugin_info* betty_plugin_entry_v1(
+    void) {
+  static betty_plugin_info info = make();
+#if BROKEN_KIND == 1  // ABI mismatch
+  info.abi_version = 99;
+#elif BROKEN_KIND == 2  // no info
+  return nullptr;
+#elif BROKEN_KIND == 3  // garbage answers (predicate 7, negative cost, no initial world)
+#elif BROKEN_KIND == 4  // refuses to start
+  info.create = &refuse;
+#elif BROKEN_KIND == 5  // duplicate predicate names
+  static const betty_symbol twice[] = {{"p", 0}, {"p", 1}};
+  info.num_predicates = 2;
+  info.predicates = twice;
+#endif
+  return &info;
+}
+#else
+extern "C" __attribute__((visibility("default"))) int not_a_plugin(void) {
+  return 0;
+}
+#endif
