@@ -31,7 +31,7 @@ int negative_cost(void*, uint32_t, const int32_t*, betty_bytes world, betty_outc
   return nullptr;
 }
 
-betty_plugin_info make() {
+[[maybe_unused]] betty_plugin_info make() {
   betty_plugin_info info{};
   info.abi_version = BETTY_PLUGIN_ABI_VERSION;
   info.struct_size = sizeof(betty_plugin_info);
