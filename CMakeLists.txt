@@ -19,6 +19,10 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12 reports -Wrestrict false positives inside libstdc++ string concatenation (GCC bug 105329).
   add_compile_options(-Wno-restrict)
 endif()
+if(BETTY_FUZZ)
+  # Coverage instrumentation for every library, so that the fuzzer sees inside them.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(BETTY_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
