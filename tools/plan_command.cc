@@ -152,7 +152,12 @@ int run_plan(const PlanOptions& o) {
     std::cerr << "error: " << why << "\n";
     return exit_code::kUsageError;
   }
-  if (memory_limit) {
+#if defined(__SANITIZE_ADDRESS__)
+  constexpr bool kAddressSpaceCeiling = false;  // AddressSanitizer reserves terabytes of shadow memory
+#else
+  constexpr bool kAddressSpaceCeiling = true;
+#endif
+  if (memory_limit && kAddressSpaceCeiling) {
     // A hard ceiling a little above the limit: allocations beyond it fail (std::bad_alloc) instead
     // of driving the machine into swap. The search also watches its resident size against the
     // limit.
