@@ -1023,11 +1023,8 @@ Task Grounder::run(GroundingStats* stats) {
     info.predicate = t[0];
     info.args.assign(t + 1, t + facts.length(f));
     info.derived = d_.predicates[t[0]].derived;
-    task_.facts.push_back(std::move(info));
     fact_stratum_.push_back(info.derived ? pred_stratum_[t[0]] : -1);
-  }
-  for (size_t i = 0; i < task_.facts.size(); ++i) {
-    fact_stratum_[i] = task_.facts[i].derived ? pred_stratum_[task_.facts[i].predicate] : -1;
+    task_.facts.push_back(std::move(info));
   }
   // Initial state.
   for (const auto& atom : p_.init) {

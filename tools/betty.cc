@@ -7,6 +7,7 @@
 
 #include "pddl/parser.h"
 #include "planner/grounder.h"
+#include "tools/common.h"
 #include "tools/exit_codes.h"
 #include "tools/plan_command.h"
 #include "validator/validator.h"

@@ -11,12 +11,11 @@
 #include "pddl/parser.h"
 #include "planner/grounder.h"
 #include "planner/search/search.h"
+#include "tools/common.h"
 #include "tools/exit_codes.h"
 #include "validator/validator.h"
 
 namespace betty::cli {
-
-void print_warnings(const pddl::Domain& d, const pddl::Problem* p);
 
 namespace {
 
@@ -65,7 +64,8 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
       "operators)");
   plan->add_option(
       "--heuristic", o.heuristic,
-      "blind | goalcount | hmax | hadd | ff | lmcut | lmcount; lazy_gbfs takes a comma-separated list whose "
+      "blind | goalcount | hmax | hadd | ff | lmcut | lmcount; lazy_gbfs takes a comma-separated "
+      "list whose "
       "heuristics alternate (default: ff,goalcount for lazy_gbfs, ff for gbfs and wastar, lmcut "
       "for astar)");
   plan->add_option("--weight", o.weight, "Weight of wastar (default 2)");
@@ -153,7 +153,8 @@ int run_plan(const PlanOptions& o) {
     return exit_code::kUsageError;
   }
 #if defined(__SANITIZE_ADDRESS__)
-  constexpr bool kAddressSpaceCeiling = false;  // AddressSanitizer reserves terabytes of shadow memory
+  constexpr bool kAddressSpaceCeiling =
+      false;  // AddressSanitizer reserves terabytes of shadow memory
 #else
   constexpr bool kAddressSpaceCeiling = true;
 #endif
