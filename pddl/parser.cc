@@ -109,7 +109,9 @@ class Parser {
   std::vector<int> bind_variables(const std::vector<Variable>& vars, SourceLocation loc);
   Effect effect(int depth, bool allow_cost);
   Effect literal_effect(SourceLocation loc, bool negated);
-  void check_arguments(const PredicateDecl& p, const std::vector<Term>& args, SourceLocation loc);
+  void check_arity(const char* kind, const std::string& name, size_t expected, size_t given,
+                   SourceLocation loc) const;
+  std::string definition_header(std::string_view kind, std::string_view other);
 
   void finish_domain_checks();
   void emit_requirement_warnings(const Requirements& req, std::vector<Warning>& out);
@@ -373,11 +375,11 @@ Term Parser::term(const char* context) {
   fail(t.loc, std::string("expected a term ") + context + ", found " + describe(t));
 }
 
-void Parser::check_arguments(const PredicateDecl& p, const std::vector<Term>& args,
-                             SourceLocation loc) {
-  if (args.size() != p.params.size()) {
-    fail(loc, "predicate " + quote(p.name) + " takes " + std::to_string(p.params.size()) +
-                  " argument(s), given " + std::to_string(args.size()));
+void Parser::check_arity(const char* kind, const std::string& name, size_t expected, size_t given,
+                         SourceLocation loc) const {
+  if (given != expected) {
+    fail(loc, std::string(kind) + " " + quote(name) + " takes " + std::to_string(expected) +
+                  " argument(s), given " + std::to_string(given));
   }
 }
 
@@ -402,7 +404,8 @@ Formula Parser::atom_or_equality(const Token& head, SourceLocation loc) {
   f.predicate = it->second;
   while (!at_close()) f.args.push_back(term("as a predicate argument"));
   next();
-  check_arguments(d.predicates[f.predicate], f.args, loc);
+  check_arity("predicate", d.predicates[f.predicate].name, d.predicates[f.predicate].params.size(),
+              f.args.size(), loc);
   return f;
 }
 
@@ -572,10 +575,7 @@ Effect Parser::effect(int depth, bool allow_cost) {
       while (!at_close()) e.args.push_back(term("as a function argument"));
       next();
       const FunctionDecl& fd = d_->functions[it->second];
-      if (e.args.size() != fd.params.size()) {
-        fail(f.loc, "function " + quote(fd.name) + " takes " + std::to_string(fd.params.size()) +
-                        " argument(s), given " + std::to_string(e.args.size()));
-      }
+      check_arity("function", fd.name, fd.params.size(), e.args.size(), f.loc);
     } else {
       fail(v.loc, "expected a number or a function term after (total-cost), found " + describe(v));
     }
@@ -698,24 +698,31 @@ void Parser::finish_domain_checks() {
   }
 }
 
+// "(define (KIND NAME)"; a file of the OTHER kind gets its own message. Returns NAME.
+std::string Parser::definition_header(std::string_view kind, std::string_view other) {
+  std::string k(kind);
+  expect_open(("to start the " + k + " definition").c_str());
+  expect_keyword("define");
+  expect_open(("before '" + k + "'").c_str());
+  const Token& kw = next();
+  if (kw.kind != TokenKind::kName || kw.text != kind) {
+    if (kw.kind == TokenKind::kName && kw.text == other) {
+      fail(kw.loc, "this is a " + std::string(other) + " file, expected a " + k);
+    }
+    fail(kw.loc, "expected '" + k + "', found " + describe(kw));
+  }
+  std::string name(expect_name(("the " + k + " name").c_str()).text);
+  expect_close(("after the " + k + " name").c_str());
+  return name;
+}
+
 Domain Parser::domain() {
   Domain d;
   d_ = &d;
   d.file = file_.file;
   d.types.push_back({"object", {}, {}});
   d.type_index.emplace("object", 0);
-  expect_open("to start the domain definition");
-  expect_keyword("define");
-  expect_open("before 'domain'");
-  const Token& kw = next();
-  if (kw.kind != TokenKind::kName || kw.text != "domain") {
-    if (kw.kind == TokenKind::kName && kw.text == "problem") {
-      fail(kw.loc, "this is a problem file, expected a domain");
-    }
-    fail(kw.loc, "expected 'domain', found " + describe(kw));
-  }
-  d.name = std::string(expect_name("the domain name").text);
-  expect_close("after the domain name");
+  d.name = definition_header("domain", "problem");
   std::set<std::string_view> once;
   while (!at_close()) {
     expect_open("to start a domain section");
@@ -770,18 +777,7 @@ Problem Parser::problem(const Domain& domain) {
     p.object_index.emplace(c.name, static_cast<int>(p.objects.size()));
     p.objects.push_back(c);
   }
-  expect_open("to start the problem definition");
-  expect_keyword("define");
-  expect_open("before 'problem'");
-  const Token& kw = next();
-  if (kw.kind != TokenKind::kName || kw.text != "problem") {
-    if (kw.kind == TokenKind::kName && kw.text == "domain") {
-      fail(kw.loc, "this is a domain file, expected a problem");
-    }
-    fail(kw.loc, "expected 'problem', found " + describe(kw));
-  }
-  p.name = std::string(expect_name("the problem name").text);
-  expect_close("after the problem name");
+  p.name = definition_header("problem", "domain");
   bool seen_goal = false;
   Requirements req = domain.requirements;
   std::set<std::string_view> once;
@@ -836,11 +832,7 @@ Problem Parser::problem(const Domain& domain) {
           }
           next();
           const FunctionDecl& fd = domain.functions[v.function];
-          if (v.args.size() != fd.params.size()) {
-            fail(fn.loc, "function " + quote(fd.name) + " takes " +
-                             std::to_string(fd.params.size()) + " argument(s), given " +
-                             std::to_string(v.args.size()));
-          }
+          check_arity("function", fd.name, fd.params.size(), v.args.size(), fn.loc);
           const Token& num = next();
           if (num.kind != TokenKind::kNumber)
             fail(num.loc, "expected a number, found " + describe(num));
@@ -880,11 +872,7 @@ Problem Parser::problem(const Domain& domain) {
           if (oi == p.object_index.end()) fail(o.loc, "undeclared object " + quote(o.text));
           a.args.push_back(oi->second);
         }
-        if (a.args.size() != pd.params.size()) {
-          fail(head.loc, "predicate " + quote(pd.name) + " takes " +
-                             std::to_string(pd.params.size()) + " argument(s), given " +
-                             std::to_string(a.args.size()));
-        }
+        check_arity("predicate", pd.name, pd.params.size(), a.args.size(), head.loc);
         next();
         p.init.push_back(std::move(a));
       }

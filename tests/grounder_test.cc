@@ -8,23 +8,15 @@
 #include <string>
 
 #include "pddl/parser.h"
+#include "tests/test_util.h"
 
 namespace betty::planner {
 namespace {
 
-struct Loaded {
-  pddl::Domain d;
-  pddl::Problem p;
-  Task t;
-};
+using testing::Loaded;
 
-// Heap-allocated so that the Task's pointers to domain and problem stay valid.
 std::unique_ptr<Loaded> load(const std::string& domain, const std::string& problem) {
-  auto l = std::make_unique<Loaded>();
-  l->d = pddl::parse_domain_string(domain);
-  l->p = pddl::parse_problem_string(problem, l->d);
-  l->t = ground(l->d, l->p);
-  return l;
+  return testing::load_strings(domain, problem);
 }
 
 std::set<std::string> fact_names(const Task& t) {

@@ -16,6 +16,7 @@
 #include "planner/heuristics/landmarks.h"
 #include "planner/state.h"
 #include "planner/successors.h"
+#include "tests/test_util.h"
 #include "validator/validator.h"
 
 namespace betty::planner {
@@ -23,27 +24,9 @@ namespace {
 
 const std::string kBench = BETTY_BENCHMARKS_DIR;
 
-struct Loaded {
-  pddl::Domain d;
-  pddl::Problem p;
-  Task t;
-};
-
-std::unique_ptr<Loaded> load_files(const std::string& domain, const std::string& problem) {
-  auto l = std::make_unique<Loaded>();
-  l->d = pddl::parse_domain_file(domain);
-  l->p = pddl::parse_problem_file(problem, l->d);
-  l->t = ground(l->d, l->p);
-  return l;
-}
-
-std::unique_ptr<Loaded> load_strings(const std::string& domain, const std::string& problem) {
-  auto l = std::make_unique<Loaded>();
-  l->d = pddl::parse_domain_string(domain);
-  l->p = pddl::parse_problem_string(problem, l->d);
-  l->t = ground(l->d, l->p);
-  return l;
-}
+using testing::load_files;
+using testing::load_strings;
+using testing::Loaded;
 
 std::vector<std::map<std::string, std::string>> reference() {
   std::ifstream in(kBench + "/reference.tsv");
