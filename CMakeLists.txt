@@ -56,3 +56,16 @@ endif()
 if(BETTY_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+
+# Installation: `cmake --install build --prefix P` puts the betty program, the plugin headers and a
+# CMake package (find_package(betty), betty_add_plugin) under P.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(BETTY_PLUGIN_ABI_VERSION 1)
+install(TARGETS betty RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT bettyTargets NAMESPACE betty:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/betty)
+configure_package_config_file(cmake/bettyConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/bettyConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/betty PATH_VARS CMAKE_INSTALL_BINDIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/bettyConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/bettyConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/bettyConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/betty)

@@ -7,3 +7,10 @@ target_link_libraries(betty_attachments PRIVATE ${CMAKE_DL_LIBS})
 # The public plugin API alone, header-only: what a plugin links against.
 add_library(betty_plugin_api INTERFACE)
 target_include_directories(betty_plugin_api INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+
+# Installed: the public headers and the header-only target plugins link against.
+include(GNUInstallDirs)
+target_include_directories(betty_plugin_api INTERFACE $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(betty_plugin_api PROPERTIES EXPORT_NAME plugin_api)
+install(FILES include/betty/plugin.h include/betty/plugin.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/betty)
+install(TARGETS betty_plugin_api EXPORT bettyTargets)

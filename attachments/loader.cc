@@ -147,10 +147,11 @@ std::string find_plugin(const std::string& name, const std::vector<std::string>&
       looked += " " + p;
     }
   }
-  throw PluginError("no plugin named '" + name + "' in the plugin path" +
-                    (looked.empty()
-                         ? std::string(" (empty: set BETTY_PLUGIN_PATH or give --plugin FILE)")
-                         : " (looked for" + looked + ")"));
+  throw PluginError(
+      "no plugin named '" + name + "' in the plugin path" +
+      (looked.empty()
+           ? std::string(" (empty: set BETTY_PLUGIN_PATH or give the plugin file itself)")
+           : " (looked for" + looked + ")"));
 }
 
 PluginInstance::PluginInstance(const LoadedPlugin& plugin,

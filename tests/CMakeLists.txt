@@ -41,3 +41,8 @@ target_compile_definitions(betty_loader_tests PRIVATE COUNTER_PLUGIN="$<TARGET_F
 add_dependencies(betty_loader_tests counter_plugin broken_plugin_0 broken_plugin_1 broken_plugin_2 broken_plugin_3
   broken_plugin_4 broken_plugin_5)
 gtest_discover_tests(betty_loader_tests)
+
+# The installed package, from outside: build examples/plugin-template against it and load the result.
+add_test(NAME CMakePackage.OutOfTreePlugin
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cmake_package_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(CMakePackage.OutOfTreePlugin PROPERTIES TIMEOUT 300)

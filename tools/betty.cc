@@ -5,6 +5,7 @@
 #include <iostream>
 #include <new>
 
+#include "attachments/loader.h"
 #include "pddl/parser.h"
 #include "planner/grounder.h"
 #include "tools/common.h"
@@ -93,6 +94,46 @@ int run_validate(const std::string& domain_file, const std::string& problem_file
   return exit_code::kPlanInvalid;
 }
 
+// Loads a plugin (by file, or by name through --plugin-path and BETTY_PLUGIN_PATH), checks it,
+// starts an instance with the given options and prints what it offers.
+int run_plugin_info(const std::string& plugin, const std::vector<std::string>& dirs,
+                    const std::vector<std::string>& options) {
+  std::vector<std::string> path = dirs;
+  for (const std::string& d : attachments::plugin_path_from_environment()) path.push_back(d);
+  std::vector<std::pair<std::string, std::string>> opts;
+  for (const std::string& o : options) {
+    size_t eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      std::cerr << "error: --option takes KEY=VALUE, not '" << o << "'\n";
+      return exit_code::kUsageError;
+    }
+    opts.emplace_back(o.substr(0, eq), o.substr(eq + 1));
+  }
+  try {
+    auto lib = attachments::LoadedPlugin::open(attachments::find_plugin(plugin, path));
+    const betty_plugin_info& info = lib->info();
+    std::printf("file: %s\nname: %s\nversion: %s\nabi: %u\n", lib->path().c_str(), info.name,
+                info.version ? info.version : "", info.abi_version);
+    std::printf("capabilities:%s%s%s\n",
+                (info.capabilities & BETTY_CAP_DETERMINISTIC) ? " deterministic" : "",
+                (info.capabilities & BETTY_CAP_THREAD_SAFE) ? " thread-safe" : "",
+                (info.capabilities & BETTY_CAP_RELAXED) ? " relaxed" : "");
+    for (uint32_t i = 0; i < info.num_predicates; ++i) {
+      std::printf("predicate: %s/%u\n", info.predicates[i].name, info.predicates[i].arity);
+    }
+    for (uint32_t i = 0; i < info.num_effects; ++i) {
+      std::printf("effect: %s/%u\n", info.effects[i].name, info.effects[i].arity);
+    }
+    std::printf("transition check: %s\n", info.check_transition ? "yes" : "no");
+    attachments::PluginInstance instance(*lib, opts, {});
+    std::printf("initial world: %zu bytes\n", instance.initial_world().size());
+  } catch (const attachments::PluginError& e) {
+    std::cerr << "plugin error: " << e.what() << "\n";
+    return exit_code::kPluginError;
+  }
+  return exit_code::kSuccess;
+}
+
 }  // namespace betty::cli
 
 int main(int argc, char** argv) {
@@ -116,6 +157,17 @@ int main(int argc, char** argv) {
   cli::PlanOptions plan_opts;
   auto* plan = cli::add_plan_command(app, plan_opts);
 
+  std::string plugin_name;
+  std::vector<std::string> plugin_dirs, plugin_options;
+  auto* plugin_info =
+      app.add_subcommand("plugin-info", "Load a plugin, check it and print what it offers");
+  plugin_info
+      ->add_option("plugin", plugin_name, "Plugin file, or name to look up in the plugin path")
+      ->required();
+  plugin_info->add_option("--plugin-path", plugin_dirs,
+                          "Directory to search (before BETTY_PLUGIN_PATH)");
+  plugin_info->add_option("--option", plugin_options, "KEY=VALUE passed to the plugin");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -126,6 +178,7 @@ int main(int argc, char** argv) {
     if (*ground) return cli::run_ground(domain, problem, list);
     if (*validate) return cli::run_validate(domain, problem, plan_file);
     if (*plan) return cli::run_plan(plan_opts);
+    if (*plugin_info) return cli::run_plugin_info(plugin_name, plugin_dirs, plugin_options);
   } catch (const pddl::InputError& e) {
     std::cerr << e.what() << "\n";
     return e.category() == pddl::ErrorCategory::kUnsupported ? exit_code::kUnsupported
