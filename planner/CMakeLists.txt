@@ -1,4 +1,5 @@
 add_library(betty_planner
+  task.cc
   grounder.cc
   state.cc
   successors.cc

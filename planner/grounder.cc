@@ -1132,30 +1132,6 @@ Task Grounder::run(GroundingStats* stats) {
 
 }  // namespace
 
-bool Task::has_conditional_effects() const {
-  for (const Operator& op : operators) {
-    for (const Effect& e : op.effects) {
-      if (!e.cond_pos.empty() || !e.cond_neg.empty()) return true;
-    }
-  }
-  return false;
-}
-
-std::string Task::fact_name(FactId f) const {
-  const FactInfo& info = facts[f];
-  if (info.predicate < 0) return "(" + info.aux_name + ")";
-  std::string s = "(" + domain->predicates[info.predicate].name;
-  for (int o : info.args) s += " " + problem->objects[o].name;
-  return s + ")";
-}
-
-std::string Task::operator_name(size_t op) const {
-  const Operator& o = operators[op];
-  std::string s = "(" + domain->actions[o.action].name;
-  for (int a : o.args) s += " " + problem->objects[a].name;
-  return s + ")";
-}
-
 Task ground(const pddl::Domain& domain, const pddl::Problem& problem, GroundingStats* stats) {
   return Grounder(domain, problem).run(stats);
 }

@@ -449,9 +449,11 @@ class Executor {
   AtomSet static_, state_, derived_;
   std::vector<std::pair<AtomKey, int64_t>> values_;
   std::vector<DerivedRule> rules_;
+  bool undefined_cost_ = false;
 
  public:
-  bool undefined_cost_ = false;
+  // True once a step used a cost function value that :init does not define.
+  bool undefined_cost() const { return undefined_cost_; }
 };
 
 }  // namespace
@@ -524,7 +526,7 @@ Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const 
                   text + ": " + why;
       return r;
     }
-    if (ex.undefined_cost_) {
+    if (ex.undefined_cost()) {
       r.failed_step = static_cast<int>(i);
       r.message = pddl::format_position(plan.file, s.loc) + "step " + std::to_string(i + 1) +
                   ": its cost is not defined in :init";
