@@ -190,6 +190,16 @@ TEST(Cli, PlanExitCodes) {
   EXPECT_EQ(res.code, 11) << res.output;
   EXPECT_NE(res.output.find("unsolvable"), std::string::npos) << res.output;
 
+  std::string impossible =
+      temp_file("static_goal.pddl", "(define (problem p) (:domain lock) (:goal (and (a) (b))))");
+  res = run("plan " + dom + " " + impossible + " --plan-file /dev/null");
+  EXPECT_EQ(res.code, 11) << res.output;
+  EXPECT_NE(res.output.find("proved while grounding"), std::string::npos) << res.output;
+
+  res = run("plan " + dom + " " + unsolvable + " --plan-file /nonexistent/dir/plan");
+  EXPECT_EQ(res.code, 36) << res.output;
+  EXPECT_NE(res.output.find("cannot write the plan file"), std::string::npos) << res.output;
+
   std::string g = kBench + "/gripper/";
   res = run("plan " + g + "domain.pddl " + g +
             "prob20.pddl --search astar --heuristic blind --time-limit 0.5 --plan-file /dev/null");

@@ -1,10 +1,12 @@
 #include "tools/plan_command.h"
 
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 
@@ -167,6 +169,23 @@ int run_plan(const PlanOptions& o) {
     setrlimit(RLIMIT_AS, &rl);
   }
 
+  // Refuse an unwritable plan file now rather than after a long search.
+  {
+    std::filesystem::path plan_path(o.plan_file);
+    std::filesystem::path dir =
+        plan_path.has_parent_path() ? plan_path.parent_path() : std::filesystem::path(".");
+    std::error_code ec;
+    bool exists = std::filesystem::exists(plan_path, ec);
+    bool writable =
+        exists ? ::access(plan_path.c_str(), W_OK) == 0 &&
+                     !std::filesystem::is_directory(plan_path, ec)
+               : std::filesystem::is_directory(dir, ec) && ::access(dir.c_str(), W_OK) == 0;
+    if (!writable) {
+      std::cerr << "error: cannot write the plan file " << o.plan_file << "\n";
+      return exit_code::kUsageError;
+    }
+  }
+
   pddl::Domain d = pddl::parse_domain_file(o.domain);
   pddl::Problem p = pddl::parse_problem_file(o.problem, d);
   print_warnings(d, &p);
@@ -204,7 +223,9 @@ int run_plan(const PlanOptions& o) {
     case planner::SearchStatus::kSolved:
       break;
     case planner::SearchStatus::kUnsolvable:
-      std::printf("result: unsolvable (the search space was exhausted)\n");
+      std::printf("result: unsolvable (%s)\n",
+                  task.goal_unreachable ? "the goal can never hold: proved while grounding"
+                                        : "the search space was exhausted");
       return exit_code::kUnsolvable;
     case planner::SearchStatus::kUnsolvedIncomplete:
       std::printf("result: no plan found (incomplete search)\n");
