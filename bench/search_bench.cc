@@ -3,7 +3,9 @@
 // Downward's reference results, with ratios, and a summary line.
 //
 //   search_bench --config satisficing|optimal [--limit SECONDS] [--betty PATH] [--only SUBSTRING]
-//                [BENCHMARKS_DIR] [-- EXTRA BETTY ARGUMENTS]
+//                [--solved-only] [BENCHMARKS_DIR] [-- EXTRA BETTY ARGUMENTS]
+//
+// --solved-only skips the instances Fast Downward did not solve.
 //
 // satisficing: betty's default (lazy greedy best-first, ff, preferred operators) against
 //              Fast Downward's lama-first (fd_lama_*). Ratio: betty wall time / FD wall time.
@@ -58,6 +60,7 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
   std::string dir = BETTY_BENCHMARKS_DIR, betty = BETTY_BINARY, config = "satisficing", only, extra;
   double limit = 60;
+  bool solved_only = false;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--config" && i + 1 < argc) {
@@ -66,6 +69,8 @@ int main(int argc, char** argv) {
       limit = std::atof(argv[++i]);
     } else if (a == "--betty" && i + 1 < argc) {
       betty = argv[++i];
+    } else if (a == "--solved-only") {
+      solved_only = true;
     } else if (a == "--only" && i + 1 < argc) {
       only = argv[++i];
     } else if (a == "--") {
@@ -106,6 +111,7 @@ int main(int argc, char** argv) {
         optimal ? c[col["fd_opt_status"]] : (c[col["fd_lama_solved"]] == "y" ? "solved" : "");
     if (optimal && status == "not run") continue;
     bool fd_ok = status == "solved";
+    if (solved_only && !fd_ok) continue;
     fd_solved += fd_ok ? 1 : 0;
     std::string cmd = betty + " plan " + dir + "/" + c[col["domain_file"]] + " " + dir + "/" +
                       problem + args + extra +

@@ -18,6 +18,9 @@ LmCutHeuristic::LmCutHeuristic(const Task& task, CostType cost_type)
   unsatisfied_.assign(rt_.ops.size(), 0);
   supporter_.assign(rt_.ops.size(), -1);
   supporter_cost_.assign(rt_.ops.size(), 0);
+  chosen_head_.assign(rt_.num_props, -1);
+  chosen_next_.assign(rt_.ops.size(), -1);
+  chosen_prev_.assign(rt_.ops.size(), -1);
   ops_of_source_begin_.assign(task.operators.size() + 1, 0);
   for (const auto& op : rt_.ops) {
     if (op.source >= 0) ++ops_of_source_begin_[op.source + 1];
@@ -48,6 +51,22 @@ bool LmCutHeuristic::pop(int64_t& c, uint32_t& p) {
   return true;
 }
 
+void LmCutHeuristic::link(uint32_t u, uint32_t p) {
+  chosen_prev_[u] = -1;
+  chosen_next_[u] = chosen_head_[p];
+  if (chosen_head_[p] >= 0) chosen_prev_[chosen_head_[p]] = static_cast<int32_t>(u);
+  chosen_head_[p] = static_cast<int32_t>(u);
+}
+
+void LmCutHeuristic::unlink(uint32_t u, uint32_t p) {
+  if (chosen_prev_[u] >= 0) {
+    chosen_next_[chosen_prev_[u]] = chosen_next_[u];
+  } else {
+    chosen_head_[p] = chosen_next_[u];
+  }
+  if (chosen_next_[u] >= 0) chosen_prev_[chosen_next_[u]] = chosen_prev_[u];
+}
+
 void LmCutHeuristic::improve_effects(uint32_t u, int64_t cost) {
   const RelaxedTask::Op& op = rt_.ops[u];
   for (uint32_t j = op.eff_begin; j < op.eff_end; ++j) {
@@ -66,6 +85,7 @@ void LmCutHeuristic::first_exploration(const uint64_t*) {
     unsatisfied_[u] = static_cast<int32_t>(rt_.ops[u].pre_end - rt_.ops[u].pre_begin);
     supporter_[u] = -1;
   }
+  std::fill(chosen_head_.begin(), chosen_head_.end(), -1);
   current_bucket_ = 0;
   for (uint32_t p : state_props_) {
     hmax_[p] = 0;
@@ -80,6 +100,7 @@ void LmCutHeuristic::first_exploration(const uint64_t*) {
       uint32_t u = rt_.precondition_of[i];
       if (--unsatisfied_[u] != 0) continue;
       supporter_[u] = static_cast<int32_t>(p);
+      link(u, p);
       supporter_cost_[u] = c;
       improve_effects(u, c + op_cost(u));
     }
@@ -112,6 +133,10 @@ void LmCutHeuristic::incremental_exploration() {
       uint32_t best = p;  // the old choice stays while it is still maximal
       for (uint32_t j = op.pre_begin; j < op.pre_end; ++j) {
         if (hmax_[rt_.pre[j]] > hmax_[best]) best = rt_.pre[j];
+      }
+      if (best != p) {
+        unlink(u, p);
+        link(u, best);
       }
       supporter_[u] = static_cast<int32_t>(best);
       supporter_cost_[u] = hmax_[best];
@@ -151,9 +176,8 @@ void LmCutHeuristic::find_cut(const uint64_t*) {
   while (!stack_.empty()) {
     uint32_t p = stack_.back();
     stack_.pop_back();
-    for (uint32_t i = rt_.precondition_of_begin[p]; i < rt_.precondition_of_begin[p + 1]; ++i) {
-      uint32_t u = rt_.precondition_of[i];
-      if (supporter_[u] != static_cast<int32_t>(p)) continue;
+    for (int32_t next = chosen_head_[p]; next >= 0; next = chosen_next_[next]) {
+      uint32_t u = static_cast<uint32_t>(next);
       const RelaxedTask::Op& op = rt_.ops[u];
       bool into_goal_zone = false;
       for (uint32_t j = op.eff_begin; j < op.eff_end; ++j) {

@@ -33,6 +33,9 @@ class LmCutHeuristic : public Heuristic {
   }
   void first_exploration(const uint64_t* bits);
   void incremental_exploration();
+  // Intrusive lists of the relaxed operators that choose each proposition, for the cut search.
+  void link(uint32_t op, uint32_t prop);
+  void unlink(uint32_t op, uint32_t prop);
   void improve_effects(uint32_t op, int64_t cost);  // lowers the h_max of op's effects to cost
   void mark_goal_zone();
   void find_cut(const uint64_t* bits);
@@ -50,7 +53,9 @@ class LmCutHeuristic : public Heuristic {
   std::vector<int64_t> supporter_cost_;  // per relaxed op: h_max of the chosen precondition
   std::vector<uint32_t> ops_of_source_begin_, ops_of_source_;  // CSR: task op -> its relaxed ops
   std::vector<uint32_t> reduced_sources_;
-  std::vector<std::vector<uint32_t>> buckets_;  // bucket queue, LIFO within a bucket
+  std::vector<int32_t> chosen_head_;                // per proposition: first op choosing it, or -1
+  std::vector<int32_t> chosen_next_, chosen_prev_;  // per relaxed op
+  std::vector<std::vector<uint32_t>> buckets_;      // bucket queue, LIFO within a bucket
   size_t current_bucket_ = 0, queued_ = 0;
   std::vector<uint32_t> stack_, cut_, state_props_;
 };
