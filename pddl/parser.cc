@@ -106,7 +106,7 @@ class Parser {
   Term term(const char* context);
   Formula goal_description(int depth);
   Formula atom_or_equality(const Token& head, SourceLocation loc);
-  std::vector<int> bind_variables(const std::vector<Variable>& vars, SourceLocation loc);
+  std::vector<int> declare_variables(const char* what);
   Effect effect(int depth, bool allow_cost);
   Effect literal_effect(SourceLocation loc, bool negated);
   void check_arity(const char* kind, const std::string& name, size_t expected, size_t given,
@@ -409,15 +409,23 @@ Formula Parser::atom_or_equality(const Token& head, SourceLocation loc) {
   return f;
 }
 
-std::vector<int> Parser::bind_variables(const std::vector<Variable>& vars, SourceLocation) {
+// Reads a typed variable list up to and including its ')' (the '(' is already consumed), appends
+// the variables to the current variable table and makes their names visible; returns their ids.
+std::vector<int> Parser::declare_variables(const char* what) {
+  size_t first = pos_;
+  std::vector<Variable> vars = variable_list(what);
+  next();
   std::vector<int> ids;
   for (const Variable& v : vars) {
-    int id = static_cast<int>(scope_.table->size());
+    ids.push_back(static_cast<int>(scope_.table->size()));
     scope_.table->push_back(v);
-    ids.push_back(id);
   }
-  // Names are bound after all are copied (string_views must point into stable storage: the
-  // lexer buffer holds the same text, so look the names up there).
+  // The visible names point into the lexer's buffer, which outlives parsing.
+  size_t k = 0;
+  for (size_t i = first; k < ids.size(); ++i) {
+    if (tokens_[i].kind == TokenKind::kVariable)
+      scope_.visible.emplace_back(tokens_[i].text, ids[k++]);
+  }
   return ids;
 }
 
@@ -457,16 +465,8 @@ Formula Parser::goal_description(int depth) {
     usage_.mark(h == "exists" ? usage_.existential : usage_.universal, head.loc);
     if (!scope_.table) fail(head.loc, "quantifier outside of any scope");
     expect_open("to start the quantified variables");
-    size_t first = pos_;
-    auto vars = variable_list("a quantified variable");
-    next();
-    f.vars = bind_variables(vars, head.loc);
     size_t mark = scope_.visible.size();
-    size_t k = 0;
-    for (size_t i = first; k < vars.size(); ++i) {
-      if (tokens_[i].kind == TokenKind::kVariable)
-        scope_.visible.emplace_back(tokens_[i].text, f.vars[k++]);
-    }
+    f.vars = declare_variables("a quantified variable");
     f.sub.push_back(goal_description(depth + 1));
     scope_.visible.resize(mark);
     expect_close("after the quantified condition");
@@ -516,16 +516,8 @@ Effect Parser::effect(int depth, bool allow_cost) {
     usage_.mark(usage_.conditional, head.loc);
     e.kind = Effect::Kind::kForall;
     expect_open("to start the quantified variables");
-    size_t first = pos_;
-    auto vars = variable_list("a quantified variable");
-    next();
-    e.vars = bind_variables(vars, head.loc);
     size_t mark = scope_.visible.size();
-    size_t k = 0;
-    for (size_t i = first; k < vars.size(); ++i) {
-      if (tokens_[i].kind == TokenKind::kVariable)
-        scope_.visible.emplace_back(tokens_[i].text, e.vars[k++]);
-    }
+    e.vars = declare_variables("a quantified variable");
     e.sub.push_back(effect(depth + 1, allow_cost));
     scope_.visible.resize(mark);
     expect_close("after the quantified effect");
@@ -606,17 +598,11 @@ void Parser::action_section() {
     const Token& key = expect_name("':parameters', ':precondition' or ':effect'");
     if (key.text == ":parameters") {
       if (seen_params) fail(key.loc, "duplicate ':parameters'");
+      if (seen_pre || seen_eff)
+        fail(key.loc, "':parameters' must come before ':precondition' and ':effect'");
       seen_params = true;
       expect_open("to start the parameter list");
-      size_t first = pos_;
-      a.variables = variable_list("a parameter variable");
-      next();
-      a.num_params = static_cast<int>(a.variables.size());
-      int k = 0;
-      for (size_t i = first; k < a.num_params; ++i) {
-        if (tokens_[i].kind == TokenKind::kVariable)
-          scope_.visible.emplace_back(tokens_[i].text, k++);
-      }
+      a.num_params = static_cast<int>(declare_variables("a parameter variable").size());
     } else if (key.text == ":precondition") {
       if (seen_pre) fail(key.loc, "duplicate ':precondition'");
       seen_pre = true;
@@ -649,19 +635,12 @@ void Parser::derived_section() {
   r.predicate = it->second;
   r.loc = name.loc;
   scope_ = {&r.variables, {}};
-  size_t first = pos_;
-  r.variables = variable_list("a parameter variable");
-  next();
+  declare_variables("a parameter variable");
   const PredicateDecl& p = d.predicates[r.predicate];
   if (r.variables.size() != p.params.size()) {
     fail(name.loc, "derived predicate " + quote(p.name) + " takes " +
                        std::to_string(p.params.size()) + " argument(s), the rule has " +
                        std::to_string(r.variables.size()));
-  }
-  size_t k = 0;
-  for (size_t i = first; k < r.variables.size(); ++i) {
-    if (tokens_[i].kind == TokenKind::kVariable)
-      scope_.visible.emplace_back(tokens_[i].text, static_cast<int>(k++));
   }
   in_precondition_ = true;
   r.body = goal_description(0);

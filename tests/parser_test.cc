@@ -163,6 +163,12 @@ TEST(ParserErrors, UnknownNamesAndArity) {
   expect_domain_error("(define (domain x) (:types a - b b - a))", "its own ancestor");
 }
 
+TEST(ParserErrors, ParametersComeFirst) {
+  expect_domain_error(
+      "(define (domain x) (:predicates (p))\n(:action a :effect (p) :parameters (?x)))",
+      "':parameters' must come before", "2:24");
+}
+
 TEST(ParserErrors, DerivedPredicateInEffect) {
   expect_domain_error(
       "(define (domain x) (:requirements :derived-predicates) (:predicates (p) (q))\n"

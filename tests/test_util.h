@@ -1,6 +1,7 @@
 // Helpers shared by the tests: a parsed and grounded task that keeps its domain and problem alive.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -15,21 +16,25 @@ struct Loaded {
   planner::Task t;
 };
 
-// Heap-allocated so that the Task's pointers to the domain and problem stay valid.
-inline std::unique_ptr<Loaded> load_strings(const std::string& domain, const std::string& problem) {
+// Grounds `domain` and `problem` into a heap-allocated Loaded, so that the Task's pointers to the
+// domain and problem stay valid.
+inline std::unique_ptr<Loaded> ground_into(
+    pddl::Domain domain, const std::function<pddl::Problem(const pddl::Domain&)>& problem) {
   auto l = std::make_unique<Loaded>();
-  l->d = pddl::parse_domain_string(domain);
-  l->p = pddl::parse_problem_string(problem, l->d);
+  l->d = std::move(domain);
+  l->p = problem(l->d);
   l->t = planner::ground(l->d, l->p);
   return l;
 }
 
+inline std::unique_ptr<Loaded> load_strings(const std::string& domain, const std::string& problem) {
+  return ground_into(pddl::parse_domain_string(domain),
+                     [&](const pddl::Domain& d) { return pddl::parse_problem_string(problem, d); });
+}
+
 inline std::unique_ptr<Loaded> load_files(const std::string& domain, const std::string& problem) {
-  auto l = std::make_unique<Loaded>();
-  l->d = pddl::parse_domain_file(domain);
-  l->p = pddl::parse_problem_file(problem, l->d);
-  l->t = planner::ground(l->d, l->p);
-  return l;
+  return ground_into(pddl::parse_domain_file(domain),
+                     [&](const pddl::Domain& d) { return pddl::parse_problem_file(problem, d); });
 }
 
 }  // namespace betty::testing

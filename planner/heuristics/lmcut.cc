@@ -78,7 +78,7 @@ void LmCutHeuristic::improve_effects(uint32_t u, int64_t cost) {
   }
 }
 
-void LmCutHeuristic::first_exploration(const uint64_t*) {
+void LmCutHeuristic::first_exploration() {
   std::fill(hmax_.begin(), hmax_.end(), kDeadEnd);
   std::fill(status_.begin(), status_.end(), kUnreached);
   for (uint32_t u = 0; u < rt_.ops.size(); ++u) {
@@ -166,7 +166,7 @@ void LmCutHeuristic::mark_goal_zone() {
   }
 }
 
-void LmCutHeuristic::find_cut(const uint64_t*) {
+void LmCutHeuristic::find_cut() {
   cut_.clear();
   stack_.clear();
   for (uint32_t p : state_props_) {
@@ -211,12 +211,12 @@ int64_t LmCutHeuristic::evaluate(const uint64_t* bits, std::vector<uint32_t>*) {
   }
   state_props_.push_back(rt_.true_prop);
   std::copy(base_cost_.begin(), base_cost_.end(), remaining_.begin());
-  first_exploration(bits);
+  first_exploration();
   if (hmax_[rt_.goal_prop] == kDeadEnd) return kDeadEnd;
   int64_t h = 0;
   while (hmax_[rt_.goal_prop] != 0) {
     mark_goal_zone();
-    find_cut(bits);
+    find_cut();
     int64_t m = kDeadEnd;
     for (uint32_t u : cut_) m = std::min(m, op_cost(u));
     if (cut_.empty() || m <= 0) break;  // cannot happen for a correct cut; guards termination

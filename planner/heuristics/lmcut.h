@@ -31,14 +31,14 @@ class LmCutHeuristic : public Heuristic {
     int32_t s = rt_.ops[u].source;
     return s < 0 ? 0 : remaining_[s];
   }
-  void first_exploration(const uint64_t* bits);
+  void first_exploration();  // from state_props_
   void incremental_exploration();
   // Intrusive lists of the relaxed operators that choose each proposition, for the cut search.
   void link(uint32_t op, uint32_t prop);
   void unlink(uint32_t op, uint32_t prop);
   void improve_effects(uint32_t op, int64_t cost);  // lowers the h_max of op's effects to cost
   void mark_goal_zone();
-  void find_cut(const uint64_t* bits);
+  void find_cut();
   void push(int64_t c, uint32_t p);
   bool pop(int64_t& c, uint32_t& p);
 

@@ -1,6 +1,5 @@
 #include "planner/search/search.h"
 
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
