@@ -46,7 +46,7 @@ void check_symbols(const std::string& where, const char* kind, const betty_symbo
 struct Sink {
   std::vector<WorldOutcome> outcomes;
 };
-extern "C" void collect_outcome(betty_outcomes* sink, betty_bytes world, double cost) {
+extern "C" void collect_outcome(betty_outcomes* sink, betty_bytes world, int64_t cost) {
   auto* s = reinterpret_cast<Sink*>(sink);
   s->outcomes.push_back(
       {std::string(reinterpret_cast<const char*>(world.data), world.data ? world.size : 0), cost});
@@ -234,26 +234,33 @@ std::vector<WorldOutcome> PluginInstance::effect(uint32_t id, const std::vector<
                       message_of(err));
   }
   for (const WorldOutcome& o : sink.outcomes) {
-    if (!std::isfinite(o.cost) || o.cost < 0) {
+    if (o.cost < 0 || o.cost > BETTY_MAX_COST) {
       throw PluginError(plugin_.describe() + " gave effect " + call_text(s, args) + " the cost " +
-                        std::to_string(o.cost) + "; costs must be finite and non-negative");
+                        std::to_string(o.cost) + "; costs must be between 0 and 2^40");
     }
   }
   return std::move(sink.outcomes);
 }
 
-bool PluginInstance::check_transition(std::string_view from, std::string_view to) {
+bool PluginInstance::check_transition(const std::string& action, const std::vector<int32_t>& args,
+                                      std::string_view from, std::string_view to) {
   if (!plugin_.info().check_transition) return true;
   int accepted = -1;
   betty_error err{};
   betty_bytes f{reinterpret_cast<const uint8_t*>(from.data()), from.size()};
   betty_bytes t{reinterpret_cast<const uint8_t*>(to.data()), to.size()};
-  int rc = plugin_.info().check_transition(instance_, f, t, &accepted, &err);
-  if (rc != BETTY_OK)
-    throw PluginError(plugin_.describe() + " failed to check a transition: " + message_of(err));
+  int rc = plugin_.info().check_transition(instance_, action.c_str(), args.data(),
+                                           static_cast<uint32_t>(args.size()), f, t, &accepted,
+                                           &err);
+  betty_symbol step{action.c_str(), static_cast<uint32_t>(args.size())};
+  if (rc != BETTY_OK) {
+    throw PluginError(plugin_.describe() + " failed to check the step " + call_text(step, args) +
+                      ": " + message_of(err));
+  }
   if (accepted != 0 && accepted != 1) {
-    throw PluginError(plugin_.describe() + " answered a transition check with " +
-                      std::to_string(accepted));
+    throw PluginError(plugin_.describe() + " answered the transition check of " +
+                      call_text(step, args) + " with " + std::to_string(accepted) +
+                      ", not 0 or 1");
   }
   return accepted == 1;
 }

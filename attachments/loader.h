@@ -8,7 +8,7 @@
 // Everything a plugin can do wrong is a PluginError whose message names the plugin (file and
 // name), the call, and for predicates and effects the arguments: a missing file, a missing entry
 // point, an ABI mismatch, a malformed info struct, a failing or throwing call, or garbage answers
-// (a truth value other than 0/1, a negative or non-finite cost, not exactly one initial world).
+// (a truth value other than 0/1, a cost outside [0, BETTY_MAX_COST], not exactly one initial world).
 // The planner never crashes on these; it reports them with exit code 33.
 #pragma once
 
@@ -63,7 +63,7 @@ std::vector<std::string> plugin_path_from_environment();
 
 struct WorldOutcome {
   std::string world;
-  double cost;
+  int64_t cost;
 };
 
 class PluginInstance {
@@ -79,8 +79,12 @@ class PluginInstance {
   bool predicate(uint32_t id, const std::vector<int32_t>& args, std::string_view world);
   std::vector<WorldOutcome> effect(uint32_t id, const std::vector<int32_t>& args,
                                    std::string_view world);
-  // True when the plugin has no check or accepts the transition.
-  bool check_transition(std::string_view from, std::string_view to);
+  // True when the plugin has no check or accepts the step `action` `args` from `from` to `to`.
+  bool check_transition(const std::string& action, const std::vector<int32_t>& args,
+                        std::string_view from, std::string_view to);
+  bool has_transition_check() const { return plugin_.info().check_transition != nullptr; }
+  const LoadedPlugin& plugin() const { return plugin_; }
+  const std::vector<std::string>& objects() const { return objects_; }
 
  private:
   std::string call_text(const betty_symbol& s, const std::vector<int32_t>& args) const;

@@ -3,7 +3,8 @@
 // Names are resolved while parsing: a formula refers to predicates, objects and variables by
 // index, never by string, so later stages need no symbol tables. All names are lower case.
 //
-//   Domain   types, constants, predicates (plain and derived), functions, actions, derived rules
+//   Domain   types, constants, predicates (plain, derived and attached), functions, actions,
+//            derived rules, and for :semantic-attachments the plugins and attached effects
 //   Problem  objects (the domain's constants come first, with the same indices), the initial
 //            atoms and function values, the goal, whether the metric minimises total-cost
 //
@@ -58,10 +59,10 @@ struct Formula {
 };
 
 struct Effect {
-  enum class Kind : uint8_t { kAnd, kAdd, kDelete, kWhen, kForall, kIncrease };
+  enum class Kind : uint8_t { kAnd, kAdd, kDelete, kWhen, kForall, kIncrease, kAttached };
   Kind kind = Kind::kAnd;
-  int predicate = -1;          // kAdd, kDelete
-  std::vector<Term> args;      // kAdd, kDelete; kIncrease: arguments of the cost function
+  int predicate = -1;          // kAdd, kDelete; kAttached: index into Domain::attached_effects
+  std::vector<Term> args;      // kAdd, kDelete, kAttached; kIncrease: arguments of the cost function
   std::vector<Effect> sub;     // kAnd: children; kWhen, kForall: exactly one
   Formula condition;           // kWhen
   std::vector<int> vars;       // kForall
@@ -86,6 +87,22 @@ struct PredicateDecl {
   std::string name;
   std::vector<Variable> params;
   bool derived = false;  // has :derived rules; never in init or effects
+  int plugin = -1;       // attached predicate: index into Domain::plugins; never in init or effects
+  SourceLocation loc;
+  bool attached() const { return plugin >= 0; }
+};
+
+// An attached effect (:semantic-attachments): computed by a plugin on the world state.
+struct AttachedEffectDecl {
+  std::string name;
+  std::vector<Variable> params;
+  int plugin = -1;  // index into Domain::plugins
+  SourceLocation loc;
+};
+
+// A plugin named by :attached-predicates or :attached-effects, where it is first named.
+struct PluginRef {
+  std::string name;
   SourceLocation loc;
 };
 
@@ -116,7 +133,7 @@ struct Requirements {
   bool strips = false, typing = false, negative_preconditions = false,
        disjunctive_preconditions = false, equality = false, existential_preconditions = false,
        universal_preconditions = false, conditional_effects = false, derived_predicates = false,
-       action_costs = false;
+       action_costs = false, semantic_attachments = false;
 };
 
 struct Domain {
@@ -131,10 +148,14 @@ struct Domain {
   int total_cost_function = -1;
   std::vector<Action> actions;
   std::vector<DerivedRule> derived_rules;
+  std::vector<PluginRef> plugins;  // :semantic-attachments
+  std::vector<AttachedEffectDecl> attached_effects;
   std::vector<Warning> warnings;
 
   std::unordered_map<std::string, int> type_index, constant_index, predicate_index, function_index,
-      action_index;
+      action_index, attached_effect_index;
+
+  bool has_attachments() const { return !plugins.empty(); }
 
   // True if `type` equals `ancestor` or is a (transitive) subtype of it.
   bool is_subtype(int type, int ancestor) const;

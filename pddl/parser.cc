@@ -96,6 +96,7 @@ class Parser {
   void functions_section();
   void action_section();
   void derived_section();
+  void attachments_section(bool effects, SourceLocation loc);
 
   // ---- formulas ----
   struct Scope {
@@ -127,6 +128,7 @@ class Parser {
   bool in_precondition_ = false;  // for requirement tracking of negative preconditions
   Usage usage_;
   std::vector<std::pair<SourceLocation, int>> effect_atoms_;  // to check derived-in-effect
+  int conditional_effect_depth_ = 0;  // inside 'when' or 'forall' (attached effects refused)
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -220,6 +222,8 @@ void Parser::requirements(Requirements& req, SourceLocation) {
       req.derived_predicates = true;
     } else if (r == ":action-costs") {
       req.action_costs = true;
+    } else if (r == ":semantic-attachments") {
+      req.semantic_attachments = true;
     } else if (r == ":adl") {
       req.strips = req.typing = req.negative_preconditions = req.disjunctive_preconditions =
           req.equality = req.existential_preconditions = req.universal_preconditions =
@@ -309,10 +313,50 @@ void Parser::predicates_section() {
     std::string n(name.text);
     if (n == "=") fail(name.loc, "'=' is built in and cannot be declared");
     if (d.predicate_index.count(n)) fail(name.loc, "predicate " + quote(n) + " is declared twice");
+    if (d.attached_effect_index.count(n))
+      fail(name.loc, quote(n) + " is already declared as an attached effect");
     auto params = variable_list("a parameter variable", true);
     expect_close("to end the predicate declaration");
     d.predicate_index.emplace(n, static_cast<int>(d.predicates.size()));
-    d.predicates.push_back({n, std::move(params), false, name.loc});
+    d.predicates.push_back({n, std::move(params), false, -1, name.loc});
+  }
+}
+
+// (:attached-predicates PLUGIN (name ?x - t ...)...) or (:attached-effects PLUGIN ...).
+void Parser::attachments_section(bool effects, SourceLocation loc) {
+  Domain& d = *d_;
+  const char* section = effects ? ":attached-effects" : ":attached-predicates";
+  if (!d.requirements.semantic_attachments) {
+    fail(loc, std::string("section ") + quote(section) +
+                  " needs the requirement :semantic-attachments in :requirements");
+  }
+  const Token& plugin = expect_name("the name of the plugin that computes them");
+  int pi = -1;
+  for (size_t i = 0; i < d.plugins.size(); ++i) {
+    if (d.plugins[i].name == plugin.text) pi = static_cast<int>(i);
+  }
+  if (pi < 0) {
+    pi = static_cast<int>(d.plugins.size());
+    d.plugins.push_back({std::string(plugin.text), plugin.loc});
+  }
+  while (!at_close()) {
+    expect_open(effects ? "to start an attached effect declaration"
+                        : "to start an attached predicate declaration");
+    const Token& name = expect_name(effects ? "an attached effect name" : "a predicate name");
+    std::string n(name.text);
+    if (n == "=") fail(name.loc, "'=' is built in and cannot be declared");
+    if (d.predicate_index.count(n)) fail(name.loc, "predicate " + quote(n) + " is declared twice");
+    if (d.attached_effect_index.count(n))
+      fail(name.loc, "attached effect " + quote(n) + " is declared twice");
+    auto params = variable_list("a parameter variable", true);
+    expect_close("to end the declaration");
+    if (effects) {
+      d.attached_effect_index.emplace(n, static_cast<int>(d.attached_effects.size()));
+      d.attached_effects.push_back({n, std::move(params), pi, name.loc});
+    } else {
+      d.predicate_index.emplace(n, static_cast<int>(d.predicates.size()));
+      d.predicates.push_back({n, std::move(params), false, pi, name.loc});
+    }
   }
 }
 
@@ -478,6 +522,25 @@ Formula Parser::goal_description(int depth) {
 
 Effect Parser::literal_effect(SourceLocation loc, bool negated) {
   const Token& head = expect_name("a predicate name in an effect");
+  auto ae = d_->attached_effect_index.find(std::string(head.text));
+  if (ae != d_->attached_effect_index.end()) {
+    const AttachedEffectDecl& decl = d_->attached_effects[ae->second];
+    if (negated) fail(head.loc, "attached effect " + quote(decl.name) + " cannot be negated");
+    if (conditional_effect_depth_ > 0) {
+      fail(head.loc,
+           "attached effect " + quote(decl.name) +
+               " inside 'when' or 'forall' is not supported (name it at the top of the effect)",
+           kUnsupported);
+    }
+    Effect e;
+    e.kind = Effect::Kind::kAttached;
+    e.predicate = ae->second;
+    e.loc = loc;
+    while (!at_close()) e.args.push_back(term("as an attached effect argument"));
+    next();
+    check_arity("attached effect", decl.name, decl.params.size(), e.args.size(), loc);
+    return e;
+  }
   Formula a = atom_or_equality(head, loc);
   if (a.kind != Formula::Kind::kAtom) fail(loc, "'=' cannot be an effect");
   Effect e;
@@ -518,7 +581,9 @@ Effect Parser::effect(int depth, bool allow_cost) {
     expect_open("to start the quantified variables");
     size_t mark = scope_.visible.size();
     e.vars = declare_variables("a quantified variable");
+    ++conditional_effect_depth_;
     e.sub.push_back(effect(depth + 1, allow_cost));
+    --conditional_effect_depth_;
     scope_.visible.resize(mark);
     expect_close("after the quantified effect");
     return e;
@@ -530,7 +595,9 @@ Effect Parser::effect(int depth, bool allow_cost) {
     in_precondition_ = true;
     e.condition = goal_description(depth + 1);
     in_precondition_ = was;
+    ++conditional_effect_depth_;
     e.sub.push_back(effect(depth + 1, allow_cost));
+    --conditional_effect_depth_;
     expect_close("after the effect of 'when'");
     return e;
   }
@@ -634,6 +701,10 @@ void Parser::derived_section() {
   }
   r.predicate = it->second;
   r.loc = name.loc;
+  if (d.predicates[r.predicate].attached()) {
+    fail(name.loc, "attached predicate " + quote(name.text) +
+                       " is computed by its plugin and cannot have :derived rules");
+  }
   scope_ = {&r.variables, {}};
   declare_variables("a parameter variable");
   const PredicateDecl& p = d.predicates[r.predicate];
@@ -670,9 +741,14 @@ void Parser::emit_requirement_warnings(const Requirements& req, std::vector<Warn
 
 void Parser::finish_domain_checks() {
   for (auto& [loc, pred] : effect_atoms_) {
-    if (d_->predicates[pred].derived) {
-      fail(loc, "derived predicate " + quote(d_->predicates[pred].name) +
-                    " cannot be changed by an effect");
+    const PredicateDecl& p = d_->predicates[pred];
+    if (p.derived) {
+      fail(loc, "derived predicate " + quote(p.name) + " cannot be changed by an effect");
+    }
+    if (p.attached()) {
+      fail(loc, "attached predicate " + quote(p.name) + " is computed by plugin " +
+                    quote(d_->plugins[p.plugin].name) +
+                    " and cannot be changed by an effect (name an attached effect instead)");
     }
   }
 }
@@ -724,6 +800,8 @@ Domain Parser::domain() {
       action_section();
     } else if (s == ":derived") {
       derived_section();
+    } else if (s == ":attached-predicates" || s == ":attached-effects") {
+      attachments_section(s == ":attached-effects", sec.loc);
     } else if (s == ":durative-action" || s == ":constraints" || s == ":process" || s == ":event") {
       fail(sec.loc, "section " + quote(s) + " is not supported", kUnsupported);
     } else {
@@ -840,6 +918,10 @@ Problem Parser::problem(const Domain& domain) {
         const PredicateDecl& pd = domain.predicates[it->second];
         if (pd.derived)
           fail(head.loc, "derived predicate " + quote(pd.name) + " cannot be in :init");
+        if (pd.attached()) {
+          fail(head.loc, "attached predicate " + quote(pd.name) + " is computed by plugin " +
+                             quote(domain.plugins[pd.plugin].name) + " and cannot be in :init");
+        }
         InitAtom a;
         a.predicate = it->second;
         while (!at_close()) {

@@ -7,5 +7,6 @@ add_library(betty_planner
   heuristics/relaxation.cc
   heuristics/lmcut.cc
   heuristics/landmarks.cc
-  search/search.cc)
+  search/search.cc
+  world.cc)
 target_link_libraries(betty_planner PUBLIC betty_pddl)

@@ -359,6 +359,17 @@ class Grounder {
     for (size_t i = 0; i < k; ++i) bind[vars[i]] = -1;
   }
   int64_t lookup(int pred, const std::vector<Term>& args, const std::vector<int>& bind);
+  // The task fact of an attached atom, made on first use; -1 when an argument does not have the
+  // type the attached predicate declares (the atom is then false, and no plugin is asked).
+  int64_t attached_fact(int pred, const std::vector<Term>& args, const std::vector<int>& bind);
+  bool has_type(int obj, const std::vector<int>& types) const {
+    for (int t : types) {
+      const auto& objs = p_.objects_of_type[t];
+      if (std::binary_search(objs.begin(), objs.end(), obj)) return true;
+    }
+    return false;
+  }
+  void move_attached_facts_last();
   GNode eval(const Nnf& n, std::vector<int>& bind);
   bool ground_literals(const Nnf& n, const std::vector<int>& bind, std::vector<FactId>& pos,
                        std::vector<FactId>& neg);
@@ -394,6 +405,8 @@ class Grounder {
   std::vector<int> fact_stratum_;  // per task fact: stratum for derived, -1 for basic
   TupleSet aux_keys_;
   std::vector<FactId> aux_fact_of_key_;
+  TupleSet attached_keys_;               // predicate, objects -> index into attached_fact_of_key_
+  std::vector<FactId> attached_fact_of_key_;
   TupleSet cost_values_keys_;
   std::vector<int64_t> cost_values_;
 };
@@ -422,6 +435,16 @@ std::vector<Grounder::Collected> Grounder::collect(const Nnf& n) {
       return {};
     case K::kAtom: {
       Collected c;
+      const pddl::PredicateDecl& decl = d_.predicates[n.predicate];
+      if (decl.attached()) {
+        // Its truth depends on the world: relaxed to "true for arguments of the right types".
+        for (size_t i = 0; i < n.args.size(); ++i) {
+          const auto& types = decl.params[i].types;
+          if (n.args[i].kind == Term::Kind::kVariable && !(types.size() == 1 && types[0] == 0))
+            c.atoms.emplace_back(type_predicate(types), std::vector<Term>{n.args[i]});
+        }
+        return {c};
+      }
       c.atoms.emplace_back(n.predicate, n.args);
       return {c};
     }
@@ -639,6 +662,68 @@ int64_t Grounder::lookup(int pred, const std::vector<Term>& args, const std::vec
   return facts_->find(probe_);
 }
 
+int64_t Grounder::attached_fact(int pred, const std::vector<Term>& args,
+                                const std::vector<int>& bind) {
+  const pddl::PredicateDecl& decl = d_.predicates[pred];
+  probe_.clear();
+  probe_.push_back(pred);
+  for (size_t i = 0; i < args.size(); ++i) {
+    int o = args[i].kind == Term::Kind::kObject ? args[i].index : bind[args[i].index];
+    if (!has_type(o, decl.params[i].types)) return -1;
+    probe_.push_back(o);
+  }
+  auto [kid, fresh] = attached_keys_.insert(probe_.data(), static_cast<uint32_t>(probe_.size()));
+  if (!fresh) return attached_fact_of_key_[kid];
+  FactId f = static_cast<FactId>(task_.facts.size());
+  FactInfo info;
+  info.predicate = pred;
+  info.args.assign(probe_.begin() + 1, probe_.end());
+  info.attached = true;
+  task_.facts.push_back(std::move(info));
+  fact_stratum_.push_back(-1);  // like a basic fact: fixed within a state
+  attached_fact_of_key_.push_back(f);
+  return f;
+}
+
+// Renumbers the facts so that the attached ones come last (states then need no bits for them).
+void Grounder::move_attached_facts_last() {
+  size_t n = task_.facts.size();
+  std::vector<FactId> to(n);
+  FactId next = 0;
+  for (size_t f = 0; f < n; ++f) {
+    if (!task_.facts[f].attached) to[f] = next++;
+  }
+  task_.num_attached_facts = n - next;
+  if (next == n) return;
+  for (size_t f = 0; f < n; ++f) {
+    if (task_.facts[f].attached) to[f] = next++;
+  }
+  std::vector<FactInfo> facts(n);
+  for (size_t f = 0; f < n; ++f) facts[to[f]] = std::move(task_.facts[f]);
+  task_.facts = std::move(facts);
+  auto remap = [&](std::vector<FactId>& v) {
+    for (FactId& f : v) f = to[f];
+    std::sort(v.begin(), v.end());
+  };
+  for (Operator& op : task_.operators) {
+    remap(op.pre_pos);
+    remap(op.pre_neg);
+    for (Effect& e : op.effects) {
+      remap(e.cond_pos);
+      remap(e.cond_neg);
+      e.fact = to[e.fact];
+    }
+  }
+  for (Axiom& a : task_.axioms) {
+    a.head = to[a.head];
+    remap(a.body_pos);
+    remap(a.body_neg);
+  }
+  remap(task_.init);
+  remap(task_.goal_pos);
+  remap(task_.goal_neg);
+}
+
 GNode Grounder::eval(const Nnf& n, std::vector<int>& bind) {
   using K = Nnf::Kind;
   auto value = [&](const Term& t) {
@@ -656,6 +741,15 @@ GNode Grounder::eval(const Nnf& n, std::vector<int>& bind) {
     case K::kAtom:
     case K::kNegAtom: {
       bool neg = n.kind == K::kNegAtom;
+      if (d_.predicates[n.predicate].attached()) {
+        int64_t f = attached_fact(n.predicate, n.args, bind);
+        if (f < 0) return neg ? g_true() : g_false();
+        GNode g;
+        g.kind = GNode::Kind::kLit;
+        g.neg = neg;
+        g.fact = static_cast<FactId>(f);
+        return g;
+      }
       int64_t id = lookup(n.predicate, n.args, bind);
       if (id < 0) return neg ? g_true() : g_false();
       if (!fluent_[n.predicate]) return neg ? g_false() : g_true();
@@ -724,6 +818,12 @@ bool Grounder::ground_literals(const Nnf& n, const std::vector<int>& bind, std::
       case K::kAtom:
       case K::kNegAtom: {
         bool ng = x.kind == K::kNegAtom;
+        if (d_.predicates[x.predicate].attached()) {
+          int64_t f = attached_fact(x.predicate, x.args, bind);
+          if (f < 0) return ng;
+          (ng ? neg : pos).push_back(static_cast<FactId>(f));
+          return true;
+        }
         int64_t id = lookup(x.predicate, x.args, bind);
         if (id < 0) return ng;
         if (!fluent_[x.predicate]) return !ng;
@@ -859,6 +959,23 @@ void Grounder::instantiate_effect(const pddl::Effect& e, std::vector<int>& bind,
       eff.fact = static_cast<FactId>(task_fact_[id]);
       eff.add = e.kind == K::kAdd;
       op.effects.push_back(std::move(eff));
+      return;
+    }
+    case K::kAttached: {
+      AttachedEffect ae;
+      ae.effect = e.predicate;
+      for (const Term& t : e.args)
+        ae.args.push_back(t.kind == Term::Kind::kObject ? t.index : bind[t.index]);
+      const auto& params = d_.attached_effects[e.predicate].params;
+      for (size_t i = 0; i < params.size(); ++i) {
+        if (!has_type(ae.args[i], params[i].types)) {
+          throw pddl::InputError(d_.file, e.loc,
+                                 "attached effect " + pddl::quote(d_.attached_effects[e.predicate].name) +
+                                     ": object " + pddl::quote(p_.objects[ae.args[i]].name) +
+                                     " does not have the type of parameter " + params[i].name);
+        }
+      }
+      op.attached_effects.push_back(std::move(ae));
       return;
     }
     case K::kIncrease: {
@@ -1089,7 +1206,7 @@ Task Grounder::run(GroundingStats* stats) {
     }
     instantiate_effect(a.effect, bind, {}, {}, op, false);
     if (task_.unit_cost) op.cost = 1;
-    if (op.effects.empty()) continue;
+    if (op.effects.empty() && op.attached_effects.empty()) continue;
     auto sort_unique = [](std::vector<FactId>& v) {
       std::sort(v.begin(), v.end());
       v.erase(std::unique(v.begin(), v.end()), v.end());
@@ -1120,6 +1237,7 @@ Task Grounder::run(GroundingStats* stats) {
   std::stable_sort(task_.axioms.begin(), task_.axioms.end(),
                    [](const Axiom& a, const Axiom& b) { return a.stratum < b.stratum; });
   task_.num_strata = task_.axioms.empty() ? 0 : task_.axioms.back().stratum + 1;
+  move_attached_facts_last();
   if (stats) {
     stats->seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <cstring>
+#include <iterator>
 
 namespace betty::planner {
 
 AxiomEvaluator::AxiomEvaluator(const Task& task) {
-  size_t words = (task.num_facts() + 63) / 64;
+  size_t words = (task.num_state_facts() + 63) / 64;
   derived_mask_.assign(words, 0);
-  for (size_t f = 0; f < task.num_facts(); ++f) {
+  for (size_t f = 0; f < task.num_state_facts(); ++f) {
     if (task.facts[f].derived) set_bit(derived_mask_.data(), static_cast<FactId>(f));
   }
   triggers_.assign(task.num_facts(), {});
@@ -16,13 +17,22 @@ AxiomEvaluator::AxiomEvaluator(const Task& task) {
   for (const Axiom& a : task.axioms) {
     Ax ax;
     ax.head = a.head;
+    ax.att_begin = static_cast<uint32_t>(attached_.size());
+    for (FactId f : a.body_pos) {
+      if (task.is_attached(f)) attached_.push_back(f);
+    }
+    for (FactId f : a.body_neg) {
+      if (task.is_attached(f)) attached_.push_back(f | AttachedFacts::kNegated);
+    }
+    ax.att_end = static_cast<uint32_t>(attached_.size());
+    auto symbolic = [&](FactId f) { return !task.is_attached(f); };
     ax.pos_begin = static_cast<uint32_t>(body_.size());
-    body_.insert(body_.end(), a.body_pos.begin(), a.body_pos.end());
+    std::copy_if(a.body_pos.begin(), a.body_pos.end(), std::back_inserter(body_), symbolic);
     ax.pos_end = ax.neg_begin = static_cast<uint32_t>(body_.size());
-    body_.insert(body_.end(), a.body_neg.begin(), a.body_neg.end());
+    std::copy_if(a.body_neg.begin(), a.body_neg.end(), std::back_inserter(body_), symbolic);
     ax.neg_end = static_cast<uint32_t>(body_.size());
     uint32_t id = static_cast<uint32_t>(axioms_.size());
-    for (FactId f : a.body_pos) triggers_[f].push_back(id);
+    for (uint32_t j = ax.pos_begin; j < ax.pos_end; ++j) triggers_[body_[j]].push_back(id);
     axioms_.push_back(ax);
     ++stratum_begin_[a.stratum + 1];
   }
@@ -30,7 +40,16 @@ AxiomEvaluator::AxiomEvaluator(const Task& task) {
   counter_.assign(axioms_.size(), 0);
 }
 
-void AxiomEvaluator::evaluate(uint64_t* bits) {
+bool AxiomEvaluator::fires(const Ax& ax, AttachedFacts* attached) const {
+  if (ax.att_begin == ax.att_end) return true;
+  if (!attached) return false;
+  for (uint32_t j = ax.att_begin; j < ax.att_end; ++j) {
+    if (!attached->holds_literal(attached_[j])) return false;
+  }
+  return true;
+}
+
+void AxiomEvaluator::evaluate(uint64_t* bits, AttachedFacts* attached) {
   if (axioms_.empty()) return;
   for (size_t w = 0; w < derived_mask_.size(); ++w) bits[w] &= ~derived_mask_[w];
   size_t strata = stratum_begin_.size() - 1;
@@ -54,7 +73,7 @@ void AxiomEvaluator::evaluate(uint64_t* bits) {
       for (uint32_t j = ax.pos_begin; j < ax.pos_end; ++j)
         missing += test_bit(bits, body_[j]) ? 0 : 1;
       counter_[i] = missing;
-      if (missing == 0) queue_.push_back(ax.head);
+      if (missing == 0 && fires(ax, attached)) queue_.push_back(ax.head);
     }
     while (!queue_.empty()) {
       FactId f = queue_.back();
@@ -63,14 +82,16 @@ void AxiomEvaluator::evaluate(uint64_t* bits) {
       set_bit(bits, f);
       for (uint32_t a : triggers_[f]) {
         if (a < begin || a >= end || counter_[a] <= 0) continue;
-        if (--counter_[a] == 0) queue_.push_back(axioms_[a].head);
+        if (--counter_[a] == 0 && fires(axioms_[a], attached)) queue_.push_back(axioms_[a].head);
       }
     }
   }
 }
 
-StateRegistry::StateRegistry(const Task& task) : task_(task), words_((task.num_facts() + 63) / 64) {
+StateRegistry::StateRegistry(const Task& task, size_t extra_words)
+    : task_(task), words_((task.num_state_facts() + 63) / 64), extra_words_(extra_words) {
   if (words_ == 0) words_ = 1;
+  words_ += extra_words_;
   table_.assign(1 << 12, kNoState);
 }
 
@@ -111,10 +132,11 @@ std::pair<StateId, bool> StateRegistry::insert(const uint64_t* b) {
   }
 }
 
-std::vector<uint64_t> StateRegistry::initial_bits(AxiomEvaluator& axioms) const {
+std::vector<uint64_t> StateRegistry::initial_bits(AxiomEvaluator& axioms,
+                                                 AttachedFacts* attached) const {
   std::vector<uint64_t> b(words_, 0);
   for (FactId f : task_.init) set_bit(b.data(), f);
-  axioms.evaluate(b.data());
+  axioms.evaluate(b.data(), attached);
   return b;
 }
 

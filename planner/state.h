@@ -1,7 +1,7 @@
 // Packed symbolic states, the state registry and axiom evaluation.
 //
-// A state is a bit vector over all facts of a Task (basic and derived), `words()` 64-bit words
-// long. Derived facts are always consistent with the basic ones: `AxiomEvaluator::evaluate`
+// A state is a bit vector over the symbolic facts of a Task (basic and derived; attached facts
+// have no bits), then, for a task with attachments, one word holding the state's WorldId. Derived facts are always consistent with the basic ones: `AxiomEvaluator::evaluate`
 // recomputes them after every change. The registry interns states: equal states share one id, the
 // bits live in one contiguous array, and lookups hash the words without allocating.
 //
@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "planner/task.h"
+#include "planner/world.h"
 
 namespace betty::planner {
 
@@ -37,16 +38,21 @@ inline void clear_bit(uint64_t* bits, FactId f) {
 class AxiomEvaluator {
  public:
   explicit AxiomEvaluator(const Task& task);
-  // Clears every derived fact of `bits` and recomputes them from the basic facts.
-  void evaluate(uint64_t* bits);
+  // Clears every derived fact of `bits` and recomputes them from the basic facts. Axioms with
+  // attached literals in their body ask `attached` (set to the state's world) once the rest of
+  // the body holds; without `attached` such axioms never fire.
+  void evaluate(uint64_t* bits, AttachedFacts* attached = nullptr);
   bool empty() const { return axioms_.empty(); }
 
  private:
   struct Ax {
     FactId head;
     uint32_t pos_begin, pos_end, neg_begin, neg_end;
+    uint32_t att_begin, att_end;  // into attached_ (literals, see AttachedFacts)
   };
+  bool fires(const Ax& ax, AttachedFacts* attached) const;
   std::vector<Ax> axioms_;
+  std::vector<uint32_t> attached_;
   std::vector<FactId> body_;                     // all body facts, back to back
   std::vector<uint32_t> stratum_begin_;          // axioms of stratum k: [begin[k], begin[k+1])
   std::vector<std::vector<uint32_t>> triggers_;  // fact -> axioms with it in the positive body
@@ -57,24 +63,27 @@ class AxiomEvaluator {
 
 class StateRegistry {
  public:
-  explicit StateRegistry(const Task& task);
+  // `extra_words` words follow the symbolic bits (the world id of a task with attachments).
+  explicit StateRegistry(const Task& task, size_t extra_words = 0);
 
   size_t words() const { return words_; }
+  size_t symbolic_words() const { return words_ - extra_words_; }
   // Interns `bits` (words() long); returns its id and whether it is new.
   std::pair<StateId, bool> insert(const uint64_t* bits);
   const uint64_t* bits(StateId id) const { return data_.data() + static_cast<size_t>(id) * words_; }
   size_t size() const { return count_; }
   size_t memory_bytes() const { return data_.capacity() * 8 + table_.capacity() * 4; }
 
-  // The initial state with derived facts evaluated.
-  std::vector<uint64_t> initial_bits(AxiomEvaluator& axioms) const;
+  // The initial state with derived facts evaluated (extra words zero, `attached` as for evaluate).
+  std::vector<uint64_t> initial_bits(AxiomEvaluator& axioms,
+                                     AttachedFacts* attached = nullptr) const;
 
  private:
   uint64_t hash(const uint64_t* bits) const;
   void grow();
 
   const Task& task_;
-  size_t words_;
+  size_t words_, extra_words_;
   size_t count_ = 0;
   std::vector<uint64_t> data_;
   std::vector<uint32_t> table_;

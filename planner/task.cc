@@ -1,5 +1,7 @@
 #include "planner/task.h"
 
+#include <algorithm>
+
 #include "pddl/ast.h"
 
 namespace betty::planner {
@@ -11,6 +13,35 @@ bool Task::has_conditional_effects() const {
     }
   }
   return false;
+}
+
+bool Task::has_attachments() const {
+  return domain && domain->has_attachments();
+}
+
+Task optimistic_projection(const Task& task) {
+  Task t = task;
+  auto strip = [&](std::vector<FactId>& v) {
+    v.erase(std::remove_if(v.begin(), v.end(), [&](FactId f) { return task.is_attached(f); }),
+            v.end());
+  };
+  for (Operator& op : t.operators) {
+    strip(op.pre_pos);
+    strip(op.pre_neg);
+    for (Effect& e : op.effects) {
+      strip(e.cond_pos);
+      strip(e.cond_neg);
+    }
+  }
+  for (Axiom& a : t.axioms) {
+    strip(a.body_pos);
+    strip(a.body_neg);
+  }
+  strip(t.goal_pos);
+  strip(t.goal_neg);
+  t.facts.resize(task.num_state_facts());
+  t.num_attached_facts = 0;
+  return t;
 }
 
 std::string Task::fact_name(FactId f) const {

@@ -17,6 +17,13 @@
 // them. Auxiliary derived facts created while compiling complex conditions have predicate -1 and
 // a descriptive name.
 //
+// Semantic attachments (docs/plugins.md). A ground atom of an *attached* predicate is a fact too
+// (FactInfo::attached), so conditions name it like any other fact, but its truth is not part of a
+// symbolic state: it is what the plugin answers for the state's world. Attached facts are numbered
+// last, from num_state_facts() on, so a packed state covers only the facts [0, num_state_facts()).
+// An operator's attached effects map the world to zero or more successor worlds, each with a cost
+// that adds to the operator's.
+//
 // A Task is an immutable value after grounding; search keeps its own per-node data elsewhere.
 #pragma once
 
@@ -37,7 +44,13 @@ struct FactInfo {
   int predicate = -1;     // -1 for auxiliary facts
   std::vector<int> args;  // object indices
   bool derived = false;
-  std::string aux_name;  // only for auxiliary facts
+  bool attached = false;  // an atom of an attached predicate (predicate and args say which)
+  std::string aux_name;   // only for auxiliary facts
+};
+
+struct AttachedEffect {
+  int effect = -1;        // index into Domain::attached_effects
+  std::vector<int> args;  // object indices
 };
 
 struct Effect {
@@ -51,6 +64,7 @@ struct Operator {
   std::vector<int> args;  // objects bound to the action's parameters
   std::vector<FactId> pre_pos, pre_neg;
   std::vector<Effect> effects;
+  std::vector<AttachedEffect> attached_effects;  // applied to the world in this order
   int64_t cost = 1;
 };
 
@@ -65,6 +79,7 @@ struct Task {
   const pddl::Problem* problem = nullptr;
 
   std::vector<FactInfo> facts;
+  size_t num_attached_facts = 0;  // the last facts; [0, num_state_facts()) are symbolic
   std::vector<Operator> operators;
   std::vector<Axiom> axioms;  // sorted by stratum
   int num_strata = 0;
@@ -75,10 +90,20 @@ struct Task {
 
   size_t num_facts() const { return facts.size(); }
   bool has_axioms() const { return !axioms.empty(); }
+  size_t num_state_facts() const { return facts.size() - num_attached_facts; }
+  bool is_attached(FactId f) const { return f >= num_state_facts(); }
+  // The domain declares attached predicates or effects: states carry a world.
+  bool has_attachments() const;
   bool has_conditional_effects() const;
 
   std::string fact_name(FactId f) const;       // "(on a b)"
   std::string operator_name(size_t op) const;  // "(pick-up a)", as in plan files
 };
+
+// The task that heuristics see when `task` has attachments: the same symbolic facts (without the
+// attached ones) and every attached literal dropped from every condition. Dropping a literal can
+// only make a condition easier to satisfy, so every heuristic of the projection is optimistic about
+// attachments, and an admissible one stays admissible (attached effects only add costs).
+Task optimistic_projection(const Task& task);
 
 }  // namespace betty::planner

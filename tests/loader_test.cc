@@ -35,11 +35,11 @@ TEST(Loader, LoadsAndCallsAPluginWrittenWithTheWrapper) {
   auto next = counter.effect(0, {}, w0);
   ASSERT_EQ(next.size(), 2u);
   EXPECT_EQ(next[0].world, "3");
-  EXPECT_EQ(next[0].cost, 1.0);
+  EXPECT_EQ(next[0].cost, 1);
   EXPECT_EQ(next[1].world, "4");
-  EXPECT_EQ(next[1].cost, 3.0);
-  EXPECT_TRUE(counter.check_transition(w0, next[0].world));
-  EXPECT_FALSE(counter.check_transition(w0, next[1].world));
+  EXPECT_EQ(next[1].cost, 3);
+  EXPECT_TRUE(counter.check_transition("go", {}, w0, next[0].world));
+  EXPECT_FALSE(counter.check_transition("go", {}, w0, next[1].world));
 }
 
 TEST(Loader, ExceptionsInPluginsBecomeErrorsNamingTheCall) {
@@ -93,9 +93,9 @@ TEST(Loader, GarbageAnswersAreErrors) {
   EXPECT_NE(error_of([&] { p.initial_world(); }).find("gave 0 initial worlds"), std::string::npos);
   EXPECT_NE(error_of([&] { p.predicate(0, {}, ""); }).find("with 7, not 0 or 1"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { p.effect(0, {}, "w"); }).find("costs must be finite and non-negative"),
+  EXPECT_NE(error_of([&] { p.effect(0, {}, "w"); }).find("costs must be between 0 and 2^40"),
             std::string::npos);
-  EXPECT_TRUE(p.check_transition("a", "b"));  // no check function: accepted
+  EXPECT_TRUE(p.check_transition("go", {}, "a", "b"));  // no check function: accepted
 }
 
 TEST(Loader, FindsPluginsByNameInThePluginPath) {

@@ -27,7 +27,7 @@ class Reach : public betty::Plugin {
   void effect(uint32_t, const int32_t* args, betty::World world, betty::Outcomes& out) override {
     int a = agent(world);
     if (a == args[0]) return;  // already there: no outcome, the step is impossible
-    out.add(std::to_string(a < args[0] ? a + 1 : a - 1), 1.0);
+    out.add(std::to_string(a < args[0] ? a + 1 : a - 1), 1);
   }
 
  private:

@@ -8,6 +8,9 @@
 #include <fstream>
 #include <ostream>
 #include <queue>
+#include <set>
+#include <stdexcept>
+#include <tuple>
 
 #include "planner/state.h"
 #include "planner/successors.h"
@@ -18,6 +21,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr int64_t kInf = Heuristic::kDeadEnd;
+// Transitions rejected by the world's transition check: operator, world before, world after.
+using Forbidden = std::set<std::tuple<uint32_t, WorldId, WorldId>>;
 
 size_t resident_bytes() {
   std::ifstream statm("/proc/self/statm");
@@ -30,23 +35,40 @@ size_t resident_bytes() {
 // and progress reports.
 class Engine {
  public:
-  Engine(const Task& task, const SearchOptions& opt)
+  Engine(const Task& task, const SearchOptions& opt, const Forbidden& forbidden,
+         Clock::time_point start)
       : task_(task),
         opt_(opt),
+        world_(task.has_attachments() ? opt.world : nullptr),
+        projection_(world_ ? std::make_unique<Task>(optimistic_projection(task)) : nullptr),
+        attached_(world_ ? std::make_unique<AttachedFacts>(task, *world_) : nullptr),
+        forbidden_(forbidden),
         axioms_(task),
-        registry_(task),
+        registry_(task, world_ ? 1 : 0),
         successors_(task),
-        heuristic_(make_heuristic(opt.heuristic, task, opt.heuristic_cost_type)),
-        start_(Clock::now()) {
+        heuristic_(make_heuristic(opt.heuristic, heuristic_task(), opt.heuristic_cost_type)),
+        start_(start) {
     for (const std::string& name : opt.secondary_heuristics) {
-      secondary_.push_back(make_heuristic(name, task, opt.heuristic_cost_type));
+      secondary_.push_back(make_heuristic(name, heuristic_task(), opt.heuristic_cost_type));
     }
-    size_t w = registry_.words();
-    goal_pos_.assign(w, 0);
-    goal_neg_.assign(w, 0);
-    for (FactId f : task.goal_pos) set_bit(goal_pos_.data(), f);
-    for (FactId f : task.goal_neg) set_bit(goal_neg_.data(), f);
-    buffer_.assign(w, 0);
+    sym_words_ = registry_.symbolic_words();
+    goal_pos_.assign(sym_words_, 0);
+    goal_neg_.assign(sym_words_, 0);
+    for (FactId f : task.goal_pos) {
+      if (task.is_attached(f)) {
+        goal_attached_.push_back(f);
+      } else {
+        set_bit(goal_pos_.data(), f);
+      }
+    }
+    for (FactId f : task.goal_neg) {
+      if (task.is_attached(f)) {
+        goal_attached_.push_back(f | AttachedFacts::kNegated);
+      } else {
+        set_bit(goal_neg_.data(), f);
+      }
+    }
+    buffer_.assign(registry_.words(), 0);
   }
 
   SearchResult run() {
@@ -67,8 +89,17 @@ class Engine {
     stats_.search_seconds = elapsed();
     stats_.states = registry_.size();
     if (r.status == SearchStatus::kSolved) {
-      r.plan = extract_plan(goal_state_);
-      for (uint32_t op : r.plan) r.cost += task_.operators[op].cost;
+      std::vector<StateId> path;
+      r.plan = extract_plan(goal_state_, path);
+      if (world_) {
+        for (StateId s : path) r.worlds.push_back(world_of(s));
+        for (size_t i = 0; i < r.plan.size(); ++i) {
+          r.step_costs.push_back(step_cost(r.plan[i], r.worlds[i], r.worlds[i + 1]));
+        }
+      } else {
+        for (uint32_t op : r.plan) r.step_costs.push_back(task_.operators[op].cost);
+      }
+      for (int64_t c : r.step_costs) r.cost += c;
     }
     r.stats = stats_;
     if (opt_.progress) report(true);
@@ -90,19 +121,108 @@ class Engine {
     return nodes_[id];
   }
 
-  bool is_goal(const uint64_t* bits) const {
+  const Task& heuristic_task() const { return projection_ ? *projection_ : task_; }
+  WorldId world_of(StateId id) const {
+    return static_cast<WorldId>(registry_.bits(id)[sym_words_]);
+  }
+
+  bool is_goal(StateId id) {
+    const uint64_t* bits = registry_.bits(id);
     for (size_t i = 0; i < goal_pos_.size(); ++i) {
       if ((bits[i] & goal_pos_[i]) != goal_pos_[i] || (bits[i] & goal_neg_[i]) != 0) return false;
+    }
+    if (goal_attached_.empty()) return true;
+    attached_->set_world(world_of(id));
+    for (uint32_t lit : goal_attached_) {
+      if (!attached_->holds_literal(lit)) return false;
     }
     return true;
   }
 
-  // Successor of `parent` by `op`, interned.
+  StateId initial_state() {
+    std::vector<uint64_t> b;
+    if (world_) {
+      WorldId w0 = world_->initial_world();
+      attached_->set_world(w0);
+      b = registry_.initial_bits(axioms_, attached_.get());
+      b[sym_words_] = w0;
+    } else {
+      b = registry_.initial_bits(axioms_);
+    }
+    return registry_.insert(b.data()).first;
+  }
+
+  // Operators applicable in state `id`: symbolic tests first, then attached preconditions.
+  void applicable(StateId id, std::vector<uint32_t>& ops) {
+    successors_.applicable(registry_.bits(id), ops);
+    if (!world_) return;
+    attached_->set_world(world_of(id));
+    size_t k = 0;
+    for (uint32_t op : ops) {
+      if (successors_.attached_hold(op, *attached_)) ops[k++] = op;
+    }
+    ops.resize(k);
+  }
+
+  // Successor of `parent` by `op`, interned (a task without attachments).
   std::pair<StateId, bool> successor(StateId parent, uint32_t op) {
     successors_.apply(op, registry_.bits(parent), buffer_.data());
     axioms_.evaluate(buffer_.data());
     ++stats_.generated;
     return registry_.insert(buffer_.data());
+  }
+
+  // With attachments: the outcomes of `op` from `parent`'s world that are not forbidden, into
+  // outcomes_.
+  void compute_outcomes(StateId parent, uint32_t op) {
+    WorldId w = world_of(parent);
+    operator_outcomes(task_, *world_, op, w, outcomes_, scratch_);
+    if (forbidden_.empty()) return;
+    size_t k = 0;
+    for (const WorldOutcome& o : outcomes_) {
+      if (!forbidden_.count({op, w, o.world})) outcomes_[k++] = o;
+    }
+    outcomes_.resize(k);
+  }
+
+  // With attachments: the successor of `parent` by `op` with outcome `o`, interned.
+  std::pair<StateId, bool> world_successor(StateId parent, uint32_t op, const WorldOutcome& o) {
+    attached_->set_world(world_of(parent));  // effect conditions read the world before the step
+    successors_.apply(op, registry_.bits(parent), buffer_.data(), attached_.get());
+    buffer_[sym_words_] = o.world;
+    attached_->set_world(o.world);
+    axioms_.evaluate(buffer_.data(), attached_.get());
+    ++stats_.generated;
+    return registry_.insert(buffer_.data());
+  }
+
+  // Calls f(successor, is_new, cost) for every successor of `parent` by `op`.
+  template <typename F>
+  void for_each_successor(StateId parent, uint32_t op, F&& f) {
+    int64_t op_cost = task_.operators[op].cost;
+    if (!world_) {
+      auto [s, is_new] = successor(parent, op);
+      f(s, is_new, op_cost);
+      return;
+    }
+    compute_outcomes(parent, op);
+    std::vector<WorldOutcome> outcomes;
+    outcomes.swap(outcomes_);  // f may not reenter, but keep the buffer ours while it runs
+    for (const WorldOutcome& o : outcomes) {
+      auto [s, is_new] = world_successor(parent, op, o);
+      f(s, is_new, op_cost + o.cost);
+    }
+    outcomes_.swap(outcomes);
+  }
+
+  // The cheapest cost of a step of the plan from world `from` to world `to`.
+  int64_t step_cost(uint32_t op, WorldId from, WorldId to) {
+    operator_outcomes(task_, *world_, op, from, outcomes_, scratch_);
+    int64_t best = kInf;
+    for (const WorldOutcome& o : outcomes_) {
+      if (o.world == to) best = std::min(best, o.cost);
+    }
+    return task_.operators[op].cost + best;
   }
 
   int64_t evaluate(StateId id, std::vector<uint32_t>* preferred) {
@@ -127,11 +247,16 @@ class Engine {
     for (auto& h : secondary_) one(*h);
   }
 
-  std::vector<uint32_t> extract_plan(StateId goal) {
+  // The operators from the initial state to `goal`, and the states along the way.
+  std::vector<uint32_t> extract_plan(StateId goal, std::vector<StateId>& path) {
     std::vector<uint32_t> plan;
-    for (StateId s = goal; nodes_[s].parent != kNoState; s = nodes_[s].parent)
+    path.assign(1, goal);
+    for (StateId s = goal; nodes_[s].parent != kNoState; s = nodes_[s].parent) {
       plan.push_back(nodes_[s].op);
+      path.push_back(nodes_[s].parent);
+    }
     std::reverse(plan.begin(), plan.end());
+    std::reverse(path.begin(), path.end());
     return plan;
   }
 
@@ -203,8 +328,7 @@ class Engine {
     };
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
     uint64_t seq = 0;
-    auto [init, fresh] = registry_.insert(registry_.initial_bits(axioms_).data());
-    (void)fresh;
+    StateId init = initial_state();
     notify(kNoState, init, true);
     Node& n0 = node(init);
     n0.g = 0;
@@ -228,7 +352,7 @@ class Engine {
         note_progress(current_f, n.g, "f =");
       }
       n.closed = true;
-      if (is_goal(registry_.bits(e.id))) {
+      if (is_goal(e.id)) {
         goal_state_ = e.id;
         return SearchStatus::kSolved;
       }
@@ -239,34 +363,35 @@ class Engine {
         if (greedy) note_progress(n.h, n.g, "best h =");
       }
       int64_t g = n.g;
-      successors_.applicable(registry_.bits(e.id), ops);
+      applicable(e.id, ops);
       for (uint32_t op : ops) {
-        auto [s, is_new] = successor(e.id, op);
-        int64_t ng = g + task_.operators[op].cost;
-        Node& m = node(s);
-        if (m.dead) continue;
-        if (!m.closed) notify(e.id, s, is_new);
-        if (!is_new) {
-          if (ng >= m.g) continue;
-          if (m.closed) {
-            if (!reopen) continue;
-            m.closed = false;
-            ++stats_.reopened;
+        for_each_successor(e.id, op, [&](StateId s, bool is_new, int64_t cost) {
+          int64_t ng = g + cost;
+          Node& m = node(s);
+          if (m.dead) return;
+          if (!m.closed) notify(e.id, s, is_new);
+          if (!is_new) {
+            if (ng >= m.g) return;
+            if (m.closed) {
+              if (!reopen) return;
+              m.closed = false;
+              ++stats_.reopened;
+            }
           }
-        }
-        m.g = ng;
-        m.parent = e.id;
-        m.op = op;
-        if (m.h < 0) {
-          m.h = evaluate(s, nullptr);
-          if (m.h == kInf) {
-            m.dead = true;
-            ++stats_.dead_ends;
-            continue;
+          m.g = ng;
+          m.parent = e.id;
+          m.op = op;
+          if (m.h < 0) {
+            m.h = evaluate(s, nullptr);
+            if (m.h == kInf) {
+              m.dead = true;
+              ++stats_.dead_ends;
+              return;
+            }
           }
-        }
-        auto k = key_of(ng, m.h);
-        open.push({k.first, k.second, seq++, s, ng});
+          auto k = key_of(ng, m.h);
+          open.push({k.first, k.second, seq++, s, ng});
+        });
       }
     }
     return SearchStatus::kUnsolvable;
@@ -276,6 +401,7 @@ class Engine {
   struct LazyEntry {
     StateId parent;
     uint32_t op;
+    uint32_t outcome = 0;  // with attachments: which of the operator's outcomes
   };
 
   // Open list for integer keys: one FIFO bucket per key, O(1) insertion and removal.
@@ -289,8 +415,10 @@ class Engine {
       if (k < min_) min_ = k;
       ++size_;
     }
-    LazyEntry pop() {
+    // Removes the first entry of the lowest key; `key` receives that key.
+    LazyEntry pop(int64_t& key) {
       while (buckets_[min_].head == buckets_[min_].items.size()) ++min_;
+      key = static_cast<int64_t>(min_);
       Bucket& b = buckets_[min_];
       LazyEntry e = b.items[b.head++];
       if (b.head == b.items.size()) {
@@ -318,8 +446,7 @@ class Engine {
     std::vector<BucketList> lists(use_preferred ? 2 * nh : nh);
     std::vector<int64_t> priority(lists.size(), 0);
     std::vector<int64_t> hs(nh), best(nh, kInf);
-    auto [init, fresh] = registry_.insert(registry_.initial_bits(axioms_).data());
-    (void)fresh;
+    StateId init = initial_state();
     node(init).g = 0;
     notify(kNoState, init, true);
     StateId current = init;
@@ -345,7 +472,7 @@ class Engine {
           n.dead = true;
           ++stats_.dead_ends;
         } else {
-          if (is_goal(registry_.bits(current))) {
+          if (is_goal(current)) {
             goal_state_ = current;
             return SearchStatus::kSolved;
           }
@@ -365,7 +492,7 @@ class Engine {
           if (progress && use_preferred) {
             for (size_t k = nh; k < lists.size(); ++k) priority[k] -= opt_.boost;
           }
-          successors_.applicable(registry_.bits(current), ops);
+          applicable(current, ops);
           if (use_preferred) {
             std::sort(preferred.begin(), preferred.end());
             pref_applicable.clear();
@@ -389,15 +516,31 @@ class Engine {
             pick = static_cast<int>(k);
         }
         if (pick < 0) return SearchStatus::kUnsolvable;
-        LazyEntry e = lists[pick].pop();
+        int64_t key = 0;
+        LazyEntry e = lists[pick].pop(key);
         ++priority[pick];
         int64_t parent_g = nodes_[e.parent].g;
-        auto [s, is_new] = successor(e.parent, e.op);
+        int64_t cost = task_.operators[e.op].cost;
+        StateId s;
+        bool is_new;
+        if (world_) {
+          // Outcomes are computed when the pair is taken; the first entry brings the others.
+          compute_outcomes(e.parent, e.op);
+          if (e.outcome == 0) {
+            for (uint32_t k = 1; k < outcomes_.size(); ++k) lists[pick].push(key, {e.parent, e.op, k});
+          }
+          if (e.outcome >= outcomes_.size()) continue;
+          WorldOutcome o = outcomes_[e.outcome];
+          cost += o.cost;
+          std::tie(s, is_new) = world_successor(e.parent, e.op, o);
+        } else {
+          std::tie(s, is_new) = successor(e.parent, e.op);
+        }
         Node& m = node(s);
         if (!is_new && m.closed) continue;
         notify(e.parent, s, is_new);
         if (is_new) {
-          m.g = parent_g + task_.operators[e.op].cost;
+          m.g = parent_g + cost;
           m.parent = e.parent;
           m.op = e.op;
         }
@@ -409,6 +552,10 @@ class Engine {
 
   const Task& task_;
   const SearchOptions& opt_;
+  WorldModel* world_;                    // null for a task without attachments
+  std::unique_ptr<Task> projection_;     // what heuristics see, with attachments
+  std::unique_ptr<AttachedFacts> attached_;
+  const Forbidden& forbidden_;
   AxiomEvaluator axioms_;
   StateRegistry registry_;
   SuccessorGenerator successors_;
@@ -416,7 +563,10 @@ class Engine {
   std::vector<std::unique_ptr<Heuristic>>
       secondary_;  // lazy greedy search: one more open list each
   std::vector<Node> nodes_;
+  size_t sym_words_ = 0;
   std::vector<uint64_t> goal_pos_, goal_neg_, buffer_;
+  std::vector<uint32_t> goal_attached_;  // attached goal literals
+  std::vector<WorldOutcome> outcomes_, scratch_;
   StateId goal_state_ = kNoState;
   SearchStatistics stats_;
   Clock::time_point start_;
@@ -458,7 +608,52 @@ std::string check_options(const SearchOptions& o) {
 }
 
 SearchResult search(const Task& task, const SearchOptions& options) {
-  return Engine(task, options).run();
+  Clock::time_point start = Clock::now();
+  Forbidden forbidden;
+  if (!task.has_attachments()) return Engine(task, options, forbidden, start).run();
+  if (!options.world) {
+    throw std::invalid_argument("the task has semantic attachments but no world model was given");
+  }
+  SearchStatistics total;
+  std::vector<std::string> rejections;
+  for (uint64_t round = 1;; ++round) {
+    SearchResult r = Engine(task, options, forbidden, start).run();
+    total.expanded += r.stats.expanded;
+    total.evaluated += r.stats.evaluated;
+    total.generated += r.stats.generated;
+    total.reopened += r.stats.reopened;
+    total.dead_ends += r.stats.dead_ends;
+    total.expanded_until_last_jump = r.stats.expanded_until_last_jump;
+    if (round == 1) total.initial_h = r.stats.initial_h;
+    total.states = std::max(total.states, r.stats.states);
+    total.search_seconds = r.stats.search_seconds;
+    total.searches = round;
+    bool accepted = true;
+    if (r.status == SearchStatus::kSolved) {
+      for (size_t i = 0; i < r.plan.size(); ++i) {
+        const Operator& op = task.operators[r.plan[i]];
+        std::string why;
+        if (!options.world->accepts(op.action, op.args, r.worlds[i], r.worlds[i + 1], why)) {
+          forbidden.insert({r.plan[i], r.worlds[i], r.worlds[i + 1]});
+          rejections.push_back("step " + std::to_string(i + 1) + " " +
+                               task.operator_name(r.plan[i]) + ": " + why);
+          ++total.rejected_transitions;
+          accepted = false;
+        }
+      }
+      if (!accepted && options.progress) {
+        *options.progress << "[t=" << total.search_seconds << "s] transition check rejected "
+                          << rejections.size() << " step(s) so far; searching again (round "
+                          << round + 1 << ")\n"
+                          << std::flush;
+      }
+    }
+    if (accepted) {
+      r.stats = total;
+      r.rejections = std::move(rejections);
+      return r;
+    }
+  }
 }
 
 }  // namespace betty::planner

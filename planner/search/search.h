@@ -18,6 +18,15 @@
 // Goal tests happen on expansion. The search is deterministic: same task, same options, same plan.
 //
 // Every algorithm is complete on finite tasks: exhausting the space proves unsolvability.
+//
+// Semantic attachments: a task with attachments needs `world`. A state is then its symbolic facts
+// and a world; attached preconditions are asked after the symbolic ones pass, an operator's
+// attached effects give one successor per outcome (cost: operator cost + outcome cost), and
+// heuristics see the optimistic projection of the task (planner/task.h), so A* with an admissible
+// heuristic stays optimal for those costs. Refinement: once a plan is found, every step is put to
+// the world's transition check; a rejected step (operator, world before, world after) is forbidden
+// and the search starts again, in the same process and within the same limits, until every step of
+// a plan is accepted or no plan is left.
 #pragma once
 
 #include <cstdint>
@@ -28,6 +37,7 @@
 
 #include "planner/heuristics/heuristic.h"
 #include "planner/task.h"
+#include "planner/world.h"
 
 namespace betty::planner {
 
@@ -46,6 +56,7 @@ struct SearchOptions {
   double time_limit_seconds = std::numeric_limits<double>::infinity();
   size_t memory_limit_bytes = 0;     // 0: none
   std::ostream* progress = nullptr;  // progress lines, if given
+  WorldModel* world = nullptr;       // required for a task with attachments
 };
 
 enum class SearchStatus { kSolved, kUnsolvable, kUnsolvedIncomplete, kOutOfTime, kOutOfMemory };
@@ -56,12 +67,19 @@ struct SearchStatistics {
   int64_t initial_h = 0;
   double search_seconds = 0;
   size_t states = 0;
+  uint64_t searches = 1;              // 1 + refinements after rejected transitions
+  uint64_t rejected_transitions = 0;  // forbidden by the transition check
 };
 
 struct SearchResult {
   SearchStatus status = SearchStatus::kUnsolvable;
   std::vector<uint32_t> plan;  // operator ids
-  int64_t cost = 0;            // with the task's operator costs
+  int64_t cost = 0;            // with the task's operator costs (plus attached effect costs)
+  // With attachments: worlds[i] is the world before step i (plan.size() + 1 entries), and
+  // step_costs[i] what step i costs (operator plus outcome).
+  std::vector<WorldId> worlds;
+  std::vector<int64_t> step_costs;
+  std::vector<std::string> rejections;  // why each forbidden transition was rejected
   SearchStatistics stats;
 };
 

@@ -22,7 +22,7 @@ int garbage_predicate(void*, uint32_t, const int32_t*, betty_bytes, int* value, 
 }
 int negative_cost(void*, uint32_t, const int32_t*, betty_bytes world, betty_outcomes* sink,
                   betty_add_outcome_fn add, betty_error*) {
-  add(sink, world, -1.0);
+  add(sink, world, -1);
   return BETTY_OK;
 }
 [[maybe_unused]] void* refuse(const betty_option*, size_t, const char* const*, size_t,

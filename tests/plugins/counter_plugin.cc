@@ -27,10 +27,11 @@ class Counter : public betty::Plugin {
   }
   void effect(uint32_t, const int32_t*, betty::World world, betty::Outcomes& out) override {
     int c = std::stoi(std::string(world.bytes()));
-    out.add(std::to_string(c + 1), 1.0);
-    out.add(std::to_string(c + 2), 3.0);
+    out.add(std::to_string(c + 1), 1);
+    out.add(std::to_string(c + 2), 3);
   }
-  bool check_transition(betty::World, betty::World to) override {
+  bool check_transition(std::string_view, const int32_t*, size_t, betty::World,
+                        betty::World to) override {
     return std::stoi(std::string(to.bytes())) != forbid_;
   }
 

@@ -19,7 +19,7 @@
  * arguments as indices into that array.
  *
  * Predicates answer true or false for arguments and a world. Effects map a world to zero or more
- * successor worlds, each with a non-negative cost, reported through `add`; zero outcomes mean the
+ * successor worlds, each with a non-negative integer cost, reported through `add`; zero outcomes mean the
  * step is impossible in that world, several outcomes are alternatives (geometric backtracking).
  * `check_transition` (optional) may reject a transition of a found plan, e.g. when no motion
  * realises it; betty then forbids it and searches on.
@@ -78,9 +78,12 @@ typedef struct betty_option {
   const char* value;
 } betty_option;
 
-/* Where a plugin reports world states (initial worlds, effect outcomes). */
+/* Where a plugin reports world states (initial worlds, effect outcomes). Costs are integers in
+ * the unit of the domain's action costs (a geometric plugin scales, e.g. to millimetres),
+ * between 0 and BETTY_MAX_COST. */
+#define BETTY_MAX_COST (((int64_t)1) << 40)
 typedef struct betty_outcomes betty_outcomes;
-typedef void (*betty_add_outcome_fn)(betty_outcomes* sink, betty_bytes world, double cost);
+typedef void (*betty_add_outcome_fn)(betty_outcomes* sink, betty_bytes world, int64_t cost);
 
 typedef struct betty_plugin_info {
   uint32_t abi_version; /* BETTY_PLUGIN_ABI_VERSION */
@@ -105,8 +108,11 @@ typedef struct betty_plugin_info {
   /* Reports the successor worlds through `add`. */
   int (*effect)(void* instance, uint32_t effect, const int32_t* args, betty_bytes world, betty_outcomes* sink,
                 betty_add_outcome_fn add, betty_error* error);
-  /* Optional (may be NULL): sets *accepted to 0 to reject the transition from -> to of a plan. */
-  int (*check_transition)(void* instance, betty_bytes from, betty_bytes to, int* accepted, betty_error* error);
+  /* Optional (may be NULL): sets *accepted to 1 to accept, 0 to reject, the step of a found plan
+   * that applies `action` (its name, lower case, and object indices) from world `from` to world
+   * `to`. Called for every step of the plan, also steps that leave the world unchanged. */
+  int (*check_transition)(void* instance, const char* action, const int32_t* args, uint32_t num_args,
+                          betty_bytes from, betty_bytes to, int* accepted, betty_error* error);
 } betty_plugin_info;
 
 typedef const betty_plugin_info* (*betty_plugin_entry_fn)(void);

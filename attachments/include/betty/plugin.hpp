@@ -19,7 +19,6 @@
 
 #include <betty/plugin.h>
 
-#include <cmath>
 #include <cstddef>
 #include <cstring>
 #include <exception>
@@ -42,7 +41,7 @@ struct World {
 class Outcomes {
  public:
   Outcomes(betty_outcomes* sink, betty_add_outcome_fn add) : sink_(sink), add_(add) {}
-  void add(std::string_view world, double cost = 0.0) {
+  void add(std::string_view world, int64_t cost = 0) {
     add_(sink_, betty_bytes{reinterpret_cast<const uint8_t*>(world.data()), world.size()}, cost);
   }
 
@@ -65,7 +64,11 @@ class Plugin {
                       Outcomes& /*out*/) {
     throw std::logic_error("this plugin has no effects");
   }
-  virtual bool check_transition(World /*from*/, World /*to*/) { return true; }
+  // A step of a found plan: `action` with `args` (object indices) from world `from` to `to`.
+  virtual bool check_transition(std::string_view /*action*/, const int32_t* /*args*/,
+                                size_t /*num_args*/, World /*from*/, World /*to*/) {
+    return true;
+  }
 };
 
 namespace detail {
@@ -115,7 +118,7 @@ struct Thunks {
                            betty_error* error) {
     return guarded(error, [&] {
       std::string w = static_cast<T*>(instance)->initial_world();
-      Outcomes(sink, add).add(w, 0.0);
+      Outcomes(sink, add).add(w, 0);
     });
   }
   static int predicate(void* instance, uint32_t id, const int32_t* args, betty_bytes world,
@@ -132,11 +135,14 @@ struct Thunks {
       static_cast<T*>(instance)->effect(id, args, World{world.data, world.size}, out);
     });
   }
-  static int check_transition(void* instance, betty_bytes from, betty_bytes to, int* accepted,
+  static int check_transition(void* instance, const char* action, const int32_t* args,
+                              uint32_t num_args, betty_bytes from, betty_bytes to, int* accepted,
                               betty_error* error) {
     return guarded(error, [&] {
-      *accepted = static_cast<T*>(instance)->check_transition(World{from.data, from.size},
-                                                              World{to.data, to.size});
+      *accepted = static_cast<T*>(instance)->check_transition(
+                      action, args, num_args, World{from.data, from.size}, World{to.data, to.size})
+                      ? 1
+                      : 0;
     });
   }
 };

@@ -1,0 +1,284 @@
+#include "attachments/world.h"
+
+#include <chrono>
+#include <cstdio>
+#include <ostream>
+
+namespace betty::attachments {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+std::string where(const std::string& file, const pddl::SourceLocation& loc) {
+  return file + ":" + std::to_string(loc.line) + ":" + std::to_string(loc.column);
+}
+
+}  // namespace
+
+struct PluginWorld::Bound {
+  std::unique_ptr<LoadedPlugin> library;
+  std::unique_ptr<PluginInstance> instance;
+  bool deterministic = false;
+  // Interned plugin worlds.
+  std::vector<std::string> worlds;
+  std::unordered_map<std::string, uint32_t> world_index;
+  // Caches, keyed by [symbol, plugin world, args...].
+  planner::TupleSet predicate_keys;
+  std::vector<char> predicate_values;
+  planner::TupleSet effect_keys;
+  std::vector<std::pair<uint32_t, uint32_t>> effect_ranges;  // into effect_outcomes
+  std::vector<std::pair<uint32_t, int64_t>> effect_outcomes;  // plugin world, cost
+  // Statistics per predicate, per effect, and for the transition check.
+  std::vector<SymbolStats> predicate_stats, effect_stats;
+  SymbolStats check_stats;
+
+  uint32_t intern(std::string bytes) {
+    auto [it, fresh] = world_index.emplace(bytes, static_cast<uint32_t>(worlds.size()));
+    if (fresh) worlds.push_back(std::move(bytes));
+    return it->second;
+  }
+};
+
+PluginWorld::PluginWorld(const pddl::Domain& domain, const pddl::Problem& problem,
+                         const Config& config)
+    : domain_(domain) {
+  // Open the given files first; the domain's plugins are matched to them by name.
+  std::vector<std::unique_ptr<LoadedPlugin>> given;
+  for (const std::string& file : config.plugin_files) given.push_back(LoadedPlugin::open(file));
+  std::vector<std::string> objects;
+  for (const auto& o : problem.objects) objects.push_back(o.name);
+
+  for (const pddl::PluginRef& ref : domain.plugins) {
+    auto b = std::make_unique<Bound>();
+    for (auto& g : given) {
+      if (g && g->name() == ref.name) {
+        b->library = std::move(g);
+        break;
+      }
+    }
+    if (!b->library) {
+      try {
+        b->library = LoadedPlugin::open(find_plugin(ref.name, config.search_path));
+      } catch (const PluginError& e) {
+        throw PluginError(where(domain.file, ref.loc) + ": the domain needs plugin '" + ref.name +
+                          "': " + e.what() + " (give it with --plugin FILE)");
+      }
+      if (b->library->name() != ref.name) {
+        throw PluginError(where(domain.file, ref.loc) + ": the domain needs plugin '" + ref.name +
+                          "', but " + b->library->path() + " is " + b->library->describe());
+      }
+    }
+    b->deterministic = b->library->deterministic();
+    plugins_.push_back(std::move(b));
+  }
+  for (auto& g : given) {
+    if (g) unused_.push_back(g->describe());
+  }
+
+  // Every attached predicate and effect must be provided, with its arity.
+  auto bind = [&](const std::string& kind, const std::string& name, size_t arity, int plugin,
+                  const pddl::SourceLocation& loc, bool effect) -> std::pair<int, int> {
+    const LoadedPlugin& lib = *plugins_[plugin]->library;
+    int index = effect ? lib.effect_index(name) : lib.predicate_index(name);
+    if (index < 0) {
+      throw PluginError(where(domain.file, loc) + ": " + lib.describe() + " provides no " + kind +
+                        " '" + name + "'");
+    }
+    const betty_symbol& s = effect ? lib.info().effects[index] : lib.info().predicates[index];
+    if (s.arity != arity) {
+      throw PluginError(where(domain.file, loc) + ": " + kind + " '" + name + "' takes " +
+                        std::to_string(arity) + " argument(s) in the domain but " +
+                        std::to_string(s.arity) + " in " + lib.describe());
+    }
+    return {plugin, index};
+  };
+  predicate_target_.assign(domain.predicates.size(), {-1, -1});
+  for (size_t p = 0; p < domain.predicates.size(); ++p) {
+    const pddl::PredicateDecl& decl = domain.predicates[p];
+    if (!decl.attached()) continue;
+    predicate_target_[p] =
+        bind("predicate", decl.name, decl.params.size(), decl.plugin, decl.loc, false);
+  }
+  for (const pddl::AttachedEffectDecl& decl : domain.attached_effects) {
+    effect_target_.push_back(
+        bind("effect", decl.name, decl.params.size(), decl.plugin, decl.loc, true));
+  }
+
+  for (size_t i = 0; i < plugins_.size(); ++i) {
+    Bound& b = *plugins_[i];
+    std::vector<std::pair<std::string, std::string>> opts = config.common_options;
+    auto it = config.options.find(domain.plugins[i].name);
+    if (it != config.options.end()) opts.insert(opts.end(), it->second.begin(), it->second.end());
+    b.instance = std::make_unique<PluginInstance>(*b.library, opts, objects);
+    const betty_plugin_info& info = b.library->info();
+    for (uint32_t k = 0; k < info.num_predicates; ++k)
+      b.predicate_stats.push_back({std::string("predicate ") + info.predicates[k].name});
+    for (uint32_t k = 0; k < info.num_effects; ++k)
+      b.effect_stats.push_back({std::string("effect ") + info.effects[k].name});
+    b.check_stats.name = "transition check";
+  }
+}
+
+PluginWorld::~PluginWorld() = default;
+
+planner::WorldId PluginWorld::intern(const std::vector<uint32_t>& parts) {
+  auto [id, fresh] = worlds_.insert(reinterpret_cast<const int32_t*>(parts.data()),
+                                    static_cast<uint32_t>(parts.size()));
+  (void)fresh;
+  return id;
+}
+
+planner::WorldId PluginWorld::initial_world() {
+  std::vector<uint32_t> parts;
+  for (auto& b : plugins_) parts.push_back(b->intern(b->instance->initial_world()));
+  return intern(parts);
+}
+
+bool PluginWorld::holds(int predicate, const std::vector<int>& args, planner::WorldId w) {
+  auto [pi, index] = predicate_target_[predicate];
+  Bound& b = *plugins_[pi];
+  uint32_t pw = static_cast<uint32_t>(worlds_.get(w)[pi]);
+  SymbolStats& st = b.predicate_stats[index];
+  int64_t cached = -1;
+  if (b.deterministic) {
+    key_.assign({index, static_cast<int32_t>(pw)});
+    key_.insert(key_.end(), args.begin(), args.end());
+    cached = b.predicate_keys.find(key_.data(), static_cast<uint32_t>(key_.size()));
+    if (cached >= 0) {
+      ++st.cache_hits;
+      return b.predicate_values[cached] != 0;
+    }
+  }
+  ++st.calls;
+  Clock::time_point t0 = Clock::now();
+  bool value = b.instance->predicate(static_cast<uint32_t>(index),
+                                     std::vector<int32_t>(args.begin(), args.end()), b.worlds[pw]);
+  st.seconds += seconds_since(t0);
+  if (b.deterministic) {
+    b.predicate_keys.insert(key_.data(), static_cast<uint32_t>(key_.size()));
+    b.predicate_values.push_back(value ? 1 : 0);
+  }
+  return value;
+}
+
+void PluginWorld::apply(int effect, const std::vector<int>& args, planner::WorldId w,
+                        std::vector<planner::WorldOutcome>& out) {
+  auto [pi, index] = effect_target_[effect];
+  Bound& b = *plugins_[pi];
+  const int32_t* tuple = worlds_.get(w);
+  parts_.assign(tuple, tuple + worlds_.length(w));
+  uint32_t pw = parts_[pi];
+  SymbolStats& st = b.effect_stats[index];
+  auto emit = [&](uint32_t first, uint32_t last) {
+    for (uint32_t i = first; i < last; ++i) {
+      parts_[pi] = b.effect_outcomes[i].first;
+      out.push_back({intern(parts_), b.effect_outcomes[i].second});
+    }
+  };
+  if (b.deterministic) {
+    key_.assign({index, static_cast<int32_t>(pw)});
+    key_.insert(key_.end(), args.begin(), args.end());
+    int64_t cached = b.effect_keys.find(key_.data(), static_cast<uint32_t>(key_.size()));
+    if (cached >= 0) {
+      ++st.cache_hits;
+      auto [first, last] = b.effect_ranges[cached];
+      emit(first, last);
+      return;
+    }
+  }
+  ++st.calls;
+  Clock::time_point t0 = Clock::now();
+  std::vector<WorldOutcome> next = b.instance->effect(
+      static_cast<uint32_t>(index), std::vector<int32_t>(args.begin(), args.end()), b.worlds[pw]);
+  st.seconds += seconds_since(t0);
+  uint32_t first = static_cast<uint32_t>(b.effect_outcomes.size());
+  for (WorldOutcome& o : next) b.effect_outcomes.emplace_back(b.intern(std::move(o.world)), o.cost);
+  uint32_t last = static_cast<uint32_t>(b.effect_outcomes.size());
+  if (b.deterministic) {
+    b.effect_keys.insert(key_.data(), static_cast<uint32_t>(key_.size()));
+    b.effect_ranges.emplace_back(first, last);
+  }
+  emit(first, last);
+  if (!b.deterministic) b.effect_outcomes.resize(first);  // not kept
+}
+
+bool PluginWorld::accepts(int action, const std::vector<int>& args, planner::WorldId from,
+                          planner::WorldId to, std::string& why) {
+  const std::string& name = domain_.actions[action].name;
+  std::vector<int32_t> a(args.begin(), args.end());
+  for (size_t i = 0; i < plugins_.size(); ++i) {
+    Bound& b = *plugins_[i];
+    if (!b.instance->has_transition_check()) continue;
+    ++b.check_stats.calls;
+    Clock::time_point t0 = Clock::now();
+    bool ok = b.instance->check_transition(name, a, b.worlds[worlds_.get(from)[i]],
+                                           b.worlds[worlds_.get(to)[i]]);
+    b.check_stats.seconds += seconds_since(t0);
+    if (!ok) {
+      why = "rejected by " + b.library->describe();
+      return false;
+    }
+  }
+  return true;
+}
+
+std::string PluginWorld::describe(planner::WorldId w) const {
+  std::string s;
+  for (size_t i = 0; i < plugins_.size(); ++i) {
+    const std::string& bytes = plugins_[i]->worlds[worlds_.get(w)[i]];
+    bool printable = true;
+    for (unsigned char c : bytes) {
+      if (c < 32 || c > 126) printable = false;
+    }
+    s += plugins_[i]->library->name() + ": ";
+    if (printable) {
+      s += bytes;
+    } else {
+      char hex[3];
+      for (unsigned char c : bytes) {
+        std::snprintf(hex, sizeof hex, "%02x", c);
+        s += hex;
+      }
+    }
+    s += "\n";
+  }
+  return s;
+}
+
+std::vector<PluginWorld::PluginStats> PluginWorld::stats() const {
+  std::vector<PluginStats> out;
+  for (const auto& b : plugins_) {
+    PluginStats ps;
+    ps.plugin = b->library->describe();
+    ps.symbols = b->predicate_stats;
+    ps.symbols.insert(ps.symbols.end(), b->effect_stats.begin(), b->effect_stats.end());
+    if (b->instance->has_transition_check()) ps.symbols.push_back(b->check_stats);
+    out.push_back(std::move(ps));
+  }
+  return out;
+}
+
+void PluginWorld::print_stats(std::ostream& out) const {
+  char line[512];
+  for (const PluginStats& ps : stats()) {
+    out << ps.plugin << ":\n";
+    std::snprintf(line, sizeof line, "  %-32s %12s %12s %12s\n", "", "calls", "cache hits",
+                  "time [s]");
+    out << line;
+    for (const SymbolStats& s : ps.symbols) {
+      std::snprintf(line, sizeof line, "  %-32s %12llu %12llu %12.6f\n", s.name.c_str(),
+                    static_cast<unsigned long long>(s.calls),
+                    static_cast<unsigned long long>(s.cache_hits), s.seconds);
+      out << line;
+    }
+  }
+  std::snprintf(line, sizeof line, "worlds interned: %zu\n", worlds_.size());
+  out << line;
+}
+
+}  // namespace betty::attachments

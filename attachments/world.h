@@ -1,0 +1,88 @@
+// The world model of a domain with semantic attachments, over loaded plugins.
+//
+//   attachments::PluginWorld::Config config;
+//   config.plugin_files = {"build/examples/gridworld/libgridworld.so"};  // --plugin
+//   config.search_path = attachments::plugin_path_from_environment();     // BETTY_PLUGIN_PATH
+//   config.options["gridworld"] = {{"map", "maze.txt"}};
+//   attachments::PluginWorld world(domain, problem, config);
+//   planner::SearchOptions opt; opt.world = &world; ...
+//
+// Every plugin the domain names (:attached-predicates NAME ..., :attached-effects NAME ...) is
+// bound when the model is built: found among `plugin_files` by its info name, else by name in the
+// search path, opened, checked to provide every predicate and effect the domain declares for it
+// with the same arity, and started with its options and the problem's object names. Each plugin
+// has its own world; the model's world is the tuple of them, interned (equal tuples, equal
+// WorldId). Answers of deterministic plugins are cached by (predicate or effect, arguments,
+// plugin world); others are asked every time. All failures are PluginErrors naming plugin,
+// predicate and arguments.
+#pragma once
+
+#include <cstdint>
+#include <iosfwd>
+#include <map>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "attachments/loader.h"
+#include "planner/tuple_set.h"
+#include "planner/world.h"
+#include "pddl/ast.h"
+
+namespace betty::attachments {
+
+class PluginWorld : public planner::WorldModel {
+ public:
+  struct Config {
+    std::vector<std::string> plugin_files;  // opened first; matched to the domain by their name
+    std::vector<std::string> search_path;   // directories for the plugins not given as files
+    // Options per plugin name, and options every plugin receives (e.g. world=FILE).
+    std::map<std::string, std::vector<std::pair<std::string, std::string>>> options;
+    std::vector<std::pair<std::string, std::string>> common_options;
+  };
+  PluginWorld(const pddl::Domain& domain, const pddl::Problem& problem, const Config& config);
+  ~PluginWorld() override;
+
+  planner::WorldId initial_world() override;
+  bool holds(int predicate, const std::vector<int>& args, planner::WorldId w) override;
+  void apply(int effect, const std::vector<int>& args, planner::WorldId w,
+             std::vector<planner::WorldOutcome>& out) override;
+  bool accepts(int action, const std::vector<int>& args, planner::WorldId from,
+               planner::WorldId to, std::string& why) override;
+
+  size_t num_worlds() const { return worlds_.size(); }
+  // One line per plugin world: "name: bytes" (printable bytes as text, others in hex).
+  std::string describe(planner::WorldId w) const;
+  // Plugins that were given as files but that the domain does not use.
+  const std::vector<std::string>& unused_plugins() const { return unused_; }
+
+  struct SymbolStats {
+    std::string name;  // "predicate free-path" / "effect walk" / "transition check"
+    uint64_t calls = 0, cache_hits = 0;
+    double seconds = 0;
+  };
+  struct PluginStats {
+    std::string plugin;  // describe() of the plugin
+    std::vector<SymbolStats> symbols;
+  };
+  std::vector<PluginStats> stats() const;
+  // The statistics as a table (per plugin and per predicate/effect: calls, hits, time).
+  void print_stats(std::ostream& out) const;
+
+ private:
+  struct Bound;  // a plugin with its instance, interned worlds and caches
+  planner::WorldId intern(const std::vector<uint32_t>& parts);
+
+  const pddl::Domain& domain_;
+  std::vector<std::unique_ptr<Bound>> plugins_;        // one per Domain::plugins entry
+  std::vector<std::pair<int, int>> predicate_target_;  // per domain predicate: plugin, index
+  std::vector<std::pair<int, int>> effect_target_;     // per attached effect: plugin, index
+  planner::TupleSet worlds_;                           // tuples of per-plugin world ids
+  std::vector<std::string> unused_;
+  std::vector<int32_t> key_;
+  std::vector<uint32_t> parts_;
+};
+
+}  // namespace betty::attachments
