@@ -46,6 +46,11 @@ add_subdirectory(planner)
 add_subdirectory(validator)
 add_subdirectory(attachments)
 add_subdirectory(tools)
+# Plugins built in tree go to build/plugins, which betty searches by default (docs/plugins.md).
+include(cmake/BettyPlugin.cmake)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/plugins)
+add_subdirectory(examples/gridworld)
+unset(CMAKE_LIBRARY_OUTPUT_DIRECTORY)
 if(BETTY_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
@@ -68,4 +73,5 @@ configure_package_config_file(cmake/bettyConfig.cmake.in ${CMAKE_CURRENT_BINARY_
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/betty PATH_VARS CMAKE_INSTALL_BINDIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/bettyConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/bettyConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/bettyConfigVersion.cmake
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/betty)
+  cmake/BettyPlugin.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/betty)
+install(TARGETS gridworld LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/betty/plugins)

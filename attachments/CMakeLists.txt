@@ -6,6 +6,7 @@ target_link_libraries(betty_attachments PUBLIC betty_planner PRIVATE ${CMAKE_DL_
 
 # The public plugin API alone, header-only: what a plugin links against.
 add_library(betty_plugin_api INTERFACE)
+add_library(betty::plugin_api ALIAS betty_plugin_api)
 target_include_directories(betty_plugin_api INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 
 # Installed: the public headers and the header-only target plugins link against.

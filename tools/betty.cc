@@ -6,6 +6,7 @@
 #include <new>
 
 #include "attachments/loader.h"
+#include "attachments/world.h"
 #include "pddl/parser.h"
 #include "planner/grounder.h"
 #include "tools/common.h"
@@ -14,13 +15,6 @@
 #include "validator/validator.h"
 
 namespace betty::cli {
-
-void print_warnings(const pddl::Domain& d, const pddl::Problem* p) {
-  for (const auto& w : d.warnings) std::cerr << w.to_string() << "\n";
-  if (p) {
-    for (const auto& w : p->warnings) std::cerr << w.to_string() << "\n";
-  }
-}
 
 int run_ground(const std::string& domain_file, const std::string& problem_file, bool list) {
   auto t0 = std::chrono::steady_clock::now();
@@ -79,12 +73,19 @@ int run_ground(const std::string& domain_file, const std::string& problem_file, 
 }
 
 int run_validate(const std::string& domain_file, const std::string& problem_file,
-                 const std::string& plan_file) {
+                 const std::string& plan_file, const PluginOptions& plugins) {
   pddl::Domain d = pddl::parse_domain_file(domain_file);
   pddl::Problem p = pddl::parse_problem_file(problem_file, d);
   print_warnings(d, &p);
   validator::Plan plan = validator::parse_plan_file(plan_file);
-  validator::Result r = validator::validate(d, p, plan);
+  std::string usage_error;
+  std::unique_ptr<attachments::PluginWorld> world = make_world(d, p, plugins, usage_error);
+  if (!usage_error.empty()) {
+    std::cerr << "error: " << usage_error << "\n";
+    return exit_code::kUsageError;
+  }
+  validator::Result r = validator::validate(d, p, plan, world.get());
+  if (world && plugins.stats) world->print_stats(std::cout);
   if (r.valid) {
     std::printf("plan valid: %zu step(s), cost %lld (%s)\n", plan.steps.size(),
                 static_cast<long long>(r.cost), r.unit_cost ? "unit cost" : "general cost");
@@ -153,6 +154,8 @@ int main(int argc, char** argv) {
   validate->add_option("domain", domain, "Domain file")->required();
   validate->add_option("problem", problem, "Problem file")->required();
   validate->add_option("plan", plan_file, "Plan file (IPC format)")->required();
+  cli::PluginOptions validate_plugins;
+  cli::add_plugin_options(validate, validate_plugins);
 
   cli::PlanOptions plan_opts;
   auto* plan = cli::add_plan_command(app, plan_opts);
@@ -176,13 +179,16 @@ int main(int argc, char** argv) {
   }
   try {
     if (*ground) return cli::run_ground(domain, problem, list);
-    if (*validate) return cli::run_validate(domain, problem, plan_file);
+    if (*validate) return cli::run_validate(domain, problem, plan_file, validate_plugins);
     if (*plan) return cli::run_plan(plan_opts);
     if (*plugin_info) return cli::run_plugin_info(plugin_name, plugin_dirs, plugin_options);
   } catch (const pddl::InputError& e) {
     std::cerr << e.what() << "\n";
     return e.category() == pddl::ErrorCategory::kUnsupported ? exit_code::kUnsupported
                                                              : exit_code::kInputError;
+  } catch (const attachments::PluginError& e) {
+    std::cerr << "plugin error: " << e.what() << "\n";
+    return exit_code::kPluginError;
   } catch (const std::bad_alloc&) {
     std::cerr << "error: out of memory\n";
     return exit_code::kOutOfMemory;

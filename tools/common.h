@@ -1,11 +1,43 @@
 // Helpers shared by the `betty` subcommands.
 #pragma once
 
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
 #include "pddl/ast.h"
+
+namespace betty::attachments {
+class PluginWorld;
+}
 
 namespace betty::cli {
 
 // Prints the parser's warnings (undeclared requirements, ...) to stderr; `problem` may be null.
 void print_warnings(const pddl::Domain& domain, const pddl::Problem* problem);
+
+// Where the plugins of a domain with semantic attachments come from (docs/plugins.md).
+struct PluginOptions {
+  std::vector<std::string> files;    // --plugin FILE
+  std::vector<std::string> dirs;     // --plugin-path DIR (searched before BETTY_PLUGIN_PATH)
+  std::vector<std::string> options;  // --plugin-option NAME:KEY=VALUE
+  std::string world;                 // --world FILE: option world=FILE for every plugin
+  bool stats = false;                // --stats
+};
+void add_plugin_options(CLI::App* command, PluginOptions& options);
+
+// Where betty looks for plugins by name after --plugin-path and BETTY_PLUGIN_PATH: the plugins
+// folder of the build tree and <prefix>/<libdir>/betty/plugins, relative to the executable.
+std::vector<std::string> default_plugin_dirs();
+
+// The world model of `domain`'s plugins, or null for a domain without attachments (then any
+// --plugin given is reported as unused). Throws attachments::PluginError (exit 33), and
+// pddl::InputError for a --world file that cannot be read (exit 31); returns null and sets
+// `usage_error` for a malformed --plugin-option.
+std::unique_ptr<attachments::PluginWorld> make_world(const pddl::Domain& domain,
+                                                     const pddl::Problem& problem,
+                                                     const PluginOptions& options,
+                                                     std::string& usage_error);
 
 }  // namespace betty::cli

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "attachments/world.h"
 #include "pddl/parser.h"
 #include "planner/grounder.h"
 #include "planner/search/search.h"
@@ -82,6 +83,7 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
                    "Wall-clock limit for the whole run: 30, 30s, 5m, 1h");
   plan->add_option("--memory-limit", o.memory_limit, "Memory limit: 512 (MiB), 512M, 2G");
   plan->add_flag("--quiet", o.quiet, "No progress lines on stderr");
+  add_plugin_options(plan, o.plugins);
   return plan;
 }
 
@@ -193,6 +195,17 @@ int run_plan(const PlanOptions& o) {
   planner::Task task = planner::ground(d, p, &gs);
   std::fprintf(stderr, "grounded: %zu facts, %zu operators, %zu axioms in %.3f s\n",
                task.num_facts(), task.operators.size(), task.axioms.size(), gs.seconds);
+  std::string usage_error;
+  std::unique_ptr<attachments::PluginWorld> world = make_world(d, p, o.plugins, usage_error);
+  if (!usage_error.empty()) {
+    std::cerr << "error: " << usage_error << "\n";
+    return exit_code::kUsageError;
+  }
+  if (world) {
+    std::fprintf(stderr, "attachments: %zu attached facts, %zu plugin(s)\n",
+                 task.num_attached_facts, d.plugins.size());
+    so.world = world.get();
+  }
   if (since_start() > time_limit) {
     std::fprintf(stderr, "out of time while grounding\n");
     return exit_code::kOutOfTime;
@@ -218,6 +231,13 @@ int run_plan(const PlanOptions& o) {
   }
   std::printf("states: %zu\nsearch time: %.3f s\ntotal time: %.3f s\npeak memory: %ld KB\n",
               st.states, st.search_seconds, since_start(), ru.ru_maxrss);
+  if (world) {
+    std::printf("searches: %llu\nrejected transitions: %llu\nworlds: %zu\n",
+                static_cast<unsigned long long>(st.searches),
+                static_cast<unsigned long long>(st.rejected_transitions), world->num_worlds());
+    for (const std::string& why : r.rejections) std::printf("rejected: %s\n", why.c_str());
+    if (o.plugins.stats) world->print_stats(std::cout);
+  }
 
   switch (r.status) {
     case planner::SearchStatus::kSolved:
@@ -250,14 +270,15 @@ int run_plan(const PlanOptions& o) {
     vp.steps.push_back(step);
     text += task.operator_name(op) + "\n";
   }
-  validator::Result vr = validator::validate(d, p, vp);
+  validator::Result vr =
+      validator::validate(d, p, vp, world.get(), world ? &r.worlds : nullptr);
   if (!vr.valid || vr.cost != r.cost) {
     std::cerr << "critical error: the plan found does not validate ("
               << (vr.valid ? "cost differs" : vr.message) << "); nothing written\n";
     return exit_code::kCriticalError;
   }
   text += "; cost = " + std::to_string(r.cost) +
-          (task.unit_cost ? " (unit cost)\n" : " (general cost)\n");
+          (vr.unit_cost ? " (unit cost)\n" : " (general cost)\n");
   std::ofstream out(o.plan_file);
   out << text;
   out.close();

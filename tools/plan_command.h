@@ -4,6 +4,8 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "tools/common.h"
+
 namespace betty::cli {
 
 struct PlanOptions {
@@ -16,6 +18,7 @@ struct PlanOptions {
   std::string heuristic_costs;  // empty: the algorithm's default
   bool no_preferred = false;
   bool quiet = false;
+  PluginOptions plugins;
 };
 
 CLI::App* add_plan_command(CLI::App& app, PlanOptions& options);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <functional>
+#include <map>
+#include <memory>
 #include <unordered_set>
 
 #include "pddl/lexer.h"
@@ -35,9 +37,19 @@ struct GNode {
   std::vector<GNode> ch;
 };
 
+// A call of an attached effect made by a step: effect index and objects.
+struct AttachedCall {
+  int effect;
+  std::vector<int> args;
+};
+
+// Executes steps on one lifted state (and, with attachments, one world). Copyable, so that the
+// validator can follow several outcomes of attached effects at once.
 class Executor {
  public:
-  Executor(const pddl::Domain& d, const pddl::Problem& p) : d_(d), p_(p) {
+  Executor(const pddl::Domain& d, const pddl::Problem& p, planner::WorldModel* world)
+      : d_(d), p_(p), world_model_(world) {
+    if (world_model_) world_ = world_model_->initial_world();
     fluent_.assign(d.predicates.size(), 0);
     std::function<void(const pddl::Effect&)> mark = [&](const pddl::Effect& e) {
       if (e.kind == pddl::Effect::Kind::kAdd || e.kind == pddl::Effect::Kind::kDelete)
@@ -46,7 +58,7 @@ class Executor {
     };
     for (const auto& a : d.actions) mark(a.effect);
     for (size_t i = 0; i < d.predicates.size(); ++i) {
-      if (d.predicates[i].derived) fluent_[i] = 1;
+      if (d.predicates[i].derived || d.predicates[i].attached()) fluent_[i] = 1;
     }
     for (const auto& a : p.init) {
       AtomKey k{a.predicate};
@@ -67,8 +79,11 @@ class Executor {
     compute_derived();
   }
 
-  // Returns an empty string if the step applies (and applies it), else the reason it does not.
-  std::string apply(const PlanStep& step, int64_t& cost) {
+  // Returns an empty string if the step applies (and applies its symbolic effects, appending its
+  // attached effects to `calls`), else the reason it does not. The caller then sets the world
+  // (set_world) if there are attached effects and recomputes derived predicates
+  // (compute_derived).
+  std::string apply(const PlanStep& step, int64_t& cost, std::vector<AttachedCall>& calls) {
     auto it = d_.action_index.find(step.action);
     if (it == d_.action_index.end()) return "unknown action " + pddl::quote(step.action);
     const pddl::Action& a = d_.actions[it->second];
@@ -92,12 +107,25 @@ class Executor {
     }
     std::vector<AtomKey> adds, dels;
     int64_t step_cost = 0;
-    collect_effects(a.effect, bind, adds, dels, step_cost);
+    collect_effects(a.effect, bind, adds, dels, step_cost, calls);
     for (const auto& k : dels) state_.erase(k);
     for (auto& k : adds) state_.insert(std::move(k));
     cost += p_.minimize_total_cost ? step_cost : 1;
-    compute_derived();
     return {};
+  }
+
+  planner::WorldId world() const { return world_; }
+  void set_world(planner::WorldId w) { world_ = w; }
+  // World and state, to merge branches that reached the same place.
+  std::vector<int32_t> fingerprint() const {
+    std::vector<AtomKey> atoms(state_.begin(), state_.end());
+    std::sort(atoms.begin(), atoms.end());
+    std::vector<int32_t> out{static_cast<int32_t>(world_)};
+    for (const AtomKey& k : atoms) {
+      out.push_back(-1 - static_cast<int32_t>(k.size()));
+      out.insert(out.end(), k.begin(), k.end());
+    }
+    return out;
   }
 
   std::string check_goal() {
@@ -124,6 +152,9 @@ class Executor {
 
   bool atom_true(const AtomKey& k) const {
     if (!fluent_[k[0]]) return static_.count(k) > 0;
+    if (d_.predicates[k[0]].attached()) {
+      return world_model_->holds(k[0], std::vector<int>(k.begin() + 1, k.end()), world_);
+    }
     if (d_.predicates[k[0]].derived) return derived_.count(k) > 0;
     return state_.count(k) > 0;
   }
@@ -198,12 +229,18 @@ class Executor {
   }
 
   void collect_effects(const pddl::Effect& e, std::vector<int>& bind, std::vector<AtomKey>& adds,
-                       std::vector<AtomKey>& dels, int64_t& cost) {
+                       std::vector<AtomKey>& dels, int64_t& cost,
+                       std::vector<AttachedCall>& calls) {
     using K = pddl::Effect::Kind;
     switch (e.kind) {
       case K::kAnd:
-        for (const auto& s : e.sub) collect_effects(s, bind, adds, dels, cost);
+        for (const auto& s : e.sub) collect_effects(s, bind, adds, dels, cost, calls);
         return;
+      case K::kAttached: {
+        AtomKey k = key(e.predicate, e.args, bind);
+        calls.push_back({e.predicate, std::vector<int>(k.begin() + 1, k.end())});
+        return;
+      }
       case K::kAdd:
         adds.push_back(key(e.predicate, e.args, bind));
         return;
@@ -211,13 +248,13 @@ class Executor {
         dels.push_back(key(e.predicate, e.args, bind));
         return;
       case K::kWhen:
-        if (holds(e.condition, bind)) collect_effects(e.sub[0], bind, adds, dels, cost);
+        if (holds(e.condition, bind)) collect_effects(e.sub[0], bind, adds, dels, cost, calls);
         return;
       case K::kForall: {
         Formula q;
         q.vars = e.vars;
         quantify(q, bind, false, [&] {
-          collect_effects(e.sub[0], bind, adds, dels, cost);
+          collect_effects(e.sub[0], bind, adds, dels, cost, calls);
           return true;
         });
         return;
@@ -370,6 +407,7 @@ class Executor {
   }
 
   void prepare_derived() {
+    std::vector<DerivedRule> rules;
     size_t np = d_.predicates.size();
     std::vector<int> stratum(np, 0);
     for (bool changed = true; changed;) {
@@ -404,30 +442,33 @@ class Executor {
         if (g.kind != GNode::Kind::kFalse) {
           AtomKey head{r.predicate};
           for (size_t i = 0; i < arity; ++i) head.push_back(bind[i]);
-          rules_.push_back({stratum[r.predicate], std::move(head), std::move(g)});
+          rules.push_back({stratum[r.predicate], std::move(head), std::move(g)});
         }
         size_t i = 0;
         while (i < arity && ++idx[i] == doms[i].size()) idx[i++] = 0;
         if (i == arity) break;
       }
     }
-    std::stable_sort(rules_.begin(), rules_.end(), [](const DerivedRule& a, const DerivedRule& b) {
+    std::stable_sort(rules.begin(), rules.end(), [](const DerivedRule& a, const DerivedRule& b) {
       return a.stratum < b.stratum;
     });
+    rules_ = std::make_shared<const std::vector<DerivedRule>>(std::move(rules));
   }
 
+ public:
   void compute_derived() {
+    const std::vector<DerivedRule>& rules = *rules_;
     derived_.clear();
     size_t begin = 0;
-    while (begin < rules_.size()) {
+    while (begin < rules.size()) {
       size_t end = begin;
-      while (end < rules_.size() && rules_[end].stratum == rules_[begin].stratum) ++end;
+      while (end < rules.size() && rules[end].stratum == rules[begin].stratum) ++end;
       for (bool changed = true; changed;) {
         changed = false;
         for (size_t i = begin; i < end; ++i) {
-          if (derived_.count(rules_[i].head)) continue;
-          if (eval(rules_[i].body)) {
-            derived_.insert(rules_[i].head);
+          if (derived_.count(rules[i].head)) continue;
+          if (eval(rules[i].body)) {
+            derived_.insert(rules[i].head);
             changed = true;
           }
         }
@@ -435,6 +476,8 @@ class Executor {
       begin = end;
     }
   }
+
+ private:
 
   struct DerivedRule {
     int stratum;
@@ -448,7 +491,9 @@ class Executor {
   std::vector<char> fluent_;
   AtomSet static_, state_, derived_;
   std::vector<std::pair<AtomKey, int64_t>> values_;
-  std::vector<DerivedRule> rules_;
+  std::shared_ptr<const std::vector<DerivedRule>> rules_;  // shared by copies
+  planner::WorldModel* world_model_ = nullptr;
+  planner::WorldId world_ = 0;
   bool undefined_cost_ = false;
 
  public:
@@ -510,34 +555,126 @@ Plan parse_plan_file(const std::string& path) {
   return parse_plan(pddl::read_file(path), path);
 }
 
-Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const Plan& plan) {
+namespace {
+
+std::string step_text(const PlanStep& s) {
+  std::string text = "(" + s.action;
+  for (const auto& a : s.args) text += " " + a;
+  return text + ")";
+}
+
+}  // namespace
+
+Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const Plan& plan,
+                planner::WorldModel* world, const std::vector<planner::WorldId>* worlds) {
   Result r;
   r.unit_cost = !problem.minimize_total_cost;
-  Executor ex(domain, problem);
+  if (domain.has_attachments() && !world) {
+    r.message = "the domain has semantic attachments: validating needs its plugins";
+    return r;
+  }
+  // One branch per combination of attached-effect outcomes still possible (one without).
+  struct Branch {
+    Executor ex;
+    int64_t cost, outcome_cost;
+  };
+  std::vector<Branch> frontier;
+  frontier.push_back({Executor(domain, problem, world), 0, 0});
+  if (worlds && !worlds->empty() && (*worlds)[0] != frontier[0].ex.world()) {
+    r.message = "the plan's first world is not the initial world";
+    return r;
+  }
+  std::vector<AttachedCall> calls;
+  std::vector<planner::WorldOutcome> outcomes, next_outcomes;
   for (size_t i = 0; i < plan.steps.size(); ++i) {
     const PlanStep& s = plan.steps[i];
-    std::string why = ex.apply(s, r.cost);
-    if (!why.empty()) {
+    std::vector<Branch> next;
+    std::string why;
+    for (Branch& b : frontier) {
+      calls.clear();
+      int64_t cost = b.cost;
+      std::string w = b.ex.apply(s, cost, calls);
+      if (w.empty() && b.ex.undefined_cost()) w = "its cost is not defined in :init";
+      if (!w.empty()) {
+        if (why.empty()) why = w;
+        continue;
+      }
+      if (calls.empty()) {
+        b.ex.compute_derived();
+        next.push_back({std::move(b.ex), cost, b.outcome_cost});
+        continue;
+      }
+      outcomes.assign(1, {b.ex.world(), 0});
+      for (const AttachedCall& c : calls) {
+        next_outcomes.clear();
+        for (const planner::WorldOutcome& o : outcomes) {
+          size_t first = next_outcomes.size();
+          world->apply(c.effect, c.args, o.world, next_outcomes);
+          for (size_t k = first; k < next_outcomes.size(); ++k) next_outcomes[k].cost += o.cost;
+        }
+        outcomes.swap(next_outcomes);
+      }
+      bool any = false;
+      for (const planner::WorldOutcome& o : outcomes) {
+        if (worlds && i + 1 < worlds->size() && o.world != (*worlds)[i + 1]) continue;
+        any = true;
+        Executor ex = b.ex;
+        ex.set_world(o.world);
+        ex.compute_derived();
+        next.push_back({std::move(ex), cost + o.cost, b.outcome_cost + o.cost});
+      }
+      if (!any && why.empty()) {
+        why = outcomes.empty() ? "its attached effects have no outcome in this world (the step is "
+                                 "impossible there)"
+                               : "its attached effects cannot reach the world the plan says";
+      }
+    }
+    if (next.empty()) {
       r.failed_step = static_cast<int>(i);
-      std::string text = "(" + s.action;
-      for (const auto& a : s.args) text += " " + a;
-      text += ")";
       r.message = pddl::format_position(plan.file, s.loc) + "step " + std::to_string(i + 1) + " " +
-                  text + ": " + why;
+                  step_text(s) + ": " + why;
       return r;
     }
-    if (ex.undefined_cost()) {
+    if (next.size() > 1) {  // merge branches in the same state and world, keeping the cheapest
+      std::map<std::vector<int32_t>, size_t> seen;
+      std::vector<Branch> merged;
+      for (Branch& b : next) {
+        auto [it, fresh] = seen.emplace(b.ex.fingerprint(), merged.size());
+        if (fresh) {
+          merged.push_back(std::move(b));
+        } else if (b.cost < merged[it->second].cost) {
+          merged[it->second].cost = b.cost;
+          merged[it->second].outcome_cost = b.outcome_cost;
+        }
+      }
+      next = std::move(merged);
+    }
+    constexpr size_t kMaxBranches = 10000;
+    if (next.size() > kMaxBranches) {
       r.failed_step = static_cast<int>(i);
-      r.message = pddl::format_position(plan.file, s.loc) + "step " + std::to_string(i + 1) +
-                  ": its cost is not defined in :init";
+      r.message = "after step " + std::to_string(i + 1) + ": more than " +
+                  std::to_string(kMaxBranches) +
+                  " combinations of attached-effect outcomes to follow; cannot validate this plan";
       return r;
+    }
+    frontier = std::move(next);
+  }
+  std::string why;
+  const Branch* best = nullptr;
+  for (Branch& b : frontier) {
+    std::string w = b.ex.check_goal();
+    if (w.empty()) {
+      if (!best || b.cost < best->cost) best = &b;
+    } else if (why.empty()) {
+      why = w;
     }
   }
-  std::string why = ex.check_goal();
-  if (!why.empty()) {
+  if (!best) {
     r.message = "after " + std::to_string(plan.steps.size()) + " step(s): " + why;
     return r;
   }
+  r.cost = best->cost;
+  if (best->outcome_cost > 0) r.unit_cost = false;
   r.valid = true;
   return r;
 }

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "pddl/ast.h"
+#include "planner/world.h"
 
 namespace betty::validator {
 
@@ -37,12 +38,20 @@ Plan parse_plan_file(const std::string& path);
 
 struct Result {
   bool valid = false;
-  int64_t cost = 0;       // total-cost under the metric, else the number of steps
-  bool unit_cost = true;  // no (:metric minimize (total-cost))
+  int64_t cost = 0;       // total-cost under the metric, else the number of steps; plus the
+                          // costs of attached-effect outcomes
+  bool unit_cost = true;  // no (:metric minimize (total-cost)) and no attached-effect costs
   int failed_step = -1;   // 0-based; -1 when valid or when the goal failed
   std::string message;    // why it is invalid (names the step and the condition)
 };
 
-Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const Plan& plan);
+// With semantic attachments the domain's plugins answer through `world`: attached predicates in
+// the world of each step, attached effects giving the next world. Where an effect has several
+// outcomes the validator follows all of them (the plan is valid if some sequence of outcomes makes
+// it valid; the cost is the cheapest such), unless `worlds` (the world before each step, and the
+// last) names the outcome each step took, as search reports it.
+Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const Plan& plan,
+                planner::WorldModel* world = nullptr,
+                const std::vector<planner::WorldId>* worlds = nullptr);
 
 }  // namespace betty::validator

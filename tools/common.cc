@@ -1,0 +1,90 @@
+#include "tools/common.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "attachments/world.h"
+
+namespace betty::cli {
+
+void print_warnings(const pddl::Domain& d, const pddl::Problem* p) {
+  for (const auto& w : d.warnings) std::cerr << w.to_string() << "\n";
+  if (p) {
+    for (const auto& w : p->warnings) std::cerr << w.to_string() << "\n";
+  }
+}
+
+std::vector<std::string> default_plugin_dirs() {
+  std::vector<std::string> dirs;
+  char buf[4096];
+  ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return dirs;
+  std::filesystem::path exe_dir = std::filesystem::path(std::string(buf, n)).parent_path();
+  std::string rel = BETTY_PLUGIN_DIRS_FROM_EXE;
+  size_t start = 0;
+  while (start <= rel.size()) {
+    size_t colon = rel.find(':', start);
+    std::string d = rel.substr(start, colon == std::string::npos ? colon : colon - start);
+    std::error_code ec;
+    std::filesystem::path p = std::filesystem::weakly_canonical(exe_dir / d, ec);
+    if (!ec && std::filesystem::is_directory(p, ec)) dirs.push_back(p.string());
+    if (colon == std::string::npos) break;
+    start = colon + 1;
+  }
+  return dirs;
+}
+
+void add_plugin_options(CLI::App* command, PluginOptions& o) {
+  command->add_option("--plugin", o.files,
+                      "Plugin file for a domain with semantic attachments (repeatable); plugins "
+                      "not given are looked up by name in the plugin path");
+  command->add_option("--plugin-path", o.dirs,
+                      "Directory to search for plugins by name, before BETTY_PLUGIN_PATH");
+  command->add_option("--plugin-option", o.options,
+                      "NAME:KEY=VALUE, an option for plugin NAME (repeatable)");
+  command->add_option("--world", o.world, "World file, given to every plugin as option world");
+  command->add_flag("--stats", o.stats,
+                    "Print plugin statistics: calls, cache hits and time per predicate and effect");
+}
+
+std::unique_ptr<attachments::PluginWorld> make_world(const pddl::Domain& d, const pddl::Problem& p,
+                                                     const PluginOptions& o,
+                                                     std::string& usage_error) {
+  if (!d.has_attachments()) {
+    for (const std::string& f : o.files) {
+      std::cerr << "warning: the domain has no semantic attachments; plugin " << f
+                << " is not used\n";
+    }
+    return nullptr;
+  }
+  attachments::PluginWorld::Config config;
+  config.plugin_files = o.files;
+  config.search_path = o.dirs;
+  for (const std::string& dir : attachments::plugin_path_from_environment())
+    config.search_path.push_back(dir);
+  for (const std::string& dir : default_plugin_dirs()) config.search_path.push_back(dir);
+  for (const std::string& opt : o.options) {
+    size_t colon = opt.find(':'), eq = opt.find('=');
+    if (colon == std::string::npos || colon == 0 || eq == std::string::npos || eq < colon + 2) {
+      usage_error = "--plugin-option takes NAME:KEY=VALUE, not '" + opt + "'";
+      return nullptr;
+    }
+    config.options[opt.substr(0, colon)].emplace_back(opt.substr(colon + 1, eq - colon - 1),
+                                                      opt.substr(eq + 1));
+  }
+  if (!o.world.empty()) {
+    std::ifstream in(o.world);
+    if (!in) throw pddl::InputError(o.world, {}, "cannot read the world file");
+    config.common_options.emplace_back("world", o.world);
+  }
+  auto world = std::make_unique<attachments::PluginWorld>(d, p, config);
+  for (const std::string& u : world->unused_plugins()) {
+    std::cerr << "warning: " << u << " is not used by the domain\n";
+  }
+  return world;
+}
+
+}  // namespace betty::cli
