@@ -2,12 +2,14 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <new>
 
 #include "attachments/loader.h"
 #include "attachments/world.h"
 #include "pddl/parser.h"
+#include "pddl/printer.h"
 #include "planner/grounder.h"
 #include "tools/common.h"
 #include "tools/exit_codes.h"
@@ -95,6 +97,78 @@ int run_validate(const std::string& domain_file, const std::string& problem_file
   return exit_code::kPlanInvalid;
 }
 
+// Writes the domain and problem back as PDDL; with `plain`, semantic attachments become ordinary
+// predicates whose initial values the plugins give (docs/plugins.md, "Export").
+int run_export(const std::string& domain_file, const std::string& problem_file, bool plain,
+               const std::string& domain_out, const std::string& problem_out,
+               const PluginOptions& plugins) {
+  pddl::Domain d = pddl::parse_domain_file(domain_file);
+  pddl::Problem p = pddl::parse_problem_file(problem_file, d);
+  print_warnings(d, &p);
+  pddl::WriteOptions wo;
+  wo.plain = plain;
+  size_t evaluated = 0;
+  if (plain && d.has_attachments()) {
+    std::string usage_error;
+    std::unique_ptr<attachments::PluginWorld> world = make_world(d, p, plugins, usage_error);
+    if (!usage_error.empty()) {
+      std::cerr << "error: " << usage_error << "\n";
+      return exit_code::kUsageError;
+    }
+    planner::WorldId w0 = world->initial_world();
+    constexpr size_t kMaxAtoms = 10'000'000;
+    for (size_t pred = 0; pred < d.predicates.size(); ++pred) {
+      const pddl::PredicateDecl& decl = d.predicates[pred];
+      if (!decl.attached()) continue;
+      std::vector<std::vector<int>> domains;
+      size_t combinations = 1;
+      for (const auto& v : decl.params) {
+        domains.push_back(p.objects_of(v.types));
+        combinations *= domains.back().size();
+        if (combinations > kMaxAtoms) {
+          throw pddl::InputError(d.file, decl.loc,
+                                 "attached predicate " + pddl::quote(decl.name) +
+                                     " has more than 10^7 groundings to export",
+                                 pddl::ErrorCategory::kUnsupported);
+        }
+      }
+      if (combinations == 0) continue;
+      std::vector<size_t> idx(domains.size(), 0);
+      std::vector<int> args(domains.size());
+      while (true) {
+        for (size_t i = 0; i < domains.size(); ++i) args[i] = domains[i][idx[i]];
+        ++evaluated;
+        if (world->holds(static_cast<int>(pred), args, w0))
+          wo.extra_init.push_back({static_cast<int>(pred), args});
+        size_t i = 0;
+        while (i < domains.size() && ++idx[i] == domains[i].size()) idx[i++] = 0;
+        if (i == domains.size()) break;
+      }
+    }
+    if (plugins.stats) world->print_stats(std::cout);
+  }
+  std::string dt = pddl::domain_to_pddl(d, wo), pt = pddl::problem_to_pddl(p, d, wo);
+  // What we write must read back.
+  pddl::Domain d2 = pddl::parse_domain_string(dt, domain_out);
+  pddl::parse_problem_string(pt, d2, problem_out);
+  for (const auto& [file, text] : {std::pair{domain_out, dt}, std::pair{problem_out, pt}}) {
+    std::ofstream out(file);
+    out << text;
+    out.close();
+    if (!out) {
+      std::cerr << "error: cannot write " << file << "\n";
+      return exit_code::kUsageError;
+    }
+  }
+  std::printf("wrote %s and %s%s\n", domain_out.c_str(), problem_out.c_str(),
+              plain ? " (plain PDDL)" : "");
+  if (plain && d.has_attachments()) {
+    std::printf("attached atoms: %zu evaluated in the initial world, %zu true\n", evaluated,
+                wo.extra_init.size());
+  }
+  return exit_code::kSuccess;
+}
+
 // Loads a plugin (by file, or by name through --plugin-path and BETTY_PLUGIN_PATH), checks it,
 // starts an instance with the given options and prints what it offers.
 int run_plugin_info(const std::string& plugin, const std::vector<std::string>& dirs,
@@ -157,6 +231,20 @@ int main(int argc, char** argv) {
   cli::PluginOptions validate_plugins;
   cli::add_plugin_options(validate, validate_plugins);
 
+  bool plain = false;
+  std::string domain_out, problem_out;
+  auto* exporter = app.add_subcommand(
+      "export", "Write the domain and problem as PDDL (--plain: without semantic attachments)");
+  exporter->add_option("domain", domain, "Domain file")->required();
+  exporter->add_option("problem", problem, "Problem file")->required();
+  exporter->add_flag("--plain", plain,
+                     "Standard PDDL: attached predicates become ordinary predicates with their "
+                     "values in the initial world; attached effects are dropped");
+  exporter->add_option("--domain-out", domain_out, "Where the domain goes")->required();
+  exporter->add_option("--problem-out", problem_out, "Where the problem goes")->required();
+  cli::PluginOptions export_plugins;
+  cli::add_plugin_options(exporter, export_plugins);
+
   cli::PlanOptions plan_opts;
   auto* plan = cli::add_plan_command(app, plan_opts);
 
@@ -181,6 +269,9 @@ int main(int argc, char** argv) {
     if (*ground) return cli::run_ground(domain, problem, list);
     if (*validate) return cli::run_validate(domain, problem, plan_file, validate_plugins);
     if (*plan) return cli::run_plan(plan_opts);
+    if (*exporter) {
+      return cli::run_export(domain, problem, plain, domain_out, problem_out, export_plugins);
+    }
     if (*plugin_info) return cli::run_plugin_info(plugin_name, plugin_dirs, plugin_options);
   } catch (const pddl::InputError& e) {
     std::cerr << e.what() << "\n";
