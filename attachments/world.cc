@@ -23,7 +23,7 @@ std::string where(const std::string& file, const pddl::SourceLocation& loc) {
 struct PluginWorld::Bound {
   std::unique_ptr<LoadedPlugin> library;
   std::unique_ptr<PluginInstance> instance;
-  bool deterministic = false;
+  bool cached = false;  // deterministic, and caching not switched off
   // Interned plugin worlds.
   std::vector<std::string> worlds;
   std::unordered_map<std::string, uint32_t> world_index;
@@ -73,7 +73,7 @@ PluginWorld::PluginWorld(const pddl::Domain& domain, const pddl::Problem& proble
                           "', but " + b->library->path() + " is " + b->library->describe());
       }
     }
-    b->deterministic = b->library->deterministic();
+    b->cached = b->library->deterministic() && config.cache;
     plugins_.push_back(std::move(b));
   }
   for (auto& g : given) {
@@ -145,7 +145,7 @@ bool PluginWorld::holds(int predicate, const std::vector<int>& args, planner::Wo
   uint32_t pw = static_cast<uint32_t>(worlds_.get(w)[pi]);
   SymbolStats& st = b.predicate_stats[index];
   int64_t cached = -1;
-  if (b.deterministic) {
+  if (b.cached) {
     key_.assign({index, static_cast<int32_t>(pw)});
     key_.insert(key_.end(), args.begin(), args.end());
     cached = b.predicate_keys.find(key_.data(), static_cast<uint32_t>(key_.size()));
@@ -159,7 +159,7 @@ bool PluginWorld::holds(int predicate, const std::vector<int>& args, planner::Wo
   bool value = b.instance->predicate(static_cast<uint32_t>(index),
                                      std::vector<int32_t>(args.begin(), args.end()), b.worlds[pw]);
   st.seconds += seconds_since(t0);
-  if (b.deterministic) {
+  if (b.cached) {
     b.predicate_keys.insert(key_.data(), static_cast<uint32_t>(key_.size()));
     b.predicate_values.push_back(value ? 1 : 0);
   }
@@ -180,7 +180,7 @@ void PluginWorld::apply(int effect, const std::vector<int>& args, planner::World
       out.push_back({intern(parts_), b.effect_outcomes[i].second});
     }
   };
-  if (b.deterministic) {
+  if (b.cached) {
     key_.assign({index, static_cast<int32_t>(pw)});
     key_.insert(key_.end(), args.begin(), args.end());
     int64_t cached = b.effect_keys.find(key_.data(), static_cast<uint32_t>(key_.size()));
@@ -199,12 +199,12 @@ void PluginWorld::apply(int effect, const std::vector<int>& args, planner::World
   uint32_t first = static_cast<uint32_t>(b.effect_outcomes.size());
   for (WorldOutcome& o : next) b.effect_outcomes.emplace_back(b.intern(std::move(o.world)), o.cost);
   uint32_t last = static_cast<uint32_t>(b.effect_outcomes.size());
-  if (b.deterministic) {
+  if (b.cached) {
     b.effect_keys.insert(key_.data(), static_cast<uint32_t>(key_.size()));
     b.effect_ranges.emplace_back(first, last);
   }
   emit(first, last);
-  if (!b.deterministic) b.effect_outcomes.resize(first);  // not kept
+  if (!b.cached) b.effect_outcomes.resize(first);  // not kept
 }
 
 bool PluginWorld::accepts(int action, const std::vector<int>& args, planner::WorldId from,

@@ -41,6 +41,7 @@ class PluginWorld : public planner::WorldModel {
     // Options per plugin name, and options every plugin receives (e.g. world=FILE).
     std::map<std::string, std::vector<std::pair<std::string, std::string>>> options;
     std::vector<std::pair<std::string, std::string>> common_options;
+    bool cache = true;  // false: ask even deterministic plugins every time (for tests)
   };
   PluginWorld(const pddl::Domain& domain, const pddl::Problem& problem, const Config& config);
   ~PluginWorld() override;

@@ -13,8 +13,9 @@ target_link_libraries(betty_cli_tests PRIVATE GTest::gtest_main)
 target_compile_definitions(betty_cli_tests PRIVATE
   BETTY_BINARY="$<TARGET_FILE:betty>"
   BETTY_BENCHMARKS_DIR="${BETTY_SHARED_DIR}/benchmarks"
-  BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(betty_cli_tests betty)
+  BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  COUNTER_PLUGIN="$<TARGET_FILE:counter_plugin>" BROKEN_ABI_PLUGIN="$<TARGET_FILE:broken_plugin_1>")
+add_dependencies(betty_cli_tests betty gridworld counter_plugin broken_plugin_1)
 gtest_discover_tests(betty_cli_tests PROPERTIES TIMEOUT 600)
 
 # The geometric tool chain (Eigen, FCL, libccd, OctoMap, Ceres) in a file of its own: FCL's headers
@@ -41,6 +42,14 @@ target_compile_definitions(betty_loader_tests PRIVATE COUNTER_PLUGIN="$<TARGET_F
 add_dependencies(betty_loader_tests counter_plugin broken_plugin_0 broken_plugin_1 broken_plugin_2 broken_plugin_3
   broken_plugin_4 broken_plugin_5)
 gtest_discover_tests(betty_loader_tests)
+
+add_executable(betty_attachment_tests attachments_test.cc)
+target_link_libraries(betty_attachment_tests PRIVATE betty_attachments betty_planner betty_validator GTest::gtest_main)
+target_include_directories(betty_attachment_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(betty_attachment_tests PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  COUNTER_PLUGIN="$<TARGET_FILE:counter_plugin>" GRIDWORLD_PLUGIN="$<TARGET_FILE:gridworld>")
+add_dependencies(betty_attachment_tests counter_plugin gridworld)
+gtest_discover_tests(betty_attachment_tests)
 
 # The installed package, from outside: build examples/plugin-template against it and load the result.
 add_test(NAME CMakePackage.OutOfTreePlugin

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -229,6 +230,144 @@ TEST(Cli, ShippedToolUseExampleValidates) {
       run("validate " + dir + "domain.pddl " + kSource + "/problems/tool-use/two-sticks.pddl " +
           kSource + "/problems/tool-use/two-sticks.plan");
   EXPECT_EQ(res.code, 0) << res.output;
+}
+
+}  // namespace
+
+namespace {
+
+const std::string kGridDomain = kSource + "/domains/gridworld/domain.pddl";
+const std::string kGridProblems = kSource + "/problems/gridworld/";
+
+TEST(CliAttachments, PlansWithThePluginFromTheDefaultPath) {
+  std::string plan = temp_file("grid.plan", "");
+  Outcome r = run("plan " + kGridDomain + " " + kGridProblems + "corridor.pddl --world " +
+                  kGridProblems + "corridor-near.map --search astar --stats --plan-file " + plan);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("plan cost: 15"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("predicate reachable"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("cache hits"), std::string::npos) << r.output;
+  std::ifstream in(plan);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "(open a door1)\n(walk a b)\n; cost = 15 (general cost)\n");
+  // betty validate reads the same plan with the same plugin and world.
+  Outcome v = run("validate " + kGridDomain + " " + kGridProblems + "corridor.pddl " + plan +
+                  " --world " + kGridProblems + "corridor-near.map");
+  EXPECT_EQ(v.code, 0) << v.output;
+  EXPECT_NE(v.output.find("plan valid: 2 step(s), cost 15"), std::string::npos) << v.output;
+  // In the other world the same plan costs more, and the optimum is another plan.
+  v = run("validate " + kGridDomain + " " + kGridProblems + "corridor.pddl " + plan +
+          " --world " + kGridProblems + "corridor-far.map");
+  EXPECT_EQ(v.code, 0) << v.output;
+  EXPECT_NE(v.output.find("cost 21"), std::string::npos) << v.output;
+}
+
+TEST(CliAttachments, PluginProblemsExitWith33AndSayWhat) {
+  std::string problem = temp_file("att-p.pddl", "(define (problem p) (:domain d) (:goal (done)))");
+  auto domain = [](const std::string& body) {
+    return temp_file("att-d.pddl",
+                     "(define (domain d) (:requirements :strips :semantic-attachments)\n"
+                     "(:predicates (done))\n" +
+                         body + ")");
+  };
+  std::string uses_nosuch =
+      domain("(:attached-predicates nosuch (ok))\n(:action go :precondition (ok) :effect (done))");
+  Outcome r = run("plan " + uses_nosuch + " " + problem);
+  EXPECT_EQ(r.code, 33) << r.output;
+  EXPECT_NE(r.output.find("att-d.pddl:3:23: the domain needs plugin 'nosuch'"), std::string::npos)
+      << r.output;
+  r = run("plan " + uses_nosuch + " " + problem + " --plugin /no/such/plugin.so");
+  EXPECT_EQ(r.code, 33) << r.output;
+  EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
+  r = run("plan " + uses_nosuch + " " + problem + " --plugin " + BROKEN_ABI_PLUGIN);
+  EXPECT_EQ(r.code, 33) << r.output;
+  EXPECT_NE(r.output.find("ABI"), std::string::npos) << r.output;
+  std::string wrong_arity = domain(
+      "(:attached-predicates counter (at-least))\n(:action go :precondition (at-least) :effect "
+      "(done))");
+  r = run("plan " + wrong_arity + " " + problem + " --plugin " + COUNTER_PLUGIN);
+  EXPECT_EQ(r.code, 33) << r.output;
+  EXPECT_NE(r.output.find("'at-least' takes 0 argument(s) in the domain but 1"), std::string::npos)
+      << r.output;
+  std::string throws = domain(
+      "(:attached-predicates counter (explode))\n(:action go :precondition (explode) :effect "
+      "(done))");
+  r = run("plan " + throws + " " + problem + " --plugin " + COUNTER_PLUGIN);
+  EXPECT_EQ(r.code, 33) << r.output;
+  EXPECT_NE(r.output.find("failed on predicate (explode): boom"), std::string::npos) << r.output;
+  // A plugin that refuses its options.
+  std::string ok = domain(
+      "(:attached-predicates counter (explode))\n(:action go :parameters () :effect (done))");
+  r = run("plan " + ok + " " + problem + " --plugin " + COUNTER_PLUGIN +
+          " --plugin-option counter:start=-3");
+  EXPECT_EQ(r.code, 33) << r.output;
+  EXPECT_NE(r.output.find("start must not be negative"), std::string::npos) << r.output;
+  r = run("plan " + ok + " " + problem + " --plugin " + COUNTER_PLUGIN +
+          " --plugin-option start=3");
+  EXPECT_EQ(r.code, 36) << r.output;
+  EXPECT_NE(r.output.find("NAME:KEY=VALUE"), std::string::npos) << r.output;
+  r = run("plan " + ok + " " + problem + " --plugin " + COUNTER_PLUGIN + " --world /no/such.map");
+  EXPECT_EQ(r.code, 31) << r.output;
+  EXPECT_NE(r.output.find("/no/such.map"), std::string::npos) << r.output;
+  // An attached predicate in an effect is an input error with its place.
+  std::string in_effect = domain(
+      "(:attached-predicates counter (explode))\n(:action go :parameters () :effect (explode))");
+  r = run("plan " + in_effect + " " + problem + " --plugin " + COUNTER_PLUGIN);
+  EXPECT_EQ(r.code, 31) << r.output;
+  EXPECT_NE(r.output.find("att-d.pddl:4:36"), std::string::npos) << r.output;
+}
+
+TEST(CliAttachments, PlainExportIsReadByBettyAndPlans) {
+  std::string dout = temp_file("plain-d.pddl", ""), pout = temp_file("plain-p.pddl", "");
+  Outcome r = run("export --plain " + kGridDomain + " " + kGridProblems + "rooms.pddl --world " +
+                  kGridProblems + "rooms.map --domain-out " + dout + " --problem-out " + pout);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("attached atoms: 40 evaluated in the initial world"), std::string::npos)
+      << r.output;
+  std::ifstream in(dout);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text.find("attached"), std::string::npos) << text;
+  EXPECT_EQ(text.find("semantic-attachments"), std::string::npos) << text;
+  EXPECT_NE(text.find("(reachable ?from - place ?to - place)"), std::string::npos) << text;
+  std::string plan = temp_file("plain.plan", "");
+  r = run("plan " + dout + " " + pout + " --search astar --plan-file " + plan);
+  EXPECT_EQ(r.code, 0) << r.output;
+  // Without --plain the attachments stay, and the export reads back the same.
+  std::string dfull = temp_file("full-d.pddl", ""), pfull = temp_file("full-p.pddl", "");
+  r = run("export " + kGridDomain + " " + kGridProblems + "rooms.pddl --domain-out " + dfull +
+          " --problem-out " + pfull);
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = run("plan " + dfull + " " + pfull + " --world " + kGridProblems +
+          "rooms.map --search astar --plan-file " + plan);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("plan cost: 40"), std::string::npos) << r.output;
+}
+
+TEST(CliAttachments, ExportRoundTripsTheBenchmarkDomains) {
+  auto rows = read_tsv(kBench + "/reference.tsv");
+  std::set<std::string> seen;
+  for (const auto& row : rows) {
+    if (!seen.insert(row[1]).second) continue;  // one instance per domain file
+    std::string d = temp_file("rt-d.pddl", ""), p = temp_file("rt-p.pddl", "");
+    Outcome e = run("export " + kBench + "/" + row[1] + " " + kBench + "/" + row[2] +
+                    " --domain-out " + d + " --problem-out " + p);
+    ASSERT_EQ(e.code, 0) << row[1] << ": " << e.output;
+    Outcome a = run("ground " + kBench + "/" + row[1] + " " + kBench + "/" + row[2]);
+    Outcome b = run("ground " + d + " " + p);
+    ASSERT_EQ(b.code, 0) << row[1] << ": " << b.output;
+    auto counts = [](const std::string& out) {
+      std::string keep;
+      std::istringstream ss(out);
+      for (std::string line; std::getline(ss, line);) {
+        if (line.rfind("facts:", 0) == 0 || line.rfind("operators:", 0) == 0 ||
+            line.rfind("axioms:", 0) == 0)
+          keep += line + "\n";
+      }
+      return keep;
+    };
+    EXPECT_EQ(counts(a.output), counts(b.output)) << row[1];
+    EXPECT_FALSE(counts(a.output).empty());
+  }
 }
 
 }  // namespace

@@ -267,3 +267,89 @@ TEST(Parser, HundredsOfThousandsOfObjects) {
 
 }  // namespace
 }  // namespace betty::pddl
+
+namespace betty::pddl {
+namespace {
+
+const char* kAttached = R"(
+(define (domain grid)
+  (:requirements :strips :typing :semantic-attachments)
+  (:types place)
+  (:predicates (at ?p - place))
+  (:attached-predicates gridworld (reachable ?a ?b - place))
+  (:attached-effects gridworld (walk ?a ?b - place))
+  (:attached-predicates other (lit ?p - place))
+  (:action go
+    :parameters (?a ?b - place)
+    :precondition (and (at ?a) (reachable ?a ?b) (not (lit ?b)))
+    :effect (and (not (at ?a)) (at ?b) (walk ?a ?b))))
+)";
+
+TEST(ParserAttachments, DeclarationsAndUses) {
+  Domain d = parse_domain_string(kAttached, "d.pddl");
+  ASSERT_TRUE(d.requirements.semantic_attachments);
+  ASSERT_EQ(d.plugins.size(), 2u);
+  EXPECT_EQ(d.plugins[0].name, "gridworld");
+  EXPECT_EQ(d.plugins[1].name, "other");
+  const PredicateDecl& r = d.predicates[d.predicate_index.at("reachable")];
+  EXPECT_TRUE(r.attached());
+  EXPECT_EQ(r.plugin, 0);
+  EXPECT_EQ(d.predicates[d.predicate_index.at("lit")].plugin, 1);
+  EXPECT_FALSE(d.predicates[d.predicate_index.at("at")].attached());
+  ASSERT_EQ(d.attached_effects.size(), 1u);
+  EXPECT_EQ(d.attached_effects[0].name, "walk");
+  EXPECT_EQ(d.attached_effects[0].params.size(), 2u);
+  const Effect& eff = d.actions[0].effect;
+  ASSERT_EQ(eff.sub.size(), 3u);
+  EXPECT_EQ(eff.sub[2].kind, Effect::Kind::kAttached);
+  EXPECT_EQ(eff.sub[2].predicate, 0);
+  // A goal may name attached predicates; :init may not.
+  Problem p = parse_problem_string(
+      "(define (problem x) (:domain grid) (:objects a b - place) (:init (at a)) "
+      "(:goal (reachable b a)))",
+      d, "p.pddl");
+  EXPECT_EQ(p.goal.predicate, d.predicate_index.at("reachable"));
+}
+
+TEST(ParserAttachments, ErrorsHaveLocations) {
+  const std::string head =
+      "(define (domain x) (:requirements :semantic-attachments) (:predicates (p))\n";
+  expect_domain_error("(define (domain x) (:attached-predicates g (q)))",
+                      "needs the requirement :semantic-attachments", "1:21");
+  expect_domain_error(head + "(:attached-predicates g (q)) (:action a :effect (q)))",
+                      "attached predicate 'q' is computed by plugin 'g' and cannot be changed",
+                      "2:49");
+  expect_domain_error(head + "(:attached-predicates g (q)) (:action a :effect (not (q))))",
+                      "cannot be changed by an effect", "2:49");
+  expect_domain_error(head + "(:attached-effects g (e)) (:action a :effect (not (e))))",
+                      "attached effect 'e' cannot be negated", "2:52");
+  expect_domain_error(head + "(:attached-effects g (e)) (:action a :effect (when (p) (e))))",
+                      "inside 'when' or 'forall' is not supported", "2:57",
+                      ErrorCategory::kUnsupported);
+  expect_domain_error(head + "(:attached-effects g (e ?x)) (:action a :effect (e)))",
+                      "attached effect 'e' takes 1 argument(s), given 0", "2:49");
+  expect_domain_error(head + "(:attached-predicates g (p)))", "predicate 'p' is declared twice",
+                      "2:26");
+  expect_domain_error(head + "(:attached-effects g (p)))", "predicate 'p' is declared twice",
+                      "2:23");
+  expect_domain_error(head + "(:attached-effects g (e)) (:attached-predicates h (e)))",
+                      "attached effect 'e' is declared twice", "2:52");
+  expect_domain_error(head + "(:attached-predicates g (q)) (:derived (q) (p)))",
+                      "cannot have :derived rules", "2:41");
+  expect_domain_error(head + "(:attached-predicates g q))",
+                      "to start an attached predicate declaration", "2:25");
+  Domain d = parse_domain_string(kAttached, "d.pddl");
+  try {
+    parse_problem_string(
+        "(define (problem x) (:domain grid) (:objects a b - place)\n(:init (reachable a b)) "
+        "(:goal (at a)))",
+        d, "p.pddl");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("p.pddl:2:9"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cannot be in :init"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace betty::pddl

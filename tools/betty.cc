@@ -175,6 +175,7 @@ int run_plugin_info(const std::string& plugin, const std::vector<std::string>& d
                     const std::vector<std::string>& options) {
   std::vector<std::string> path = dirs;
   for (const std::string& d : attachments::plugin_path_from_environment()) path.push_back(d);
+  for (const std::string& d : default_plugin_dirs()) path.push_back(d);
   std::vector<std::pair<std::string, std::string>> opts;
   for (const std::string& o : options) {
     size_t eq = o.find('=');

@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cstdlib>
 #include <deque>
 #include <fstream>
@@ -56,8 +57,8 @@ class GridWorld : public betty::Plugin {
     if (auto f = options.find("forbid"); f != options.end()) {
       const std::string& v = f->second;
       if (v.size() != 3 || v[1] != '-') throw std::invalid_argument("forbid takes X-Y");
-      forbid_from_ = v[0];
-      forbid_to_ = v[2];
+      forbid_from_ = static_cast<char>(std::tolower(static_cast<unsigned char>(v[0])));
+      forbid_to_ = static_cast<char>(std::tolower(static_cast<unsigned char>(v[2])));
     }
     objects_ = objects;
   }
