@@ -6,3 +6,10 @@ add_executable(search_bench search_bench.cc)
 target_compile_definitions(search_bench PRIVATE BETTY_BENCHMARKS_DIR="${BETTY_SHARED_DIR}/benchmarks"
   BETTY_BINARY="$<TARGET_FILE:betty>")
 add_dependencies(search_bench betty)
+
+add_executable(attachment_bench attachment_bench.cc)
+target_link_libraries(attachment_bench PRIVATE betty_attachments betty_planner)
+target_include_directories(attachment_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(attachment_bench PRIVATE BETTY_BENCHMARKS_DIR="${BETTY_SHARED_DIR}/benchmarks"
+  BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRIDWORLD_PLUGIN="$<TARGET_FILE:gridworld>")
+add_dependencies(attachment_bench gridworld)

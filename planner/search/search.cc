@@ -39,7 +39,7 @@ class Engine {
          Clock::time_point start)
       : task_(task),
         opt_(opt),
-        world_(task.has_attachments() ? opt.world : nullptr),
+        world_(task.has_attachments() || opt.force_world_path ? opt.world : nullptr),
         projection_(world_ ? std::make_unique<Task>(optimistic_projection(task)) : nullptr),
         attached_(world_ ? std::make_unique<AttachedFacts>(task, *world_) : nullptr),
         forbidden_(forbidden),
@@ -610,7 +610,8 @@ std::string check_options(const SearchOptions& o) {
 SearchResult search(const Task& task, const SearchOptions& options) {
   Clock::time_point start = Clock::now();
   Forbidden forbidden;
-  if (!task.has_attachments()) return Engine(task, options, forbidden, start).run();
+  if (!task.has_attachments() && !options.force_world_path)
+    return Engine(task, options, forbidden, start).run();
   if (!options.world) {
     throw std::invalid_argument("the task has semantic attachments but no world model was given");
   }

@@ -57,6 +57,10 @@ struct SearchOptions {
   size_t memory_limit_bytes = 0;     // 0: none
   std::ostream* progress = nullptr;  // progress lines, if given
   WorldModel* world = nullptr;       // required for a task with attachments
+  // Measurement only (bench/attachment_bench): take the attachment code path (world word in
+  // states, attached tests, outcomes, transition checks) on a task without attachments, with
+  // `world` a model of one world.
+  bool force_world_path = false;
 };
 
 enum class SearchStatus { kSolved, kUnsolvable, kUnsolvedIncomplete, kOutOfTime, kOutOfMemory };
