@@ -30,7 +30,7 @@ int run_ground(const std::string& domain_file, const std::string& problem_file, 
   for (const auto& f : task.facts) derived += f.derived ? 1 : 0;
   if (list) {
     for (size_t f = 0; f < task.num_facts(); ++f) {
-      std::cout << (task.facts[f].derived ? "derived " : "atom ")
+      std::cout << (task.facts[f].derived ? "derived " : task.facts[f].attached ? "attached " : "atom ")
                 << task.fact_name(static_cast<planner::FactId>(f)) << "\n";
     }
     for (size_t o = 0; o < task.operators.size(); ++o) {
@@ -48,6 +48,11 @@ int run_ground(const std::string& domain_file, const std::string& problem_file, 
         }
         std::cout << "\n";
       }
+      for (const auto& ae : op.attached_effects) {
+        std::cout << "  attached (" << d.attached_effects[ae.effect].name;
+        for (int a : ae.args) std::cout << " " << p.objects[a].name;
+        std::cout << ")\n";
+      }
     }
     for (const auto& ax : task.axioms) {
       std::cout << "axiom " << task.fact_name(ax.head) << " stratum " << ax.stratum << " :-";
@@ -63,6 +68,10 @@ int run_ground(const std::string& domain_file, const std::string& problem_file, 
   double parse_s = std::chrono::duration<double>(t1 - t0).count();
   std::printf("facts: %zu (%zu derived, %zu auxiliary)\n", task.num_facts(), derived,
               stats.auxiliary_facts);
+  if (d.has_attachments()) {
+    std::printf("attached facts: %zu (computed by %zu plugin(s), not stored in states)\n",
+                task.num_attached_facts, d.plugins.size());
+  }
   std::printf("operators: %zu (from %zu reachable action instances)\n", task.operators.size(),
               stats.action_instances);
   std::printf("axioms: %zu in %d strata\n", task.axioms.size(), task.num_strata);
