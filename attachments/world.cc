@@ -250,6 +250,16 @@ std::string PluginWorld::describe(planner::WorldId w) const {
   return s;
 }
 
+double PluginWorld::plugin_seconds() const {
+  double t = 0;
+  for (const auto& b : plugins_) {
+    for (const SymbolStats& s : b->predicate_stats) t += s.seconds;
+    for (const SymbolStats& s : b->effect_stats) t += s.seconds;
+    t += b->check_stats.seconds;
+  }
+  return t;
+}
+
 std::vector<PluginWorld::PluginStats> PluginWorld::stats() const {
   std::vector<PluginStats> out;
   for (const auto& b : plugins_) {

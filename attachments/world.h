@@ -53,6 +53,7 @@ class PluginWorld : public planner::WorldModel {
   bool accepts(int action, const std::vector<int>& args, planner::WorldId from,
                planner::WorldId to, std::string& why) override;
 
+  double plugin_seconds() const override;
   size_t num_worlds() const { return worlds_.size(); }
   // One line per plugin world: "name: bytes" (printable bytes as text, others in hex).
   std::string describe(planner::WorldId w) const;

@@ -40,6 +40,8 @@ class WorldModel {
   // says who rejected it.
   virtual bool accepts(int action, const std::vector<int>& args, WorldId from, WorldId to,
                        std::string& why) = 0;
+  // Time spent in plugin calls so far, for progress lines.
+  virtual double plugin_seconds() const { return 0; }
 };
 
 // Attached facts of a ground task in one world, asked one at a time when a condition needs them.

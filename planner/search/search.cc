@@ -290,7 +290,13 @@ class Engine {
                   static_cast<unsigned long long>(stats_.evaluated),
                   static_cast<unsigned long long>(stats_.generated), registry_.size(),
                   static_cast<long long>(best_h_), static_cast<long long>(best_h_g_));
-    *opt_.progress << line << std::flush;
+    *opt_.progress << line;
+    if (world_) {
+      std::snprintf(line, sizeof line, "[t=%.2fs] plugins: %.2fs\n", last_report_,
+                    world_->plugin_seconds());
+      *opt_.progress << line;
+    }
+    *opt_.progress << std::flush;
   }
 
   void note_progress(int64_t h, int64_t g, const char* what) {
