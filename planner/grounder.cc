@@ -705,23 +705,12 @@ void Grounder::move_attached_facts_last() {
     for (FactId& f : v) f = to[f];
     std::sort(v.begin(), v.end());
   };
+  task_.for_each_condition(remap);
   for (Operator& op : task_.operators) {
-    remap(op.pre_pos);
-    remap(op.pre_neg);
-    for (Effect& e : op.effects) {
-      remap(e.cond_pos);
-      remap(e.cond_neg);
-      e.fact = to[e.fact];
-    }
+    for (Effect& e : op.effects) e.fact = to[e.fact];
   }
-  for (Axiom& a : task_.axioms) {
-    a.head = to[a.head];
-    remap(a.body_pos);
-    remap(a.body_neg);
-  }
+  for (Axiom& a : task_.axioms) a.head = to[a.head];
   remap(task_.init);
-  remap(task_.goal_pos);
-  remap(task_.goal_neg);
 }
 
 GNode Grounder::eval(const Nnf& n, std::vector<int>& bind) {

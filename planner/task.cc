@@ -25,20 +25,7 @@ Task optimistic_projection(const Task& task) {
     v.erase(std::remove_if(v.begin(), v.end(), [&](FactId f) { return task.is_attached(f); }),
             v.end());
   };
-  for (Operator& op : t.operators) {
-    strip(op.pre_pos);
-    strip(op.pre_neg);
-    for (Effect& e : op.effects) {
-      strip(e.cond_pos);
-      strip(e.cond_neg);
-    }
-  }
-  for (Axiom& a : t.axioms) {
-    strip(a.body_pos);
-    strip(a.body_neg);
-  }
-  strip(t.goal_pos);
-  strip(t.goal_neg);
+  t.for_each_condition(strip);
   t.facts.resize(task.num_state_facts());
   t.num_attached_facts = 0;
   return t;

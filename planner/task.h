@@ -96,6 +96,26 @@ struct Task {
   bool has_attachments() const;
   bool has_conditional_effects() const;
 
+  // Calls f(std::vector<FactId>&) on every condition of the task: operator preconditions, effect
+  // conditions, axiom bodies and the goal (positive and negative lists).
+  template <typename F>
+  void for_each_condition(F f) {
+    for (Operator& op : operators) {
+      f(op.pre_pos);
+      f(op.pre_neg);
+      for (Effect& e : op.effects) {
+        f(e.cond_pos);
+        f(e.cond_neg);
+      }
+    }
+    for (Axiom& a : axioms) {
+      f(a.body_pos);
+      f(a.body_neg);
+    }
+    f(goal_pos);
+    f(goal_neg);
+  }
+
   std::string fact_name(FactId f) const;       // "(on a b)"
   std::string operator_name(size_t op) const;  // "(pick-up a)", as in plan files
 };

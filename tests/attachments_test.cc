@@ -26,10 +26,13 @@ std::string grid_problem(const std::string& name) {
   return kSource + "/problems/gridworld/" + name;
 }
 
-PluginWorld::Config grid_config(const std::string& map, bool cache = true) {
+// The gridworld plugin on `map`; `forbid` ("X-Y") makes its transition check reject walks X to Y.
+PluginWorld::Config grid_config(const std::string& map, bool cache = true,
+                                const std::string& forbid = "") {
   PluginWorld::Config c;
   c.plugin_files = {GRIDWORLD_PLUGIN};
   c.options["gridworld"] = {{"map", grid_problem(map)}};
+  if (!forbid.empty()) c.options["gridworld"].emplace_back("forbid", forbid);
   c.cache = cache;
   return c;
 }
@@ -182,9 +185,7 @@ TEST(Attachments, RefinementForbidsRejectedTransitionsUntilThePlanIsAccepted) {
   EXPECT_EQ(free_plan.stats.searches, 1u);
   ASSERT_EQ(names(*l, free_plan)[0], "(walk a c)");
   // Forbid walking from a to c: the plan must change, and cost at least as much.
-  PluginWorld::Config c = grid_config("rooms.map");
-  c.options["gridworld"].emplace_back("forbid", "A-C");
-  PluginWorld world(l->d, l->p, c);
+  PluginWorld world(l->d, l->p, grid_config("rooms.map", true, "A-C"));
   SearchResult r = planner::search(l->t, astar("lmcut", &world));
   ASSERT_EQ(r.status, SearchStatus::kSolved);
   EXPECT_GE(r.stats.searches, 2u);
@@ -199,9 +200,7 @@ TEST(Attachments, RefinementForbidsRejectedTransitionsUntilThePlanIsAccepted) {
 
 TEST(Attachments, RefinementProvesUnsolvabilityWhenEveryPlanIsRejected) {
   auto l = testing::load_files(kGrid, grid_problem("corridor.pddl"));
-  PluginWorld::Config c = grid_config("corridor-near.map");
-  c.options["gridworld"].emplace_back("forbid", "A-B");
-  PluginWorld world(l->d, l->p, c);
+  PluginWorld world(l->d, l->p, grid_config("corridor-near.map", true, "A-B"));
   SearchResult r = planner::search(l->t, astar("lmcut", &world));
   EXPECT_EQ(r.status, SearchStatus::kUnsolvable);
   // (walk a b) is rejected with the door open and with it closed.
