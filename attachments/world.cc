@@ -140,7 +140,7 @@ planner::WorldId PluginWorld::initial_world() {
 }
 
 bool PluginWorld::holds(int predicate, const std::vector<int>& args, planner::WorldId w) {
-  auto [pi, index] = predicate_target_[predicate];
+  const int pi = predicate_target_[predicate].first, index = predicate_target_[predicate].second;
   Bound& b = *plugins_[pi];
   uint32_t pw = static_cast<uint32_t>(worlds_.get(w)[pi]);
   SymbolStats& st = b.predicate_stats[index];
@@ -168,7 +168,7 @@ bool PluginWorld::holds(int predicate, const std::vector<int>& args, planner::Wo
 
 void PluginWorld::apply(int effect, const std::vector<int>& args, planner::WorldId w,
                         std::vector<planner::WorldOutcome>& out) {
-  auto [pi, index] = effect_target_[effect];
+  const int pi = effect_target_[effect].first, index = effect_target_[effect].second;
   Bound& b = *plugins_[pi];
   const int32_t* tuple = worlds_.get(w);
   parts_.assign(tuple, tuple + worlds_.length(w));
