@@ -155,7 +155,10 @@ int main(int argc, char** argv) {
     const char* problem;
     const char* map;
   };
-  const Grid grids[] = {{"corridor", "corridor-near"}, {"corridor", "corridor-far"}, {"rooms", "rooms"}};
+  const Grid grids[] = {{"corridor", "corridor-near"},
+                        {"corridor", "corridor-far"},
+                        {"rooms", "rooms"},
+                        {"warehouse", "warehouse"}};
   for (const Grid& g : grids) {
     pddl::Domain d = pddl::parse_domain_file(src + "/domains/gridworld/domain.pddl");
     pddl::Problem p =

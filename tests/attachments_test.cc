@@ -108,9 +108,9 @@ TEST(Attachments, OptimalPlanDependsOnThePluginsAnswers) {
 }
 
 TEST(Attachments, AStarWithAdmissibleHeuristicsFindsTheBlindOptimum) {
-  for (std::string name : {"corridor", "rooms"}) {
-    auto l = testing::load_files(kGrid, grid_problem(name + std::string(".pddl")));
-    std::string map = name == std::string("rooms") ? "rooms.map" : "corridor-near.map";
+  for (std::string name : {"corridor", "rooms", "warehouse"}) {
+    auto l = testing::load_files(kGrid, grid_problem(name + ".pddl"));
+    std::string map = name == "corridor" ? "corridor-near.map" : name + ".map";
     PluginWorld world(l->d, l->p, grid_config(map));
     SearchResult blind = planner::search(l->t, astar("blind", &world));
     ASSERT_EQ(blind.status, SearchStatus::kSolved) << name;
