@@ -369,7 +369,7 @@ class Grounder {
     }
     return false;
   }
-  void move_attached_facts_last();
+  void prune_and_renumber();
   GNode eval(const Nnf& n, std::vector<int>& bind);
   bool ground_literals(const Nnf& n, const std::vector<int>& bind, std::vector<FactId>& pos,
                        std::vector<FactId>& neg);
@@ -408,6 +408,7 @@ class Grounder {
   TupleSet attached_keys_;               // predicate, objects -> index into attached_fact_of_key_
   std::vector<FactId> attached_fact_of_key_;
   TupleSet cost_values_keys_;
+  size_t irrelevant_operators_ = 0, irrelevant_facts_ = 0;
   std::vector<int64_t> cost_values_;
 };
 
@@ -685,21 +686,95 @@ int64_t Grounder::attached_fact(int pred, const std::vector<Term>& args,
   return f;
 }
 
-// Renumbers the facts so that the attached ones come last (states then need no bits for them).
-void Grounder::move_attached_facts_last() {
+// Relevance, backward from the goal: a fact is relevant if the goal or a derived fact that is
+// relevant mentions it, or if it is in the precondition of an operator that changes a relevant
+// fact (or the world), or in the condition of such a change. Operators that change no relevant
+// fact are dropped, as are effects on irrelevant facts and axioms for irrelevant derived facts:
+// they can never matter for reaching the goal, and without them states that differ only in
+// irrelevant facts are one state. (Fast Downward's translator prunes the same way on variables.)
+// Then facts are renumbered: irrelevant ones go, attached ones come last (they need no bits).
+void Grounder::prune_and_renumber() {
   size_t n = task_.facts.size();
-  std::vector<FactId> to(n);
+  std::vector<char> relevant(n, 0), op_relevant(task_.operators.size(), 0);
+  std::vector<FactId> work;
+  auto mark = [&](const std::vector<FactId>& v) {
+    for (FactId f : v) {
+      if (!relevant[f]) {
+        relevant[f] = 1;
+        work.push_back(f);
+      }
+    }
+  };
+  std::vector<std::vector<uint32_t>> changers(n), axioms_of(n);
+  for (uint32_t o = 0; o < task_.operators.size(); ++o) {
+    for (const Effect& e : task_.operators[o].effects) changers[e.fact].push_back(o);
+  }
+  for (uint32_t a = 0; a < task_.axioms.size(); ++a) axioms_of[task_.axioms[a].head].push_back(a);
+  auto use_operator = [&](uint32_t o) {
+    if (op_relevant[o]) return;
+    op_relevant[o] = 1;
+    mark(task_.operators[o].pre_pos);
+    mark(task_.operators[o].pre_neg);
+  };
+  mark(task_.goal_pos);
+  mark(task_.goal_neg);
+  for (uint32_t o = 0; o < task_.operators.size(); ++o) {
+    if (!task_.operators[o].attached_effects.empty()) use_operator(o);  // changes the world
+  }
+  while (!work.empty()) {
+    FactId f = work.back();
+    work.pop_back();
+    for (uint32_t o : changers[f]) {
+      use_operator(o);
+      for (const Effect& e : task_.operators[o].effects) {
+        if (e.fact == f) {
+          mark(e.cond_pos);
+          mark(e.cond_neg);
+        }
+      }
+    }
+    for (uint32_t a : axioms_of[f]) {
+      mark(task_.axioms[a].body_pos);
+      mark(task_.axioms[a].body_neg);
+    }
+  }
+  // Drop what is irrelevant.
+  size_t kept_ops = 0;
+  for (uint32_t o = 0; o < task_.operators.size(); ++o) {
+    if (!op_relevant[o]) continue;
+    Operator& op = task_.operators[o];
+    op.effects.erase(std::remove_if(op.effects.begin(), op.effects.end(),
+                                    [&](const Effect& e) { return !relevant[e.fact]; }),
+                     op.effects.end());
+    if (kept_ops != o) task_.operators[kept_ops] = std::move(op);
+    ++kept_ops;
+  }
+  irrelevant_operators_ = task_.operators.size() - kept_ops;
+  task_.operators.resize(kept_ops);
+  task_.axioms.erase(std::remove_if(task_.axioms.begin(), task_.axioms.end(),
+                                    [&](const Axiom& a) { return !relevant[a.head]; }),
+                     task_.axioms.end());
+  task_.init.erase(std::remove_if(task_.init.begin(), task_.init.end(),
+                                  [&](FactId f) { return !relevant[f] && !task_.facts[f].attached; }),
+                   task_.init.end());
+
+  // Renumber: relevant symbolic facts in their order, then the attached facts.
+  constexpr FactId kGone = 0xffffffffu;
+  std::vector<FactId> to(n, kGone);
   FactId next = 0;
   for (size_t f = 0; f < n; ++f) {
-    if (!task_.facts[f].attached) to[f] = next++;
+    if (!task_.facts[f].attached && relevant[f]) to[f] = next++;
   }
-  task_.num_attached_facts = n - next;
-  if (next == n) return;
+  size_t symbolic = next;
   for (size_t f = 0; f < n; ++f) {
     if (task_.facts[f].attached) to[f] = next++;
   }
-  std::vector<FactInfo> facts(n);
-  for (size_t f = 0; f < n; ++f) facts[to[f]] = std::move(task_.facts[f]);
+  irrelevant_facts_ = n - next;
+  task_.num_attached_facts = next - symbolic;
+  std::vector<FactInfo> facts(next);
+  for (size_t f = 0; f < n; ++f) {
+    if (to[f] != kGone) facts[to[f]] = std::move(task_.facts[f]);
+  }
   task_.facts = std::move(facts);
   auto remap = [&](std::vector<FactId>& v) {
     for (FactId& f : v) f = to[f];
@@ -1226,13 +1301,15 @@ Task Grounder::run(GroundingStats* stats) {
   std::stable_sort(task_.axioms.begin(), task_.axioms.end(),
                    [](const Axiom& a, const Axiom& b) { return a.stratum < b.stratum; });
   task_.num_strata = task_.axioms.empty() ? 0 : task_.axioms.back().stratum + 1;
-  move_attached_facts_last();
+  prune_and_renumber();
   if (stats) {
     stats->seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     stats->relaxed_facts = facts.size();
     stats->action_instances = instances;
     stats->auxiliary_facts = aux_fact_of_key_.size();
+    stats->irrelevant_operators = irrelevant_operators_;
+    stats->irrelevant_facts = irrelevant_facts_;
   }
   return std::move(task_);
 }

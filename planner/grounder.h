@@ -17,6 +17,8 @@
 //     compiled into auxiliary derived facts with their own axioms, so that operators, effect
 //     conditions and the goal are conjunctions of literals.
 //  5. Derived predicates are stratified (negation must not pass through recursion).
+//  6. What cannot matter for the goal is pruned (backward relevance): operators that change no
+//     relevant fact, effects on irrelevant facts, irrelevant facts and their axioms.
 //
 // The Task keeps pointers to the domain and problem, which must outlive it.
 #pragma once
@@ -32,6 +34,7 @@ struct GroundingStats {
   size_t relaxed_facts = 0;     // facts of the Datalog fixpoint (atoms, types, action instances)
   size_t action_instances = 0;  // reachable action instances before instantiation
   size_t auxiliary_facts = 0;
+  size_t irrelevant_operators = 0, irrelevant_facts = 0;  // pruned: they cannot matter for the goal
 };
 
 // Throws pddl::InputError for problems only found while grounding (an undefined action cost, a

@@ -251,9 +251,32 @@ TEST(Grounder, EitherTypesAndConstants) {
     (:action wake :parameters () :precondition () :effect (hungry rex)))
   )";
   auto l = load(domain, R"((define (problem x) (:domain e) (:objects tom - cat tweety - bird)
-      (:init (hungry tom) (hungry tweety)) (:goal (fed rex))))");
+      (:init (hungry tom) (hungry tweety)) (:goal (and (fed rex) (fed tom)))))");
   // feed tom, feed rex (after wake); never feed tweety, a bird.
   EXPECT_EQ(operator_names(l->t), (std::set<std::string>{"(feed tom)", "(feed rex)", "(wake)"}));
+}
+
+}  // namespace
+}  // namespace betty::planner
+
+namespace betty::planner {
+namespace {
+
+TEST(Grounder, IrrelevantOperatorsAndFactsArePruned) {
+  // Only ?a's position matters for the goal: moving b is irrelevant, and so is (lit ?x), which
+  // only irrelevant operators would need.
+  const char* domain = R"(
+  (define (domain r) (:requirements :strips) (:constants b)
+    (:predicates (at ?o ?p) (lit ?p) (road ?p ?q))
+    (:action move :parameters (?o ?p ?q) :precondition (and (at ?o ?p) (road ?p ?q))
+      :effect (and (at ?o ?q) (not (at ?o ?p))))
+    (:action light :parameters (?p) :precondition (at b ?p) :effect (lit ?p)))
+  )";
+  auto l = load(domain, R"((define (problem x) (:domain r) (:objects a p1 p2)
+      (:init (at a p1) (at b p1) (road p1 p2) (road p2 p1)) (:goal (at a p2))))");
+  EXPECT_EQ(operator_names(l->t),
+            (std::set<std::string>{"(move a p1 p2)", "(move a p2 p1)"}));
+  EXPECT_EQ(fact_names(l->t), (std::set<std::string>{"(at a p1)", "(at a p2)"}));
 }
 
 }  // namespace

@@ -74,6 +74,8 @@ int run_ground(const std::string& domain_file, const std::string& problem_file, 
   }
   std::printf("operators: %zu (from %zu reachable action instances)\n", task.operators.size(),
               stats.action_instances);
+  std::printf("irrelevant: %zu operators and %zu facts pruned\n", stats.irrelevant_operators,
+              stats.irrelevant_facts);
   std::printf("axioms: %zu in %d strata\n", task.axioms.size(), task.num_strata);
   std::printf("relaxed reachability facts: %zu\n", stats.relaxed_facts);
   std::printf("costs: %s\n", task.unit_cost ? "unit" : "general (minimize total-cost)");

@@ -18,9 +18,11 @@ LmCutHeuristic::LmCutHeuristic(const Task& task, CostType cost_type)
   unsatisfied_.assign(rt_.ops.size(), 0);
   supporter_.assign(rt_.ops.size(), -1);
   supporter_cost_.assign(rt_.ops.size(), 0);
-  chosen_head_.assign(rt_.num_props, -1);
-  chosen_next_.assign(rt_.ops.size(), -1);
-  chosen_prev_.assign(rt_.ops.size(), -1);
+  into_zone_.assign(rt_.ops.size(), 0);
+  zone_.assign(rt_.num_props, 0);
+  reach_stamp_.assign(rt_.num_props, 0);
+  reach_value_.assign(rt_.num_props, 0);
+  visit_.assign(rt_.num_props, 0);
   ops_of_source_begin_.assign(task.operators.size() + 1, 0);
   for (const auto& op : rt_.ops) {
     if (op.source >= 0) ++ops_of_source_begin_[op.source + 1];
@@ -51,22 +53,6 @@ bool LmCutHeuristic::pop(int64_t& c, uint32_t& p) {
   return true;
 }
 
-void LmCutHeuristic::link(uint32_t u, uint32_t p) {
-  chosen_prev_[u] = -1;
-  chosen_next_[u] = chosen_head_[p];
-  if (chosen_head_[p] >= 0) chosen_prev_[chosen_head_[p]] = static_cast<int32_t>(u);
-  chosen_head_[p] = static_cast<int32_t>(u);
-}
-
-void LmCutHeuristic::unlink(uint32_t u, uint32_t p) {
-  if (chosen_prev_[u] >= 0) {
-    chosen_next_[chosen_prev_[u]] = chosen_next_[u];
-  } else {
-    chosen_head_[p] = chosen_next_[u];
-  }
-  if (chosen_next_[u] >= 0) chosen_prev_[chosen_next_[u]] = chosen_prev_[u];
-}
-
 void LmCutHeuristic::improve_effects(uint32_t u, int64_t cost) {
   const RelaxedTask::Op& op = rt_.ops[u];
   for (uint32_t j = op.eff_begin; j < op.eff_end; ++j) {
@@ -85,7 +71,6 @@ void LmCutHeuristic::first_exploration() {
     unsatisfied_[u] = static_cast<int32_t>(rt_.ops[u].pre_end - rt_.ops[u].pre_begin);
     supporter_[u] = -1;
   }
-  std::fill(chosen_head_.begin(), chosen_head_.end(), -1);
   current_bucket_ = 0;
   for (uint32_t p : state_props_) {
     hmax_[p] = 0;
@@ -100,7 +85,6 @@ void LmCutHeuristic::first_exploration() {
       uint32_t u = rt_.precondition_of[i];
       if (--unsatisfied_[u] != 0) continue;
       supporter_[u] = static_cast<int32_t>(p);
-      link(u, p);
       supporter_cost_[u] = c;
       improve_effects(u, c + op_cost(u));
     }
@@ -134,10 +118,6 @@ void LmCutHeuristic::incremental_exploration() {
       for (uint32_t j = op.pre_begin; j < op.pre_end; ++j) {
         if (hmax_[rt_.pre[j]] > hmax_[best]) best = rt_.pre[j];
       }
-      if (best != p) {
-        unlink(u, p);
-        link(u, best);
-      }
       supporter_[u] = static_cast<int32_t>(best);
       supporter_cost_[u] = hmax_[best];
       if (supporter_cost_[u] != old_cost) improve_effects(u, supporter_cost_[u] + op_cost(u));
@@ -145,59 +125,111 @@ void LmCutHeuristic::incremental_exploration() {
   }
   for (auto& b : buckets_) b.clear();
   queued_ = 0;
-  for (uint8_t& st : status_) {
-    if (st != kUnreached) st = kReached;
-  }
 }
 
-void LmCutHeuristic::mark_goal_zone() {
-  stack_.clear();
-  stack_.push_back(rt_.goal_prop);
-  while (!stack_.empty()) {
-    uint32_t p = stack_.back();
-    stack_.pop_back();
-    if (status_[p] == kGoalZone) continue;
-    status_[p] = kGoalZone;
-    for (uint32_t i = rt_.achievers_begin[p]; i < rt_.achievers_begin[p + 1]; ++i) {
-      uint32_t u = rt_.achievers[i];
-      if (op_cost(u) == 0 && supporter_[u] >= 0)
-        stack_.push_back(static_cast<uint32_t>(supporter_[u]));
+// A zero-cost operator whose chosen precondition ties with one already in the goal zone switches
+// to that one while the zone grows: the zone then stays small, and the cut lies nearer the goal,
+// which makes the following cuts more informative. (Fast Downward offers this "goal zone
+// detection" too; its "border detection", preferring a tied precondition that only
+// positive-cost operators achieve, lowered h in elevators here, from 37 to 21 on p06, so betty
+// does not use it.)
+void LmCutHeuristic::break_supporter_ties(uint32_t u) {
+  const RelaxedTask::Op& op = rt_.ops[u];
+  for (uint32_t j = op.pre_begin; j < op.pre_end; ++j) {
+    uint32_t pre = rt_.pre[j];
+    if (hmax_[pre] == supporter_cost_[u] && zone_[pre] == zone_stamp_) {
+      supporter_[u] = static_cast<int32_t>(pre);
+      return;
     }
   }
 }
 
+// The goal zone: propositions from which the goal is reached through zero-cost operators' chosen
+// preconditions, found depth first from the goal. Positive-cost achievers of zone propositions
+// are the cut candidates.
+void LmCutHeuristic::mark_goal_zone() {
+  ++zone_stamp_;
+  candidates_.clear();
+  dfs_.clear();
+  zone_[rt_.goal_prop] = zone_stamp_;
+  dfs_.push_back({rt_.goal_prop, rt_.achievers_begin[rt_.goal_prop]});
+  while (!dfs_.empty()) {
+    uint32_t p = dfs_.back().first, i = dfs_.back().second;
+    if (i == rt_.achievers_begin[p + 1]) {
+      dfs_.pop_back();
+      continue;
+    }
+    dfs_.back().second = i + 1;
+    uint32_t u = rt_.achievers[i];
+    if (supporter_[u] < 0) continue;  // not reached
+    if (op_cost(u) != 0) {
+      if (into_zone_[u] != zone_stamp_) {
+        into_zone_[u] = zone_stamp_;
+        candidates_.push_back(u);
+      }
+      continue;
+    }
+    break_supporter_ties(u);
+    uint32_t sp = static_cast<uint32_t>(supporter_[u]);
+    if (zone_[sp] == zone_stamp_) continue;
+    zone_[sp] = zone_stamp_;
+    dfs_.push_back({sp, rt_.achievers_begin[sp]});
+  }
+}
+
+// Whether q is reached from the state in the justification graph (supporter edges) without
+// entering the goal zone or passing a cut candidate: a backward search over achievers, which
+// usually finds a path in a few steps. Answers are memoised for this cut: a yes for the props on
+// the path found, a no for everything a failed search saw (it saw their whole backward closure).
+bool LmCutHeuristic::reached_before_zone(uint32_t q) {
+  if (zone_[q] == zone_stamp_) return false;
+  if (reach_stamp_[q] == zone_stamp_) return reach_value_[q] != 0;
+  ++query_;
+  dfs_.clear();
+  visited_.clear();
+  visit_[q] = query_;
+  visited_.push_back(q);
+  dfs_.push_back({q, rt_.achievers_begin[q]});
+  while (!dfs_.empty()) {
+    uint32_t p = dfs_.back().first, i = dfs_.back().second;
+    if (i == rt_.achievers_begin[p + 1]) {
+      dfs_.pop_back();
+      continue;
+    }
+    dfs_.back().second = i + 1;
+    uint32_t v = rt_.achievers[i];
+    if (supporter_[v] < 0 || into_zone_[v] == zone_stamp_) continue;
+    uint32_t sp = static_cast<uint32_t>(supporter_[v]);
+    if (zone_[sp] == zone_stamp_ || visit_[sp] == query_) continue;
+    if (reach_stamp_[sp] == zone_stamp_) {
+      if (!reach_value_[sp]) continue;
+      for (const auto& [x, unused] : dfs_) {
+        reach_stamp_[x] = zone_stamp_;
+        reach_value_[x] = 1;
+      }
+      return true;
+    }
+    visit_[sp] = query_;
+    visited_.push_back(sp);
+    dfs_.push_back({sp, rt_.achievers_begin[sp]});
+  }
+  for (uint32_t x : visited_) {
+    reach_stamp_[x] = zone_stamp_;
+    reach_value_[x] = 0;
+  }
+  return false;
+}
+
+// The cut: candidates (positive-cost achievers of the goal zone) whose chosen precondition is
+// reached from the state without entering the goal zone.
 void LmCutHeuristic::find_cut() {
   cut_.clear();
-  stack_.clear();
   for (uint32_t p : state_props_) {
-    status_[p] = kBeforeGoalZone;
-    stack_.push_back(p);
+    reach_stamp_[p] = zone_stamp_;
+    reach_value_[p] = 1;
   }
-  while (!stack_.empty()) {
-    uint32_t p = stack_.back();
-    stack_.pop_back();
-    for (int32_t next = chosen_head_[p]; next >= 0; next = chosen_next_[next]) {
-      uint32_t u = static_cast<uint32_t>(next);
-      const RelaxedTask::Op& op = rt_.ops[u];
-      bool into_goal_zone = false;
-      for (uint32_t j = op.eff_begin; j < op.eff_end; ++j) {
-        if (status_[rt_.eff[j]] == kGoalZone) {
-          into_goal_zone = true;
-          break;
-        }
-      }
-      if (into_goal_zone) {
-        cut_.push_back(u);
-        continue;
-      }
-      for (uint32_t j = op.eff_begin; j < op.eff_end; ++j) {
-        uint32_t e = rt_.eff[j];
-        if (status_[e] != kBeforeGoalZone) {
-          status_[e] = kBeforeGoalZone;
-          stack_.push_back(e);
-        }
-      }
-    }
+  for (uint32_t u : candidates_) {
+    if (reached_before_zone(static_cast<uint32_t>(supporter_[u]))) cut_.push_back(u);
   }
 }
 

@@ -7,6 +7,13 @@
 // entering the goal zone into the goal zone), add the cut's minimum cost to h and subtract it from
 // every operator in the cut, then update h_max.
 //
+// The cut is found backwards: its candidates are the positive-cost achievers of goal-zone
+// propositions, and a candidate is in the cut when its chosen precondition is reached from the
+// state in the justification graph without entering the goal zone, which a memoised backward
+// search over achievers usually settles in a few steps (the same cut as the forward search over the
+// whole graph, at a fraction of its cost). Zero-cost operators break precondition ties in favour
+// of the goal zone while it is marked.
+//
 // Extension to conditional effects and axioms: relaxed operators that stem from one task operator
 // share one remaining cost; a cut reduces each task operator at most once (see heuristic.h for
 // why that stays admissible). Axioms are free relaxed operators. Negative conditions are ignored.
@@ -26,19 +33,18 @@ class LmCutHeuristic : public Heuristic {
   std::string name() const override { return "lmcut"; }
 
  private:
-  enum Status : uint8_t { kUnreached, kReached, kGoalZone, kBeforeGoalZone };
+  enum Status : uint8_t { kUnreached, kReached };
   int64_t op_cost(uint32_t u) const {
     int32_t s = rt_.ops[u].source;
     return s < 0 ? 0 : remaining_[s];
   }
   void first_exploration();  // from state_props_
   void incremental_exploration();
-  // Intrusive lists of the relaxed operators that choose each proposition, for the cut search.
-  void link(uint32_t op, uint32_t prop);
-  void unlink(uint32_t op, uint32_t prop);
   void improve_effects(uint32_t op, int64_t cost);  // lowers the h_max of op's effects to cost
   void mark_goal_zone();
+  void break_supporter_ties(uint32_t op);
   void find_cut();
+  bool reached_before_zone(uint32_t prop);
   void push(int64_t c, uint32_t p);
   bool pop(int64_t& c, uint32_t& p);
 
@@ -53,8 +59,18 @@ class LmCutHeuristic : public Heuristic {
   std::vector<int64_t> supporter_cost_;  // per relaxed op: h_max of the chosen precondition
   std::vector<uint32_t> ops_of_source_begin_, ops_of_source_;  // CSR: task op -> its relaxed ops
   std::vector<uint32_t> reduced_sources_;
-  std::vector<int32_t> chosen_head_;                // per proposition: first op choosing it, or -1
-  std::vector<int32_t> chosen_next_, chosen_prev_;  // per relaxed op
+  // Per relaxed op: zone_stamp_ when it has a positive cost and an effect in the current goal
+  // zone, so that the cut search recognises cut operators without scanning their effects.
+  std::vector<uint32_t> into_zone_;
+  uint32_t zone_stamp_ = 0;
+  std::vector<uint32_t> zone_;         // per prop: zone_stamp_ when in the goal zone
+  std::vector<uint32_t> candidates_;   // operators marked in into_zone_
+  std::vector<uint32_t> reach_stamp_;  // per prop: zone_stamp_ when reach_value_ is known
+  std::vector<uint8_t> reach_value_;
+  std::vector<uint32_t> visit_;  // per prop: query_ when seen by the current backward search
+  uint32_t query_ = 0;
+  std::vector<std::pair<uint32_t, uint32_t>> dfs_;  // prop, next achiever index
+  std::vector<uint32_t> visited_;
   std::vector<std::vector<uint32_t>> buckets_;      // bucket queue, LIFO within a bucket
   size_t current_bucket_ = 0, queued_ = 0;
   std::vector<uint32_t> stack_, cut_, state_props_;
