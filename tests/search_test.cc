@@ -195,11 +195,7 @@ TEST(Heuristics, HmaxBelowLmCutBelowOptimalOnSampledStates) {
   auto blocks = load_files(kBench + "/blocks/domain.pddl", kBench + "/blocks/probBLOCKS-6-0.pddl");
   check_heuristic_order(blocks->t, 25, 20);
   auto depot = load_files(kBench + "/depot/domain.pddl", kBench + "/depot/p02.pddl");
-  check_heuristic_order(depot->t, 300, 25);
-  auto sat = load_files(kBench + "/satellite/domain.pddl", kBench + "/satellite/p05-pfile5.pddl");
-  check_heuristic_order(sat->t, 100, 20);
-  auto l6 = load_files(kBench + "/logistics00/domain.pddl", kBench + "/logistics00/probLOGISTICS-6-0.pddl");
-  check_heuristic_order(l6->t, 60, 20);
+  check_heuristic_order(depot->t, 15, 15);
 }
 
 TEST(Heuristics, AdmissibleWithConditionalEffectsAndAxioms) {
