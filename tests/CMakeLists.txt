@@ -14,8 +14,9 @@ target_compile_definitions(betty_cli_tests PRIVATE
   BETTY_BINARY="$<TARGET_FILE:betty>"
   BETTY_BENCHMARKS_DIR="${BETTY_SHARED_DIR}/benchmarks"
   BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  COUNTER_PLUGIN="$<TARGET_FILE:counter_plugin>" BROKEN_ABI_PLUGIN="$<TARGET_FILE:broken_plugin_1>")
-add_dependencies(betty_cli_tests betty gridworld counter_plugin broken_plugin_1)
+  COUNTER_PLUGIN="$<TARGET_FILE:counter_plugin>" BROKEN_ABI_PLUGIN="$<TARGET_FILE:broken_plugin_1>"
+  GARBAGE_PLUGIN="$<TARGET_FILE:broken_plugin_3>")
+add_dependencies(betty_cli_tests betty gridworld counter_plugin broken_plugin_1 broken_plugin_3)
 gtest_discover_tests(betty_cli_tests PROPERTIES TIMEOUT 600)
 
 # The geometric tool chain (Eigen, FCL, libccd, OctoMap, Ceres) in a file of its own: FCL's headers

@@ -295,6 +295,13 @@ TEST(CliAttachments, PluginProblemsExitWith33AndSayWhat) {
   r = run("plan " + throws + " " + problem + " --plugin " + COUNTER_PLUGIN);
   EXPECT_EQ(r.code, 33) << r.output;
   EXPECT_NE(r.output.find("failed on predicate (explode): boom"), std::string::npos) << r.output;
+  // A plugin that answers garbage: no initial world at all.
+  std::string garbage =
+      domain("(:attached-predicates broken (p))\n(:action go :precondition (p) :effect (done))");
+  r = run("plan " + garbage + " " + problem + " --plugin " + GARBAGE_PLUGIN);
+  EXPECT_EQ(r.code, 33) << r.output;
+  EXPECT_NE(r.output.find("plugin 'broken'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("gave 0 initial worlds"), std::string::npos) << r.output;
   // A plugin that refuses its options.
   std::string ok = domain(
       "(:attached-predicates counter (explode))\n(:action go :parameters () :effect (done))");
