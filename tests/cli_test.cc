@@ -255,6 +255,13 @@ TEST(CliAttachments, PlansWithThePluginFromTheDefaultPath) {
                   " --world " + kGridProblems + "corridor-near.map");
   EXPECT_EQ(v.code, 0) << v.output;
   EXPECT_NE(v.output.find("plan valid: 2 step(s), cost 15"), std::string::npos) << v.output;
+  // Plugin options before the positional arguments take one value each.
+  Outcome first = run("plan --plugin " + kSource + "/build-does-not-matter.so --world " +
+                      kGridProblems + "corridor-far.map " + kGridDomain + " " + kGridProblems +
+                      "corridor.pddl --plan-file " + plan);
+  EXPECT_EQ(first.code, 33) << first.output;  // the file does not exist: but it was read as one
+  EXPECT_NE(first.output.find("build-does-not-matter.so does not exist"), std::string::npos)
+      << first.output;
   // In the other world the same plan costs more, and the optimum is another plan.
   v = run("validate " + kGridDomain + " " + kGridProblems + "corridor.pddl " + plan +
           " --world " + kGridProblems + "corridor-far.map");

@@ -267,9 +267,10 @@ int main(int argc, char** argv) {
   plugin_info
       ->add_option("plugin", plugin_name, "Plugin file, or name to look up in the plugin path")
       ->required();
-  plugin_info->add_option("--plugin-path", plugin_dirs,
-                          "Directory to search (before BETTY_PLUGIN_PATH)");
-  plugin_info->add_option("--option", plugin_options, "KEY=VALUE passed to the plugin");
+  cli::repeatable(plugin_info->add_option("--plugin-path", plugin_dirs,
+                                          "Directory to search (before BETTY_PLUGIN_PATH)"));
+  cli::repeatable(
+      plugin_info->add_option("--option", plugin_options, "KEY=VALUE passed to the plugin"));
 
   try {
     app.parse(argc, argv);

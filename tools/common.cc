@@ -37,14 +37,21 @@ std::vector<std::string> default_plugin_dirs() {
   return dirs;
 }
 
+// One value per occurrence, repeatable: "--plugin a.so --plugin b.so d.pddl p.pddl" must not
+// swallow the positional arguments.
+CLI::Option* repeatable(CLI::Option* option) {
+  return option->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
 void add_plugin_options(CLI::App* command, PluginOptions& o) {
-  command->add_option("--plugin", o.files,
-                      "Plugin file for a domain with semantic attachments (repeatable); plugins "
-                      "not given are looked up by name in the plugin path");
-  command->add_option("--plugin-path", o.dirs,
-                      "Directory to search for plugins by name, before BETTY_PLUGIN_PATH");
-  command->add_option("--plugin-option", o.options,
-                      "NAME:KEY=VALUE, an option for plugin NAME (repeatable)");
+  repeatable(command->add_option("--plugin", o.files,
+                                 "Plugin file for a domain with semantic attachments (repeatable); "
+                                 "plugins not given are looked up by name in the plugin path"));
+  repeatable(command->add_option(
+      "--plugin-path", o.dirs,
+      "Directory to search for plugins by name, before BETTY_PLUGIN_PATH (repeatable)"));
+  repeatable(command->add_option("--plugin-option", o.options,
+                                 "NAME:KEY=VALUE, an option for plugin NAME (repeatable)"));
   command->add_option("--world", o.world, "World file, given to every plugin as option world");
   command->add_flag("--stats", o.stats,
                     "Print plugin statistics: calls, cache hits and time per predicate and effect");

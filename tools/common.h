@@ -26,6 +26,8 @@ struct PluginOptions {
   bool stats = false;                // --stats
 };
 void add_plugin_options(CLI::App* command, PluginOptions& options);
+// Makes a vector option take one value per occurrence (and be repeatable).
+CLI::Option* repeatable(CLI::Option* option);
 
 // Where betty looks for plugins by name after --plugin-path and BETTY_PLUGIN_PATH: the plugins
 // folder of the build tree and <prefix>/<libdir>/betty/plugins, relative to the executable.

@@ -69,7 +69,7 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
       "--heuristic", o.heuristic,
       "blind | goalcount | hmax | hadd | ff | lmcut | lmcount; lazy_gbfs takes a comma-separated "
       "list whose "
-      "heuristics alternate (default: ff,goalcount for lazy_gbfs, ff for gbfs and wastar, lmcut "
+      "heuristics alternate (default: ff,lmcount for lazy_gbfs, ff for gbfs and wastar, lmcut "
       "for astar)");
   plan->add_option("--weight", o.weight, "Weight of wastar (default 2)");
   plan->add_option(
