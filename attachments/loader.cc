@@ -249,9 +249,9 @@ bool PluginInstance::check_transition(const std::string& action, const std::vect
   betty_error err{};
   betty_bytes f{reinterpret_cast<const uint8_t*>(from.data()), from.size()};
   betty_bytes t{reinterpret_cast<const uint8_t*>(to.data()), to.size()};
-  int rc = plugin_.info().check_transition(instance_, action.c_str(), args.data(),
-                                           static_cast<uint32_t>(args.size()), f, t, &accepted,
-                                           &err);
+  int rc =
+      plugin_.info().check_transition(instance_, action.c_str(), args.data(),
+                                      static_cast<uint32_t>(args.size()), f, t, &accepted, &err);
   betty_symbol step{action.c_str(), static_cast<uint32_t>(args.size())};
   if (rc != BETTY_OK) {
     throw PluginError(plugin_.describe() + " failed to check the step " + call_text(step, args) +
@@ -259,8 +259,7 @@ bool PluginInstance::check_transition(const std::string& action, const std::vect
   }
   if (accepted != 0 && accepted != 1) {
     throw PluginError(plugin_.describe() + " answered the transition check of " +
-                      call_text(step, args) + " with " + std::to_string(accepted) +
-                      ", not 0 or 1");
+                      call_text(step, args) + " with " + std::to_string(accepted) + ", not 0 or 1");
   }
   return accepted == 1;
 }

@@ -8,8 +8,8 @@
 // Everything a plugin can do wrong is a PluginError whose message names the plugin (file and
 // name), the call, and for predicates and effects the arguments: a missing file, a missing entry
 // point, an ABI mismatch, a malformed info struct, a failing or throwing call, or garbage answers
-// (a truth value other than 0/1, a cost outside [0, BETTY_MAX_COST], not exactly one initial world).
-// The planner never crashes on these; it reports them with exit code 33.
+// (a truth value other than 0/1, a cost outside [0, BETTY_MAX_COST], not exactly one initial
+// world). The planner never crashes on these; it reports them with exit code 33.
 #pragma once
 
 #include <betty/plugin.h>

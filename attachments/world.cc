@@ -31,7 +31,7 @@ struct PluginWorld::Bound {
   planner::TupleSet predicate_keys;
   std::vector<char> predicate_values;
   planner::TupleSet effect_keys;
-  std::vector<std::pair<uint32_t, uint32_t>> effect_ranges;  // into effect_outcomes
+  std::vector<std::pair<uint32_t, uint32_t>> effect_ranges;   // into effect_outcomes
   std::vector<std::pair<uint32_t, int64_t>> effect_outcomes;  // plugin world, cost
   // Statistics per predicate, per effect, and for the transition check.
   std::vector<SymbolStats> predicate_stats, effect_stats;

@@ -27,9 +27,9 @@
 #include <vector>
 
 #include "attachments/loader.h"
+#include "pddl/ast.h"
 #include "planner/tuple_set.h"
 #include "planner/world.h"
-#include "pddl/ast.h"
 
 namespace betty::attachments {
 
@@ -50,8 +50,8 @@ class PluginWorld : public planner::WorldModel {
   bool holds(int predicate, const std::vector<int>& args, planner::WorldId w) override;
   void apply(int effect, const std::vector<int>& args, planner::WorldId w,
              std::vector<planner::WorldOutcome>& out) override;
-  bool accepts(int action, const std::vector<int>& args, planner::WorldId from,
-               planner::WorldId to, std::string& why) override;
+  bool accepts(int action, const std::vector<int>& args, planner::WorldId from, planner::WorldId to,
+               std::string& why) override;
 
   double plugin_seconds() const override;
   size_t num_worlds() const { return worlds_.size(); }

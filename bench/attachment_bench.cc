@@ -175,11 +175,12 @@ int main(int argc, char** argv) {
       auto t0 = std::chrono::steady_clock::now();
       planner::SearchResult r = planner::search(task, o);
       double t = seconds(t0);
-      std::printf("%s with %s, %s: cost %lld, %zu steps, %llu expanded, %llu generated, %zu worlds, "
-                  "%.4f s\n",
-                  g.problem, g.map, config, static_cast<long long>(r.cost), r.plan.size(),
-                  static_cast<unsigned long long>(r.stats.expanded),
-                  static_cast<unsigned long long>(r.stats.generated), world.num_worlds(), t);
+      std::printf(
+          "%s with %s, %s: cost %lld, %zu steps, %llu expanded, %llu generated, %zu worlds, "
+          "%.4f s\n",
+          g.problem, g.map, config, static_cast<long long>(r.cost), r.plan.size(),
+          static_cast<unsigned long long>(r.stats.expanded),
+          static_cast<unsigned long long>(r.stats.generated), world.num_worlds(), t);
       world.print_stats(std::cout);
       std::printf("\n");
     }

@@ -61,11 +61,11 @@ struct Formula {
 struct Effect {
   enum class Kind : uint8_t { kAnd, kAdd, kDelete, kWhen, kForall, kIncrease, kAttached };
   Kind kind = Kind::kAnd;
-  int predicate = -1;          // kAdd, kDelete; kAttached: index into Domain::attached_effects
-  std::vector<Term> args;      // kAdd, kDelete, kAttached; kIncrease: arguments of the cost function
-  std::vector<Effect> sub;     // kAnd: children; kWhen, kForall: exactly one
-  Formula condition;           // kWhen
-  std::vector<int> vars;       // kForall
+  int predicate = -1;       // kAdd, kDelete; kAttached: index into Domain::attached_effects
+  std::vector<Term> args;   // kAdd, kDelete, kAttached; kIncrease: arguments of the cost function
+  std::vector<Effect> sub;  // kAnd: children; kWhen, kForall: exactly one
+  Formula condition;        // kWhen
+  std::vector<int> vars;    // kForall
   int64_t increase_value = 0;  // kIncrease with a constant
   int increase_function = -1;  // kIncrease with a function term (index into Domain::functions)
   SourceLocation loc;

@@ -147,21 +147,23 @@ std::string requirements(const Requirements& r, bool plain) {
 
 std::string objects(const Domain& d, const std::vector<ObjectDecl>& objs, size_t first) {
   std::string s;
-  for (size_t i = first; i < objs.size(); ++i) s += " " + objs[i].name + type_suffix(d, objs[i].types);
+  for (size_t i = first; i < objs.size(); ++i)
+    s += " " + objs[i].name + type_suffix(d, objs[i].types);
   return s;
 }
 
 }  // namespace
 
 std::string domain_to_pddl(const Domain& d, const WriteOptions& o) {
-  std::string s = "(define (domain " + d.name + ")\n  " + requirements(d.requirements, o.plain) + "\n";
+  std::string s =
+      "(define (domain " + d.name + ")\n  " + requirements(d.requirements, o.plain) + "\n";
   if (d.types.size() > 1) {
     s += "  (:types";
     for (size_t t = 1; t < d.types.size(); ++t) {
       std::vector<int> parents = d.types[t].parents;
       if (parents.empty()) parents.push_back(0);
-      s += " " + d.types[t].name + (parents.size() == 1 && parents[0] == 0 ? " - object"
-                                                                          : type_suffix(d, parents));
+      s += " " + d.types[t].name +
+           (parents.size() == 1 && parents[0] == 0 ? " - object" : type_suffix(d, parents));
     }
     s += ")\n";
   }
@@ -195,10 +197,11 @@ std::string domain_to_pddl(const Domain& d, const WriteOptions& o) {
   }
   for (const DerivedRule& r : d.derived_rules) {
     Printer pr{d, nullptr, r.variables, nullptr};
-    s += "  (:derived " + declare(d.predicates[r.predicate].name,
-                                  std::vector<Variable>(r.variables.begin(),
-                                                        r.variables.begin() +
-                                                            d.predicates[r.predicate].params.size()));
+    s += "  (:derived " +
+         declare(
+             d.predicates[r.predicate].name,
+             std::vector<Variable>(r.variables.begin(),
+                                   r.variables.begin() + d.predicates[r.predicate].params.size()));
     s += "\n    " + pr.formula(r.body) + ")\n";
   }
   for (const Action& a : d.actions) {

@@ -405,7 +405,7 @@ class Grounder {
   std::vector<int> fact_stratum_;  // per task fact: stratum for derived, -1 for basic
   TupleSet aux_keys_;
   std::vector<FactId> aux_fact_of_key_;
-  TupleSet attached_keys_;               // predicate, objects -> index into attached_fact_of_key_
+  TupleSet attached_keys_;  // predicate, objects -> index into attached_fact_of_key_
   std::vector<FactId> attached_fact_of_key_;
   TupleSet cost_values_keys_;
   size_t irrelevant_operators_ = 0, irrelevant_facts_ = 0;
@@ -754,9 +754,10 @@ void Grounder::prune_and_renumber() {
   task_.axioms.erase(std::remove_if(task_.axioms.begin(), task_.axioms.end(),
                                     [&](const Axiom& a) { return !relevant[a.head]; }),
                      task_.axioms.end());
-  task_.init.erase(std::remove_if(task_.init.begin(), task_.init.end(),
-                                  [&](FactId f) { return !relevant[f] && !task_.facts[f].attached; }),
-                   task_.init.end());
+  task_.init.erase(
+      std::remove_if(task_.init.begin(), task_.init.end(),
+                     [&](FactId f) { return !relevant[f] && !task_.facts[f].attached; }),
+      task_.init.end());
 
   // Renumber: relevant symbolic facts in their order, then the attached facts.
   constexpr FactId kGone = 0xffffffffu;
@@ -1034,7 +1035,8 @@ void Grounder::instantiate_effect(const pddl::Effect& e, std::vector<int>& bind,
       for (size_t i = 0; i < params.size(); ++i) {
         if (!has_type(ae.args[i], params[i].types)) {
           throw pddl::InputError(d_.file, e.loc,
-                                 "attached effect " + pddl::quote(d_.attached_effects[e.predicate].name) +
+                                 "attached effect " +
+                                     pddl::quote(d_.attached_effects[e.predicate].name) +
                                      ": object " + pddl::quote(p_.objects[ae.args[i]].name) +
                                      " does not have the type of parameter " + params[i].name);
         }

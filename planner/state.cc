@@ -133,7 +133,7 @@ std::pair<StateId, bool> StateRegistry::insert(const uint64_t* b) {
 }
 
 std::vector<uint64_t> StateRegistry::initial_bits(AxiomEvaluator& axioms,
-                                                 AttachedFacts* attached) const {
+                                                  AttachedFacts* attached) const {
   std::vector<uint64_t> b(words_, 0);
   for (FactId f : task_.init) set_bit(b.data(), f);
   axioms.evaluate(b.data(), attached);

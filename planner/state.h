@@ -1,9 +1,10 @@
 // Packed symbolic states, the state registry and axiom evaluation.
 //
 // A state is a bit vector over the symbolic facts of a Task (basic and derived; attached facts
-// have no bits), then, for a task with attachments, one word holding the state's WorldId. Derived facts are always consistent with the basic ones: `AxiomEvaluator::evaluate`
-// recomputes them after every change. The registry interns states: equal states share one id, the
-// bits live in one contiguous array, and lookups hash the words without allocating.
+// have no bits), then, for a task with attachments, one word holding the state's WorldId. Derived
+// facts are always consistent with the basic ones: `AxiomEvaluator::evaluate` recomputes them after
+// every change. The registry interns states: equal states share one id, the bits live in one
+// contiguous array, and lookups hash the words without allocating.
 //
 //   StateRegistry reg(task);
 //   StateId s0 = reg.insert(initial_bits);          // or reg.initial_state()

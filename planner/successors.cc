@@ -55,9 +55,9 @@ SuccessorGenerator::SuccessorGenerator(const Task& task)
     if (op.pre_begin == op.pre_end) {
       unconditioned_.push_back(id);
     } else {
-      FactId best = *std::min_element(
-          conds_.begin() + op.pre_begin, conds_.begin() + op.pre_end,
-          [&](FactId a, FactId b) { return occurrences[a] < occurrences[b]; });
+      FactId best =
+          *std::min_element(conds_.begin() + op.pre_begin, conds_.begin() + op.pre_end,
+                            [&](FactId a, FactId b) { return occurrences[a] < occurrences[b]; });
       watchers_[best].push_back(id);
     }
   }

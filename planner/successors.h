@@ -78,7 +78,7 @@ class SuccessorGenerator {
   std::vector<Op> ops_;
   std::vector<Eff> effects_;
   std::vector<FactId> conds_;
-  std::vector<uint32_t> attached_conds_;  // literals, see AttachedFacts
+  std::vector<uint32_t> attached_conds_;         // literals, see AttachedFacts
   std::vector<std::vector<uint32_t>> watchers_;  // fact -> operators filed under it
   std::vector<uint32_t> unconditioned_;          // operators without positive preconditions
 };

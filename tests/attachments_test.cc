@@ -297,7 +297,8 @@ TEST(Attachments, ValidatorFollowsEveryOutcomeWithoutWorlds) {
 
 TEST(Attachments, BindingErrorsNameThePluginAndThePredicate) {
   auto fails = [](const std::string& domain, PluginWorld::Config c) -> std::string {
-    auto l = testing::load_strings(domain, R"((define (problem p) (:domain d) (:objects x) (:goal (and))))");
+    auto l = testing::load_strings(
+        domain, R"((define (problem p) (:domain d) (:objects x) (:goal (and))))");
     try {
       PluginWorld w(l->d, l->p, c);
     } catch (const PluginError& e) {

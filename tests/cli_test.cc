@@ -263,8 +263,8 @@ TEST(CliAttachments, PlansWithThePluginFromTheDefaultPath) {
   EXPECT_NE(first.output.find("build-does-not-matter.so does not exist"), std::string::npos)
       << first.output;
   // In the other world the same plan costs more, and the optimum is another plan.
-  v = run("validate " + kGridDomain + " " + kGridProblems + "corridor.pddl " + plan +
-          " --world " + kGridProblems + "corridor-far.map");
+  v = run("validate " + kGridDomain + " " + kGridProblems + "corridor.pddl " + plan + " --world " +
+          kGridProblems + "corridor-far.map");
   EXPECT_EQ(v.code, 0) << v.output;
   EXPECT_NE(v.output.find("cost 21"), std::string::npos) << v.output;
 }

@@ -274,8 +274,7 @@ TEST(Grounder, IrrelevantOperatorsAndFactsArePruned) {
   )";
   auto l = load(domain, R"((define (problem x) (:domain r) (:objects a p1 p2)
       (:init (at a p1) (at b p1) (road p1 p2) (road p2 p1)) (:goal (at a p2))))");
-  EXPECT_EQ(operator_names(l->t),
-            (std::set<std::string>{"(move a p1 p2)", "(move a p2 p1)"}));
+  EXPECT_EQ(operator_names(l->t), (std::set<std::string>{"(move a p1 p2)", "(move a p2 p1)"}));
   EXPECT_EQ(fact_names(l->t), (std::set<std::string>{"(at a p1)", "(at a p2)"}));
 }
 

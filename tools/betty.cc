@@ -30,7 +30,9 @@ int run_ground(const std::string& domain_file, const std::string& problem_file, 
   for (const auto& f : task.facts) derived += f.derived ? 1 : 0;
   if (list) {
     for (size_t f = 0; f < task.num_facts(); ++f) {
-      std::cout << (task.facts[f].derived ? "derived " : task.facts[f].attached ? "attached " : "atom ")
+      std::cout << (task.facts[f].derived    ? "derived "
+                    : task.facts[f].attached ? "attached "
+                                             : "atom ")
                 << task.fact_name(static_cast<planner::FactId>(f)) << "\n";
     }
     for (size_t o = 0; o < task.operators.size(); ++o) {

@@ -270,8 +270,7 @@ int run_plan(const PlanOptions& o) {
     vp.steps.push_back(step);
     text += task.operator_name(op) + "\n";
   }
-  validator::Result vr =
-      validator::validate(d, p, vp, world.get(), world ? &r.worlds : nullptr);
+  validator::Result vr = validator::validate(d, p, vp, world.get(), world ? &r.worlds : nullptr);
   if (!vr.valid || vr.cost != r.cost) {
     std::cerr << "critical error: the plan found does not validate ("
               << (vr.valid ? "cost differs" : vr.message) << "); nothing written\n";

@@ -478,7 +478,6 @@ class Executor {
   }
 
  private:
-
   struct DerivedRule {
     int stratum;
     AtomKey head;

@@ -17,10 +17,9 @@
 // Every answer is a breadth-first search on the map, so the plugin is deterministic and betty
 // caches it. Options: map=FILE (or world=FILE), and forbid=X-Y: the transition check rejects every
 // walk from place X to place Y (to exercise betty's refinement loop).
-#include <betty/plugin.hpp>
-
 #include <algorithm>
 #include <array>
+#include <betty/plugin.hpp>
 #include <cctype>
 #include <cstdlib>
 #include <deque>
@@ -87,8 +86,8 @@ class GridWorld : public betty::Plugin {
     out.add(w, 2 * d);
   }
 
-  bool check_transition(std::string_view action, const int32_t* args, size_t num_args,
-                        betty::World, betty::World) override {
+  bool check_transition(std::string_view action, const int32_t* args, size_t num_args, betty::World,
+                        betty::World) override {
     if (action != "walk" || num_args != 2 || !forbid_from_) return true;
     return !(objects_[args[0]] == std::string(1, forbid_from_) &&
              objects_[args[1]] == std::string(1, forbid_to_));
@@ -120,11 +119,13 @@ class GridWorld : public betty::Plugin {
         if (c == '#' || c == '.' || c == ' ') {
           cells_[cell] = c == ' ' ? '#' : c;
         } else if (c >= 'A' && c <= 'Z') {
-          if (places_[c - 'A'] >= 0) throw std::invalid_argument(std::string("place ") + c + " is on the map twice");
+          if (places_[c - 'A'] >= 0)
+            throw std::invalid_argument(std::string("place ") + c + " is on the map twice");
           places_[c - 'A'] = cell;
           cells_[cell] = c;
         } else if (c >= '1' && c <= '9') {
-          if (doors_[c - '1'] >= 0) throw std::invalid_argument(std::string("door ") + c + " is on the map twice");
+          if (doors_[c - '1'] >= 0)
+            throw std::invalid_argument(std::string("door ") + c + " is on the map twice");
           doors_[c - '1'] = cell;
           cells_[cell] = c;
         } else {

@@ -71,7 +71,7 @@ class LmCutHeuristic : public Heuristic {
   uint32_t query_ = 0;
   std::vector<std::pair<uint32_t, uint32_t>> dfs_;  // prop, next achiever index
   std::vector<uint32_t> visited_;
-  std::vector<std::vector<uint32_t>> buckets_;      // bucket queue, LIFO within a bucket
+  std::vector<std::vector<uint32_t>> buckets_;  // bucket queue, LIFO within a bucket
   size_t current_bucket_ = 0, queued_ = 0;
   std::vector<uint32_t> stack_, cut_, state_props_;
 };

@@ -533,7 +533,8 @@ class Engine {
           // Outcomes are computed when the pair is taken; the first entry brings the others.
           compute_outcomes(e.parent, e.op);
           if (e.outcome == 0) {
-            for (uint32_t k = 1; k < outcomes_.size(); ++k) lists[pick].push(key, {e.parent, e.op, k});
+            for (uint32_t k = 1; k < outcomes_.size(); ++k)
+              lists[pick].push(key, {e.parent, e.op, k});
           }
           if (e.outcome >= outcomes_.size()) continue;
           WorldOutcome o = outcomes_[e.outcome];
@@ -558,8 +559,8 @@ class Engine {
 
   const Task& task_;
   const SearchOptions& opt_;
-  WorldModel* world_;                    // null for a task without attachments
-  std::unique_ptr<Task> projection_;     // what heuristics see, with attachments
+  WorldModel* world_;                 // null for a task without attachments
+  std::unique_ptr<Task> projection_;  // what heuristics see, with attachments
   std::unique_ptr<AttachedFacts> attached_;
   const Forbidden& forbidden_;
   AxiomEvaluator axioms_;

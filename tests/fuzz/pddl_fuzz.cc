@@ -2,16 +2,16 @@
 //
 // The input is split at the first NUL byte into a domain and a problem (and, after a second NUL, a
 // plan). Any InputError is an expected outcome; anything else (a crash, a sanitizer report, an
-// uncaught exception, a hang, an export that does not parse back) is a bug. Build with -DBETTY_FUZZ=ON and clang:
+// uncaught exception, a hang, an export that does not parse back) is a bug. Build with
+// -DBETTY_FUZZ=ON and clang:
 //
 //   CXX=clang++ cmake -S . -B build-fuzz -DBETTY_FUZZ=ON -DBETTY_SANITIZE=ON && cmake --build
 //   build-fuzz build-fuzz/tests/fuzz/pddl_fuzz -max_total_time=60 tests/fuzz/corpus
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
-#include <string>
-
 #include <cstdlib>
+#include <string>
 
 #include "pddl/parser.h"
 #include "pddl/printer.h"
@@ -37,7 +37,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     for (bool plain : {false, true}) {
       betty::pddl::WriteOptions wo;
       wo.plain = plain;
-      std::string dt = betty::pddl::domain_to_pddl(d, wo), pt = betty::pddl::problem_to_pddl(p, d, wo);
+      std::string dt = betty::pddl::domain_to_pddl(d, wo),
+                  pt = betty::pddl::problem_to_pddl(p, d, wo);
       try {
         betty::pddl::Domain d2 = betty::pddl::parse_domain_string(dt, "export.pddl");
         betty::pddl::parse_problem_string(pt, d2, "export-problem.pddl");

@@ -19,10 +19,10 @@
  * arguments as indices into that array.
  *
  * Predicates answer true or false for arguments and a world. Effects map a world to zero or more
- * successor worlds, each with a non-negative integer cost, reported through `add`; zero outcomes mean the
- * step is impossible in that world, several outcomes are alternatives (geometric backtracking).
- * `check_transition` (optional) may reject a transition of a found plan, e.g. when no motion
- * realises it; betty then forbids it and searches on.
+ * successor worlds, each with a non-negative integer cost, reported through `add`; zero outcomes
+ * mean the step is impossible in that world, several outcomes are alternatives (geometric
+ * backtracking). `check_transition` (optional) may reject a transition of a found plan, e.g. when
+ * no motion realises it; betty then forbids it and searches on.
  *
  * Errors. Every call returns BETTY_OK or BETTY_ERROR; on error it writes a message into `error`.
  * A plugin must not let C++ exceptions or longjmp cross this boundary (the C++ wrapper in
@@ -37,7 +37,8 @@
  *     #include <betty/plugin.hpp>
  *     class Parity : public betty::Plugin {
  *      public:
- *       bool predicate(uint32_t, const int32_t* args, betty::World) override { return args[0] % 2 == 0; }
+ *       bool predicate(uint32_t, const int32_t* args, betty::World) override { return args[0] % 2
+ * == 0; }
  *     };
  *     BETTY_PLUGIN(Parity, "parity", "1.0", BETTY_CAP_DETERMINISTIC,
  *                  BETTY_PREDICATES({"even", 1}), BETTY_NO_EFFECTS)
@@ -97,22 +98,24 @@ typedef struct betty_plugin_info {
   const betty_symbol* effects;
 
   /* Returns a new instance, or NULL with `error` set. */
-  void* (*create)(const betty_option* options, size_t num_options, const char* const* objects, size_t num_objects,
-                  betty_error* error);
+  void* (*create)(const betty_option* options, size_t num_options, const char* const* objects,
+                  size_t num_objects, betty_error* error);
   void (*destroy)(void* instance);
   /* Reports exactly one initial world through `add` (its cost is ignored). */
-  int (*initial_world)(void* instance, betty_outcomes* sink, betty_add_outcome_fn add, betty_error* error);
+  int (*initial_world)(void* instance, betty_outcomes* sink, betty_add_outcome_fn add,
+                       betty_error* error);
   /* Sets *value to 0 or 1. `args` has the predicate's arity. */
-  int (*predicate)(void* instance, uint32_t predicate, const int32_t* args, betty_bytes world, int* value,
-                   betty_error* error);
+  int (*predicate)(void* instance, uint32_t predicate, const int32_t* args, betty_bytes world,
+                   int* value, betty_error* error);
   /* Reports the successor worlds through `add`. */
-  int (*effect)(void* instance, uint32_t effect, const int32_t* args, betty_bytes world, betty_outcomes* sink,
-                betty_add_outcome_fn add, betty_error* error);
+  int (*effect)(void* instance, uint32_t effect, const int32_t* args, betty_bytes world,
+                betty_outcomes* sink, betty_add_outcome_fn add, betty_error* error);
   /* Optional (may be NULL): sets *accepted to 1 to accept, 0 to reject, the step of a found plan
    * that applies `action` (its name, lower case, and object indices) from world `from` to world
    * `to`. Called for every step of the plan, also steps that leave the world unchanged. */
-  int (*check_transition)(void* instance, const char* action, const int32_t* args, uint32_t num_args,
-                          betty_bytes from, betty_bytes to, int* accepted, betty_error* error);
+  int (*check_transition)(void* instance, const char* action, const int32_t* args,
+                          uint32_t num_args, betty_bytes from, betty_bytes to, int* accepted,
+                          betty_error* error);
 } betty_plugin_info;
 
 typedef const betty_plugin_info* (*betty_plugin_entry_fn)(void);
