@@ -144,6 +144,21 @@ void LmCutHeuristic::break_supporter_ties(uint32_t u) {
   }
 }
 
+// Depth first over achievers: the next achiever of the proposition on top of dfs_, popping the
+// exhausted ones; false when the search is over.
+bool LmCutHeuristic::next_achiever(uint32_t& op) {
+  while (!dfs_.empty()) {
+    auto& top = dfs_.back();
+    if (top.second == rt_.achievers_begin[top.first + 1]) {
+      dfs_.pop_back();
+      continue;
+    }
+    op = rt_.achievers[top.second++];
+    return true;
+  }
+  return false;
+}
+
 // The goal zone: propositions from which the goal is reached through zero-cost operators' chosen
 // preconditions, found depth first from the goal. Positive-cost achievers of zone propositions
 // are the cut candidates.
@@ -153,14 +168,8 @@ void LmCutHeuristic::mark_goal_zone() {
   dfs_.clear();
   zone_[rt_.goal_prop] = zone_stamp_;
   dfs_.push_back({rt_.goal_prop, rt_.achievers_begin[rt_.goal_prop]});
-  while (!dfs_.empty()) {
-    uint32_t p = dfs_.back().first, i = dfs_.back().second;
-    if (i == rt_.achievers_begin[p + 1]) {
-      dfs_.pop_back();
-      continue;
-    }
-    dfs_.back().second = i + 1;
-    uint32_t u = rt_.achievers[i];
+  uint32_t u;
+  while (next_achiever(u)) {
     if (supporter_[u] < 0) continue;  // not reached
     if (op_cost(u) != 0) {
       if (into_zone_[u] != zone_stamp_) {
@@ -190,14 +199,8 @@ bool LmCutHeuristic::reached_before_zone(uint32_t q) {
   visit_[q] = query_;
   visited_.push_back(q);
   dfs_.push_back({q, rt_.achievers_begin[q]});
-  while (!dfs_.empty()) {
-    uint32_t p = dfs_.back().first, i = dfs_.back().second;
-    if (i == rt_.achievers_begin[p + 1]) {
-      dfs_.pop_back();
-      continue;
-    }
-    dfs_.back().second = i + 1;
-    uint32_t v = rt_.achievers[i];
+  uint32_t v;
+  while (next_achiever(v)) {
     if (supporter_[v] < 0 || into_zone_[v] == zone_stamp_) continue;
     uint32_t sp = static_cast<uint32_t>(supporter_[v]);
     if (zone_[sp] == zone_stamp_ || visit_[sp] == query_) continue;

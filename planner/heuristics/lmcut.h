@@ -45,6 +45,7 @@ class LmCutHeuristic : public Heuristic {
   void break_supporter_ties(uint32_t op);
   void find_cut();
   bool reached_before_zone(uint32_t prop);
+  bool next_achiever(uint32_t& op);
   void push(int64_t c, uint32_t p);
   bool pop(int64_t& c, uint32_t& p);
 
