@@ -19,6 +19,9 @@ LmCutHeuristic::LmCutHeuristic(const Task& task, CostType cost_type)
   supporter_.assign(rt_.ops.size(), -1);
   supporter_cost_.assign(rt_.ops.size(), 0);
   into_zone_.assign(rt_.ops.size(), 0);
+  chosen_head_.assign(rt_.num_props, -1);
+  chosen_next_.assign(rt_.ops.size(), -1);
+  chosen_prev_.assign(rt_.ops.size(), -1);
   zone_.assign(rt_.num_props, 0);
   reach_stamp_.assign(rt_.num_props, 0);
   reach_value_.assign(rt_.num_props, 0);
@@ -53,6 +56,22 @@ bool LmCutHeuristic::pop(int64_t& c, uint32_t& p) {
   return true;
 }
 
+void LmCutHeuristic::link(uint32_t u, uint32_t p) {
+  chosen_prev_[u] = -1;
+  chosen_next_[u] = chosen_head_[p];
+  if (chosen_head_[p] >= 0) chosen_prev_[chosen_head_[p]] = static_cast<int32_t>(u);
+  chosen_head_[p] = static_cast<int32_t>(u);
+}
+
+void LmCutHeuristic::unlink(uint32_t u, uint32_t p) {
+  if (chosen_prev_[u] >= 0) {
+    chosen_next_[chosen_prev_[u]] = chosen_next_[u];
+  } else {
+    chosen_head_[p] = chosen_next_[u];
+  }
+  if (chosen_next_[u] >= 0) chosen_prev_[chosen_next_[u]] = chosen_prev_[u];
+}
+
 void LmCutHeuristic::improve_effects(uint32_t u, int64_t cost) {
   const RelaxedTask::Op& op = rt_.ops[u];
   for (uint32_t j = op.eff_begin; j < op.eff_end; ++j) {
@@ -71,6 +90,7 @@ void LmCutHeuristic::first_exploration() {
     unsatisfied_[u] = static_cast<int32_t>(rt_.ops[u].pre_end - rt_.ops[u].pre_begin);
     supporter_[u] = -1;
   }
+  std::fill(chosen_head_.begin(), chosen_head_.end(), -1);
   current_bucket_ = 0;
   for (uint32_t p : state_props_) {
     hmax_[p] = 0;
@@ -85,6 +105,7 @@ void LmCutHeuristic::first_exploration() {
       uint32_t u = rt_.precondition_of[i];
       if (--unsatisfied_[u] != 0) continue;
       supporter_[u] = static_cast<int32_t>(p);
+      link(u, p);
       supporter_cost_[u] = c;
       improve_effects(u, c + op_cost(u));
     }
@@ -109,14 +130,19 @@ void LmCutHeuristic::incremental_exploration() {
   uint32_t p;
   while (pop(c, p)) {
     if (c > hmax_[p]) continue;
-    for (uint32_t i = rt_.precondition_of_begin[p]; i < rt_.precondition_of_begin[p + 1]; ++i) {
-      uint32_t u = rt_.precondition_of[i];
-      if (supporter_[u] != static_cast<int32_t>(p) || supporter_cost_[u] <= c) continue;
+    for (int32_t x = chosen_head_[p], next; x >= 0; x = next) {
+      next = chosen_next_[x];
+      uint32_t u = static_cast<uint32_t>(x);
+      if (supporter_cost_[u] <= c) continue;
       const RelaxedTask::Op& op = rt_.ops[u];
       int64_t old_cost = supporter_cost_[u];
       uint32_t best = p;  // the old choice stays while it is still maximal
       for (uint32_t j = op.pre_begin; j < op.pre_end; ++j) {
         if (hmax_[rt_.pre[j]] > hmax_[best]) best = rt_.pre[j];
+      }
+      if (best != p) {
+        unlink(u, p);
+        link(u, best);
       }
       supporter_[u] = static_cast<int32_t>(best);
       supporter_cost_[u] = hmax_[best];
@@ -138,6 +164,10 @@ void LmCutHeuristic::break_supporter_ties(uint32_t u) {
   for (uint32_t j = op.pre_begin; j < op.pre_end; ++j) {
     uint32_t pre = rt_.pre[j];
     if (hmax_[pre] == supporter_cost_[u] && zone_[pre] == zone_stamp_) {
+      if (static_cast<int32_t>(pre) != supporter_[u]) {
+        unlink(u, static_cast<uint32_t>(supporter_[u]));
+        link(u, pre);
+      }
       supporter_[u] = static_cast<int32_t>(pre);
       return;
     }

@@ -40,6 +40,10 @@ class LmCutHeuristic : public Heuristic {
   }
   void first_exploration();  // from state_props_
   void incremental_exploration();
+  // Intrusive lists of the relaxed operators that choose each proposition: h_max updates visit
+  // only the operators whose chosen precondition got cheaper.
+  void link(uint32_t op, uint32_t prop);
+  void unlink(uint32_t op, uint32_t prop);
   void improve_effects(uint32_t op, int64_t cost);  // lowers the h_max of op's effects to cost
   void mark_goal_zone();
   void break_supporter_ties(uint32_t op);
@@ -62,6 +66,8 @@ class LmCutHeuristic : public Heuristic {
   std::vector<uint32_t> reduced_sources_;
   // Per relaxed op: zone_stamp_ when it has a positive cost and an effect in the current goal
   // zone, so that the cut search recognises cut operators without scanning their effects.
+  std::vector<int32_t> chosen_head_;                // per proposition: first op choosing it, or -1
+  std::vector<int32_t> chosen_next_, chosen_prev_;  // per relaxed op
   std::vector<uint32_t> into_zone_;
   uint32_t zone_stamp_ = 0;
   std::vector<uint32_t> zone_;         // per prop: zone_stamp_ when in the goal zone
