@@ -12,7 +12,8 @@
 // state in the justification graph without entering the goal zone, which a memoised backward
 // search over achievers usually settles in a few steps (the same cut as the forward search over the
 // whole graph, at a fraction of its cost). Zero-cost operators break precondition ties in favour
-// of the goal zone while it is marked.
+// of the goal zone while it is marked. Each proposition lists the operators that chose it, so that
+// the h_max update after a cut visits only operators whose chosen precondition got cheaper.
 //
 // Extension to conditional effects and axioms: relaxed operators that stem from one task operator
 // share one remaining cost; a cut reduces each task operator at most once (see heuristic.h for
