@@ -156,9 +156,15 @@ int run_plan(const PlanOptions& o) {
     std::cerr << "error: " << why << "\n";
     return exit_code::kUsageError;
   }
-#if defined(__SANITIZE_ADDRESS__)
-  constexpr bool kAddressSpaceCeiling =
-      false;  // AddressSanitizer reserves terabytes of shadow memory
+  // AddressSanitizer reserves terabytes of shadow memory: no address-space ceiling under it.
+#if defined(__SANITIZE_ADDRESS__)  // GCC
+  constexpr bool kAddressSpaceCeiling = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)  // Clang
+  constexpr bool kAddressSpaceCeiling = false;
+#else
+  constexpr bool kAddressSpaceCeiling = true;
+#endif
 #else
   constexpr bool kAddressSpaceCeiling = true;
 #endif
