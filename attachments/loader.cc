@@ -118,20 +118,23 @@ std::string LoadedPlugin::describe() const {
   return "plugin '" + std::string(info_->name) + "' (" + path_ + ")";
 }
 
-std::vector<std::string> plugin_path_from_environment() {
+std::vector<std::string> split_path(const std::string& path) {
   std::vector<std::string> dirs;
-  const char* env = std::getenv("BETTY_PLUGIN_PATH");
-  if (!env) return dirs;
-  std::string s = env;
   size_t start = 0;
-  while (start <= s.size()) {
-    size_t colon = s.find(':', start);
-    std::string d = s.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
+  while (start <= path.size()) {
+    size_t colon = path.find(':', start);
+    std::string d =
+        path.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
     if (!d.empty()) dirs.push_back(d);
     if (colon == std::string::npos) break;
     start = colon + 1;
   }
   return dirs;
+}
+
+std::vector<std::string> plugin_path_from_environment() {
+  const char* env = std::getenv("BETTY_PLUGIN_PATH");
+  return env ? split_path(env) : std::vector<std::string>{};
 }
 
 std::string find_plugin(const std::string& name, const std::vector<std::string>& search_path) {

@@ -58,6 +58,9 @@ class LoadedPlugin {
 // directories of `search_path` (in order). Throws PluginError listing where it looked.
 std::string find_plugin(const std::string& name, const std::vector<std::string>& search_path);
 
+// The non-empty parts of a colon-separated list of directories.
+std::vector<std::string> split_path(const std::string& path);
+
 // The directories of the BETTY_PLUGIN_PATH environment variable (colon-separated).
 std::vector<std::string> plugin_path_from_environment();
 
@@ -83,8 +86,6 @@ class PluginInstance {
   bool check_transition(const std::string& action, const std::vector<int32_t>& args,
                         std::string_view from, std::string_view to);
   bool has_transition_check() const { return plugin_.info().check_transition != nullptr; }
-  const LoadedPlugin& plugin() const { return plugin_; }
-  const std::vector<std::string>& objects() const { return objects_; }
 
  private:
   std::string call_text(const betty_symbol& s, const std::vector<int32_t>& args) const;

@@ -14,10 +14,6 @@ double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-std::string where(const std::string& file, const pddl::SourceLocation& loc) {
-  return file + ":" + std::to_string(loc.line) + ":" + std::to_string(loc.column);
-}
-
 }  // namespace
 
 struct PluginWorld::Bound {
@@ -65,12 +61,14 @@ PluginWorld::PluginWorld(const pddl::Domain& domain, const pddl::Problem& proble
       try {
         b->library = LoadedPlugin::open(find_plugin(ref.name, config.search_path));
       } catch (const PluginError& e) {
-        throw PluginError(where(domain.file, ref.loc) + ": the domain needs plugin '" + ref.name +
-                          "': " + e.what() + " (give it with --plugin FILE)");
+        throw PluginError(pddl::format_position(domain.file, ref.loc) +
+                          "the domain needs plugin '" + ref.name + "': " + e.what() +
+                          " (give it with --plugin FILE)");
       }
       if (b->library->name() != ref.name) {
-        throw PluginError(where(domain.file, ref.loc) + ": the domain needs plugin '" + ref.name +
-                          "', but " + b->library->path() + " is " + b->library->describe());
+        throw PluginError(pddl::format_position(domain.file, ref.loc) +
+                          "the domain needs plugin '" + ref.name + "', but " + b->library->path() +
+                          " is " + b->library->describe());
       }
     }
     b->cached = b->library->deterministic() && config.cache;
@@ -86,12 +84,12 @@ PluginWorld::PluginWorld(const pddl::Domain& domain, const pddl::Problem& proble
     const LoadedPlugin& lib = *plugins_[plugin]->library;
     int index = effect ? lib.effect_index(name) : lib.predicate_index(name);
     if (index < 0) {
-      throw PluginError(where(domain.file, loc) + ": " + lib.describe() + " provides no " + kind +
-                        " '" + name + "'");
+      throw PluginError(pddl::format_position(domain.file, loc) + lib.describe() + " provides no " +
+                        kind + " '" + name + "'");
     }
     const betty_symbol& s = effect ? lib.info().effects[index] : lib.info().predicates[index];
     if (s.arity != arity) {
-      throw PluginError(where(domain.file, loc) + ": " + kind + " '" + name + "' takes " +
+      throw PluginError(pddl::format_position(domain.file, loc) + kind + " '" + name + "' takes " +
                         std::to_string(arity) + " argument(s) in the domain but " +
                         std::to_string(s.arity) + " in " + lib.describe());
     }
@@ -225,29 +223,6 @@ bool PluginWorld::accepts(int action, const std::vector<int>& args, planner::Wor
     }
   }
   return true;
-}
-
-std::string PluginWorld::describe(planner::WorldId w) const {
-  std::string s;
-  for (size_t i = 0; i < plugins_.size(); ++i) {
-    const std::string& bytes = plugins_[i]->worlds[worlds_.get(w)[i]];
-    bool printable = true;
-    for (unsigned char c : bytes) {
-      if (c < 32 || c > 126) printable = false;
-    }
-    s += plugins_[i]->library->name() + ": ";
-    if (printable) {
-      s += bytes;
-    } else {
-      char hex[3];
-      for (unsigned char c : bytes) {
-        std::snprintf(hex, sizeof hex, "%02x", c);
-        s += hex;
-      }
-    }
-    s += "\n";
-  }
-  return s;
 }
 
 double PluginWorld::plugin_seconds() const {

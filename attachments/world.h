@@ -55,8 +55,6 @@ class PluginWorld : public planner::WorldModel {
 
   double plugin_seconds() const override;
   size_t num_worlds() const { return worlds_.size(); }
-  // One line per plugin world: "name: bytes" (printable bytes as text, others in hex).
-  std::string describe(planner::WorldId w) const;
   // Plugins that were given as files but that the domain does not use.
   const std::vector<std::string>& unused_plugins() const { return unused_; }
 

@@ -5,6 +5,7 @@ target_compile_definitions(ground_bench PRIVATE BETTY_BENCHMARKS_DIR="${BETTY_SH
 add_executable(search_bench search_bench.cc)
 target_compile_definitions(search_bench PRIVATE BETTY_BENCHMARKS_DIR="${BETTY_SHARED_DIR}/benchmarks"
   BETTY_BINARY="$<TARGET_FILE:betty>")
+target_include_directories(search_bench PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(search_bench betty)
 
 add_executable(attachment_bench attachment_bench.cc)

@@ -12,11 +12,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "attachments/world.h"
+#include "bench/bench_util.h"
 #include "pddl/parser.h"
 #include "planner/grounder.h"
 #include "planner/search/search.h"
@@ -77,18 +79,7 @@ double seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
-}
-
-std::string file_exists_or_empty(const std::string& path) {
-  FILE* f = std::fopen(path.c_str(), "r");
-  if (!f) return {};
-  std::fclose(f);
-  return path;
-}
+using betty::bench::median;
 
 }  // namespace
 
@@ -115,7 +106,7 @@ int main(int argc, char** argv) {
     std::string name = std::string(in.problem);
     if (!only.empty() && name.find(only) == std::string::npos) continue;
     std::string dpath = dir + "/" + in.domain, ppath = dir + "/" + in.problem;
-    if (file_exists_or_empty(dpath).empty() || file_exists_or_empty(ppath).empty()) {
+    if (!std::filesystem::exists(dpath) || !std::filesystem::exists(ppath)) {
       std::printf("%-58s missing\n", name.c_str());
       continue;
     }

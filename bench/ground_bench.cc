@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_util.h"
 #include "pddl/parser.h"
 #include "planner/grounder.h"
 
@@ -91,11 +92,7 @@ int main(int argc, char** argv) {
     std::printf("%-48s %8zu %8zu %7zu %10.5f %10.3f %7.3f\n", r.problem.c_str(), facts, ops, axioms,
                 best, r.fd_s, ratio);
   }
-  std::sort(ratios.begin(), ratios.end());
-  double median = ratios.empty() ? 0
-                  : ratios.size() % 2
-                      ? ratios[ratios.size() / 2]
-                      : (ratios[ratios.size() / 2 - 1] + ratios[ratios.size() / 2]) / 2;
+  double median = betty::bench::median(ratios);
   std::printf("summary: %zu instances, median ratio %.3f, worst ratio %.3f (%s)\n", ratios.size(),
               median, worst_ratio, worst.c_str());
   return 0;

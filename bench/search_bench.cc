@@ -24,6 +24,8 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_util.h"
+
 namespace {
 
 std::vector<std::string> split(const std::string& line) {
@@ -49,11 +51,7 @@ double field(const std::string& out, const std::string& key) {
   return std::atof(out.c_str() + p + key.size() + 3);
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
-}
+using betty::bench::median;
 
 }  // namespace
 

@@ -42,9 +42,6 @@ class SuccessorGenerator {
     }
     return true;
   }
-  bool has_attached_preconditions(uint32_t op) const {
-    return ops_[op].att_begin != ops_[op].att_end;
-  }
   // Writes the successor's symbolic bits (without derived facts) into `out` (words() long).
   // `attached` (in the world before the step) is needed when an effect condition is attached.
   void apply(uint32_t op, const uint64_t* bits, uint64_t* out,

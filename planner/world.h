@@ -60,7 +60,6 @@ class AttachedFacts {
     bool value = holds(lit & ~kNegated);
     return (lit & kNegated) ? !value : value;
   }
-  WorldModel& model() { return model_; }
 
  private:
   const Task& task_;

@@ -23,16 +23,10 @@ std::vector<std::string> default_plugin_dirs() {
   ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
   if (n <= 0) return dirs;
   std::filesystem::path exe_dir = std::filesystem::path(std::string(buf, n)).parent_path();
-  std::string rel = BETTY_PLUGIN_DIRS_FROM_EXE;
-  size_t start = 0;
-  while (start <= rel.size()) {
-    size_t colon = rel.find(':', start);
-    std::string d = rel.substr(start, colon == std::string::npos ? colon : colon - start);
+  for (const std::string& d : attachments::split_path(BETTY_PLUGIN_DIRS_FROM_EXE)) {
     std::error_code ec;
     std::filesystem::path p = std::filesystem::weakly_canonical(exe_dir / d, ec);
     if (!ec && std::filesystem::is_directory(p, ec)) dirs.push_back(p.string());
-    if (colon == std::string::npos) break;
-    start = colon + 1;
   }
   return dirs;
 }

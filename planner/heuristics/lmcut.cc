@@ -39,6 +39,19 @@ LmCutHeuristic::LmCutHeuristic(const Task& task, CostType cost_type)
   }
 }
 
+namespace {
+
+// Advances a round counter. When it wraps around, the arrays stamped with it are cleared, so that
+// an entry from 2^32 rounds ago never passes for one of this round (long searches get there).
+template <typename... Arrays>
+void next_round(uint32_t& stamp, Arrays&... arrays) {
+  if (++stamp != 0) return;
+  (std::fill(arrays.begin(), arrays.end(), 0), ...);
+  stamp = 1;
+}
+
+}  // namespace
+
 void LmCutHeuristic::push(int64_t c, uint32_t p) {
   size_t b = static_cast<size_t>(c);
   if (b >= buckets_.size()) buckets_.resize(b + 1);
@@ -193,7 +206,7 @@ bool LmCutHeuristic::next_achiever(uint32_t& op) {
 // preconditions, found depth first from the goal. Positive-cost achievers of zone propositions
 // are the cut candidates.
 void LmCutHeuristic::mark_goal_zone() {
-  ++zone_stamp_;
+  next_round(zone_stamp_, zone_, into_zone_, reach_stamp_);
   candidates_.clear();
   dfs_.clear();
   zone_[rt_.goal_prop] = zone_stamp_;
@@ -223,7 +236,7 @@ void LmCutHeuristic::mark_goal_zone() {
 bool LmCutHeuristic::reached_before_zone(uint32_t q) {
   if (zone_[q] == zone_stamp_) return false;
   if (reach_stamp_[q] == zone_stamp_) return reach_value_[q] != 0;
-  ++query_;
+  next_round(query_, visit_);
   dfs_.clear();
   visited_.clear();
   visit_[q] = query_;
@@ -286,7 +299,7 @@ int64_t LmCutHeuristic::evaluate(const uint64_t* bits, std::vector<uint32_t>*) {
     for (uint32_t u : cut_) m = std::min(m, op_cost(u));
     if (cut_.empty() || m <= 0) break;  // cannot happen for a correct cut; guards termination
     h += m;
-    ++stamp_;
+    next_round(stamp_, reduced_stamp_);
     reduced_sources_.clear();
     for (uint32_t u : cut_) {
       int32_t s = rt_.ops[u].source;

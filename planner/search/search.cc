@@ -35,21 +35,22 @@ size_t resident_bytes() {
 // and progress reports.
 class Engine {
  public:
-  Engine(const Task& task, const SearchOptions& opt, const Forbidden& forbidden,
-         Clock::time_point start)
+  // `heuristic_task` is what heuristics see: `task` itself, or with attachments its optimistic
+  // projection (made once per search, shared by the refinement rounds).
+  Engine(const Task& task, const Task& heuristic_task, const SearchOptions& opt,
+         const Forbidden& forbidden, Clock::time_point start)
       : task_(task),
         opt_(opt),
         world_(task.has_attachments() || opt.force_world_path ? opt.world : nullptr),
-        projection_(world_ ? std::make_unique<Task>(optimistic_projection(task)) : nullptr),
         attached_(world_ ? std::make_unique<AttachedFacts>(task, *world_) : nullptr),
         forbidden_(forbidden),
         axioms_(task),
         registry_(task, world_ ? 1 : 0),
         successors_(task),
-        heuristic_(make_heuristic(opt.heuristic, heuristic_task(), opt.heuristic_cost_type)),
+        heuristic_(make_heuristic(opt.heuristic, heuristic_task, opt.heuristic_cost_type)),
         start_(start) {
     for (const std::string& name : opt.secondary_heuristics) {
-      secondary_.push_back(make_heuristic(name, heuristic_task(), opt.heuristic_cost_type));
+      secondary_.push_back(make_heuristic(name, heuristic_task, opt.heuristic_cost_type));
     }
     sym_words_ = registry_.symbolic_words();
     goal_pos_.assign(sym_words_, 0);
@@ -121,7 +122,6 @@ class Engine {
     return nodes_[id];
   }
 
-  const Task& heuristic_task() const { return projection_ ? *projection_ : task_; }
   WorldId world_of(StateId id) const {
     return static_cast<WorldId>(registry_.bits(id)[sym_words_]);
   }
@@ -559,8 +559,7 @@ class Engine {
 
   const Task& task_;
   const SearchOptions& opt_;
-  WorldModel* world_;                 // null for a task without attachments
-  std::unique_ptr<Task> projection_;  // what heuristics see, with attachments
+  WorldModel* world_;  // null for a task without attachments
   std::unique_ptr<AttachedFacts> attached_;
   const Forbidden& forbidden_;
   AxiomEvaluator axioms_;
@@ -618,14 +617,15 @@ SearchResult search(const Task& task, const SearchOptions& options) {
   Clock::time_point start = Clock::now();
   Forbidden forbidden;
   if (!task.has_attachments() && !options.force_world_path)
-    return Engine(task, options, forbidden, start).run();
+    return Engine(task, task, options, forbidden, start).run();
   if (!options.world) {
     throw std::invalid_argument("the task has semantic attachments but no world model was given");
   }
+  Task projection = optimistic_projection(task);
   SearchStatistics total;
   std::vector<std::string> rejections;
   for (uint64_t round = 1;; ++round) {
-    SearchResult r = Engine(task, options, forbidden, start).run();
+    SearchResult r = Engine(task, projection, options, forbidden, start).run();
     total.expanded += r.stats.expanded;
     total.evaluated += r.stats.evaluated;
     total.generated += r.stats.generated;
