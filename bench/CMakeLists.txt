@@ -14,3 +14,7 @@ target_include_directories(attachment_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(attachment_bench PRIVATE BETTY_BENCHMARKS_DIR="${BETTY_SHARED_DIR}/benchmarks"
   BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRIDWORLD_PLUGIN="$<TARGET_FILE:gridworld>")
 add_dependencies(attachment_bench gridworld)
+
+add_executable(heuristic_bench heuristic_bench.cc)
+target_link_libraries(heuristic_bench PRIVATE betty_planner)
+target_include_directories(heuristic_bench PRIVATE ${PROJECT_SOURCE_DIR})

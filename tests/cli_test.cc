@@ -227,6 +227,17 @@ TEST(Cli, PlanExitCodes) {
   EXPECT_EQ(res.code, 0) << res.output;
   EXPECT_NE(res.output.find("rechecked with lmcut-alt"), std::string::npos) << res.output;
   EXPECT_NE(res.output.find("rechecked: "), std::string::npos) << res.output;
+  EXPECT_NE(res.output.find("recheck choice: lmcut-alt alone after "), std::string::npos)
+      << res.output;
+  EXPECT_NE(res.output.find("recheck: lmcut-alt was never below lmcut in 1000 rechecks"),
+            std::string::npos)
+      << res.output;
+  EXPECT_NE(res.output.find("plan cost: 23"), std::string::npos) << res.output;
+  res = run("plan " + g + "domain.pddl " + g +
+            "prob03.pddl --search astar --recheck lmcut-alt --recheck-sample 0 --plan-file "
+            "/dev/null");
+  EXPECT_EQ(res.code, 0) << res.output;
+  EXPECT_NE(res.output.find("recheck choice: both heuristics"), std::string::npos) << res.output;
   EXPECT_NE(res.output.find("plan cost: 23"), std::string::npos) << res.output;
   res = run("plan " + g + "domain.pddl " + g + "prob03.pddl --time-limit -3");
   EXPECT_EQ(res.code, 36) << res.output;

@@ -362,6 +362,7 @@ TEST(Search, RecheckKeepsAStarOptimal) {
     SearchResult plain = solve(*l, astar("lmcut"));
     SearchOptions o = astar("lmcut");
     o.recheck_heuristic = "lmcut-alt";
+    o.recheck_sample = 0;  // both heuristics throughout
     SearchResult rechecked = solve(*l, o);
     ASSERT_EQ(plain.status, SearchStatus::kSolved) << p;
     ASSERT_EQ(rechecked.status, SearchStatus::kSolved) << p;
@@ -381,6 +382,47 @@ TEST(Search, RecheckKeepsAStarOptimal) {
     ASSERT_EQ(lz.status, SearchStatus::kSolved) << p;
     EXPECT_EQ(lz.cost, plain.cost) << p;
   }
+}
+
+// After recheck_sample answers, a heuristic that was never the smaller one goes on alone.
+TEST(Search, RecheckSampleKeepsTheDominantHeuristic) {
+  using Choice = SearchStatistics::RecheckChoice;
+  auto gripper = load_files(kBench + "/gripper/domain.pddl", kBench + "/gripper/prob03.pddl");
+  SearchResult plain = solve(*gripper, astar("lmcut"));
+  ASSERT_EQ(plain.status, SearchStatus::kSolved);
+  // On gripper the mirrored tie-breaking is never below the first: it takes over.
+  SearchOptions o = astar("lmcut");
+  o.recheck_heuristic = "lmcut-alt";
+  o.recheck_sample = 200;
+  SearchResult r = solve(*gripper, o);
+  ASSERT_EQ(r.status, SearchStatus::kSolved);
+  EXPECT_EQ(r.cost, plain.cost);
+  EXPECT_EQ(r.stats.recheck_choice, Choice::kRecheckAlone);
+  EXPECT_EQ(r.stats.recheck_lower, 0u);
+  EXPECT_GT(r.stats.raised, 0u);
+  EXPECT_GT(r.stats.recheck_choice_expanded, 0u);
+  EXPECT_LT(r.stats.recheck_choice_expanded, r.stats.expanded);
+  // The states generated before the choice are still rechecked, the later ones not.
+  EXPECT_GE(r.stats.rechecked, 200u);
+  EXPECT_LT(r.stats.rechecked, r.stats.expanded / 2);
+  EXPECT_LE(r.stats.expanded_until_last_jump, plain.stats.expanded_until_last_jump);
+  // h_max never exceeds LM-cut: it raises nothing and is asked no more after the sample.
+  auto blocks = load_files(kBench + "/blocks/domain.pddl", kBench + "/blocks/probBLOCKS-8-0.pddl");
+  SearchResult bplain = solve(*blocks, astar("lmcut"));
+  o.recheck_heuristic = "hmax";
+  o.recheck_sample = 20;
+  r = solve(*blocks, o);
+  ASSERT_EQ(r.status, SearchStatus::kSolved);
+  EXPECT_EQ(r.cost, bplain.cost);
+  EXPECT_EQ(r.stats.recheck_choice, Choice::kFirstAlone);
+  EXPECT_EQ(r.stats.rechecked, 20u);
+  EXPECT_EQ(r.stats.raised, 0u);
+  EXPECT_EQ(r.stats.expanded, bplain.stats.expanded);
+  // Without a sample both stay, however one-sided the answers.
+  o.recheck_sample = 0;
+  r = solve(*blocks, o);
+  EXPECT_EQ(r.stats.recheck_choice, Choice::kPair);
+  EXPECT_GT(r.stats.rechecked, 20u);
 }
 
 TEST(Search, InadmissibleHeuristicsAreRefusedForAStar) {

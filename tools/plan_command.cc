@@ -74,6 +74,10 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
       "--recheck", o.recheck,
       "astar | wastar | gbfs: a second heuristic asked for each state about to be expanded, the "
       "larger value counting (e.g. lmcut-alt with astar and lmcut); default none");
+  plan->add_option(
+      "--recheck-sample", o.recheck_sample,
+      "With --recheck: after this many rechecks, keep only the heuristic that was never the "
+      "smaller, if one was (0: keep both; default 1000)");
   plan->add_option("--weight", o.weight, "Weight of wastar (default 2)");
   plan->add_option(
       "--heuristic-costs", o.heuristic_costs,
@@ -129,6 +133,7 @@ int run_plan(const PlanOptions& o) {
     start = comma + 1;
   }
   if (o.recheck != "none") so.recheck_heuristic = o.recheck;
+  so.recheck_sample = o.recheck_sample;
   so.weight = o.weight;
   so.preferred_operators = !o.no_preferred;
   std::string costs = !o.heuristic_costs.empty() ? o.heuristic_costs : greedy ? "one" : "normal";
@@ -237,10 +242,20 @@ int run_plan(const PlanOptions& o) {
       static_cast<unsigned long long>(st.dead_ends));
   std::printf("initial h: %lld\n", static_cast<long long>(st.initial_h));
   if (!so.recheck_heuristic.empty()) {
-    std::printf("rechecked: %llu (raised %llu; %llu not asked: their value was h+)\n",
+    std::printf("rechecked: %llu (raised %llu, lower %llu; %llu not asked: their value was h+)\n",
                 static_cast<unsigned long long>(st.rechecked),
                 static_cast<unsigned long long>(st.raised),
+                static_cast<unsigned long long>(st.recheck_lower),
                 static_cast<unsigned long long>(st.recheck_skipped));
+    using Choice = planner::SearchStatistics::RecheckChoice;
+    if (st.recheck_choice == Choice::kPair) {
+      std::printf("recheck choice: both heuristics\n");
+    } else {
+      std::printf("recheck choice: %s alone after %llu expansions\n",
+                  st.recheck_choice == Choice::kRecheckAlone ? so.recheck_heuristic.c_str()
+                                                             : so.heuristic.c_str(),
+                  static_cast<unsigned long long>(st.recheck_choice_expanded));
+    }
   }
   if (so.algorithm == planner::SearchAlgorithm::kAStar) {
     std::printf("expanded until last jump: %llu\n",

@@ -49,6 +49,7 @@ class Engine {
         successors_(task),
         heuristic_(make_heuristic(opt.heuristic, heuristic_task, opt.heuristic_cost_type)),
         start_(start) {
+    evaluator_ = heuristic_.get();
     if (!opt.recheck_heuristic.empty()) {
       recheck_ = make_heuristic(opt.recheck_heuristic, heuristic_task, opt.heuristic_cost_type);
     }
@@ -233,16 +234,47 @@ class Engine {
     check_limits();
     ++stats_.evaluated;
     if (preferred) preferred->clear();
-    return heuristic_->evaluate_state(id, registry_.bits(id), preferred);
+    return evaluator_->evaluate_state(id, registry_.bits(id), preferred);
   }
 
-  // With a recheck heuristic that never exceeds h+: whether the value just computed is h+, so that
-  // asking it again could not raise it.
+  // Whether the state just evaluated needs no recheck: none is asked for new states, or the
+  // recheck heuristic never exceeds h+ and the value just computed is h+.
   bool recheck_needless() {
-    if (!recheck_ || !recheck_->at_most_h_plus() || !heuristic_->last_value_is_h_plus())
-      return false;
+    if (!recheck_ || evaluator_ != heuristic_.get()) return true;
+    if (!recheck_->at_most_h_plus() || !heuristic_->last_value_is_h_plus()) return false;
     ++stats_.recheck_skipped;
     return true;
+  }
+
+  // Once opt_.recheck_sample rechecks have answered: keep the pair only when each heuristic was
+  // the larger somewhere. A recheck heuristic that never answered lower evaluates the new states
+  // alone (the states already generated are still rechecked); one that never raised a value is
+  // asked no more.
+  void decide_recheck() {
+    if (opt_.recheck_sample == 0 || stats_.rechecked != opt_.recheck_sample) return;
+    using Choice = SearchStatistics::RecheckChoice;
+    if (stats_.raised == 0) {
+      stats_.recheck_choice = Choice::kFirstAlone;
+    } else if (stats_.recheck_lower == 0 && !heuristic_->path_dependent()) {
+      stats_.recheck_choice = Choice::kRecheckAlone;
+      evaluator_ = recheck_.get();
+    } else {
+      return;
+    }
+    stats_.recheck_choice_expanded = stats_.expanded;
+    if (!opt_.progress) return;
+    char t[32];
+    std::snprintf(t, sizeof t, "[t=%.2fs] ", elapsed());
+    std::string first = heuristic_->name(), second = recheck_->name();
+    std::string n = std::to_string(stats_.rechecked);
+    if (stats_.recheck_choice == Choice::kFirstAlone) {
+      *opt_.progress << t << "recheck: " << second << " raised none of " << n << " values of "
+                     << first << "; no longer asked" << std::endl;
+    } else {
+      *opt_.progress << t << "recheck: " << second << " was never below " << first << " in " << n
+                     << " rechecks (raised " << stats_.raised
+                     << "); it alone evaluates the new states" << std::endl;
+    }
   }
 
   // Reports the initial state or a transition to the path-dependent heuristics.
@@ -366,10 +398,12 @@ class Engine {
       Node& n = node(e.id);
       if (n.closed || n.dead || e.g != n.g) continue;  // stale entry
       check_limits();
-      if (recheck_ && !n.rechecked) {
+      if (recheck_ && !n.rechecked && stats_.recheck_choice != SearchStatistics::RecheckChoice::kFirstAlone) {
         n.rechecked = true;
         ++stats_.rechecked;
         int64_t h2 = recheck_->evaluate(registry_.bits(e.id), nullptr);
+        if (h2 < n.h) ++stats_.recheck_lower;
+        decide_recheck();
         if (h2 == kInf) {
           n.dead = true;
           ++stats_.dead_ends;
@@ -598,6 +632,7 @@ class Engine {
   StateRegistry registry_;
   SuccessorGenerator successors_;
   std::unique_ptr<Heuristic> heuristic_;
+  Heuristic* evaluator_ = nullptr;       // evaluates new states: heuristic_, or recheck_ alone
   std::unique_ptr<Heuristic> recheck_;  // eager searches: asked again before expansion
   std::vector<std::unique_ptr<Heuristic>>
       secondary_;  // lazy greedy search: one more open list each
@@ -684,7 +719,10 @@ SearchResult search(const Task& task, const SearchOptions& options) {
     total.expanded_until_last_jump = r.stats.expanded_until_last_jump;
     total.rechecked += r.stats.rechecked;
     total.raised += r.stats.raised;
+    total.recheck_lower += r.stats.recheck_lower;
     total.recheck_skipped += r.stats.recheck_skipped;
+    total.recheck_choice = r.stats.recheck_choice;
+    total.recheck_choice_expanded = r.stats.recheck_choice_expanded;
     if (round == 1) total.initial_h = r.stats.initial_h;
     total.states = std::max(total.states, r.stats.states);
     total.search_seconds = r.stats.search_seconds;

@@ -54,6 +54,11 @@ struct SearchOptions {
   // open list instead (Fast Downward's "lazy evaluator"). Empty: none. With A* it must be
   // admissible too.
   std::string recheck_heuristic;
+  // After this many recheck answers (0: never), the search keeps the pair only when each
+  // heuristic was the larger on some state. When the recheck heuristic never gave a smaller value
+  // and raised some, it alone evaluates the states generated from then on; when it raised none, it
+  // is no longer asked.
+  uint64_t recheck_sample = 1000;
   int weight = 1;                   // kWeightedAStar
   bool preferred_operators = true;  // greedy searches, with a heuristic that provides them
   int boost = 1000;                 // kLazyGreedy with preferred operators
@@ -73,8 +78,15 @@ enum class SearchStatus { kSolved, kUnsolvable, kUnsolvedIncomplete, kOutOfTime,
 struct SearchStatistics {
   uint64_t expanded = 0, evaluated = 0, generated = 0, reopened = 0, dead_ends = 0;
   uint64_t expanded_until_last_jump = 0;  // A*: expansions before the last f-layer
-  // recheck_heuristic: states asked, values raised, states not asked because their value was h+
-  uint64_t rechecked = 0, raised = 0, recheck_skipped = 0;
+  // recheck_heuristic: states asked, values raised, values the recheck put lower (the first
+  // heuristic's counted), states not asked because their value was h+
+  uint64_t rechecked = 0, raised = 0, recheck_lower = 0, recheck_skipped = 0;
+  // What the recheck sample decided: kPair (kept both; also before or without a decision),
+  // kRecheckAlone (the recheck heuristic evaluates the new states), kFirstAlone (no more
+  // rechecks); and the expansions done when it decided.
+  enum class RecheckChoice { kPair, kRecheckAlone, kFirstAlone };
+  RecheckChoice recheck_choice = RecheckChoice::kPair;
+  uint64_t recheck_choice_expanded = 0;
   int64_t initial_h = 0;
   double search_seconds = 0;
   size_t states = 0;
