@@ -207,6 +207,24 @@ void check_heuristic_order(const Task& task, int samples, int walk, bool some_ex
     }
     EXPECT_LE(lc, star) << "sample " << s;
     EXPECT_LE(la, star) << "sample " << s;
+    // Successor bounds (deferred evaluation): value minus the operator's loss is at most the
+    // successor's h*. Checked on a few samples: each successor needs a blind search.
+    if (s % 8 != 0) continue;
+    alt->evaluate(bits.data(), nullptr);
+    lmcut->evaluate(bits.data(), nullptr);
+    gen.applicable(bits.data(), ops);
+    for (uint32_t op : ops) {
+      std::vector<uint64_t> child(bits.size());
+      gen.apply(op, bits.data(), child.data());
+      axioms.evaluate(child.data());
+      int64_t child_star = optimal_cost_from(task, child.data());
+      int64_t loss = lmcut->successor_loss(op), loss_alt = alt->successor_loss(op);
+      EXPECT_GE(loss, 0);
+      EXPECT_LE(loss, task.operators[op].cost);
+      if (child_star == Heuristic::kDeadEnd) continue;
+      EXPECT_LE(lc - loss, child_star) << "sample " << s << " op " << op;
+      EXPECT_LE(la - loss_alt, child_star) << "sample " << s << " op " << op;
+    }
   }
   if (some_exact) {
     EXPECT_GT(exact, 0) << "no sampled value was recognised as h+";
@@ -382,6 +400,38 @@ TEST(Search, RecheckKeepsAStarOptimal) {
     ASSERT_EQ(lz.status, SearchStatus::kSolved) << p;
     EXPECT_EQ(lz.cost, plain.cost) << p;
   }
+}
+
+// Deferred evaluation (A* with LM-cut, the default): generated states carry the bound of their
+// parent's cuts and are evaluated when about to be expanded; the optimal cost stays.
+TEST(Search, DeferredEvaluationKeepsAStarOptimal) {
+  for (const char* p : {"blocks/probBLOCKS-8-0.pddl", "depot/p02.pddl", "gripper/prob03.pddl",
+                        "miconic-fulladl/f10-0.pddl", "psr-middle/p10-s45-n3-l5-f30.pddl"}) {
+    auto l = load_files(
+        kBench + "/" + std::string(p).substr(0, std::string(p).find('/')) + "/domain.pddl",
+        kBench + "/" + p);
+    SearchOptions eager = astar("lmcut");
+    eager.deferred_evaluation = false;
+    SearchResult a = solve(*l, eager);
+    SearchResult b = solve(*l, astar("lmcut"));
+    ASSERT_EQ(a.status, SearchStatus::kSolved) << p;
+    ASSERT_EQ(b.status, SearchStatus::kSolved) << p;
+    EXPECT_EQ(a.cost, b.cost) << p;
+    EXPECT_EQ(a.stats.deferred, 0u) << p;
+    EXPECT_GT(b.stats.deferred, 0u) << p;
+    // Deferred states are evaluated only when popped: fewer evaluations here.
+    EXPECT_LE(b.stats.evaluated, a.stats.evaluated) << p;
+    EXPECT_LE(b.stats.deferred_raised, b.stats.evaluated) << p;
+    // With a recheck heuristic too.
+    SearchOptions o = astar("lmcut");
+    o.recheck_heuristic = "lmcut-alt";
+    SearchResult c = solve(*l, o);
+    ASSERT_EQ(c.status, SearchStatus::kSolved) << p;
+    EXPECT_EQ(c.cost, a.cost) << p;
+  }
+  // Other heuristics offer no bounds: their states are evaluated when generated.
+  auto l = load_files(kBench + "/blocks/domain.pddl", kBench + "/blocks/probBLOCKS-8-0.pddl");
+  EXPECT_EQ(solve(*l, astar("hmax")).stats.deferred, 0u);
 }
 
 // After recheck_sample answers, a heuristic that was never the smaller one goes on alone.

@@ -78,6 +78,9 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
       "--recheck-sample", o.recheck_sample,
       "With --recheck: after this many rechecks, keep only the heuristic that was never the "
       "smaller, if one was (0: keep both; default 1000)");
+  plan->add_flag("--no-deferred", o.no_deferred,
+                 "astar with lmcut: evaluate every generated state at once, instead of giving it "
+                 "the bound its parent's landmarks imply until it is about to be expanded");
   plan->add_option("--weight", o.weight, "Weight of wastar (default 2)");
   plan->add_option(
       "--heuristic-costs", o.heuristic_costs,
@@ -134,6 +137,7 @@ int run_plan(const PlanOptions& o) {
   }
   if (o.recheck != "none") so.recheck_heuristic = o.recheck;
   so.recheck_sample = o.recheck_sample;
+  so.deferred_evaluation = !o.no_deferred;
   so.weight = o.weight;
   so.preferred_operators = !o.no_preferred;
   std::string costs = !o.heuristic_costs.empty() ? o.heuristic_costs : greedy ? "one" : "normal";
@@ -256,6 +260,11 @@ int run_plan(const PlanOptions& o) {
                                                              : so.heuristic.c_str(),
                   static_cast<unsigned long long>(st.recheck_choice_expanded));
     }
+  }
+  if (st.deferred > 0) {
+    std::printf("deferred: %llu (evaluated when about to be expanded; %llu then went back)\n",
+                static_cast<unsigned long long>(st.deferred),
+                static_cast<unsigned long long>(st.deferred_raised));
   }
   if (so.algorithm == planner::SearchAlgorithm::kAStar) {
     std::printf("expanded until last jump: %llu\n",

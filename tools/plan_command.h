@@ -14,6 +14,7 @@ struct PlanOptions {
   std::string heuristic;  // empty: the algorithm's default
   std::string recheck;    // empty or "none": no recheck heuristic
   uint64_t recheck_sample = 1000;
+  bool no_deferred = false;
   int weight = 2;
   std::string plan_file = "sas_plan";
   std::string time_limit, memory_limit;

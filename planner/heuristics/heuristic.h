@@ -60,6 +60,13 @@ class Heuristic {
   // Whether every value is at most h+ (hmax, lmcut): such a heuristic cannot raise a value for
   // which last_value_is_h_plus() held.
   virtual bool at_most_h_plus() const { return false; }
+  // Successor bounds (lmcut, lmcut-alt): after an evaluation with a finite value v, v -
+  // successor_loss(op) is at most h* of the successor by task operator `op` of the evaluated
+  // state. LM-cut: the cost its cuts took from `op`; the cuts without `op` are landmarks of that
+  // successor too (a plan from it, after `op`, is a plan from the state), and their costs stay an
+  // admissible cost partitioning.
+  virtual bool offers_successor_bounds() const { return false; }
+  virtual int64_t successor_loss(uint32_t /*op*/) const { return 0; }
   virtual std::string name() const = 0;
 
   // Path-dependent heuristics (landmark counting) keep data per state (a StateId of the search's

@@ -66,9 +66,10 @@ void next_round(uint32_t& stamp, Arrays&... arrays) {
   ++queued_;
 }
 
+template <LmCutTies kTies>
 [[gnu::always_inline]] inline bool LmCutHeuristic::pop(int64_t& c, uint32_t& p) {
   if (queued_ == 0) return false;
-  if (ties_ == LmCutTies::kLastReached) {
+  if constexpr (kTies == LmCutTies::kLastReached) {
     while (buckets_[current_bucket_].empty()) ++current_bucket_;
     std::vector<uint32_t>& b = buckets_[current_bucket_];
     p = b.back();
@@ -110,24 +111,25 @@ void LmCutHeuristic::unlink(uint32_t u, uint32_t p) {
   if (chosen_next_[u] >= 0) chosen_prev_[chosen_next_[u]] = chosen_prev_[u];
 }
 
+template <bool kRecordAchievers>
 [[gnu::always_inline]] inline void LmCutHeuristic::improve_effects(uint32_t u, int64_t cost) {
   const RelaxedTask::Op& op = rt_.ops[u];
   for (uint32_t j = op.eff_begin; j < op.eff_end; ++j) {
     uint32_t e = rt_.eff[j];
     if (cost < hmax_[e]) {
       hmax_[e] = cost;
-      if (record_achievers_) achiever_[e] = static_cast<int32_t>(u);
+      if constexpr (kRecordAchievers) achiever_[e] = static_cast<int32_t>(u);
       push(cost, e);
     }
   }
 }
 
+template <LmCutTies kTies>
 void LmCutHeuristic::first_exploration() {
   std::fill(hmax_.begin(), hmax_.end(), kDeadEnd);
   std::copy(pre_count_.begin(), pre_count_.end(), unsatisfied_.begin());
   std::fill(supporter_.begin(), supporter_.end(), -1);
   std::fill(chosen_head_.begin(), chosen_head_.end(), -1);
-  record_achievers_ = true;  // every other reached proposition gets its achiever set
   current_bucket_ = 0;
   for (uint32_t p : state_props_) {
     hmax_[p] = 0;
@@ -136,7 +138,7 @@ void LmCutHeuristic::first_exploration() {
   }
   int64_t c;
   uint32_t p;
-  while (pop(c, p)) {
+  while (pop<kTies>(c, p)) {
     // Pushes only ever lower a value, so the entry with the final value is popped first and
     // exactly once; the others are stale.
     if (c > hmax_[p]) continue;
@@ -146,10 +148,9 @@ void LmCutHeuristic::first_exploration() {
       supporter_[u] = static_cast<int32_t>(p);
       link(u, p);
       supporter_cost_[u] = c;
-      improve_effects(u, c + op_cost(u));
+      improve_effects<true>(u, c + op_cost(u));  // sets the achiever of every other reached prop
     }
   }
-  record_achievers_ = false;
   clear_queue();
 }
 
@@ -157,18 +158,19 @@ void LmCutHeuristic::first_exploration() {
 // operators; then only h_max values downstream of the cheaper operators can drop. Seeds the queue
 // with the effects of those relaxed operators and propagates the decreases, re-choosing the
 // precondition of operators whose chosen one got cheaper.
+template <LmCutTies kTies>
 void LmCutHeuristic::incremental_exploration(int64_t m) {
   current_bucket_ = 0;
   for (uint32_t s : reduced_sources_) {
     for (uint32_t i = ops_of_source_begin_[s]; i < ops_of_source_begin_[s + 1]; ++i) {
       uint32_t u = ops_of_source_[i];
       op_cost_[u] -= m;
-      if (unsatisfied_[u] == 0) improve_effects(u, supporter_cost_[u] + op_cost_[u]);
+      if (unsatisfied_[u] == 0) improve_effects<false>(u, supporter_cost_[u] + op_cost_[u]);
     }
   }
   int64_t c;
   uint32_t p;
-  while (pop(c, p)) {
+  while (pop<kTies>(c, p)) {
     if (c > hmax_[p]) continue;
     for (int32_t x = chosen_head_[p], next; x >= 0; x = next) {
       next = chosen_next_[x];
@@ -185,7 +187,7 @@ void LmCutHeuristic::incremental_exploration(int64_t m) {
           best_cost = hmax_[q];
         }
       };
-      if (ties_ == LmCutTies::kLastReached) {
+      if constexpr (kTies == LmCutTies::kLastReached) {
         for (uint32_t j = op.pre_begin; j < op.pre_end; ++j) consider(j);
       } else {
         for (uint32_t j = op.pre_end; j-- > op.pre_begin;) consider(j);
@@ -196,7 +198,9 @@ void LmCutHeuristic::incremental_exploration(int64_t m) {
       }
       supporter_[u] = static_cast<int32_t>(best);
       supporter_cost_[u] = hmax_[best];
-      if (supporter_cost_[u] != old_cost) improve_effects(u, supporter_cost_[u] + op_cost(u));
+      if (supporter_cost_[u] != old_cost) {
+        improve_effects<false>(u, supporter_cost_[u] + op_cost(u));
+      }
     }
   }
   clear_queue();
@@ -338,6 +342,12 @@ int64_t LmCutHeuristic::relaxed_plan_cost() {
 }
 
 int64_t LmCutHeuristic::evaluate(const uint64_t* bits, std::vector<uint32_t>*) {
+  return ties_ == LmCutTies::kLastReached ? evaluate_with<LmCutTies::kLastReached>(bits)
+                                          : evaluate_with<LmCutTies::kFirstQueued>(bits);
+}
+
+template <LmCutTies kTies>
+int64_t LmCutHeuristic::evaluate_with(const uint64_t* bits) {
   state_props_.clear();
   size_t words = (task_.num_facts() + 63) / 64;
   for (size_t w = 0; w < words; ++w) {
@@ -348,7 +358,7 @@ int64_t LmCutHeuristic::evaluate(const uint64_t* bits, std::vector<uint32_t>*) {
   state_props_.push_back(rt_.true_prop);
   std::copy(op_base_cost_.begin(), op_base_cost_.end(), op_cost_.begin());
   last_h_ = kDeadEnd;
-  first_exploration();
+  first_exploration<kTies>();
   if (hmax_[rt_.goal_prop] == kDeadEnd) return kDeadEnd;
   int64_t h = 0;
   while (hmax_[rt_.goal_prop] != 0) {
@@ -367,7 +377,7 @@ int64_t LmCutHeuristic::evaluate(const uint64_t* bits, std::vector<uint32_t>*) {
         reduced_sources_.push_back(static_cast<uint32_t>(s));
       }
     }
-    incremental_exploration(m);
+    incremental_exploration<kTies>(m);
   }
   last_h_ = h;
   return h;

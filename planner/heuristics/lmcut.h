@@ -42,19 +42,31 @@ class LmCutHeuristic : public Heuristic {
   // achievers: then it is h+ (LM-cut never exceeds the cost of a relaxed plan). Computed when
   // asked, from what the last evaluation left.
   bool last_value_is_h_plus() override;
+  bool offers_successor_bounds() const override { return true; }
+  int64_t successor_loss(uint32_t op) const override {
+    uint32_t b = ops_of_source_begin_[op];
+    if (b == ops_of_source_begin_[op + 1]) return 0;  // no relaxed operator: in no cut
+    uint32_t u = ops_of_source_[b];
+    return op_base_cost_[u] - op_cost_[u];
+  }
   std::string name() const override {
     return ties_ == LmCutTies::kLastReached ? "lmcut" : "lmcut-alt";
   }
 
  private:
   int64_t op_cost(uint32_t u) const { return op_cost_[u]; }
+  template <LmCutTies kTies>
+  int64_t evaluate_with(const uint64_t* bits);
+  template <LmCutTies kTies>
   void first_exploration();     // from state_props_
   int64_t relaxed_plan_cost();  // of the plan along achiever_
+  template <LmCutTies kTies>
   void incremental_exploration(int64_t m);
   // Intrusive lists of the relaxed operators that choose each proposition: h_max updates visit
   // only the operators whose chosen precondition got cheaper.
   void link(uint32_t op, uint32_t prop);
   void unlink(uint32_t op, uint32_t prop);
+  template <bool kRecordAchievers>
   void improve_effects(uint32_t op, int64_t cost);  // lowers the h_max of op's effects to cost
   void mark_goal_zone();
   void break_supporter_ties(uint32_t op);
@@ -63,6 +75,7 @@ class LmCutHeuristic : public Heuristic {
   bool next_achiever(uint32_t& op);
   void push(int64_t c, uint32_t p);
   void clear_queue();
+  template <LmCutTies kTies>
   bool pop(int64_t& c, uint32_t& p);
 
   const Task& task_;
@@ -76,7 +89,6 @@ class LmCutHeuristic : public Heuristic {
   uint32_t stamp_ = 0;
   std::vector<int64_t> hmax_;
   std::vector<int32_t> achiever_;  // per prop: the relaxed op that set its first h_max, or -1
-  bool record_achievers_ = false;
   int64_t last_h_ = kDeadEnd;
   std::vector<uint32_t> plan_stamp_;  // per relaxed op: plan_round_ when in the relaxed plan
   uint32_t plan_round_ = 0;

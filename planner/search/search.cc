@@ -121,6 +121,8 @@ class Engine {
     bool closed = false;
     bool dead = false;
     bool rechecked = false;  // recheck_ has been asked
+    bool exact = true;       // h is an evaluation, not (yet only) a bound from the parent
+    uint32_t bounds = 0;     // deferred evaluation: index into stored_bounds_ (0: none)
   };
   Node& node(StateId id) {
     if (id >= nodes_.size()) nodes_.resize(std::max<size_t>(id + 1, nodes_.size() * 2));
@@ -234,7 +236,58 @@ class Engine {
     check_limits();
     ++stats_.evaluated;
     if (preferred) preferred->clear();
-    return evaluator_->evaluate_state(id, registry_.bits(id), preferred);
+    int64_t h = evaluator_->evaluate_state(id, registry_.bits(id), preferred);
+    note_evaluation(evaluator_, id, h);
+    return h;
+  }
+
+  int64_t recheck(StateId id) {
+    int64_t h = recheck_->evaluate(registry_.bits(id), nullptr);
+    note_evaluation(recheck_.get(), id, h);
+    return h;
+  }
+
+  // ---- successor bounds (deferred evaluation) ----
+  // The last state each heuristic evaluated, and the value: what successor_loss() refers to.
+  struct LastEvaluation {
+    Heuristic* heuristic = nullptr;
+    StateId id = kNoState;
+    int64_t value = kInf;
+  };
+  void note_evaluation(Heuristic* h, StateId id, int64_t value) {
+    LastEvaluation& slot = last_[0].heuristic == h || last_[0].heuristic == nullptr ? last_[0]
+                                                                                     : last_[1];
+    slot = {h, id, value};
+  }
+  // The evaluation of `id` with the highest value among those still held by a heuristic that
+  // offers successor bounds, or null.
+  const LastEvaluation* fresh_bounds(StateId id) const {
+    const LastEvaluation* best = nullptr;
+    for (const LastEvaluation& l : last_) {
+      if (l.heuristic && l.id == id && l.value != kInf && l.heuristic->offers_successor_bounds() &&
+          (!best || l.value > best->value)) {
+        best = &l;
+      }
+    }
+    return best;
+  }
+  // Bounds kept for a state that goes back to the open list after its deferred evaluation: the
+  // value and, for its applicable operators with a positive loss, the loss (ascending operators).
+  struct StoredBounds {
+    int64_t value;
+    uint32_t begin, end;  // into stored_losses_
+  };
+  void store_bounds(Node& n, StateId id, const LastEvaluation& fresh, std::vector<uint32_t>& ops) {
+    applicable(id, ops);
+    StoredBounds b{fresh.value, static_cast<uint32_t>(stored_losses_.size()), 0};
+    for (uint32_t op : ops) {
+      int64_t loss = fresh.heuristic->successor_loss(op);
+      if (loss > 0) stored_losses_.push_back({op, loss});
+    }
+    b.end = static_cast<uint32_t>(stored_losses_.size());
+    if (stored_bounds_.empty()) stored_bounds_.push_back({0, 0, 0});  // index 0: none
+    n.bounds = static_cast<uint32_t>(stored_bounds_.size());
+    stored_bounds_.push_back(b);
   }
 
   // Whether the state just evaluated needs no recheck: none is asked for new states, or the
@@ -384,6 +437,8 @@ class Engine {
     Node& n0 = node(init);
     n0.g = 0;
     n0.h = evaluate(init, nullptr);
+    bool deferred = opt_.deferred_evaluation && opt_.algorithm == SearchAlgorithm::kAStar &&
+                    !world_ && evaluator_->offers_successor_bounds();
     n0.rechecked = recheck_needless();
     stats_.initial_h = n0.h;
     if (n0.h == kInf) return SearchStatus::kUnsolvable;
@@ -398,10 +453,27 @@ class Engine {
       Node& n = node(e.id);
       if (n.closed || n.dead || e.g != n.g) continue;  // stale entry
       check_limits();
-      if (recheck_ && !n.rechecked && stats_.recheck_choice != SearchStatistics::RecheckChoice::kFirstAlone) {
+      bool raised = false;  // the key rises with h in every eager search: back to the open list
+      if (!n.exact) {  // deferred: evaluated now
+        n.exact = true;
+        int64_t h1 = evaluate(e.id, nullptr);
+        if (h1 == kInf) {
+          n.dead = true;
+          ++stats_.dead_ends;
+          continue;
+        }
+        n.rechecked = recheck_needless();
+        if (h1 > n.h) {
+          n.h = h1;
+          raised = true;
+          ++stats_.deferred_raised;
+        }
+      }
+      if (recheck_ && !n.rechecked && !raised &&
+          stats_.recheck_choice != SearchStatistics::RecheckChoice::kFirstAlone) {
         n.rechecked = true;
         ++stats_.rechecked;
-        int64_t h2 = recheck_->evaluate(registry_.bits(e.id), nullptr);
+        int64_t h2 = recheck(e.id);
         if (h2 < n.h) ++stats_.recheck_lower;
         decide_recheck();
         if (h2 == kInf) {
@@ -409,13 +481,19 @@ class Engine {
           ++stats_.dead_ends;
           continue;
         }
-        if (h2 > n.h) {  // the key rises with h in every eager search: back to the open list
+        if (h2 > n.h) {
           n.h = h2;
+          raised = true;
           ++stats_.raised;
-          auto k = key_of(n.g, n.h);
-          open.push({k.first, k.second, seq++, e.id, n.g});
-          continue;
         }
+      }
+      if (raised) {
+        if (deferred) {
+          if (const LastEvaluation* fresh = fresh_bounds(e.id)) store_bounds(n, e.id, *fresh, ops);
+        }
+        auto k = key_of(n.g, n.h);
+        open.push({k.first, k.second, seq++, e.id, n.g});
+        continue;
       }
       if (!greedy && e.key > current_f) {
         if (current_f >= 0) stats_.expanded_until_last_jump = stats_.expanded;
@@ -434,8 +512,29 @@ class Engine {
         if (greedy) note_progress(n.h, n.g, "best h =");
       }
       int64_t g = n.g;
+      // Successor bounds: from an evaluation of this state that a heuristic still holds, or kept
+      // when the state went back to the open list. Without them successors are evaluated.
+      const LastEvaluation* fresh = deferred ? fresh_bounds(e.id) : nullptr;
+      const StoredBounds* stored =
+          deferred && !fresh && n.bounds ? &stored_bounds_[n.bounds] : nullptr;
+      if (deferred && !fresh && !stored) {  // reopened: one evaluation instead of one per child
+        evaluate(e.id, nullptr);
+        fresh = fresh_bounds(e.id);
+      }
+      bool bounded = fresh || stored;
+      uint32_t next_loss = stored ? stored->begin : 0;
       applicable(e.id, ops);
       for (uint32_t op : ops) {
+        int64_t bound = 0;
+        if (fresh) {
+          bound = fresh->value - fresh->heuristic->successor_loss(op);
+        } else if (stored) {
+          bound = stored->value;
+          while (next_loss < stored->end && stored_losses_[next_loss].first < op) ++next_loss;
+          if (next_loss < stored->end && stored_losses_[next_loss].first == op)
+            bound -= stored_losses_[next_loss].second;
+        }
+        bound = std::max<int64_t>(bound, 0);
         for_each_successor(e.id, op, [&](StateId s, bool is_new, int64_t cost) {
           int64_t ng = g + cost;
           Node& m = node(s);
@@ -452,7 +551,11 @@ class Engine {
           m.g = ng;
           m.parent = e.id;
           m.op = op;
-          if (m.h < 0) {
+          if (bounded && (m.h < 0 || !m.exact)) {
+            if (m.h < 0) ++stats_.deferred;
+            m.h = std::max(m.h, bound);
+            m.exact = false;
+          } else if (m.h < 0) {
             m.h = evaluate(s, nullptr);
             if (m.h == kInf) {
               m.dead = true;
@@ -633,6 +736,9 @@ class Engine {
   SuccessorGenerator successors_;
   std::unique_ptr<Heuristic> heuristic_;
   Heuristic* evaluator_ = nullptr;       // evaluates new states: heuristic_, or recheck_ alone
+  LastEvaluation last_[2];
+  std::vector<StoredBounds> stored_bounds_;
+  std::vector<std::pair<uint32_t, int64_t>> stored_losses_;
   std::unique_ptr<Heuristic> recheck_;  // eager searches: asked again before expansion
   std::vector<std::unique_ptr<Heuristic>>
       secondary_;  // lazy greedy search: one more open list each
@@ -720,6 +826,8 @@ SearchResult search(const Task& task, const SearchOptions& options) {
     total.rechecked += r.stats.rechecked;
     total.raised += r.stats.raised;
     total.recheck_lower += r.stats.recheck_lower;
+    total.deferred += r.stats.deferred;
+    total.deferred_raised += r.stats.deferred_raised;
     total.recheck_skipped += r.stats.recheck_skipped;
     total.recheck_choice = r.stats.recheck_choice;
     total.recheck_choice_expanded = r.stats.recheck_choice_expanded;

@@ -59,6 +59,10 @@ struct SearchOptions {
   // and raised some, it alone evaluates the states generated from then on; when it raised none, it
   // is no longer asked.
   uint64_t recheck_sample = 1000;
+  // A* with a heuristic that offers successor bounds (lmcut, lmcut-alt), without attachments: a
+  // generated state gets the bound its parent's evaluation gives and is evaluated only when it is
+  // about to be expanded; a state whose key then rises goes back to the open list.
+  bool deferred_evaluation = true;
   int weight = 1;                   // kWeightedAStar
   bool preferred_operators = true;  // greedy searches, with a heuristic that provides them
   int boost = 1000;                 // kLazyGreedy with preferred operators
@@ -87,6 +91,9 @@ struct SearchStatistics {
   enum class RecheckChoice { kPair, kRecheckAlone, kFirstAlone };
   RecheckChoice recheck_choice = RecheckChoice::kPair;
   uint64_t recheck_choice_expanded = 0;
+  // deferred_evaluation: states that got a bound instead of an evaluation, and deferred states
+  // whose evaluation raised their key (they went back to the open list)
+  uint64_t deferred = 0, deferred_raised = 0;
   int64_t initial_h = 0;
   double search_seconds = 0;
   size_t states = 0;
