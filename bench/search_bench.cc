@@ -9,8 +9,10 @@
 //
 // satisficing: betty's default (lazy greedy best-first, ff, preferred operators) against
 //              Fast Downward's lama-first (fd_lama_*). Ratio: betty wall time / FD wall time.
-// optimal:     astar with lmcut against FD's astar(lmcut()) (fd_opt_*), on the instances where FD
-//              ran; compares costs, expansions before the last f-layer and expansions per second.
+// optimal:     astar with lmcut (betty's default for it: rechecked with lmcut-alt, deferred
+//              evaluation; `-- --recheck none` for lmcut alone) against FD's astar(lmcut())
+//              (fd_opt_*), on the instances where FD ran; compares costs, expansions before the
+//              last f-layer and expansions per second.
 #include <sys/wait.h>
 
 #include <algorithm>

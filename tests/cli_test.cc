@@ -239,6 +239,18 @@ TEST(Cli, PlanExitCodes) {
   EXPECT_EQ(res.code, 0) << res.output;
   EXPECT_NE(res.output.find("recheck choice: both heuristics"), std::string::npos) << res.output;
   EXPECT_NE(res.output.find("plan cost: 23"), std::string::npos) << res.output;
+  // A* with LM-cut rechecks with the other tie-breaking unless told not to.
+  res = run("plan " + g + "domain.pddl " + g + "prob03.pddl --search astar --plan-file /dev/null");
+  EXPECT_EQ(res.code, 0) << res.output;
+  EXPECT_NE(res.output.find("astar with lmcut, rechecked with lmcut-alt"), std::string::npos)
+      << res.output;
+  EXPECT_NE(res.output.find("deferred: "), std::string::npos) << res.output;
+  res = run("plan " + g + "domain.pddl " + g +
+            "prob03.pddl --search astar --recheck none --no-deferred --plan-file /dev/null");
+  EXPECT_EQ(res.code, 0) << res.output;
+  EXPECT_EQ(res.output.find("rechecked"), std::string::npos) << res.output;
+  EXPECT_EQ(res.output.find("deferred: "), std::string::npos) << res.output;
+  EXPECT_NE(res.output.find("plan cost: 23"), std::string::npos) << res.output;
   res = run("plan " + g + "domain.pddl " + g + "prob03.pddl --time-limit -3");
   EXPECT_EQ(res.code, 36) << res.output;
   res = run("plan " + g + "domain.pddl " + g + "prob03.pddl --memory-limit lots");

@@ -73,7 +73,7 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
   plan->add_option(
       "--recheck", o.recheck,
       "astar | wastar | gbfs: a second heuristic asked for each state about to be expanded, the "
-      "larger value counting (e.g. lmcut-alt with astar and lmcut); default none");
+      "larger value counting, or none (default: lmcut-alt for astar with lmcut, else none)");
   plan->add_option(
       "--recheck-sample", o.recheck_sample,
       "With --recheck: after this many rechecks, keep only the heuristic that was never the "
@@ -135,7 +135,16 @@ int run_plan(const PlanOptions& o) {
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
-  if (o.recheck != "none") so.recheck_heuristic = o.recheck;
+  if (o.recheck.empty()) {
+    // A* with LM-cut asks both tie-breakings (docs/search.md): never more expansions, and the
+    // recheck sample drops the second where it adds nothing.
+    if (so.algorithm == planner::SearchAlgorithm::kAStar && so.heuristic == "lmcut" &&
+        so.secondary_heuristics.empty()) {
+      so.recheck_heuristic = "lmcut-alt";
+    }
+  } else if (o.recheck != "none") {
+    so.recheck_heuristic = o.recheck;
+  }
   so.recheck_sample = o.recheck_sample;
   so.deferred_evaluation = !o.no_deferred;
   so.weight = o.weight;

@@ -12,7 +12,7 @@ struct PlanOptions {
   std::string domain, problem;
   std::string search = "lazy_gbfs";
   std::string heuristic;  // empty: the algorithm's default
-  std::string recheck;    // empty or "none": no recheck heuristic
+  std::string recheck;    // empty: the default (lmcut-alt for astar with lmcut); "none": none
   uint64_t recheck_sample = 1000;
   bool no_deferred = false;
   int weight = 2;
