@@ -21,6 +21,7 @@
 #include "planner/heuristics/heuristic.h"
 #include "planner/search/search.h"
 #include "planner/state.h"
+#include "planner/successors.h"
 #include "validator/validator.h"
 
 namespace {
@@ -32,8 +33,8 @@ using betty::planner::Heuristic;
   std::abort();
 }
 
-// The admissible heuristics on the initial state, then A* with each (and LM-cut rechecked with
-// the other tie-breaking) under a short time limit: every plan found must validate with the cost
+// The admissible heuristics on the initial state, then A* with each (LM-cut with deferred and
+// with immediate evaluation, and rechecked with the other tie-breaking) under a short time limit: every plan found must validate with the cost
 // the search reports, and the configurations that finish must agree on the optimal cost.
 void check_search(const betty::pddl::Domain& d, const betty::pddl::Problem& p,
                   const betty::planner::Task& task) {
@@ -54,14 +55,34 @@ void check_search(const betty::pddl::Domain& d, const betty::pddl::Problem& p,
     fail("the relaxation heuristics disagree on a dead end");
   if (hm > lc || hm > la) fail("h_max above LM-cut");
   if (exact && la > lc) fail("a value flagged h+ is exceeded by the other tie-breaking");
+  // Successor bounds: an operator's loss lies between 0 and its cost, and the bound (value minus
+  // loss) is 0 at a goal successor, whose h* is 0.
+  if (lc != Heuristic::kDeadEnd) {
+    lmcut->evaluate(init.data(), nullptr);
+    SuccessorGenerator successors(task);
+    std::vector<uint32_t> ops;
+    successors.applicable(init.data(), ops);
+    std::vector<uint64_t> child(init.size());
+    for (uint32_t op : ops) {
+      int64_t loss = lmcut->successor_loss(op);
+      if (loss < 0 || loss > task.operators[op].cost) fail("a successor loss out of range");
+      successors.apply(op, init.data(), child.data());
+      axioms.evaluate(child.data());
+      bool goal = true;
+      for (FactId f : task.goal_pos) goal = goal && test_bit(child.data(), f);
+      for (FactId f : task.goal_neg) goal = goal && !test_bit(child.data(), f);
+      if (goal && lc - loss > 0) fail("a positive successor bound at a goal state");
+    }
+  }
 
   int64_t cost = -1;
   bool exhausted = false;
-  for (const char* config : {"blind", "lmcut", "lmcut+recheck"}) {
+  for (const char* config : {"blind", "lmcut", "lmcut+eager", "lmcut+recheck"}) {
     SearchOptions o;
     o.algorithm = SearchAlgorithm::kAStar;
     o.heuristic = std::string(config).substr(0, 5) == "blind" ? "blind" : "lmcut";
     if (std::string(config) == "lmcut+recheck") o.recheck_heuristic = "lmcut-alt";
+    if (std::string(config) == "lmcut+eager") o.deferred_evaluation = false;
     o.time_limit_seconds = 0.05;
     SearchResult r = search(task, o);
     if (r.status == SearchStatus::kUnsolvable) {
