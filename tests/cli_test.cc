@@ -251,6 +251,8 @@ TEST(Cli, PlanExitCodes) {
   EXPECT_EQ(res.output.find("rechecked"), std::string::npos) << res.output;
   EXPECT_EQ(res.output.find("deferred: "), std::string::npos) << res.output;
   EXPECT_NE(res.output.find("plan cost: 23"), std::string::npos) << res.output;
+  res = run("plan " + g + "domain.pddl " + g + "prob03.pddl --search astar --recheck-sample -3");
+  EXPECT_EQ(res.code, 36) << res.output;
   res = run("plan " + g + "domain.pddl " + g + "prob03.pddl --time-limit -3");
   EXPECT_EQ(res.code, 36) << res.output;
   res = run("plan " + g + "domain.pddl " + g + "prob03.pddl --memory-limit lots");

@@ -77,7 +77,10 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
   plan->add_option(
       "--recheck-sample", o.recheck_sample,
       "With --recheck: after this many rechecks, keep only the heuristic that was never the "
-      "smaller, if one was (0: keep both; default 1000)");
+      "smaller, if one was (0: keep both; default 1000)")
+      ->check([](const std::string& v) -> std::string {
+        return v.find('-') == std::string::npos ? "" : "a count, 0 or more";
+      });
   plan->add_flag("--no-deferred", o.no_deferred,
                  "astar with lmcut: evaluate every generated state at once, instead of giving it "
                  "the bound its parent's landmarks imply until it is about to be expanded");
