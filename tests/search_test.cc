@@ -28,6 +28,12 @@ using testing::load_files;
 using testing::load_strings;
 using testing::Loaded;
 
+// A shared benchmark instance, "DOMAIN_DIR/PROBLEM.pddl", with its folder's domain.pddl.
+std::unique_ptr<Loaded> load_benchmark(const std::string& instance) {
+  std::string dir = instance.substr(0, instance.find('/'));
+  return load_files(kBench + "/" + dir + "/domain.pddl", kBench + "/" + instance);
+}
+
 std::vector<std::map<std::string, std::string>> reference() {
   std::ifstream in(kBench + "/reference.tsv");
   std::vector<std::map<std::string, std::string>> rows;
@@ -97,8 +103,7 @@ TEST(Search, OptimalConfigurationsMatchReferenceCosts) {
 TEST(Search, HmaxAndBlindFindTheSameOptimalCosts) {
   for (const char* p : {"blocks/probBLOCKS-6-0.pddl", "depot/p02.pddl", "gripper/prob03.pddl",
                         "miconic/s5-0.pddl"}) {
-    std::string dir = std::string(p).substr(0, std::string(p).find('/'));
-    auto l = load_files(kBench + "/" + dir + "/domain.pddl", kBench + "/" + p);
+    auto l = load_benchmark(p);
     int64_t lmcut = solve(*l, astar("lmcut")).cost;
     SearchResult hmax = solve(*l, astar("hmax"));
     SearchResult blind = solve(*l, astar("blind"));
@@ -294,8 +299,7 @@ TEST(Search, EverySatisficingConfigurationFindsValidPlans) {
        {"blocks/probBLOCKS-8-0.pddl", "logistics00/probLOGISTICS-8-0.pddl",
         "elevators-sat08-strips/p03.pddl", "miconic-fulladl/f10-0.pddl",
         "psr-middle/p10-s45-n3-l5-f30.pddl", "visitall-sat11-strips/problem12.pddl"}) {
-    std::string dir = std::string(p).substr(0, std::string(p).find('/'));
-    auto l = load_files(kBench + "/" + dir + "/domain.pddl", kBench + "/" + p);
+    auto l = load_benchmark(p);
     for (const Config& c : configs) {
       SearchOptions o;
       o.algorithm = c.algorithm;
@@ -374,9 +378,7 @@ TEST(Search, TimeLimitIsHonoured) {
 TEST(Search, RecheckKeepsAStarOptimal) {
   for (const char* p : {"blocks/probBLOCKS-8-0.pddl", "gripper/prob03.pddl", "depot/p02.pddl",
                         "satellite/p05-pfile5.pddl"}) {
-    auto l = load_files(
-        kBench + "/" + std::string(p).substr(0, std::string(p).find('/')) + "/domain.pddl",
-        kBench + "/" + p);
+    auto l = load_benchmark(p);
     SearchResult plain = solve(*l, astar("lmcut"));
     SearchOptions o = astar("lmcut");
     o.recheck_heuristic = "lmcut-alt";
@@ -407,9 +409,7 @@ TEST(Search, RecheckKeepsAStarOptimal) {
 TEST(Search, DeferredEvaluationKeepsAStarOptimal) {
   for (const char* p : {"blocks/probBLOCKS-8-0.pddl", "depot/p02.pddl", "gripper/prob03.pddl",
                         "miconic-fulladl/f10-0.pddl", "psr-middle/p10-s45-n3-l5-f30.pddl"}) {
-    auto l = load_files(
-        kBench + "/" + std::string(p).substr(0, std::string(p).find('/')) + "/domain.pddl",
-        kBench + "/" + p);
+    auto l = load_benchmark(p);
     SearchOptions eager = astar("lmcut");
     eager.deferred_evaluation = false;
     SearchResult a = solve(*l, eager);
