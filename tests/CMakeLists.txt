@@ -56,3 +56,16 @@ gtest_discover_tests(betty_attachment_tests)
 add_test(NAME CMakePackage.OutOfTreePlugin
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cmake_package_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(CMakePackage.OutOfTreePlugin PROPERTIES TIMEOUT 300)
+
+# The heuristic benchmark runs and prints its table (a smoke test: no timing is judged).
+if(TARGET heuristic_bench)
+  add_test(NAME Bench.HeuristicBenchPrintsATable
+    COMMAND heuristic_bench ${BETTY_SHARED_DIR}/benchmarks/gripper/domain.pddl
+      ${BETTY_SHARED_DIR}/benchmarks/gripper/prob03.pddl --states 50 --repeat 1)
+  set_tests_properties(Bench.HeuristicBenchPrintsATable PROPERTIES
+    PASS_REGULAR_EXPRESSION "lmcut-alt +[0-9]+ +0 +[0-9]+ +[0-9.]+ +[0-9.]+")
+  add_test(NAME Bench.HeuristicBenchRefusesAnUnknownHeuristic
+    COMMAND heuristic_bench ${BETTY_SHARED_DIR}/benchmarks/gripper/domain.pddl
+      ${BETTY_SHARED_DIR}/benchmarks/gripper/prob03.pddl --heuristics nonsense)
+  set_tests_properties(Bench.HeuristicBenchRefusesAnUnknownHeuristic PROPERTIES WILL_FAIL TRUE)
+endif()
