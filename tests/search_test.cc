@@ -95,6 +95,14 @@ TEST(Search, OptimalConfigurationsMatchReferenceCosts) {
     SearchResult r = solve(*l, astar("lmcut"));
     ASSERT_EQ(r.status, SearchStatus::kSolved) << row.at("problem_file");
     EXPECT_EQ(r.cost, expected) << row.at("problem_file");
+    // `betty plan --search astar`'s default: both tie-breakings.
+    SearchOptions both = astar("lmcut");
+    both.recheck_heuristic = "lmcut-alt";
+    SearchResult rb = solve(*l, both);
+    ASSERT_EQ(rb.status, SearchStatus::kSolved) << row.at("problem_file");
+    EXPECT_EQ(rb.cost, expected) << row.at("problem_file");
+    EXPECT_LE(rb.stats.expanded_until_last_jump, r.stats.expanded_until_last_jump)
+        << row.at("problem_file");
     ++checked;
   }
   EXPECT_GE(checked, 8);
