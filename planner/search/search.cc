@@ -515,8 +515,14 @@ class Engine {
       // Successor bounds: from an evaluation of this state that a heuristic still holds, or kept
       // when the state went back to the open list. Without them successors are evaluated.
       const LastEvaluation* fresh = deferred ? fresh_bounds(e.id) : nullptr;
-      const StoredBounds* stored =
-          deferred && !fresh && n.bounds ? &stored_bounds_[n.bounds] : nullptr;
+      const StoredBounds* stored = deferred && n.bounds ? &stored_bounds_[n.bounds] : nullptr;
+      if (fresh && stored) {  // the higher value gives the higher bounds
+        if (stored->value > fresh->value) {
+          fresh = nullptr;
+        } else {
+          stored = nullptr;
+        }
+      }
       if (deferred && !fresh && !stored) {  // reopened: one evaluation instead of one per child
         evaluate(e.id, nullptr);
         fresh = fresh_bounds(e.id);
