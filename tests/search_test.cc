@@ -84,6 +84,13 @@ SearchOptions astar(const std::string& h) {
   return o;
 }
 
+// A* with `h`, each state rechecked with `recheck` before expansion.
+SearchOptions astar(const std::string& h, const std::string& recheck) {
+  SearchOptions o = astar(h);
+  o.recheck_heuristic = recheck;
+  return o;
+}
+
 // Optimal costs of Fast Downward's astar(lmcut()) for the instances it solved quickly.
 TEST(Search, OptimalConfigurationsMatchReferenceCosts) {
   int checked = 0;
@@ -96,9 +103,7 @@ TEST(Search, OptimalConfigurationsMatchReferenceCosts) {
     ASSERT_EQ(r.status, SearchStatus::kSolved) << row.at("problem_file");
     EXPECT_EQ(r.cost, expected) << row.at("problem_file");
     // `betty plan --search astar`'s default: both tie-breakings.
-    SearchOptions both = astar("lmcut");
-    both.recheck_heuristic = "lmcut-alt";
-    SearchResult rb = solve(*l, both);
+    SearchResult rb = solve(*l, astar("lmcut", "lmcut-alt"));
     ASSERT_EQ(rb.status, SearchStatus::kSolved) << row.at("problem_file");
     EXPECT_EQ(rb.cost, expected) << row.at("problem_file");
     EXPECT_LE(rb.stats.expanded_until_last_jump, r.stats.expanded_until_last_jump)
@@ -388,8 +393,7 @@ TEST(Search, RecheckKeepsAStarOptimal) {
                         "satellite/p05-pfile5.pddl"}) {
     auto l = load_benchmark(p);
     SearchResult plain = solve(*l, astar("lmcut"));
-    SearchOptions o = astar("lmcut");
-    o.recheck_heuristic = "lmcut-alt";
+    SearchOptions o = astar("lmcut", "lmcut-alt");
     o.recheck_sample = 0;  // both heuristics throughout
     SearchResult rechecked = solve(*l, o);
     ASSERT_EQ(plain.status, SearchStatus::kSolved) << p;
@@ -404,9 +408,7 @@ TEST(Search, RecheckKeepsAStarOptimal) {
     EXPECT_GT(rechecked.stats.raised, 0u) << p;
     EXPECT_LE(rechecked.stats.expanded_until_last_jump, plain.stats.expanded_until_last_jump) << p;
     // A cheap first heuristic with an expensive recheck: lazy A* in the original sense.
-    SearchOptions lazy = astar("hmax");
-    lazy.recheck_heuristic = "lmcut";
-    SearchResult lz = solve(*l, lazy);
+    SearchResult lz = solve(*l, astar("hmax", "lmcut"));
     ASSERT_EQ(lz.status, SearchStatus::kSolved) << p;
     EXPECT_EQ(lz.cost, plain.cost) << p;
   }
@@ -431,9 +433,7 @@ TEST(Search, DeferredEvaluationKeepsAStarOptimal) {
     EXPECT_LE(b.stats.evaluated, a.stats.evaluated) << p;
     EXPECT_LE(b.stats.deferred_raised, b.stats.evaluated) << p;
     // With a recheck heuristic too.
-    SearchOptions o = astar("lmcut");
-    o.recheck_heuristic = "lmcut-alt";
-    SearchResult c = solve(*l, o);
+    SearchResult c = solve(*l, astar("lmcut", "lmcut-alt"));
     ASSERT_EQ(c.status, SearchStatus::kSolved) << p;
     EXPECT_EQ(c.cost, a.cost) << p;
   }
@@ -449,8 +449,7 @@ TEST(Search, RecheckSampleKeepsTheDominantHeuristic) {
   SearchResult plain = solve(*gripper, astar("lmcut"));
   ASSERT_EQ(plain.status, SearchStatus::kSolved);
   // On gripper the mirrored tie-breaking is never below the first: it takes over.
-  SearchOptions o = astar("lmcut");
-  o.recheck_heuristic = "lmcut-alt";
+  SearchOptions o = astar("lmcut", "lmcut-alt");
   o.recheck_sample = 200;
   SearchResult r = solve(*gripper, o);
   ASSERT_EQ(r.status, SearchStatus::kSolved);

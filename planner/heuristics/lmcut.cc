@@ -148,7 +148,7 @@ void LmCutHeuristic::first_exploration() {
       supporter_[u] = static_cast<int32_t>(p);
       link(u, p);
       supporter_cost_[u] = c;
-      improve_effects<true>(u, c + op_cost(u));  // sets the achiever of every other reached prop
+      improve_effects<true>(u, c + op_cost_[u]);  // sets the achiever of every other reached prop
     }
   }
   clear_queue();
@@ -199,7 +199,7 @@ void LmCutHeuristic::incremental_exploration(int64_t m) {
       supporter_[u] = static_cast<int32_t>(best);
       supporter_cost_[u] = hmax_[best];
       if (supporter_cost_[u] != old_cost) {
-        improve_effects<false>(u, supporter_cost_[u] + op_cost(u));
+        improve_effects<false>(u, supporter_cost_[u] + op_cost_[u]);
       }
     }
   }
@@ -254,7 +254,7 @@ void LmCutHeuristic::mark_goal_zone() {
   uint32_t u;
   while (next_achiever(u)) {
     if (supporter_[u] < 0) continue;  // not reached
-    if (op_cost(u) != 0) {
+    if (op_cost_[u] != 0) {
       if (into_zone_[u] != zone_stamp_) {
         into_zone_[u] = zone_stamp_;
         candidates_.push_back(u);
@@ -365,7 +365,7 @@ int64_t LmCutHeuristic::evaluate_with(const uint64_t* bits) {
     mark_goal_zone();
     find_cut();
     int64_t m = kDeadEnd;
-    for (uint32_t u : cut_) m = std::min(m, op_cost(u));
+    for (uint32_t u : cut_) m = std::min(m, op_cost_[u]);
     if (cut_.empty() || m <= 0) break;  // cannot happen for a correct cut; guards termination
     h += m;
     next_round(stamp_, reduced_stamp_);

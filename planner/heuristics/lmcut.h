@@ -54,7 +54,6 @@ class LmCutHeuristic : public Heuristic {
   }
 
  private:
-  int64_t op_cost(uint32_t u) const { return op_cost_[u]; }
   template <LmCutTies kTies>
   int64_t evaluate_with(const uint64_t* bits);
   template <LmCutTies kTies>
@@ -96,10 +95,10 @@ class LmCutHeuristic : public Heuristic {
   std::vector<int64_t> supporter_cost_;  // per relaxed op: h_max of the chosen precondition
   std::vector<uint32_t> ops_of_source_begin_, ops_of_source_;  // CSR: task op -> its relaxed ops
   std::vector<uint32_t> reduced_sources_;
-  // Per relaxed op: zone_stamp_ when it has a positive cost and an effect in the current goal
-  // zone, so that the cut search recognises cut operators without scanning their effects.
   std::vector<int32_t> chosen_head_;                // per proposition: first op choosing it, or -1
   std::vector<int32_t> chosen_next_, chosen_prev_;  // per relaxed op
+  // Per relaxed op: zone_stamp_ when it has a positive cost and an effect in the current goal
+  // zone, so that the cut search recognises cut operators without scanning their effects.
   std::vector<uint32_t> into_zone_;
   uint32_t zone_stamp_ = 0;
   std::vector<uint32_t> zone_;         // per prop: zone_stamp_ when in the goal zone

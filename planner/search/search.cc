@@ -810,6 +810,26 @@ std::string check_options(const SearchOptions& o) {
   return {};
 }
 
+void SearchStatistics::add_round(const SearchStatistics& r) {
+  expanded += r.expanded;
+  evaluated += r.evaluated;
+  generated += r.generated;
+  reopened += r.reopened;
+  dead_ends += r.dead_ends;
+  rechecked += r.rechecked;
+  raised += r.raised;
+  recheck_lower += r.recheck_lower;
+  recheck_skipped += r.recheck_skipped;
+  deferred += r.deferred;
+  deferred_raised += r.deferred_raised;
+  rejected_transitions += r.rejected_transitions;
+  expanded_until_last_jump = r.expanded_until_last_jump;
+  recheck_choice = r.recheck_choice;
+  recheck_choice_expanded = r.recheck_choice_expanded;
+  search_seconds = r.search_seconds;
+  states = std::max(states, r.states);
+}
+
 SearchResult search(const Task& task, const SearchOptions& options) {
   Clock::time_point start = Clock::now();
   Forbidden forbidden;
@@ -823,23 +843,11 @@ SearchResult search(const Task& task, const SearchOptions& options) {
   std::vector<std::string> rejections;
   for (uint64_t round = 1;; ++round) {
     SearchResult r = Engine(task, projection, options, forbidden, start).run();
-    total.expanded += r.stats.expanded;
-    total.evaluated += r.stats.evaluated;
-    total.generated += r.stats.generated;
-    total.reopened += r.stats.reopened;
-    total.dead_ends += r.stats.dead_ends;
-    total.expanded_until_last_jump = r.stats.expanded_until_last_jump;
-    total.rechecked += r.stats.rechecked;
-    total.raised += r.stats.raised;
-    total.recheck_lower += r.stats.recheck_lower;
-    total.deferred += r.stats.deferred;
-    total.deferred_raised += r.stats.deferred_raised;
-    total.recheck_skipped += r.stats.recheck_skipped;
-    total.recheck_choice = r.stats.recheck_choice;
-    total.recheck_choice_expanded = r.stats.recheck_choice_expanded;
-    if (round == 1) total.initial_h = r.stats.initial_h;
-    total.states = std::max(total.states, r.stats.states);
-    total.search_seconds = r.stats.search_seconds;
+    if (round == 1) {
+      total = r.stats;
+    } else {
+      total.add_round(r.stats);
+    }
     total.searches = round;
     bool accepted = true;
     if (r.status == SearchStatus::kSolved) {

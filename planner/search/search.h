@@ -99,6 +99,11 @@ struct SearchStatistics {
   size_t states = 0;
   uint64_t searches = 1;              // 1 + refinements after rejected transitions
   uint64_t rejected_transitions = 0;  // forbidden by the transition check
+
+  // Adds the counts of one more search round (attachments: a refinement after rejected
+  // transitions). The initial h is the first round's; the last round's expansions before its last
+  // f-layer, recheck choice, time and round count stand; states is the largest round's.
+  void add_round(const SearchStatistics& r);
 };
 
 struct SearchResult {
