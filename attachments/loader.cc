@@ -47,6 +47,40 @@ void check_symbols(const std::string& where, const char* kind, const betty_symbo
   }
 }
 
+// The relaxed forms of a version-3 plugin with BETTY_CAP_RELAXED: a relaxed function, listed
+// predicates that exist, influences naming existing effects and predicates with argument maps
+// into the effect's arguments.
+void check_relaxed(const std::string& where, const betty_plugin_info& info) {
+  if (!info.relaxed)
+    throw PluginError(where + ": declares BETTY_CAP_RELAXED but no relaxed function");
+  if (info.num_relaxed_predicates && !info.relaxed_predicates)
+    throw PluginError(where + ": declares relaxed predicates but no table");
+  for (uint32_t i = 0; i < info.num_relaxed_predicates; ++i) {
+    if (info.relaxed_predicates[i] >= info.num_predicates)
+      throw PluginError(where + ": relaxed predicate #" + std::to_string(i) + " is index " +
+                        std::to_string(info.relaxed_predicates[i]) + ", but there are " +
+                        std::to_string(info.num_predicates) + " predicates");
+  }
+  if (info.num_influences && !info.influences)
+    throw PluginError(where + ": declares influences but no table");
+  for (uint32_t i = 0; i < info.num_influences; ++i) {
+    const betty_influence& in = info.influences[i];
+    std::string what = where + ": influence #" + std::to_string(i);
+    if (in.effect >= info.num_effects || in.predicate >= info.num_predicates)
+      throw PluginError(what + " names effect " + std::to_string(in.effect) + " and predicate " +
+                        std::to_string(in.predicate) + ", which do not exist");
+    uint32_t arity = info.predicates[in.predicate].arity;
+    if (arity && !in.args) throw PluginError(what + " has no argument map");
+    for (uint32_t k = 0; k < arity; ++k) {
+      if (in.args[k] < -1 || in.args[k] >= static_cast<int32_t>(info.effects[in.effect].arity))
+        throw PluginError(what + " maps argument " + std::to_string(k) + " of '" +
+                          info.predicates[in.predicate].name + "' to " +
+                          std::to_string(in.args[k]) + ", not an argument of effect '" +
+                          info.effects[in.effect].name + "' (or -1)");
+    }
+  }
+}
+
 // The sink betty hands to plugins: it copies every reported world.
 struct Sink {
   std::vector<WorldOutcome> outcomes;
@@ -81,14 +115,15 @@ std::unique_ptr<LoadedPlugin> LoadedPlugin::open(const std::string& path) {
   auto entry = reinterpret_cast<betty_plugin_entry_fn>(sym);
   const betty_plugin_info* info = entry();
   if (!info) fail("the entry point returned no plugin info");
-  if (info->abi_version != 1 && info->abi_version != BETTY_PLUGIN_ABI_VERSION) {
+  if (info->abi_version < 1 || info->abi_version > BETTY_PLUGIN_ABI_VERSION) {
     fail("built for plugin ABI version " + std::to_string(info->abi_version) +
-         ", betty reads versions 1 and " + std::to_string(BETTY_PLUGIN_ABI_VERSION) +
+         ", betty reads versions 1 to " + std::to_string(BETTY_PLUGIN_ABI_VERSION) +
          "; rebuild it against this betty");
   }
-  // Version 1 ended before describe_world.
-  size_t expected = info->abi_version == 1 ? offsetof(betty_plugin_info, describe_world)
-                                           : sizeof(betty_plugin_info);
+  // Version 1 ended before describe_world, version 2 before the relaxed forms.
+  size_t expected = info->abi_version == 1   ? offsetof(betty_plugin_info, describe_world)
+                    : info->abi_version == 2 ? offsetof(betty_plugin_info, num_relaxed_predicates)
+                                             : sizeof(betty_plugin_info);
   if (info->struct_size < expected) {
     fail("its info struct has " + std::to_string(info->struct_size) + " bytes, expected " +
          std::to_string(expected));
@@ -102,6 +137,8 @@ std::unique_ptr<LoadedPlugin> LoadedPlugin::open(const std::string& path) {
   try {
     check_symbols("plugin " + path, "predicate", info->predicates, info->num_predicates);
     check_symbols("plugin " + path, "effect", info->effects, info->num_effects);
+    if (info->abi_version >= 3 && (info->capabilities & BETTY_CAP_RELAXED))
+      check_relaxed("plugin " + path, *info);
   } catch (...) {
     ::dlclose(handle);
     throw;
@@ -282,6 +319,24 @@ bool PluginInstance::check_transition(const std::string& action, const std::vect
                       call_text(step, args) + " with " + std::to_string(accepted) + ", not 0 or 1");
   }
   return accepted == 1;
+}
+
+bool PluginInstance::relaxed(uint32_t id, const std::vector<int32_t>& args,
+                             std::string_view world) {
+  const betty_symbol& s = plugin_.info().predicates[id];
+  int value = -1;
+  betty_error err{};
+  betty_bytes w{reinterpret_cast<const uint8_t*>(world.data()), world.size()};
+  int rc = plugin_.info().relaxed(instance_, id, args.data(), w, &value, &err);
+  if (rc != BETTY_OK) {
+    throw PluginError(plugin_.describe() + " failed on the relaxed form of " + call_text(s, args) +
+                      ": " + message_of(err));
+  }
+  if (value != 0 && value != 1) {
+    throw PluginError(plugin_.describe() + " answered the relaxed form of " + call_text(s, args) +
+                      " with " + std::to_string(value) + ", not 0 or 1");
+  }
+  return value == 1;
 }
 
 bool PluginInstance::has_describe() const {

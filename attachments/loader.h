@@ -51,6 +51,10 @@ class LoadedPlugin {
   int predicate_index(std::string_view name) const;
   int effect_index(std::string_view name) const;
   bool deterministic() const { return (info_->capabilities & BETTY_CAP_DETERMINISTIC) != 0; }
+  // Relaxed forms for heuristics (ABI version 3, BETTY_CAP_RELAXED; checked when opened).
+  bool relaxed() const {
+    return info_->abi_version >= 3 && (info_->capabilities & BETTY_CAP_RELAXED) != 0;
+  }
   // "plugin 'grid' (build/libgrid.so)", for messages.
   std::string describe() const;
 
@@ -93,6 +97,8 @@ class PluginInstance {
   // True when the plugin has no check or accepts the step `action` `args` from `from` to `to`.
   bool check_transition(const std::string& action, const std::vector<int32_t>& args,
                         std::string_view from, std::string_view to);
+  // The relaxed form of predicate `id` (LoadedPlugin::relaxed() plugins only).
+  bool relaxed(uint32_t id, const std::vector<int32_t>& args, std::string_view world);
   bool has_transition_check() const { return plugin_.info().check_transition != nullptr; }
   // A JSON description of `world` (ABI version 2, describe_world), or "" when there is none.
   std::string describe_world(std::string_view world);

@@ -45,8 +45,11 @@ struct PluginWorld::Bound {
   planner::TupleSet effect_keys;
   std::vector<std::pair<uint32_t, uint32_t>> effect_ranges;   // into effect_outcomes
   std::vector<std::pair<uint32_t, int64_t>> effect_outcomes;  // plugin world, cost
-  // Statistics per predicate, per effect, and for the transition check.
-  std::vector<SymbolStats> predicate_stats, effect_stats;
+  planner::TupleSet relaxed_keys;  // relaxed forms: keys as for predicates
+  std::vector<char> relaxed_values;
+  std::vector<char> has_relaxed;  // per plugin predicate: listed as having a relaxed form
+  // Statistics per predicate, per effect, per relaxed form, and for the transition check.
+  std::vector<SymbolStats> predicate_stats, effect_stats, relaxed_stats;
   SymbolStats check_stats;
 
   uint32_t intern(std::string bytes) {
@@ -155,6 +158,13 @@ PluginWorld::PluginWorld(const pddl::Domain& domain, const pddl::Problem& proble
       b.predicate_stats.push_back({std::string("predicate ") + info.predicates[k].name});
     for (uint32_t k = 0; k < info.num_effects; ++k)
       b.effect_stats.push_back({std::string("effect ") + info.effects[k].name});
+    b.has_relaxed.assign(info.num_predicates, 0);
+    if (b.library->relaxed()) {
+      for (uint32_t k = 0; k < info.num_relaxed_predicates; ++k)
+        b.has_relaxed[info.relaxed_predicates[k]] = 1;
+    }
+    for (uint32_t k = 0; k < info.num_predicates; ++k)
+      b.relaxed_stats.push_back({std::string("relaxed ") + info.predicates[k].name});
     b.check_stats.name = "transition check";
   }
 }
@@ -199,6 +209,64 @@ bool PluginWorld::holds(int predicate, const std::vector<int>& args, planner::Wo
     b.predicate_values.push_back(value ? 1 : 0);
   }
   return value;
+}
+
+bool PluginWorld::has_relaxation(int predicate) const {
+  auto [pi, index] = predicate_target_[predicate];
+  return pi >= 0 && plugins_[pi]->has_relaxed[index];
+}
+
+bool PluginWorld::relaxed_holds(int predicate, const std::vector<int>& args, planner::WorldId w) {
+  if (!has_relaxation(predicate)) return true;
+  const int pi = predicate_target_[predicate].first, index = predicate_target_[predicate].second;
+  Bound& b = *plugins_[pi];
+  uint32_t pw = static_cast<uint32_t>(worlds_.get(w)[pi]);
+  SymbolStats& st = b.relaxed_stats[index];
+  if (b.cached) {
+    key_.assign({index, static_cast<int32_t>(pw)});
+    key_.insert(key_.end(), args.begin(), args.end());
+    int64_t cached = b.relaxed_keys.find(key_.data(), static_cast<uint32_t>(key_.size()));
+    if (cached >= 0) {
+      ++st.cache_hits;
+      return b.relaxed_values[cached] != 0;
+    }
+  }
+  ++st.calls;
+  Clock::time_point t0 = Clock::now();
+  bool value = b.instance->relaxed(static_cast<uint32_t>(index),
+                                   std::vector<int32_t>(args.begin(), args.end()), b.worlds[pw]);
+  st.seconds += seconds_since(t0);
+  if (b.cached) {
+    b.relaxed_keys.insert(key_.data(), static_cast<uint32_t>(key_.size()));
+    b.relaxed_values.push_back(value ? 1 : 0);
+  }
+  return value;
+}
+
+std::vector<planner::WorldModel::Influence> PluginWorld::influences() const {
+  std::vector<Influence> out;
+  for (size_t e = 0; e < effect_target_.size(); ++e) {
+    auto [pi, index] = effect_target_[e];
+    const LoadedPlugin& lib = *plugins_[pi]->library;
+    if (!lib.relaxed()) continue;
+    const betty_plugin_info& info = lib.info();
+    for (uint32_t k = 0; k < info.num_influences; ++k) {
+      const betty_influence& in = info.influences[k];
+      if (static_cast<int>(in.effect) != index) continue;
+      // Every domain predicate bound to the influenced plugin predicate (there may be several
+      // names for one, or none).
+      for (size_t p = 0; p < predicate_target_.size(); ++p) {
+        if (predicate_target_[p] != std::pair<int, int>(pi, static_cast<int>(in.predicate)))
+          continue;
+        Influence i;
+        i.effect = static_cast<int>(e);
+        i.predicate = static_cast<int>(p);
+        i.args.assign(in.args, in.args + info.predicates[in.predicate].arity);
+        out.push_back(std::move(i));
+      }
+    }
+  }
+  return out;
 }
 
 void PluginWorld::apply(int effect, const std::vector<int>& args, planner::WorldId w,
@@ -269,6 +337,7 @@ double PluginWorld::plugin_seconds() const {
   for (const auto& b : plugins_) {
     for (const SymbolStats& s : b->predicate_stats) t += s.seconds;
     for (const SymbolStats& s : b->effect_stats) t += s.seconds;
+    for (const SymbolStats& s : b->relaxed_stats) t += s.seconds;
     t += b->check_stats.seconds;
   }
   return t;
@@ -281,6 +350,10 @@ std::vector<PluginWorld::PluginStats> PluginWorld::stats() const {
     ps.plugin = b->library->describe();
     ps.symbols = b->predicate_stats;
     ps.symbols.insert(ps.symbols.end(), b->effect_stats.begin(), b->effect_stats.end());
+    for (size_t k = 0; k < b->relaxed_stats.size(); ++k) {
+      if (b->has_relaxed[k] && b->relaxed_stats[k].calls + b->relaxed_stats[k].cache_hits > 0)
+        ps.symbols.push_back(b->relaxed_stats[k]);
+    }
     if (b->instance->has_transition_check()) ps.symbols.push_back(b->check_stats);
     out.push_back(std::move(ps));
   }

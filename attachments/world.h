@@ -53,6 +53,11 @@ class PluginWorld : public planner::WorldModel {
   bool accepts(int action, const std::vector<int>& args, planner::WorldId from, planner::WorldId to,
                std::string& why) override;
 
+  // Relaxed forms (ABI version 3) of the plugins that offer them, in the domain's indices.
+  bool has_relaxation(int predicate) const override;
+  bool relaxed_holds(int predicate, const std::vector<int>& args, planner::WorldId w) override;
+  std::vector<Influence> influences() const override;
+
   double plugin_seconds() const override;
   // The world as a JSON object {"<plugin>": <its description>, ...} of the plugins that describe
   // their worlds (ABI version 2, describe_world); "{}" when none does.

@@ -237,6 +237,27 @@ Steps::Pieces Steps::pieces(const WorldState& s, double reach) const {
   return out;
 }
 
+Eigen::Isometry3d gripped_pose(const Scene& scene, const Eigen::Isometry3d& X_WA,
+                               const Eigen::Isometry3d& X_WB, int x) {
+  const Body& body = scene.bodies[x];
+  const Eigen::Vector3d handle_B = body.frame("handle");
+  // The turn about the vertical that points the body's handle-to-tip direction along the
+  // heading (both projected on the horizontal plane).
+  Eigen::Vector3d along = X_WB.rotation() * (body.frame("tip") - handle_B);
+  Eigen::Vector3d heading = X_WA.rotation() * Eigen::Vector3d::UnitX();
+  along.z() = 0;
+  heading.z() = 0;
+  Eigen::Isometry3d out = X_WB;
+  if (along.norm() > 1e-9 && heading.norm() > 1e-9) {
+    double turn = std::atan2(along.x() * heading.y() - along.y() * heading.x(), along.dot(heading));
+    out.linear() =
+        Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()).toRotationMatrix() * X_WB.rotation();
+  }
+  // The handle at the beak tip.
+  out.translation() = X_WA * scene.actor.grasp_point_A() - out.rotation() * handle_B;
+  return out;
+}
+
 // What one contact step asks: point_A (in the actor's frame) at target_W, and how the world
 // changes once the actor stands at the solved pose.
 struct Steps::Goal {
@@ -249,6 +270,7 @@ struct Steps::Goal {
   // is not padded.
   Piece toucher = Piece::beak();
   int touched = -1;
+  bool picks_up = false;  // the step takes `touched` into the chain where it was (a grasp)
 };
 
 double Steps::lever(const WorldState& s) const {
@@ -266,22 +288,31 @@ double Steps::motion(const WorldState& from, const Eigen::Isometry3d& X_WA) cons
          lever(from) * angle_between(from.X_WA, X_WA);
 }
 
-std::vector<Eigen::Isometry3d> Steps::starts(const WorldState& s, const Eigen::Vector3d& point_A,
+std::vector<Eigen::Isometry3d> Steps::starts(const WorldState& /*s*/,
+                                             const Eigen::Vector3d& point_A,
                                              const Eigen::Vector3d& target_W) const {
-  std::vector<Eigen::Isometry3d> out{s.X_WA};
+  // Starts depend on the world but not on where the actor is now, so that a step taken again
+  // from a world that differs only in the actor's pose finds the same outcomes (and the search's
+  // worlds do not multiply through the actor's last position).
+  std::vector<Eigen::Isometry3d> out;
   double reach = point_A.norm();
   for (const Eigen::AlignedBox3d& box : scene_.actor.region) {
     Eigen::Vector3d toward = target_W - box.center();
-    Eigen::Vector3d u =
+    Eigen::Vector3d u0 =
         toward.norm() > 1e-9 ? Eigen::Vector3d(toward.normalized()) : Eigen::Vector3d::UnitX();
-    const Eigen::Vector3d aimed = target_W - reach * u, centre = box.center();
-    for (const Eigen::Vector3d& p0 : {aimed, centre}) {
+    std::vector<Eigen::Vector3d> heads;
+    // Aimed at the target straight from the box's centre and from either side, and the centre.
+    for (double yaw : {0.0, 0.6, -0.6}) {
+      Eigen::Vector3d u = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * u0;
+      heads.push_back(target_W - reach * u);
+    }
+    heads.push_back(box.center());
+    for (const Eigen::Vector3d& p0 : heads) {
       Eigen::Vector3d p = p0.cwiseMax(box.min()).cwiseMin(box.max());
-      Eigen::Isometry3d X = s.X_WA;
-      Eigen::Vector3d now = s.X_WA.rotation() * point_A, want = target_W - p;
-      if (now.norm() > 1e-9 && want.norm() > 1e-9)
-        X.linear() =
-            Eigen::Quaterniond::FromTwoVectors(now, want).toRotationMatrix() * X.rotation();
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      Eigen::Vector3d want = target_W - p;
+      if (point_A.norm() > 1e-9 && want.norm() > 1e-9)
+        X.linear() = Eigen::Quaterniond::FromTwoVectors(point_A, want).toRotationMatrix();
       X.translation() = p;
       out.push_back(X);
     }
@@ -318,11 +349,14 @@ std::vector<StepOutcome> Steps::solve(const WorldState& s, const Goal& goal,
     }
   }
 
+  std::vector<Piece> checked = moved;  // what the exact check asks about
+  if (goal.picks_up) checked.push_back(Piece::of_body(goal.touched));
+
   std::vector<Eigen::Isometry3d> all_starts = goal.hints;
   for (const Eigen::Isometry3d& x : starts(s, goal.point_A, goal.target_W)) all_starts.push_back(x);
   for (const Eigen::Isometry3d& start : all_starts) {
     for (const Eigen::AlignedBox3d& box : crow.region) {
-      // The current pose is tried in the box that holds it; aimed starts in their own box.
+      // Each start is tried in the box that holds it.
       if (!box.contains(start.translation())) continue;
       double p[3], q[4];
       to_params(start, p, q);
@@ -333,7 +367,7 @@ std::vector<StepOutcome> Steps::solve(const WorldState& s, const Goal& goal,
       if (!pairs.empty())
         problem.AddResidualBlock(new ClearanceCost(collider_, pairs), nullptr, p, q);
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<StayCost, 7, 3, 4>(
-                                   new StayCost(stay_toward(s.X_WA, q, lever_now))),
+                                   new StayCost(stay_toward(start, q, lever_now))),
                                nullptr, p, q);
       problem.SetManifold(q, new ceres::EigenQuaternionManifold);
       bound_to(problem, p, box);
@@ -353,7 +387,7 @@ std::vector<StepOutcome> Steps::solve(const WorldState& s, const Goal& goal,
       loose.extend(box.max() + Eigen::Vector3d::Constant(2 * scene_.tolerances.position_quantum));
       bool ok = summary.IsSolutionUsable() && loose.contains(head) &&
                 (next.X_WA * goal.point_A - goal.target_W).norm() <= tol &&
-                collider_.collisions(scene_, next, &moved).empty();
+                collider_.collisions(scene_, next, &checked).empty();
       if (!ok) {
         ++stats_.rejected;
         continue;
@@ -365,21 +399,60 @@ std::vector<StepOutcome> Steps::solve(const WorldState& s, const Goal& goal,
   return found;
 }
 
-bool Steps::reachable(const WorldState& s, int x) const {
-  Goal g{scene_.actor.grasp_point_A(), world_pose(scene_, s, x) * scene_.bodies[x].frame("handle"),
-         [x](WorldState& next) { next.bodies[x].holder = BodyState::kActor; }};
+namespace {
+// x is held, or holds something: the steps that bind it may have moved it anywhere.
+bool bound(const WorldState& s, int x) {
+  if (s.bodies[x].holder != BodyState::kFree) return true;
+  return std::any_of(s.bodies.begin(), s.bodies.end(),
+                     [x](const BodyState& b) { return b.holder == x; });
+}
+}  // namespace
+
+// Slack of the reach bounds: the contact tolerance of a grip and of the contact itself, and the
+// quantisation of the poses between them, with room to spare.
+bool Steps::reachable_bound(const WorldState& s, int x) const {
+  if (bound(s, x)) return true;
+  const double reach = scene_.actor.grasp_point_A().norm() + 2 * scene_.tolerances.contact + 1e-3;
+  const Eigen::Vector3d handle = world_pose(scene_, s, x) * scene_.bodies[x].frame("handle");
+  return std::any_of(scene_.actor.region.begin(), scene_.actor.region.end(),
+                     [&](const auto& box) { return distance_to_box(box, handle) <= reach; });
+}
+
+bool Steps::connectable_bound(const WorldState& s, int x, int y) const {
+  if (x == y) return false;
+  if (bound(s, x) ||
+      (s.bodies[y].holder != BodyState::kFree && s.bodies[y].holder != BodyState::kActor))
+    return true;
+  const Body& tool = scene_.bodies[y];
+  const double reach = scene_.actor.grasp_point_A().norm() +
+                       (tool.frame("tip") - tool.frame("handle")).norm() +
+                       2 * scene_.tolerances.contact + 1e-3;
+  const Eigen::Vector3d hook = world_pose(scene_, s, x) * scene_.bodies[x].frame("hook");
+  return std::any_of(scene_.actor.region.begin(), scene_.actor.region.end(),
+                     [&](const auto& box) { return distance_to_box(box, hook) <= reach; });
+}
+
+Steps::Goal Steps::grasp_goal(const WorldState& s, int x) const {
+  const Scene& scene = scene_;
+  Goal g{scene.actor.grasp_point_A(), world_pose(scene, s, x) * scene.bodies[x].frame("handle"),
+         [&scene, x](WorldState& next) {
+           next.bodies[x].holder = BodyState::kActor;
+           next.bodies[x].X_WB = gripped_pose(scene, next.X_WA, next.bodies[x].X_WB, x);
+         }};
   g.touched = x;
-  return !solve(s, g, true).empty();
+  g.picks_up = true;
+  return g;
+}
+
+bool Steps::reachable(const WorldState& s, int x) const {
+  return !solve(s, grasp_goal(s, x), true).empty();
 }
 
 std::vector<StepOutcome> Steps::grasp(const WorldState& s, int x) const {
   if (s.bodies[x].holder != BodyState::kFree) return {};
   for (const BodyState& b : s.bodies)
     if (b.holder == BodyState::kActor) return {};  // the beak is not empty
-  Goal g{scene_.actor.grasp_point_A(), world_pose(scene_, s, x) * scene_.bodies[x].frame("handle"),
-         [x](WorldState& next) { next.bodies[x].holder = BodyState::kActor; }};
-  g.touched = x;
-  return solve(s, g, false);
+  return solve(s, grasp_goal(s, x), false);
 }
 
 namespace {
@@ -447,9 +520,79 @@ std::optional<WorldState> Steps::let_go(const WorldState& s, Piece holder, int x
     back.translation() += o->normal * (o->depth + 0.5 * collider_.padding());
     move_actor(next, back);
   }
+  settle(next, x);
   next = quantised(scene_, next);
+  for (size_t b = 0; b < next.bodies.size(); ++b) {
+    if (static_cast<int>(b) == x || root_holder(next, static_cast<int>(b)) == x)
+      moved.push_back(Piece::of_body(static_cast<int>(b)));
+  }
   if (!collider_.collisions(scene_, next, &moved).empty()) return std::nullopt;
   return next;
+}
+
+void Steps::settle(WorldState& s, int x) const {
+  std::vector<int> group{x};
+  for (size_t b = 0; b < s.bodies.size(); ++b) {
+    if (static_cast<int>(b) != x && root_holder(s, static_cast<int>(b)) == x)
+      group.push_back(static_cast<int>(b));
+  }
+  std::vector<Piece> moved;
+  for (int b : group) moved.push_back(Piece::of_body(b));
+  // What x may rest on: the environment and the bodies that stay (not the actor and its chain,
+  // which draw back next).
+  auto clear = [&](const WorldState& w) {
+    for (const Collision& c : collider_.collisions(scene_, w, &moved)) {
+      Piece other = std::find(moved.begin(), moved.end(), c.a) != moved.end() ? c.b : c.a;
+      if (other.moves_with_actor()) continue;
+      if (other.kind == Piece::kBody && held_by_actor(w, other.body)) continue;
+      return false;
+    }
+    return true;
+  };
+  auto moved_by = [&](const WorldState& w, const Eigen::Isometry3d& delta) {
+    WorldState out = w;
+    for (int b : group) out.bodies[b].X_WB = delta * w.bodies[b].X_WB;
+    return out;
+  };
+  if (!clear(s)) return;
+  // Lie as in the initial world, turned about the vertical to keep the heading.
+  const Body& body = scene_.bodies[x];
+  const Eigen::Vector3d along_B = body.frame("tip") - body.frame("handle");
+  const Eigen::Isometry3d& X_now = s.bodies[x].X_WB;
+  const Eigen::Matrix3d& R_init = scene_.initial.bodies[x].X_WB.rotation();
+  Eigen::Vector3d a0 = R_init * along_B, a1 = X_now.rotation() * along_B;
+  a0.z() = 0;
+  a1.z() = 0;
+  if (a0.norm() > 1e-9 && a1.norm() > 1e-9) {
+    double turn = std::atan2(a0.x() * a1.y() - a0.y() * a1.x(), a0.dot(a1));
+    Eigen::Matrix3d R_rest = Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()) * R_init;
+    Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
+    delta.linear() = R_rest * X_now.rotation().transpose();
+    delta.translation() = X_now.translation() - delta.linear() * X_now.translation();
+    WorldState level = moved_by(s, delta);
+    if (clear(level)) s = level;
+  }
+  // Straight down until it rests on something: coarse steps, then bisection.
+  constexpr double kStep = 0.005, kMaxDrop = 1.0;
+  auto dropped = [&](double d) {
+    Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
+    delta.translation() = Eigen::Vector3d(0, 0, -d);
+    return moved_by(s, delta);
+  };
+  double free_at = 0, blocked_at = -1;
+  for (double d = kStep; d <= kMaxDrop + 1e-12; d += kStep) {
+    if (!clear(dropped(d))) {
+      blocked_at = d;
+      break;
+    }
+    free_at = d;
+  }
+  if (blocked_at < 0) return;  // nothing below: it stays where it is
+  while (blocked_at - free_at > 0.25 * scene_.tolerances.contact) {
+    double mid = 0.5 * (free_at + blocked_at);
+    (clear(dropped(mid)) ? free_at : blocked_at) = mid;
+  }
+  s = dropped(free_at);
 }
 
 std::optional<StepOutcome> Steps::release(const WorldState& s, int x) const {
@@ -460,11 +603,16 @@ std::optional<StepOutcome> Steps::release(const WorldState& s, int x) const {
   // blocked it stays.
   WorldState rest = s;
   rest.bodies[x].holder = BodyState::kFree;
+  if (next) {
+    rest = *next;
+  } else {
+    settle(rest, x);
+  }
   move_actor(rest, scene_.initial.X_WA);
   rest = quantised(scene_, rest);
   bool empty = std::none_of(rest.bodies.begin(), rest.bodies.end(),
                             [](const BodyState& b) { return b.holder == BodyState::kActor; });
-  std::vector<Piece> moved{Piece::head(), Piece::beak()};
+  std::vector<Piece> moved{Piece::head(), Piece::beak(), Piece::of_body(x)};
   if (empty && collider_.collisions(scene_, rest, &moved).empty())
     return StepOutcome{rest, motion(s, rest.X_WA)};
   if (!next) return std::nullopt;
@@ -499,11 +647,15 @@ std::vector<StepOutcome> Steps::bring(const WorldState& s, int x) const {
   Eigen::Vector3d handle_W = s.X_WA * handle_A;
   for (size_t i = 0; i < crow.region.size(); ++i) {
     const Eigen::AlignedBox3d& box_a = crow.region[i];
+    // Starts independent of where the actor is now (see starts()): at the box's centre, turned
+    // about the vertical so that the chain points ahead, half or fully to either side.
     std::vector<Eigen::Isometry3d> a_starts;
-    if (box_a.contains(s.X_WA.translation())) a_starts.push_back(s.X_WA);
-    Eigen::Isometry3d centre = s.X_WA;
-    centre.translation() = box_a.center();
-    a_starts.push_back(centre);
+    for (double yaw : {0.0, 0.8, -0.8, 1.57, -1.57}) {
+      Eigen::Isometry3d a = Eigen::Isometry3d::Identity();
+      a.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      a.translation() = box_a.center();
+      a_starts.push_back(a);
+    }
     for (const Eigen::Isometry3d& a0 : a_starts) {
       for (const Eigen::AlignedBox3d& box_b : crow.region) {
         // The empty beak's pose: aimed at where the handle is now, inside box_b.
@@ -521,7 +673,7 @@ std::vector<StepOutcome> Steps::bring(const WorldState& s, int x) const {
         if (!hand_pairs.empty())
           problem.AddResidualBlock(new ClearanceCost(collider_, hand_pairs), nullptr, pb, qb);
         problem.AddResidualBlock(new ceres::AutoDiffCostFunction<StayCost, 7, 3, 4>(
-                                     new StayCost(stay_toward(s.X_WA, q, lever_now))),
+                                     new StayCost(stay_toward(a0, q, lever_now))),
                                  nullptr, p, q);
         problem.SetManifold(q, new ceres::EigenQuaternionManifold);
         problem.SetManifold(qb, new ceres::EigenQuaternionManifold);
@@ -537,14 +689,16 @@ std::vector<StepOutcome> Steps::bring(const WorldState& s, int x) const {
         next = quantised(scene_, next);
         bool ok = summary.IsSolutionUsable() && collider_.collisions(scene_, next, &moved).empty();
         if (ok) {
-          // Let go of the chain where it is: can the empty beak take x now?
+          // Let go of x, which comes to rest, and of the chain where it is: can the empty beak
+          // take x then?
           WorldState let_go = next;
+          let_go.bodies[x].holder = BodyState::kFree;
+          settle(let_go, x);
           for (size_t b = 0; b < let_go.bodies.size(); ++b) {
             if (let_go.bodies[b].holder == BodyState::kActor)
               let_go.bodies[b].holder = BodyState::kFree;
           }
-          Goal g{crow.grasp_point_A(), next.bodies[x].X_WB * scene_.bodies[x].frame("handle"),
-                 [x](WorldState& w) { w.bodies[x].holder = BodyState::kActor; }};
+          Goal g = grasp_goal(let_go, x);
           g.hints = {pose_of(pb, qb)};
           g.touched = x;
           ok = !solve(let_go, g, true).empty();

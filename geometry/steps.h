@@ -30,6 +30,13 @@
 
 namespace betty::geometry {
 
+// Where body x is once gripped by a beak at X_WA: its pose X_WB turned about the vertical so that
+// its handle-to-tip direction, projected on the horizontal plane, lies along the heading
+// projected likewise (it keeps how it lies: a stick flat on the table stays flat), and moved so
+// that its handle is at the beak tip.
+Eigen::Isometry3d gripped_pose(const Scene& scene, const Eigen::Isometry3d& X_WA,
+                               const Eigen::Isometry3d& X_WB, int x);
+
 struct StepOutcome {
   WorldState state;   // quantised
   double motion = 0;  // metres
@@ -53,18 +60,32 @@ class Steps {
   // a and b touch now (within the contact tolerance), or one holds the other directly.
   bool touching(const WorldState& s, Piece a, Piece b) const;
 
-  // The beak takes x by its handle; x must be free and the beak empty.
+  // Relaxed forms, for the planner's heuristics: cheap reach bounds, true whenever the predicate
+  // is, and false only where no step but those that move x (grasp, hook or bring x) or, for
+  // connectable, hang y on a chain (hook y) can make them true. Either holds when x is bound
+  // (held, or holding something: where it is may still change); reachable_bound then asks whether
+  // some head position in the region puts the beak tip within the contact tolerance of x's
+  // handle, connectable_bound whether it puts the tip of y, gripped at its handle, at x's hook (y
+  // hung on a chain reaches anywhere). Obstacles are ignored.
+  bool reachable_bound(const WorldState& s, int x) const;
+  bool connectable_bound(const WorldState& s, int x, int y) const;
+
+  // The beak takes x by its handle, x must be free and the beak empty, and holds it pointing
+  // ahead: x turns about the vertical until its handle-to-tip direction lies along the heading,
+  // its handle at the beak tip (gripped_pose below); crows hold a stick along the bill. The
+  // predicate reachable is true exactly when grasp has an outcome.
   std::vector<StepOutcome> grasp(const WorldState& s, int x) const;
   // The tip of carried tool y engages free body x at its hook; x then moves with y.
   std::vector<StepOutcome> hook(const WorldState& s, int x, int y) const;
   // The actor moves, dragging x (carried through a chain, not in the beak itself), until x's
   // handle lies where the empty beak could take it (checked as reachable with the chain let go).
   std::vector<StepOutcome> bring(const WorldState& s, int x) const;
-  // The beak lets go of x, which stays where it is (gravity is ignored); with the beak empty
-  // the head draws back to its rest pose (the initial one) unless that is blocked, else just
-  // clear of x. A grip may overlap what it holds; letting go never leaves an overlap.
+  // The beak lets go of x, which comes to rest (settle below); with the beak empty the head
+  // draws back to its rest pose (the initial one) unless that is blocked, else just clear of x.
+  // A grip may overlap what it holds; letting go never leaves an overlap.
   std::optional<StepOutcome> release(const WorldState& s, int x) const;
-  // y lets go of x, which stays where it is; the actor draws y back until the two only touch.
+  // y lets go of x, which comes to rest (settle below); the actor draws y back until the two
+  // only touch.
   std::optional<StepOutcome> unhook(const WorldState& s, int x, int y) const;
 
   const StepStats& stats() const { return stats_; }
@@ -75,11 +96,17 @@ class Steps {
   // The moving pieces and the obstacles of state s; a free body farther than `reach` plus its
   // size from every region box is left out.
   Pieces pieces(const WorldState& s, double reach) const;
+  Goal grasp_goal(const WorldState& s, int x) const;
   std::vector<StepOutcome> solve(const WorldState& s, const Goal& goal, bool first_only) const;
   std::vector<Eigen::Isometry3d> starts(const WorldState& s, const Eigen::Vector3d& point_A,
                                         const Eigen::Vector3d& target_W) const;
   double lever(const WorldState& s) const;
   std::optional<WorldState> let_go(const WorldState& s, Piece holder, int x) const;
+  // x, just let go, comes to rest with what hangs on it: turned back to lie as it lay in the
+  // initial world (about the vertical it keeps its heading), where that is clear, then lowered
+  // straight down until it rests on the environment or a body that stays (within the contact
+  // tolerance). With nothing below within 1 m it stays where it is. No rolling, no toppling.
+  void settle(WorldState& s, int x) const;
   double motion(const WorldState& from, const Eigen::Isometry3d& X_WA) const;
 
   const Scene& scene_;

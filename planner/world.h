@@ -42,6 +42,22 @@ class WorldModel {
                        std::string& why) = 0;
   // Time spent in plugin calls so far, for progress lines.
   virtual double plugin_seconds() const { return 0; }
+
+  // Relaxed forms for heuristics (betty/plugin.h, "Relaxed forms"). relaxed_holds() is an
+  // over-approximation of holds() for the predicates with has_relaxation(); only the influences
+  // listed turn it from false to true: effect `effect` (index into Domain::attached_effects) may
+  // make predicate `predicate` true for atoms whose i-th argument is the effect's argument
+  // args[i] (or any object where args[i] is -1). A model without relaxed forms keeps the defaults.
+  struct Influence {
+    int effect = -1;
+    int predicate = -1;
+    std::vector<int> args;
+  };
+  virtual bool has_relaxation(int /*predicate*/) const { return false; }
+  virtual bool relaxed_holds(int /*predicate*/, const std::vector<int>& /*args*/, WorldId /*w*/) {
+    return true;
+  }
+  virtual std::vector<Influence> influences() const { return {}; }
 };
 
 // Attached facts of a ground task in one world, asked one at a time when a condition needs them.
@@ -66,6 +82,20 @@ class AttachedFacts {
   WorldModel& model_;
   WorldId world_ = 0;
 };
+
+// The task heuristics see when `task` has attachments. Without relaxed forms it is
+// optimistic_projection(task). With them, the atoms of predicates that have a relaxed form stay
+// in every condition as ordinary facts (same numbers; `relaxed_facts` lists them), whose truth in
+// a state is the relaxed answer in the state's world (the search sets those bits), and every
+// operator adds, unconditionally, the atoms its attached effects influence. Other attached atoms
+// are dropped from conditions as in optimistic_projection. Every plan of `task` is then a plan of
+// the projection's delete relaxation (the contract of relaxed forms), so an admissible heuristic
+// stays admissible and a dead end of the projection is one of the task.
+struct HeuristicProjection {
+  Task task;
+  std::vector<FactId> relaxed_facts;  // ascending
+};
+HeuristicProjection heuristic_projection(const Task& task, const WorldModel& model);
 
 // The successor worlds of operator `op` from `w`: its attached effects applied in order (each
 // outcome of one feeds the next; costs add up). An operator without attached effects keeps `w`

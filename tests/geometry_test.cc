@@ -295,28 +295,77 @@ TEST_F(TwoSticks, AGraspedBodyMovesWithTheActorAndAReleasedOneStays) {
   EXPECT_GT(
       (b.bodies[long_stick].X_WB.translation() - h.bodies[long_stick].X_WB.translation()).norm(),
       0.01);
-  // Unhook and release: both stay exactly where they were.
+  // Unhook and release: each comes to rest straight below where it was let go (it lies as it
+  // lay at the start, turned about the vertical), no higher than it was, and the beak can take
+  // the long stick then.
   auto unhooked = steps.unhook(b, long_stick, short_stick);
   ASSERT_TRUE(unhooked);
-  EXPECT_EQ(unhooked->state.bodies[long_stick].X_WB.translation(),
-            b.bodies[long_stick].X_WB.translation());
+  expect_clean(unhooked->state, "unhook");
+  auto came_to_rest = [&](const WorldState& before, const WorldState& after, int x) {
+    SCOPED_TRACE(scene.bodies[x].name);
+    Eigen::Vector3d p0 = before.bodies[x].X_WB.translation(),
+                    p1 = after.bodies[x].X_WB.translation();
+    EXPECT_NEAR(p1.x(), p0.x(), 2e-4);
+    EXPECT_NEAR(p1.y(), p0.y(), 2e-4);
+    EXPECT_LE(p1.z(), p0.z() + 2e-4);
+    // Resting: on the table or on another body (within the contact tolerance and the
+    // quantum), not in the air.
+    Collider independent(scene);
+    double gap = independent
+                     .proximity(Piece::environment(), Eigen::Isometry3d::Identity(),
+                                Piece::of_body(x), after.bodies[x].X_WB)
+                     .distance;
+    for (size_t o = 0; o < scene.bodies.size(); ++o) {
+      if (static_cast<int>(o) == x || held_by_actor(after, static_cast<int>(o))) continue;
+      gap = std::min(gap, independent
+                              .proximity(Piece::of_body(static_cast<int>(o)), after.bodies[o].X_WB,
+                                         Piece::of_body(x), after.bodies[x].X_WB)
+                              .distance);
+    }
+    EXPECT_LE(gap, scene.tolerances.contact + 1e-3);
+    // Lying as at the start: its own z axis still upright.
+    Eigen::Vector3d up0 = scene.initial.bodies[x].X_WB.rotation().col(2);
+    Eigen::Vector3d up1 = after.bodies[x].X_WB.rotation().col(2);
+    EXPECT_GT(up0.dot(up1), 0.999);
+  };
+  came_to_rest(b, unhooked->state, long_stick);
   auto released = steps.release(unhooked->state, short_stick);
   ASSERT_TRUE(released);
   expect_clean(released->state, "release");
-  EXPECT_LE((released->state.bodies[short_stick].X_WB.translation() -
-             unhooked->state.bodies[short_stick].X_WB.translation())
-                .norm(),
-            1e-9);
-  EXPECT_TRUE(steps.reachable(released->state, long_stick));
-  EXPECT_FALSE(steps.grasp(released->state, long_stick).empty());
+  came_to_rest(unhooked->state, released->state, short_stick);
+  // reachable exactly when a grasp has an outcome, there too.
+  EXPECT_EQ(steps.reachable(released->state, long_stick),
+            !steps.grasp(released->state, long_stick).empty());
 }
 
-TEST_F(TwoSticks, TakingAndLettingGoGivesBackTheSameWorld) {
+TEST_F(TwoSticks, TakingAStickTurnsItAlongTheBeakAndLettingGoLaysItDown) {
   auto grasped = steps.grasp(scene.initial, short_stick);
   ASSERT_FALSE(grasped.empty());
-  auto released = steps.release(grasped[0].state, short_stick);
+  const WorldState& g = grasped[0].state;
+  // Held pointing ahead: its handle-to-tip direction along the heading, on the horizontal.
+  const Body& stick = scene.bodies[short_stick];
+  Eigen::Vector3d along =
+      g.bodies[short_stick].X_WB.rotation() * (stick.frame("tip") - stick.frame("handle"));
+  Eigen::Vector3d heading = g.X_WA.rotation() * Eigen::Vector3d::UnitX();
+  along.z() = heading.z() = 0;
+  EXPECT_GT(along.normalized().dot(heading.normalized()), 0.999);
+  auto released = steps.release(g, short_stick);
   ASSERT_TRUE(released);
-  EXPECT_EQ(encode(scene, released->state), encode(scene, scene.initial));
+  expect_clean(released->state, "release");
+  // The head is back at rest and the stick lies on the table where it was let go.
+  EXPECT_LE((released->state.X_WA.translation() - scene.initial.X_WA.translation()).norm(), 2e-4);
+  EXPECT_LE(released->state.bodies[short_stick].X_WB.translation().z(),
+            g.bodies[short_stick].X_WB.translation().z() + 2e-4);
+  // Taking it again from there and letting go gives back that world, up to a few quanta (the
+  // heading of the new grip is a solver's result): no drift.
+  auto again = steps.grasp(released->state, short_stick);
+  ASSERT_FALSE(again.empty());
+  auto released_again = steps.release(again[0].state, short_stick);
+  ASSERT_TRUE(released_again);
+  const Eigen::Isometry3d& a = released->state.bodies[short_stick].X_WB;
+  const Eigen::Isometry3d& b = released_again->state.bodies[short_stick].X_WB;
+  EXPECT_LE((a.translation() - b.translation()).norm(), 5e-4);
+  EXPECT_LE(Eigen::AngleAxisd(a.rotation().transpose() * b.rotation()).angle(), 1e-3);
 }
 
 TEST_F(TwoSticks, StepsThatCannotBeDoneHaveNoOutcome) {

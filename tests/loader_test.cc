@@ -64,9 +64,10 @@ TEST(Loader, BrokenPluginsAreRefusedWithClearMessages) {
               LoadedPlugin::open(BROKEN_PLUGIN_0);
             }).find("no entry point betty_plugin_entry_v1"),
             std::string::npos);
-  EXPECT_NE(
-      error_of([] { LoadedPlugin::open(BROKEN_PLUGIN_1); }).find("ABI version 99, betty reads versions 1 and 2"),
-      std::string::npos);
+  EXPECT_NE(error_of([] {
+              LoadedPlugin::open(BROKEN_PLUGIN_1);
+            }).find("ABI version 99, betty reads versions 1 to 3"),
+            std::string::npos);
   EXPECT_NE(error_of([] { LoadedPlugin::open(BROKEN_PLUGIN_2); }).find("returned no plugin info"),
             std::string::npos);
   EXPECT_NE(

@@ -79,7 +79,8 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
   plan->add_option(
       "--heuristic", o.heuristic,
       "blind | goalcount | hmax | hadd | ff | lmcut | lmcut-alt | lmcount; lazy_gbfs takes a "
-      "comma-separated list whose heuristics alternate (default: ff,lmcount for lazy_gbfs, ff "
+      "comma-separated list whose heuristics alternate (default: lmcut with attachments, else "
+      "ff,lmcount for lazy_gbfs, ff "
       "for gbfs and wastar, lmcut for astar)");
   plan->add_option(
       "--recheck", o.recheck,
@@ -268,6 +269,14 @@ int run_plan(const PlanOptions& o) {
                    task.num_attached_facts, d.plugins.size());
     }
     so.world = world.get();
+    // With attachments the default heuristic is LM-cut, whatever the search (docs/search.md):
+    // plugin calls cost far more than a heuristic evaluation, and LM-cut sees the negative
+    // preconditions and the relaxed forms that domains such as domains/betty rely on, where h_FF
+    // drops the former.
+    if (o.heuristic.empty()) {
+      so.heuristic = "lmcut";
+      so.secondary_heuristics.clear();
+    }
   }
   if (since_start() > time_limit) {
     std::fprintf(stderr, "out of time while grounding\n");

@@ -13,6 +13,10 @@
 //   effect    (unhook ?x ?y)        y lets go of x; x stays
 //   effect    (bring ?x)            drag x (carried through a chain) to where the beak can take it
 //
+// Relaxed forms (for the planner's heuristics; betty/plugin.h): reachable, grabbable and
+// connectable have reach bounds (geometry::Steps::reachable_bound, connectable_bound), which only
+// grasp, hook and bring of x (and hook of y, for connectable x y) can turn on.
+//
 // Costs are the motion in millimetres (option cost-per-metre, default 1000), rounded up. Options:
 // world=FILE (required), outcomes=K (distinct outcomes per step, overrides the world file),
 // cost-per-metre=C.
@@ -38,6 +42,20 @@ const betty_symbol kEffects[] = {
     {"grasp", 1}, {"release", 1}, {"hook", 2}, {"unhook", 2}, {"bring", 1}};
 enum Predicate : uint32_t { kReachable, kGrabbable, kConnectable, kTouching };
 enum Effect : uint32_t { kGrasp, kRelease, kHook, kUnhook, kBring };
+
+// The contract of relaxed forms: a bound may turn on only where x moves (grasp, hook or bring x:
+// x becomes bound, or moves with the chain) or, for connectable, where y is hung on a chain.
+const uint32_t kRelaxed[] = {kReachable, kGrabbable, kConnectable};
+const int32_t kFirst[] = {0};
+const int32_t kFirstAny[] = {0, -1};
+const int32_t kAnyFirst[] = {-1, 0};
+const betty_influence kInfluences[] = {
+    {kGrasp, kReachable, kFirst},      {kGrasp, kGrabbable, kFirst},
+    {kGrasp, kConnectable, kFirstAny}, {kHook, kReachable, kFirst},
+    {kHook, kGrabbable, kFirst},       {kHook, kConnectable, kFirstAny},
+    {kHook, kConnectable, kAnyFirst},  {kBring, kReachable, kFirst},
+    {kBring, kGrabbable, kFirst},      {kBring, kConnectable, kFirstAny},
+};
 
 double positive_option(const std::map<std::string, std::string>& options, const std::string& key,
                        double fallback) {
@@ -109,6 +127,19 @@ class GeometryPlugin : public betty::Plugin {
     throw std::logic_error("no such predicate");
   }
 
+  bool relaxed(uint32_t id, const int32_t* args, betty::World world) override {
+    geo::WorldState s = state(world);
+    switch (id) {
+      case kReachable:
+      case kGrabbable:
+        return is_body(args[0]) && steps_->reachable_bound(s, body(args[0]));
+      case kConnectable:
+        return is_body(args[0]) && is_body(args[1]) &&
+               steps_->connectable_bound(s, body(args[0]), body(args[1]));
+    }
+    throw std::logic_error("no relaxed form of this predicate");
+  }
+
   void effect(uint32_t id, const int32_t* args, betty::World world, betty::Outcomes& out) override {
     geo::WorldState s = state(world);
     std::vector<geo::StepOutcome> outcomes;
@@ -178,4 +209,5 @@ class GeometryPlugin : public betty::Plugin {
 
 }  // namespace
 
-BETTY_PLUGIN(GeometryPlugin, "geometry", "1.0", BETTY_CAP_DETERMINISTIC, kPredicates, kEffects)
+BETTY_PLUGIN_RELAXED(GeometryPlugin, "geometry", "1.0", BETTY_CAP_DETERMINISTIC, kPredicates,
+                     kEffects, kRelaxed, kInfluences)

@@ -43,7 +43,10 @@ RelaxedTask::RelaxedTask(const Task& task, CostType cost_type, bool negative_con
   if (negative_conditions) {
     auto require = [&](const std::vector<FactId>& neg) {
       for (FactId f : neg) {
-        if (complement[f] < 0 && !task.facts[f].derived && !task.is_attached(f)) complement[f] = 0;
+        // An attached atom (also one a projection keeps as a fact, with its relaxed truth)
+        // has no complement: its negation may hold wherever the world says so.
+        if (complement[f] < 0 && !task.facts[f].derived && !task.facts[f].attached)
+          complement[f] = 0;
       }
     };
     for (const Operator& op : task.operators) {

@@ -11,6 +11,7 @@
 #include <set>
 #include <stdexcept>
 #include <tuple>
+#include <unordered_map>
 
 #include "planner/state.h"
 #include "planner/successors.h"
@@ -35,11 +36,13 @@ size_t resident_bytes() {
 // and progress reports.
 class Engine {
  public:
-  // `heuristic_task` is what heuristics see: `task` itself, or with attachments its optimistic
-  // projection (made once per search, shared by the refinement rounds).
-  Engine(const Task& task, const Task& heuristic_task, const SearchOptions& opt,
-         const Forbidden& forbidden, Clock::time_point start)
+  // `heuristic_task` is what heuristics see: `task` itself, or with attachments its projection
+  // (planner/world.h; made once per search, shared by the refinement rounds), whose
+  // `relaxed_facts` take their truth from the relaxed answers in each state's world.
+  Engine(const Task& task, const Task& heuristic_task, const std::vector<FactId>& relaxed_facts,
+         const SearchOptions& opt, const Forbidden& forbidden, Clock::time_point start)
       : task_(task),
+        relaxed_facts_(relaxed_facts),
         opt_(opt),
         world_(task.has_attachments() || opt.force_world_path ? opt.world : nullptr),
         attached_(world_ ? std::make_unique<AttachedFacts>(task, *world_) : nullptr),
@@ -74,6 +77,8 @@ class Engine {
       }
     }
     buffer_.assign(registry_.words(), 0);
+    if (!relaxed_facts_.empty())
+      heuristic_buffer_.assign((heuristic_task.num_facts() + 63) / 64, 0);
   }
 
   SearchResult run() {
@@ -232,17 +237,41 @@ class Engine {
     return task_.operators[op].cost + best;
   }
 
+  // The bits heuristics see for state `id`: its symbolic facts, and with relaxed forms the relaxed
+  // atoms that hold in its world.
+  const uint64_t* heuristic_bits(StateId id) {
+    const uint64_t* bits = registry_.bits(id);
+    if (relaxed_facts_.empty()) return bits;
+    uint64_t* out = heuristic_buffer_.data();
+    std::copy(bits, bits + sym_words_, out);
+    std::fill(out + sym_words_, out + heuristic_buffer_.size(), 0);
+    const size_t n = task_.num_state_facts();
+    if (n % 64) out[n / 64] &= (uint64_t{1} << (n % 64)) - 1;
+    WorldId w = world_of(id);
+    auto it = relaxed_true_.find(w);
+    if (it == relaxed_true_.end()) {
+      std::vector<FactId> on;
+      for (FactId f : relaxed_facts_) {
+        const FactInfo& info = task_.facts[f];
+        if (world_->relaxed_holds(info.predicate, info.args, w)) on.push_back(f);
+      }
+      it = relaxed_true_.emplace(w, std::move(on)).first;
+    }
+    for (FactId f : it->second) set_bit(out, f);
+    return out;
+  }
+
   int64_t evaluate(StateId id, std::vector<uint32_t>* preferred) {
     check_limits();
     ++stats_.evaluated;
     if (preferred) preferred->clear();
-    int64_t h = evaluator_->evaluate_state(id, registry_.bits(id), preferred);
+    int64_t h = evaluator_->evaluate_state(id, heuristic_bits(id), preferred);
     note_evaluation(evaluator_, id, h);
     return h;
   }
 
   int64_t recheck(StateId id) {
-    int64_t h = recheck_->evaluate(registry_.bits(id), nullptr);
+    int64_t h = recheck_->evaluate(heuristic_bits(id), nullptr);
     note_evaluation(recheck_.get(), id, h);
     return h;
   }
@@ -332,7 +361,7 @@ class Engine {
 
   // Reports the initial state or a transition to the path-dependent heuristics.
   void notify(StateId parent, StateId child, bool first_time) {
-    const uint64_t* bits = registry_.bits(child);
+    const uint64_t* bits = heuristic_bits(child);
     auto one = [&](Heuristic& h) {
       if (!h.path_dependent()) return;
       if (parent == kNoState) {
@@ -639,7 +668,7 @@ class Engine {
         hs[0] = evaluate(current, use_preferred ? &preferred : nullptr);
         bool dead = hs[0] == kInf;
         for (size_t k = 1; k < nh && !dead; ++k) {
-          hs[k] = secondary_[k - 1]->evaluate_state(current, registry_.bits(current), nullptr);
+          hs[k] = secondary_[k - 1]->evaluate_state(current, heuristic_bits(current), nullptr);
           dead = hs[k] == kInf;
         }
         n.h = hs[0];
@@ -733,6 +762,7 @@ class Engine {
   }
 
   const Task& task_;
+  const std::vector<FactId>& relaxed_facts_;  // of the heuristics' task (planner/world.h)
   const SearchOptions& opt_;
   WorldModel* world_;  // null for a task without attachments
   std::unique_ptr<AttachedFacts> attached_;
@@ -751,7 +781,9 @@ class Engine {
   std::vector<Node> nodes_;
   size_t sym_words_ = 0;
   std::vector<uint64_t> goal_pos_, goal_neg_, buffer_;
-  std::vector<uint32_t> goal_attached_;  // attached goal literals
+  std::vector<uint64_t> heuristic_buffer_;                         // heuristic_bits()
+  std::unordered_map<WorldId, std::vector<FactId>> relaxed_true_;  // per world: relaxed atoms on
+  std::vector<uint32_t> goal_attached_;                            // attached goal literals
   std::vector<WorldOutcome> outcomes_, scratch_;
   StateId goal_state_ = kNoState;
   SearchStatistics stats_;
@@ -833,16 +865,19 @@ void SearchStatistics::add_round(const SearchStatistics& r) {
 SearchResult search(const Task& task, const SearchOptions& options) {
   Clock::time_point start = Clock::now();
   Forbidden forbidden;
-  if (!task.has_attachments() && !options.force_world_path)
-    return Engine(task, task, options, forbidden, start).run();
+  if (!task.has_attachments() && !options.force_world_path) {
+    static const std::vector<FactId> kNone;
+    return Engine(task, task, kNone, options, forbidden, start).run();
+  }
   if (!options.world) {
     throw std::invalid_argument("the task has semantic attachments but no world model was given");
   }
-  Task projection = optimistic_projection(task);
+  const HeuristicProjection projection = heuristic_projection(task, *options.world);
   SearchStatistics total;
   std::vector<std::string> rejections;
   for (uint64_t round = 1;; ++round) {
-    SearchResult r = Engine(task, projection, options, forbidden, start).run();
+    SearchResult r =
+        Engine(task, projection.task, projection.relaxed_facts, options, forbidden, start).run();
     if (round == 1) {
       total = r.stats;
     } else {

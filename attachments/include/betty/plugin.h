@@ -1,4 +1,4 @@
-/* betty plugin API, ABI version 2: the whole contract between betty and a plugin.
+/* betty plugin API, ABI version 3: the whole contract between betty and a plugin.
  *
  * A plugin is a shared library that computes *attached predicates* and *attached effects* of a
  * PDDL domain against a *world state*. betty finds it by file (`--plugin path.so`) or by name in
@@ -7,11 +7,12 @@
  *     const betty_plugin_info* betty_plugin_entry_v1(void);
  *
  * The returned struct (static storage, valid while the library is loaded) starts with the ABI
- * version and the struct size; betty reads versions 1 and 2 and refuses any other, and a struct
+ * version and the struct size; betty reads versions 1 to 3 and refuses any other, and a struct
  * smaller than its version's. Only C types cross the boundary. Version 2 added `describe_world`
  * at the end of the info struct and `kind` at the end of betty_error; a version-1 plugin has
- * neither (betty then has no world descriptions and reads every error as BETTY_ERROR_PLUGIN),
- * and a betty that knows only version 1 refuses a version-2 plugin by its version.
+ * neither (betty then has no world descriptions and reads every error as BETTY_ERROR_PLUGIN).
+ * Version 3 added the relaxed forms (below) at the end of the info struct. An older betty
+ * refuses a newer plugin by its version.
  *
  * World states. A world state is a byte string whose meaning only the plugin knows (poses, a grid,
  * who holds what). betty interns it: equal bytes are the same world, so a plugin must encode a
@@ -38,7 +39,24 @@
  *
  * Capabilities. BETTY_CAP_DETERMINISTIC: answers depend only on the arguments and the world, so
  * betty caches them. BETTY_CAP_THREAD_SAFE: calls may come from several threads at once.
- * BETTY_CAP_RELAXED: the plugin's predicates have a relaxed (optimistic) form for heuristics.
+ * BETTY_CAP_RELAXED (version 3): some predicates have a relaxed form for heuristics, below.
+ *
+ * Relaxed forms (version 3, optional). Without them betty's heuristics know nothing of attached
+ * predicates: they take every attached condition as true, so on a domain whose every step hinges
+ * on geometry each state looks one step from the goal. A plugin that sets BETTY_CAP_RELAXED lists
+ * in `relaxed_predicates` the predicates that have a relaxed form, answers them through `relaxed`,
+ * and lists in `influences` which effects may make which of them true. Heuristics then start
+ * from the relaxed answers in a state's world and let an operator make true, in the delete
+ * relaxation, the atoms its effects influence. The contract, for every listed predicate p,
+ * arguments a and world w:
+ *   1. over-approximation: predicate(p, a, w) = 1 implies relaxed(p, a, w) = 1;
+ *   2. only influences turn it on: if relaxed(p, a, w) = 0 and w' is an outcome of effect e with
+ *      arguments b from w, then relaxed(p, a, w') = 1 only if `influences` has an entry for e and
+ *      p whose argument map matches a and b.
+ * Then every plan is a plan of the relaxation: admissible heuristics stay admissible and a state
+ * the relaxation proves hopeless is a dead end (betty prunes it and may report the task
+ * unsolvable). Relaxed answers should be cheap (a reach bound, not a solve); betty caches them
+ * like predicates when the plugin is deterministic.
  *
  * Example in C++, through the wrapper (tests/header_examples_test.sh builds and loads it; see
  * examples/ for a complete plugin):
@@ -64,7 +82,7 @@
 extern "C" {
 #endif
 
-#define BETTY_PLUGIN_ABI_VERSION 2u
+#define BETTY_PLUGIN_ABI_VERSION 3u
 #define BETTY_PLUGIN_ENTRY_NAME "betty_plugin_entry_v1"
 
 enum { BETTY_CAP_DETERMINISTIC = 1u, BETTY_CAP_THREAD_SAFE = 2u, BETTY_CAP_RELAXED = 4u };
@@ -106,6 +124,17 @@ typedef void (*betty_add_outcome_fn)(betty_outcomes* sink, betty_bytes world, in
 typedef struct betty_text betty_text;
 typedef void (*betty_write_fn)(betty_text* sink, const char* data, size_t size);
 
+/* An influence (version 3): effect `effect` may make predicate `predicate` true for the atoms
+ * whose arguments match `args`, one entry per predicate argument: the index of the effect's
+ * argument it must equal, or -1 for any object. E.g. {bring, reachable, {0}}: (bring ?x) may
+ * make (reachable ?x) true; {hook, connectable, {-1, 0}}: (hook ?x ?y) may make
+ * (connectable ?z ?x) true for every ?z. */
+typedef struct betty_influence {
+  uint32_t effect;     /* index into effects */
+  uint32_t predicate;  /* index into predicates */
+  const int32_t* args; /* the predicate's arity entries */
+} betty_influence;
+
 typedef struct betty_plugin_info {
   uint32_t abi_version; /* BETTY_PLUGIN_ABI_VERSION */
   uint32_t struct_size; /* sizeof(betty_plugin_info) */
@@ -141,6 +170,15 @@ typedef struct betty_plugin_info {
    * --world-plan`). Writing nothing means no description. */
   int (*describe_world)(void* instance, betty_bytes world, betty_text* sink, betty_write_fn write,
                         betty_error* error);
+  /* Since version 3, read only with BETTY_CAP_RELAXED (see "Relaxed forms" above): the
+   * predicates (indices) with a relaxed form, the influences, and the relaxed answer, which sets
+   * *value to 0 or 1 for a listed predicate. */
+  uint32_t num_relaxed_predicates;
+  const uint32_t* relaxed_predicates;
+  uint32_t num_influences;
+  const betty_influence* influences;
+  int (*relaxed)(void* instance, uint32_t predicate, const int32_t* args, betty_bytes world,
+                 int* value, betty_error* error);
 } betty_plugin_info;
 
 typedef const betty_plugin_info* (*betty_plugin_entry_fn)(void);

@@ -12,6 +12,17 @@
 //   };
 //   BETTY_PLUGIN(Parity, "parity", "1.0", BETTY_CAP_DETERMINISTIC, kPredicates, BETTY_NO_SYMBOLS)
 //
+// A plugin whose predicates have relaxed forms for heuristics (betty/plugin.h, "Relaxed forms")
+// overrides relaxed() and registers with BETTY_PLUGIN_RELAXED, naming the predicates that have
+// one and the influences of its effects (attachments/geometry/geometry_plugin.cc does), e.g. for
+// a predicate kNear that only an effect kWalk turns on for its first argument:
+//
+//  static const uint32_t kRelaxed[] = {kNear};
+//  static const int32_t kFirst[] = {0};
+//  static const betty_influence kInfluences[] = {{kWalk, kNear, kFirst}};
+//  BETTY_PLUGIN_RELAXED(Grid, "grid", "1", BETTY_CAP_DETERMINISTIC, kPreds, kEffs, kRelaxed,
+//  .                    kInfluences)
+//
 // The class is default-constructed, then configure() receives the options and object names.
 // Exceptions thrown by any method are caught at the boundary and reported to betty as errors
 // with their what() text; they never cross into the planner.
@@ -83,6 +94,11 @@ class Plugin {
   }
   // A JSON description of a world (for geometric plans); empty: none.
   virtual std::string describe(World /*world*/) { return {}; }
+  // The relaxed form of a predicate listed in BETTY_PLUGIN_RELAXED: true whenever predicate()
+  // is, and false only where no effect but the listed influences can make it true.
+  virtual bool relaxed(uint32_t /*id*/, const int32_t* /*args*/, World /*world*/) {
+    throw std::logic_error("this plugin has no relaxed forms");
+  }
 };
 
 namespace detail {
@@ -164,6 +180,12 @@ struct Thunks {
                       : 0;
     });
   }
+  static int relaxed(void* instance, uint32_t id, const int32_t* args, betty_bytes world,
+                     int* value, betty_error* error) {
+    return guarded(error, [&] {
+      *value = static_cast<T*>(instance)->relaxed(id, args, World{world.data, world.size}) ? 1 : 0;
+    });
+  }
   static int describe_world(void* instance, betty_bytes world, betty_text* sink,
                             betty_write_fn write, betty_error* error) {
     return guarded(error, [&] {
@@ -223,6 +245,18 @@ betty_plugin_info make_info(const char* name, const char* version, uint32_t caps
   return info;
 }
 
+template <typename T, size_t R, size_t I>
+betty_plugin_info make_relaxed_info(betty_plugin_info info, const uint32_t (&relaxed)[R],
+                                    const betty_influence (&influences)[I]) {
+  info.capabilities |= BETTY_CAP_RELAXED;
+  info.num_relaxed_predicates = static_cast<uint32_t>(R);
+  info.relaxed_predicates = relaxed;
+  info.num_influences = static_cast<uint32_t>(I);
+  info.influences = influences;
+  info.relaxed = &Thunks<T>::relaxed;
+  return info;
+}
+
 }  // namespace detail
 }  // namespace betty
 
@@ -238,4 +272,19 @@ betty_plugin_info make_info(const char* name, const char* version, uint32_t caps
         ::betty::detail::symbol_count(PREDICATES), ::betty::detail::symbol_data(EFFECTS), \
         ::betty::detail::symbol_count(EFFECTS));                                          \
     return &info;                                                                         \
+  }
+
+// BETTY_PLUGIN with relaxed forms: RELAXED names an array of uint32_t (predicate ids with a
+// relaxed form), INFLUENCES an array of betty_influence.
+#define BETTY_PLUGIN_RELAXED(CLASS, NAME, VERSION, CAPABILITIES, PREDICATES, EFFECTS, RELAXED, \
+                             INFLUENCES)                                                       \
+  extern "C" __attribute__((visibility("default"))) const betty_plugin_info*                   \
+  betty_plugin_entry_v1(void) {                                                                \
+    static const betty_plugin_info info = ::betty::detail::make_relaxed_info<CLASS>(           \
+        ::betty::detail::make_info<CLASS>(                                                     \
+            NAME, VERSION, CAPABILITIES, ::betty::detail::symbol_data(PREDICATES),             \
+            ::betty::detail::symbol_count(PREDICATES), ::betty::detail::symbol_data(EFFECTS),  \
+            ::betty::detail::symbol_count(EFFECTS)),                                           \
+        RELAXED, INFLUENCES);                                                                  \
+    return &info;                                                                              \
   }
