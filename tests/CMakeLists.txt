@@ -92,3 +92,14 @@ add_test(NAME Docs.PluginExamplesCompileAndLoad
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/header_examples_test.sh ${CMAKE_CXX_COMPILER}
     $<TARGET_FILE:betty> ${PROJECT_SOURCE_DIR})
 set_tests_properties(Docs.PluginExamplesCompileAndLoad PROPERTIES TIMEOUT 300)
+
+# The geometric planner against the seed's rule set: every scenario's geometric plan, mapped onto
+# domains/betty-strips with grabbable/connectable read off the initial world, must be valid there.
+add_executable(betty_tool_use_tests tool_use_compare_test.cc)
+target_link_libraries(betty_tool_use_tests PRIVATE betty_geometry betty_validator betty_planner
+  fcl ccd octomap octomath GTest::gtest_main)
+target_include_directories(betty_tool_use_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(betty_tool_use_tests PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  BETTY_BINARY="$<TARGET_FILE:betty>")
+add_dependencies(betty_tool_use_tests betty geometry)
+gtest_discover_tests(betty_tool_use_tests PROPERTIES TIMEOUT 600)
