@@ -21,5 +21,9 @@ target_include_directories(heuristic_bench PRIVATE ${PROJECT_SOURCE_DIR})
 
 # The geometry layer against the raw FCL floor (links FCL directly for the floor).
 add_executable(geometry_bench geometry_bench.cc)
-target_link_libraries(geometry_bench PRIVATE betty_geometry fcl ccd octomap octomath)
-target_compile_definitions(geometry_bench PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(geometry_bench PRIVATE betty_geometry betty_attachments betty_planner fcl ccd
+  octomap octomath)
+target_include_directories(geometry_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(geometry_bench PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GEOMETRY_PLUGIN="$<TARGET_FILE:geometry>")
+add_dependencies(geometry_bench geometry)

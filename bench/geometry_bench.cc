@@ -2,7 +2,10 @@
 //   build/bench/geometry_bench [WORLD.yaml] [--repeat N]
 // Prints per query microseconds per call: a raw FCL capsule-capsule collide and a raw octree-
 // capsule collide (the floor), the same through geometry::Collider::overlap (ratio = overhead),
-// and the crow's predicates and steps on the world's initial state (uncached: each a Ceres solve).
+// and the crow's predicates and steps on the world's initial state (uncached: each a Ceres solve);
+// then, through the geometry plugin as the planner calls it (attachments::PluginWorld), a cached
+// predicate and a relaxed form, and per predicate and effect the calls, cache hits and hit rate of
+// a search on problems/betty/two-sticks.
 #include <fcl/fcl.h>
 #include <octomap/octomap.h>
 
@@ -11,9 +14,13 @@
 #include <cstdlib>
 #include <string>
 
+#include "attachments/world.h"
 #include "geometry/collision.h"
 #include "geometry/steps.h"
 #include "geometry/world_file.h"
+#include "pddl/parser.h"
+#include "planner/grounder.h"
+#include "planner/search/search.h"
 
 using namespace betty::geometry;
 
@@ -101,5 +108,55 @@ int main(int argc, char** argv) {
   }
   std::printf("(collider queries: %llu)\n",
               static_cast<unsigned long long>(c.queries() + sink * 0));
-  return 0;
+
+  // Through the plugin, as the search asks it.
+  const std::string src = BETTY_SOURCE_DIR;
+  betty::pddl::Domain d = betty::pddl::parse_domain_file(src + "/domains/betty/domain.pddl");
+  betty::pddl::Problem p =
+      betty::pddl::parse_problem_file(src + "/problems/betty/two-sticks.pddl", d);
+  betty::planner::Task task = betty::planner::ground(d, p);
+  betty::attachments::PluginWorld::Config config;
+  config.plugin_files = {GEOMETRY_PLUGIN};
+  config.common_options = {{"world", src + "/problems/betty/two-sticks.yaml"}};
+  betty::attachments::PluginWorld world(d, p, config);
+  const int grabbable = d.predicate_index.at("grabbable");
+  const std::vector<int> short_stick{p.object_index.at("short-stick")};
+  betty::planner::WorldId w0 = world.initial_world();
+  auto t_first = std::chrono::steady_clock::now();
+  bool v = world.holds(grabbable, short_stick, w0);
+  double first =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t_first).count();
+  int n = repeat * 1000;
+  double cached = micros(n, [&](int) { v = world.holds(grabbable, short_stick, w0) && v; });
+  double relaxed =
+      micros(n, [&](int) { v = world.relaxed_holds(grabbable, short_stick, w0) || v; });
+  std::printf("\n%-40s %12s\n", "through the plugin (two-sticks)", "us/call");
+  std::printf("%-40s %12.1f\n", "grabbable short-stick, first (uncached)", first);
+  std::printf("%-40s %12.3f\n", "grabbable short-stick, cached", cached);
+  std::printf("%-40s %12.3f\n", "relaxed grabbable short-stick, cached", relaxed);
+
+  betty::planner::SearchOptions o;  // lazy greedy best-first; LM-cut, betty plan's default here
+  o.heuristic = "lmcut";
+  o.heuristic_cost_type = betty::planner::CostType::kOne;
+  betty::attachments::PluginWorld search_world(d, p, config);  // fresh caches and statistics
+  o.world = &search_world;
+  auto t0 = std::chrono::steady_clock::now();
+  betty::planner::SearchResult r = betty::planner::search(task, o);
+  double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf(
+      "\nsearch on two-sticks: %zu steps, %llu expanded, %zu worlds, %.2f s, plugins %.2f s\n",
+      r.plan.size(), static_cast<unsigned long long>(r.stats.expanded), search_world.num_worlds(),
+      t, search_world.plugin_seconds());
+  std::printf("%-32s %10s %10s %10s %12s\n", "", "calls", "hits", "hit rate", "us/call");
+  for (const auto& ps : search_world.stats()) {
+    for (const auto& sym : ps.symbols) {
+      uint64_t asked = sym.calls + sym.cache_hits;
+      if (asked == 0) continue;
+      std::printf("%-32s %10llu %10llu %9.0f%% %12.1f\n", sym.name.c_str(),
+                  static_cast<unsigned long long>(sym.calls),
+                  static_cast<unsigned long long>(sym.cache_hits), 100.0 * sym.cache_hits / asked,
+                  sym.calls ? 1e6 * sym.seconds / sym.calls : 0.0);
+    }
+  }
+  return v ? 0 : 0;
 }
