@@ -68,7 +68,7 @@ endif()
 # CMake package (find_package(betty), betty_add_plugin) under P.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-set(BETTY_PLUGIN_ABI_VERSION 2)
+set(BETTY_PLUGIN_ABI_VERSION 4)
 install(TARGETS betty RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(EXPORT bettyTargets NAMESPACE betty:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/betty)
 configure_package_config_file(cmake/bettyConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/bettyConfig.cmake

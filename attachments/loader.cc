@@ -120,9 +120,11 @@ std::unique_ptr<LoadedPlugin> LoadedPlugin::open(const std::string& path) {
          ", betty reads versions 1 to " + std::to_string(BETTY_PLUGIN_ABI_VERSION) +
          "; rebuild it against this betty");
   }
-  // Version 1 ended before describe_world, version 2 before the relaxed forms.
+  // Version 1 ended before describe_world, version 2 before the relaxed forms, version 3
+  // before describe_scene.
   size_t expected = info->abi_version == 1   ? offsetof(betty_plugin_info, describe_world)
                     : info->abi_version == 2 ? offsetof(betty_plugin_info, num_relaxed_predicates)
+                    : info->abi_version == 3 ? offsetof(betty_plugin_info, describe_scene)
                                              : sizeof(betty_plugin_info);
   if (info->struct_size < expected) {
     fail("its info struct has " + std::to_string(info->struct_size) + " bytes, expected " +
@@ -337,6 +339,17 @@ bool PluginInstance::relaxed(uint32_t id, const std::vector<int32_t>& args,
                       " with " + std::to_string(value) + ", not 0 or 1");
   }
   return value == 1;
+}
+
+std::string PluginInstance::describe_scene() {
+  std::string text;
+  if (plugin_.info().abi_version < 4 || !plugin_.info().describe_scene) return text;
+  betty_error err{};
+  int rc = plugin_.info().describe_scene(instance_, reinterpret_cast<betty_text*>(&text),
+                                         &collect_text, &err);
+  if (rc != BETTY_OK)
+    throw PluginError(plugin_.describe() + " failed to describe its scene: " + message_of(err));
+  return text;
 }
 
 bool PluginInstance::has_describe() const {

@@ -103,6 +103,9 @@ class PluginInstance {
   // A JSON description of `world` (ABI version 2, describe_world), or "" when there is none.
   std::string describe_world(std::string_view world);
   bool has_describe() const;
+  // A JSON description of what all worlds share (ABI version 3, describe_scene), or "" when
+  // there is none.
+  std::string describe_scene();
 
  private:
   std::string call_text(const betty_symbol& s, const std::vector<int32_t>& args) const;

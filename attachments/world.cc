@@ -392,4 +392,15 @@ std::string PluginWorld::describe(planner::WorldId w) {
   return out + "}";
 }
 
+std::string PluginWorld::describe_scene() {
+  std::string out = "{";
+  for (const auto& bound : plugins_) {
+    std::string text = bound->instance->describe_scene();
+    if (text.empty()) continue;
+    if (out.size() > 1) out += ",";
+    out += "\"" + bound->library->name() + "\":" + text;
+  }
+  return out + "}";
+}
+
 }  // namespace betty::attachments

@@ -62,6 +62,9 @@ class PluginWorld : public planner::WorldModel {
   // The world as a JSON object {"<plugin>": <its description>, ...} of the plugins that describe
   // their worlds (ABI version 2, describe_world); "{}" when none does.
   std::string describe(planner::WorldId w);
+  // What the plugins' worlds share, as {"<plugin>": <its scene description>, ...} of the plugins
+  // that describe one (ABI version 3, describe_scene); "{}" when none does.
+  std::string describe_scene();
   size_t num_worlds() const { return worlds_.size(); }
   // Plugins that were given as files but that the domain does not use.
   const std::vector<std::string>& unused_plugins() const { return unused_; }

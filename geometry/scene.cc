@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <stdexcept>
 
 #include "geometry/overloaded.h"
@@ -100,6 +101,28 @@ nlohmann::json shape_json(const Shape& shape) {
                    return {{"mesh", {{"file", m.file}, {"vertices", v}, {"triangles", f}}}};
                  }},
       shape);
+}
+
+nlohmann::json box_json(const Eigen::AlignedBox3d& b) {
+  return {{"min", {b.min().x(), b.min().y(), b.min().z()}},
+          {"max", {b.max().x(), b.max().y(), b.max().z()}}};
+}
+
+std::string base64(std::string_view bytes) {
+  static const char kDigits[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (size_t i = 0; i < bytes.size(); i += 3) {
+    uint32_t v = static_cast<uint8_t>(bytes[i]) << 16;
+    if (i + 1 < bytes.size()) v |= static_cast<uint8_t>(bytes[i + 1]) << 8;
+    if (i + 2 < bytes.size()) v |= static_cast<uint8_t>(bytes[i + 2]);
+    out.push_back(kDigits[(v >> 18) & 63]);
+    out.push_back(kDigits[(v >> 12) & 63]);
+    out.push_back(i + 1 < bytes.size() ? kDigits[(v >> 6) & 63] : '=');
+    out.push_back(i + 2 < bytes.size() ? kDigits[v & 63] : '=');
+  }
+  return out;
 }
 
 }  // namespace
@@ -253,6 +276,39 @@ std::string describe_json(const Scene& scene, const WorldState& s) {
   actor["beak_tip"] = {std::round(tip.x() * 1e6) / 1e6, std::round(tip.y() * 1e6) / 1e6,
                        std::round(tip.z() * 1e6) / 1e6};
   return nlohmann::json{{"actor", actor}, {"bodies", bodies}}.dump();
+}
+
+std::string describe_scene_json(const Scene& scene) {
+  const Crow& c = scene.actor;
+  nlohmann::json region = nlohmann::json::array();
+  for (const Eigen::AlignedBox3d& b : c.region) region.push_back(box_json(b));
+  nlohmann::json out = {{"actor",
+                         {{"name", c.name},
+                          {"kind", "crow"},
+                          {"head_radius", c.head_radius},
+                          {"beak_length", c.beak_length},
+                          {"beak_radius", c.beak_radius},
+                          {"region", region}}},
+                        {"tolerances", {{"contact", scene.tolerances.contact}}}};
+  const Environment* env = scene.environment.get();
+  if (env && env->tree) {
+    // The binary OctoMap stream (max-likelihood occupancy, two bits a node): compact and exact,
+    // written once however many steps the plan has.
+    std::ostringstream bt;
+    env->tree->writeBinaryConst(bt);
+    nlohmann::json labels = nlohmann::json::array();
+    for (const Environment::Label& l : env->labels) {
+      nlohmann::json label = box_json(l.box);
+      label["name"] = l.name;
+      labels.push_back(label);
+    }
+    out["environment"] = {{"source", env->source},
+                          {"resolution", env->resolution},
+                          {"occupied_leaves", env->occupied_leaves},
+                          {"labels", labels},
+                          {"octree", {{"format", "octomap-bt"}, {"base64", base64(bt.str())}}}};
+  }
+  return out.dump();
 }
 
 }  // namespace betty::geometry

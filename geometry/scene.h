@@ -117,6 +117,12 @@ struct Environment {
   double resolution = 0;
   size_t occupied_leaves = 0;
   std::string source;  // "file.bt" or "voxelised from N boxes"
+  // The named boxes of the world file it was voxelised from (for pictures).
+  struct Label {
+    std::string name;
+    Eigen::AlignedBox3d box;
+  };
+  std::vector<Label> labels;
   // Occupied leaves as axis-aligned boxes (for pictures and tests), computed on demand.
   std::vector<Eigen::AlignedBox3d> occupied_boxes() const;
 };
@@ -155,5 +161,9 @@ WorldState quantised(const Scene& scene, const WorldState& s);
 
 // JSON text of a state: the actor's pose, every body's world pose, holder and shape.
 std::string describe_json(const Scene& scene, const WorldState& s);
+// JSON text of what every state of `scene` shares: the environment (its occupied voxels as the
+// OctoMap binary stream, base64), the actor's sizes and region, the tolerances (docs/geometry.md,
+// "The geometric plan").
+std::string describe_scene_json(const Scene& scene);
 
 }  // namespace betty::geometry

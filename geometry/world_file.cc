@@ -190,12 +190,14 @@ class Reader {
   std::string path_;
 };
 
-void voxelise(Reader& r, const YAML::Node& boxes, double resolution, octomap::OcTree& tree) {
+void voxelise(Reader& r, const YAML::Node& boxes, double resolution, octomap::OcTree& tree,
+              std::vector<Environment::Label>& labels) {
   if (!boxes.IsSequence()) r.fail(boxes, "environment boxes must be a list");
   int index = 0;
   for (const YAML::Node& b : boxes) {
     std::string what = "environment box " + std::to_string(++index);
     Eigen::AlignedBox3d box = r.box(b, what);
+    if (b["name"]) labels.push_back({r.text(b["name"], what + " name"), box});
     // The voxels whose centres lie in the box (centres sit at (k + 1/2) * resolution).
     Eigen::Vector3d lo = ((box.min().array() / resolution) - 0.5).ceil();
     Eigen::Vector3d hi = ((box.max().array() / resolution) - 0.5).floor();
@@ -270,7 +272,7 @@ Scene read(const YAML::Node& root, const std::string& path,
       double res =
           r.positive(r.need(e, "resolution", "environment with boxes"), "environment resolution");
       auto tree = std::make_shared<octomap::OcTree>(res);
-      voxelise(r, b, res, *tree);
+      voxelise(r, b, res, *tree, env->labels);
       tree->updateInnerOccupancy();
       env->resolution = res;
       env->source = "voxelised from " + std::to_string(b.size()) + " box(es)";

@@ -18,6 +18,7 @@
 #include "tools/common.h"
 #include "tools/exit_codes.h"
 #include "tools/limits.h"
+#include "tools/world_plan.h"
 #include "validator/validator.h"
 
 namespace betty::cli {
@@ -417,17 +418,9 @@ int run_plan(const PlanOptions& o) {
     if (!world) {
       std::cerr << "warning: --world-plan: the domain has no attachments, no world plan written\n";
     } else {
-      // {"domain", "problem", "steps": [{"action", "world"}...], "final": world}: worlds[i] is
-      // the world before step i.
-      std::string json = "{\"domain\":" + nlohmann::json(o.domain).dump() +
-                         ",\"problem\":" + nlohmann::json(o.problem).dump() +
-                         ",\"cost\":" + std::to_string(r.cost) + ",\"steps\":[";
-      for (size_t i = 0; i < r.plan.size(); ++i) {
-        if (i) json += ",";
-        json += "{\"action\":" + nlohmann::json(task.operator_name(r.plan[i])).dump() +
-                ",\"world\":" + world->describe(r.worlds[i]) + "}";
-      }
-      json += "],\"final\":" + world->describe(r.worlds.back()) + "}\n";
+      std::vector<std::string> actions;
+      for (uint32_t op : r.plan) actions.push_back(task.operator_name(op));
+      std::string json = world_plan_json(o.domain, o.problem, r.cost, actions, *world, r.worlds);
       std::ofstream wp(o.world_plan);
       wp << json;
       wp.close();

@@ -583,9 +583,11 @@ Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const 
   struct Branch {
     Executor ex;
     int64_t cost, outcome_cost;
+    std::vector<planner::WorldId> path;  // the worlds so far, the initial one first
   };
   std::vector<Branch> frontier;
-  frontier.push_back({Executor(domain, problem, world), 0, 0});
+  frontier.push_back({Executor(domain, problem, world), 0, 0, {}});
+  frontier[0].path.push_back(frontier[0].ex.world());
   if (worlds && !worlds->empty() && (*worlds)[0] != frontier[0].ex.world()) {
     r.message = "the plan's first world is not the initial world";
     return r;
@@ -618,7 +620,8 @@ Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const 
           continue;
         }
         b.ex.compute_derived();
-        next.push_back({std::move(b.ex), cost, b.outcome_cost});
+        b.path.push_back(b.ex.world());
+        next.push_back({std::move(b.ex), cost, b.outcome_cost, std::move(b.path)});
         continue;
       }
       outcomes.assign(1, {b.ex.world(), 0});
@@ -640,7 +643,9 @@ Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const 
         Executor ex = b.ex;
         ex.set_world(o.world);
         ex.compute_derived();
-        next.push_back({std::move(ex), cost + o.cost, b.outcome_cost + o.cost});
+        std::vector<planner::WorldId> path = b.path;
+        path.push_back(o.world);
+        next.push_back({std::move(ex), cost + o.cost, b.outcome_cost + o.cost, std::move(path)});
       }
       if (!any && why.empty()) {
         why = outcomes.empty() ? "its attached effects have no outcome in this world (the step is "
@@ -665,6 +670,7 @@ Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const 
         } else if (b.cost < merged[it->second].cost) {
           merged[it->second].cost = b.cost;
           merged[it->second].outcome_cost = b.outcome_cost;
+          merged[it->second].path = std::move(b.path);
         }
       }
       next = std::move(merged);
@@ -695,6 +701,7 @@ Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const 
   }
   r.cost = best->cost;
   if (best->outcome_cost > 0) r.unit_cost = false;
+  if (world) r.worlds = best->path;
   r.valid = true;
   return r;
 }

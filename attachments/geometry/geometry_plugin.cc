@@ -175,6 +175,7 @@ class GeometryPlugin : public betty::Plugin {
   std::string describe(betty::World world) override {
     return geo::describe_json(scene_, state(world));
   }
+  std::string describe_scene() override { return geo::describe_scene_json(scene_); }
 
  private:
   static constexpr int kActorObject = -2;

@@ -1,4 +1,4 @@
-/* betty plugin API, ABI version 3: the whole contract between betty and a plugin.
+/* betty plugin API, ABI version 4: the whole contract between betty and a plugin.
  *
  * A plugin is a shared library that computes *attached predicates* and *attached effects* of a
  * PDDL domain against a *world state*. betty finds it by file (`--plugin path.so`) or by name in
@@ -7,12 +7,13 @@
  *     const betty_plugin_info* betty_plugin_entry_v1(void);
  *
  * The returned struct (static storage, valid while the library is loaded) starts with the ABI
- * version and the struct size; betty reads versions 1 to 3 and refuses any other, and a struct
+ * version and the struct size; betty reads versions 1 to 4 and refuses any other, and a struct
  * smaller than its version's. Only C types cross the boundary. Version 2 added `describe_world`
  * at the end of the info struct and `kind` at the end of betty_error; a version-1 plugin has
  * neither (betty then has no world descriptions and reads every error as BETTY_ERROR_PLUGIN).
- * Version 3 added the relaxed forms (below) at the end of the info struct. An older betty
- * refuses a newer plugin by its version.
+ * Version 3 added the relaxed forms (below) at the end of the info struct, version 4
+ * `describe_scene` after them (what all worlds share, described once). An older betty refuses
+ * a newer plugin by its version.
  *
  * World states. A world state is a byte string whose meaning only the plugin knows (poses, a grid,
  * who holds what). betty interns it: equal bytes are the same world, so a plugin must encode a
@@ -82,7 +83,7 @@
 extern "C" {
 #endif
 
-#define BETTY_PLUGIN_ABI_VERSION 3u
+#define BETTY_PLUGIN_ABI_VERSION 4u
 #define BETTY_PLUGIN_ENTRY_NAME "betty_plugin_entry_v1"
 
 enum { BETTY_CAP_DETERMINISTIC = 1u, BETTY_CAP_THREAD_SAFE = 2u, BETTY_CAP_RELAXED = 4u };
@@ -179,6 +180,11 @@ typedef struct betty_plugin_info {
   const betty_influence* influences;
   int (*relaxed)(void* instance, uint32_t predicate, const int32_t* args, betty_bytes world,
                  int* value, betty_error* error);
+  /* Since version 4, optional (may be NULL): writes a description of what every world of this
+   * instance shares (a static environment, the actor's sizes) as one JSON value through `write`;
+   * betty puts it in the geometric plan once, as "scene", so that the worlds need not repeat it.
+   * Writing nothing means no description. */
+  int (*describe_scene)(void* instance, betty_text* sink, betty_write_fn write, betty_error* error);
 } betty_plugin_info;
 
 typedef const betty_plugin_info* (*betty_plugin_entry_fn)(void);

@@ -99,6 +99,9 @@ class Plugin {
   virtual bool relaxed(uint32_t /*id*/, const int32_t* /*args*/, World /*world*/) {
     throw std::logic_error("this plugin has no relaxed forms");
   }
+  // A JSON description of what every world shares (written once into a geometric plan, beside
+  // the worlds' own descriptions); empty: none.
+  virtual std::string describe_scene() { return {}; }
 };
 
 namespace detail {
@@ -193,6 +196,13 @@ struct Thunks {
       if (!text.empty()) write(sink, text.data(), text.size());
     });
   }
+  static int describe_scene(void* instance, betty_text* sink, betty_write_fn write,
+                            betty_error* error) {
+    return guarded(error, [&] {
+      std::string text = static_cast<T*>(instance)->describe_scene();
+      if (!text.empty()) write(sink, text.data(), text.size());
+    });
+  }
 };
 
 // Whether T (or a class between it and Plugin) declares check_transition: then &T::check_transition
@@ -242,6 +252,7 @@ betty_plugin_info make_info(const char* name, const char* version, uint32_t caps
   info.check_transition =
       declares_check_transition<T>::value ? &Thunks<T>::check_transition : nullptr;
   info.describe_world = &Thunks<T>::describe_world;
+  info.describe_scene = &Thunks<T>::describe_scene;
   return info;
 }
 
