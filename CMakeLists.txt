@@ -46,6 +46,7 @@ add_subdirectory(planner)
 add_subdirectory(validator)
 add_subdirectory(attachments)
 add_subdirectory(geometry)
+add_subdirectory(render)
 add_subdirectory(tools)
 # Plugins built in tree go to build/plugins, which betty searches by default (docs/plugins.md).
 include(cmake/BettyPlugin.cmake)

@@ -1,5 +1,5 @@
-add_executable(betty betty.cc common.cc limits.cc plan_command.cc world_plan.cc)
-target_link_libraries(betty PRIVATE betty_planner betty_validator betty_attachments CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(betty betty.cc common.cc limits.cc plan_command.cc render_command.cc world_plan.cc)
+target_link_libraries(betty PRIVATE betty_planner betty_validator betty_attachments betty_render CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(betty PRIVATE ${PROJECT_SOURCE_DIR})
 # Default plugin directories, relative to the betty executable: in the build tree (build/plugins)
 # and installed (<prefix>/<libdir>/betty/plugins).

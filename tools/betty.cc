@@ -14,6 +14,8 @@
 #include "tools/common.h"
 #include "tools/exit_codes.h"
 #include "tools/plan_command.h"
+#include "tools/render_command.h"
+#include "render/world_plan.h"
 #include "validator/validator.h"
 
 namespace betty::cli {
@@ -290,6 +292,9 @@ int main(int argc, char** argv) {
   cli::PlanOptions plan_opts;
   auto* plan = cli::add_plan_command(app, plan_opts);
 
+  cli::RenderCommandOptions render_opts;
+  auto* render = cli::add_render_command(app, render_opts);
+
   std::string plugin_name;
   cli::PluginOptions info_plugins;
   std::vector<std::string> legacy_options;
@@ -325,6 +330,10 @@ int main(int argc, char** argv) {
       return cli::run_export(domain, problem, plain, domain_out, problem_out, export_plugins);
     }
     if (*plugin_info) return cli::run_plugin_info(plugin_name, info_plugins, legacy_options);
+    if (*render) return cli::run_render(render_opts);
+  } catch (const render::RenderInputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return exit_code::kInputError;
   } catch (const pddl::InputError& e) {
     std::cerr << e.what() << "\n";
     return e.category() == pddl::ErrorCategory::kUnsupported ? exit_code::kUnsupported

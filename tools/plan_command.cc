@@ -18,6 +18,7 @@
 #include "tools/common.h"
 #include "tools/exit_codes.h"
 #include "tools/limits.h"
+#include "tools/render_command.h"
 #include "tools/world_plan.h"
 #include "validator/validator.h"
 
@@ -108,6 +109,9 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
   plan->add_option("--world-plan", o.world_plan,
                    "With attachments: write the geometric plan (the world before every step and "
                    "after the last, as the plugins describe them) to this JSON file");
+  plan->add_option("--render", o.render,
+                   "With attachments: draw the plan into this directory, a storyboard (one SVG, "
+                   "and PNG, per step) and a 3-D viewer page (docs/pictures.md)");
   plan->add_option("--time-limit", o.time_limit,
                    "Wall-clock limit for the whole run, wherever the time goes (plugin calls "
                    "included): 30, 30s, 5m, 1h; exit 23");
@@ -245,6 +249,11 @@ int run_plan(const PlanOptions& o) {
       std::cerr << "error: cannot write the plan file " << o.plan_file << "\n";
       return exit_code::kUsageError;
     }
+  }
+
+  if (std::string why; !o.render.empty() && !prepare_output_directory(o.render, why)) {
+    std::cerr << "error: --render: " << why << "\n";
+    return exit_code::kUsageError;
   }
 
   pddl::Domain d = pddl::parse_domain_file(o.domain);
@@ -414,13 +423,14 @@ int run_plan(const PlanOptions& o) {
     std::cerr << "error: cannot write the plan to " << o.plan_file << "\n";
     return exit_code::kCriticalError;
   }
-  if (!o.world_plan.empty()) {
-    if (!world) {
-      std::cerr << "warning: --world-plan: the domain has no attachments, no world plan written\n";
-    } else {
-      std::vector<std::string> actions;
-      for (uint32_t op : r.plan) actions.push_back(task.operator_name(op));
-      std::string json = world_plan_json(o.domain, o.problem, r.cost, actions, *world, r.worlds);
+  if ((!o.world_plan.empty() || !o.render.empty()) && !world) {
+    std::cerr << "warning: --world-plan/--render: the domain has no attachments, no world plan "
+                 "written and nothing drawn\n";
+  } else if (!o.world_plan.empty() || !o.render.empty()) {
+    std::vector<std::string> actions;
+    for (uint32_t op : r.plan) actions.push_back(task.operator_name(op));
+    std::string json = world_plan_json(o.domain, o.problem, r.cost, actions, *world, r.worlds);
+    if (!o.world_plan.empty()) {
       std::ofstream wp(o.world_plan);
       wp << json;
       wp.close();
@@ -429,6 +439,10 @@ int run_plan(const PlanOptions& o) {
         return exit_code::kCriticalError;
       }
       std::printf("world plan: %zu worlds written to %s\n", r.worlds.size(), o.world_plan.c_str());
+    }
+    if (!o.render.empty()) {
+      std::string name = o.world_plan.empty() ? "the world plan of " + o.plan_file : o.world_plan;
+      if (int rc = render_world_plan(json, name, o.render, 1000, true); rc != 0) return rc;
     }
   }
   std::printf(

@@ -18,6 +18,7 @@ struct PlanOptions {
   int weight = 2;
   std::string plan_file = "sas_plan";
   std::string world_plan;  // --world-plan FILE: the world before and after every step, as JSON
+  std::string render;      // --render DIR: the storyboard and the 3-D viewer of the plan
   std::string time_limit, memory_limit;
   std::string heuristic_costs;  // empty: the algorithm's default
   bool no_preferred = false;

@@ -1,0 +1,327 @@
+#include "render/world_plan.h"
+
+#include <octomap/octomap.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "render/base64.h"
+
+namespace betty::render {
+
+namespace {
+
+using nlohmann::json;
+
+// Reads the JSON with the place of every value, so that errors name it.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& at, const std::string& what) const {
+    throw RenderInputError(file_ + ": " + (at.empty() ? "" : at + ": ") + what);
+  }
+  const json& member(const json& j, const std::string& at, const char* key) const {
+    if (!j.is_object()) fail(at, "expected an object");
+    auto it = j.find(key);
+    if (it == j.end()) fail(at, std::string("no ") + key);
+    return *it;
+  }
+  double number(const json& j, const std::string& at) const {
+    if (!j.is_number()) fail(at, "expected a number");
+    double v = j.get<double>();
+    if (!std::isfinite(v)) fail(at, "expected a finite number");
+    return v;
+  }
+  std::string text(const json& j, const std::string& at) const {
+    if (!j.is_string()) fail(at, "expected a string");
+    return j.get<std::string>();
+  }
+  Eigen::Vector3d vec3(const json& j, const std::string& at) const {
+    if (!j.is_array() || j.size() != 3) fail(at, "expected [x, y, z]");
+    return {number(j[0], at + "[0]"), number(j[1], at + "[1]"), number(j[2], at + "[2]")};
+  }
+  Eigen::AlignedBox3d box(const json& j, const std::string& at) const {
+    return {vec3(member(j, at, "min"), at + ".min"), vec3(member(j, at, "max"), at + ".max")};
+  }
+  Eigen::Isometry3d pose(const json& j, const std::string& at) const {
+    Eigen::Vector3d p = vec3(member(j, at, "xyz"), at + ".xyz");
+    const json& q = member(j, at, "quat_wxyz");
+    if (!q.is_array() || q.size() != 4) fail(at + ".quat_wxyz", "expected [w, x, y, z]");
+    Eigen::Quaterniond r(number(q[0], at), number(q[1], at), number(q[2], at), number(q[3], at));
+    if (r.norm() < 0.5) fail(at + ".quat_wxyz", "not a rotation (its norm is far from 1)");
+    r.normalize();
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = r.toRotationMatrix();
+    X.translation() = p;
+    return X;
+  }
+
+  Shape shape(const json& j, const std::string& at) const {
+    if (!j.is_object() || j.size() != 1) fail(at, "expected one shape");
+    Shape s;
+    const std::string& kind = j.begin().key();
+    const json& v = j.begin().value();
+    std::string in = at + "." + kind;
+    if (kind == "box") {
+      s.kind = Shape::Kind::kBox;
+      s.size = vec3(member(v, in, "size"), in + ".size");
+    } else if (kind == "sphere") {
+      s.kind = Shape::Kind::kSphere;
+      s.radius = number(member(v, in, "radius"), in + ".radius");
+    } else if (kind == "cylinder" || kind == "capsule") {
+      s.kind = kind == "cylinder" ? Shape::Kind::kCylinder : Shape::Kind::kCapsule;
+      s.radius = number(member(v, in, "radius"), in + ".radius");
+      s.length = number(member(v, in, "length"), in + ".length");
+    } else if (kind == "mesh") {
+      s.kind = Shape::Kind::kMesh;
+      const json& vs = member(v, in, "vertices");
+      const json& ts = member(v, in, "triangles");
+      if (!vs.is_array() || !ts.is_array()) fail(in, "vertices and triangles must be lists");
+      for (size_t i = 0; i < vs.size(); ++i)
+        s.vertices.push_back(vec3(vs[i], in + ".vertices[" + std::to_string(i) + "]"));
+      for (size_t i = 0; i < ts.size(); ++i) {
+        std::string t = in + ".triangles[" + std::to_string(i) + "]";
+        if (!ts[i].is_array() || ts[i].size() != 3) fail(t, "expected [a, b, c]");
+        std::array<int, 3> tri;
+        for (int k = 0; k < 3; ++k) {
+          if (!ts[i][k].is_number_integer()) fail(t, "expected vertex indices");
+          tri[k] = ts[i][k].get<int>();
+          if (tri[k] < 0 || tri[k] >= static_cast<int>(s.vertices.size()))
+            fail(t, "a vertex index out of range");
+        }
+        s.triangles.push_back(tri);
+      }
+    } else {
+      fail(at, "unknown shape '" + kind + "' (known: box, sphere, cylinder, capsule, mesh)");
+    }
+    return s;
+  }
+
+  // A world: {"geometry": {"actor": ..., "bodies": [...]}}.
+  WorldView world(const json& j, const std::string& at) const {
+    const json& g = member(j, at, "geometry");
+    std::string in = at + ".geometry";
+    WorldView w;
+    const json& a = member(g, in, "actor");
+    w.actor.name = text(member(a, in + ".actor", "name"), in + ".actor.name");
+    w.actor.X_WA = pose(member(a, in + ".actor", "pose"), in + ".actor.pose");
+    w.actor.beak_tip = vec3(member(a, in + ".actor", "beak_tip"), in + ".actor.beak_tip");
+    w.actor.head_radius = number(member(a, in + ".actor", "head_radius"), in + ".actor");
+    w.actor.beak_radius = number(member(a, in + ".actor", "beak_radius"), in + ".actor");
+    const json& bodies = member(g, in, "bodies");
+    if (!bodies.is_array()) fail(in + ".bodies", "expected a list");
+    for (size_t i = 0; i < bodies.size(); ++i) {
+      std::string b = in + ".bodies[" + std::to_string(i) + "]";
+      BodyView v;
+      v.name = text(member(bodies[i], b, "name"), b + ".name");
+      v.X_WB = pose(member(bodies[i], b, "pose"), b + ".pose");
+      const json& h = member(bodies[i], b, "held_by");
+      if (!h.is_null()) v.held_by = text(h, b + ".held_by");
+      v.shape = shape(member(bodies[i], b, "shape"), b + ".shape");
+      if (auto f = bodies[i].find("frames"); f != bodies[i].end() && f->is_object()) {
+        for (const auto& [name, p] : f->items()) v.frames[name] = vec3(p, b + ".frames." + name);
+      }
+      w.bodies.push_back(std::move(v));
+    }
+    return w;
+  }
+
+ private:
+  std::string file_;
+};
+
+void check_same_bodies(const Reader& r, const WorldView& first, const WorldView& w,
+                       const std::string& at) {
+  bool same = first.bodies.size() == w.bodies.size();
+  for (size_t i = 0; same && i < w.bodies.size(); ++i)
+    same = first.bodies[i].name == w.bodies[i].name;
+  if (!same) r.fail(at, "names other bodies than the first world");
+}
+
+}  // namespace
+
+double Shape::bounding_radius() const {
+  switch (kind) {
+    case Kind::kBox:
+      return size.norm() / 2;
+    case Kind::kSphere:
+      return radius;
+    case Kind::kCylinder:
+      return std::hypot(length / 2, radius);
+    case Kind::kCapsule:
+      return length / 2 + radius;
+    case Kind::kMesh: {
+      double r = 0;
+      for (const auto& v : vertices) r = std::max(r, v.norm());
+      return r;
+    }
+  }
+  return 0;
+}
+
+Eigen::AlignedBox3d Shape::world_bounds(const Eigen::Isometry3d& X_WB) const {
+  Eigen::AlignedBox3d b;
+  switch (kind) {
+    case Kind::kSphere:
+      b.extend(X_WB.translation() - Eigen::Vector3d::Constant(radius));
+      b.extend(X_WB.translation() + Eigen::Vector3d::Constant(radius));
+      break;
+    case Kind::kCylinder:
+    case Kind::kCapsule: {
+      // The axis' ends, grown by the radius: exact for a capsule, a little more for a cylinder.
+      for (double x : {-length / 2, length / 2}) {
+        Eigen::Vector3d p = X_WB * Eigen::Vector3d(x, 0, 0);
+        b.extend(p - Eigen::Vector3d::Constant(radius));
+        b.extend(p + Eigen::Vector3d::Constant(radius));
+      }
+      break;
+    }
+    case Kind::kBox:
+      for (int c = 0; c < 8; ++c)
+        b.extend(X_WB * Eigen::Vector3d((c & 1 ? 0.5 : -0.5) * size.x(),
+                                        (c & 2 ? 0.5 : -0.5) * size.y(),
+                                        (c & 4 ? 0.5 : -0.5) * size.z()));
+      break;
+    case Kind::kMesh:
+      for (const Eigen::Vector3d& v : vertices) b.extend(X_WB * v);
+      if (vertices.empty()) b.extend(X_WB.translation());
+      break;
+  }
+  return b;
+}
+
+Eigen::AlignedBox3d Environment::bounds() const {
+  Eigen::AlignedBox3d b;
+  for (const VoxelBox& v : leaves) {
+    Eigen::Vector3d lo(v.x, v.y, v.z);
+    b.extend(lo * resolution);
+    b.extend((lo + Eigen::Vector3d::Constant(v.size)) * resolution);
+  }
+  return b;
+}
+
+Eigen::AlignedBox3d WorldPlan::extent() const {
+  Eigen::AlignedBox3d b = environment.bounds();
+  for (const Eigen::AlignedBox3d& r : region) b.extend(r);
+  auto add = [&](const WorldView& w) {
+    Eigen::Vector3d h = Eigen::Vector3d::Constant(w.actor.head_radius);
+    b.extend(w.actor.X_WA.translation() - h);
+    b.extend(w.actor.X_WA.translation() + h);
+    b.extend(w.actor.beak_tip);
+    for (const BodyView& v : w.bodies) b.extend(v.shape.world_bounds(v.X_WB));
+  };
+  for (const Step& s : steps) {
+    add(s.before);
+    for (const WorldView& w : s.trajectory) add(w);
+  }
+  add(final);
+  return b;
+}
+
+Environment decode_octree(std::string_view bt_bytes) {
+  std::istringstream in{std::string(bt_bytes)};
+  octomap::OcTree tree(0.1);
+  if (!tree.readBinary(in)) throw RenderInputError("not an OctoMap binary stream");
+  Environment env;
+  env.resolution = tree.getResolution();
+  const int depth = static_cast<int>(tree.getTreeDepth());
+  // Leaf centres sit at (i + size/2) * resolution; the minimum corner's voxel index is exact.
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    int32_t size = 1 << (depth - static_cast<int>(it.getDepth()));
+    double half = 0.5 * size;
+    env.leaves.push_back({static_cast<int32_t>(std::lround(it.getX() / env.resolution - half)),
+                          static_cast<int32_t>(std::lround(it.getY() / env.resolution - half)),
+                          static_cast<int32_t>(std::lround(it.getZ() / env.resolution - half)),
+                          size});
+  }
+  return env;
+}
+
+WorldPlan parse_world_plan(std::string_view text, const std::string& file) {
+  Reader r(file);
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    r.fail("", std::string("not JSON: ") + e.what());
+  }
+  WorldPlan plan;
+  plan.file = file;
+  if (!j.is_object()) r.fail("", "expected a world plan (a JSON object)");
+  if (auto d = j.find("domain"); d != j.end() && d->is_string()) plan.domain = *d;
+  if (auto p = j.find("problem"); p != j.end() && p->is_string()) plan.problem = *p;
+  if (auto c = j.find("cost"); c != j.end() && c->is_number_integer()) plan.cost = *c;
+  const json& steps = r.member(j, "", "steps");
+  if (!steps.is_array()) r.fail("steps", "expected a list");
+  for (size_t i = 0; i < steps.size(); ++i) {
+    std::string at = "steps[" + std::to_string(i) + "]";
+    Step s;
+    s.action = r.text(r.member(steps[i], at, "action"), at + ".action");
+    s.before = r.world(r.member(steps[i], at, "world"), at + ".world");
+    if (auto t = steps[i].find("trajectory"); t != steps[i].end()) {
+      if (!t->is_array()) r.fail(at + ".trajectory", "expected a list of worlds");
+      for (size_t k = 0; k < t->size(); ++k)
+        s.trajectory.push_back(
+            r.world((*t)[k], at + ".trajectory[" + std::to_string(k) + "]"));
+    }
+    plan.steps.push_back(std::move(s));
+  }
+  plan.final = r.world(r.member(j, "", "final"), "final");
+  for (size_t i = 0; i < plan.steps.size(); ++i) {
+    std::string at = "steps[" + std::to_string(i) + "]";
+    check_same_bodies(r, plan.final, plan.steps[i].before, at + ".world");
+    for (const WorldView& w : plan.steps[i].trajectory)
+      check_same_bodies(r, plan.final, w, at + ".trajectory");
+  }
+  plan.beak_length = (plan.final.actor.beak_tip - plan.final.actor.X_WA.translation()).norm() -
+                     plan.final.actor.head_radius;
+
+  // The scene (written once; a world plan of an older betty has none: no environment drawn).
+  if (auto sc = j.find("scene"); sc != j.end() && sc->is_object() && sc->contains("geometry")) {
+    const json& g = (*sc)["geometry"];
+    if (auto a = g.find("actor"); a != g.end() && a->contains("region")) {
+      const json& region = (*a)["region"];
+      if (!region.is_array()) r.fail("scene.geometry.actor.region", "expected a list of boxes");
+      for (size_t i = 0; i < region.size(); ++i)
+        plan.region.push_back(
+            r.box(region[i], "scene.geometry.actor.region[" + std::to_string(i) + "]"));
+    }
+    if (auto e = g.find("environment"); e != g.end()) {
+      std::string at = "scene.geometry.environment";
+      const json& tree = r.member(*e, at, "octree");
+      std::string format = r.text(r.member(tree, at + ".octree", "format"), at + ".octree");
+      if (format != "octomap-bt")
+        r.fail(at + ".octree.format", "'" + format + "' is not known (known: octomap-bt)");
+      try {
+        plan.environment = decode_octree(
+            decode_base64(r.text(r.member(tree, at + ".octree", "base64"), at + ".octree")));
+      } catch (const RenderInputError& x) {
+        r.fail(at + ".octree", x.what());
+      }
+      if (auto s = e->find("source"); s != e->end() && s->is_string()) plan.environment.source = *s;
+      if (auto l = e->find("labels"); l != e->end() && l->is_array()) {
+        for (size_t i = 0; i < l->size(); ++i) {
+          std::string li = at + ".labels[" + std::to_string(i) + "]";
+          plan.environment.labels.push_back(
+              {r.text(r.member((*l)[i], li, "name"), li + ".name"), r.box((*l)[i], li)});
+        }
+      }
+    }
+  }
+  return plan;
+}
+
+WorldPlan read_world_plan(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw RenderInputError(path + ": cannot read the world plan");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_world_plan(text.str(), path);
+}
+
+}  // namespace betty::render
