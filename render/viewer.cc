@@ -65,6 +65,22 @@ json shape(const Shape& s) {
   return {};
 }
 
+// How far above a body's origin its label goes: the top of the shape at rest (body frame z up).
+double lift(const Shape& s) {
+  return s.world_bounds(Eigen::Isometry3d::Identity()).max().z() + 0.004;
+}
+// The shape's smallest half extent (a stick's radius): the size of the marks on it.
+double thickness(const Shape& s) {
+  switch (s.kind) {
+    case Shape::Kind::kBox:
+      return s.size.minCoeff() / 2;
+    case Shape::Kind::kMesh:
+      return s.world_bounds(Eigen::Isometry3d::Identity()).sizes().minCoeff() / 2;
+    default:
+      return s.radius;
+  }
+}
+
 json box6(const Eigen::AlignedBox3d& b) {
   return {b.min().x(), b.min().y(), b.min().z(), b.max().x(), b.max().y(), b.max().z()};
 }
@@ -166,7 +182,7 @@ aside .sub { font-size: 12px; color: #666; margin: 0 14px 8px 14px; }
     <h1 id="title"></h1>
     <div class="sub" id="subtitle"></div>
     <div id="controls">
-      <button id="first" title="first world">&#x23EE;</button><button id="prev" title="previous step">&#x25C0;</button><button id="play" title="play the plan">&#x25B6; play</button><button id="next" title="next step">&#x25B6;</button><button id="last" title="final world">&#x23ED;</button>
+      <button id="first" title="the first world">|&#x25C0;</button><button id="prev" title="the step before">&#x25C0;</button><button id="play" title="play the plan">&#x25B6; play</button><button id="next" title="the next step">&#x25B6;</button><button id="last" title="the final world">&#x25B6;|</button>
       <input id="slider" type="range" min="0" max="0" step="0.001" value="0">
       <div id="status"></div>
     </div>
@@ -213,7 +229,9 @@ std::string viewer_html(const WorldPlan& plan) {
                       {"shape", shape(v.shape)},
                       {"frames", frames},
                       {"colour", kPalette[b % 8]},
-                      {"radius", v.shape.bounding_radius()}});
+                      {"radius", v.shape.bounding_radius()},
+                      {"lift", r6(lift(v.shape))},
+                      {"thickness", r6(thickness(v.shape))}});
   }
   data["bodies"] = bodies;
   const ActorView& a = plan.final.actor;

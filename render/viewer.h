@@ -10,7 +10,8 @@
 // motion of each step animated (along its trajectory where the plan has one, else a straight
 // blend of the poses before and after, said so on the page).
 //
-// The URL's hash selects a step and stops the animation: viewer.html#step=0, #step=3, #step=last.
+// The URL's hash selects a step: viewer.html#step=0, #step=3, #step=last; #play (or
+// #step=2&play) starts the animation.
 // After its first picture the page reports on itself, for tests and for people: the element
 // <pre id="report"> holds JSON {"status": "ok" | "error: ...", "errors": [...], "step",
 // "nonblank" (the fraction of canvas pixels not of the background), "hash" (of the pixels),

@@ -41,7 +41,7 @@
   const camera = new THREE.PerspectiveCamera(38, 1, radius / 200, radius * 200);
   camera.up.set(0, 0, 1);
   const viewDirection = new THREE.Vector3(-0.8, -1.15, 0.95).normalize();
-  camera.position.copy(centre).addScaledVector(viewDirection, radius * 2.4);
+  camera.position.copy(centre).addScaledVector(viewDirection, radius * 2.0);
   const controls = new THREE.OrbitControls(camera, renderer.domElement);
   controls.target.copy(centre);
   controls.screenSpacePanning = true;
@@ -148,21 +148,23 @@
     g.rotateZ(-Math.PI / 2);  // the lathe's y axis onto x
     return g;
   }
-  function geometry(s) {
+  // A shape's geometry, grown by `d` all round (the halo of a held body).
+  function geometry(s, d) {
     switch (s.kind) {
-      case 'box': return new THREE.BoxBufferGeometry(s.size[0], s.size[1], s.size[2]);
-      case 'sphere': return new THREE.SphereBufferGeometry(s.radius, 32, 20);
+      case 'box': return new THREE.BoxBufferGeometry(s.size[0] + 2 * d, s.size[1] + 2 * d, s.size[2] + 2 * d);
+      case 'sphere': return new THREE.SphereBufferGeometry(s.radius + d, 32, 20);
       case 'cylinder': {
-        const g = new THREE.CylinderBufferGeometry(s.radius, s.radius, s.length, 32);
+        const g = new THREE.CylinderBufferGeometry(s.radius + d, s.radius + d, s.length + 2 * d, 32);
         g.rotateZ(-Math.PI / 2);
         return g;
       }
-      case 'capsule': return capsule(s.radius, s.length);
+      case 'capsule': return capsule(s.radius + d, s.length);
       case 'mesh': {
         const g = new THREE.BufferGeometry();
         g.setAttribute('position', new THREE.Float32BufferAttribute(s.vertices, 3));
         g.setIndex(s.triangles);
         g.computeVertexNormals();
+        if (d > 0) g.scale(1.08, 1.08, 1.08);
         return g;
       }
     }
@@ -180,13 +182,18 @@
     const group = new THREE.Group();
     const material = new THREE.MeshLambertMaterial({ color: new THREE.Color(b.colour),
       side: THREE.DoubleSide });
-    group.add(new THREE.Mesh(geometry(b.shape), material));
-    const grip = new THREE.Mesh(new THREE.SphereBufferGeometry(Math.max(0.0025, b.radius * 0.12), 16, 10),
+    group.add(new THREE.Mesh(geometry(b.shape, 0), material));
+    // Held: a red halo around it (its back faces, grown), and a red dot where it is held.
+    const halo = new THREE.Mesh(geometry(b.shape, Math.max(0.0015, 0.35 * b.thickness)),
+      new THREE.MeshBasicMaterial({ color: 0xd62728, side: THREE.BackSide, transparent: true, opacity: 0.55 }));
+    halo.visible = false;
+    group.add(halo);
+    const grip = new THREE.Mesh(new THREE.SphereBufferGeometry(Math.max(0.0025, b.thickness * 0.8), 16, 10),
       new THREE.MeshBasicMaterial({ color: 0xd62728 }));
     grip.visible = false;
     group.add(grip);
     scene.add(group);
-    return { data: b, group, material, grip, div: label(b.name) };
+    return { data: b, group, halo, grip, div: label(b.name) };
   });
 
   const actor = (function () {
@@ -235,7 +242,7 @@
     bodies.forEach((body, i) => {
       setPose(body.group, a.bodies[i], b && b.bodies[i], g);
       const by = held[i];
-      body.material.emissive.setHex(by ? 0x5a0000 : 0x000000);
+      body.halo.visible = !!by;
       body.grip.visible = !!by;
       const frame = body.data.frames[by === data.actor.name ? 'handle' : 'hook'];
       if (by && frame) body.grip.position.set(frame[0], frame[1], frame[2]);
@@ -281,11 +288,22 @@
   function placeLabels() {
     bodies.forEach((b) => {
       const p = b.group.position;
-      place(b.div, p.x, p.y, p.z + b.data.radius * 1.1);
+      place(b.div, p.x, p.y, p.z + b.data.lift);
     });
     const a = actor.group.position;
     place(actor.div, a.x, a.y, a.z + actor.radius * 1.2);
     envLabels.forEach((l) => place(l.div, l.at.x, l.at.y, l.at.z));
+    // Labels that would cover one another move up, a line at a time.
+    const taken = [];
+    for (const div of [actor.div].concat(bodies.map((b) => b.div), envLabels.map((l) => l.div))) {
+      if (div.style.display === 'none') continue;
+      const w = div.offsetWidth, h = div.offsetHeight, x = parseFloat(div.style.left);
+      let y = parseFloat(div.style.top);
+      const hits = (r) => Math.abs(r.x - x) * 2 < r.w + w && Math.abs(r.y - y) < (r.h + h) / 2;
+      for (let k = 0; k < 8 && taken.some(hits); ++k) y -= h;
+      div.style.top = y.toFixed(1) + 'px';
+      taken.push({ x, y, w, h });
+    }
   }
 
   // --- the page around it ---------------------------------------------------------------------
@@ -315,7 +333,7 @@
   function play() {
     if (time >= N) time = 0;
     playing = true;
-    playButton.innerHTML = '&#x23F8; pause';
+    playButton.innerHTML = '|| pause';
   }
   playButton.addEventListener('click', () => (playing ? pause() : play()));
   slider.addEventListener('input', () => { pause(); show(parseFloat(slider.value)); });
@@ -342,6 +360,7 @@
   // The step the URL asks for (#step=3, #step=last), else the first world.
   const asked = /step=(last|\d+)/.exec(window.location.hash);
   show(asked ? (asked[1] === 'last' ? N : parseInt(asked[1], 10)) : 0);
+  if (/(^#|&)play\b/.test(window.location.hash)) play();
   renderer.render(scene, camera);
   placeLabels();
 
