@@ -1,6 +1,6 @@
 # betty_render: pictures of geometric plans (a storyboard of SVGs, a self-contained 3-D viewer
-# page), read from the world-plan JSON. It knows neither PDDL nor FCL; OctoMap (to read the
-# environment's voxels) stays in its sources.
+# page), read from the world-plan JSON. It knows neither PDDL nor FCL nor OctoMap: it reads the
+# environment's OctoMap binary stream itself (world_plan.cc).
 #
 # The viewer inlines three.js and its OrbitControls from Debian's libjs-three (scripts/setup.sh
 # installs it); they are built into the library (assets.cc).
@@ -20,7 +20,7 @@ add_library(betty_render STATIC world_plan.cc base64.cc voxel_views.cc storyboar
   viewer.cc assets.cc output.cc)
 target_include_directories(betty_render PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(betty_render PUBLIC Eigen3::Eigen
-  PRIVATE octomap octomath nlohmann_json::nlohmann_json)
+  PRIVATE nlohmann_json::nlohmann_json)
 set_source_files_properties(assets.cc PROPERTIES
   COMPILE_DEFINITIONS "BETTY_THREE_JS=\"${BETTY_THREE_JS}\";BETTY_ORBIT_CONTROLS_JS=\"${BETTY_ORBIT_CONTROLS_JS}\";BETTY_VIEWER_JS=\"${BETTY_VIEWER_JS}\""
   OBJECT_DEPENDS "${BETTY_THREE_JS};${BETTY_ORBIT_CONTROLS_JS};${BETTY_VIEWER_JS}")

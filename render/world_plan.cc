@@ -1,7 +1,5 @@
 #include "render/world_plan.h"
 
-#include <octomap/octomap.h>
-
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -222,23 +220,62 @@ Eigen::AlignedBox3d WorldPlan::extent() const {
   return b;
 }
 
-Environment decode_octree(std::string_view bt_bytes) {
-  std::istringstream in{std::string(bt_bytes)};
-  octomap::OcTree tree(0.1);
-  if (!tree.readBinary(in)) throw RenderInputError("not an OctoMap binary stream");
+Environment decode_octree(std::string_view bytes) {
+  // The header: "# Octomap OcTree binary file", comment lines, "id OcTree", "size N", "res R",
+  // then "data" and the nodes.
+  size_t at = 0;
+  auto next_line = [&]() -> std::string_view {
+    size_t end = bytes.find('\n', at);
+    if (end == std::string_view::npos) throw RenderInputError("an OctoMap stream without data");
+    std::string_view l = bytes.substr(at, end - at);
+    at = end + 1;
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    return l;
+  };
+  if (next_line().rfind("# Octomap OcTree binary file", 0) != 0)
+    throw RenderInputError("not an OctoMap binary stream (a .bt file's bytes)");
   Environment env;
-  env.resolution = tree.getResolution();
-  const int depth = static_cast<int>(tree.getTreeDepth());
-  // Leaf centres sit at (i + size/2) * resolution; the minimum corner's voxel index is exact.
-  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-    if (!tree.isNodeOccupied(*it)) continue;
-    int32_t size = 1 << (depth - static_cast<int>(it.getDepth()));
-    double half = 0.5 * size;
-    env.leaves.push_back({static_cast<int32_t>(std::lround(it.getX() / env.resolution - half)),
-                          static_cast<int32_t>(std::lround(it.getY() / env.resolution - half)),
-                          static_cast<int32_t>(std::lround(it.getZ() / env.resolution - half)),
-                          size});
+  for (std::string_view l = next_line(); l != "data"; l = next_line()) {
+    if (l.empty() || l[0] == '#') continue;
+    std::string key(l.substr(0, l.find(' ')));
+    std::string value(l.size() > key.size() ? l.substr(key.size() + 1) : "");
+    if (key == "id" && value != "OcTree")
+      throw RenderInputError("an OctoMap stream of a " + value + ", not an OcTree");
+    if (key == "res") {
+      try {
+        env.resolution = std::stod(value);
+      } catch (...) {
+      }
+    }
   }
+  if (!(env.resolution > 0) || !std::isfinite(env.resolution))
+    throw RenderInputError("an OctoMap stream without a positive resolution");
+
+  // Nodes, depth first: two bytes a node, two bits a child (bit 2i, bit 2i + 1): 01 free leaf,
+  // 10 occupied leaf, 11 a node with children, which follow after all eight of its children's
+  // bits. Child i lies at +x if i & 1, +y if i & 2, +z if i & 4. The root (depth 0) spans keys
+  // 0 to 65535 a side, key 32768 being voxel index 0; a leaf at depth 16 is one voxel.
+  constexpr int kDepth = 16;
+  auto node = [&](auto&& self, int32_t x, int32_t y, int32_t z, int depth) -> void {
+    if (at + 2 > bytes.size()) throw RenderInputError("an OctoMap stream that ends early");
+    uint16_t bits = static_cast<uint8_t>(bytes[at]) | (static_cast<uint8_t>(bytes[at + 1]) << 8);
+    at += 2;
+    const int32_t half = int32_t{1} << (kDepth - depth - 1);
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int i = 0; i < 8; ++i) {
+        int code = (bits >> (2 * i)) & 3;
+        int32_t cx = x + (i & 1 ? half : 0), cy = y + (i & 2 ? half : 0),
+                cz = z + (i & 4 ? half : 0);
+        if (pass == 0 && code == 2) env.leaves.push_back({cx, cy, cz, half});
+        if (pass == 1 && code == 3) {
+          if (depth + 1 >= kDepth)
+            throw RenderInputError("an OctoMap stream deeper than 16 levels");
+          self(self, cx, cy, cz, depth + 1);
+        }
+      }
+    }
+  };
+  node(node, -32768, -32768, -32768, 0);
   return env;
 }
 

@@ -111,7 +111,8 @@ struct WorldPlan {
 WorldPlan parse_world_plan(std::string_view json, const std::string& file);
 WorldPlan read_world_plan(const std::string& path);
 
-// The occupied leaves of an OctoMap tree given as its binary stream (a .bt file's bytes).
+// The occupied leaves of an OctoMap tree given as its binary stream (a .bt file's bytes, as
+// OcTree::writeBinary writes them). Throws RenderInputError on anything else.
 Environment decode_octree(std::string_view bt_bytes);
 
 }  // namespace betty::render

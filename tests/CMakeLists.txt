@@ -103,3 +103,23 @@ target_compile_definitions(betty_tool_use_tests PRIVATE BETTY_SOURCE_DIR="${PROJ
   BETTY_BINARY="$<TARGET_FILE:betty>")
 add_dependencies(betty_tool_use_tests betty geometry)
 gtest_discover_tests(betty_tool_use_tests PROPERTIES TIMEOUT 600)
+
+# Pictures of plans (render/): the library, and `betty render` / `betty plan --render` end to end.
+add_executable(betty_render_tests render_test.cc)
+target_link_libraries(betty_render_tests PRIVATE betty_render octomap octomath
+  nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(betty_render_tests PRIVATE BETTY_BINARY="$<TARGET_FILE:betty>"
+  BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(betty_render_tests betty geometry)
+gtest_discover_tests(betty_render_tests PROPERTIES TIMEOUT 300)
+
+# The viewer page in headless Chromium (skipped where none is installed: ctest shows it skipped).
+find_package(PNG REQUIRED)
+add_executable(betty_browser_tests viewer_browser_test.cc)
+target_link_libraries(betty_browser_tests PRIVATE PNG::PNG nlohmann_json::nlohmann_json
+  GTest::gtest_main)
+target_compile_definitions(betty_browser_tests PRIVATE BETTY_BINARY="$<TARGET_FILE:betty>"
+  BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(betty_browser_tests betty geometry)
+gtest_discover_tests(betty_browser_tests PROPERTIES TIMEOUT 300
+  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")

@@ -1,0 +1,445 @@
+// The pictures of geometric plans (render/): the voxel views, the world plan read back, the
+// storyboard and the viewer page as a library, and `betty render` / `betty plan --render` end to
+// end on the one-stick scenario.
+#include <gtest/gtest.h>
+#include <octomap/octomap.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "render/base64.h"
+#include "render/storyboard.h"
+#include "render/viewer.h"
+#include "render/voxel_views.h"
+#include "render/world_plan.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace betty::render;
+using nlohmann::json;
+
+const std::string kBetty = BETTY_BINARY;
+const std::string kSource = BETTY_SOURCE_DIR;
+
+Environment slab(int nx, int ny, int nz, int z0 = 0) {
+  Environment env;
+  env.resolution = 0.01;
+  for (int x = 0; x < nx; ++x)
+    for (int y = 0; y < ny; ++y)
+      for (int z = z0; z < z0 + nz; ++z) env.leaves.push_back({x, y, z, 1});
+  return env;
+}
+
+size_t count(const std::string& text, const std::string& what) {
+  size_t n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST(VoxelViews, ASolidSlabIsOneRectanglePerViewAndOneBox) {
+  Environment env = slab(10, 6, 2);
+  ViewRaster top = view_raster(env, ViewRaster::Axis::kTop, 1024, 8);
+  ASSERT_EQ(top.rects.size(), 1u);
+  EXPECT_EQ(top.cells, 60u);
+  EXPECT_EQ(top.rects[0].u0, 0);
+  EXPECT_EQ(top.rects[0].u1, 10);
+  EXPECT_EQ(top.rects[0].v1, 6);
+  EXPECT_EQ(top.depth_hi, 2);  // the top face of the slab
+  ViewRaster side = view_raster(env, ViewRaster::Axis::kSide, 1024, 8);
+  ASSERT_EQ(side.rects.size(), 1u);
+  EXPECT_EQ(side.rects[0].v1, 2);
+  std::vector<MergedBox> boxes = merged_boxes(env);
+  ASSERT_EQ(boxes.size(), 1u);
+  EXPECT_EQ(boxes[0].sx, 10);
+  EXPECT_EQ(boxes[0].sy, 6);
+  EXPECT_EQ(boxes[0].sz, 2);
+}
+
+TEST(VoxelViews, AStaircaseHasOneShadePerStepAndItsBoxes) {
+  // Four steps along x, 1 to 4 voxels high, 3 deep.
+  Environment env;
+  env.resolution = 0.01;
+  for (int x = 0; x < 8; ++x)
+    for (int y = 0; y < 3; ++y)
+      for (int z = 0; z <= x / 2; ++z) env.leaves.push_back({x, y, z, 1});
+  ViewRaster top = view_raster(env, ViewRaster::Axis::kTop, 1024, 4);
+  ASSERT_EQ(top.rects.size(), 4u);
+  std::set<int> levels;
+  for (const auto& r : top.rects) {
+    EXPECT_EQ(r.u1 - r.u0, 2);
+    levels.insert(r.level);
+  }
+  EXPECT_EQ(levels.size(), 4u);
+  // Every voxel is in exactly one merged box.
+  size_t volume = 0;
+  for (const MergedBox& b : merged_boxes(env)) volume += size_t(b.sx) * b.sy * b.sz;
+  EXPECT_EQ(volume, env.leaves.size());
+}
+
+TEST(VoxelViews, ALargeMapIsDownsampledToTheCellLimit) {
+  Environment env;
+  env.resolution = 0.01;
+  for (int x = 0; x < 2000; ++x) env.leaves.push_back({x, x % 7, 0, 1});
+  ViewRaster top = view_raster(env, ViewRaster::Axis::kTop, 500, 8);
+  EXPECT_EQ(top.cell, 4);
+  for (const auto& r : top.rects) EXPECT_LE(r.u1 - r.u0, 2000 + 4);
+}
+
+// A world plan with one stick that the crow takes and carries, over `env_bt` (a .bt stream).
+json world(double stick_x, bool held, double head_x) {
+  json stick = {{"name", "stick"},
+                {"pose", {{"xyz", {stick_x, 0.0, 0.11}}, {"quat_wxyz", {1, 0, 0, 0}}}},
+                {"held_by", held ? json("crow") : json()},
+                {"shape", {{"capsule", {{"radius", 0.004}, {"length", 0.1}}}}},
+                {"frames", {{"handle", {-0.05, 0, 0}}, {"hook", {0, 0, 0.004}}}}};
+  json ball = {{"name", "ball"},
+               {"pose", {{"xyz", {0.3, 0.05, 0.11}}, {"quat_wxyz", {1, 0, 0, 0}}}},
+               {"held_by", nullptr},
+               {"shape", {{"sphere", {{"radius", 0.01}}}}}};
+  return {{"geometry",
+           {{"actor",
+             {{"name", "crow"},
+              {"pose", {{"xyz", {head_x, 0.0, 0.15}}, {"quat_wxyz", {1, 0, 0, 0}}}},
+              {"beak_tip", {head_x + 0.06, 0.0, 0.15}},
+              {"head_radius", 0.02},
+              {"beak_radius", 0.003}}},
+            {"bodies", {ball, stick}}}}};
+}
+
+std::string table_bt() {
+  octomap::OcTree tree(0.01);
+  for (int x = 5; x < 40; ++x)
+    for (int y = -10; y < 10; ++y)
+      tree.updateNode(octomap::point3d((x + 0.5) * 0.01, (y + 0.5) * 0.01, 0.095), true);
+  std::ostringstream out;
+  tree.writeBinary(out);
+  return out.str();
+}
+
+json small_plan(bool with_trajectory) {
+  json steps = json::array();
+  steps.push_back({{"action", "(grab stick crow)"}, {"world", world(0.2, false, 0.05)}});
+  json carry = {{"action", "(carry stick)"}, {"world", world(0.2, true, 0.09)}};
+  if (with_trajectory)
+    carry["trajectory"] = {world(0.18, true, 0.07), world(0.16, true, 0.05),
+                           world(0.14, true, 0.03)};
+  steps.push_back(carry);
+  return {{"domain", "d.pddl"},
+          {"problem", "p.pddl"},
+          {"cost", 42},
+          {"scene",
+           {{"geometry",
+             {{"actor", {{"region", {{{"min", {0, -0.1, 0.13}}, {"max", {0.1, 0.1, 0.17}}}}}}},
+              {"environment",
+               {{"source", "test"},
+                {"labels", {{{"name", "table"}, {"min", {0.05, -0.1, 0.09}}, {"max", {0.4, 0.1, 0.1}}}}},
+                {"octree",
+                 {{"format", "octomap-bt"}, {"base64", encode_base64(table_bt())}}}}}}}}},
+          {"steps", steps},
+          {"final", world(0.1, true, 0.0)}};
+}
+
+TEST(WorldPlan, ReadsTheWorldsAndTheOctreeItWasGiven) {
+  WorldPlan p = parse_world_plan(small_plan(false).dump(), "plan.json");
+  ASSERT_EQ(p.steps.size(), 2u);
+  EXPECT_EQ(p.steps[1].action, "(carry stick)");
+  EXPECT_EQ(p.steps[1].before.bodies[1].held_by, "crow");
+  EXPECT_NEAR(p.final.bodies[1].X_WB.translation().x(), 0.1, 1e-12);
+  EXPECT_EQ(p.cost, 42);
+  ASSERT_EQ(p.region.size(), 1u);
+  ASSERT_EQ(p.environment.labels.size(), 1u);
+  // 35 x 20 voxels at z index 9; the octree prunes full blocks, the volume stays.
+  size_t volume = 0;
+  for (const VoxelBox& b : p.environment.leaves) {
+    volume += size_t(b.size) * b.size * b.size;
+    EXPECT_EQ(b.z, 9 - (9 % b.size)) << "a leaf of size " << b.size;
+  }
+  EXPECT_EQ(volume, 35u * 20u);
+  EXPECT_NEAR(p.environment.bounds().min().x(), 0.05, 1e-9);
+  EXPECT_NEAR(p.environment.bounds().max().z(), 0.10, 1e-9);
+}
+
+// betty reads OctoMap's binary stream itself: the same occupied voxels as OctoMap's own leaves,
+// pruned blocks included, and a clear error for a stream cut short.
+TEST(WorldPlan, DecodesAnOctreeStreamAsOctoMapDoes) {
+  octomap::OcTree tree(0.05);
+  for (int x = -4; x < 4; ++x)  // an 8 x 8 x 4 block about the origin: pruned into larger leaves
+    for (int y = -4; y < 4; ++y)
+      for (int z = 0; z < 4; ++z)
+        tree.updateNode(octomap::point3d((x + 0.5) * 0.05, (y + 0.5) * 0.05, (z + 0.5) * 0.05),
+                        true);
+  for (int k = 0; k < 30; ++k)  // scattered voxels, some free
+    tree.updateNode(octomap::point3d(0.3 + 0.05 * k, -0.2 + 0.013 * k, 0.4 - 0.02 * k), k % 3 != 0);
+  tree.prune();
+  std::ostringstream out;
+  tree.writeBinary(out);
+  std::set<std::array<int, 3>> expected, got;
+  size_t larger = 0;
+  for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    int size = static_cast<int>(std::lround(it.getSize() / 0.05));
+    larger += size > 1;
+    for (int dx = 0; dx < size; ++dx)
+      for (int dy = 0; dy < size; ++dy)
+        for (int dz = 0; dz < size; ++dz)
+          expected.insert({static_cast<int>(std::lround(it.getX() / 0.05 - size / 2.0)) + dx,
+                           static_cast<int>(std::lround(it.getY() / 0.05 - size / 2.0)) + dy,
+                           static_cast<int>(std::lround(it.getZ() / 0.05 - size / 2.0)) + dz});
+  }
+  ASSERT_GT(larger, 0u);
+  Environment env = decode_octree(out.str());
+  EXPECT_DOUBLE_EQ(env.resolution, 0.05);
+  for (const VoxelBox& b : env.leaves)
+    for (int dx = 0; dx < b.size; ++dx)
+      for (int dy = 0; dy < b.size; ++dy)
+        for (int dz = 0; dz < b.size; ++dz) got.insert({b.x + dx, b.y + dy, b.z + dz});
+  EXPECT_EQ(got, expected);
+  EXPECT_GT(got.size(), 8u * 8 * 4);
+  std::string cut = out.str().substr(0, out.str().size() - 3);
+  EXPECT_THROW(decode_octree(cut), RenderInputError);
+  EXPECT_THROW(decode_octree("# not octomap\ndata\n"), RenderInputError);
+}
+
+TEST(WorldPlan, ErrorsNameTheFileAndThePlace) {
+  auto message = [](const std::string& text) {
+    try {
+      parse_world_plan(text, "plan.json");
+    } catch (const RenderInputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("{\"steps\": [").find("plan.json: not JSON"), std::string::npos);
+  json p = small_plan(false);
+  p["steps"][0]["world"]["geometry"]["bodies"][0].erase("pose");
+  EXPECT_EQ(message(p.dump()), "plan.json: steps[0].world.geometry.bodies[0]: no pose");
+  p = small_plan(false);
+  p["scene"]["geometry"]["environment"]["octree"]["base64"] = "not base64!";
+  EXPECT_NE(message(p.dump()).find("plan.json: scene.geometry.environment.octree: "),
+            std::string::npos);
+  p = small_plan(false);
+  p["final"]["geometry"]["bodies"].erase(0);
+  EXPECT_NE(message(p.dump()).find("names other bodies than the first world"), std::string::npos);
+}
+
+TEST(Storyboard, OnePicturePerStepAndTheFinalWorldEachWithBothViews) {
+  WorldPlan p = parse_world_plan(small_plan(false).dump(), "plan.json");
+  std::vector<Picture> pics = storyboard(p);
+  ASSERT_EQ(pics.size(), 3u);
+  EXPECT_EQ(pics[0].file, "step-01.svg");
+  EXPECT_EQ(pics[2].file, "final.svg");
+  EXPECT_NE(pics[0].svg.find(">Step 1 of 2: (grab stick crow)</text>"), std::string::npos);
+  EXPECT_NE(pics[1].svg.find(">Step 2 of 2: (carry stick)</text>"), std::string::npos);
+  for (const Picture& pic : pics) {
+    EXPECT_EQ(count(pic.svg, "<g id=\"top\" class=\"view\">"), 1u);
+    EXPECT_EQ(count(pic.svg, "<g id=\"side\" class=\"view\">"), 1u);
+    EXPECT_EQ(count(pic.svg, "data-name=\"stick\""), 2u) << pic.file;  // once per view
+    EXPECT_EQ(count(pic.svg, "data-name=\"ball\""), 2u);
+    EXPECT_EQ(count(pic.svg, "class=\"environment\""), 2u);
+    EXPECT_NE(pic.svg.find(">table</text>"), std::string::npos);
+  }
+  // Held: marked and said.
+  EXPECT_EQ(count(pics[1].svg, "class=\"body held\""), 2u);
+  EXPECT_NE(pics[1].svg.find("stick (held by crow)"), std::string::npos);
+  EXPECT_NE(pics[1].svg.find("crow holds stick."), std::string::npos);
+  EXPECT_EQ(count(pics[0].svg, "class=\"body held\""), 0u);
+  // The motion of step 2: the crow and the stick move; the ball does not.
+  EXPECT_NE(pics[1].svg.find("The step moves crow 90 mm; stick 100 mm"), std::string::npos);
+  EXPECT_EQ(count(pics[1].svg, "class=\"after\""), 4u);
+  EXPECT_EQ(count(pics[2].svg, "class=\"after\""), 0u);
+  // The same plan, the same bytes.
+  std::vector<Picture> again = storyboard(parse_world_plan(small_plan(false).dump(), "plan.json"));
+  for (size_t i = 0; i < pics.size(); ++i) EXPECT_EQ(pics[i].svg, again[i].svg);
+}
+
+TEST(Storyboard, ATrajectoryIsDrawnAsASweptTrace) {
+  WorldPlan p = parse_world_plan(small_plan(true).dump(), "plan.json");
+  std::vector<Picture> pics = storyboard(p);
+  const std::string& svg = pics[1].svg;
+  // Per view: the stick and the crow each swept through 3 waypoints, with a trace of 5 points.
+  EXPECT_EQ(count(svg, "class=\"swept\""), 2u * 2u * 3u);
+  EXPECT_EQ(count(svg, "class=\"trace\""), 4u);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(svg, m, std::regex("class=\"trace\" points=\"([^\"]*)\"")));
+  std::string points = m[1].str();
+  EXPECT_EQ(std::count(points.begin(), points.end(), ' ') + 1, 10);  // 5 "x y" pairs
+  EXPECT_NE(svg.find("Swept along its trajectory of 3 waypoint(s)."), std::string::npos);
+  EXPECT_EQ(count(pics[0].svg, "class=\"trace\""), 0u);
+}
+
+TEST(Viewer, IsOneSelfContainedPage) {
+  WorldPlan p = parse_world_plan(small_plan(true).dump(), "plan.json");
+  std::string html = viewer_html(p);
+  EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
+  EXPECT_EQ(three_js_revision(), "111");
+  EXPECT_NE(html.find("REVISION=\"111\""), std::string::npos);
+  EXPECT_NE(html.find("OrbitControls"), std::string::npos);
+  EXPECT_EQ(html.find("src=\"http"), std::string::npos);
+  EXPECT_EQ(html.find("<script src"), std::string::npos);
+  // Five scripts: the error hooks, the data, three.js, OrbitControls, the viewer.
+  EXPECT_EQ(count(html, "</script>"), 5u);
+  size_t a = html.find("<script type=\"application/json\" id=\"plan-data\">");
+  ASSERT_NE(a, std::string::npos);
+  a = html.find('>', a) + 1;
+  json data = json::parse(html.substr(a, html.find("</script>", a) - a));
+  EXPECT_EQ(data["steps"].size(), 2u);
+  EXPECT_EQ(data["worlds"].size(), 3u);
+  EXPECT_EQ(data["trajectories"][1].size(), 3u);
+  EXPECT_EQ(data["environment"]["count"], 1);  // the table: one merged box
+  EXPECT_EQ(viewer_html(p), html);
+}
+
+// --- end to end --------------------------------------------------------------------------------
+
+struct Outcome {
+  int code;
+  std::string output;
+};
+
+Outcome run(const std::string& args) {
+  std::string cmd = kBetty + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return {-1, "popen failed"};
+  std::string out;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
+  int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
+}
+
+fs::path temp_dir(const std::string& name) {
+  fs::path dir = fs::temp_directory_path() / "betty_render_test" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The storyboard's SVGs in the order of the plan: step-01.svg ... and final.svg last.
+std::vector<fs::path> svgs_in(const fs::path& dir) {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".svg") out.push_back(e.path());
+  std::sort(out.begin(), out.end(), [](const fs::path& a, const fs::path& b) {
+    return std::pair(a.filename() == "final.svg", a) < std::pair(b.filename() == "final.svg", b);
+  });
+  return out;
+}
+
+const std::string kTask = kSource + "/domains/betty/domain.pddl " + kSource +
+                          "/problems/betty/one-stick.pddl --world " + kSource +
+                          "/problems/betty/one-stick.yaml";
+
+TEST(RenderCli, PlanWithRenderDrawsEveryStepAndTheViewer) {
+  fs::path dir = temp_dir("plan");
+  Outcome r = run("plan " + kTask + " --quiet --plan-file " + (dir / "plan").string() +
+                  " --world-plan " + (dir / "plan.json").string() + " --render " +
+                  (dir / "pictures").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("storyboard: 9 pictures in " + (dir / "pictures").string()),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("viewer: " + (dir / "pictures" / "viewer.html").string()),
+            std::string::npos);
+  json wp = json::parse(read(dir / "plan.json"));
+  ASSERT_EQ(wp["steps"].size(), 8u);
+  // The environment is in the world plan once, not per world.
+  EXPECT_TRUE(wp["scene"]["geometry"].contains("environment"));
+  EXPECT_FALSE(wp["steps"][0]["world"]["geometry"].contains("environment"));
+  std::vector<fs::path> svgs = svgs_in(dir / "pictures");
+  ASSERT_EQ(svgs.size(), wp["steps"].size() + 1);
+  for (size_t i = 0; i < svgs.size(); ++i) {
+    std::string svg = read(svgs[i]);
+    if (i < wp["steps"].size()) {
+      std::string caption = "Step " + std::to_string(i + 1) + " of 8: " +
+                            wp["steps"][i]["action"].get<std::string>();
+      EXPECT_NE(svg.find(">" + caption + "</text>"), std::string::npos) << svgs[i];
+    } else {
+      EXPECT_EQ(svgs[i].filename(), "final.svg");
+      EXPECT_NE(svg.find("the goal holds"), std::string::npos);
+    }
+    for (const char* name : {"short-stick", "long-stick", "meat"})
+      EXPECT_EQ(count(svg, std::string("data-name=\"") + name + "\""), 2u) << name;
+    EXPECT_EQ(count(svg, "<g id=\"top\" class=\"view\">"), 1u);
+    EXPECT_EQ(count(svg, "<g id=\"side\" class=\"view\">"), 1u);
+  }
+  // The final world: the meat in the beak.
+  EXPECT_NE(read(svgs.back()).find("meat (held by base)"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "pictures" / "storyboard.html"));
+  EXPECT_GT(fs::file_size(dir / "pictures" / "viewer.html"), 500000u);  // three.js inlined
+}
+
+TEST(RenderCli, RenderIsDeterministicAndDrawsThePlanFileAsTheWorldPlan) {
+  fs::path dir = temp_dir("determinism");
+  Outcome r = run("plan " + kTask + " --quiet --plan-file " + (dir / "plan").string() +
+                  " --world-plan " + (dir / "plan.json").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* out : {"a", "b"}) {
+    Outcome x = run("render --world-plan " + (dir / "plan.json").string() + " --no-png --out " +
+                    (dir / out).string());
+    ASSERT_EQ(x.code, 0) << x.output;
+  }
+  Outcome y = run("render " + kSource + "/domains/betty/domain.pddl " + kSource +
+                  "/problems/betty/one-stick.pddl " + (dir / "plan").string() + " --world " +
+                  kSource + "/problems/betty/one-stick.yaml --no-png --out " + (dir / "c").string());
+  ASSERT_EQ(y.code, 0) << y.output;
+  EXPECT_NE(y.output.find("plan valid: 8 step(s)"), std::string::npos) << y.output;
+  std::vector<fs::path> a = svgs_in(dir / "a"), b = svgs_in(dir / "b"), c = svgs_in(dir / "c");
+  ASSERT_EQ(a.size(), 9u);
+  ASSERT_EQ(b.size(), a.size());
+  ASSERT_EQ(c.size(), a.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(read(a[i]), read(b[i])) << a[i].filename();
+    EXPECT_EQ(read(a[i]), read(c[i])) << a[i].filename();
+  }
+  EXPECT_EQ(read(dir / "a" / "viewer.html"), read(dir / "b" / "viewer.html"));
+}
+
+TEST(RenderCli, BadInputAndBadUseHaveTheirExitCodes) {
+  fs::path dir = temp_dir("errors");
+  std::ofstream(dir / "bad.json") << "{\"steps\": [}";
+  Outcome r = run("render --world-plan " + (dir / "bad.json").string() + " --out " +
+                  (dir / "out").string());
+  EXPECT_EQ(r.code, 31) << r.output;
+  EXPECT_NE(r.output.find((dir / "bad.json").string() + ": not JSON"), std::string::npos)
+      << r.output;
+  r = run("render --world-plan " + (dir / "missing.json").string() + " --out " +
+          (dir / "out").string());
+  EXPECT_EQ(r.code, 31) << r.output;
+  EXPECT_NE(r.output.find("cannot read the world plan"), std::string::npos) << r.output;
+  r = run("render --out " + (dir / "out").string());
+  EXPECT_EQ(r.code, 36) << r.output;
+  r = run("render a b c --world-plan x.json --out " + (dir / "out").string());
+  EXPECT_EQ(r.code, 36) << r.output;
+  std::ofstream(dir / "file") << "x";
+  r = run("render --world-plan " + (dir / "bad.json").string() + " --out " +
+          (dir / "file" / "sub").string());
+  EXPECT_EQ(r.code, 36) << r.output;
+  EXPECT_NE(r.output.find("cannot make the directory"), std::string::npos) << r.output;
+  r = run("plan " + kTask + " --quiet --plan-file " + (dir / "plan").string() + " --render " +
+          (dir / "file").string());
+  EXPECT_EQ(r.code, 36) << r.output;
+  // A plan that is not valid is not drawn.
+  std::ofstream(dir / "wrong.plan") << "(grab meat base)\n";
+  r = run("render " + kSource + "/domains/betty/domain.pddl " + kSource +
+          "/problems/betty/one-stick.pddl " + (dir / "wrong.plan").string() + " --world " +
+          kSource + "/problems/betty/one-stick.yaml --out " + (dir / "out").string());
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("plan invalid"), std::string::npos) << r.output;
+}
+
+}  // namespace

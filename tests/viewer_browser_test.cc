@@ -1,0 +1,239 @@
+// The 3-D viewer in a real browser: headless Chromium (Debian's chromium-headless-shell or
+// chromium; scripts/setup.sh installs one) loads viewer.html of the one-stick plan from disk at
+// the first and the last step, with WebGL on SwiftShader. The page must report no console error,
+// uncaught exception or WebGL error; the screenshots must not be blank, and must differ where the
+// plan moved something (the meat, carried to the crow) and not where nothing moved. Skipped, with
+// a message that says so, where no Chromium is installed.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <png.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::string kBetty = BETTY_BINARY;
+const std::string kSource = BETTY_SOURCE_DIR;
+
+// BETTY_CHROMIUM, else the first of chromium-headless-shell and chromium on PATH.
+std::string find_chromium() {
+  if (const char* c = std::getenv("BETTY_CHROMIUM"); c && *c) return c;
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "/usr/bin:/bin");
+  std::vector<std::string> all;
+  for (std::string d; std::getline(dirs, d, ':');) all.push_back(d.empty() ? "." : d);
+  for (const char* name : {"chromium-headless-shell", "chromium"})
+    for (const std::string& d : all)
+      if (::access((fs::path(d) / name).c_str(), X_OK) == 0) return (fs::path(d) / name).string();
+  return "";
+}
+
+// Runs argv with stdout and stderr into files; kills it after `seconds`. Returns the exit code
+// (or -1 when it had to be killed).
+int run(const std::vector<std::string>& argv, const fs::path& out, const fs::path& err,
+        int seconds) {
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  posix_spawn_file_actions_addopen(&files, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&files, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);  // its own group, to end it whole
+  posix_spawnattr_setpgroup(&attr, 0);
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid;
+  int rc = posix_spawnp(&pid, args[0], &files, &attr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&files);
+  posix_spawnattr_destroy(&attr);
+  if (rc != 0) return -2;
+  auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+  int status = 0;
+  while (::waitpid(pid, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      ::kill(-pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgb;
+  const uint8_t* at(int x, int y) const { return &rgb[(size_t(y) * width + x) * 3]; }
+};
+
+Image read_png(const fs::path& file) {
+  Image img;
+  png_image png{};
+  png.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&png, file.c_str())) return img;
+  png.format = PNG_FORMAT_RGB;
+  img.rgb.resize(PNG_IMAGE_SIZE(png));
+  if (!png_image_finish_read(&png, nullptr, img.rgb.data(), 0, nullptr)) return {};
+  img.width = static_cast<int>(png.width);
+  img.height = static_cast<int>(png.height);
+  return img;
+}
+
+bool differ(const uint8_t* a, const uint8_t* b, int by = 24) {
+  return std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]) > by;
+}
+
+// The fraction of pixels that differ within [x0, x1) x [y0, y1).
+double changed(const Image& a, const Image& b, int x0, int y0, int x1, int y1) {
+  x0 = std::max(x0, 0);
+  y0 = std::max(y0, 0);
+  x1 = std::min({x1, a.width, b.width});
+  y1 = std::min({y1, a.height, b.height});
+  size_t n = 0, total = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x, ++total) n += differ(a.at(x, y), b.at(x, y));
+  return total ? double(n) / total : 0;
+}
+
+struct Shot {
+  json report;
+  Image image;
+  std::string log;
+};
+
+class ViewerInBrowser : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    chromium_ = find_chromium();
+    if (chromium_.empty()) return;
+    dir_ = fs::temp_directory_path() / "betty_browser_test";
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::string cmd = kBetty + " plan " + kSource + "/domains/betty/domain.pddl " + kSource +
+                      "/problems/betty/one-stick.pddl --world " + kSource +
+                      "/problems/betty/one-stick.yaml --quiet --plan-file " +
+                      (dir_ / "plan").string() + " --world-plan " + (dir_ / "plan.json").string() +
+                      " --render " + (dir_ / "pictures").string() + " > " +
+                      (dir_ / "plan.out").string() + " 2>&1";
+    planned_ = std::system(cmd.c_str()) == 0;
+  }
+
+  void SetUp() override {
+    if (chromium_.empty())
+      GTEST_SKIP() << "Chromium is not installed (Debian: chromium-headless-shell or chromium; "
+                      "scripts/setup.sh installs it): the viewer is not tested in a browser";
+    ASSERT_TRUE(planned_) << read(dir_ / "plan.out");
+  }
+
+  // Loads the viewer at `hash`, dumps its DOM and takes a screenshot, in one run.
+  static Shot load(const std::string& hash) {
+    Shot s;
+    fs::path png = dir_ / ("shot-" + hash + ".png");
+    fs::path profile = dir_ / ("profile-" + hash);
+    std::vector<std::string> argv = {chromium_};
+    if (fs::path(chromium_).filename() == "chromium") argv.push_back("--headless");
+    for (const char* a : {"--no-sandbox", "--no-first-run", "--hide-scrollbars",
+                          "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+                          "--enable-logging=stderr", "--window-size=1200,800",
+                          "--virtual-time-budget=3000", "--dump-dom"})
+      argv.push_back(a);
+    argv.push_back("--user-data-dir=" + profile.string());
+    argv.push_back("--screenshot=" + png.string());
+    argv.push_back("file://" + (dir_ / "pictures" / "viewer.html").string() + "#step=" + hash);
+    fs::path out = dir_ / ("dom-" + hash + ".html"), err = dir_ / ("log-" + hash + ".txt");
+    int rc = run(argv, out, err, 120);
+    s.log = read(err);
+    EXPECT_EQ(rc, 0) << "chromium exited with " << rc << "\n" << s.log;
+    std::string dom = read(out);
+    size_t a = dom.find("<pre id=\"report\"");
+    if (a == std::string::npos) {
+      ADD_FAILURE() << "no report in the page: " << dom.substr(0, 2000) << "\n" << s.log;
+      return s;
+    }
+    a = dom.find('>', a) + 1;
+    std::string text = dom.substr(a, dom.find("</pre>", a) - a);
+    for (auto [from, to] : {std::pair{"&quot;", "\""}, {"&lt;", "<"}, {"&gt;", ">"},
+                            {"&amp;", "&"}}) {
+      for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + 1))
+        text.replace(at, std::string(from).size(), to);
+    }
+    s.report = json::parse(text, nullptr, false);
+    EXPECT_FALSE(s.report.is_discarded()) << text;
+    s.image = read_png(png);
+    EXPECT_GT(s.image.width, 0) << "no screenshot " << png;
+    return s;
+  }
+
+  static std::string chromium_;
+  static fs::path dir_;
+  static bool planned_;
+};
+std::string ViewerInBrowser::chromium_;
+fs::path ViewerInBrowser::dir_;
+bool ViewerInBrowser::planned_ = false;
+
+TEST_F(ViewerInBrowser, FirstAndLastStepShowTheSceneAndWhatMoved) {
+  // The two loads at once (each waits for its virtual time budget).
+  std::future<Shot> later = std::async(std::launch::async, [] { return load("last"); });
+  Shot first = load("0"), last = later.get();
+  for (const Shot* s : {&first, &last}) {
+    EXPECT_EQ(s->report.value("status", std::string("none")), "ok") << s->report.dump();
+    EXPECT_TRUE(s->report["errors"].empty()) << s->report.dump();
+    // Uncaught exceptions also reach Chromium's log.
+    EXPECT_EQ(s->log.find("Uncaught"), std::string::npos) << s->log;
+    // Not blank: the page's own count of the canvas, and the screenshot's.
+    EXPECT_GT(s->report.value("nonblank", 0.0), 0.05) << s->report.dump();
+  }
+  ASSERT_EQ(first.report["step"], 0);
+  ASSERT_EQ(last.report["step"], 8);
+  EXPECT_NE(first.report["hash"], last.report["hash"]);
+  ASSERT_GT(first.image.width, 0);
+  ASSERT_EQ(first.image.width, last.image.width);
+  const std::vector<double> canvas = first.report["canvas"];
+  ASSERT_EQ(canvas.size(), 4u);
+  int cw = static_cast<int>(canvas[2]), ch = static_cast<int>(canvas[3]);
+  ASSERT_GT(cw, 200);
+  const uint8_t background[3] = {0xf4, 0xf6, 0xf8};
+  for (const Shot* s : {&first, &last}) {
+    size_t drawn = 0;
+    for (int y = 0; y < ch; ++y)
+      for (int x = 0; x < cw; ++x) drawn += differ(s->image.at(x, y), background);
+    EXPECT_GT(double(drawn) / (double(cw) * ch), 0.05) << "the canvas looks blank";
+  }
+  // Where the meat was at the first step, the pictures differ: it was carried away.
+  const std::vector<double> meat = first.report["bodies"]["meat"];
+  ASSERT_EQ(meat.size(), 4u);
+  double at_meat = changed(first.image, last.image, int(meat[0]), int(meat[1]), int(meat[2]),
+                           int(meat[3]));
+  EXPECT_GT(at_meat, 0.2) << "the meat's place at step 0 looks the same at the last step";
+  // The far corner of the table, where nothing moved, is the same in both.
+  double corner = changed(first.image, last.image, cw - 120, ch - 120, cw - 20, ch - 20);
+  EXPECT_LT(corner, 0.01) << "pixels changed where nothing moved";
+}
+
+}  // namespace
