@@ -27,3 +27,7 @@ target_include_directories(geometry_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(geometry_bench PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GEOMETRY_PLUGIN="$<TARGET_FILE:geometry>")
 add_dependencies(geometry_bench geometry)
+
+# The pictures against the size of the environment (up to a million voxels).
+add_executable(render_bench render_bench.cc)
+target_link_libraries(render_bench PRIVATE betty_render octomap octomath nlohmann_json::nlohmann_json)

@@ -286,8 +286,9 @@ std::string environment_svg(const Panel& v, const Environment& env, const ViewRa
         b = {q.u1 * res, 0, q.v0 * res};
       }
       Eigen::Vector2d pa = v.px(a), pb = v.px(b);
-      d += "M" + pt(pa) + "h" + num(pb.x() - pa.x()) + "v" + num(pb.y() - pa.y()) + "h" +
-           num(pa.x() - pb.x()) + "Z";
+      // Absolute coordinates: neighbours round their shared edge alike, leaving no seam.
+      std::string x0 = num(pa.x()), x1 = num(pb.x());
+      d += "M" + x0 + " " + num(pa.y()) + "H" + x1 + "V" + num(pb.y()) + "H" + x0 + "Z";
     }
     out += "<path fill=\"" + shade(v.top, level, r.levels) + "\" d=\"" + d + "\"/>";
   }

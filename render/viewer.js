@@ -46,6 +46,10 @@
   controls.target.copy(centre);
   controls.screenSpacePanning = true;
   controls.update();
+  // A picture is drawn only when something changed (the camera, the step, the size): a large
+  // scene costs nothing while nobody looks around.
+  let dirty = true;
+  controls.addEventListener('change', () => { dirty = true; });
 
   scene.add(new THREE.HemisphereLight(0xffffff, 0x8a8070, 0.8));
   const sun = new THREE.DirectionalLight(0xffffff, 0.55);
@@ -95,7 +99,10 @@
     const unit = new THREE.BoxBufferGeometry(1, 1, 1);
     const meshes = counts.map((c, b) => {
       if (!c) return null;
-      const m = new THREE.InstancedMesh(unit,
+      // A geometry of its own each: three.js r111 binds the instance attributes once for
+      // consecutive draws of one geometry with one program, so bands sharing it would all be
+      // drawn where the first band's boxes are.
+      const m = new THREE.InstancedMesh(unit.clone(),
         new THREE.MeshLambertMaterial({ color: shade(BANDS > 1 ? b / (BANDS - 1) : 1) }), c);
       m.frustumCulled = false;  // the unit box's bounds are not the instances'
       m.userData.next = 0;
@@ -251,6 +258,7 @@
     });
     slider.value = t;
     time = t;
+    dirty = true;
     const current = k;
     if (current !== shown) {
       planItems.forEach((li, i) => {
@@ -353,6 +361,7 @@
     renderer.setSize(w, h);
     camera.aspect = w / h;
     camera.updateProjectionMatrix();
+    dirty = true;
   }
   window.addEventListener('resize', resize);
   resize();
@@ -363,6 +372,7 @@
   if (/(^#|&)play\b/.test(window.location.hash)) play();
   renderer.render(scene, camera);
   placeLabels();
+  dirty = false;
 
   // --- the report of the first picture ---------------------------------------------------------
   (function selfReport() {
@@ -422,9 +432,11 @@
       }
       show(t);
     }
-    controls.update();
-    renderer.render(scene, camera);
-    placeLabels();
+    if (dirty) {
+      dirty = false;
+      renderer.render(scene, camera);
+      placeLabels();
+    }
     if (window.bettyErrors.length !== errorsSeen) {
       errorsSeen = window.bettyErrors.length;
       publish();

@@ -116,8 +116,8 @@ gtest_discover_tests(betty_render_tests PROPERTIES TIMEOUT 300)
 # The viewer page in headless Chromium (skipped where none is installed: ctest shows it skipped).
 find_package(PNG REQUIRED)
 add_executable(betty_browser_tests viewer_browser_test.cc)
-target_link_libraries(betty_browser_tests PRIVATE PNG::PNG nlohmann_json::nlohmann_json
-  GTest::gtest_main)
+target_link_libraries(betty_browser_tests PRIVATE betty_render octomap octomath PNG::PNG
+  nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(betty_browser_tests PRIVATE BETTY_BINARY="$<TARGET_FILE:betty>"
   BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(betty_browser_tests betty geometry)

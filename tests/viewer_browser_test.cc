@@ -14,6 +14,7 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +22,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
+
+#include <octomap/octomap.h>
+
+#include "render/base64.h"
 
 extern char** environ;
 
@@ -151,10 +156,12 @@ class ViewerInBrowser : public ::testing::Test {
   }
 
   // Loads the viewer at `hash`, dumps its DOM and takes a screenshot, in one run.
-  static Shot load(const std::string& hash) {
+  static Shot load(const std::string& hash,
+                   const fs::path& page = dir_ / "pictures" / "viewer.html") {
     Shot s;
-    fs::path png = dir_ / ("shot-" + hash + ".png");
-    fs::path profile = dir_ / ("profile-" + hash);
+    std::string tag = page.parent_path().filename().string() + "-" + hash;
+    fs::path png = dir_ / ("shot-" + tag + ".png");
+    fs::path profile = dir_ / ("profile-" + tag);
     std::vector<std::string> argv = {chromium_};
     if (fs::path(chromium_).filename() == "chromium") argv.push_back("--headless");
     for (const char* a : {"--no-sandbox", "--no-first-run", "--hide-scrollbars",
@@ -164,8 +171,8 @@ class ViewerInBrowser : public ::testing::Test {
       argv.push_back(a);
     argv.push_back("--user-data-dir=" + profile.string());
     argv.push_back("--screenshot=" + png.string());
-    argv.push_back("file://" + (dir_ / "pictures" / "viewer.html").string() + "#step=" + hash);
-    fs::path out = dir_ / ("dom-" + hash + ".html"), err = dir_ / ("log-" + hash + ".txt");
+    argv.push_back("file://" + page.string() + "#step=" + hash);
+    fs::path out = dir_ / ("dom-" + tag + ".html"), err = dir_ / ("log-" + tag + ".txt");
     int rc = run(argv, out, err, 120);
     s.log = read(err);
     EXPECT_EQ(rc, 0) << "chromium exited with " << rc << "\n" << s.log;
@@ -234,6 +241,52 @@ TEST_F(ViewerInBrowser, FirstAndLastStepShowTheSceneAndWhatMoved) {
   // The far corner of the table, where nothing moved, is the same in both.
   double corner = changed(first.image, last.image, cw - 120, ch - 120, cw - 20, ch - 20);
   EXPECT_LT(corner, 0.01) << "pixels changed where nothing moved";
+}
+
+// A terrain of many heights (eight shades of boxes, each band drawn by its own instanced mesh)
+// fills the view: every band is drawn where its boxes are. (three.js r111 drew every band at the
+// first band's places when the bands shared one geometry: most of the terrain was missing.)
+TEST_F(ViewerInBrowser, EveryHeightBandOfATerrainIsDrawn) {
+  octomap::OcTree tree(0.01);
+  for (int x = 0; x < 80; ++x)
+    for (int y = 0; y < 80; ++y) {
+      int z = 20 + static_cast<int>(std::lround(8 * std::sin(x / 9.0) * std::cos(y / 7.0)));
+      tree.updateNode(octomap::OcTreeKey(32768 + x, 32768 + y, 32768 + z), true, true);
+    }
+  tree.updateInnerOccupancy();
+  std::ostringstream bt;
+  tree.writeBinary(bt);
+  auto world = [](double x) {
+    json pose = {{"xyz", {x, 0.4, 0.5}}, {"quat_wxyz", {1, 0, 0, 0}}};
+    return json{{"geometry",
+                 {{"actor",
+                   {{"name", "crow"},
+                    {"pose", pose},
+                    {"beak_tip", {x + 0.06, 0.4, 0.5}},
+                    {"head_radius", 0.02},
+                    {"beak_radius", 0.003}}},
+                  {"bodies", json::array()}}}};
+  };
+  json plan = {{"domain", "terrain"},
+               {"problem", "terrain"},
+               {"cost", 1},
+               {"scene",
+                {{"geometry",
+                  {{"environment",
+                    {{"source", "test"},
+                     {"octree",
+                      {{"format", "octomap-bt"},
+                       {"base64", betty::render::encode_base64(bt.str())}}}}}}}}},
+               {"steps", {{{"action", "(fly crow)"}, {"world", world(0.2)}}}},
+               {"final", world(0.6)}};
+  std::ofstream(dir_ / "terrain.json") << plan.dump();
+  std::string cmd = kBetty + " render --world-plan " + (dir_ / "terrain.json").string() +
+                    " --no-png --out " + (dir_ / "terrain").string() + " > " +
+                    (dir_ / "terrain.out").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << read(dir_ / "terrain.out");
+  Shot s = load("0", dir_ / "terrain" / "viewer.html");
+  EXPECT_EQ(s.report.value("status", std::string("none")), "ok") << s.report.dump();
+  EXPECT_GT(s.report.value("nonblank", 0.0), 0.3) << s.report.dump();
 }
 
 }  // namespace
