@@ -2,7 +2,7 @@
 # Sets up and builds betty, then runs the main job: plan a geometric Betty scenario (a crow at a
 # table takes a short stick, rakes in a long stick and the meat with it, lets go and takes the
 # meat), with the geometry plugin computing every reach, hook and pose against the world file;
-# validate the plan and show it with the world of every step.
+# validate the plan and show it with the world of every step; draw it (a storyboard and a 3-D viewer).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh >/dev/null
@@ -11,9 +11,10 @@ problem=problems/betty/one-stick.pddl
 world=problems/betty/one-stick.yaml
 plan=build/one-stick.plan
 world_plan=build/one-stick.world.json
-echo "== betty plan $domain $problem --world $world --plan-file $plan --world-plan $world_plan"
+pictures=build/one-stick.pictures
+echo "== betty plan $domain $problem --world $world --plan-file $plan --world-plan $world_plan --render $pictures"
 build/tools/betty plan "$domain" "$problem" --world "$world" --plan-file "$plan" \
-  --world-plan "$world_plan" --stats
+  --world-plan "$world_plan" --render "$pictures" --stats
 echo "== the plan"
 cat "$plan"
 echo "== betty validate $domain $problem $plan --world $world"
@@ -31,3 +32,6 @@ for s in steps:
         held = f' held by {b["held_by"]}' if b["held_by"] else ""
         print(f'    {b["name"]:12s} at {b["pose"]["xyz"]}{held}')
 PY
+echo "== the pictures ($pictures)"
+echo "the 3-D viewer: open $(pwd)/$pictures/viewer.html in a browser (works offline)"
+echo "the storyboard: $(pwd)/$pictures/storyboard.html, or step-01.svg ... final.svg (and .png) there"
