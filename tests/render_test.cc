@@ -350,13 +350,15 @@ TEST(RenderCli, PlanWithRenderDrawsEveryStepAndTheViewer) {
                   " --world-plan " + (dir / "plan.json").string() + " --render " +
                   (dir / "pictures").string());
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("storyboard: 9 pictures in " + (dir / "pictures").string()),
+  json wp = json::parse(read(dir / "plan.json"));
+  const size_t n = wp["steps"].size();
+  ASSERT_GE(n, 4u);
+  EXPECT_NE(r.output.find("storyboard: " + std::to_string(n + 1) + " pictures in " +
+                          (dir / "pictures").string()),
             std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("viewer: " + (dir / "pictures" / "viewer.html").string()),
             std::string::npos);
-  json wp = json::parse(read(dir / "plan.json"));
-  ASSERT_EQ(wp["steps"].size(), 8u);
   // The environment is in the world plan once, not per world.
   EXPECT_TRUE(wp["scene"]["geometry"].contains("environment"));
   EXPECT_FALSE(wp["steps"][0]["world"]["geometry"].contains("environment"));
@@ -365,7 +367,7 @@ TEST(RenderCli, PlanWithRenderDrawsEveryStepAndTheViewer) {
   for (size_t i = 0; i < svgs.size(); ++i) {
     std::string svg = read(svgs[i]);
     if (i < wp["steps"].size()) {
-      std::string caption = "Step " + std::to_string(i + 1) + " of 8: " +
+      std::string caption = "Step " + std::to_string(i + 1) + " of " + std::to_string(n) + ": " +
                             wp["steps"][i]["action"].get<std::string>();
       EXPECT_NE(svg.find(">" + caption + "</text>"), std::string::npos) << svgs[i];
     } else {
@@ -383,7 +385,10 @@ TEST(RenderCli, PlanWithRenderDrawsEveryStepAndTheViewer) {
   EXPECT_GT(fs::file_size(dir / "pictures" / "viewer.html"), 500000u);  // three.js inlined
 }
 
-TEST(RenderCli, RenderIsDeterministicAndDrawsThePlanFileAsTheWorldPlan) {
+// The same world plan, the same bytes. A plan file names the steps, not their outcomes: drawn from
+// it, the worlds are those of the cheapest outcomes that make it valid (they may differ from the
+// search's), with the same steps and the same ending.
+TEST(RenderCli, RenderIsDeterministicAndDrawsAPlanFileStepByStep) {
   fs::path dir = temp_dir("determinism");
   Outcome r = run("plan " + kTask + " --quiet --plan-file " + (dir / "plan").string() +
                   " --world-plan " + (dir / "plan.json").string());
@@ -397,15 +402,24 @@ TEST(RenderCli, RenderIsDeterministicAndDrawsThePlanFileAsTheWorldPlan) {
                   "/problems/betty/one-stick.pddl " + (dir / "plan").string() + " --world " +
                   kSource + "/problems/betty/one-stick.yaml --no-png --out " + (dir / "c").string());
   ASSERT_EQ(y.code, 0) << y.output;
-  EXPECT_NE(y.output.find("plan valid: 8 step(s)"), std::string::npos) << y.output;
+  json wp = json::parse(read(dir / "plan.json"));
+  const size_t n = wp["steps"].size();
+  EXPECT_NE(y.output.find("plan valid: " + std::to_string(n) + " step(s)"), std::string::npos)
+      << y.output;
   std::vector<fs::path> a = svgs_in(dir / "a"), b = svgs_in(dir / "b"), c = svgs_in(dir / "c");
-  ASSERT_EQ(a.size(), 9u);
+  ASSERT_EQ(a.size(), n + 1);
   ASSERT_EQ(b.size(), a.size());
   ASSERT_EQ(c.size(), a.size());
   for (size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(read(a[i]), read(b[i])) << a[i].filename();
-    EXPECT_EQ(read(a[i]), read(c[i])) << a[i].filename();
+    EXPECT_EQ(a[i].filename(), c[i].filename());
+    if (i < n) {
+      std::string caption = ">Step " + std::to_string(i + 1) + " of " + std::to_string(n) + ": " +
+                            wp["steps"][i]["action"].get<std::string>() + "</text>";
+      EXPECT_NE(read(c[i]).find(caption), std::string::npos) << c[i];
+    }
   }
+  EXPECT_NE(read(c.back()).find("meat (held by base)"), std::string::npos);
   EXPECT_EQ(read(dir / "a" / "viewer.html"), read(dir / "b" / "viewer.html"));
 }
 

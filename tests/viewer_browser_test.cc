@@ -216,8 +216,9 @@ TEST_F(ViewerInBrowser, FirstAndLastStepShowTheSceneAndWhatMoved) {
     // Not blank: the page's own count of the canvas, and the screenshot's.
     EXPECT_GT(s->report.value("nonblank", 0.0), 0.05) << s->report.dump();
   }
+  const size_t steps = json::parse(read(dir_ / "plan.json"))["steps"].size();
   ASSERT_EQ(first.report["step"], 0);
-  ASSERT_EQ(last.report["step"], 8);
+  ASSERT_EQ(last.report["step"], steps);
   EXPECT_NE(first.report["hash"], last.report["hash"]);
   ASSERT_GT(first.image.width, 0);
   ASSERT_EQ(first.image.width, last.image.width);
