@@ -96,20 +96,20 @@ std::string world_plan(const std::string& bt, double span) {
   for (int k = 0; k < 8; ++k)
     steps.push_back({{"action", "(move crow step-" + std::to_string(k + 1) + ")"},
                      {"world", world(k / 8.0, span)}});
-  json plan = {{"domain", "bench"},
-               {"problem", "terrain"},
-               {"cost", 8},
-               {"scene",
-                {{"geometry",
-                  {{"actor", {{"region", json::array()}}},
-                   {"environment",
-                    {{"source", "render_bench"},
-                     {"labels", json::array()},
-                     {"octree",
-                      {{"format", "octomap-bt"},
-                       {"base64", betty::render::encode_base64(bt)}}}}}}}}},
-               {"steps", steps},
-               {"final", world(1, span)}};
+  json plan = {
+      {"domain", "bench"},
+      {"problem", "terrain"},
+      {"cost", 8},
+      {"scene",
+       {{"geometry",
+         {{"actor", {{"region", json::array()}}},
+          {"environment",
+           {{"source", "render_bench"},
+            {"labels", json::array()},
+            {"octree",
+             {{"format", "octomap-bt"}, {"base64", betty::render::encode_base64(bt)}}}}}}}}},
+      {"steps", steps},
+      {"final", world(1, span)}};
   return plan.dump();
 }
 
@@ -180,9 +180,10 @@ int main(int argc, char** argv) {
     std::printf("\n");
     std::fflush(stdout);
   }
-  std::printf("(storyboard_ms: 9 SVGs drawn and written; svg_KB: per picture; read_ms: the world "
-              "plan parsed and its octree decoded; browser_s: headless Chromium, from its start until "
-              "the page has drawn and reported its first picture, in software GL (SwiftShader), -1 "
-              "failed, -2 no Chromium)\n");
+  std::printf(
+      "(storyboard_ms: 9 SVGs drawn and written; svg_KB: per picture; read_ms: the world "
+      "plan parsed and its octree decoded; browser_s: headless Chromium, from its start until "
+      "the page has drawn and reported its first picture, in software GL (SwiftShader), -1 "
+      "failed, -2 no Chromium)\n");
   return 0;
 }

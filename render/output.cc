@@ -45,14 +45,14 @@ bool run(const std::vector<std::string>& argv) {
 
 std::string storyboard_page(const WorldPlan& plan, const std::vector<Picture>& pictures) {
   std::string title = "betty storyboard: " + plan.problem;
-  std::string out =
-      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" +
-      xml_escape(title) +
-      "</title><style>body{font-family:sans-serif;margin:24px;color:#222}"
-      "figure{margin:0 0 32px 0}img{max-width:100%;border:1px solid #ddd}"
-      "figcaption{font-weight:bold;margin:4px 0}</style></head><body>\n<h1>" +
-      xml_escape(title) + "</h1>\n<p>" + xml_escape(plan.domain) + " &middot; cost " +
-      std::to_string(plan.cost) + " &middot; <a href=\"viewer.html\">3-D viewer</a></p>\n";
+  std::string out = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" +
+                    xml_escape(title) +
+                    "</title><style>body{font-family:sans-serif;margin:24px;color:#222}"
+                    "figure{margin:0 0 32px 0}img{max-width:100%;border:1px solid #ddd}"
+                    "figcaption{font-weight:bold;margin:4px 0}</style></head><body>\n<h1>" +
+                    xml_escape(title) + "</h1>\n<p>" + xml_escape(plan.domain) + " &middot; cost " +
+                    std::to_string(plan.cost) +
+                    " &middot; <a href=\"viewer.html\">3-D viewer</a></p>\n";
   for (const Picture& p : pictures)
     out += "<figure><figcaption>" + xml_escape(p.caption) + "</figcaption><img src=\"" + p.file +
            "\" alt=\"" + xml_escape(p.caption) + "\"></figure>\n";
@@ -66,8 +66,8 @@ std::string find_png_converter() {
   std::string dirs = path ? path : "/usr/bin:/bin";
   for (size_t start = 0; start <= dirs.size();) {
     size_t colon = dirs.find(':', start);
-    std::string dir = dirs.substr(start, colon == std::string::npos ? std::string::npos
-                                                                    : colon - start);
+    std::string dir =
+        dirs.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
     fs::path candidate = fs::path(dir.empty() ? "." : dir) / "rsvg-convert";
     if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
     if (colon == std::string::npos) break;

@@ -22,8 +22,8 @@ const char* const kActorFill = "#3b3b3b";
 
 struct Panel {
   bool top = true;
-  double scale = 1;         // px per m
-  double x0 = 0, y0 = 0;    // px of the drawing area's top left corner
+  double scale = 1;       // px per m
+  double x0 = 0, y0 = 0;  // px of the drawing area's top left corner
   double width = 0, height = 0;
   Eigen::AlignedBox3d ext;  // what it shows (x and y, or x and z)
 
@@ -42,9 +42,7 @@ struct Bounds2 {
     x1 = std::max(x1, p.x() + r);
     y1 = std::max(y1, p.y() + r);
   }
-  bool overlaps(const Bounds2& o) const {
-    return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1;
-  }
+  bool overlaps(const Bounds2& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
   Eigen::Vector2d centre() const { return {(x0 + x1) / 2, (y0 + y1) / 2}; }
 };
 
@@ -83,8 +81,8 @@ std::string stadium(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double r
   d.normalize();
   Eigen::Vector2d n(-d.y(), d.x());
   Eigen::Vector2d p1 = a + n * r, p2 = b + n * r, p3 = b - n * r, p4 = a - n * r;
-  return "M" + pt(p1) + "L" + pt(p2) + "A" + R + " " + R + " 0 0 0 " + pt(p3) + "L" + pt(p4) +
-         "A" + R + " " + R + " 0 0 0 " + pt(p1) + "Z";
+  return "M" + pt(p1) + "L" + pt(p2) + "A" + R + " " + R + " 0 0 0 " + pt(p3) + "L" + pt(p4) + "A" +
+         R + " " + R + " 0 0 0 " + pt(p1) + "Z";
 }
 
 // The silhouette of a shape at X_WB in a panel, as an SVG path; `box` grows by its px bounds.
@@ -136,8 +134,8 @@ ActorShapes actor_shapes(const Panel& v, const ActorView& a) {
   ActorShapes s;
   s.beak = stadium(v.px(a.X_WA.translation()), v.px(a.beak_tip),
                    std::max(a.beak_radius * v.scale, 1.0), s.box);
-  s.head = stadium(v.px(a.X_WA.translation()), v.px(a.X_WA.translation()),
-                   a.head_radius * v.scale, s.box);
+  s.head = stadium(v.px(a.X_WA.translation()), v.px(a.X_WA.translation()), a.head_radius * v.scale,
+                   s.box);
   return s;
 }
 
@@ -224,7 +222,8 @@ std::string frame(const Panel& v) {
   std::string out = "<g class=\"grid\" stroke=\"#e6e6e6\" stroke-width=\"1\">";
   std::string labels;
   double step = nice_step(70 / v.scale);
-  double lo = std::ceil(v.ext.min().x() / step - 1e-9), hi = std::floor(v.ext.max().x() / step + 1e-9);
+  double lo = std::ceil(v.ext.min().x() / step - 1e-9),
+         hi = std::floor(v.ext.max().x() / step + 1e-9);
   for (double k = lo; k <= hi; ++k) {
     double x = v.px({k * step, 0, 0}).x();
     out += "<line x1=\"" + num(x) + "\" y1=\"" + num(v.y0) + "\" x2=\"" + num(x) + "\" y2=\"" +
@@ -296,13 +295,14 @@ std::string environment_svg(const Panel& v, const Environment& env, const ViewRa
 }
 
 std::string region_svg(const Panel& v, const std::vector<Eigen::AlignedBox3d>& region) {
-  std::string out = "<g class=\"region\" fill=\"#4a7ab5\" fill-opacity=\"0.06\" stroke=\"#4a7ab5\" "
-                    "stroke-width=\"1\" stroke-dasharray=\"5 3\">";
+  std::string out =
+      "<g class=\"region\" fill=\"#4a7ab5\" fill-opacity=\"0.06\" stroke=\"#4a7ab5\" "
+      "stroke-width=\"1\" stroke-dasharray=\"5 3\">";
   for (const Eigen::AlignedBox3d& b : region) {
     Eigen::Vector2d p = v.px({b.min().x(), b.max().y(), b.max().z()});
     Eigen::Vector2d q = v.px({b.max().x(), b.min().y(), b.min().z()});
-    out += "<rect x=\"" + num(p.x()) + "\" y=\"" + num(p.y()) + "\" width=\"" +
-           num(q.x() - p.x()) + "\" height=\"" + num(q.y() - p.y()) + "\"/>";
+    out += "<rect x=\"" + num(p.x()) + "\" y=\"" + num(p.y()) + "\" width=\"" + num(q.x() - p.x()) +
+           "\" height=\"" + num(q.y() - p.y()) + "\"/>";
   }
   return out + "</g>";
 }
@@ -429,9 +429,10 @@ std::string panel_svg(const Panel& v, const WorldPlan& plan, const WorldView& w,
     std::string text = body.name + (body.held_by.empty() ? "" : " (held by " + body.held_by + ")");
     label_svg += labels.place(text, body_box[b], body.held_by.empty() ? "#222" : kHeld);
   }
-  out += "<g class=\"labels\" font-size=\"12\" stroke=\"#fff\" stroke-width=\"3\" "
-         "paint-order=\"stroke\" stroke-linejoin=\"round\">" +
-         label_svg + "</g>";
+  out +=
+      "<g class=\"labels\" font-size=\"12\" stroke=\"#fff\" stroke-width=\"3\" "
+      "paint-order=\"stroke\" stroke-linejoin=\"round\">" +
+      label_svg + "</g>";
   return out + "</g>";
 }
 
@@ -457,8 +458,8 @@ std::string motion_text(const WorldView& a, const WorldView& b) {
     if (!moved(x, y)) return;
     char t[96];
     double mm = (x.translation() - y.translation()).norm() * 1000;
-    double deg = std::abs(Eigen::AngleAxisd(x.linear().transpose() * y.linear()).angle()) * 180 /
-                 M_PI;
+    double deg =
+        std::abs(Eigen::AngleAxisd(x.linear().transpose() * y.linear()).angle()) * 180 / M_PI;
     if (deg >= 1) {
       std::snprintf(t, sizeof t, " %.0f mm, turning %.0f deg", mm, deg);
     } else {
@@ -482,7 +483,8 @@ std::vector<std::string> wrap(const std::string& text, size_t width) {
   size_t start = 0;
   while (start < text.size()) {
     size_t end = text.find(' ', start);
-    std::string word = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    std::string word =
+        text.substr(start, end == std::string::npos ? std::string::npos : end - start);
     if (!line.empty() && line.size() + 1 + word.size() > width) {
       lines.push_back(line);
       line.clear();
@@ -592,9 +594,10 @@ std::vector<Picture> storyboard(const WorldPlan& plan, const StoryboardOptions& 
     }
     std::string svg =
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" "
-        "width=\"" + num(o.width) + "\" height=\"" + num(height) + "\" viewBox=\"0 0 " +
-        num(o.width) + " " + num(height) +
-        "\" font-family=\"DejaVu Sans, Verdana, sans-serif\">\n<title>" + xml_escape(pic.caption) +
+        "width=\"" +
+        num(o.width) + "\" height=\"" + num(height) + "\" viewBox=\"0 0 " + num(o.width) + " " +
+        num(height) + "\" font-family=\"DejaVu Sans, Verdana, sans-serif\">\n<title>" +
+        xml_escape(pic.caption) +
         "</title>\n<defs><marker id=\"arrow\" viewBox=\"0 0 10 10\" refX=\"9\" refY=\"5\" "
         "markerWidth=\"7\" markerHeight=\"7\" orient=\"auto-start-reverse\"><path d=\"M0 0L10 "
         "5L0 10z\" fill=\"context-stroke\"/></marker></defs>\n<rect width=\"100%\" "
@@ -609,8 +612,8 @@ std::vector<Picture> storyboard(const WorldPlan& plan, const StoryboardOptions& 
     y += 2;
     for (const std::string& l : texts[k].lines) {
       y += 18;
-      svg += "<text x=\"" + num(kLeft) + "\" y=\"" + num(y) +
-             "\" font-size=\"13\" fill=\"#333\">" + xml_escape(l) + "</text>";
+      svg += "<text x=\"" + num(kLeft) + "\" y=\"" + num(y) + "\" font-size=\"13\" fill=\"#333\">" +
+             xml_escape(l) + "</text>";
     }
     svg += "</g>\n";
     svg += panel_svg(top, plan, w, motion, env_top) + "\n";

@@ -14,7 +14,9 @@ std::string num(double v) {
   return std::string(b, n);
 }
 
-std::string pt(const Eigen::Vector2d& p) { return num(p.x()) + " " + num(p.y()); }
+std::string pt(const Eigen::Vector2d& p) {
+  return num(p.x()) + " " + num(p.y());
+}
 
 std::string xml_escape(std::string_view text) {
   std::string out;

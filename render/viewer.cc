@@ -19,13 +19,20 @@ using nlohmann::json;
 const char* const kPalette[] = {"#1f77b4", "#2ca02c", "#9467bd", "#8c564b",
                                 "#e377c2", "#17becf", "#bcbd22", "#ff7f0e"};
 
-double r6(double v) { return std::round(v * 1e6) / 1e6; }
+double r6(double v) {
+  return std::round(v * 1e6) / 1e6;
+}
 
 json pose(const Eigen::Isometry3d& X) {
   Eigen::Quaterniond q(X.rotation());
   if (q.w() < 0) q.coeffs() = -q.coeffs();
-  return {r6(X.translation().x()), r6(X.translation().y()), r6(X.translation().z()),
-          r6(q.w()), r6(q.x()), r6(q.y()), r6(q.z())};
+  return {r6(X.translation().x()),
+          r6(X.translation().y()),
+          r6(X.translation().z()),
+          r6(q.w()),
+          r6(q.x()),
+          r6(q.y()),
+          r6(q.z())};
 }
 
 json world(const WorldView& w) {
@@ -113,9 +120,8 @@ json environment(const Environment& env) {
   json labels = json::array();
   for (const Environment::Label& l : env.labels)
     labels.push_back({{"name", l.name}, {"box", box6(l.box)}});
-  return {{"resolution", env.resolution}, {"origin", {ox, oy, oz}},
-          {"count", boxes.size()},        {"leaves", env.leaves.size()},
-          {"source", env.source},         {"labels", labels},
+  return {{"resolution", env.resolution}, {"origin", {ox, oy, oz}}, {"count", boxes.size()},
+          {"leaves", env.leaves.size()},  {"source", env.source},   {"labels", labels},
           {"boxes", encode_base64(bytes)}};
 }
 

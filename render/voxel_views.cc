@@ -63,8 +63,8 @@ ViewRaster view_raster(const Environment& env, ViewRaster::Axis axis, int max_ce
   };
   std::vector<Open> open, next;
   auto close = [&](const Open& o, int32_t r1) {
-    out.rects.push_back({u_lo + o.c0 * cell, v_lo + o.r0 * cell, u_lo + o.c1 * cell,
-                         v_lo + r1 * cell, o.level});
+    out.rects.push_back(
+        {u_lo + o.c0 * cell, v_lo + o.r0 * cell, u_lo + o.c1 * cell, v_lo + r1 * cell, o.level});
   };
   for (int32_t r = 0; r <= h; ++r) {
     next.clear();

@@ -303,8 +303,7 @@ WorldPlan parse_world_plan(std::string_view text, const std::string& file) {
     if (auto t = steps[i].find("trajectory"); t != steps[i].end()) {
       if (!t->is_array()) r.fail(at + ".trajectory", "expected a list of worlds");
       for (size_t k = 0; k < t->size(); ++k)
-        s.trajectory.push_back(
-            r.world((*t)[k], at + ".trajectory[" + std::to_string(k) + "]"));
+        s.trajectory.push_back(r.world((*t)[k], at + ".trajectory[" + std::to_string(k) + "]"));
     }
     plan.steps.push_back(std::move(s));
   }

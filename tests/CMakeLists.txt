@@ -121,5 +121,6 @@ target_link_libraries(betty_browser_tests PRIVATE betty_render octomap octomath 
 target_compile_definitions(betty_browser_tests PRIVATE BETTY_BINARY="$<TARGET_FILE:betty>"
   BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(betty_browser_tests betty geometry)
+# Only the test's own message makes it skipped, so that no failure passes for a skip.
 gtest_discover_tests(betty_browser_tests PROPERTIES TIMEOUT 300
-  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+  SKIP_REGULAR_EXPRESSION "Chromium is not installed")

@@ -139,9 +139,9 @@ json small_plan(bool with_trajectory) {
              {{"actor", {{"region", {{{"min", {0, -0.1, 0.13}}, {"max", {0.1, 0.1, 0.17}}}}}}},
               {"environment",
                {{"source", "test"},
-                {"labels", {{{"name", "table"}, {"min", {0.05, -0.1, 0.09}}, {"max", {0.4, 0.1, 0.1}}}}},
-                {"octree",
-                 {{"format", "octomap-bt"}, {"base64", encode_base64(table_bt())}}}}}}}}},
+                {"labels",
+                 {{{"name", "table"}, {"min", {0.05, -0.1, 0.09}}, {"max", {0.4, 0.1, 0.1}}}}},
+                {"octree", {{"format", "octomap-bt"}, {"base64", encode_base64(table_bt())}}}}}}}}},
           {"steps", steps},
           {"final", world(0.1, true, 0.0)}};
 }
@@ -346,9 +346,9 @@ const std::string kTask = kSource + "/domains/betty/domain.pddl " + kSource +
 
 TEST(RenderCli, PlanWithRenderDrawsEveryStepAndTheViewer) {
   fs::path dir = temp_dir("plan");
-  Outcome r = run("plan " + kTask + " --quiet --plan-file " + (dir / "plan").string() +
-                  " --world-plan " + (dir / "plan.json").string() + " --render " +
-                  (dir / "pictures").string());
+  Outcome r =
+      run("plan " + kTask + " --quiet --plan-file " + (dir / "plan").string() + " --world-plan " +
+          (dir / "plan.json").string() + " --render " + (dir / "pictures").string());
   ASSERT_EQ(r.code, 0) << r.output;
   json wp = json::parse(read(dir / "plan.json"));
   const size_t n = wp["steps"].size();
@@ -398,9 +398,10 @@ TEST(RenderCli, RenderIsDeterministicAndDrawsAPlanFileStepByStep) {
                     (dir / out).string());
     ASSERT_EQ(x.code, 0) << x.output;
   }
-  Outcome y = run("render " + kSource + "/domains/betty/domain.pddl " + kSource +
-                  "/problems/betty/one-stick.pddl " + (dir / "plan").string() + " --world " +
-                  kSource + "/problems/betty/one-stick.yaml --no-png --out " + (dir / "c").string());
+  Outcome y =
+      run("render " + kSource + "/domains/betty/domain.pddl " + kSource +
+          "/problems/betty/one-stick.pddl " + (dir / "plan").string() + " --world " + kSource +
+          "/problems/betty/one-stick.yaml --no-png --out " + (dir / "c").string());
   ASSERT_EQ(y.code, 0) << y.output;
   json wp = json::parse(read(dir / "plan.json"));
   const size_t n = wp["steps"].size();

@@ -6,6 +6,7 @@
 // a message that says so, where no Chromium is installed.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <octomap/octomap.h>
 #include <png.h>
 #include <signal.h>
 #include <spawn.h>
@@ -22,8 +23,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
-
-#include <octomap/octomap.h>
 
 #include "render/base64.h"
 
@@ -136,7 +135,8 @@ class ViewerInBrowser : public ::testing::Test {
   static void SetUpTestSuite() {
     chromium_ = find_chromium();
     if (chromium_.empty()) return;
-    dir_ = fs::temp_directory_path() / "betty_browser_test";
+    // One directory per process: ctest runs the tests of this suite in parallel processes.
+    dir_ = fs::temp_directory_path() / ("betty_browser_test." + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     std::string cmd = kBetty + " plan " + kSource + "/domains/betty/domain.pddl " + kSource +
@@ -146,6 +146,13 @@ class ViewerInBrowser : public ::testing::Test {
                       " --render " + (dir_ / "pictures").string() + " > " +
                       (dir_ / "plan.out").string() + " 2>&1";
     planned_ = std::system(cmd.c_str()) == 0;
+  }
+
+  // What the browser saw stays for a look when a test failed.
+  static void TearDownTestSuite() {
+    const ::testing::TestSuite* suite = ::testing::UnitTest::GetInstance()->current_test_suite();
+    std::error_code ec;
+    if (!dir_.empty() && suite && suite->Passed()) fs::remove_all(dir_, ec);
   }
 
   void SetUp() override {
@@ -164,10 +171,10 @@ class ViewerInBrowser : public ::testing::Test {
     fs::path profile = dir_ / ("profile-" + tag);
     std::vector<std::string> argv = {chromium_};
     if (fs::path(chromium_).filename() == "chromium") argv.push_back("--headless");
-    for (const char* a : {"--no-sandbox", "--no-first-run", "--hide-scrollbars",
-                          "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-                          "--enable-logging=stderr", "--window-size=1200,800",
-                          "--virtual-time-budget=3000", "--dump-dom"})
+    for (const char* a :
+         {"--no-sandbox", "--no-first-run", "--hide-scrollbars", "--use-angle=swiftshader",
+          "--enable-unsafe-swiftshader", "--enable-logging=stderr", "--window-size=1200,800",
+          "--virtual-time-budget=3000", "--dump-dom"})
       argv.push_back(a);
     argv.push_back("--user-data-dir=" + profile.string());
     argv.push_back("--screenshot=" + png.string());
@@ -184,8 +191,8 @@ class ViewerInBrowser : public ::testing::Test {
     }
     a = dom.find('>', a) + 1;
     std::string text = dom.substr(a, dom.find("</pre>", a) - a);
-    for (auto [from, to] : {std::pair{"&quot;", "\""}, {"&lt;", "<"}, {"&gt;", ">"},
-                            {"&amp;", "&"}}) {
+    for (auto [from, to] :
+         {std::pair{"&quot;", "\""}, {"&lt;", "<"}, {"&gt;", ">"}, {"&amp;", "&"}}) {
       for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + 1))
         text.replace(at, std::string(from).size(), to);
     }
@@ -236,8 +243,8 @@ TEST_F(ViewerInBrowser, FirstAndLastStepShowTheSceneAndWhatMoved) {
   // Where the meat was at the first step, the pictures differ: it was carried away.
   const std::vector<double> meat = first.report["bodies"]["meat"];
   ASSERT_EQ(meat.size(), 4u);
-  double at_meat = changed(first.image, last.image, int(meat[0]), int(meat[1]), int(meat[2]),
-                           int(meat[3]));
+  double at_meat =
+      changed(first.image, last.image, int(meat[0]), int(meat[1]), int(meat[2]), int(meat[3]));
   EXPECT_GT(at_meat, 0.2) << "the meat's place at step 0 looks the same at the last step";
   // The far corner of the table, where nothing moved, is the same in both.
   double corner = changed(first.image, last.image, cw - 120, ch - 120, cw - 20, ch - 20);
@@ -268,18 +275,18 @@ TEST_F(ViewerInBrowser, EveryHeightBandOfATerrainIsDrawn) {
                     {"beak_radius", 0.003}}},
                   {"bodies", json::array()}}}};
   };
-  json plan = {{"domain", "terrain"},
-               {"problem", "terrain"},
-               {"cost", 1},
-               {"scene",
-                {{"geometry",
-                  {{"environment",
-                    {{"source", "test"},
-                     {"octree",
-                      {{"format", "octomap-bt"},
-                       {"base64", betty::render::encode_base64(bt.str())}}}}}}}}},
-               {"steps", {{{"action", "(fly crow)"}, {"world", world(0.2)}}}},
-               {"final", world(0.6)}};
+  json plan = {
+      {"domain", "terrain"},
+      {"problem", "terrain"},
+      {"cost", 1},
+      {"scene",
+       {{"geometry",
+         {{"environment",
+           {{"source", "test"},
+            {"octree",
+             {{"format", "octomap-bt"}, {"base64", betty::render::encode_base64(bt.str())}}}}}}}}},
+      {"steps", {{{"action", "(fly crow)"}, {"world", world(0.2)}}}},
+      {"final", world(0.6)}};
   std::ofstream(dir_ / "terrain.json") << plan.dump();
   std::string cmd = kBetty + " render --world-plan " + (dir_ / "terrain.json").string() +
                     " --no-png --out " + (dir_ / "terrain").string() + " > " +
