@@ -46,6 +46,7 @@ add_subdirectory(planner)
 add_subdirectory(validator)
 add_subdirectory(attachments)
 add_subdirectory(geometry)
+add_subdirectory(render)
 add_subdirectory(tools)
 # Plugins built in tree go to build/plugins, which betty searches by default (docs/plugins.md).
 include(cmake/BettyPlugin.cmake)
@@ -68,7 +69,7 @@ endif()
 # CMake package (find_package(betty), betty_add_plugin) under P.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-set(BETTY_PLUGIN_ABI_VERSION 2)
+set(BETTY_PLUGIN_ABI_VERSION 4)
 install(TARGETS betty RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(EXPORT bettyTargets NAMESPACE betty:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/betty)
 configure_package_config_file(cmake/bettyConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/bettyConfig.cmake
