@@ -1,6 +1,6 @@
 # One stick: as two-sticks.yaml, but the meat lies within the short stick's reach (and beyond the
 # beak's). A crow at the near edge of a table (its head anywhere in the region box); units are
-# metres and radians; gravity is ignored, so things lie just above the table. Sizes are assumed.
+# metres and radians; things rest on the table (top at 0.105). Sizes are assumed.
 notes: one-stick
 tolerances: {contact: 0.001}
 environment:
@@ -19,10 +19,10 @@ actor:
 bodies:
   short-stick:
     capsule: {radius: 0.004, length: 0.10}
-    pose: {xyz: [0.18, 0.06, 0.12]}
+    pose: {xyz: [0.18, 0.06, 0.1095]}
   long-stick:                       # across the table, its handle end at the far left
     capsule: {radius: 0.004, length: 0.25}
-    pose: {xyz: [0.28, -0.02, 0.12], rpy: [0, 0, 1.5707963]}
+    pose: {xyz: [0.28, -0.02, 0.1095], rpy: [0, 0, 1.5707963]}
   meat:
     sphere: {radius: 0.01}
-    pose: {xyz: [0.25, 0.09, 0.12]}
+    pose: {xyz: [0.25, 0.09, 0.1155]}

@@ -1,9 +1,9 @@
 # Betty's meta-tool task: a crow at the near edge of a table (its head may be anywhere in the
 # region box: over the edge and the first 2 cm of the table); the meat lies out of beak
 # reach and out of the short stick's reach, the long stick beyond the beak but within the short
-# stick's reach. Units: metres and radians; gravity is ignored (as in the seed), so things lie
-# just above the table. Sizes are assumed, in the range of the crow experiments: sticks 4 mm
-# thick, 11 and 26 cm long; beak 4 cm.
+# stick's reach. Units: metres and radians; things rest on the table (top at
+# 0.105). Sizes are assumed, in the range of the crow experiments: sticks 8 mm
+# thick, 10 and 25 cm long between their rounded ends' centres; beak 4 cm.
 notes: two-sticks, after Taylor et al. 2007
 tolerances: {contact: 0.001}
 environment:
@@ -22,10 +22,10 @@ actor:
 bodies:
   short-stick:
     capsule: {radius: 0.004, length: 0.10}
-    pose: {xyz: [0.18, 0.06, 0.12]}
+    pose: {xyz: [0.18, 0.06, 0.1095]}
   long-stick:                       # across the table, its handle end at the far left
     capsule: {radius: 0.004, length: 0.25}
-    pose: {xyz: [0.28, -0.02, 0.12], rpy: [0, 0, 1.5707963]}
+    pose: {xyz: [0.28, -0.02, 0.1095], rpy: [0, 0, 1.5707963]}
   meat:
     sphere: {radius: 0.01}
-    pose: {xyz: [0.42, 0.04, 0.12]}
+    pose: {xyz: [0.42, 0.04, 0.1155]}
