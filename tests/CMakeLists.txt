@@ -97,7 +97,7 @@ set_tests_properties(Docs.PluginExamplesCompileAndLoad PROPERTIES TIMEOUT 300)
 # domains/betty-strips with grabbable/connectable read off the initial world, must be valid there.
 add_executable(betty_tool_use_tests tool_use_compare_test.cc)
 target_link_libraries(betty_tool_use_tests PRIVATE betty_geometry betty_validator betty_planner
-  fcl ccd octomap octomath GTest::gtest_main)
+  fcl ccd octomap octomath nlohmann_json::nlohmann_json GTest::gtest_main)
 target_include_directories(betty_tool_use_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(betty_tool_use_tests PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BETTY_BINARY="$<TARGET_FILE:betty>")

@@ -12,6 +12,8 @@
 // The goal is the geometric problem's. A plan that is valid geometrically but not in the rule set
 // fails the test with the validator's message; a scenario where the two may disagree for a
 // reason is listed in kDisagreements with that reason, and the test then checks that they do.
+// Every world of each geometric plan (the `--world-plan` file) is also checked free of collision
+// by FCL directly (tests/fcl_check.h), not through the plugin's own collision code.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -20,6 +22,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -29,6 +32,7 @@
 #include "geometry/scene.h"
 #include "geometry/steps.h"
 #include "geometry/world_file.h"
+#include "tests/fcl_check.h"
 #include "tests/test_util.h"
 #include "validator/validator.h"
 
@@ -134,6 +138,35 @@ std::string rule_set_problem(const Scenario& sc, std::string* facts_out) {
          ")\n  (:init" + init + facts + ")\n  (:goal " + goal + "))\n";
 }
 
+// A world of the world plan (a plugin's describe_world) as the geometry library's state.
+geometry::WorldState state_of(const geometry::Scene& scene, const nlohmann::json& world) {
+  auto pose = [](const nlohmann::json& p) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = Eigen::Vector3d(p["xyz"][0], p["xyz"][1], p["xyz"][2]);
+    Eigen::Quaterniond q(p["quat_wxyz"][0], p["quat_wxyz"][1], p["quat_wxyz"][2],
+                         p["quat_wxyz"][3]);
+    X.linear() = q.normalized().toRotationMatrix();
+    return X;
+  };
+  const nlohmann::json& g = world["geometry"];
+  geometry::WorldState s = scene.initial;
+  s.X_WA = pose(g["actor"]["pose"]);
+  for (const nlohmann::json& b : g["bodies"]) {
+    int i = scene.body_index(b["name"].get<std::string>());
+    EXPECT_GE(i, 0) << b.dump();
+    if (i < 0) continue;
+    s.bodies[i].X_WB = pose(b["pose"]);
+    if (b["held_by"].is_null()) {
+      s.bodies[i].holder = geometry::BodyState::kFree;
+    } else if (b["held_by"] == scene.actor.name) {
+      s.bodies[i].holder = geometry::BodyState::kActor;
+    } else {
+      s.bodies[i].holder = scene.body_index(b["held_by"].get<std::string>());
+    }
+  }
+  return s;
+}
+
 TEST(ToolUse, EveryGeometricPlanIsAPlanOfTheRuleSet) {
   std::vector<Scenario> all = scenarios();
   ASSERT_GE(all.size(), 6u);
@@ -143,15 +176,31 @@ TEST(ToolUse, EveryGeometricPlanIsAPlanOfTheRuleSet) {
   int compared = 0;
   for (const Scenario& sc : all) {
     SCOPED_TRACE(sc.name);
-    fs::path plan = dir / (sc.name + ".plan");
+    fs::path plan = dir / (sc.name + ".plan"), world_plan = dir / (sc.name + ".json");
     std::string cmd = std::string(BETTY_BINARY) + " plan " + kSource +
                       "/domains/betty/domain.pddl " + sc.problem.string() + " --world " +
-                      sc.world.string() + " --plan-file " + plan.string() +
-                      " --quiet --time-limit 120 > " + (dir / "out.txt").string() + " 2>&1";
+                      sc.world.string() + " --plan-file " + plan.string() + " --world-plan " +
+                      world_plan.string() + " --quiet --time-limit 120 > " +
+                      (dir / "out.txt").string() + " 2>&1";
     int status = std::system(cmd.c_str());
     int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     if (code == 11) continue;  // unsolvable geometrically: nothing to compare
     ASSERT_EQ(code, 0) << cmd << "\n" << read(dir / "out.txt");
+
+    // Every world of the plan, free of collision by FCL itself.
+    {
+      std::ifstream in(world_plan);
+      nlohmann::json wp = nlohmann::json::parse(in);
+      geometry::Scene scene = geometry::read_world_file(sc.world.string());
+      std::vector<nlohmann::json> worlds;
+      for (const nlohmann::json& step : wp["steps"]) worlds.push_back(step["world"]);
+      worlds.push_back(wp["final"]);
+      for (size_t i = 0; i < worlds.size(); ++i) {
+        double depth = geometry::deepest_overlap(scene, state_of(scene, worlds[i]));
+        // The JSON rounds to 0.1 mm and 1e-6 in a quaternion: allow that much on top.
+        EXPECT_LE(depth, scene.tolerances.contact + 2e-4) << "world " << i << " of the plan";
+      }
+    }
 
     std::string facts;
     std::string problem = rule_set_problem(sc, &facts);

@@ -1,0 +1,77 @@
+// An overlap check by FCL directly, independent of geometry::Collider, for the tests.
+#pragma once
+
+#include <fcl/fcl.h>
+#include <gtest/gtest.h>
+#include <octomap/octomap.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "geometry/collision.h"
+#include "geometry/scene.h"
+
+namespace betty::geometry {
+
+// Every non-exempt pair of pieces, by FCL directly (not through Collider): the deepest overlap.
+inline double deepest_overlap(const Scene& scene, const WorldState& s) {
+  auto geometry =
+      [&](Piece p) -> std::pair<std::shared_ptr<fcl::CollisionGeometryd>, Eigen::Isometry3d> {
+    Eigen::Isometry3d along_x = Eigen::Isometry3d::Identity();
+    along_x.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    const Crow& c = scene.actor;
+    if (p.kind == Piece::kEnvironment)
+      return {std::make_shared<fcl::OcTreed>(
+                  std::const_pointer_cast<octomap::OcTree>(scene.environment->tree)),
+              Eigen::Isometry3d::Identity()};
+    if (p.kind == Piece::kHead) return {std::make_shared<fcl::Sphered>(c.head_radius), s.X_WA};
+    if (p.kind == Piece::kBeak) {
+      double seg = c.head_radius + c.beak_length - 2 * c.beak_radius;
+      Eigen::Isometry3d X = along_x;
+      X.translation() = Eigen::Vector3d(c.beak_radius + seg / 2, 0, 0);
+      return {std::make_shared<fcl::Capsuled>(c.beak_radius, seg), s.X_WA * X};
+    }
+    const Shape& sh = scene.bodies[p.body].shape;
+    const Eigen::Isometry3d& X_WB = s.bodies[p.body].X_WB;
+    if (auto* cap = std::get_if<Capsule>(&sh))
+      return {std::make_shared<fcl::Capsuled>(cap->radius, cap->length), X_WB * along_x};
+    if (auto* sp = std::get_if<Sphere>(&sh))
+      return {std::make_shared<fcl::Sphered>(sp->radius), X_WB};
+    if (auto* box = std::get_if<Box>(&sh)) return {std::make_shared<fcl::Boxd>(box->size), X_WB};
+    if (auto* cyl = std::get_if<Cylinder>(&sh))
+      return {std::make_shared<fcl::Cylinderd>(cyl->radius, cyl->length), X_WB * along_x};
+    ADD_FAILURE() << "shape not covered by this check";
+    return {nullptr, X_WB};
+  };
+  std::vector<Piece> pieces{Piece::head(), Piece::beak()};
+  if (scene.environment->tree) pieces.insert(pieces.begin(), Piece::environment());
+  for (size_t b = 0; b < scene.bodies.size(); ++b)
+    pieces.push_back(Piece::of_body(static_cast<int>(b)));
+  double worst = 0;
+  for (size_t i = 0; i < pieces.size(); ++i) {
+    for (size_t j = i + 1; j < pieces.size(); ++j) {
+      Piece a = pieces[i], b = pieces[j];
+      if (a.moves_with_actor() && b.moves_with_actor()) continue;
+      auto held = [&](Piece h, Piece x) {
+        return x.kind == Piece::kBody &&
+               (h.moves_with_actor() ? s.bodies[x.body].holder == BodyState::kActor
+                                     : h.kind == Piece::kBody && s.bodies[x.body].holder == h.body);
+      };
+      if (held(a, b) || held(b, a)) continue;
+      auto [ga, Ta] = geometry(a);
+      auto [gb, Tb] = geometry(b);
+      fcl::CollisionObjectd oa(ga, Ta), ob(gb, Tb);
+      fcl::CollisionRequestd req(16, true);
+      fcl::CollisionResultd res;
+      fcl::collide(&oa, &ob, req, res);
+      for (size_t k = 0; k < res.numContacts(); ++k)
+        worst = std::max(worst, res.getContact(k).penetration_depth);
+    }
+  }
+  return worst;
+}
+
+}  // namespace betty::geometry
