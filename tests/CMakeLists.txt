@@ -36,12 +36,16 @@ set_target_properties(counter_plugin PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRES
 add_library(slow_plugin MODULE plugins/slow_plugin.cc)
 target_link_libraries(slow_plugin PRIVATE betty_plugin_api)
 set_target_properties(slow_plugin PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden)
+# A plugin with relaxed forms (the heuristics' view of attachments, ABI version 3).
+add_library(line_plugin MODULE plugins/line_plugin.cc)
+target_link_libraries(line_plugin PRIVATE betty_plugin_api)
+set_target_properties(line_plugin PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden)
 # A plugin written from the documentation alone (a new user's first plugin).
 add_library(battery_plugin MODULE plugins/battery_plugin.cc)
 target_link_libraries(battery_plugin PRIVATE betty_plugin_api)
 set_target_properties(battery_plugin PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden)
 set(broken_plugin_defs "")
-foreach(kind RANGE 0 5)
+foreach(kind RANGE 0 7)
   add_library(broken_plugin_${kind} MODULE plugins/broken_plugins.cc)
   target_compile_definitions(broken_plugin_${kind} PRIVATE BROKEN_KIND=${kind})
   target_link_libraries(broken_plugin_${kind} PRIVATE betty_plugin_api)
@@ -52,15 +56,16 @@ add_executable(betty_loader_tests loader_test.cc)
 target_link_libraries(betty_loader_tests PRIVATE betty_attachments GTest::gtest_main)
 target_compile_definitions(betty_loader_tests PRIVATE COUNTER_PLUGIN="$<TARGET_FILE:counter_plugin>" ${broken_plugin_defs})
 add_dependencies(betty_loader_tests counter_plugin broken_plugin_0 broken_plugin_1 broken_plugin_2 broken_plugin_3
-  broken_plugin_4 broken_plugin_5)
+  broken_plugin_4 broken_plugin_5 broken_plugin_6 broken_plugin_7)
 gtest_discover_tests(betty_loader_tests)
 
 add_executable(betty_attachment_tests attachments_test.cc)
 target_link_libraries(betty_attachment_tests PRIVATE betty_attachments betty_planner betty_validator GTest::gtest_main)
 target_include_directories(betty_attachment_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(betty_attachment_tests PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  COUNTER_PLUGIN="$<TARGET_FILE:counter_plugin>" GRIDWORLD_PLUGIN="$<TARGET_FILE:gridworld>")
-add_dependencies(betty_attachment_tests counter_plugin gridworld)
+  COUNTER_PLUGIN="$<TARGET_FILE:counter_plugin>" GRIDWORLD_PLUGIN="$<TARGET_FILE:gridworld>"
+  LINE_PLUGIN="$<TARGET_FILE:line_plugin>")
+add_dependencies(betty_attachment_tests counter_plugin gridworld line_plugin)
 gtest_discover_tests(betty_attachment_tests)
 
 # The installed package, from outside: build examples/plugin-template against it and load the result.

@@ -370,5 +370,74 @@ TEST(Attachments, PluginFailuresDuringSearchNameTheCall) {
   }
 }
 
+// Relaxed forms (tests/plugins/line_plugin.cc): the position on a line only grows, one step at a
+// time or two.
+const char* kLineDomain = R"(
+(define (domain line)
+  (:requirements :strips :action-costs :semantic-attachments)
+  (:functions (total-cost) - number)
+  (:attached-predicates line (at-least ?x) (below ?x))
+  (:attached-effects line (step))
+  (:action walk :parameters () :precondition (and)
+    :effect (and (step) (increase (total-cost) 1))))
+)";
+std::string line_problem(const std::string& goal) {
+  return "(define (problem p) (:domain line) (:objects o0 o1 o2 o3 o4 o5 o6)"
+         " (:init (= (total-cost) 0)) (:goal " +
+         goal + ") (:metric minimize (total-cost)))";
+}
+PluginWorld::Config line_config() {
+  PluginWorld::Config c;
+  c.plugin_files = {LINE_PLUGIN};
+  return c;
+}
+
+TEST(Attachments, TheHeuristicProjectionKeepsRelaxedAtomsAndAddsWhatEffectsInfluence) {
+  auto l = testing::load_strings(kLineDomain, line_problem("(at-least o5)"));
+  PluginWorld w(l->d, l->p, line_config());
+  planner::HeuristicProjection hp = planner::heuristic_projection(l->t, w);
+  // Every attached atom has a relaxed form here: all are kept, as ordinary facts.
+  EXPECT_EQ(hp.relaxed_facts.size(), l->t.num_attached_facts);
+  EXPECT_EQ(hp.task.num_attached_facts, 0u);
+  ASSERT_EQ(hp.task.goal_pos.size(), 1u);
+  // walk's (step) influences every (at-least ?x), none of (below ?x).
+  size_t adds = 0;
+  for (const planner::Operator& op : hp.task.operators) {
+    for (const planner::Effect& e : op.effects) {
+      ASSERT_TRUE(e.add);
+      EXPECT_EQ(l->d.predicates[hp.task.facts[e.fact].predicate].name, "at-least");
+      ++adds;
+    }
+  }
+  EXPECT_GT(adds, 0u);
+}
+
+TEST(Attachments, RelaxedFormsKeepAStarOptimal) {
+  auto l = testing::load_strings(kLineDomain, line_problem("(at-least o5)"));
+  PluginWorld blind_world(l->d, l->p, line_config()), lmcut_world(l->d, l->p, line_config());
+  SearchResult blind = planner::search(l->t, astar("blind", &blind_world));
+  SearchResult lmcut = planner::search(l->t, astar("lmcut", &lmcut_world));
+  ASSERT_EQ(blind.status, SearchStatus::kSolved);
+  ASSERT_EQ(lmcut.status, SearchStatus::kSolved);
+  // Five steps of +1 (1 + 1 each) beat any use of +2 (1 + 3).
+  EXPECT_EQ(blind.cost, 10);
+  EXPECT_EQ(lmcut.cost, blind.cost);
+  EXPECT_LE(lmcut.stats.expanded, blind.stats.expanded);
+}
+
+TEST(Attachments, RelaxedFormsProveAnInfiniteTaskUnsolvable) {
+  // The line has no end, so no search could exhaust it; the relaxed form of (below o0) is false
+  // and no effect influences it, so the initial state is a dead end.
+  auto l = testing::load_strings(kLineDomain, line_problem("(below o0)"));
+  for (const char* h : {"lmcut", "hmax"}) {
+    PluginWorld w(l->d, l->p, line_config());
+    SearchOptions o = astar(h, &w);
+    o.time_limit_seconds = 60;  // a regression would run into it instead of hanging
+    SearchResult r = planner::search(l->t, o);
+    EXPECT_EQ(r.status, SearchStatus::kUnsolvable) << h;
+    EXPECT_EQ(r.stats.expanded, 0u) << h;
+  }
+}
+
 }  // namespace
 }  // namespace betty

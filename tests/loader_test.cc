@@ -73,6 +73,16 @@ TEST(Loader, BrokenPluginsAreRefusedWithClearMessages) {
   EXPECT_NE(
       error_of([] { LoadedPlugin::open(BROKEN_PLUGIN_5); }).find("predicate 'p' is declared twice"),
       std::string::npos);
+  // Relaxed forms (ABI version 3): declared without the function, or an influence whose argument
+  // map points past the effect's arguments.
+  EXPECT_NE(error_of([] {
+              LoadedPlugin::open(BROKEN_PLUGIN_6);
+            }).find("declares BETTY_CAP_RELAXED but no relaxed function"),
+            std::string::npos);
+  EXPECT_NE(error_of([] {
+              LoadedPlugin::open(BROKEN_PLUGIN_7);
+            }).find("influence #0 maps argument 0 of 'p' to 1, not an argument of effect 'e'"),
+            std::string::npos);
   // A file that is not a shared library at all.
   std::string text = (std::filesystem::temp_directory_path() / "betty_not_a_plugin.so").string();
   FILE* f = std::fopen(text.c_str(), "w");

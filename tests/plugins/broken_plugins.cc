@@ -66,6 +66,20 @@ extern "C" __attribute__((visibility("default"))) const betty_plugin_info* betty
   static const betty_symbol twice[] = {{"p", 0}, {"p", 1}};
   info.num_predicates = 2;
   info.predicates = twice;
+#elif BROKEN_KIND == 6  // relaxed forms declared, no relaxed function
+  info.capabilities = BETTY_CAP_RELAXED;
+#elif BROKEN_KIND == 7  // an influence mapped to an argument effect e does not have
+  static const betty_symbol unary[] = {{"p", 1}};
+  static const uint32_t relaxed_predicates[] = {0};
+  static const int32_t second[] = {1};
+  static const betty_influence influences[] = {{0, 0, second}};
+  info.capabilities = BETTY_CAP_RELAXED;
+  info.predicates = unary;
+  info.num_relaxed_predicates = 1;
+  info.relaxed_predicates = relaxed_predicates;
+  info.num_influences = 1;
+  info.influences = influences;
+  info.relaxed = &garbage_predicate;
 #endif
   return &info;
 }
