@@ -6,3 +6,10 @@ target_include_directories(betty PRIVATE ${PROJECT_SOURCE_DIR})
 include(GNUInstallDirs)
 target_compile_definitions(betty PRIVATE
   BETTY_PLUGIN_DIRS_FROM_EXE="../plugins:../${CMAKE_INSTALL_LIBDIR}/betty/plugins")
+
+# k-tool chains for domains/betty (docs/tool-use.md): the layout as a library, for the generator
+# and the bench.
+add_library(betty_chain STATIC chain_layout.cc)
+target_include_directories(betty_chain PUBLIC ${PROJECT_SOURCE_DIR})
+add_executable(chain_world chain_world.cc)
+target_link_libraries(chain_world PRIVATE betty_chain CLI11::CLI11)
