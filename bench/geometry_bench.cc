@@ -82,22 +82,25 @@ int main(int argc, char** argv) {
     std::printf("%-40s %12.3f %10.2f\n", "Collider::overlap octree-capsule", ours_env,
                 ours_env / raw_env);
   }
-  std::printf("\n%-40s %12s %10s %10s\n", "crow step (initial world, uncached)", "us/call",
-              "solves", "outcomes");
+  std::printf("\n%-40s %12s %10s %10s %10s\n", "crow step (initial world, uncached)", "us/call",
+              "solves", "iters", "outcomes");
   for (size_t bi = 0; bi < scene.bodies.size(); ++bi) {
     int body = static_cast<int>(bi);
     StepStats before = steps.stats();
     bool r = false;
     double t =
         micros(std::max(1, repeat / 20), [&](int) { r = steps.reachable(scene.initial, body); });
-    std::printf("%-40s %12.1f %10.1f %10s\n",
+    int calls = std::max(1, repeat / 20);
+    std::printf("%-40s %12.1f %10.1f %10.1f %10s\n",
                 ("reachable " + scene.bodies[bi].name + (r ? " (true)" : " (false)")).c_str(), t,
-                double(steps.stats().solves - before.solves) / std::max(1, repeat / 20), "");
+                double(steps.stats().solves - before.solves) / calls,
+                double(steps.stats().iterations - before.iterations) / calls, "");
     size_t n = 0;
     before = steps.stats();
     t = micros(std::max(1, repeat / 20), [&](int) { n = steps.grasp(scene.initial, body).size(); });
-    std::printf("%-40s %12.1f %10.1f %10zu\n", ("grasp " + scene.bodies[bi].name).c_str(), t,
-                double(steps.stats().solves - before.solves) / std::max(1, repeat / 20), n);
+    std::printf("%-40s %12.1f %10.1f %10.1f %10zu\n", ("grasp " + scene.bodies[bi].name).c_str(),
+                t, double(steps.stats().solves - before.solves) / calls,
+                double(steps.stats().iterations - before.iterations) / calls, n);
   }
   std::printf("(collider queries: %llu)\n",
               static_cast<unsigned long long>(c.queries() + sink * 0));

@@ -186,6 +186,42 @@ ceres::Solver::Options solver_options(int max_iterations) {
   return options;
 }
 
+// Solves `problem`, whose position blocks `p` are bounded to `box`: a few iterations, then again
+// from there with every coordinate that lies on its bound held there (ceres::SubsetManifold).
+// Ceres projects each step onto the bounds, which leaves behind the turn of the head that the
+// step coupled to the blocked motion; with a bound active (a tool used near its full reach puts
+// the head against the region's edge) convergence then creeps, 60 iterations and more where the
+// held problem takes a few. Returns whether the solution is usable; adds the iterations.
+struct Bounded {
+  double* p;
+  const Eigen::AlignedBox3d* box;
+};
+bool solve_bounded(ceres::Problem& problem, std::initializer_list<Bounded> blocks,
+                   int max_iterations, uint64_t& iterations) {
+  constexpr int kFirst = 4;
+  ceres::Solver::Summary first;
+  ceres::Solve(solver_options(std::min(kFirst, max_iterations)), &problem, &first);
+  iterations += first.iterations.size();
+  if (first.termination_type == ceres::CONVERGENCE || first.termination_type == ceres::FAILURE ||
+      first.termination_type == ceres::USER_FAILURE || max_iterations <= kFirst)
+    return first.IsSolutionUsable();
+  for (const Bounded& b : blocks) {
+    std::vector<int> held;
+    for (int i = 0; i < 3; ++i) {
+      if (b.p[i] <= b.box->min()[i] + 1e-9 || b.p[i] >= b.box->max()[i] - 1e-9) held.push_back(i);
+    }
+    if (held.size() == 3) {
+      problem.SetParameterBlockConstant(b.p);
+    } else if (!held.empty()) {
+      problem.SetManifold(b.p, new ceres::SubsetManifold(3, held));
+    }
+  }
+  ceres::Solver::Summary second;
+  ceres::Solve(solver_options(max_iterations - kFirst), &problem, &second);
+  iterations += second.iterations.size();
+  return second.IsSolutionUsable();
+}
+
 // Adds `next` to `found` unless an outcome within 5 mm and 0.05 rad of its head is there.
 bool add_distinct(std::vector<StepOutcome>& found, const WorldState& next, double motion) {
   bool duplicate = std::any_of(found.begin(), found.end(), [&](const StepOutcome& o) {
@@ -371,10 +407,8 @@ std::vector<StepOutcome> Steps::solve(const WorldState& s, const Goal& goal,
                                nullptr, p, q);
       problem.SetManifold(q, new ceres::EigenQuaternionManifold);
       bound_to(problem, p, box);
-      ceres::Solver::Summary summary;
-      ceres::Solve(solver_options(60), &problem, &summary);
+      bool usable = solve_bounded(problem, {{p, &box}}, 60, stats_.iterations);
       ++stats_.solves;
-      stats_.iterations += summary.iterations.size();
 
       WorldState next = s;
       move_actor(next, pose_of(p, q));
@@ -385,7 +419,7 @@ std::vector<StepOutcome> Steps::solve(const WorldState& s, const Goal& goal,
       Eigen::AlignedBox3d loose = box;
       loose.extend(box.min() - Eigen::Vector3d::Constant(2 * scene_.tolerances.position_quantum));
       loose.extend(box.max() + Eigen::Vector3d::Constant(2 * scene_.tolerances.position_quantum));
-      bool ok = summary.IsSolutionUsable() && loose.contains(head) &&
+      bool ok = usable && loose.contains(head) &&
                 (next.X_WA * goal.point_A - goal.target_W).norm() <= tol &&
                 collider_.collisions(scene_, next, &checked).empty();
       if (!ok) {
@@ -400,18 +434,25 @@ std::vector<StepOutcome> Steps::solve(const WorldState& s, const Goal& goal,
 }
 
 namespace {
-// x is held, or holds something: the steps that bind it may have moved it anywhere.
-bool bound(const WorldState& s, int x) {
-  if (s.bodies[x].holder != BodyState::kFree) return true;
+// The tip of carried tool y in the actor's frame.
+Eigen::Vector3d tip_in_actor(const Scene& scene, const WorldState& s, int y) {
+  return s.X_WA.inverse() * (world_pose(scene, s, y) * scene.bodies[y].frame("tip"));
+}
+// Something hangs on x.
+bool holds_something(const WorldState& s, int x) {
   return std::any_of(s.bodies.begin(), s.bodies.end(),
                      [x](const BodyState& b) { return b.holder == x; });
+}
+// x is held, or holds something: the steps that bind it may have moved it anywhere.
+bool bound(const WorldState& s, int x) {
+  return s.bodies[x].holder != BodyState::kFree || holds_something(s, x);
 }
 }  // namespace
 
 // Slack of the reach bounds: the contact tolerance of a grip and of the contact itself, and the
 // quantisation of the poses between them, with room to spare.
 bool Steps::reachable_bound(const WorldState& s, int x) const {
-  if (bound(s, x)) return true;
+  if (s.bodies[x].holder != BodyState::kFree) return false;  // so is reachable
   const double reach = scene_.actor.grasp_point_A().norm() + 2 * scene_.tolerances.contact + 1e-3;
   const Eigen::Vector3d handle = world_pose(scene_, s, x) * scene_.bodies[x].frame("handle");
   return std::any_of(scene_.actor.region.begin(), scene_.actor.region.end(),
@@ -420,9 +461,9 @@ bool Steps::reachable_bound(const WorldState& s, int x) const {
 
 bool Steps::connectable_bound(const WorldState& s, int x, int y) const {
   if (x == y) return false;
-  if (bound(s, x) ||
-      (s.bodies[y].holder != BodyState::kFree && s.bodies[y].holder != BodyState::kActor))
-    return true;
+  if (bound(s, x)) return true;
+  // y, wherever it is now, is a tool only in the beak: its tip reaches as far as the beak's reach
+  // and its length, once it is taken there.
   const Body& tool = scene_.bodies[y];
   const double reach = scene_.actor.grasp_point_A().norm() +
                        (tool.frame("tip") - tool.frame("handle")).norm() +
@@ -445,6 +486,7 @@ Steps::Goal Steps::grasp_goal(const WorldState& s, int x) const {
 }
 
 bool Steps::reachable(const WorldState& s, int x) const {
+  if (s.bodies[x].holder != BodyState::kFree) return false;
   return !solve(s, grasp_goal(s, x), true).empty();
 }
 
@@ -455,15 +497,8 @@ std::vector<StepOutcome> Steps::grasp(const WorldState& s, int x) const {
   return solve(s, grasp_goal(s, x), false);
 }
 
-namespace {
-// The tip of carried tool y in the actor's frame.
-Eigen::Vector3d tip_in_actor(const Scene& scene, const WorldState& s, int y) {
-  return s.X_WA.inverse() * (world_pose(scene, s, y) * scene.bodies[y].frame("tip"));
-}
-}  // namespace
-
 bool Steps::connectable(const WorldState& s, int x, int y) const {
-  if (x == y || !held_by_actor(s, y) || held_by_actor(s, x)) return false;
+  if (x == y || s.bodies[y].holder != BodyState::kActor || held_by_actor(s, x)) return false;
   Goal g{tip_in_actor(scene_, s, y), world_pose(scene_, s, x) * scene_.bodies[x].frame("hook"),
          [x, y](WorldState& next) { next.bodies[x].holder = y; }};
   g.toucher = Piece::of_body(y);
@@ -472,7 +507,8 @@ bool Steps::connectable(const WorldState& s, int x, int y) const {
 }
 
 std::vector<StepOutcome> Steps::hook(const WorldState& s, int x, int y) const {
-  if (x == y || !held_by_actor(s, y) || s.bodies[x].holder != BodyState::kFree) return {};
+  if (x == y || s.bodies[y].holder != BodyState::kActor || s.bodies[x].holder != BodyState::kFree)
+    return {};
   Goal g{tip_in_actor(scene_, s, y), world_pose(scene_, s, x) * scene_.bodies[x].frame("hook"),
          [x, y](WorldState& next) { next.bodies[x].holder = y; }};
   g.toucher = Piece::of_body(y);
@@ -679,15 +715,13 @@ std::vector<StepOutcome> Steps::bring(const WorldState& s, int x) const {
         problem.SetManifold(qb, new ceres::EigenQuaternionManifold);
         bound_to(problem, p, box_a);
         bound_to(problem, pb, box_b);
-        ceres::Solver::Summary summary;
-        ceres::Solve(solver_options(80), &problem, &summary);
+        bool usable = solve_bounded(problem, {{p, &box_a}, {pb, &box_b}}, 80, stats_.iterations);
         ++stats_.solves;
-        stats_.iterations += summary.iterations.size();
 
         WorldState next = s;
         move_actor(next, pose_of(p, q));
         next = quantised(scene_, next);
-        bool ok = summary.IsSolutionUsable() && collider_.collisions(scene_, next, &moved).empty();
+        bool ok = usable && collider_.collisions(scene_, next, &moved).empty();
         if (ok) {
           // Let go of x, which comes to rest, and of the chain where it is: can the empty beak
           // take x then?

@@ -9,7 +9,9 @@
 //                held chain) and every obstacle (the environment, every body not carried), with
 //                the derivative taken from FCL's nearest points;
 //   stay         a small pull toward the current pose, so the solver picks the least motion;
-//   region       bounds on the head's position (one solve per box of the region).
+//   region       bounds on the head's position (one solve per box of the region); Ceres projects
+//                its steps onto them, so after a few iterations the coordinates that lie on a
+//                bound are held there and the rest solved again (convergence would creep).
 //
 // Several starts (the current pose, and per region box a pose aimed at the target) give several
 // local optima; the distinct ones are the step's outcomes, at most Scene::refine.max_outcomes,
@@ -53,20 +55,25 @@ class Steps {
  public:
   Steps(const Scene& scene, const Collider& collider) : scene_(scene), collider_(collider) {}
 
-  // The beak tip can touch x's handle, carrying what the actor holds, without collision.
+  // x is free and the beak tip can touch its handle, carrying what the actor holds, without
+  // collision.
   bool reachable(const WorldState& s, int x) const;
-  // The tip of y (carried by the actor, directly or through a chain) can touch x's hook.
+  // The tip of y, held in the beak, can touch x's hook (x not carried). A tool is one only in the
+  // beak: a crow works with the stick it holds, not with one that hangs on another.
   bool connectable(const WorldState& s, int x, int y) const;
   // a and b touch now (within the contact tolerance), or one holds the other directly.
   bool touching(const WorldState& s, Piece a, Piece b) const;
 
   // Relaxed forms, for the planner's heuristics: cheap reach bounds, true whenever the predicate
-  // is, and false only where no step but those that move x (grasp, hook or bring x) or, for
-  // connectable, hang y on a chain (hook y) can make them true. Either holds when x is bound
-  // (held, or holding something: where it is may still change); reachable_bound then asks whether
-  // some head position in the region puts the beak tip within the contact tolerance of x's
-  // handle, connectable_bound whether it puts the tip of y, gripped at its handle, at x's hook (y
-  // hung on a chain reaches anywhere). Obstacles are ignored.
+  // is, and false only where no step but these can make them true: for reachable, those that set
+  // x free (release or unhook x: it lies where it was let go); for connectable, those that take x
+  // or hang it on a tool (grasp, hook or bring x). reachable_bound is false for a bound x (held,
+  // or hanging on something) and otherwise asks whether some head position in the region puts
+  // the beak tip within the contact tolerance of x's handle. connectable_bound is true for a
+  // bound x (held, or holding something: where it is may still change) and otherwise asks whether
+  // some head position puts the tip of y, gripped at its handle, at x's hook, wherever y is now
+  // (a tool is one only in the beak, so where y lies or hangs does not extend its reach).
+  // Obstacles are ignored.
   bool reachable_bound(const WorldState& s, int x) const;
   bool connectable_bound(const WorldState& s, int x, int y) const;
 
@@ -75,7 +82,7 @@ class Steps {
   // its handle at the beak tip (gripped_pose below); crows hold a stick along the bill. The
   // predicate reachable is true exactly when grasp has an outcome.
   std::vector<StepOutcome> grasp(const WorldState& s, int x) const;
-  // The tip of carried tool y engages free body x at its hook; x then moves with y.
+  // The tip of tool y, held in the beak, engages free body x at its hook; x then moves with y.
   std::vector<StepOutcome> hook(const WorldState& s, int x, int y) const;
   // The actor moves, dragging x (carried through a chain, not in the beak itself), until x's
   // handle lies where the empty beak could take it (checked as reachable with the chain let go).

@@ -272,6 +272,7 @@ Scene read(const YAML::Node& root, const std::string& path,
       auto tree = std::make_shared<octomap::OcTree>(res);
       voxelise(r, b, res, *tree);
       tree->updateInnerOccupancy();
+      tree->prune();
       env->resolution = res;
       env->source = "voxelised from " + std::to_string(b.size()) + " box(es)";
       env->tree = tree;

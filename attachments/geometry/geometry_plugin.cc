@@ -3,19 +3,19 @@
 // world file (option `world`, as `betty plan --world FILE` passes it; docs/geometry.md), the
 // world state is the canonical bytes of geometry::encode().
 //
-//   predicate (reachable ?x)        the beak can touch x's handle, carrying what it holds
+//   predicate (reachable ?x)        the beak can touch free x's handle, carrying what it holds
 //   predicate (grabbable ?x)        the same, under the name of the seed's rule set
-//   predicate (connectable ?x ?y)   the tip of y (carried) can be brought to x's hook
+//   predicate (connectable ?x ?y)   the tip of y (in the beak) can be brought to x's hook
 //   predicate (touching ?a ?b)      a and b touch now (bodies or the actor)
 //   effect    (grasp ?x)            the beak takes x by its handle
 //   effect    (release ?x)          the beak lets go of x; x stays
-//   effect    (hook ?x ?y)          the tip of carried y engages x's hook; x moves with y
+//   effect    (hook ?x ?y)          the tip of y (in the beak) engages x's hook; x moves with y
 //   effect    (unhook ?x ?y)        y lets go of x; x stays
 //   effect    (bring ?x)            drag x (carried through a chain) to where the beak can take it
 //
 // Relaxed forms (for the planner's heuristics; betty/plugin.h): reachable, grabbable and
 // connectable have reach bounds (geometry::Steps::reachable_bound, connectable_bound), which only
-// grasp, hook and bring of x (and hook of y, for connectable x y) can turn on.
+// release and unhook of x (reachable) or grasp, hook and bring of x (connectable x y) turn on.
 //
 // Costs are the motion in millimetres (option cost-per-metre, default 1000), rounded up. Options:
 // world=FILE (required), outcomes=K (distinct outcomes per step, overrides the world file),
@@ -43,18 +43,18 @@ const betty_symbol kEffects[] = {
 enum Predicate : uint32_t { kReachable, kGrabbable, kConnectable, kTouching };
 enum Effect : uint32_t { kGrasp, kRelease, kHook, kUnhook, kBring };
 
-// The contract of relaxed forms: a bound may turn on only where x moves (grasp, hook or bring x:
-// x becomes bound, or moves with the chain) or, for connectable, where y is hung on a chain.
+// The contract of relaxed forms: a bound may turn on only where a step sets x free (release or
+// unhook x: it lies where it was let go), or, for connectable, where x is taken or hung on a tool
+// (grasp, hook or bring x). A tool is one only in the beak, and its reach bound does not depend on
+// where it is, so no step on y turns connectable (x, y) on.
 const uint32_t kRelaxed[] = {kReachable, kGrabbable, kConnectable};
 const int32_t kFirst[] = {0};
 const int32_t kFirstAny[] = {0, -1};
-const int32_t kAnyFirst[] = {-1, 0};
 const betty_influence kInfluences[] = {
-    {kGrasp, kReachable, kFirst},      {kGrasp, kGrabbable, kFirst},
-    {kGrasp, kConnectable, kFirstAny}, {kHook, kReachable, kFirst},
-    {kHook, kGrabbable, kFirst},       {kHook, kConnectable, kFirstAny},
-    {kHook, kConnectable, kAnyFirst},  {kBring, kReachable, kFirst},
-    {kBring, kGrabbable, kFirst},      {kBring, kConnectable, kFirstAny},
+    {kRelease, kReachable, kFirst},    {kRelease, kGrabbable, kFirst},
+    {kUnhook, kReachable, kFirst},     {kUnhook, kGrabbable, kFirst},
+    {kGrasp, kConnectable, kFirstAny}, {kHook, kConnectable, kFirstAny},
+    {kBring, kConnectable, kFirstAny},
 };
 
 double positive_option(const std::map<std::string, std::string>& options, const std::string& key,

@@ -12,7 +12,11 @@
 ;   - boundToolMakeGrabbable X drags X (hooked on a carried tool) until the empty beak could take
 ;     it; boundObstacleMakeGrabbable X X does the same for an object that is no tool (the rule
 ;     set's obstacle that makes another object grabbable has no geometric counterpart yet);
-;   - boundObstacleMakeConnectable is left out (geometry makes X connectable where it is).
+;   - boundObstacleMakeConnectable is left out (geometry makes X connectable where it is);
+;   - connect X Y needs Y in the beak (grabbed by a base) where the rule set only asks that Y be
+;     bound: a crow works with the tool it holds, not with one hanging on another (the plugin's
+;     hook and connectable agree). Besides, the heuristics then see that every tool of a chain
+;     must be taken in turn (docs/tool-use.md, k-tool chains).
 ; Costs: 100 per step plus the motion in millimetres (the plugin's outcome cost), so plans are
 ; shortest first, then least motion.
 (define (domain betty)
@@ -47,8 +51,8 @@
 
   (:action connect
     :parameters (?x ?y)
-    :precondition (and (isTool ?y) (not (freeToBeBound ?y)) (freeToBind ?y)
-                       (freeToBeBound ?x) (connectable ?x ?y))
+    :precondition (and (isTool ?y) (not (= ?x ?y)) (exists (?b) (and (isBase ?b) (grabbed ?y ?b)))
+                       (freeToBind ?y) (freeToBeBound ?x) (connectable ?x ?y))
     :effect (and (connected ?x ?y) (not (freeToBeBound ?x)) (not (freeToBind ?y))
                  (not (freeToBeUnbound ?y)) (hook ?x ?y) (increase (total-cost) 100)))
 
