@@ -456,7 +456,8 @@ bool Steps::reachable_bound(const WorldState& s, int x) const {
   const double reach = scene_.actor.grasp_point_A().norm() + 2 * scene_.tolerances.contact + 1e-3;
   const Eigen::Vector3d handle = world_pose(scene_, s, x) * scene_.bodies[x].frame("handle");
   return std::any_of(scene_.actor.region.begin(), scene_.actor.region.end(),
-                     [&](const auto& box) { return distance_to_box(box, handle) <= reach; });
+                     [&](const auto& box) { return distance_to_box(box, handle) <= reach; }) &&
+         !enclosure_.shut_from_beak(handle);
 }
 
 bool Steps::connectable_bound(const WorldState& s, int x, int y) const {
@@ -470,7 +471,8 @@ bool Steps::connectable_bound(const WorldState& s, int x, int y) const {
                        2 * scene_.tolerances.contact + 1e-3;
   const Eigen::Vector3d hook = world_pose(scene_, s, x) * scene_.bodies[x].frame("hook");
   return std::any_of(scene_.actor.region.begin(), scene_.actor.region.end(),
-                     [&](const auto& box) { return distance_to_box(box, hook) <= reach; });
+                     [&](const auto& box) { return distance_to_box(box, hook) <= reach; }) &&
+         !enclosure_.shut_from_tool(hook, y);
 }
 
 Steps::Goal Steps::grasp_goal(const WorldState& s, int x) const {
@@ -485,8 +487,10 @@ Steps::Goal Steps::grasp_goal(const WorldState& s, int x) const {
   return g;
 }
 
+// The predicates and the steps that hook or take x first ask the reach bounds, which are cheap
+// and false only where no solve could succeed (a target out of reach or shut in).
 bool Steps::reachable(const WorldState& s, int x) const {
-  if (s.bodies[x].holder != BodyState::kFree) return false;
+  if (!reachable_bound(s, x)) return false;
   return !solve(s, grasp_goal(s, x), true).empty();
 }
 
@@ -494,11 +498,14 @@ std::vector<StepOutcome> Steps::grasp(const WorldState& s, int x) const {
   if (s.bodies[x].holder != BodyState::kFree) return {};
   for (const BodyState& b : s.bodies)
     if (b.holder == BodyState::kActor) return {};  // the beak is not empty
+  if (!reachable_bound(s, x)) return {};
   return solve(s, grasp_goal(s, x), false);
 }
 
 bool Steps::connectable(const WorldState& s, int x, int y) const {
-  if (x == y || s.bodies[y].holder != BodyState::kActor || held_by_actor(s, x)) return false;
+  if (x == y || s.bodies[y].holder != BodyState::kActor || held_by_actor(s, x) ||
+      !connectable_bound(s, x, y))
+    return false;
   Goal g{tip_in_actor(scene_, s, y), world_pose(scene_, s, x) * scene_.bodies[x].frame("hook"),
          [x, y](WorldState& next) { next.bodies[x].holder = y; }};
   g.toucher = Piece::of_body(y);
@@ -507,7 +514,8 @@ bool Steps::connectable(const WorldState& s, int x, int y) const {
 }
 
 std::vector<StepOutcome> Steps::hook(const WorldState& s, int x, int y) const {
-  if (x == y || s.bodies[y].holder != BodyState::kActor || s.bodies[x].holder != BodyState::kFree)
+  if (x == y || s.bodies[y].holder != BodyState::kActor || s.bodies[x].holder != BodyState::kFree ||
+      !connectable_bound(s, x, y))
     return {};
   Goal g{tip_in_actor(scene_, s, y), world_pose(scene_, s, x) * scene_.bodies[x].frame("hook"),
          [x, y](WorldState& next) { next.bodies[x].holder = y; }};

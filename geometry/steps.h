@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "geometry/collision.h"
+#include "geometry/enclosure.h"
 #include "geometry/scene.h"
 
 namespace betty::geometry {
@@ -53,7 +54,8 @@ struct StepStats {
 
 class Steps {
  public:
-  Steps(const Scene& scene, const Collider& collider) : scene_(scene), collider_(collider) {}
+  Steps(const Scene& scene, const Collider& collider)
+      : scene_(scene), collider_(collider), enclosure_(scene) {}
 
   // x is free and the beak tip can touch its handle, carrying what the actor holds, without
   // collision.
@@ -72,8 +74,9 @@ class Steps {
   // the beak tip within the contact tolerance of x's handle. connectable_bound is true for a
   // bound x (held, or holding something: where it is may still change) and otherwise asks whether
   // some head position puts the tip of y, gripped at its handle, at x's hook, wherever y is now
-  // (a tool is one only in the beak, so where y lies or hangs does not extend its reach).
-  // Obstacles are ignored.
+  // (a tool is one only in the beak, so where y lies or hangs does not extend its reach). Bodies
+  // are ignored as obstacles; of the environment only pockets shut from the region count (the
+  // handle or hook in a cage: geometry/enclosure.h).
   bool reachable_bound(const WorldState& s, int x) const;
   bool connectable_bound(const WorldState& s, int x, int y) const;
 
@@ -118,6 +121,7 @@ class Steps {
 
   const Scene& scene_;
   const Collider& collider_;
+  Enclosure enclosure_;
   mutable StepStats stats_;
 };
 

@@ -15,8 +15,9 @@ namespace {
 constexpr double kHeadRadius = 0.02, kBeakLength = 0.04, kBeakRadius = 0.003;
 constexpr double kBeak = kHeadRadius + kBeakLength;  // head centre to beak tip
 constexpr double kRegionMinX = 0.0, kRegionMaxX = 0.14, kRegionMinZ = 0.13, kRegionMaxZ = 0.17;
-constexpr double kRegionMinY = -0.15;
-constexpr double kTableMinX = 0.12, kTableBottom = 0.085, kTableTop = 0.105;
+constexpr double kRegionMinY = -0.25;
+// The table is 5 cm thick, so that a cage on it is shut from below too (geometry/enclosure.h).
+constexpr double kTableMinX = 0.12, kTableBottom = 0.055, kTableTop = 0.105;
 constexpr double kFloorTop = kTableTop - 0.3;  // catches what is let go beyond the table's edge
 constexpr double kResolution = 0.005;
 constexpr double kRadius = 0.004;                    // every stick
@@ -28,9 +29,11 @@ constexpr double kContactSlack = 0.003;  // Steps' reach bounds: 2 x contact tol
 // too short for it.
 constexpr double kInside = 0.010, kBeyond = 0.008;
 constexpr double kStick1Y = -0.06, kStick1HandleX = kRegionMaxX + 0.045;
-// Cages: a gap around the stick, then walls and lid (voxelised: at least one 5 mm voxel thick).
-constexpr double kCageGap = 0.006, kCageWall = 0.008;
-constexpr double kCagedHookY = -0.10;  // the distractor's caged stick, on the -y side
+// Cages: a gap around the stick, then walls and lid, thick enough for the plugin to see the
+// stick shut in (geometry/enclosure.h: more than twice the largest jump of a tool, 14 mm for the
+// meat, plus a voxel; Layout::cage_wall).
+constexpr double kCageGap = 0.006;
+constexpr double kCagedHookY = -0.20;  // a caged stick lies on the -y side, its hook here
 
 double cylinder(int i) { return kFirstLength + kStep * (i - 1); }  // stick i, 1-based
 double tool_length(double cyl) { return cyl + 2 * kRadius; }       // handle to tip
@@ -61,17 +64,21 @@ struct Box {
   double min[3], max[3];
 };
 
-// A closed cage (four walls and a lid) around a stick lying along y at x, from y0 to y1.
-void cage(std::vector<Box>& out, const std::string& name, double x, double y0, double y1) {
-  double in = kRadius + kCageGap, outer = in + kCageWall;
+// A closed cage (four walls and a lid, `wall` thick) around a stick lying along y at x, from y0
+// to y1.
+void cage(std::vector<Box>& out, const std::string& name, double x, double y0, double y1,
+          double wall) {
+  double in = kRadius + kCageGap, outer = in + wall;
   double top = kLieZ + kRadius + kCageGap;
-  double xs[2] = {x - outer, x + outer}, ys[2] = {y0 - kCageGap - kCageWall, y1 + kCageGap + kCageWall};
-  out.push_back({name + "-wall-near", {xs[0], ys[0], kTableTop}, {x - in, ys[1], top + kCageWall}});
-  out.push_back({name + "-wall-far", {x + in, ys[0], kTableTop}, {xs[1], ys[1], top + kCageWall}});
-  out.push_back({name + "-wall-left", {xs[0], ys[0], kTableTop}, {xs[1], y0 - kCageGap, top + kCageWall}});
-  out.push_back({name + "-wall-right", {xs[0], y1 + kCageGap, kTableTop}, {xs[1], ys[1], top + kCageWall}});
-  out.push_back({name + "-lid", {xs[0], ys[0], top}, {xs[1], ys[1], top + kCageWall}});
+  double xs[2] = {x - outer, x + outer}, ys[2] = {y0 - kCageGap - wall, y1 + kCageGap + wall};
+  out.push_back({name + "-wall-near", {xs[0], ys[0], kTableTop}, {x - in, ys[1], top + wall}});
+  out.push_back({name + "-wall-far", {x + in, ys[0], kTableTop}, {xs[1], ys[1], top + wall}});
+  out.push_back({name + "-wall-left", {xs[0], ys[0], kTableTop}, {xs[1], y0 - kCageGap, top + wall}});
+  out.push_back({name + "-wall-right", {xs[0], y1 + kCageGap, kTableTop}, {xs[1], ys[1], top + wall}});
+  out.push_back({name + "-lid", {xs[0], ys[0], top}, {xs[1], ys[1], top + wall}});
 }
+// A stick lying along y (yaw +pi/2: its tip, and hook, at the +y end), its hook at (x, y_hook).
+double caged_centre_y(double cyl, double y_hook) { return y_hook - cyl / 2; }
 
 struct Stick {
   std::string name;
@@ -128,19 +135,24 @@ World build(const Layout& L) {
                         "the longest, beyond every reach (a distractor)"});
     far_x = x;
     max_y = std::max(max_y, c + 2 * kRadius);
-    // A stick that would reach the meat at once, within stick 1's reach, shut in a cage: yaw
-    // +pi/2, its tip (and hook) at the +y end, at y = kCagedHookY.
+    // A stick that would reach the meat at once, within stick 1's reach, shut in a cage.
     double cc = cylinder(k) + kStep;
-    double cx = rung_x(2), cy = kCagedHookY - cc / 2;
+    double cx = rung_x(2), cy = caged_centre_y(cc, kCagedHookY);
     w.sticks.push_back({"caged-stick", cc, cx, cy, pi / 2, true,
                         "long enough for the meat, within stick 1's reach, shut in a cage"});
-    cage(w.boxes, "cage", cx, cy - cc / 2 - kRadius, cy + cc / 2 + kRadius);
-    min_y = std::min(min_y, cy - cc / 2 - kRadius - kCageGap - kCageWall);
+    cage(w.boxes, "cage", cx, cy - cc / 2 - kRadius, cy + cc / 2 + kRadius, L.cage_wall);
+    min_y = std::min(min_y, cy - cc / 2 - kRadius - kCageGap - L.cage_wall);
   }
   if (L.variant == Variant::kWall) {
+    // Stick b leaves the ladder for the -y side, where its hook is as far out as its rung's
+    // would be, shut in a cage.
     int b = L.blocked ? L.blocked : k;
-    const Stick& s = w.sticks[b - 1];
-    cage(w.boxes, "cage", s.x, s.y - s.cyl / 2 - kRadius, s.y + s.cyl / 2 + kRadius);
+    Stick& s = w.sticks[b - 1];
+    s.y = caged_centre_y(s.cyl, kCagedHookY);
+    s.yaw = pi / 2;
+    s.comment = "as far out as its rung, but shut in a cage";
+    cage(w.boxes, "cage", s.x, s.y - s.cyl / 2 - kRadius, s.y + s.cyl / 2 + kRadius, L.cage_wall);
+    min_y = std::min(min_y, s.y - s.cyl / 2 - kRadius - kCageGap - L.cage_wall);
   }
   // The region reaches out along the edge as far as a dragged chain needs: the handle of stick
   // i+1 hanging on stick i's tip lies sqrt(D^2 + a^2) from the head (D: head to stick i's tip,
@@ -208,6 +220,8 @@ std::string check(const Layout& L) {
   } else if (L.blocked != 0) {
     return "a caged stick (--blocked) belongs to the wall variant only";
   }
+  if (!(L.cage_wall >= kResolution && L.cage_wall <= 0.1))
+    return "the cage wall must be 0.005 to 0.1 m thick (a voxel at least)";
   if (!L.name.empty() && !pddl_name(L.name))
     return "the problem name '" + L.name +
            "' is no PDDL name (a letter, then letters, digits, '-' or '_')";
@@ -257,7 +271,9 @@ std::string world_yaml(const Layout& L) {
   }
   out += "notes: " + problem_name(L) + " (tools/chain_world " + std::to_string(L.sticks) +
          " --variant " + variant_name(L.variant) +
-         (L.blocked ? " --blocked " + std::to_string(L.blocked) : std::string()) + ")\n";
+         (L.blocked ? " --blocked " + std::to_string(L.blocked) : std::string()) +
+         (L.cage_wall != Layout{}.cage_wall ? fmt(" --cage-wall %g", L.cage_wall) : std::string()) +
+         ")\n";
   out += "tolerances: {contact: 0.001}\n";
   out += "environment:\n";
   out += fmt("  resolution: %g\n", kResolution);

@@ -24,10 +24,11 @@
 //   kDistractor  the chain plus two sticks that look useful and are not: a long stick beyond every
 //                reach at the far end of the table, and a stick long enough to reach the meat at
 //                once, lying within stick 1's reach but shut in a closed cage (voxelised walls and
-//                lid);
+//                lid) on the -y side;
 //   kTooShort    unsolvable: the meat lies beyond stick k's reach bound (every chain too short);
-//   kWall        unsolvable: stick `blocked` (2..k) is shut in a closed cage, so the chain breaks
-//                there although every reach bound holds.
+//   kWall        unsolvable: stick `blocked` (2..k) lies off the ladder, as far out as its rung,
+//                shut in a closed cage, so the chain breaks there although every distance would
+//                do.
 #pragma once
 
 #include <string>
@@ -40,6 +41,10 @@ struct Layout {
   int sticks = 3;   // k, 1..kMaxSticks
   Variant variant = Variant::kChain;
   int blocked = 0;  // kWall: the caged stick, 2..k (0: stick k)
+  // Walls and lid of a cage, metres. The default is thick enough for the plugin's reach bounds to
+  // see the stick shut in (geometry/enclosure.h), so the heuristics do too; a thin cage (one
+  // voxel, 0.005) keeps the stick out as well but only a search can find that out.
+  double cage_wall = 0.045;
   std::string name;  // the problem's name; empty: made from the others (chain-3, ...)
 };
 
@@ -51,7 +56,8 @@ const char* variant_name(Variant v);
 bool parse_variant(const std::string& text, Variant& out);
 
 // Why the layout cannot be built ("" when it can): k out of range, a blocked stick that is not
-// one of 2..k, a blocked stick outside the wall variant, a name that is no PDDL name.
+// one of 2..k, a blocked stick outside the wall variant, a cage wall thinner than a voxel (5 mm)
+// or thicker than 10 cm, a name that is no PDDL name.
 std::string check(const Layout& layout);
 // The problem's name: layout.name, or chain-K, chain-K-distractor, too-short-K, wall-K-J.
 std::string problem_name(const Layout& layout);

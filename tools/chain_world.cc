@@ -2,12 +2,13 @@
 // (tools/chain_layout.h describes the layout, docs/tool-use.md the scenarios).
 //
 //   build/tools/chain_world K [--variant chain|distractor|too-short|wall] [--blocked J]
-//                             [--name NAME] [--out PREFIX] [--quiet]
+//                             [--cage-wall M] [--name NAME] [--out PREFIX] [--quiet]
 //
 // writes PREFIX.yaml and PREFIX.pddl (PREFIX defaults to the problem's name: chain-K,
 // chain-K-distractor, too-short-K, wall-K-J) and prints where each stick lies and what it reaches.
 // Exit codes (docs/exit-codes.md): 0 written; 36 a bad command line (K out of 1..20, an unknown
-// variant, a caged stick that is not one of 2..K) or an output file that cannot be written.
+// variant, a caged stick that is not one of 2..K, a cage wall outside 0.005..0.1 m) or an output
+// file that cannot be written.
 #include <CLI/CLI.hpp>
 #include <fstream>
 #include <iostream>
@@ -28,6 +29,9 @@ int main(int argc, char** argv) {
                  "chain (solvable), distractor (the chain with two useless sticks), too-short "
                  "(unsolvable: the meat beyond stick k), wall (unsolvable: a stick in a cage)");
   app.add_option("--blocked", layout.blocked, "wall: the caged stick, 2 to k (default k)");
+  app.add_option("--cage-wall", layout.cage_wall,
+                 "Thickness of a cage's walls and lid, m (default 0.045: the plugin's reach "
+                 "bounds see the stick shut in; 0.005: only a search finds out)");
   app.add_option("--name", layout.name, "The problem's name (default from k and the variant)");
   app.add_option("--out", out, "Write PREFIX.yaml and PREFIX.pddl (default: the problem's name)");
   app.add_flag("--quiet", quiet, "Print nothing but errors");
