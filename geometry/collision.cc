@@ -4,7 +4,9 @@
 #include <octomap/octomap.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <optional>
 
 #include "geometry/overloaded.h"
 
@@ -63,14 +65,151 @@ Geom make_geom(const Shape& shape, double pad) {
       std::holds_alternative<Cylinder>(shape) || std::holds_alternative<Capsule>(shape)
           ? z_to_x()
           : Eigen::Isometry3d::Identity();
-  return Geom{make_fcl(shape, 0), make_fcl(shape, pad), X};
+  Geom g{make_fcl(shape, 0), make_fcl(shape, pad), X};
+  // The bounding ball (aabb_center, aabb_radius) that the hulls read; FCL fills it in only when a
+  // collision object is made of the geometry.
+  g.geometry->computeLocalAABB();
+  g.padded->computeLocalAABB();
+  return g;
 }
 
 }  // namespace
 
+// What contains a piece: the points within `radius` of a segment (a capsule's axis, exactly; a
+// point, the centre of the bounding ball, for other shapes). Two pieces whose hulls are apart do
+// not overlap, and need no narrow phase.
+struct Hull {
+  Eigen::Vector3d a, b;
+  double radius;
+  double distance(const Eigen::Vector3d& p) const {
+    Eigen::Vector3d d = b - a;
+    double t = d.squaredNorm() > 0 ? std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0;
+    return (p - (a + t * d)).norm();
+  }
+};
+
+Hull hull_of(const fcl::CollisionGeometryd& g, const Eigen::Isometry3d& X_WG) {
+  if (auto* cap = dynamic_cast<const fcl::Capsuled*>(&g))
+    return {X_WG * Eigen::Vector3d(0, 0, -cap->lz / 2), X_WG * Eigen::Vector3d(0, 0, cap->lz / 2),
+            cap->radius};
+  Eigen::Vector3d c = X_WG * g.aabb_center;
+  return {c, c, g.aabb_radius};
+}
+
+// The distance between segments pq and rs (Ericson, Real-Time Collision Detection, 5.1.9).
+double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
+                        const Eigen::Vector3d& r, const Eigen::Vector3d& s) {
+  const Eigen::Vector3d d1 = q - p, d2 = s - r, w = p - r;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(w);
+  double t1 = 0, t2 = 0;
+  if (a <= 1e-18 && e <= 1e-18) return w.norm();
+  if (a <= 1e-18) {
+    t2 = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(w);
+    if (e <= 1e-18) {
+      t1 = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      t1 = denom > 1e-18 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t2 = (b * t1 + f) / e;
+      if (t2 < 0) {
+        t2 = 0;
+        t1 = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t2 > 1) {
+        t2 = 1;
+        t1 = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return ((p + t1 * d1) - (r + t2 * d2)).norm();
+}
+
 struct Collider::Impl {
   Geom environment, head, beak;
   bool has_environment = false;
+  std::shared_ptr<const octomap::OcTree> tree;
+  fcl::detail::GJKSolver_libccd<double> solver;  // FCL's default narrow phase
+
+  // The deepest contact of geometry g at X_WG with an occupied leaf of the tree, if any.
+  std::optional<fcl::Contactd> deepest_leaf_contact(const fcl::CollisionGeometryd& g,
+                                                    const Eigen::Isometry3d& X_WG) const {
+    const Hull hull = hull_of(g, X_WG);
+    const double radius = hull.radius;
+    auto distance_to_core = [&](const Eigen::Vector3d& p) { return hull.distance(p); };
+    std::optional<fcl::Contactd> best;
+    auto leaf = [&](const octomap::point3d& c, double size) {
+      fcl::Boxd box(size, size, size);
+      Eigen::Isometry3d X_WL = Eigen::Isometry3d::Identity();
+      X_WL.translation() = Eigen::Vector3d(c.x(), c.y(), c.z());
+      std::vector<fcl::ContactPoint<double>> contacts;
+      // (FCL's libccd path fills in a contact even when there is no overlap: only a hit counts.)
+      if (!intersect(box, X_WL, g, X_WG, contacts)) return;
+      if (contacts.empty()) throw GeometryError("FCL reports an overlap without a contact");
+      for (const auto& k : contacts) {
+        if (!best || k.penetration_depth > best->penetration_depth)
+          best = fcl::Contactd(nullptr, nullptr, 0, 0, k.pos, k.normal, k.penetration_depth);
+      }
+    };
+    const octomap::OcTree& t = *tree;
+    if (!t.getRoot()) return best;
+    // Depth first; a child is kept when its cube's bounding ball meets the piece's. A node's
+    // children lie at +-size/4 of its centre (child index bits: x, y, z), the root's centre is
+    // the origin.
+    struct Entry {
+      const octomap::OcTreeNode* node;
+      Eigen::Vector3d c;
+      unsigned depth;
+    };
+    const unsigned max_depth = t.getTreeDepth();
+    std::array<Entry, 8 * 17> stack;
+    size_t top = 0;
+    stack[top++] = {t.getRoot(), Eigen::Vector3d::Zero(), 0};
+    while (top > 0) {
+      const Entry e = stack[--top];
+      const double size = t.getNodeSize(e.depth);
+      if (!t.nodeHasChildren(e.node) || e.depth == max_depth) {
+        if (t.isNodeOccupied(e.node)) leaf(octomap::point3d(e.c.x(), e.c.y(), e.c.z()), size);
+        continue;
+      }
+      const double q = size / 4, reach = radius + q * 1.7320508 + 1e-9;
+      for (unsigned i = 0; i < 8; ++i) {
+        if (!t.nodeChildExists(e.node, i)) continue;
+        Eigen::Vector3d c = e.c + Eigen::Vector3d(i & 1 ? q : -q, i & 2 ? q : -q, i & 4 ? q : -q);
+        if (distance_to_core(c) > reach) continue;
+        stack[top++] = {t.getNodeChild(e.node, i), c, e.depth + 1};
+      }
+    }
+    return best;
+  }
+
+  // FCL's narrow phase between a box and g (whose shape it dispatches on; meshes through an
+  // ordinary collide).
+  bool intersect(const fcl::Boxd& box, const Eigen::Isometry3d& X_WL,
+                 const fcl::CollisionGeometryd& g, const Eigen::Isometry3d& X_WG,
+                 std::vector<fcl::ContactPoint<double>>& contacts) const {
+    if (auto* s = dynamic_cast<const fcl::Sphered*>(&g))
+      return solver.shapeIntersect(box, X_WL, *s, X_WG, &contacts);
+    if (auto* s = dynamic_cast<const fcl::Capsuled*>(&g))
+      return solver.shapeIntersect(box, X_WL, *s, X_WG, &contacts);
+    if (auto* s = dynamic_cast<const fcl::Boxd*>(&g))
+      return solver.shapeIntersect(box, X_WL, *s, X_WG, &contacts);
+    if (auto* s = dynamic_cast<const fcl::Cylinderd*>(&g))
+      return solver.shapeIntersect(box, X_WL, *s, X_WG, &contacts);
+    auto shared_box = std::make_shared<fcl::Boxd>(box);
+    fcl::CollisionObjectd o1(shared_box, X_WL);
+    fcl::CollisionObjectd o2(std::shared_ptr<fcl::CollisionGeometryd>(
+                                 const_cast<fcl::CollisionGeometryd*>(&g), [](auto*) {}),
+                             X_WG);
+    fcl::CollisionRequestd req(64, true);
+    fcl::CollisionResultd res;
+    fcl::collide(&o1, &o2, req, res);
+    for (size_t i = 0; i < res.numContacts(); ++i) {
+      const fcl::Contactd& c = res.getContact(i);
+      contacts.emplace_back(c.normal, c.pos, c.penetration_depth);
+    }
+    return res.isCollision();
+  }
   std::vector<Geom> bodies;
   std::vector<std::string> names;
 
@@ -97,6 +236,7 @@ Collider::Collider(const Scene& scene)
     auto octree = std::make_shared<fcl::OcTreed>(tree);
     impl_->environment = Geom{octree, octree, Eigen::Isometry3d::Identity()};
     impl_->has_environment = true;
+    impl_->tree = scene.environment->tree;
   }
   const Crow& c = scene.actor;
   impl_->head = make_geom(Sphere{c.head_radius}, padding_);
@@ -201,18 +341,35 @@ std::optional<Overlap> Collider::overlap(Piece a, const Eigen::Isometry3d& X_Wa,
   const Geom& g2 = first_is_a ? gb : ga;
   Eigen::Isometry3d T1 = (first_is_a ? X_Wa : X_Wb) * g1.X_FG;
   Eigen::Isometry3d T2 = (first_is_a ? X_Wb : X_Wa) * g2.X_FG;
-  fcl::CollisionObjectd o1(padded ? g1.padded : g1.geometry, T1),
-      o2(padded ? g2.padded : g2.geometry, T2);
+  const auto& geometry1 = padded ? g1.padded : g1.geometry;
+  const auto& geometry2 = padded ? g2.padded : g2.geometry;
   fcl::CollisionRequestd req(64, true);
   fcl::CollisionResultd res;
-  fcl::collide(&o1, &o2, req, res);
-  if (!res.isCollision()) return std::nullopt;
+  std::optional<fcl::Contactd> leaf_contact;
   const fcl::Contactd* deepest = nullptr;
-  for (size_t i = 0; i < res.numContacts(); ++i) {
-    const fcl::Contactd& c = res.getContact(i);
-    if (!deepest || c.penetration_depth > deepest->penetration_depth) deepest = &c;
+  if (a.kind == Piece::kEnvironment || b.kind == Piece::kEnvironment) {
+    // The environment: the tree's occupied leaves that may touch the piece, each a box, as FCL's
+    // octree query takes them (the same narrow-phase call on the same boxes); the leaves are found
+    // by a descent that tests each node's cube against the piece's hull, where FCL tests oriented
+    // boxes (most of the time of a solve, before).
+    leaf_contact = impl_->deepest_leaf_contact(*geometry2, T2);
+    if (!leaf_contact) return std::nullopt;
+    deepest = &*leaf_contact;
+  } else {
+    // Hulls apart: no overlap, without FCL's narrow phase (libccd runs its penetration search on
+    // every pair it is given).
+    const Hull h1 = hull_of(*geometry1, T1), h2 = hull_of(*geometry2, T2);
+    if (segment_distance(h1.a, h1.b, h2.a, h2.b) > h1.radius + h2.radius + 1e-9)
+      return std::nullopt;
+    fcl::CollisionObjectd o1(geometry1, T1), o2(geometry2, T2);
+    fcl::collide(&o1, &o2, req, res);
+    if (!res.isCollision()) return std::nullopt;
+    for (size_t i = 0; i < res.numContacts(); ++i) {
+      const fcl::Contactd& c = res.getContact(i);
+      if (!deepest || c.penetration_depth > deepest->penetration_depth) deepest = &c;
+    }
+    if (!deepest) throw GeometryError("FCL reports an overlap without a contact");
   }
-  if (!deepest) throw GeometryError("FCL reports an overlap without a contact");
   Overlap out;
   Eigen::Vector3d n = deepest->normal;  // from FCL's first object toward the second
   if (!(n.norm() > 1e-12)) n = T2.translation() - T1.translation();
