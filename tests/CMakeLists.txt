@@ -129,3 +129,9 @@ add_dependencies(betty_browser_tests betty geometry)
 # Only the test's own message makes it skipped, so that no failure passes for a skip.
 gtest_discover_tests(betty_browser_tests PROPERTIES TIMEOUT 300
   SKIP_REGULAR_EXPRESSION "Chromium is not installed")
+
+# k-tool chains (tools/chain_world) end to end: plans validate, short and caged chains exit 11.
+add_test(NAME ToolUse.KToolChainsPlanAndUnsolvableOnesAreProved
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tool_use_chain_test.sh $<TARGET_FILE:betty>
+    $<TARGET_FILE:chain_world> ${PROJECT_SOURCE_DIR})
+set_tests_properties(ToolUse.KToolChainsPlanAndUnsolvableOnesAreProved PROPERTIES TIMEOUT 600)

@@ -108,6 +108,10 @@ int run_validate(const std::string& domain_file, const std::string& problem_file
                 static_cast<long long>(r.cost), r.unit_cost ? "unit cost" : "general cost");
     return exit_code::kSuccess;
   }
+  if (r.undecided) {
+    std::printf("cannot validate: %s\n", r.message.c_str());
+    return exit_code::kUnsupported;
+  }
   std::printf("plan invalid: %s\n", r.message.c_str());
   return exit_code::kPlanInvalid;
 }

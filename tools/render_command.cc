@@ -119,8 +119,8 @@ int run_render(const RenderCommandOptions& o) {
   }
   validator::Result r = validator::validate(d, p, plan, world.get());
   if (!r.valid) {
-    std::printf("plan invalid: %s\n", r.message.c_str());
-    return exit_code::kPlanInvalid;
+    std::printf("%s: %s\n", r.undecided ? "cannot validate" : "plan invalid", r.message.c_str());
+    return r.undecided ? exit_code::kUnsupported : exit_code::kPlanInvalid;
   }
   std::vector<std::string> actions;
   for (const validator::PlanStep& s : plan.steps) {

@@ -675,12 +675,15 @@ Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const 
       }
       next = std::move(merged);
     }
-    constexpr size_t kMaxBranches = 10000;
+    constexpr size_t kMaxBranches = 2000;
     if (next.size() > kMaxBranches) {
       r.failed_step = static_cast<int>(i);
+      r.undecided = true;
       r.message = "after step " + std::to_string(i + 1) + ": more than " +
                   std::to_string(kMaxBranches) +
-                  " combinations of attached-effect outcomes to follow; cannot validate this plan";
+                   " distinct combinations of attached-effect outcomes to follow; cannot decide whether "
+                  "this plan is valid (betty plan validates its own plans along the worlds it "
+                  "found)";
       return r;
     }
     frontier = std::move(next);

@@ -43,6 +43,9 @@ struct Result {
   bool unit_cost = true;  // no (:metric minimize (total-cost)) and no attached-effect costs
   int failed_step = -1;   // 0-based; -1 when valid or when the goal failed
   std::string message;    // why it is invalid (names the step and the condition)
+  // Not decided: with attached effects of several outcomes, more combinations of outcomes than
+  // the validator follows (kMaxBranches); `valid` is false but the plan may be valid.
+  bool undecided = false;
   // With a world model and a valid plan: the world before each step and after the last, along
   // the cheapest sequence of outcomes that makes the plan valid (what `betty render` draws).
   std::vector<planner::WorldId> worlds;
