@@ -247,12 +247,14 @@ std::string problem_name(const Layout& L) {
 std::string world_yaml(const Layout& L) {
   World w = build(L);
   std::string out;
-  out += "# " + problem_name(L) + ": a chain of " + std::to_string(L.sticks) +
-         " stick(s), written by tools/chain_world (tools/chain_layout.h describes the\n"
-         "# layout; docs/tool-use.md the scenarios). A crow at the near edge of a table, its head "
-         "anywhere in a\n# strip along the edge; stick i, held, reaches stick i+1's hook and not "
-         "stick i+2's; stick k the meat.\n# Units: metres and radians. Sizes are assumed; gravity "
-         "is ignored, as in the seed.\n";
+  const std::string k = std::to_string(L.sticks);
+  out += "# " + problem_name(L) + ": a chain of " + k + (L.sticks == 1 ? " stick" : " sticks") +
+         " for domains/betty.\n"
+         "# Written by tools/chain_world (the layout: tools/chain_layout.h; the scenarios:\n"
+         "# docs/tool-use.md). A crow at the near edge of a table, its head anywhere in a strip "
+         "along the\n# edge; stick i, held, reaches stick i+1's hook and not stick i+2's, stick " +
+         k + " the meat.\n# Units: metres and radians; sizes are assumed; gravity is ignored, as in "
+             "the seed.\n";
   switch (L.variant) {
     case Variant::kChain:
       break;
@@ -261,12 +263,17 @@ std::string world_yaml(const Layout& L) {
              "at once and lies\n# within stick 1's reach, but in a closed cage.\n";
       break;
     case Variant::kTooShort:
-      out += "# Unsolvable: the meat lies beyond stick " + std::to_string(L.sticks) +
+      out += "# Unsolvable: the meat lies beyond stick " + k +
              "'s reach (and the plugin's reach bound).\n";
       break;
     case Variant::kWall:
       out += "# Unsolvable: stick " + std::to_string(L.blocked ? L.blocked : L.sticks) +
-             " lies in a closed cage, so the chain breaks there.\n";
+             " lies in a closed cage, walls and lid " + fmt("%g", L.cage_wall * 1000) +
+             " mm thick, so the chain breaks there" +
+             (L.cage_wall >= Layout{}.cage_wall
+                  ? ".\n"
+                  : ";\n# too thin for the plugin's reach bounds to see it shut: only a search "
+                    "proves it.\n");
       break;
   }
   out += "notes: " + problem_name(L) + " (tools/chain_world " + std::to_string(L.sticks) +
@@ -291,7 +298,7 @@ std::string world_yaml(const Layout& L) {
              kRegionMinZ, kRegionMaxX, w.region_max_y, kRegionMaxZ);
   out += "bodies:\n";
   for (const Stick& s : w.sticks) {
-    out += "  " + s.name + ":                     # " + s.comment + "\n";
+    out += "  " + s.name + ":  # " + s.comment + "\n";
     out += fmt("    capsule: {radius: %g, length: %.4f}\n", kRadius, s.cyl);
     out += fmt("    pose: {xyz: [%.4f, %.4f, %.4f], rpy: [0, 0, %.7f]}\n", s.x, s.y, kLieZ, s.yaw);
     if (s.tip_hook) out += fmt("    frames: {hook: [%.4f, 0, %g]}\n", s.cyl / 2, kRadius);
@@ -310,7 +317,7 @@ std::string problem_pddl(const Layout& L) {
   all = tools;
   all.push_back("meat");
   std::string out = "; " + name + ": written by tools/chain_world; world: " + name +
-                    ".yaml (the layout is described there and in\n; tools/chain_layout.h).\n";
+                    ".yaml\n; (the layout: tools/chain_layout.h).\n";
   out += "(define (problem " + name + ")\n  (:domain betty)\n  (:objects base";
   for (const std::string& o : all) out += " " + o;
   out += ")\n  (:init (isBase base)";

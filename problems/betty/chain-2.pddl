@@ -1,0 +1,15 @@
+; chain-2: written by tools/chain_world; world: chain-2.yaml
+; (the layout: tools/chain_layout.h).
+(define (problem chain-2)
+  (:domain betty)
+  (:objects base stick-1 stick-2 meat)
+  (:init (isBase base)
+         (isTool stick-1)
+         (isTool stick-2)
+         (freeToBind base) (freeToBeUnbound base)
+         (freeToBind stick-1) (freeToBeBound stick-1) (freeToBeUnbound stick-1)
+         (freeToBind stick-2) (freeToBeBound stick-2) (freeToBeUnbound stick-2)
+         (freeToBind meat) (freeToBeBound meat) (freeToBeUnbound meat)
+         (= (total-cost) 0))
+  (:goal (grabbed meat base))
+  (:metric minimize (total-cost)))

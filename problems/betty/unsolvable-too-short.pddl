@@ -1,0 +1,17 @@
+; unsolvable-too-short: written by tools/chain_world; world: unsolvable-too-short.yaml
+; (the layout: tools/chain_layout.h).
+(define (problem unsolvable-too-short)
+  (:domain betty)
+  (:objects base stick-1 stick-2 stick-3 meat)
+  (:init (isBase base)
+         (isTool stick-1)
+         (isTool stick-2)
+         (isTool stick-3)
+         (freeToBind base) (freeToBeUnbound base)
+         (freeToBind stick-1) (freeToBeBound stick-1) (freeToBeUnbound stick-1)
+         (freeToBind stick-2) (freeToBeBound stick-2) (freeToBeUnbound stick-2)
+         (freeToBind stick-3) (freeToBeBound stick-3) (freeToBeUnbound stick-3)
+         (freeToBind meat) (freeToBeBound meat) (freeToBeUnbound meat)
+         (= (total-cost) 0))
+  (:goal (grabbed meat base))
+  (:metric minimize (total-cost)))
