@@ -129,3 +129,13 @@ add_dependencies(betty_browser_tests betty geometry)
 # Only the test's own message makes it skipped, so that no failure passes for a skip.
 gtest_discover_tests(betty_browser_tests PROPERTIES TIMEOUT 300
   SKIP_REGULAR_EXPRESSION "Chromium is not installed")
+
+# k-tool chains: the generator (tools/chain_world), the layout's promises against the geometry
+# plugin's reach bounds, and plans of the shipped chains and unsolvable worlds.
+add_executable(betty_chain_tests chain_test.cc)
+target_link_libraries(betty_chain_tests PRIVATE betty_chain betty_geometry GTest::gtest_main)
+target_compile_definitions(betty_chain_tests PRIVATE
+  BETTY_BINARY="$<TARGET_FILE:betty>" CHAIN_WORLD_BINARY="$<TARGET_FILE:chain_world>"
+  BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(betty_chain_tests betty chain_world geometry)
+gtest_discover_tests(betty_chain_tests PROPERTIES TIMEOUT 600)
