@@ -31,3 +31,11 @@ add_dependencies(geometry_bench geometry)
 # The pictures against the size of the environment (up to a million voxels).
 add_executable(render_bench render_bench.cc)
 target_link_libraries(render_bench PRIVATE betty_render octomap octomath nlohmann_json::nlohmann_json)
+
+# domains/betty on the shipped worlds and on k-tool chains (tools/chain_layout.h), in process.
+add_executable(chain_bench chain_bench.cc)
+target_link_libraries(chain_bench PRIVATE betty_attachments betty_planner betty_validator betty_chain)
+target_include_directories(chain_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(chain_bench PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GEOMETRY_PLUGIN="$<TARGET_FILE:geometry>")
+add_dependencies(chain_bench geometry)

@@ -86,6 +86,13 @@ if(TARGET heuristic_bench)
   set_tests_properties(Bench.HeuristicBenchRefusesAnUnknownHeuristic PROPERTIES WILL_FAIL TRUE)
 endif()
 
+# The chain benchmark runs and prints its row for a one-stick chain (a smoke test: no timing judged).
+if(TARGET chain_bench)
+  add_test(NAME Bench.ChainBenchPrintsATable COMMAND chain_bench --kmax 1 --only chain-1)
+  set_tests_properties(Bench.ChainBenchPrintsATable PROPERTIES
+    PASS_REGULAR_EXPRESSION "generated chain-1 +solved +[0-9.]+ +[0-9.]+ +6 ")
+endif()
+
 # The geometric world against the real FCL, OctoMap and Ceres (no mocks).
 add_executable(betty_geometry_tests geometry_test.cc)
 target_link_libraries(betty_geometry_tests PRIVATE betty_geometry fcl ccd octomap octomath GTest::gtest_main)
