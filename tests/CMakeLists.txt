@@ -86,6 +86,13 @@ if(TARGET heuristic_bench)
   set_tests_properties(Bench.HeuristicBenchRefusesAnUnknownHeuristic PROPERTIES WILL_FAIL TRUE)
 endif()
 
+# The chain benchmark runs and prints its row for a one-stick chain (a smoke test: no timing judged).
+if(TARGET chain_bench)
+  add_test(NAME Bench.ChainBenchPrintsATable COMMAND chain_bench --kmax 1 --only chain-1)
+  set_tests_properties(Bench.ChainBenchPrintsATable PROPERTIES
+    PASS_REGULAR_EXPRESSION "generated chain-1 +solved +[0-9.]+ +[0-9.]+ +6 ")
+endif()
+
 # The geometric world against the real FCL, OctoMap and Ceres (no mocks).
 add_executable(betty_geometry_tests geometry_test.cc)
 target_link_libraries(betty_geometry_tests PRIVATE betty_geometry fcl ccd octomap octomath GTest::gtest_main)
@@ -130,8 +137,12 @@ add_dependencies(betty_browser_tests betty geometry)
 gtest_discover_tests(betty_browser_tests PROPERTIES TIMEOUT 300
   SKIP_REGULAR_EXPRESSION "Chromium is not installed")
 
-# k-tool chains (tools/chain_world) end to end: plans validate, short and caged chains exit 11.
-add_test(NAME ToolUse.KToolChainsPlanAndUnsolvableOnesAreProved
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tool_use_chain_test.sh $<TARGET_FILE:betty>
-    $<TARGET_FILE:chain_world> ${PROJECT_SOURCE_DIR})
-set_tests_properties(ToolUse.KToolChainsPlanAndUnsolvableOnesAreProved PROPERTIES TIMEOUT 600)
+# k-tool chains: the generator (tools/chain_world), the layout's promises against the geometry
+# plugin's reach bounds, and plans of the shipped chains and unsolvable worlds.
+add_executable(betty_chain_tests chain_test.cc)
+target_link_libraries(betty_chain_tests PRIVATE betty_chain betty_geometry GTest::gtest_main)
+target_compile_definitions(betty_chain_tests PRIVATE
+  BETTY_BINARY="$<TARGET_FILE:betty>" CHAIN_WORLD_BINARY="$<TARGET_FILE:chain_world>"
+  BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(betty_chain_tests betty chain_world geometry)
+gtest_discover_tests(betty_chain_tests PROPERTIES TIMEOUT 600)
