@@ -640,27 +640,12 @@ void Steps::settle(WorldState& s, int x) const {
 }
 
 std::vector<StepOutcome> Steps::release(const WorldState& s, int x) const {
+  // One outcome: x let go where it is. (Turning the head first, to carry x aside, gave more
+  // outcomes; it multiplied the worlds a search must close, and a thinly caged chain was then no
+  // longer proved unsolvable in minutes.)
   std::vector<StepOutcome> found;
   if (s.bodies[x].holder != BodyState::kActor) return found;
-  // Where it is, or with the head turned about the vertical first, carrying x aside or behind.
-  for (double yaw : {0.0, 1.57, -1.57, 3.14}) {
-    WorldState turned = s;
-    if (yaw != 0) {
-      Eigen::Isometry3d X = s.X_WA;
-      X.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * s.X_WA.rotation();
-      move_actor(turned, X);
-      turned = quantised(scene_, turned);
-      std::vector<Piece> moved{Piece::head(), Piece::beak()};
-      for (size_t b = 0; b < turned.bodies.size(); ++b)
-        if (held_by_actor(turned, static_cast<int>(b)))
-          moved.push_back(Piece::of_body(static_cast<int>(b)));
-      if (!collider_.collisions(scene_, turned, &moved).empty()) continue;
-    }
-    std::optional<StepOutcome> o = let_go_here(turned, x);
-    if (!o) continue;
-    add_distinct(found, o->state, motion(s, turned.X_WA) + o->motion);
-  }
-  keep_cheapest(found, scene_.refine.max_outcomes);
+  if (std::optional<StepOutcome> o = let_go_here(s, x)) found.push_back(std::move(*o));
   return found;
 }
 

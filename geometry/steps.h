@@ -90,12 +90,10 @@ class Steps {
   // The actor moves, dragging x (carried through a chain, not in the beak itself), until x's
   // handle lies where the empty beak could take it (checked as reachable with the chain let go).
   std::vector<StepOutcome> bring(const WorldState& s, int x) const;
-  // The beak lets go of x, which comes to rest (settle below), where it is or with the head
-  // first turned about the vertical (a quarter turn either way, or a half turn) to carry x
-  // aside or behind: one outcome
-  // per distinct result, cheapest first, at most Scene::refine.max_outcomes. With the beak empty
-  // the head then draws back to its rest pose (the initial one) unless that is blocked, else just
-  // clear of x. A grip may overlap what it holds; letting go never leaves an overlap.
+  // The beak lets go of x, which comes to rest (settle below), where it is: one outcome, or none.
+  // With the beak empty the head then draws back to its rest pose (the initial one) unless that
+  // is blocked, else just clear of x. A grip may overlap what it holds; letting go never leaves
+  // an overlap.
   std::vector<StepOutcome> release(const WorldState& s, int x) const;
   // y lets go of x, which comes to rest (settle below); the actor draws y back until the two
   // only touch.
