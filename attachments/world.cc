@@ -39,14 +39,16 @@ struct PluginWorld::Bound {
   // Interned plugin worlds.
   std::vector<std::string> worlds;
   std::unordered_map<std::string, uint32_t> world_index;
-  // Caches, keyed by [symbol, plugin world, args...].
-  planner::TupleSet predicate_keys;
-  std::vector<char> predicate_values;
+  // Caches, keyed by [symbol, plugin world, args...]: truth values of predicates and of their
+  // relaxed forms, outcomes of effects.
+  struct Truths {
+    planner::TupleSet keys;
+    std::vector<char> values;
+  };
+  Truths predicate_truths, relaxed_truths;
   planner::TupleSet effect_keys;
   std::vector<std::pair<uint32_t, uint32_t>> effect_ranges;   // into effect_outcomes
   std::vector<std::pair<uint32_t, int64_t>> effect_outcomes;  // plugin world, cost
-  planner::TupleSet relaxed_keys;  // relaxed forms: keys as for predicates
-  std::vector<char> relaxed_values;
   std::vector<char> has_relaxed;  // per plugin predicate: listed as having a relaxed form
   // Statistics per predicate, per effect, per relaxed form, and for the transition check.
   std::vector<SymbolStats> predicate_stats, effect_stats, relaxed_stats;
@@ -185,30 +187,7 @@ planner::WorldId PluginWorld::initial_world() {
 }
 
 bool PluginWorld::holds(int predicate, const std::vector<int>& args, planner::WorldId w) {
-  const int pi = predicate_target_[predicate].first, index = predicate_target_[predicate].second;
-  Bound& b = *plugins_[pi];
-  uint32_t pw = static_cast<uint32_t>(worlds_.get(w)[pi]);
-  SymbolStats& st = b.predicate_stats[index];
-  int64_t cached = -1;
-  if (b.cached) {
-    key_.assign({index, static_cast<int32_t>(pw)});
-    key_.insert(key_.end(), args.begin(), args.end());
-    cached = b.predicate_keys.find(key_.data(), static_cast<uint32_t>(key_.size()));
-    if (cached >= 0) {
-      ++st.cache_hits;
-      return b.predicate_values[cached] != 0;
-    }
-  }
-  ++st.calls;
-  Clock::time_point t0 = Clock::now();
-  bool value = b.instance->predicate(static_cast<uint32_t>(index),
-                                     std::vector<int32_t>(args.begin(), args.end()), b.worlds[pw]);
-  st.seconds += seconds_since(t0);
-  if (b.cached) {
-    b.predicate_keys.insert(key_.data(), static_cast<uint32_t>(key_.size()));
-    b.predicate_values.push_back(value ? 1 : 0);
-  }
-  return value;
+  return truth(predicate, args, w, false);
 }
 
 bool PluginWorld::has_relaxation(int predicate) const {
@@ -217,28 +196,34 @@ bool PluginWorld::has_relaxation(int predicate) const {
 }
 
 bool PluginWorld::relaxed_holds(int predicate, const std::vector<int>& args, planner::WorldId w) {
-  if (!has_relaxation(predicate)) return true;
+  return !has_relaxation(predicate) || truth(predicate, args, w, true);
+}
+
+bool PluginWorld::truth(int predicate, const std::vector<int>& args, planner::WorldId w,
+                        bool relaxed) {
   const int pi = predicate_target_[predicate].first, index = predicate_target_[predicate].second;
   Bound& b = *plugins_[pi];
+  Bound::Truths& cache = relaxed ? b.relaxed_truths : b.predicate_truths;
+  SymbolStats& st = (relaxed ? b.relaxed_stats : b.predicate_stats)[index];
   uint32_t pw = static_cast<uint32_t>(worlds_.get(w)[pi]);
-  SymbolStats& st = b.relaxed_stats[index];
   if (b.cached) {
     key_.assign({index, static_cast<int32_t>(pw)});
     key_.insert(key_.end(), args.begin(), args.end());
-    int64_t cached = b.relaxed_keys.find(key_.data(), static_cast<uint32_t>(key_.size()));
+    int64_t cached = cache.keys.find(key_.data(), static_cast<uint32_t>(key_.size()));
     if (cached >= 0) {
       ++st.cache_hits;
-      return b.relaxed_values[cached] != 0;
+      return cache.values[cached] != 0;
     }
   }
   ++st.calls;
   Clock::time_point t0 = Clock::now();
-  bool value = b.instance->relaxed(static_cast<uint32_t>(index),
-                                   std::vector<int32_t>(args.begin(), args.end()), b.worlds[pw]);
+  std::vector<int32_t> a(args.begin(), args.end());
+  bool value = relaxed ? b.instance->relaxed(static_cast<uint32_t>(index), a, b.worlds[pw])
+                       : b.instance->predicate(static_cast<uint32_t>(index), a, b.worlds[pw]);
   st.seconds += seconds_since(t0);
   if (b.cached) {
-    b.relaxed_keys.insert(key_.data(), static_cast<uint32_t>(key_.size()));
-    b.relaxed_values.push_back(value ? 1 : 0);
+    cache.keys.insert(key_.data(), static_cast<uint32_t>(key_.size()));
+    cache.values.push_back(value ? 1 : 0);
   }
   return value;
 }

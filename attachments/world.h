@@ -85,6 +85,8 @@ class PluginWorld : public planner::WorldModel {
  private:
   struct Bound;  // a plugin with its instance, interned worlds and caches
   planner::WorldId intern(const std::vector<uint32_t>& parts);
+  // A predicate's answer (relaxed: its relaxed form), from the cache where the plugin is cached.
+  bool truth(int predicate, const std::vector<int>& args, planner::WorldId w, bool relaxed);
 
   const pddl::Domain& domain_;
   std::vector<std::unique_ptr<Bound>> plugins_;        // one per Domain::plugins entry

@@ -70,24 +70,31 @@ int main(int argc, char** argv) {
     auto octree = std::make_shared<fcl::OcTreed>(
         std::const_pointer_cast<octomap::OcTree>(scene.environment->tree));
     fcl::CollisionObjectd env(octree, Eigen::Isometry3d::Identity());
-    Eigen::Isometry3d low = X;
-    low.translation().z() -= 0.015;  // into the table
-    fcl::CollisionObjectd s(
-        cap, low * Eigen::Isometry3d(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY())));
-    double raw_env = micros(repeat * 5, [&](int) {
-      fcl::CollisionRequestd req(64, true);
-      fcl::CollisionResultd res;
-      fcl::collide(&env, &s, req, res);
-      sink += res.numContacts();
-    });
-    double ours_env = micros(repeat * 5, [&](int) {
-      sink += c.overlap(Piece::of_body(stick), low, Piece::environment(),
-                        Eigen::Isometry3d::Identity(), false)
-                  .has_value();
-    });
-    std::printf("%-40s %12.3f %10s\n", "raw FCL octree-capsule collide", raw_env, "1.00");
-    std::printf("%-40s %12.3f %10.2f\n", "Collider::overlap octree-capsule", ours_env,
-                ours_env / raw_env);
+    // Into the table (deep: many leaves overlap) and just clear of it (what most clearance
+    // terms of a solve ask).
+    for (auto [dz, what] :
+         {std::pair{-0.015, "into the table"}, std::pair{0.0, "near the table"}}) {
+      Eigen::Isometry3d at = X;
+      at.translation().z() += dz;
+      fcl::CollisionObjectd s(
+          cap, at * Eigen::Isometry3d(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY())));
+      double raw_env = micros(repeat * 5, [&](int) {
+        fcl::CollisionRequestd req(64, true);
+        fcl::CollisionResultd res;
+        fcl::collide(&env, &s, req, res);
+        sink += res.numContacts();
+      });
+      double ours_env = micros(repeat * 5, [&](int) {
+        sink += c.overlap(Piece::of_body(stick), at, Piece::environment(),
+                          Eigen::Isometry3d::Identity(), false)
+                    .has_value();
+      });
+      std::printf("%-40s %12.3f %10s\n", (std::string("raw FCL octree-capsule, ") + what).c_str(),
+                  raw_env, "1.00");
+      std::printf("%-40s %12.3f %10.2f\n",
+                  (std::string("Collider::overlap octree-capsule, ") + what).c_str(), ours_env,
+                  ours_env / raw_env);
+    }
   }
   std::printf("\n%-40s %12s %10s %10s %10s\n", "crow step (initial world, uncached)", "us/call",
               "solves", "iters", "outcomes");
@@ -105,8 +112,8 @@ int main(int argc, char** argv) {
     size_t n = 0;
     before = steps.stats();
     t = micros(std::max(1, repeat / 20), [&](int) { n = steps.grasp(scene.initial, body).size(); });
-    std::printf("%-40s %12.1f %10.1f %10.1f %10zu\n", ("grasp " + scene.bodies[bi].name).c_str(),
-                t, double(steps.stats().solves - before.solves) / calls,
+    std::printf("%-40s %12.1f %10.1f %10.1f %10zu\n", ("grasp " + scene.bodies[bi].name).c_str(), t,
+                double(steps.stats().solves - before.solves) / calls,
                 double(steps.stats().iterations - before.iterations) / calls, n);
   }
   std::printf("(collider queries: %llu)\n",

@@ -138,11 +138,12 @@ struct Collider::Impl {
     const double radius = hull.radius;
     auto distance_to_core = [&](const Eigen::Vector3d& p) { return hull.distance(p); };
     std::optional<fcl::Contactd> best;
+    std::vector<fcl::ContactPoint<double>> contacts;  // reused for every leaf
     auto leaf = [&](const octomap::point3d& c, double size) {
       fcl::Boxd box(size, size, size);
       Eigen::Isometry3d X_WL = Eigen::Isometry3d::Identity();
       X_WL.translation() = Eigen::Vector3d(c.x(), c.y(), c.z());
-      std::vector<fcl::ContactPoint<double>> contacts;
+      contacts.clear();
       // (FCL's libccd path fills in a contact even when there is no overlap: only a hit counts.)
       if (!intersect(box, X_WL, g, X_WG, contacts)) return;
       if (contacts.empty()) throw GeometryError("FCL reports an overlap without a contact");

@@ -639,17 +639,8 @@ void Steps::settle(WorldState& s, int x) const {
   s = dropped(free_at);
 }
 
-std::vector<StepOutcome> Steps::release(const WorldState& s, int x) const {
-  // One outcome: x let go where it is. (Turning the head first, to carry x aside, gave more
-  // outcomes; it multiplied the worlds a search must close, and a thinly caged chain was then no
-  // longer proved unsolvable in minutes.)
-  std::vector<StepOutcome> found;
-  if (s.bodies[x].holder != BodyState::kActor) return found;
-  if (std::optional<StepOutcome> o = let_go_here(s, x)) found.push_back(std::move(*o));
-  return found;
-}
-
-std::optional<StepOutcome> Steps::let_go_here(const WorldState& s, int x) const {
+std::optional<StepOutcome> Steps::release(const WorldState& s, int x) const {
+  if (s.bodies[x].holder != BodyState::kActor) return std::nullopt;
   std::optional<WorldState> next = let_go(s, Piece::head(), x);
   // With the beak empty the crow draws back to its rest pose (the world file's), so that worlds
   // differ only where things are, not where the head last stopped; where the rest pose is

@@ -90,11 +90,11 @@ class Steps {
   // The actor moves, dragging x (carried through a chain, not in the beak itself), until x's
   // handle lies where the empty beak could take it (checked as reachable with the chain let go).
   std::vector<StepOutcome> bring(const WorldState& s, int x) const;
-  // The beak lets go of x, which comes to rest (settle below), where it is: one outcome, or none.
-  // With the beak empty the head then draws back to its rest pose (the initial one) unless that
+  // The beak lets go of x, which comes to rest (settle below) where it is. With the beak empty
+  // the head then draws back to its rest pose (the initial one) unless that
   // is blocked, else just clear of x. A grip may overlap what it holds; letting go never leaves
   // an overlap.
-  std::vector<StepOutcome> release(const WorldState& s, int x) const;
+  std::optional<StepOutcome> release(const WorldState& s, int x) const;
   // y lets go of x, which comes to rest (settle below); the actor draws y back until the two
   // only touch.
   std::optional<StepOutcome> unhook(const WorldState& s, int x, int y) const;
@@ -113,7 +113,6 @@ class Steps {
                                         const Eigen::Vector3d& target_W) const;
   double lever(const WorldState& s) const;
   std::optional<WorldState> let_go(const WorldState& s, Piece holder, int x) const;
-  std::optional<StepOutcome> let_go_here(const WorldState& s, int x) const;  // release, no turn
   // x, just let go, comes to rest with what hangs on it: turned back to lie as it lay in the
   // initial world (about the vertical it keeps its heading), where that is clear, then lowered
   // straight down until it rests on the environment or a body that stays (within the contact

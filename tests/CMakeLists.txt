@@ -10,6 +10,7 @@ target_compile_definitions(betty_unit_tests PRIVATE BETTY_BENCHMARKS_DIR="${BETT
 gtest_discover_tests(betty_unit_tests PROPERTIES TIMEOUT 600)
 
 add_executable(betty_cli_tests cli_test.cc)
+target_include_directories(betty_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(betty_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(betty_cli_tests PRIVATE
   BETTY_BINARY="$<TARGET_FILE:betty>"
@@ -118,6 +119,7 @@ gtest_discover_tests(betty_tool_use_tests PROPERTIES TIMEOUT 600)
 
 # Pictures of plans (render/): the library, and `betty render` / `betty plan --render` end to end.
 add_executable(betty_render_tests render_test.cc)
+target_include_directories(betty_render_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(betty_render_tests PRIVATE betty_render octomap octomath
   nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(betty_render_tests PRIVATE BETTY_BINARY="$<TARGET_FILE:betty>"
@@ -140,6 +142,7 @@ gtest_discover_tests(betty_browser_tests PROPERTIES TIMEOUT 300
 # k-tool chains: the generator (tools/chain_world), the layout's promises against the geometry
 # plugin's reach bounds, and plans of the shipped chains and unsolvable worlds.
 add_executable(betty_chain_tests chain_test.cc)
+target_include_directories(betty_chain_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(betty_chain_tests PRIVATE betty_chain betty_geometry GTest::gtest_main)
 target_compile_definitions(betty_chain_tests PRIVATE
   BETTY_BINARY="$<TARGET_FILE:betty>" CHAIN_WORLD_BINARY="$<TARGET_FILE:chain_world>"

@@ -17,6 +17,7 @@
 #include "geometry/collision.h"
 #include "geometry/steps.h"
 #include "geometry/world_file.h"
+#include "tests/run_command.h"
 #include "tools/chain_layout.h"
 
 namespace {
@@ -30,21 +31,10 @@ const std::string kSource = BETTY_SOURCE_DIR;
 const std::string kProblems = kSource + "/problems/betty/";
 const std::string kDomain = kSource + "/domains/betty/domain.pddl";
 
-struct Outcome {
-  int code;
-  std::string output;  // stdout and stderr
-};
+using betty::testing::Outcome;
 
 Outcome run(const std::string& program, const std::string& args) {
-  std::string cmd = program + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return {-1, "popen failed"};
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-  int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
+  return betty::testing::run_command(program + " " + args);
 }
 
 std::string read(const std::string& path) {
@@ -155,7 +145,9 @@ struct Generated {
   geometry::Steps steps;
 };
 
-std::string stick(int i) { return "stick-" + std::to_string(i); }
+std::string stick(int i) {
+  return "stick-" + std::to_string(i);
+}
 
 TEST(ChainLayout, EachStickReachesTheNextHookAndNotTheOneAfter) {
   for (int k : {1, 2, 3, 6, 12}) {
@@ -165,7 +157,8 @@ TEST(ChainLayout, EachStickReachesTheNextHookAndNotTheOneAfter) {
     Generated g(l);
     // The beak reaches stick 1 only, and really (a solve, not a bound).
     EXPECT_TRUE(g.steps.reachable(g.scene.initial, g.body(stick(1))));
-    for (int i = 2; i <= k; ++i) EXPECT_FALSE(g.steps.reachable_bound(g.scene.initial, g.body(stick(i))));
+    for (int i = 2; i <= k; ++i)
+      EXPECT_FALSE(g.steps.reachable_bound(g.scene.initial, g.body(stick(i))));
     EXPECT_FALSE(g.steps.reachable_bound(g.scene.initial, g.body("meat")));
     // Stick i reaches stick i+1's hook, by the plugin's own reach bound, and no hook beyond.
     for (int i = 1; i <= k; ++i) {

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/run_command.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -22,21 +24,10 @@ const std::string kBetty = BETTY_BINARY;
 const std::string kBench = BETTY_BENCHMARKS_DIR;
 const std::string kSource = BETTY_SOURCE_DIR;
 
-struct Outcome {
-  int code;
-  std::string output;  // stdout and stderr
-};
+using betty::testing::Outcome;
 
 Outcome run(const std::string& args) {
-  std::string cmd = kBetty + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return {-1, "popen failed"};
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-  int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
+  return betty::testing::run_command(kBetty + " " + args);
 }
 
 std::string temp_file(const std::string& name, const std::string& content) {

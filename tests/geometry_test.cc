@@ -275,10 +275,9 @@ TEST_F(TwoSticks, AGraspedBodyMovesWithTheActorAndAReleasedOneStays) {
     EXPECT_GT(up0.dot(up1), 0.999);
   };
   came_to_rest(b, unhooked->state, long_stick);
-  auto released_all = steps.release(unhooked->state, short_stick);
-  ASSERT_FALSE(released_all.empty());
-  const StepOutcome* released = &released_all[0];
-  for (const StepOutcome& o : released_all) expect_clean(o.state, "release");
+  auto released = steps.release(unhooked->state, short_stick);
+  ASSERT_TRUE(released);
+  expect_clean(released->state, "release");
   came_to_rest(unhooked->state, released->state, short_stick);
   // reachable exactly when a grasp has an outcome, there too.
   EXPECT_EQ(steps.reachable(released->state, long_stick),
@@ -296,9 +295,8 @@ TEST_F(TwoSticks, TakingAStickTurnsItAlongTheBeakAndLettingGoLaysItDown) {
   Eigen::Vector3d heading = g.X_WA.rotation() * Eigen::Vector3d::UnitX();
   along.z() = heading.z() = 0;
   EXPECT_GT(along.normalized().dot(heading.normalized()), 0.999);
-  auto released_all = steps.release(g, short_stick);
-  ASSERT_FALSE(released_all.empty());
-  const StepOutcome* released = &released_all[0];  // the cheapest: let go where it is
+  auto released = steps.release(g, short_stick);
+  ASSERT_TRUE(released);
   expect_clean(released->state, "release");
   // The head is back at rest and the stick lies on the table where it was let go.
   EXPECT_LE((released->state.X_WA.translation() - scene.initial.X_WA.translation()).norm(), 2e-4);
@@ -308,9 +306,8 @@ TEST_F(TwoSticks, TakingAStickTurnsItAlongTheBeakAndLettingGoLaysItDown) {
   // heading of the new grip is a solver's result): no drift.
   auto again = steps.grasp(released->state, short_stick);
   ASSERT_FALSE(again.empty());
-  auto released_again_all = steps.release(again[0].state, short_stick);
-  ASSERT_FALSE(released_again_all.empty());
-  const StepOutcome* released_again = &released_again_all[0];
+  auto released_again = steps.release(again[0].state, short_stick);
+  ASSERT_TRUE(released_again);
   const Eigen::Isometry3d& a = released->state.bodies[short_stick].X_WB;
   const Eigen::Isometry3d& b = released_again->state.bodies[short_stick].X_WB;
   EXPECT_LE((a.translation() - b.translation()).norm(), 5e-4);
@@ -320,7 +317,7 @@ TEST_F(TwoSticks, TakingAStickTurnsItAlongTheBeakAndLettingGoLaysItDown) {
 TEST_F(TwoSticks, StepsThatCannotBeDoneHaveNoOutcome) {
   EXPECT_TRUE(steps.grasp(scene.initial, meat).empty());                    // out of reach
   EXPECT_TRUE(steps.hook(scene.initial, long_stick, short_stick).empty());  // nothing held
-  EXPECT_TRUE(steps.release(scene.initial, short_stick).empty());
+  EXPECT_FALSE(steps.release(scene.initial, short_stick));
   EXPECT_TRUE(steps.bring(scene.initial, long_stick).empty());
   auto grasped = steps.grasp(scene.initial, short_stick);
   ASSERT_FALSE(grasped.empty());

@@ -18,6 +18,7 @@
 #include "render/viewer.h"
 #include "render/voxel_views.h"
 #include "render/world_plan.h"
+#include "tests/run_command.h"
 
 namespace {
 
@@ -298,21 +299,10 @@ TEST(Viewer, IsOneSelfContainedPage) {
 
 // --- end to end --------------------------------------------------------------------------------
 
-struct Outcome {
-  int code;
-  std::string output;
-};
+using betty::testing::Outcome;
 
 Outcome run(const std::string& args) {
-  std::string cmd = kBetty + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return {-1, "popen failed"};
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-  int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
+  return betty::testing::run_command(kBetty + " " + args);
 }
 
 fs::path temp_dir(const std::string& name) {

@@ -280,9 +280,9 @@ int run_plan(const PlanOptions& o) {
     }
     so.world = world.get();
     // With attachments the default heuristic is LM-cut, whatever the search (docs/search.md):
-    // plugin calls cost far more than a heuristic evaluation, and LM-cut sees the negative
-    // preconditions and the relaxed forms that domains such as domains/betty rely on, where h_FF
-    // drops the former.
+    // plugin calls cost far more than a heuristic evaluation, so the better-informed heuristic
+    // pays for itself (on problems/betty/two-sticks h_FF finds no plan in 60 s), and LM-cut sees
+    // negative preconditions where h_FF drops them.
     if (o.heuristic.empty()) {
       so.heuristic = "lmcut";
       so.secondary_heuristics.clear();

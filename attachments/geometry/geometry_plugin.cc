@@ -154,7 +154,7 @@ class GeometryPlugin : public betty::Plugin {
           outcomes = steps_->grasp(s, body(args[0]));
           break;
         case kRelease:
-          outcomes = steps_->release(s, body(args[0]));
+          one(steps_->release(s, body(args[0])));
           break;
         case kHook:
           outcomes = steps_->hook(s, body(args[0]), body(args[1]));
