@@ -295,8 +295,11 @@ int run_plan(const PlanOptions& o) {
   so.time_limit_seconds = time_limit - since_start();
   if (!o.quiet) {
     so.progress = &std::cerr;
+    // The heuristics the search uses (with attachments the default differs from the one parsed).
+    std::string used = so.heuristic;
+    for (const std::string& h : so.secondary_heuristics) used += "," + h;
     std::fprintf(stderr, "search: %s with %s%s%s (heuristic costs: %s)\n", o.search.c_str(),
-                 heuristics.c_str(), so.recheck_heuristic.empty() ? "" : ", rechecked with ",
+                 used.c_str(), so.recheck_heuristic.empty() ? "" : ", rechecked with ",
                  so.recheck_heuristic.c_str(), costs.c_str());
   }
 
