@@ -4,8 +4,8 @@
 //   build/bench/chain_bench [--limit S] [--kmax K] [--only TEXT] [--repeat N]
 //
 // 1. Per scenario: each problems/betty/*.pddl with its .yaml, then the chains k = 1..K written
-//    by the generator into a temporary folder, and for k = K the distractor, too-short and wall
-//    variants. Each is planned in this process as `betty plan` does by default (lazy greedy
+//    by the generator into a temporary folder, for k = K the distractor, too-short and wall
+//    variants, and a wall variant with a one-voxel cage (k = 3, stick 2 caged). Each is planned in this process as `betty plan` does by default (lazy greedy
 //    best-first search with LM-cut on unit costs and preferred operators), from parsing to the
 //    plan checked by the validator with the planner's worlds: status, wall and CPU seconds (the
 //    best of N runs), plan length and cost, expansions, the geometry plugin's calls and cache hits
@@ -129,10 +129,10 @@ Run plan(const std::string& domain, const Scenario& s, double limit) {
 
 // The seed's Fig. 1 (single instantiation / geometric backtracking, seconds), by the name of the
 // problem that rebuilds the scenario.
-const std::map<std::string, std::string> kSeed = {{"scenario1", "1432.5 / 1011.3"},
-                                                  {"scenario2", "34.9 / 28.0"},
-                                                  {"scenario3", "1264.5 / failed > 1 h"},
-                                                  {"scenario4", "233.3 / 254.7"}};
+const std::map<std::string, std::string> kSeed = {{"seed-s1", "1432.5 / 1011.3"},
+                                                  {"seed-s2", "34.9 / 28.0"},
+                                                  {"seed-s3", "1264.5 / failed > 1 h"},
+                                                  {"seed-s4", "233.3 / 254.7"}};
 
 struct Fit {
   double slope = 0, intercept = 0, r2 = 0;
@@ -227,6 +227,14 @@ int main(int argc, char** argv) {
       l.variant = v;
       generate(l, 0);
     }
+    // A cage too thin for the reach bounds (one voxel): only the search can rule it out.
+    chain::Layout thin;
+    thin.sticks = std::min(kmax, 3);
+    thin.variant = chain::Variant::kWall;
+    thin.blocked = 2;
+    thin.cage_wall = 0.005;
+    thin.name = "wall-" + std::to_string(thin.sticks) + "-2-thin";
+    generate(thin, 0);
   }
 
   std::printf("1. Scenarios (domains/betty, betty plan's defaults; limit %.0f s, best of %d)\n\n",
@@ -260,7 +268,7 @@ int main(int argc, char** argv) {
   std::printf(
       "\nseed Fig. 1 (i7-5700HQ; single instantiation / geometric backtracking): S1 1432.5 / 1011.3,"
       " S2 34.9 / 28.0,\nS3 1264.5 / failed after 1 h, S4 233.3 / 254.7; filled in for "
-      "problems/betty/scenario1..4 once they exist.\n");
+      "problems/betty/seed-s1..s4.\n");
 
   if (!chains.empty()) {
     std::printf("\n2. Scaling over k-tool chains\n\n%4s %-11s %8s %8s %6s %8s %10s\n", "k", "status",
