@@ -5,13 +5,13 @@
 //
 // 1. Per scenario: each problems/betty/*.pddl with its .yaml, then the chains k = 1..K written
 //    by the generator into a temporary folder, for k = K the distractor, too-short and wall
-//    variants, and a wall variant with a one-voxel cage (k = 3, stick 2 caged). Each is planned in this process as `betty plan` does by default (lazy greedy
-//    best-first search with LM-cut on unit costs and preferred operators), from parsing to the
-//    plan checked by the validator with the planner's worlds: status, wall and CPU seconds (the
-//    best of N runs), plan length and cost, expansions, the geometry plugin's calls and cache hits
-//    over its predicates and effects (PluginWorld::stats(); the relaxed answers the heuristics ask
-//    for apart), its seconds, and the seed's published time (Fig. 1, i7-5700HQ) where a scenario
-//    corresponds to one of its four.
+//    variants, and a wall variant with a one-voxel cage (k = 3, stick 2 caged). Each is planned in
+//    this process as `betty plan` does by default (lazy greedy best-first search with LM-cut on
+//    unit costs and preferred operators), from parsing to the plan checked by the validator with
+//    the planner's worlds: status, wall and CPU seconds (the best of N runs), plan length and cost,
+//    expansions, the geometry plugin's calls and cache hits over its predicates and effects
+//    (PluginWorld::stats(); the relaxed answers the heuristics ask for apart), its seconds, and the
+//    seed's published time (Fig. 1, i7-5700HQ) where a scenario corresponds to one of its four.
 // 2. Scaling over the chains: k, seconds, plan length, expansions, seconds per plan step, and
 //    least-squares fits of log(time) against log(k) (time ~ k^p) and against k (time ~ b^k).
 // Times are the machine's; plan lengths, costs, expansions and calls are deterministic.
@@ -57,7 +57,8 @@ struct Run {
 double cpu_seconds() {
   rusage ru;
   getrusage(RUSAGE_SELF, &ru);
-  return ru.ru_utime.tv_sec + ru.ru_stime.tv_sec + 1e-6 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  return ru.ru_utime.tv_sec + ru.ru_stime.tv_sec +
+         1e-6 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
 }
 
 const char* status_name(planner::SearchStatus s) {
@@ -252,35 +253,36 @@ int main(int argc, char** argv) {
     }
     auto seed = kSeed.find(s.name);
     bool solved = best.status == "solved";
-    std::printf("%-32s %-11s %8.3f %8.3f %6s %7s %8llu %8llu %8llu %8llu %9.3f %5s  %s\n",
-                s.name.c_str(), best.status.c_str(), best.wall, best.cpu,
-                solved ? std::to_string(best.length).c_str() : "-",
-                solved ? std::to_string(best.cost).c_str() : "-",
-                static_cast<unsigned long long>(best.expanded),
-                static_cast<unsigned long long>(best.calls),
-                static_cast<unsigned long long>(best.hits),
-                static_cast<unsigned long long>(best.relaxed), best.plugin_seconds,
-                solved ? (best.valid ? "yes" : "NO") : "-",
-                seed == kSeed.end() ? "-" : seed->second.c_str());
+    std::printf(
+        "%-32s %-11s %8.3f %8.3f %6s %7s %8llu %8llu %8llu %8llu %9.3f %5s  %s\n", s.name.c_str(),
+        best.status.c_str(), best.wall, best.cpu,
+        solved ? std::to_string(best.length).c_str() : "-",
+        solved ? std::to_string(best.cost).c_str() : "-",
+        static_cast<unsigned long long>(best.expanded), static_cast<unsigned long long>(best.calls),
+        static_cast<unsigned long long>(best.hits), static_cast<unsigned long long>(best.relaxed),
+        best.plugin_seconds, solved ? (best.valid ? "yes" : "NO") : "-",
+        seed == kSeed.end() ? "-" : seed->second.c_str());
     std::fflush(stdout);
     if (s.k > 0) chains.emplace_back(s.k, best);
   }
   std::printf(
-      "\nseed Fig. 1 (i7-5700HQ; single instantiation / geometric backtracking): S1 1432.5 / 1011.3,"
+      "\nseed Fig. 1 (i7-5700HQ; single instantiation / geometric backtracking): S1 1432.5 / "
+      "1011.3,"
       " S2 34.9 / 28.0,\nS3 1264.5 / failed after 1 h, S4 233.3 / 254.7; filled in for "
       "problems/betty/seed-s1..s4.\n");
 
   if (!chains.empty()) {
-    std::printf("\n2. Scaling over k-tool chains\n\n%4s %-11s %8s %8s %6s %8s %10s\n", "k", "status",
-                "wall [s]", "cpu [s]", "steps", "expanded", "s per step");
+    std::printf("\n2. Scaling over k-tool chains\n\n%4s %-11s %8s %8s %6s %8s %10s\n", "k",
+                "status", "wall [s]", "cpu [s]", "steps", "expanded", "s per step");
     std::vector<double> logk, k_, logt;
     for (const auto& [k, r] : chains) {
       bool solved = r.status == "solved";
       std::printf("%4d %-11s %8.3f %8.3f %6s %8llu %10s\n", k, r.status.c_str(), r.wall, r.cpu,
                   solved ? std::to_string(r.length).c_str() : "-",
                   static_cast<unsigned long long>(r.expanded),
-                  solved ? std::to_string(r.cpu / std::max<size_t>(1, r.length)).substr(0, 6).c_str()
-                         : "-");
+                  solved
+                      ? std::to_string(r.cpu / std::max<size_t>(1, r.length)).substr(0, 6).c_str()
+                      : "-");
       if (solved && r.cpu > 0) {
         logk.push_back(std::log(k));
         k_.push_back(k);

@@ -105,8 +105,8 @@ int main(int argc, char** argv) {
     size_t n = 0;
     before = steps.stats();
     t = micros(std::max(1, repeat / 20), [&](int) { n = steps.grasp(scene.initial, body).size(); });
-    std::printf("%-40s %12.1f %10.1f %10.1f %10zu\n", ("grasp " + scene.bodies[bi].name).c_str(),
-                t, double(steps.stats().solves - before.solves) / calls,
+    std::printf("%-40s %12.1f %10.1f %10.1f %10zu\n", ("grasp " + scene.bodies[bi].name).c_str(), t,
+                double(steps.stats().solves - before.solves) / calls,
                 double(steps.stats().iterations - before.iterations) / calls, n);
   }
   std::printf("(collider queries: %llu)\n",

@@ -28,24 +28,24 @@ struct Core {
 
 std::optional<Core> core_of(const Shape& shape, double tol) {
   return std::visit(
-      Overloaded{[](const Box& b) -> std::optional<Core> {
-                   return Core{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                               b.size.minCoeff() / 2};
-                 },
-                 [](const Sphere& s) -> std::optional<Core> {
-                   return Core{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), s.radius};
-                 },
-                 [tol](const Cylinder& c) -> std::optional<Core> {
-                   // The axis, short of the flat ends by twice the tolerance.
-                   double h = std::max(0.0, c.length / 2 - 2 * tol);
-                   return Core{Eigen::Vector3d(-h, 0, 0), Eigen::Vector3d(h, 0, 0),
-                               std::min(c.radius, 2 * tol)};
-                 },
-                 [](const Capsule& c) -> std::optional<Core> {
-                   return Core{Eigen::Vector3d(-c.length / 2, 0, 0),
-                               Eigen::Vector3d(c.length / 2, 0, 0), c.radius};
-                 },
-                 [](const Mesh&) -> std::optional<Core> { return std::nullopt; }},
+      Overloaded{
+          [](const Box& b) -> std::optional<Core> {
+            return Core{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), b.size.minCoeff() / 2};
+          },
+          [](const Sphere& s) -> std::optional<Core> {
+            return Core{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), s.radius};
+          },
+          [tol](const Cylinder& c) -> std::optional<Core> {
+            // The axis, short of the flat ends by twice the tolerance.
+            double h = std::max(0.0, c.length / 2 - 2 * tol);
+            return Core{Eigen::Vector3d(-h, 0, 0), Eigen::Vector3d(h, 0, 0),
+                        std::min(c.radius, 2 * tol)};
+          },
+          [](const Capsule& c) -> std::optional<Core> {
+            return Core{Eigen::Vector3d(-c.length / 2, 0, 0), Eigen::Vector3d(c.length / 2, 0, 0),
+                        c.radius};
+          },
+          [](const Mesh&) -> std::optional<Core> { return std::nullopt; }},
       shape);
 }
 
@@ -65,8 +65,8 @@ struct Enclosure::Impl {
   const octomap::OcTree* tree = nullptr;
   double resolution = 0;
   double beak_jump = 0;
-  std::vector<double> tool_jump;  // per body
-  std::array<int, 3> lo{}, hi{};  // keys of the occupied voxels' bounding box
+  std::vector<double> tool_jump;           // per body
+  std::array<int, 3> lo{}, hi{};           // keys of the occupied voxels' bounding box
   std::vector<std::array<int, 6>> region;  // key ranges of the region's boxes, one voxel wider
   // Per k: whether a voxel lies within k voxels of a free one, and the answer for the voxels of
   // every fill so far (a fill that meets one of them has the same answer).
@@ -101,8 +101,9 @@ Enclosure::Enclosure(const Scene& scene) : impl_(std::make_unique<Impl>()) {
   for (const Body& b : scene.bodies) {
     std::optional<Core> c = core_of(b.shape, tol);
     if (!c || c->depth <= margin) return;
-    impl_->tool_jump.push_back(std::max(impl_->beak_jump + distance_to_segment(b.frame("handle"), *c),
-                                        distance_to_segment(b.frame("tip"), *c) + tol));
+    impl_->tool_jump.push_back(
+        std::max(impl_->beak_jump + distance_to_segment(b.frame("handle"), *c),
+                 distance_to_segment(b.frame("tip"), *c) + tol));
   }
   const octomap::OcTree& tree = *scene.environment->tree;
   impl_->tree = &tree;

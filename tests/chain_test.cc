@@ -155,7 +155,9 @@ struct Generated {
   geometry::Steps steps;
 };
 
-std::string stick(int i) { return "stick-" + std::to_string(i); }
+std::string stick(int i) {
+  return "stick-" + std::to_string(i);
+}
 
 TEST(ChainLayout, EachStickReachesTheNextHookAndNotTheOneAfter) {
   for (int k : {1, 2, 3, 6, 12}) {
@@ -165,7 +167,8 @@ TEST(ChainLayout, EachStickReachesTheNextHookAndNotTheOneAfter) {
     Generated g(l);
     // The beak reaches stick 1 only, and really (a solve, not a bound).
     EXPECT_TRUE(g.steps.reachable(g.scene.initial, g.body(stick(1))));
-    for (int i = 2; i <= k; ++i) EXPECT_FALSE(g.steps.reachable_bound(g.scene.initial, g.body(stick(i))));
+    for (int i = 2; i <= k; ++i)
+      EXPECT_FALSE(g.steps.reachable_bound(g.scene.initial, g.body(stick(i))));
     EXPECT_FALSE(g.steps.reachable_bound(g.scene.initial, g.body("meat")));
     // Stick i reaches stick i+1's hook, by the plugin's own reach bound, and no hook beyond.
     for (int i = 1; i <= k; ++i) {

@@ -35,8 +35,12 @@ constexpr double kStick1Y = -0.06, kStick1HandleX = kRegionMaxX + 0.045;
 constexpr double kCageGap = 0.006;
 constexpr double kCagedHookY = -0.20;  // a caged stick lies on the -y side, its hook here
 
-double cylinder(int i) { return kFirstLength + kStep * (i - 1); }  // stick i, 1-based
-double tool_length(double cyl) { return cyl + 2 * kRadius; }       // handle to tip
+double cylinder(int i) {
+  return kFirstLength + kStep * (i - 1);
+}  // stick i, 1-based
+double tool_length(double cyl) {
+  return cyl + 2 * kRadius;
+}  // handle to tip
 
 // Horizontal reach beyond the region's edge of a beak tip at height z: the head is at least at
 // kRegionMinZ.
@@ -57,7 +61,9 @@ constexpr double kMeatHookZ = kMeatZ + kMeatRadius;
 
 // Where rung i (2..k) lies: x of its axis. Stick i-1's tip reaches it kInside short of its full
 // reach.
-double rung_x(int i) { return kRegionMaxX + beak_reach_at(kHookZ) + tool_length(cylinder(i - 1)) - kInside; }
+double rung_x(int i) {
+  return kRegionMaxX + beak_reach_at(kHookZ) + tool_length(cylinder(i - 1)) - kInside;
+}
 
 struct Box {
   std::string name;
@@ -73,18 +79,22 @@ void cage(std::vector<Box>& out, const std::string& name, double x, double y0, d
   double xs[2] = {x - outer, x + outer}, ys[2] = {y0 - kCageGap - wall, y1 + kCageGap + wall};
   out.push_back({name + "-wall-near", {xs[0], ys[0], kTableTop}, {x - in, ys[1], top + wall}});
   out.push_back({name + "-wall-far", {x + in, ys[0], kTableTop}, {xs[1], ys[1], top + wall}});
-  out.push_back({name + "-wall-left", {xs[0], ys[0], kTableTop}, {xs[1], y0 - kCageGap, top + wall}});
-  out.push_back({name + "-wall-right", {xs[0], y1 + kCageGap, kTableTop}, {xs[1], ys[1], top + wall}});
+  out.push_back(
+      {name + "-wall-left", {xs[0], ys[0], kTableTop}, {xs[1], y0 - kCageGap, top + wall}});
+  out.push_back(
+      {name + "-wall-right", {xs[0], y1 + kCageGap, kTableTop}, {xs[1], ys[1], top + wall}});
   out.push_back({name + "-lid", {xs[0], ys[0], top}, {xs[1], ys[1], top + wall}});
 }
 // A stick lying along y (yaw +pi/2: its tip, and hook, at the +y end), its hook at (x, y_hook).
-double caged_centre_y(double cyl, double y_hook) { return y_hook - cyl / 2; }
+double caged_centre_y(double cyl, double y_hook) {
+  return y_hook - cyl / 2;
+}
 
 struct Stick {
   std::string name;
-  double cyl;              // cylinder length
-  double x, y, yaw;        // pose of the centre (z = kLieZ)
-  bool tip_hook;           // the hook on top of the tip end (else the default, the middle)
+  double cyl;        // cylinder length
+  double x, y, yaw;  // pose of the centre (z = kLieZ)
+  bool tip_hook;     // the hook on top of the tip end (else the default, the middle)
   std::string comment;
 };
 
@@ -167,11 +177,12 @@ World build(const Layout& L) {
   w.table_min_y = min_y - 0.05;
   w.table_max_y = std::max(max_y, need) + 0.1;
   w.table_max_x = far_x + 0.08;
-  w.boxes.insert(w.boxes.begin(),
-                 {{"table", {kTableMinX, w.table_min_y, kTableBottom},
-                   {w.table_max_x, w.table_max_y, kTableTop}},
-                  {"floor", {-0.4, w.table_min_y, kFloorTop - 0.01},
-                   {kTableMinX, w.table_max_y, kFloorTop}}});
+  w.boxes.insert(
+      w.boxes.begin(),
+      {{"table",
+        {kTableMinX, w.table_min_y, kTableBottom},
+        {w.table_max_x, w.table_max_y, kTableTop}},
+       {"floor", {-0.4, w.table_min_y, kFloorTop - 0.01}, {kTableMinX, w.table_max_y, kFloorTop}}});
   return w;
 }
 
@@ -253,14 +264,16 @@ std::string world_yaml(const Layout& L) {
          "# Written by tools/chain_world (the layout: tools/chain_layout.h; the scenarios:\n"
          "# docs/tool-use.md). A crow at the near edge of a table, its head anywhere in a strip "
          "along the\n# edge; stick i, held, reaches stick i+1's hook and not stick i+2's, stick " +
-         k + " the meat.\n# Units: metres and radians; sizes are assumed; gravity is ignored, as in "
-             "the seed.\n";
+         k +
+         " the meat.\n# Units: metres and radians; sizes are assumed; gravity is ignored, as in "
+         "the seed.\n";
   switch (L.variant) {
     case Variant::kChain:
       break;
     case Variant::kDistractor:
-      out += "# Distractors: far-stick lies beyond every reach; caged-stick would reach the meat "
-             "at once and lies\n# within stick 1's reach, but in a closed cage.\n";
+      out +=
+          "# Distractors: far-stick lies beyond every reach; caged-stick would reach the meat "
+          "at once and lies\n# within stick 1's reach, but in a closed cage.\n";
       break;
     case Variant::kTooShort:
       out += "# Unsolvable: the meat lies beyond stick " + k +
@@ -324,9 +337,11 @@ std::string problem_pddl(const Layout& L) {
   for (const std::string& t : tools) out += "\n         (isTool " + t + ")";
   out += "\n         (freeToBind base) (freeToBeUnbound base)";
   for (const std::string& o : all)
-    out += "\n         (freeToBind " + o + ") (freeToBeBound " + o + ") (freeToBeUnbound " + o + ")";
-  out += "\n         (= (total-cost) 0))\n  (:goal (grabbed meat base))\n"
-         "  (:metric minimize (total-cost)))\n";
+    out +=
+        "\n         (freeToBind " + o + ") (freeToBeBound " + o + ") (freeToBeUnbound " + o + ")";
+  out +=
+      "\n         (= (total-cost) 0))\n  (:goal (grabbed meat base))\n"
+      "  (:metric minimize (total-cost)))\n";
   return out;
 }
 
@@ -336,10 +351,11 @@ std::string summary(const Layout& L) {
   for (const Stick& s : w.sticks) {
     double len = tool_length(s.cyl);
     double hx = s.x + std::cos(s.yaw) * s.cyl / 2, hy = s.y + std::sin(s.yaw) * s.cyl / 2;
-    out += fmt("%-12s %.3f m handle to tip; hook at (%.3f, %.3f), %.3f m beyond the edge; held, "
-               "reaches %.3f m (bound %.3f m)\n",
-               s.name.c_str(), len, hx, hy, hx - kRegionMaxX, beak_reach_at(kHookZ) + len,
-               bound_reach_at(len, kHookZ));
+    out +=
+        fmt("%-12s %.3f m handle to tip; hook at (%.3f, %.3f), %.3f m beyond the edge; held, "
+            "reaches %.3f m (bound %.3f m)\n",
+            s.name.c_str(), len, hx, hy, hx - kRegionMaxX, beak_reach_at(kHookZ) + len,
+            bound_reach_at(len, kHookZ));
   }
   out += fmt("%-12s at (%.3f, 0.000), %.3f m beyond the edge\n", "meat", w.meat_x,
              w.meat_x - kRegionMaxX);

@@ -38,7 +38,7 @@ namespace betty::chain {
 enum class Variant { kChain, kDistractor, kTooShort, kWall };
 
 struct Layout {
-  int sticks = 3;   // k, 1..kMaxSticks
+  int sticks = 3;  // k, 1..kMaxSticks
   Variant variant = Variant::kChain;
   int blocked = 0;  // kWall: the caged stick, 2..k (0: stick k)
   // Walls and lid of a cage, metres. The default is thick enough for the plugin's reach bounds to

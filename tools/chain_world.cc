@@ -22,8 +22,8 @@ int main(int argc, char** argv) {
   chain::Layout layout;
   std::string variant = "chain", out;
   bool quiet = false;
-  app.add_option("k", layout.sticks, "Number of sticks in the chain (1 to " +
-                                         std::to_string(chain::kMaxSticks) + ")")
+  app.add_option("k", layout.sticks,
+                 "Number of sticks in the chain (1 to " + std::to_string(chain::kMaxSticks) + ")")
       ->required();
   app.add_option("--variant", variant,
                  "chain (solvable), distractor (the chain with two useless sticks), too-short "
@@ -51,8 +51,9 @@ int main(int argc, char** argv) {
     return exit_code::kUsageError;
   }
   if (out.empty()) out = chain::problem_name(layout);
-  for (const auto& [suffix, text] : {std::pair{std::string(".yaml"), chain::world_yaml(layout)},
-                                     std::pair{std::string(".pddl"), chain::problem_pddl(layout)}}) {
+  for (const auto& [suffix, text] :
+       {std::pair{std::string(".yaml"), chain::world_yaml(layout)},
+        std::pair{std::string(".pddl"), chain::problem_pddl(layout)}}) {
     std::ofstream f(out + suffix);
     f << text;
     f.close();
