@@ -564,7 +564,7 @@ std::optional<WorldState> Steps::let_go(const WorldState& s, Piece holder, int x
     back.translation() += o->normal * (o->depth + 0.5 * collider_.padding());
     move_actor(next, back);
   }
-  settle(next, x);
+  if (!settle(next, x)) return std::nullopt;
   next = quantised(scene_, next);
   for (size_t b = 0; b < next.bodies.size(); ++b) {
     if (static_cast<int>(b) == x || root_holder(next, static_cast<int>(b)) == x)
@@ -574,7 +574,7 @@ std::optional<WorldState> Steps::let_go(const WorldState& s, Piece holder, int x
   return next;
 }
 
-void Steps::settle(WorldState& s, int x) const {
+bool Steps::settle(WorldState& s, int x) const {
   std::vector<int> group{x};
   for (size_t b = 0; b < s.bodies.size(); ++b) {
     if (static_cast<int>(b) != x && root_holder(s, static_cast<int>(b)) == x)
@@ -598,7 +598,7 @@ void Steps::settle(WorldState& s, int x) const {
     for (int b : group) out.bodies[b].X_WB = delta * w.bodies[b].X_WB;
     return out;
   };
-  if (!clear(s)) return;
+  if (!clear(s)) return true;  // in collision where it is: the caller's check refuses it
   // Lie as in the initial world, turned about the vertical to keep the heading.
   const Body& body = scene_.bodies[x];
   const Eigen::Vector3d along_B = body.frame("tip") - body.frame("handle");
@@ -631,12 +631,13 @@ void Steps::settle(WorldState& s, int x) const {
     }
     free_at = d;
   }
-  if (blocked_at < 0) return;  // nothing below: it stays where it is
+  if (blocked_at < 0) return false;  // nothing below: it would fall out of the world
   while (blocked_at - free_at > 0.25 * scene_.tolerances.contact) {
     double mid = 0.5 * (free_at + blocked_at);
     (clear(dropped(mid)) ? free_at : blocked_at) = mid;
   }
   s = dropped(free_at);
+  return true;
 }
 
 std::optional<StepOutcome> Steps::release(const WorldState& s, int x) const {
@@ -649,8 +650,8 @@ std::optional<StepOutcome> Steps::release(const WorldState& s, int x) const {
   rest.bodies[x].holder = BodyState::kFree;
   if (next) {
     rest = *next;
-  } else {
-    settle(rest, x);
+  } else if (!settle(rest, x)) {
+    return std::nullopt;
   }
   move_actor(rest, scene_.initial.X_WA);
   rest = quantised(scene_, rest);
@@ -730,21 +731,24 @@ std::vector<StepOutcome> Steps::bring(const WorldState& s, int x) const {
         move_actor(next, pose_of(p, q));
         next = quantised(scene_, next);
         bool ok = usable && collider_.collisions(scene_, next, &moved).empty();
+        // Unhook x and let go of the tool in the beak, as the plan's next steps would (x comes to
+        // rest, the tool comes to rest too, on x perhaps, the head draws back): can the empty
+        // beak take x then?
+        WorldState let_go = next;
         if (ok) {
-          // Let go of x, which comes to rest, and of the chain where it is: can the empty beak
-          // take x then?
-          WorldState let_go = next;
-          let_go.bodies[x].holder = BodyState::kFree;
-          settle(let_go, x);
-          for (size_t b = 0; b < let_go.bodies.size(); ++b) {
-            if (let_go.bodies[b].holder == BodyState::kActor)
-              let_go.bodies[b].holder = BodyState::kFree;
+          std::optional<StepOutcome> step = unhook(let_go, x, let_go.bodies[x].holder);
+          ok = step.has_value();
+          if (ok) let_go = step->state;
+          for (size_t b = 0; ok && b < let_go.bodies.size(); ++b) {
+            if (let_go.bodies[b].holder != BodyState::kActor) continue;
+            step = release(let_go, static_cast<int>(b));
+            ok = step.has_value();
+            if (ok) let_go = step->state;
           }
-          Goal g = grasp_goal(let_go, x);
-          g.hints = {pose_of(pb, qb)};
-          g.touched = x;
-          ok = !solve(let_go, g, true).empty();
         }
+        // Exactly the predicate (no hint from pose B): a bring must not promise a grasp that
+        // the grasp step cannot find.
+        ok = ok && reachable(let_go, x);
         if (!ok) {
           ++stats_.rejected;
           continue;

@@ -116,8 +116,9 @@ class Steps {
   // x, just let go, comes to rest with what hangs on it: turned back to lie as it lay in the
   // initial world (about the vertical it keeps its heading), where that is clear, then lowered
   // straight down until it rests on the environment or a body that stays (within the contact
-  // tolerance). With nothing below within 1 m it stays where it is. No rolling, no toppling.
-  void settle(WorldState& s, int x) const;
+  // tolerance). With nothing below within 1 m it would fall out of the world: false (the step
+  // that lets it go has no outcome). No rolling, no toppling.
+  bool settle(WorldState& s, int x) const;
   double motion(const WorldState& from, const Eigen::Isometry3d& X_WA) const;
 
   const Scene& scene_;

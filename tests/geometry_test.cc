@@ -282,6 +282,31 @@ TEST_F(TwoSticks, AGraspedBodyMovesWithTheActorAndAReleasedOneStays) {
   // reachable exactly when a grasp has an outcome, there too.
   EXPECT_EQ(steps.reachable(released->state, long_stick),
             !steps.grasp(released->state, long_stick).empty());
+  // What a bring promises holds for every outcome: unhooked and with the tool let go (each
+  // coming to rest, the tool perhaps on what it brought), the empty beak can take it.
+  for (const StepOutcome& o : brought) {
+    auto u = steps.unhook(o.state, long_stick, short_stick);
+    ASSERT_TRUE(u);
+    auto r = steps.release(u->state, short_stick);
+    ASSERT_TRUE(r);
+    EXPECT_TRUE(steps.reachable(r->state, long_stick));
+  }
+}
+
+TEST_F(TwoSticks, LettingGoOverNothingHasNoOutcome) {
+  auto grasped = steps.grasp(scene.initial, short_stick);
+  ASSERT_FALSE(grasped.empty());
+  // Turned to face away from the table: the stick in the beak hangs over the void (no floor in
+  // this world), and would fall out of the world if let go.
+  WorldState away = grasped[0].state;
+  Eigen::Isometry3d X = away.X_WA;
+  X.linear() = Eigen::Matrix3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()));
+  X.translation() = Eigen::Vector3d(0.02, 0, 0.15);
+  move_actor(away, X);
+  ASSERT_LT((away.bodies[short_stick].X_WB * scene.bodies[short_stick].frame("tip")).x(), 0);
+  EXPECT_FALSE(steps.release(away, short_stick));
+  // Over the table it lies down.
+  EXPECT_TRUE(steps.release(grasped[0].state, short_stick));
 }
 
 TEST_F(TwoSticks, TakingAStickTurnsItAlongTheBeakAndLettingGoLaysItDown) {
