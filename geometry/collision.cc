@@ -211,7 +211,8 @@ struct Collider::Impl {
     }
     return res.isCollision();
   }
-  std::vector<Geom> bodies;
+  std::vector<Geom> bodies;       // per body, its first form
+  std::vector<Geom> bent_bodies;  // per body, its bent form (empty where it does not bend)
   std::vector<std::string> names;
 
   const Geom& geom(Piece p) const {
@@ -225,6 +226,7 @@ struct Collider::Impl {
       case Piece::kBody:
         break;
     }
+    if (p.form == Body::kBent && bent_bodies.at(p.body).geometry) return bent_bodies[p.body];
     return bodies.at(p.body);
   }
 };
@@ -247,7 +249,10 @@ Collider::Collider(const Scene& scene)
   X_AB.translation() = Eigen::Vector3d(c.beak_radius + segment / 2, 0, 0);
   impl_->beak = make_geom(Capsule{c.beak_radius, segment}, padding_);
   impl_->beak.X_FG = X_AB;
-  for (const Body& b : scene.bodies) impl_->bodies.push_back(make_geom(b.shape, padding_));
+  for (const Body& b : scene.bodies) {
+    impl_->bodies.push_back(make_geom(b.shape, padding_));
+    impl_->bent_bodies.push_back(b.bent ? make_geom(b.bent->shape, padding_) : Geom{});
+  }
 }
 
 Collider::~Collider() = default;
@@ -436,6 +441,8 @@ std::string Collider::name(Piece p, const Scene& scene) const {
 std::vector<Collision> Collider::collisions(const Scene& scene, const WorldState& s,
                                             const std::vector<Piece>* moved) const {
   std::vector<Piece> all = pieces();
+  for (Piece& p : all)
+    if (p.kind == Piece::kBody) p.form = s.bodies[p.body].form;
   std::vector<Eigen::Isometry3d> frames;
   for (Piece p : all) frames.push_back(frame_of(p, scene, s));
   auto is_moved = [&](Piece p) {

@@ -36,10 +36,13 @@ struct Piece {
   enum Kind : uint8_t { kEnvironment, kHead, kBeak, kBody };
   Kind kind = kEnvironment;
   int body = -1;
+  int form = 0;  // a body's form (Body::kStraight or kBent): which shape it has
   static Piece environment() { return {kEnvironment, -1}; }
   static Piece head() { return {kHead, -1}; }
   static Piece beak() { return {kBeak, -1}; }
-  static Piece of_body(int b) { return {kBody, b}; }
+  static Piece of_body(int b, int form = 0) { return {kBody, b, form}; }
+  // Body b in the form it has in state s.
+  static Piece of_body(const WorldState& s, int b) { return {kBody, b, s.bodies[b].form}; }
   bool operator==(const Piece& o) const { return kind == o.kind && body == o.body; }
   bool moves_with_actor() const { return kind == kHead || kind == kBeak; }
 };

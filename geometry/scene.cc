@@ -170,9 +170,10 @@ const char* shape_kind(const Shape& shape) {
   return kNames[shape.index()];
 }
 
-Eigen::Vector3d Body::frame(const std::string& name) const {
-  auto it = frames.find(name);
-  if (it == frames.end())
+Eigen::Vector3d Body::frame(const std::string& name, int form) const {
+  const auto& in = form == kBent && bent ? bent->frames : frames;
+  auto it = in.find(name);
+  if (it == in.end())
     throw std::out_of_range("body '" + this->name + "' has no frame '" + name + "'");
   return it->second;
 }
@@ -220,9 +221,12 @@ std::string encode(const Scene& scene, const WorldState& s) {
   out.reserve(1 + 28 * (1 + s.bodies.size()) + 4 * s.bodies.size());
   out.push_back(static_cast<char>(kFormat));
   put_pose(out, s.X_WA, scene.tolerances);
-  for (const BodyState& b : s.bodies) {
+  for (size_t i = 0; i < s.bodies.size(); ++i) {
+    const BodyState& b = s.bodies[i];
     put32(out, b.holder);
     put_pose(out, b.X_WB, scene.tolerances);
+    // A byte for the form, only for a body that can bend (other worlds keep their bytes).
+    if (scene.bodies[i].bent) out.push_back(static_cast<char>(b.form));
   }
   return out;
 }
@@ -234,11 +238,18 @@ WorldState decode(const Scene& scene, std::string_view bytes) {
   WorldState s;
   s.X_WA = get_pose(bytes, at, scene.tolerances);
   s.bodies.resize(scene.bodies.size());
-  for (BodyState& b : s.bodies) {
+  for (size_t i = 0; i < s.bodies.size(); ++i) {
+    BodyState& b = s.bodies[i];
     b.holder = get32(bytes, at);
     if (b.holder < BodyState::kActor || b.holder >= static_cast<int>(scene.bodies.size()))
       throw std::invalid_argument("world bytes name a holder that does not exist");
     b.X_WB = get_pose(bytes, at, scene.tolerances);
+    if (scene.bodies[i].bent) {
+      if (at >= bytes.size()) throw std::invalid_argument("world bytes end early");
+      b.form = static_cast<uint8_t>(bytes[at++]);
+      if (b.form != Body::kStraight && b.form != Body::kBent)
+        throw std::invalid_argument("world bytes name a form that does not exist");
+    }
   }
   if (at != bytes.size()) throw std::invalid_argument("world bytes are longer than a world");
   return s;
@@ -255,13 +266,17 @@ std::string describe_json(const Scene& scene, const WorldState& s) {
     std::string holder = st.holder == BodyState::kFree    ? ""
                          : st.holder == BodyState::kActor ? scene.actor.name
                                                           : scene.bodies[st.holder].name;
+    const Body& body_b = scene.bodies[b];
+    const bool bent = st.form == Body::kBent && body_b.bent;
     nlohmann::json frames = nlohmann::json::object();
-    for (const auto& [name, p] : scene.bodies[b].frames) frames[name] = {p.x(), p.y(), p.z()};
+    for (const auto& [name, p] : bent ? body_b.bent->frames : body_b.frames)
+      frames[name] = {p.x(), p.y(), p.z()};
     nlohmann::json body = {{"name", scene.bodies[b].name},
                            {"pose", pose_json(world_pose(scene, s, static_cast<int>(b)))},
                            {"held_by", holder.empty() ? nlohmann::json() : nlohmann::json(holder)},
-                           {"shape", shape_json(scene.bodies[b].shape)},
+                           {"shape", shape_json(body_b.shape_in(st.form))},
                            {"frames", frames}};
+    if (body_b.bent) body["form"] = bent ? "bent" : "straight";
     bodies.push_back(body);
   }
   const Crow& c = scene.actor;

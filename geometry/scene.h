@@ -24,6 +24,7 @@
 #include <Eigen/Geometry>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -64,15 +65,29 @@ double half_height_z(const Shape& shape);
 double bounding_radius(const Shape& shape);
 const char* shape_kind(const Shape& shape);
 
+// A shape a body can take, with its frames (a wire, bent into a hook, has another shape and
+// another tip).
+struct BodyForm {
+  Shape shape;
+  std::map<std::string, Eigen::Vector3d> frames;
+};
+
 struct Body {
   std::string name;  // lower case: the PDDL object it stands for
-  Shape shape;
+  Shape shape;       // the shape it starts in (form 0)
   // Named points in the body frame. Every body has `handle` (where a beak grasps it), `tip` (its
   // working end) and `hook` (where another tool's tip engages it); those not given default to
   // the ends of the shape along x (handle at -x, tip at +x) and the top of its middle (hook, at
   // +z: where a stick rakes a thing lying before it).
   std::map<std::string, Eigen::Vector3d> frames;
-  Eigen::Vector3d frame(const std::string& name) const;  // throws std::out_of_range
+  // Form 1, what the step `bend` makes of it: a tool in that form is a hook. None: it does not
+  // bend.
+  std::optional<BodyForm> bent;
+  // Only a hook (a tool in its bent form) can hook it: a bucket lifted by its handle.
+  bool needs_hook = false;
+  static constexpr int kStraight = 0, kBent = 1;
+  Eigen::Vector3d frame(const std::string& name, int form = kStraight) const;  // out_of_range
+  const Shape& shape_in(int form) const { return form == kBent && bent ? bent->shape : shape; }
 };
 
 // A crow: its head is a sphere, its beak a capsule from the head's centre along the head frame's
@@ -103,6 +118,7 @@ struct BodyState {
   static constexpr int kActor = -2;
   int holder = kFree;  // kFree, kActor, or the index of the holding body
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  int form = Body::kStraight;  // Body::kBent once bent
 };
 
 struct WorldState {

@@ -259,27 +259,27 @@ Steps::Pieces Steps::pieces(const WorldState& s, double reach) const {
     int bi = static_cast<int>(b);
     const Eigen::Isometry3d& X_WB = world_pose(scene_, s, bi);
     if (held_by_actor(s, bi)) {
-      out.moving.push_back({Piece::of_body(bi), s.X_WA.inverse() * X_WB});
-      out.moved.push_back(Piece::of_body(bi));
+      out.moving.push_back({Piece::of_body(s, bi), s.X_WA.inverse() * X_WB});
+      out.moved.push_back(Piece::of_body(s, bi));
       continue;
     }
     // A body nothing carried can come near is no obstacle.
-    double r = bounding_radius(scene_.bodies[b].shape) + reach;
+    double r = bounding_radius(scene_.bodies[b].shape_in(s.bodies[b].form)) + reach;
     bool near =
         std::any_of(scene_.actor.region.begin(), scene_.actor.region.end(),
                     [&](const auto& box) { return distance_to_box(box, X_WB.translation()) <= r; });
-    if (near) out.obstacles.push_back({Piece::of_body(bi), X_WB});
+    if (near) out.obstacles.push_back({Piece::of_body(s, bi), X_WB});
   }
   return out;
 }
 
 Eigen::Isometry3d gripped_pose(const Scene& scene, const Eigen::Isometry3d& X_WA,
-                               const Eigen::Isometry3d& X_WB, int x) {
+                               const Eigen::Isometry3d& X_WB, int x, int form) {
   const Body& body = scene.bodies[x];
-  const Eigen::Vector3d handle_B = body.frame("handle");
+  const Eigen::Vector3d handle_B = body.frame("handle", form);
   // The turn about the vertical that points the body's handle-to-tip direction along the
   // heading (both projected on the horizontal plane).
-  Eigen::Vector3d along = X_WB.rotation() * (body.frame("tip") - handle_B);
+  Eigen::Vector3d along = X_WB.rotation() * (body.frame("tip", form) - handle_B);
   Eigen::Vector3d heading = X_WA.rotation() * Eigen::Vector3d::UnitX();
   along.z() = 0;
   heading.z() = 0;
@@ -314,7 +314,8 @@ double Steps::lever(const WorldState& s) const {
   for (size_t b = 0; b < s.bodies.size(); ++b) {
     if (!held_by_actor(s, static_cast<int>(b))) continue;
     Eigen::Isometry3d X_AB = s.X_WA.inverse() * world_pose(scene_, s, static_cast<int>(b));
-    l = std::max(l, X_AB.translation().norm() + bounding_radius(scene_.bodies[b].shape));
+    l = std::max(l, X_AB.translation().norm() +
+                        bounding_radius(scene_.bodies[b].shape_in(s.bodies[b].form)));
   }
   return l;
 }
@@ -436,12 +437,17 @@ std::vector<StepOutcome> Steps::solve(const WorldState& s, const Goal& goal,
 namespace {
 // The tip of carried tool y in the actor's frame.
 Eigen::Vector3d tip_in_actor(const Scene& scene, const WorldState& s, int y) {
-  return s.X_WA.inverse() * (world_pose(scene, s, y) * scene.bodies[y].frame("tip"));
+  return s.X_WA.inverse() *
+         (world_pose(scene, s, y) * scene.bodies[y].frame("tip", s.bodies[y].form));
 }
 // Something hangs on x.
 bool holds_something(const WorldState& s, int x) {
   return std::any_of(s.bodies.begin(), s.bodies.end(),
                      [x](const BodyState& b) { return b.holder == x; });
+}
+// Tool y can take x: x needs no hook, or y is one (in its bent form).
+bool hooks_it(const Scene& scene, const WorldState& s, int x, int y) {
+  return !scene.bodies[x].needs_hook || s.bodies[y].form == Body::kBent;
 }
 // x is held, or holds something: the steps that bind it may have moved it anywhere.
 bool bound(const WorldState& s, int x) {
@@ -454,7 +460,8 @@ bool bound(const WorldState& s, int x) {
 bool Steps::reachable_bound(const WorldState& s, int x) const {
   if (s.bodies[x].holder != BodyState::kFree) return false;  // so is reachable
   const double reach = scene_.actor.grasp_point_A().norm() + 2 * scene_.tolerances.contact + 1e-3;
-  const Eigen::Vector3d handle = world_pose(scene_, s, x) * scene_.bodies[x].frame("handle");
+  const Eigen::Vector3d handle =
+      world_pose(scene_, s, x) * scene_.bodies[x].frame("handle", s.bodies[x].form);
   return std::any_of(scene_.actor.region.begin(), scene_.actor.region.end(),
                      [&](const auto& box) { return distance_to_box(box, handle) <= reach; }) &&
          !enclosure_.shut_from_beak(handle);
@@ -462,14 +469,22 @@ bool Steps::reachable_bound(const WorldState& s, int x) const {
 
 bool Steps::connectable_bound(const WorldState& s, int x, int y) const {
   if (x == y) return false;
+  const Body& tool = scene_.bodies[y];
+  // Only a hook takes a body that needs one. A tool that bends may become one: the bound holds
+  // for either form, so that bend is no influence (influences name effects, not bodies: bend
+  // as one would let every tool seem to reach everything, bent or not).
+  if (scene_.bodies[x].needs_hook && !tool.bent) return false;
   if (bound(s, x)) return true;
   // y, wherever it is now, is a tool only in the beak: its tip reaches as far as the beak's reach
-  // and its length, once it is taken there.
-  const Body& tool = scene_.bodies[y];
-  const double reach = scene_.actor.grasp_point_A().norm() +
-                       (tool.frame("tip") - tool.frame("handle")).norm() +
-                       2 * scene_.tolerances.contact + 1e-3;
-  const Eigen::Vector3d hook = world_pose(scene_, s, x) * scene_.bodies[x].frame("hook");
+  // and its length (the longer of its forms), once it is taken there.
+  double length = (tool.frame("tip") - tool.frame("handle")).norm();
+  if (tool.bent)
+    length = std::max(length,
+                      (tool.frame("tip", Body::kBent) - tool.frame("handle", Body::kBent)).norm());
+  const double reach =
+      scene_.actor.grasp_point_A().norm() + length + 2 * scene_.tolerances.contact + 1e-3;
+  const Eigen::Vector3d hook =
+      world_pose(scene_, s, x) * scene_.bodies[x].frame("hook", s.bodies[x].form);
   return std::any_of(scene_.actor.region.begin(), scene_.actor.region.end(),
                      [&](const auto& box) { return distance_to_box(box, hook) <= reach; }) &&
          !enclosure_.shut_from_tool(hook, y);
@@ -477,10 +492,12 @@ bool Steps::connectable_bound(const WorldState& s, int x, int y) const {
 
 Steps::Goal Steps::grasp_goal(const WorldState& s, int x) const {
   const Scene& scene = scene_;
-  Goal g{scene.actor.grasp_point_A(), world_pose(scene, s, x) * scene.bodies[x].frame("handle"),
-         [&scene, x](WorldState& next) {
+  const int form = s.bodies[x].form;
+  Goal g{scene.actor.grasp_point_A(),
+         world_pose(scene, s, x) * scene.bodies[x].frame("handle", form),
+         [&scene, x, form](WorldState& next) {
            next.bodies[x].holder = BodyState::kActor;
-           next.bodies[x].X_WB = gripped_pose(scene, next.X_WA, next.bodies[x].X_WB, x);
+           next.bodies[x].X_WB = gripped_pose(scene, next.X_WA, next.bodies[x].X_WB, x, form);
          }};
   g.touched = x;
   g.picks_up = true;
@@ -504,22 +521,24 @@ std::vector<StepOutcome> Steps::grasp(const WorldState& s, int x) const {
 
 bool Steps::connectable(const WorldState& s, int x, int y) const {
   if (x == y || s.bodies[y].holder != BodyState::kActor || held_by_actor(s, x) ||
-      !connectable_bound(s, x, y))
+      !hooks_it(scene_, s, x, y) || !connectable_bound(s, x, y))
     return false;
-  Goal g{tip_in_actor(scene_, s, y), world_pose(scene_, s, x) * scene_.bodies[x].frame("hook"),
+  Goal g{tip_in_actor(scene_, s, y),
+         world_pose(scene_, s, x) * scene_.bodies[x].frame("hook", s.bodies[x].form),
          [x, y](WorldState& next) { next.bodies[x].holder = y; }};
-  g.toucher = Piece::of_body(y);
+  g.toucher = Piece::of_body(s, y);
   g.touched = x;
   return !solve(s, g, true).empty();
 }
 
 std::vector<StepOutcome> Steps::hook(const WorldState& s, int x, int y) const {
   if (x == y || s.bodies[y].holder != BodyState::kActor || s.bodies[x].holder != BodyState::kFree ||
-      !connectable_bound(s, x, y))
+      !hooks_it(scene_, s, x, y) || !connectable_bound(s, x, y))
     return {};
-  Goal g{tip_in_actor(scene_, s, y), world_pose(scene_, s, x) * scene_.bodies[x].frame("hook"),
+  Goal g{tip_in_actor(scene_, s, y),
+         world_pose(scene_, s, x) * scene_.bodies[x].frame("hook", s.bodies[x].form),
          [x, y](WorldState& next) { next.bodies[x].holder = y; }};
-  g.toucher = Piece::of_body(y);
+  g.toucher = Piece::of_body(s, y);
   g.touched = x;
   return solve(s, g, false);
 }
@@ -549,12 +568,12 @@ std::optional<WorldState> Steps::let_go(const WorldState& s, Piece holder, int x
   std::vector<Piece> moved{Piece::head(), Piece::beak()};
   for (size_t b = 0; b < next.bodies.size(); ++b)
     if (held_by_actor(next, static_cast<int>(b)))
-      moved.push_back(Piece::of_body(static_cast<int>(b)));
+      moved.push_back(Piece::of_body(next, static_cast<int>(b)));
   for (int attempt = 0; attempt < 3; ++attempt) {
     std::optional<Overlap> o;
     for (Piece p : holder.moves_with_actor() ? std::vector<Piece>{Piece::head(), Piece::beak()}
                                              : std::vector<Piece>{holder}) {
-      auto d = collider_.overlap(p, collider_.frame_of(p, scene_, next), Piece::of_body(x),
+      auto d = collider_.overlap(p, collider_.frame_of(p, scene_, next), Piece::of_body(next, x),
                                  next.bodies[x].X_WB, false);
       if (d && (!o || d->depth > o->depth)) o = d;
     }
@@ -568,7 +587,7 @@ std::optional<WorldState> Steps::let_go(const WorldState& s, Piece holder, int x
   next = quantised(scene_, next);
   for (size_t b = 0; b < next.bodies.size(); ++b) {
     if (static_cast<int>(b) == x || root_holder(next, static_cast<int>(b)) == x)
-      moved.push_back(Piece::of_body(static_cast<int>(b)));
+      moved.push_back(Piece::of_body(next, static_cast<int>(b)));
   }
   if (!collider_.collisions(scene_, next, &moved).empty()) return std::nullopt;
   return next;
@@ -581,7 +600,7 @@ bool Steps::settle(WorldState& s, int x) const {
       group.push_back(static_cast<int>(b));
   }
   std::vector<Piece> moved;
-  for (int b : group) moved.push_back(Piece::of_body(b));
+  for (int b : group) moved.push_back(Piece::of_body(s, b));
   // What x may rest on: the environment and the bodies that stay (not the actor and its chain,
   // which draw back next).
   auto clear = [&](const WorldState& w) {
@@ -601,7 +620,8 @@ bool Steps::settle(WorldState& s, int x) const {
   if (!clear(s)) return true;  // in collision where it is: the caller's check refuses it
   // Lie as in the initial world, turned about the vertical to keep the heading.
   const Body& body = scene_.bodies[x];
-  const Eigen::Vector3d along_B = body.frame("tip") - body.frame("handle");
+  const int form = s.bodies[x].form;
+  const Eigen::Vector3d along_B = body.frame("tip", form) - body.frame("handle", form);
   const Eigen::Isometry3d& X_now = s.bodies[x].X_WB;
   const Eigen::Matrix3d& R_init = scene_.initial.bodies[x].X_WB.rotation();
   Eigen::Vector3d a0 = R_init * along_B, a1 = X_now.rotation() * along_B;
@@ -664,9 +684,27 @@ std::optional<StepOutcome> Steps::release(const WorldState& s, int x) const {
   return StepOutcome{*next, motion(s, next->X_WA)};
 }
 
+std::optional<StepOutcome> Steps::bend(const WorldState& s, int x) const {
+  const Body& body = scene_.bodies[x];
+  if (s.bodies[x].holder != BodyState::kActor || !body.bent || s.bodies[x].form == Body::kBent)
+    return std::nullopt;
+  WorldState next = s;
+  next.bodies[x].form = Body::kBent;
+  // The grip stays: the bent form's handle where the straight one's was.
+  Eigen::Isometry3d& X = next.bodies[x].X_WB;
+  X.translation() += X.rotation() * (body.frame("handle") - body.frame("handle", Body::kBent));
+  next = quantised(scene_, next);
+  std::vector<Piece> moved{Piece::head(), Piece::beak()};
+  for (size_t b = 0; b < next.bodies.size(); ++b)
+    if (held_by_actor(next, static_cast<int>(b)))
+      moved.push_back(Piece::of_body(next, static_cast<int>(b)));
+  if (!collider_.collisions(scene_, next, &moved).empty()) return std::nullopt;
+  return StepOutcome{next, 0.0};
+}
+
 std::optional<StepOutcome> Steps::unhook(const WorldState& s, int x, int y) const {
   if (s.bodies[x].holder != y) return std::nullopt;
-  std::optional<WorldState> next = let_go(s, Piece::of_body(y), x);
+  std::optional<WorldState> next = let_go(s, Piece::of_body(s, y), x);
   if (!next) return std::nullopt;
   return StepOutcome{*next, motion(s, next->X_WA)};
 }
@@ -676,7 +714,8 @@ std::vector<StepOutcome> Steps::bring(const WorldState& s, int x) const {
   if (!held_by_actor(s, x) || s.bodies[x].holder == BodyState::kActor) return {};
   const Crow& crow = scene_.actor;
   Eigen::Vector3d handle_A =
-      s.X_WA.inverse() * (world_pose(scene_, s, x) * scene_.bodies[x].frame("handle"));
+      s.X_WA.inverse() *
+      (world_pose(scene_, s, x) * scene_.bodies[x].frame("handle", s.bodies[x].form));
 
   // Every body not carried is an obstacle, near or far: the actor may go anywhere in its region.
   const auto [moving, moved, obstacles] = pieces(s, std::numeric_limits<double>::infinity());

@@ -37,8 +37,9 @@ namespace betty::geometry {
 // its handle-to-tip direction, projected on the horizontal plane, lies along the heading
 // projected likewise (it keeps how it lies: a stick flat on the table stays flat), and moved so
 // that its handle is at the beak tip.
+// `form`: the body's form (its handle and tip).
 Eigen::Isometry3d gripped_pose(const Scene& scene, const Eigen::Isometry3d& X_WA,
-                               const Eigen::Isometry3d& X_WB, int x);
+                               const Eigen::Isometry3d& X_WB, int x, int form = Body::kStraight);
 
 struct StepOutcome {
   WorldState state;   // quantised
@@ -95,6 +96,10 @@ class Steps {
   // is blocked, else just clear of x. A grip may overlap what it holds; letting go never leaves
   // an overlap.
   std::optional<StepOutcome> release(const WorldState& s, int x) const;
+  // The tool x in the beak takes its bent form (Body::bent: a hook), its handle kept in the
+  // beak; none where x does not bend, is bent already, or the bent form would collide. The
+  // crow's pressing of the wire against something is not modelled: only that there is room.
+  std::optional<StepOutcome> bend(const WorldState& s, int x) const;
   // y lets go of x, which comes to rest (settle below); the actor draws y back until the two
   // only touch.
   std::optional<StepOutcome> unhook(const WorldState& s, int x, int y) const;

@@ -331,26 +331,45 @@ Scene read(const YAML::Node& root, const std::string& path,
       if (name == crow.name) r.fail(kv.first, what + " has the actor's name");
       check_name(kv.first, name, "body");
       const YAML::Node& n = kv.second;
-      r.expect_map(n, what, {"box", "sphere", "cylinder", "capsule", "mesh", "pose", "frames"});
+      r.expect_map(
+          n, what,
+          {"box", "sphere", "cylinder", "capsule", "mesh", "pose", "frames", "bent", "needs-hook"});
       Body body;
       body.name = name;
-      body.shape = r.shape(n, what);
-      double h = half_length_x(body.shape);
-      body.frames["handle"] = Eigen::Vector3d(-h, 0, 0);
-      body.frames["tip"] = Eigen::Vector3d(h, 0, 0);
-      if (YAML::Node f = n["frames"]) {
-        if (!f.IsMap()) r.fail(f, what + " frames must be a map from names to points");
-        for (const auto& fr : f) {
-          std::string fname = lower(fr.first.as<std::string>());
-          body.frames[fname] = r.vec3(fr.second, what + " frame '" + fname + "'");
+      // A shape and its frames: the body's own, or those of its bent form.
+      auto form = [&](const YAML::Node& node, const std::string& w, Shape& shape,
+                      std::map<std::string, Eigen::Vector3d>& frames) {
+        shape = r.shape(node, w);
+        double h = half_length_x(shape);
+        frames["handle"] = Eigen::Vector3d(-h, 0, 0);
+        frames["tip"] = Eigen::Vector3d(h, 0, 0);
+        if (YAML::Node f = node["frames"]) {
+          if (!f.IsMap()) r.fail(f, w + " frames must be a map from names to points");
+          for (const auto& fr : f) {
+            std::string fname = lower(fr.first.as<std::string>());
+            frames[fname] = r.vec3(fr.second, w + " frame '" + fname + "'");
+          }
         }
+        if (!frames.count("hook")) frames["hook"] = Eigen::Vector3d(0, 0, half_height_z(shape));
+        for (const auto& [fname, p] : frames) {
+          if (p.norm() > bounding_radius(shape) * 1.5 + 0.01)
+            r.fail(node["frames"] ? node["frames"] : node,
+                   w + " frame '" + fname + "' at " + fmt(p) + " lies far outside the body");
+        }
+      };
+      form(n, what, body.shape, body.frames);
+      if (YAML::Node b = n["bent"]) {
+        // The form `bend` gives it: a shape and frames of their own.
+        std::string w = what + " bent form";
+        if (!b.IsMap()) r.fail(b, w + " must be a map: a shape and frames");
+        r.expect_map(b, w, {"box", "sphere", "cylinder", "capsule", "mesh", "frames"});
+        body.bent.emplace();
+        form(b, w, body.bent->shape, body.bent->frames);
       }
-      if (!body.frames.count("hook"))
-        body.frames["hook"] = Eigen::Vector3d(0, 0, half_height_z(body.shape));
-      for (const auto& [fname, p] : body.frames) {
-        if (p.norm() > bounding_radius(body.shape) * 1.5 + 0.01)
-          r.fail(n["frames"] ? n["frames"] : n,
-                 what + " frame '" + fname + "' at " + fmt(p) + " lies far outside the body");
+      if (YAML::Node h = n["needs-hook"]) {
+        if (!h.IsScalar() || (h.Scalar() != "true" && h.Scalar() != "false"))
+          r.fail(h, what + " needs-hook must be true or false");
+        body.needs_hook = h.Scalar() == "true";
       }
       BodyState st;
       st.X_WB = r.pose(r.need(n, "pose", what), what + " pose");

@@ -34,7 +34,7 @@ inline double deepest_overlap(const Scene& scene, const WorldState& s) {
       X.translation() = Eigen::Vector3d(c.beak_radius + seg / 2, 0, 0);
       return {std::make_shared<fcl::Capsuled>(c.beak_radius, seg), s.X_WA * X};
     }
-    const Shape& sh = scene.bodies[p.body].shape;
+    const Shape& sh = scene.bodies[p.body].shape_in(s.bodies[p.body].form);
     const Eigen::Isometry3d& X_WB = s.bodies[p.body].X_WB;
     if (auto* cap = std::get_if<Capsule>(&sh))
       return {std::make_shared<fcl::Capsuled>(cap->radius, cap->length), X_WB * along_x};

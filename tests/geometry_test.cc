@@ -7,6 +7,7 @@
 #include <octomap/octomap.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
@@ -72,7 +73,7 @@ TEST(WorldFile, ErrorsNameTheLineColumnAndWhatWasExpected) {
   };
   EXPECT_EQ(world_error(with("capsule:", "capsul:")),
             "w.yaml:7:5: error: unknown key 'capsul' in body 'stick' (expected one of: box, "
-            "sphere, cylinder, capsule, mesh, pose, frames)");
+            "sphere, cylinder, capsule, mesh, pose, frames, bent, needs-hook)");
   EXPECT_EQ(world_error(with("radius: 0.004", "radius: thin")),
             "w.yaml:7:23: error: body 'stick' capsule radius must be a number, not 'thin'");
   EXPECT_EQ(world_error(with("radius: 0.004", "radius: -1")),
@@ -352,3 +353,87 @@ TEST_F(TwoSticks, StepsThatCannotBeDoneHaveNoOutcome) {
 }
 
 }  // namespace
+
+namespace betty::geometry {
+namespace {
+
+// Weir et al.'s wire: a tool that bends into a hook, and a bucket only a hook can take.
+struct Weir : ::testing::Test {
+  Scene scene = read_world_file(kSource + "/problems/betty/weir-2002.yaml");
+  Collider collider{scene};
+  Steps steps{scene, collider};
+  int wire = scene.body_index("wire"), bucket = scene.body_index("bucket");
+};
+
+TEST_F(Weir, OnlyTheBentWireHooksTheBucket) {
+  ASSERT_TRUE(scene.bodies[wire].bent);
+  ASSERT_TRUE(scene.bodies[bucket].needs_hook);
+  EXPECT_FALSE(steps.reachable(scene.initial, bucket));  // at the bottom of the tube
+  auto grasped = steps.grasp(scene.initial, wire);
+  ASSERT_FALSE(grasped.empty());
+  const WorldState& held = grasped[0].state;
+  EXPECT_TRUE(steps.hook(held, bucket, wire).empty());  // straight: no hook
+  EXPECT_FALSE(steps.connectable(held, bucket, wire));
+  EXPECT_FALSE(steps.bend(scene.initial, wire));  // not in the beak
+  auto bent = steps.bend(held, wire);
+  ASSERT_TRUE(bent);
+  const WorldState& b = bent->state;
+  EXPECT_EQ(b.bodies[wire].form, Body::kBent);
+  EXPECT_LE(deepest_overlap(scene, b), scene.tolerances.contact);
+  // The grip stays: the bent form's handle at the beak tip.
+  Eigen::Vector3d handle = b.bodies[wire].X_WB * scene.bodies[wire].frame("handle", Body::kBent);
+  EXPECT_LE((handle - b.X_WA * scene.actor.grasp_point_A()).norm(), scene.tolerances.contact);
+  EXPECT_FALSE(steps.bend(b, wire));  // bent already
+  // The form is part of the world: its bytes differ, and decode gives it back.
+  EXPECT_NE(encode(scene, b), encode(scene, held));
+  EXPECT_EQ(decode(scene, encode(scene, b)).bodies[wire].form, Body::kBent);
+  EXPECT_NE(describe_json(scene, b).find("\"form\":\"bent\""), std::string::npos);
+  // Bent, it reaches the bucket's handle and hooks it, from one of the grasps at least (as the
+  // planner finds: not every grip points the hook where the bore lets it in).
+  bool hooked_once = false;
+  for (const StepOutcome& g : grasped) {
+    auto bg = steps.bend(g.state, wire);
+    if (!bg) continue;
+    bool c = steps.connectable(bg->state, bucket, wire);
+    auto hooked = steps.hook(bg->state, bucket, wire);
+    EXPECT_EQ(c, !hooked.empty());  // connectable exactly when hook has an outcome
+    for (const StepOutcome& h : hooked) {
+      EXPECT_LE(deepest_overlap(scene, h.state), scene.tolerances.contact);
+      EXPECT_EQ(h.state.bodies[bucket].holder, wire);
+    }
+    hooked_once = hooked_once || !hooked.empty();
+  }
+  EXPECT_TRUE(hooked_once);
+  // The reach bound of a tool that bends holds for either form (bend is no influence).
+  EXPECT_TRUE(steps.connectable_bound(scene.initial, bucket, wire));
+}
+
+TEST(WorldFile, BentFormsAndNeedsHookAreChecked) {
+  const std::string base = read_file(kSource + "/problems/betty/weir-2002.yaml");
+  auto error_of = [&](const std::string& from, const std::string& to) {
+    std::string text = base;
+    size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    const std::string path =
+        (std::filesystem::temp_directory_path() / "betty-weir-bad.yaml").string();
+    std::ofstream(path) << text;
+    try {
+      read_world_file(path);
+    } catch (const WorldFileError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(
+      error_of("needs-hook: true", "needs-hook: maybe").find("needs-hook must be true or false"),
+      std::string::npos);
+  EXPECT_NE(
+      error_of("      capsule: {radius: 0.0015, length: 0.072}\n",
+               "      capsule: {radius: 0.0015, length: 0.072}\n      pose: {xyz: [0, 0, 0]}\n")
+          .find("unknown key"),
+      std::string::npos);
+}
+
+}  // namespace
+}  // namespace betty::geometry

@@ -44,7 +44,9 @@ namespace fs = std::filesystem;
 const std::string kSource = BETTY_SOURCE_DIR;
 
 // Scenarios where the rule set is expected to reject the geometric plan, and why. None so far.
-const std::map<std::string, std::string> kDisagreements = {};
+const std::map<std::string, std::string> kDisagreements = {
+    {"weir-2002",
+     "bendTool (Weir et al.'s wire bent into a hook) is not an operator of the rule set"}};
 
 std::string read(const fs::path& path) {
   std::ifstream in(path);
@@ -156,6 +158,8 @@ geometry::WorldState state_of(const geometry::Scene& scene, const nlohmann::json
     EXPECT_GE(i, 0) << b.dump();
     if (i < 0) continue;
     s.bodies[i].X_WB = pose(b["pose"]);
+    s.bodies[i].form =
+        b.value("form", "straight") == "bent" ? geometry::Body::kBent : geometry::Body::kStraight;
     if (b["held_by"].is_null()) {
       s.bodies[i].holder = geometry::BodyState::kFree;
     } else if (b["held_by"] == scene.actor.name) {

@@ -16,7 +16,9 @@
 ;   - connect X Y needs Y in the beak (grabbed by a base) where the rule set only asks that Y be
 ;     bound: a crow works with the tool it holds, not with one hanging on another (the plugin's
 ;     hook and connectable agree). Besides, the heuristics then see that every tool of a chain
-;     must be taken in turn (docs/tool-use.md, k-tool chains).
+;     must be taken in turn (docs/tool-use.md, k-tool chains);
+;   - bendTool X Y (Weir et al. 2002, at the end) is new: a tool held in the beak takes its bent
+;     form, a hook; a body that needs a hook (a bucket's handle) can only be hooked by one.
 ; Costs: 100 per step plus the motion in millimetres (the plugin's outcome cost), so plans are
 ; shortest first, then least motion.
 (define (domain betty)
@@ -35,7 +37,7 @@
     (grabbable ?x)
     (connectable ?x ?y))
   (:attached-effects geometry
-    (grasp ?x) (release ?x) (hook ?x ?y) (unhook ?x ?y) (bring ?x))
+    (grasp ?x) (release ?x) (hook ?x ?y) (unhook ?x ?y) (bring ?x) (bend ?x))
 
   (:action grab
     :parameters (?x ?y)
@@ -71,4 +73,11 @@
     :parameters (?x ?y)
     :precondition (and (= ?x ?y) (not (isTool ?x)) (not (isBase ?x))
                        (exists (?z) (connected ?x ?z)))
-    :effect (and (bring ?x) (increase (total-cost) 100))))
+    :effect (and (bring ?x) (increase (total-cost) 100)))
+
+  ; Not in the seed's rule set: after Weir et al. 2002, a tool held in the beak is bent into a
+  ; hook (the world file gives the tools that bend their bent form; others have no outcome).
+  (:action bendTool
+    :parameters (?x ?y)
+    :precondition (and (isTool ?x) (isBase ?y) (grabbed ?x ?y) (freeToBind ?x))
+    :effect (and (bend ?x) (increase (total-cost) 100))))
