@@ -213,6 +213,8 @@ struct Collider::Impl {
   }
   std::vector<Geom> bodies;
   std::vector<std::string> names;
+  std::vector<LinkShape> link_shapes;
+  std::vector<Geom> links;  // link_shapes' geometry, placed in the link frame
 
   const Geom& geom(Piece p) const {
     switch (p.kind) {
@@ -222,6 +224,8 @@ struct Collider::Impl {
         return head;
       case Piece::kBeak:
         return beak;
+      case Piece::kLink:
+        return links.at(p.shape);
       case Piece::kBody:
         break;
     }
@@ -229,7 +233,7 @@ struct Collider::Impl {
   }
 };
 
-Collider::Collider(const Scene& scene)
+Collider::Collider(const Scene& scene, const std::vector<LinkShape>& links)
     : impl_(std::make_unique<Impl>()), padding_(scene.tolerances.contact / 2) {
   if (scene.environment && scene.environment->tree) {
     // FCL's OcTree wraps a mutable tree but only reads it. Only moving pieces are padded.
@@ -248,6 +252,16 @@ Collider::Collider(const Scene& scene)
   impl_->beak = make_geom(Capsule{c.beak_radius, segment}, padding_);
   impl_->beak.X_FG = X_AB;
   for (const Body& b : scene.bodies) impl_->bodies.push_back(make_geom(b.shape, padding_));
+  impl_->link_shapes = links;
+  for (const LinkShape& l : links) {
+    Geom g = make_geom(l.shape, padding_);
+    g.X_FG = l.X_LS * g.X_FG;
+    impl_->links.push_back(std::move(g));
+  }
+}
+
+const std::vector<LinkShape>& Collider::link_shapes() const {
+  return impl_->link_shapes;
 }
 
 Collider::~Collider() = default;
@@ -392,10 +406,17 @@ Eigen::Isometry3d Collider::frame_of(Piece p, const Scene& scene, const WorldSta
     case Piece::kHead:
     case Piece::kBeak:
       return s.X_WA;
+    case Piece::kLink:
+      throw GeometryError("the frame of a link shape needs the arm's link poses");
     case Piece::kBody:
       break;
   }
   return world_pose(scene, s, p.body);
+}
+
+Eigen::Isometry3d Collider::frame_of(Piece p, const std::vector<Eigen::Isometry3d>& X_WL) const {
+  if (p.kind != Piece::kLink) throw GeometryError("only a link shape's frame is a link pose");
+  return X_WL.at(impl_->link_shapes.at(p.shape).link);
 }
 
 bool Collider::exempt(Piece a, Piece b, const WorldState& s) {
@@ -427,6 +448,9 @@ std::string Collider::name(Piece p, const Scene& scene) const {
       return scene.actor.name + "'s head";
     case Piece::kBeak:
       return scene.actor.name + "'s beak";
+    case Piece::kLink:
+      return "link " + std::to_string(impl_->link_shapes.at(p.shape).link) + "'s shape " +
+             std::to_string(p.shape);
     case Piece::kBody:
       break;
   }

@@ -5,7 +5,7 @@
 //   for (const Collision& c : collider.collisions(scene, state)) ...   // what penetrates
 //
 // A Piece is anything with a shape: the environment (the OctoMap tree), the crow's head and beak,
-// a body. proximity() gives a signed distance (negative: penetration depth), the nearest points
+// a body, and the shapes of an arm's links (geometry/arm.h) when the Collider is built with them. proximity() gives a signed distance (negative: penetration depth), the nearest points
 // and a unit normal along which moving the first piece separates it from the second. A pair FCL
 // cannot answer (no result, no contact on an overlap) throws GeometryError: it is never reported
 // as "no collision".
@@ -33,15 +33,28 @@ class GeometryError : public std::runtime_error {
 };
 
 struct Piece {
-  enum Kind : uint8_t { kEnvironment, kHead, kBeak, kBody };
+  enum Kind : uint8_t { kEnvironment, kHead, kBeak, kBody, kLink };
   Kind kind = kEnvironment;
-  int body = -1;
+  int body = -1;   // kBody: the index of the body in Scene::bodies
+  int shape = -1;  // kLink: the index of the link shape among those the Collider was built with
   static Piece environment() { return {kEnvironment, -1}; }
   static Piece head() { return {kHead, -1}; }
   static Piece beak() { return {kBeak, -1}; }
   static Piece of_body(int b) { return {kBody, b}; }
-  bool operator==(const Piece& o) const { return kind == o.kind && body == o.body; }
+  static Piece link_shape(int k) { return {kLink, -1, k}; }
+  bool operator==(const Piece& o) const {
+    return kind == o.kind && body == o.body && shape == o.shape;
+  }
   bool moves_with_actor() const { return kind == kHead || kind == kBeak; }
+};
+
+// A collision shape fixed to a link of an arm (geometry/arm.h): the link's index in its chain and
+// the shape's pose in the link frame L (cylinders and capsules along the shape frame's x, as
+// everywhere in betty).
+struct LinkShape {
+  int link = 0;
+  Shape shape;
+  Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
 };
 
 struct Proximity {
@@ -64,7 +77,11 @@ struct Collision {
 
 class Collider {
  public:
-  explicit Collider(const Scene& scene);
+  // `links`: the shapes of an arm's links, pieces of kind kLink (Piece::link_shape(k) is
+  // links[k]); their frame is the link's (frame_of with the link poses), so overlap() takes the
+  // link pose and places the shape by its X_LS. They are not among pieces() and collisions():
+  // a WorldState holds no joint positions (geometry/arm.h checks an arm's configurations).
+  explicit Collider(const Scene& scene, const std::vector<LinkShape>& links = {});
   ~Collider();
   Collider(const Collider&) = delete;
   Collider& operator=(const Collider&) = delete;
@@ -82,8 +99,13 @@ class Collider {
                                  const Eigen::Isometry3d& X_Wb, bool padded) const;
   double padding() const { return padding_; }
 
-  // The frame of a piece in state s (as proximity() takes it).
+  // The frame of a piece in state s (as proximity() takes it). A link shape's frame is its link's,
+  // which s does not hold: the second form takes the link poses in W (X_WL[i] of link i); the
+  // first throws GeometryError for a link shape.
   Eigen::Isometry3d frame_of(Piece p, const Scene& scene, const WorldState& s) const;
+  Eigen::Isometry3d frame_of(Piece p, const std::vector<Eigen::Isometry3d>& X_WL) const;
+  // The link shapes it was built with (Piece::link_shape(k) is link_shapes()[k]).
+  const std::vector<LinkShape>& link_shapes() const;
   // Whether the pair is exempt in state s (head-beak, holder and directly held).
   static bool exempt(Piece a, Piece b, const WorldState& s);
   // Every non-exempt pair overlapping by more than the contact tolerance. With `moved` given,
