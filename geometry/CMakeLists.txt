@@ -1,9 +1,11 @@
-# betty_geometry: the geometric world (scene, world file, FCL queries, Ceres steps). Its headers
-# speak Eigen only; FCL, OctoMap, Ceres, yaml-cpp and assimp stay in its sources. Position
-# independent, so that the geometry plugin (a shared module) can link it statically.
+# betty_geometry: the geometric world (scene, world file, FCL queries, Ceres steps, the arm read
+# from URDF). Its headers speak Eigen only; FCL, OctoMap, Ceres, yaml-cpp, assimp and urdfdom stay
+# in its sources. Position independent, so that the geometry plugin (a shared module) can link it statically.
 find_package(assimp REQUIRED)
-add_library(betty_geometry STATIC scene.cc collision.cc world_file.cc enclosure.cc steps.cc)
+find_package(urdfdom REQUIRED)
+add_library(betty_geometry STATIC scene.cc collision.cc world_file.cc enclosure.cc steps.cc arm.cc)
 set_target_properties(betty_geometry PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(betty_geometry PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(betty_geometry PUBLIC Eigen3::Eigen
-  PRIVATE fcl ccd octomap octomath Ceres::ceres yaml-cpp nlohmann_json::nlohmann_json assimp::assimp)
+  PRIVATE fcl ccd octomap octomath Ceres::ceres yaml-cpp nlohmann_json::nlohmann_json assimp::assimp
+  urdfdom::urdfdom_model console_bridge::console_bridge)

@@ -5,10 +5,11 @@
 //   for (const Collision& c : collider.collisions(scene, state)) ...   // what penetrates
 //
 // A Piece is anything with a shape: the environment (the OctoMap tree), the crow's head and beak,
-// a body, and the shapes of an arm's links (geometry/arm.h) when the Collider is built with them. proximity() gives a signed distance (negative: penetration depth), the nearest points
-// and a unit normal along which moving the first piece separates it from the second. A pair FCL
-// cannot answer (no result, no contact on an overlap) throws GeometryError: it is never reported
-// as "no collision".
+// a body, and the shapes of an arm's links (geometry/arm.h) when the Collider is built with them.
+// proximity() gives a signed distance (negative: penetration depth), the nearest points and a unit
+// normal along which moving the first piece separates it from the second. A pair FCL cannot answer
+// (no result, no contact on an overlap) throws GeometryError: it is never reported as "no
+// collision".
 //
 // A state is collision-free when no two pieces overlap by more than the scene's contact
 // tolerance, except a holder and what it holds directly (a grip, a hook: joined on purpose) and

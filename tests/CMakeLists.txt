@@ -100,6 +100,15 @@ target_link_libraries(betty_geometry_tests PRIVATE betty_geometry fcl ccd octoma
 target_compile_definitions(betty_geometry_tests PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(betty_geometry_tests PROPERTIES TIMEOUT 300)
 
+# The arm (geometry/arm.h): URDF through urdfdom, kinematics, IK with Ceres, link collisions
+# checked again by FCL directly.
+add_executable(betty_arm_tests arm_test.cc)
+target_include_directories(betty_arm_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(betty_arm_tests PRIVATE betty_geometry fcl ccd octomap octomath Ceres::ceres
+  GTest::gtest_main)
+target_compile_definitions(betty_arm_tests PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(betty_arm_tests PROPERTIES TIMEOUT 300)
+
 # The plugin examples in betty/plugin.h, betty/plugin.hpp and docs/plugins.md compile and load.
 add_test(NAME Docs.PluginExamplesCompileAndLoad
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/header_examples_test.sh ${CMAKE_CXX_COMPILER}

@@ -16,35 +16,59 @@
 
 namespace betty::geometry {
 
+// FCL's geometry for a betty shape whose frame is X_WS, and where FCL must place it (FCL's
+// cylinders and capsules lie along z, betty's along x).
+inline std::pair<std::shared_ptr<fcl::CollisionGeometryd>, Eigen::Isometry3d> fcl_shape(
+    const Shape& shape, const Eigen::Isometry3d& X_WS) {
+  Eigen::Isometry3d along_x = Eigen::Isometry3d::Identity();
+  along_x.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  if (auto* cap = std::get_if<Capsule>(&shape))
+    return {std::make_shared<fcl::Capsuled>(cap->radius, cap->length), X_WS * along_x};
+  if (auto* sp = std::get_if<Sphere>(&shape))
+    return {std::make_shared<fcl::Sphered>(sp->radius), X_WS};
+  if (auto* box = std::get_if<Box>(&shape)) return {std::make_shared<fcl::Boxd>(box->size), X_WS};
+  if (auto* cyl = std::get_if<Cylinder>(&shape))
+    return {std::make_shared<fcl::Cylinderd>(cyl->radius, cyl->length), X_WS * along_x};
+  ADD_FAILURE() << "shape not covered by this check";
+  return {nullptr, X_WS};
+}
+
+// The scene's environment as FCL's own octree.
+inline std::shared_ptr<fcl::CollisionGeometryd> fcl_environment(const Scene& scene) {
+  return std::make_shared<fcl::OcTreed>(
+      std::const_pointer_cast<octomap::OcTree>(scene.environment->tree));
+}
+
+// The deepest penetration FCL's collide reports between two placed geometries (0: none).
+inline double fcl_penetration(std::shared_ptr<fcl::CollisionGeometryd> a,
+                              const Eigen::Isometry3d& X_Wa,
+                              std::shared_ptr<fcl::CollisionGeometryd> b,
+                              const Eigen::Isometry3d& X_Wb) {
+  fcl::CollisionObjectd oa(std::move(a), X_Wa), ob(std::move(b), X_Wb);
+  fcl::CollisionRequestd req(16, true);
+  fcl::CollisionResultd res;
+  fcl::collide(&oa, &ob, req, res);
+  double worst = 0;
+  for (size_t k = 0; k < res.numContacts(); ++k)
+    worst = std::max(worst, res.getContact(k).penetration_depth);
+  return worst;
+}
+
 // Every non-exempt pair of pieces, by FCL directly (not through Collider): the deepest overlap.
 inline double deepest_overlap(const Scene& scene, const WorldState& s) {
   auto geometry =
       [&](Piece p) -> std::pair<std::shared_ptr<fcl::CollisionGeometryd>, Eigen::Isometry3d> {
-    Eigen::Isometry3d along_x = Eigen::Isometry3d::Identity();
-    along_x.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
     const Crow& c = scene.actor;
     if (p.kind == Piece::kEnvironment)
-      return {std::make_shared<fcl::OcTreed>(
-                  std::const_pointer_cast<octomap::OcTree>(scene.environment->tree)),
-              Eigen::Isometry3d::Identity()};
+      return {fcl_environment(scene), Eigen::Isometry3d::Identity()};
     if (p.kind == Piece::kHead) return {std::make_shared<fcl::Sphered>(c.head_radius), s.X_WA};
     if (p.kind == Piece::kBeak) {
       double seg = c.head_radius + c.beak_length - 2 * c.beak_radius;
-      Eigen::Isometry3d X = along_x;
-      X.translation() = Eigen::Vector3d(c.beak_radius + seg / 2, 0, 0);
-      return {std::make_shared<fcl::Capsuled>(c.beak_radius, seg), s.X_WA * X};
+      Eigen::Isometry3d X_AB = Eigen::Isometry3d::Identity();
+      X_AB.translation() = Eigen::Vector3d(c.beak_radius + seg / 2, 0, 0);
+      return fcl_shape(Capsule{c.beak_radius, seg}, s.X_WA * X_AB);
     }
-    const Shape& sh = scene.bodies[p.body].shape;
-    const Eigen::Isometry3d& X_WB = s.bodies[p.body].X_WB;
-    if (auto* cap = std::get_if<Capsule>(&sh))
-      return {std::make_shared<fcl::Capsuled>(cap->radius, cap->length), X_WB * along_x};
-    if (auto* sp = std::get_if<Sphere>(&sh))
-      return {std::make_shared<fcl::Sphered>(sp->radius), X_WB};
-    if (auto* box = std::get_if<Box>(&sh)) return {std::make_shared<fcl::Boxd>(box->size), X_WB};
-    if (auto* cyl = std::get_if<Cylinder>(&sh))
-      return {std::make_shared<fcl::Cylinderd>(cyl->radius, cyl->length), X_WB * along_x};
-    ADD_FAILURE() << "shape not covered by this check";
-    return {nullptr, X_WB};
+    return fcl_shape(scene.bodies[p.body].shape, s.bodies[p.body].X_WB);
   };
   std::vector<Piece> pieces{Piece::head(), Piece::beak()};
   if (scene.environment->tree) pieces.insert(pieces.begin(), Piece::environment());
@@ -63,12 +87,7 @@ inline double deepest_overlap(const Scene& scene, const WorldState& s) {
       if (held(a, b) || held(b, a)) continue;
       auto [ga, Ta] = geometry(a);
       auto [gb, Tb] = geometry(b);
-      fcl::CollisionObjectd oa(ga, Ta), ob(gb, Tb);
-      fcl::CollisionRequestd req(16, true);
-      fcl::CollisionResultd res;
-      fcl::collide(&oa, &ob, req, res);
-      for (size_t k = 0; k < res.numContacts(); ++k)
-        worst = std::max(worst, res.getContact(k).penetration_depth);
+      worst = std::max(worst, fcl_penetration(ga, Ta, gb, Tb));
     }
   }
   return worst;
