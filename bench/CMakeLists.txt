@@ -39,3 +39,9 @@ target_include_directories(chain_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(chain_bench PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GEOMETRY_PLUGIN="$<TARGET_FILE:geometry>")
 add_dependencies(chain_bench geometry)
+
+# The arm model (geometry/arm.h): forward kinematics, IK solves and link collision checks.
+add_executable(arm_bench arm_bench.cc)
+target_link_libraries(arm_bench PRIVATE betty_geometry Ceres::ceres)
+target_include_directories(arm_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(arm_bench PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -108,6 +108,12 @@ target_link_libraries(betty_arm_tests PRIVATE betty_geometry fcl ccd octomap oct
   GTest::gtest_main)
 target_compile_definitions(betty_arm_tests PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(betty_arm_tests PROPERTIES TIMEOUT 300)
+# The arm benchmark runs and prints its table (a smoke test: no timing is judged).
+if(TARGET arm_bench)
+  add_test(NAME Bench.ArmBenchPrintsATable COMMAND arm_bench --repeat 200 --targets 5)
+  set_tests_properties(Bench.ArmBenchPrintsATable PROPERTIES
+    PASS_REGULAR_EXPRESSION "IK: position, all solutions +5 +[0-9.]+ +[0-9]+  success")
+endif()
 
 # The plugin examples in betty/plugin.h, betty/plugin.hpp and docs/plugins.md compile and load.
 add_test(NAME Docs.PluginExamplesCompileAndLoad
