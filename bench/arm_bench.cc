@@ -34,21 +34,6 @@ void row(const char* what, int calls, double total_s, const std::string& note) {
               note.c_str());
 }
 
-std::vector<Eigen::VectorXd> random_configurations(const Arm& arm, int n, std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(0, 1);
-  std::vector<Eigen::VectorXd> out;
-  for (int k = 0; k < n; ++k) {
-    Eigen::VectorXd q(arm.dof());
-    for (int i = 0; i < arm.dof(); ++i) {
-      const ArmJoint& j = arm.joints[i];
-      q[i] = std::isfinite(j.lower) ? j.lower + u(rng) * (j.upper - j.lower)
-                                    : -M_PI + 2 * M_PI * u(rng);
-    }
-    out.push_back(q);
-  }
-  return out;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -74,7 +59,7 @@ int main(int argc, char** argv) {
   const Scene scene = read_world_file(BETTY_SOURCE_DIR "/problems/betty/one-stick.yaml");
   const Collider collider(scene, arm.shapes);
   std::mt19937 rng(7);
-  const std::vector<Eigen::VectorXd> qs = random_configurations(arm, 1000, rng);
+  const std::vector<Eigen::VectorXd> qs = random_configurations(arm, 1000, 7);
   std::printf("arm %s: %d joints, %zu link shapes; table %s, %zu occupied leaves\n",
               arm.name.c_str(), arm.dof(), arm.shapes.size(), scene.environment->source.c_str(),
               scene.environment->occupied_leaves);
@@ -103,7 +88,7 @@ int main(int argc, char** argv) {
 
   // IK on random reachable targets, seeded at the middle of the limits.
   const Eigen::VectorXd seed = middle_configuration(arm);
-  const std::vector<Eigen::VectorXd> goals = random_configurations(arm, targets, rng);
+  const std::vector<Eigen::VectorXd> goals = random_configurations(arm, targets, 8);
   struct Case {
     const char* what;
     int kind;  // 0 position, 1 position and approach, 2 whole pose

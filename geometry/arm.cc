@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <random>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -414,6 +415,30 @@ Eigen::VectorXd middle_configuration(const Arm& arm) {
   return q;
 }
 
+Eigen::VectorXd configuration_at(const Arm& arm, const Eigen::VectorXd& u) {
+  if (u.size() != arm.dof())
+    throw ArmError("configuration_at: " + std::to_string(u.size()) + " fractions for an arm of " +
+                   std::to_string(arm.dof()));
+  Eigen::VectorXd q(arm.dof());
+  for (int i = 0; i < arm.dof(); ++i) {
+    const ArmJoint& j = arm.joints[i];
+    q[i] = has_limits(j) ? j.lower + u[i] * (j.upper - j.lower) : -M_PI + 2 * M_PI * u[i];
+  }
+  return q;
+}
+
+std::vector<Eigen::VectorXd> random_configurations(const Arm& arm, int n, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<Eigen::VectorXd> out;
+  Eigen::VectorXd fractions(arm.dof());
+  for (int k = 0; k < n; ++k) {
+    for (double& f : fractions) f = u(rng);
+    out.push_back(configuration_at(arm, fractions));
+  }
+  return out;
+}
+
 bool within_limits(const Arm& arm, const Eigen::VectorXd& q, double slack) {
   if (q.size() != arm.dof()) return false;
   for (int i = 0; i < arm.dof(); ++i) {
@@ -459,34 +484,23 @@ struct PositionResidual {
   }
 };
 
-// G's approach axis along its target: 3 residuals whose norm is 2 sin(angle / 2), times the
-// weight (m per rad).
-struct ApproachResidual {
+// Axes of G along target directions in W: 3 residuals per axis, R_WG(q) axis_G - target_W,
+// times `scale`. For one axis (the approach) their norm is 2 sin(angle / 2); for G's three unit
+// axes against the columns of a target R_WG they are the entries of R_WG(q) - R_WG*, whose norm is
+// 2 sqrt(2) sin(angle / 2) for a turn by the angle about any axis (the scale takes 1 / sqrt(2)).
+// Either way the residuals read as the angle times the weight (m per rad) for small errors; the
+// skew part of R*^T R alone would vanish at a half turn.
+struct DirectionResidual {
   const Arm& arm;
-  Eigen::Vector3d approach_W;
-  double weight;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> axes;  // (axis in G, target in W)
+  double scale;
   template <typename T>
   bool operator()(T const* const* q, T* r) const {
     const Isometry3<T> X_WG = gripper_pose(arm, q[0]);
-    const Eigen::Matrix<T, 3, 1> a = X_WG.linear() * arm.gripper.approach_G.cast<T>();
-    for (int k = 0; k < 3; ++k) r[k] = T(weight) * (a[k] - T(approach_W[k]));
-    return true;
-  }
-};
-
-// G's whole orientation: the nine entries of R_WG(q) - R_WG*, whose norm is 2 sqrt(2) sin(angle
-// / 2) for a turn by the angle about any axis, scaled by 1/sqrt(2) and the weight (m per rad).
-struct OrientationResidual {
-  const Arm& arm;
-  Eigen::Matrix3d R_WG;
-  double weight;
-  template <typename T>
-  bool operator()(T const* const* q, T* r) const {
-    const Isometry3<T> X_WG = gripper_pose(arm, q[0]);
-    const T w(weight / std::sqrt(2.0));
-    for (int row = 0; row < 3; ++row)
-      for (int col = 0; col < 3; ++col)
-        r[3 * row + col] = w * (X_WG.linear()(row, col) - T(R_WG(row, col)));
+    for (const auto& [axis_G, target_W] : axes) {
+      const Eigen::Matrix<T, 3, 1> a = X_WG.linear() * axis_G.template cast<T>();
+      for (int k = 0; k < 3; ++k) *r++ = T(scale) * (a[k] - T(target_W[k]));
+    }
     return true;
   }
 };
@@ -558,13 +572,9 @@ std::vector<Eigen::VectorXd> ik_starts(const Arm& arm, const Eigen::VectorXd& se
   add(held);
   if (static_cast<int>(out.size()) < options.starts) add(middle_configuration(arm));
   for (int n = 1; static_cast<int>(out.size()) < options.starts && n < 64 * options.starts; ++n) {
-    Eigen::VectorXd q(arm.dof());
-    for (int i = 0; i < arm.dof(); ++i) {
-      const ArmJoint& j = arm.joints[i];
-      const double u = radical_inverse(nth_prime(i), n);
-      q[i] = has_limits(j) ? j.lower + u * (j.upper - j.lower) : -M_PI + u * 2 * M_PI;
-    }
-    add(q);
+    Eigen::VectorXd u(arm.dof());
+    for (int i = 0; i < arm.dof(); ++i) u[i] = radical_inverse(nth_prime(i), n);
+    add(configuration_at(arm, u));
   }
   return out;
 }
@@ -624,12 +634,16 @@ IkResult solve_ik(const Arm& arm, const IkTarget& target, const Eigen::VectorXd&
     Eigen::VectorXd q = start;
     ceres::Problem problem;
     problem.AddResidualBlock(cost(new PositionResidual{arm, target.p_WG}, n, 3), nullptr, q.data());
-    if (target.approach_W)
-      problem.AddResidualBlock(cost(new ApproachResidual{arm, *target.approach_W, w}, n, 3),
-                               nullptr, q.data());
-    if (target.R_WG)
-      problem.AddResidualBlock(cost(new OrientationResidual{arm, *target.R_WG, w}, n, 9), nullptr,
-                               q.data());
+    if (target.approach_W) {
+      auto* f = new DirectionResidual{arm, {{arm.gripper.approach_G, *target.approach_W}}, w};
+      problem.AddResidualBlock(cost(f, n, 3), nullptr, q.data());
+    }
+    if (target.R_WG) {
+      auto* f = new DirectionResidual{arm, {}, w / std::sqrt(2.0)};
+      for (int k = 0; k < 3; ++k)
+        f->axes.emplace_back(Eigen::Vector3d::Unit(k), target.R_WG->col(k));
+      problem.AddResidualBlock(cost(f, n, 9), nullptr, q.data());
+    }
     for (int i = 0; i < n; ++i) {
       if (!has_limits(arm.joints[i])) continue;
       problem.SetParameterLowerBound(q.data(), i, arm.joints[i].lower);

@@ -157,6 +157,13 @@ Eigen::Isometry3d gripper_pose(const Arm& arm, const Eigen::VectorXd& q);
 
 // The middle of every joint's limits (0 for a continuous joint).
 Eigen::VectorXd middle_configuration(const Arm& arm);
+// The configuration at fractions u (in [0, 1], one per joint) of every joint's range: lower + u
+// (upper - lower), and -pi + 2 pi u for a continuous joint. (The IK's spread starts; uniform u
+// gives uniform configurations.)
+Eigen::VectorXd configuration_at(const Arm& arm, const Eigen::VectorXd& u);
+// n configurations drawn uniformly within the limits (std::mt19937 from `seed`: the same ones
+// for the same seed on one standard library), for tests, benchmarks and samplers.
+std::vector<Eigen::VectorXd> random_configurations(const Arm& arm, int n, uint32_t seed);
 // Every q_i within [lower_i - slack, upper_i + slack].
 bool within_limits(const Arm& arm, const Eigen::VectorXd& q, double slack = 0);
 

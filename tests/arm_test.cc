@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 #include <set>
 #include <string>
 
@@ -373,23 +372,6 @@ TEST(ArmKinematics, JetDerivativesMatchFiniteDifferences) {
       for (int c = 0; c < 3; ++c) EXPECT_NEAR(X.linear()(k, c).v[i], dR(k, c), 1e-7);
     }
   }
-}
-
-// Random configurations within the limits (continuous joints within [-pi, pi]).
-std::vector<Eigen::VectorXd> random_configurations(const Arm& arm, int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(0, 1);
-  std::vector<Eigen::VectorXd> out;
-  for (int k = 0; k < n; ++k) {
-    Eigen::VectorXd q(arm.dof());
-    for (int i = 0; i < arm.dof(); ++i) {
-      const ArmJoint& j = arm.joints[i];
-      q[i] = std::isfinite(j.lower) ? j.lower + u(rng) * (j.upper - j.lower)
-                                    : -M_PI + 2 * M_PI * u(rng);
-    }
-    out.push_back(q);
-  }
-  return out;
 }
 
 // Every solution: within the limits, and forward kinematics within the tolerance of the target.
