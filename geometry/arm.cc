@@ -74,19 +74,27 @@ urdf::ModelInterfaceSharedPtr parse_capturing(const std::string& text,
                                               std::vector<std::string>& errors) {
   std::lock_guard<std::mutex> guard(console_bridge_lock);
   Capture capture;
-  console_bridge::useOutputHandler(&capture);
-  const console_bridge::LogLevel level = console_bridge::getLogLevel();
-  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_ERROR);
-  urdf::ModelInterfaceSharedPtr model;
-  try {
-    model = urdf::parseURDF(text);
-  } catch (const std::exception& e) {
-    capture.errors.push_back(e.what());
+  {
+    // The previous handler and level come back however the parse ends.
+    struct Restore {
+      console_bridge::LogLevel level = console_bridge::getLogLevel();
+      ~Restore() {
+        console_bridge::setLogLevel(level);
+        console_bridge::restorePreviousOutputHandler();
+      }
+    } restore;
+    console_bridge::useOutputHandler(&capture);
+    console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_ERROR);
+    try {
+      urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text);
+      errors = std::move(capture.errors);
+      return model;
+    } catch (const std::exception& e) {
+      capture.errors.push_back(e.what());
+    }
   }
-  console_bridge::setLogLevel(level);
-  console_bridge::restorePreviousOutputHandler();
   errors = std::move(capture.errors);
-  return model;
+  return nullptr;
 }
 
 // The reader of one URDF text: its messages name the file and, where the element is known, its
