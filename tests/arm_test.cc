@@ -222,6 +222,16 @@ TEST(ArmUrdf, CylindersTurnFromUrdfZToBettyX) {
   EXPECT_EQ(ball_at({0.1, 0, -0.19}), 1u);
   EXPECT_EQ(ball_at({0.29, 0, 0}), 0u);
   EXPECT_EQ(ball_at({0.1, 0, 0.22}), 0u);
+  // The link shape's frame is its link's, and distances to it are measured from the turned
+  // cylinder: 0.19 m from its axis to the ball's centre, less both radii.
+  const std::vector<Eigen::Isometry3d> X_WL = link_poses(arm, q);
+  EXPECT_TRUE(collider.frame_of(Piece::link_shape(0), X_WL).isApprox(X_WL[1]));
+  EXPECT_THROW(collider.frame_of(Piece::link_shape(0), scene, scene.initial), GeometryError);
+  Eigen::Isometry3d X_ball = Eigen::Isometry3d::Identity();
+  X_ball.translation() = Eigen::Vector3d(0.29, 0, 0);
+  const Proximity d = collider.proximity(Piece::link_shape(0), X_WL[1], Piece::of_body(0), X_ball);
+  EXPECT_NEAR(d.distance, 0.19 - 0.01 - 0.005, 1e-6);
+  EXPECT_TRUE(d.normal.isApprox(-Eigen::Vector3d::UnitX(), 1e-6));
 }
 
 TEST(ArmUrdf, FixedJointsAreFoldedAndPrismaticJointsSlide) {
