@@ -2,7 +2,8 @@ add_library(betty_attachments loader.cc world.cc)
 target_include_directories(betty_attachments PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(betty_attachments PUBLIC betty_planner PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(betty_attachments PUBLIC betty_planner
+  PRIVATE ${CMAKE_DL_LIBS} nlohmann_json::nlohmann_json)
 
 # The public plugin API alone, header-only: what a plugin links against.
 add_library(betty_plugin_api INTERFACE)

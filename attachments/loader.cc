@@ -121,10 +121,11 @@ std::unique_ptr<LoadedPlugin> LoadedPlugin::open(const std::string& path) {
          "; rebuild it against this betty");
   }
   // Version 1 ended before describe_world, version 2 before the relaxed forms, version 3
-  // before describe_scene.
+  // before describe_scene, version 4 before explain_transition.
   size_t expected = info->abi_version == 1   ? offsetof(betty_plugin_info, describe_world)
                     : info->abi_version == 2 ? offsetof(betty_plugin_info, num_relaxed_predicates)
                     : info->abi_version == 3 ? offsetof(betty_plugin_info, describe_scene)
+                    : info->abi_version == 4 ? offsetof(betty_plugin_info, explain_transition)
                                              : sizeof(betty_plugin_info);
   if (info->struct_size < expected) {
     fail("its info struct has " + std::to_string(info->struct_size) + " bytes, expected " +
@@ -339,6 +340,25 @@ bool PluginInstance::relaxed(uint32_t id, const std::vector<int32_t>& args,
                       " with " + std::to_string(value) + ", not 0 or 1");
   }
   return value == 1;
+}
+
+std::string PluginInstance::explain_transition(const std::string& action,
+                                               const std::vector<int32_t>& args,
+                                               std::string_view from, std::string_view to) {
+  std::string text;
+  if (plugin_.info().abi_version < 5 || !plugin_.info().explain_transition) return text;
+  betty_error err{};
+  betty_bytes f{reinterpret_cast<const uint8_t*>(from.data()), from.size()};
+  betty_bytes t{reinterpret_cast<const uint8_t*>(to.data()), to.size()};
+  int rc = plugin_.info().explain_transition(
+      instance_, action.c_str(), args.data(), static_cast<uint32_t>(args.size()), f, t,
+      reinterpret_cast<betty_text*>(&text), &collect_text, &err);
+  if (rc != BETTY_OK) {
+    betty_symbol step{action.c_str(), static_cast<uint32_t>(args.size())};
+    throw PluginError(plugin_.describe() + " failed to explain the step " + call_text(step, args) +
+                      ": " + message_of(err));
+  }
+  return text;
 }
 
 std::string PluginInstance::describe_scene() {

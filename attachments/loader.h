@@ -106,6 +106,10 @@ class PluginInstance {
   // A JSON description of what all worlds share (ABI version 3, describe_scene), or "" when
   // there is none.
   std::string describe_scene();
+  // Why the transition check of the same step decided as it did (ABI version 5,
+  // explain_transition): a JSON object, or "" when the plugin says nothing.
+  std::string explain_transition(const std::string& action, const std::vector<int32_t>& args,
+                                 std::string_view from, std::string_view to);
 
  private:
   std::string call_text(const betty_symbol& s, const std::vector<int32_t>& args) const;

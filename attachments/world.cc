@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <ostream>
 
 namespace betty::attachments {
@@ -307,12 +308,23 @@ bool PluginWorld::accepts(int action, const std::vector<int>& args, planner::Wor
     const std::string& before = b.worlds[worlds_.get(from)[i]];
     const std::string& after = b.worlds[worlds_.get(to)[i]];
     bool ok = b.instance->check_transition(name, a, before, after);
-    b.check_stats.seconds += seconds_since(t0);
     if (!ok) {
-      why = "rejected by " + b.library->describe() + ", from its world " + describe_bytes(before) +
-            " to " + describe_bytes(after);
+      // The plugin's reason where it gives one (ABI version 5), else the worlds' bytes.
+      std::string reason;
+      std::string text = b.instance->explain_transition(name, a, before, after);
+      if (!text.empty()) {
+        nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+        if (j.is_object() && j.contains("reason") && j["reason"].is_string())
+          reason = j["reason"].get<std::string>();
+      }
+      b.check_stats.seconds += seconds_since(t0);
+      why = "rejected by " + b.library->describe() +
+            (reason.empty()
+                 ? ", from its world " + describe_bytes(before) + " to " + describe_bytes(after)
+                 : ": " + reason);
       return false;
     }
+    b.check_stats.seconds += seconds_since(t0);
   }
   return true;
 }
@@ -375,6 +387,51 @@ std::string PluginWorld::describe(planner::WorldId w) {
     out += "\"" + b.library->name() + "\":" + text;
   }
   return out + "}";
+}
+
+PluginWorld::Explanation PluginWorld::explain(int action, const std::vector<int>& args,
+                                              planner::WorldId from, planner::WorldId to) {
+  Explanation out;
+  const std::string& name = domain_.actions[action].name;
+  std::vector<int32_t> a(args.begin(), args.end());
+  const int32_t* before = worlds_.get(from);
+  const int32_t* after = worlds_.get(to);
+  std::vector<nlohmann::json> paths(plugins_.size());
+  size_t length = 0;
+  for (size_t i = 0; i < plugins_.size(); ++i) {
+    Bound& b = *plugins_[i];
+    std::string text =
+        b.instance->explain_transition(name, a, b.worlds[before[i]], b.worlds[after[i]]);
+    if (text.empty()) continue;
+    nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+    if (!j.is_object())
+      throw PluginError(b.library->describe() + " explained the step (" + name +
+                        " ...) with no JSON object: " + text.substr(0, 80));
+    if (j.contains("reason") && j["reason"].is_string())
+      out.reasons.push_back(b.library->name() + ": " + j["reason"].get<std::string>());
+    if (!j.contains("trajectory")) continue;
+    if (!j["trajectory"].is_array())
+      throw PluginError(b.library->describe() + " gave a trajectory that is no JSON array");
+    paths[i] = std::move(j["trajectory"]);
+    length = std::max(length, paths[i].size());
+  }
+  if (length == 0) return out;
+  nlohmann::json path = nlohmann::json::array();
+  for (size_t k = 0; k < length; ++k) {
+    nlohmann::json world = nlohmann::json::object();
+    for (size_t i = 0; i < plugins_.size(); ++i) {
+      Bound& b = *plugins_[i];
+      if (!paths[i].empty()) {
+        world[b.library->name()] = paths[i][std::min(k, paths[i].size() - 1)];
+      } else if (b.instance->has_describe()) {
+        std::string text = b.instance->describe_world(b.worlds[before[i]]);
+        if (!text.empty()) world[b.library->name()] = nlohmann::json::parse(text, nullptr, false);
+      }
+    }
+    path.push_back(std::move(world));
+  }
+  out.trajectory = path.dump();
+  return out;
 }
 
 std::string PluginWorld::describe_scene() {

@@ -65,6 +65,17 @@ class PluginWorld : public planner::WorldModel {
   // What the plugins' worlds share, as {"<plugin>": <its scene description>, ...} of the plugins
   // that describe one (ABI version 3, describe_scene); "{}" when none does.
   std::string describe_scene();
+  // A plan's step, `action` with `args` from world `from` to `to`, as the plugins explain it
+  // (ABI version 5, explain_transition). `trajectory`: a JSON array of the worlds between the
+  // two, each {"<plugin>": <its description>, ...} (a plugin that gives none is described where
+  // the step starts), "" when no plugin gives one; `reasons`: what the plugins say against the
+  // step (e.g. no motion found), each "<plugin>: <reason>", for a step they accepted all the same.
+  struct Explanation {
+    std::string trajectory;
+    std::vector<std::string> reasons;
+  };
+  Explanation explain(int action, const std::vector<int>& args, planner::WorldId from,
+                      planner::WorldId to);
   size_t num_worlds() const { return worlds_.size(); }
   // Plugins that were given as files but that the domain does not use.
   const std::vector<std::string>& unused_plugins() const { return unused_; }

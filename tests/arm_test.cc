@@ -209,7 +209,10 @@ TEST(ArmUrdf, CylindersTurnFromUrdfZToBettyX) {
   // And the Collider sees it so: a small ball near the end along z touches it, one along x does
   // not.
   Scene scene;
-  scene.bodies.push_back({"ball", Sphere{0.005}, {}});
+  Body ball;
+  ball.name = "ball";
+  ball.shape = Sphere{0.005};
+  scene.bodies.push_back(ball);
   scene.initial.bodies.resize(1);
   Collider collider(scene, arm.shapes);
   const Eigen::VectorXd q = Eigen::VectorXd::Zero(1);

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -55,7 +56,9 @@ inline double fcl_penetration(std::shared_ptr<fcl::CollisionGeometryd> a,
 }
 
 // Every non-exempt pair of pieces, by FCL directly (not through Collider): the deepest overlap.
-inline double deepest_overlap(const Scene& scene, const WorldState& s) {
+// `skip`, where given, exempts more pairs (e.g. the beak and a body it takes in a motion).
+inline double deepest_overlap(const Scene& scene, const WorldState& s,
+                              const std::function<bool(Piece, Piece)>& skip = {}) {
   auto geometry =
       [&](Piece p) -> std::pair<std::shared_ptr<fcl::CollisionGeometryd>, Eigen::Isometry3d> {
     const Crow& c = scene.actor;
@@ -85,6 +88,7 @@ inline double deepest_overlap(const Scene& scene, const WorldState& s) {
                                      : h.kind == Piece::kBody && s.bodies[x.body].holder == h.body);
       };
       if (held(a, b) || held(b, a)) continue;
+      if (skip && (skip(a, b) || skip(b, a))) continue;
       auto [ga, Ta] = geometry(a);
       auto [gb, Tb] = geometry(b);
       worst = std::max(worst, fcl_penetration(ga, Ta, gb, Tb));

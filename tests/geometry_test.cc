@@ -13,6 +13,7 @@
 #include <string>
 
 #include "geometry/collision.h"
+#include "geometry/motion.h"
 #include "geometry/scene.h"
 #include "geometry/steps.h"
 #include "geometry/world_file.h"
@@ -433,6 +434,115 @@ TEST(WorldFile, BentFormsAndNeedsHookAreChecked) {
                "      capsule: {radius: 0.0015, length: 0.072}\n      pose: {xyz: [0, 0, 0]}\n")
           .find("unknown key"),
       std::string::npos);
+}
+
+}  // namespace
+}  // namespace betty::geometry
+
+namespace betty::geometry {
+namespace {
+
+// Samples of the path every millimetre or so, each world checked by FCL directly (fcl_check.h);
+// `exempt`, a body taken or let go in the step, is moved out of the way first (it touches the
+// beak on purpose). The deepest overlap met.
+double deepest_along(const Scene& scene, const WorldState& along,
+                     const std::vector<Eigen::Isometry3d>& path, int exempt) {
+  double worst = 0;
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    for (int j = 0; j <= 20; ++j) {
+      double t = j / 20.0;
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.linear() = Eigen::Quaterniond(path[i].rotation())
+                       .slerp(t, Eigen::Quaterniond(path[i + 1].rotation()))
+                       .toRotationMatrix();
+      X.translation() = (1 - t) * path[i].translation() + t * path[i + 1].translation();
+      WorldState w = along;
+      move_actor(w, X);
+      if (exempt >= 0) w.bodies[exempt].X_WB.translation() += Eigen::Vector3d(100, 0, 0);
+      worst = std::max(worst, deepest_overlap(scene, w));
+    }
+  }
+  return worst;
+}
+
+TEST_F(TwoSticks, TheMotionOfAGraspIsFreeOfCollisionAllTheWay) {
+  auto grasped = steps.grasp(scene.initial, short_stick);
+  ASSERT_FALSE(grasped.empty());
+  MotionPlanner planner(scene, collider);
+  Motion m = planner.plan(scene.initial, grasped[0].state);
+  ASSERT_TRUE(m.found) << m.reason;
+  ASSERT_GE(m.path.size(), 3u);
+  EXPECT_EQ(m.worlds.size(), m.path.size());
+  EXPECT_TRUE(m.path.front().isApprox(scene.initial.X_WA));
+  EXPECT_TRUE(m.path.back().isApprox(grasped[0].state.X_WA));
+  EXPECT_GT(m.checked, 0);
+  EXPECT_TRUE(m.reason.empty());
+  EXPECT_LE(deepest_along(scene, scene.initial, m.path, short_stick),
+            2 * scene.tolerances.contact + 1e-4);
+  // Carrying the stick to where it hooks the long one: the stick moves with the head.
+  auto hooked = steps.hook(grasped[0].state, long_stick, short_stick);
+  ASSERT_FALSE(hooked.empty());
+  Motion h = planner.plan(grasped[0].state, hooked[0].state);
+  ASSERT_TRUE(h.found) << h.reason;
+  EXPECT_LE(deepest_along(scene, grasped[0].state, h.path, long_stick),
+            2 * scene.tolerances.contact + 1e-4);
+  const WorldState& mid = h.worlds[h.worlds.size() / 2];
+  Eigen::Isometry3d grip = mid.X_WA.inverse() * mid.bodies[short_stick].X_WB;
+  Eigen::Isometry3d grip0 =
+      grasped[0].state.X_WA.inverse() * grasped[0].state.bodies[short_stick].X_WB;
+  EXPECT_LE((grip.translation() - grip0.translation()).norm(), 5e-4);
+}
+
+// A crow's head between two places with a wall between them: over it when the region lets the
+// head rise above the wall, else no motion, and the reason names the wall.
+std::string wall_world(double wall_top) {
+  char text[1024];
+  std::snprintf(text, sizeof text, R"(environment:
+  resolution: 0.01
+  boxes:
+    - {name: wall, min: [0.09, -0.3, 0.0], max: [0.11, 0.3, %.3f]}
+actor:
+  pose: {xyz: [0.0, 0, 0.15]}
+  region:
+    - {min: [-0.1, -0.1, 0.1], max: [0.3, 0.1, 0.4]}
+bodies:
+  ball:
+    sphere: {radius: 0.01}
+    pose: {xyz: [0.0, 0.3, 0.5]}
+)",
+                wall_top);
+  return text;
+}
+
+TEST(Motion, OverAWallOrNotAtAll) {
+  for (double top : {0.25, 0.6}) {
+    SCOPED_TRACE(top);
+    Scene scene = read_world_text(wall_world(top), "wall.yaml");
+    Collider collider(scene);
+    MotionPlanner planner(scene, collider);
+    WorldState to = scene.initial;
+    Eigen::Isometry3d X = scene.initial.X_WA;
+    X.translation() = Eigen::Vector3d(0.2, 0, 0.15);
+    move_actor(to, X);
+    Motion m = planner.plan(scene.initial, to);
+    ASSERT_FALSE(m.blocks.empty());  // the straight path goes through the wall
+    EXPECT_EQ(m.blocks[0].obstacle.kind, Piece::kEnvironment);
+    EXPECT_GT(m.blocks[0].depth, 2 * scene.tolerances.contact);  // the first sample too deep
+    if (top < 0.4) {
+      ASSERT_TRUE(m.found) << m.reason;
+      EXPECT_GT(m.attempts, 1);
+      EXPECT_LE(deepest_along(scene, scene.initial, m.path, -1),
+                2 * scene.tolerances.contact + 1e-4);
+      double highest = 0;
+      for (const Eigen::Isometry3d& p : m.path) highest = std::max(highest, p.translation().z());
+      EXPECT_GT(highest, top + scene.actor.head_radius);
+    } else {
+      EXPECT_FALSE(m.found);
+      EXPECT_EQ(m.blocks.size(), static_cast<size_t>(m.attempts));
+      EXPECT_NE(m.reason.find("passes through the environment"), std::string::npos) << m.reason;
+      EXPECT_NE(m.reason.find("% of the way"), std::string::npos) << m.reason;
+    }
+  }
 }
 
 }  // namespace

@@ -204,6 +204,40 @@ TEST(ToolUse, EveryGeometricPlanIsAPlanOfTheRuleSet) {
         // The JSON rounds to 0.1 mm and 1e-6 in a quaternion: allow that much on top.
         EXPECT_LE(depth, scene.tolerances.contact + 2e-4) << "world " << i << " of the plan";
       }
+      // The waypoints of the motions found (docs/geometry.md, "Motion between the worlds"):
+      // within twice the tolerance, the motion's own limit; a step without one says why.
+      int moving = 0;
+      for (size_t i = 0; i < wp["steps"].size(); ++i) {
+        const nlohmann::json& step = wp["steps"][i];
+        if (step.contains("blocked")) {
+          EXPECT_FALSE(step.contains("trajectory")) << "step " << i + 1;
+          EXPECT_NE(step["blocked"].get<std::string>().find("no collision-free motion"),
+                    std::string::npos);
+          continue;
+        }
+        ASSERT_TRUE(step.contains("trajectory")) << "step " << i + 1 << " has no motion";
+        ++moving;
+        // What the step takes, hooks or lets go touches the beak or its tool on purpose.
+        geometry::WorldState a = state_of(scene, worlds[i]), b = state_of(scene, worlds[i + 1]);
+        auto skip = [&](geometry::Piece m, geometry::Piece o) {
+          if (o.kind != geometry::Piece::kBody) return false;
+          if (geometry::held_by_actor(a, o.body) == geometry::held_by_actor(b, o.body))
+            return false;
+          for (const geometry::WorldState* s : {&a, &b}) {
+            int holder = s->bodies[o.body].holder;
+            if (holder == geometry::BodyState::kActor && m.kind == geometry::Piece::kBeak)
+              return true;
+            if (holder >= 0 && m.kind == geometry::Piece::kBody && m.body == holder) return true;
+          }
+          return false;
+        };
+        for (const nlohmann::json& w : step["trajectory"]) {
+          double depth = geometry::deepest_overlap(scene, state_of(scene, w), skip);
+          EXPECT_LE(depth, 2 * scene.tolerances.contact + 2e-4)
+              << "a waypoint of step " << i + 1 << " " << step["action"];
+        }
+      }
+      EXPECT_GT(moving, 0);
     }
 
     std::string facts;

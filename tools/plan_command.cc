@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -402,6 +403,34 @@ int run_plan(const PlanOptions& o) {
   }
   text += "; cost = " + std::to_string(r.cost) +
           (vr.unit_cost ? " (unit cost)\n" : " (general cost)\n");
+  // The plugins' word on each step (ABI version 5): the motion that realises it, or why there is
+  // none (the geometry plugin's motion=plan, its default, accepts such steps and says so here).
+  std::vector<std::string> trajectories, blocked;
+  if (world) {
+    limits::Watchdog::phase("planning the motions between the worlds");
+    size_t explained = 0;
+    for (size_t i = 0; i < r.plan.size(); ++i) {
+      const planner::Operator& op = task.operators[r.plan[i]];
+      attachments::PluginWorld::Explanation e =
+          world->explain(op.action, op.args, r.worlds[i], r.worlds[i + 1]);
+      trajectories.push_back(e.trajectory);
+      std::string why;
+      for (const std::string& reason : e.reasons) why += (why.empty() ? "" : "; ") + reason;
+      blocked.push_back(why);
+      if (!e.trajectory.empty() || !why.empty()) ++explained;
+      if (!why.empty())
+        std::fprintf(stderr, "warning: step %zu %s: %s\n", i + 1,
+                     task.operator_name(r.plan[i]).c_str(), why.c_str());
+    }
+    size_t without = std::count_if(blocked.begin(), blocked.end(),
+                                   [](const std::string& b) { return !b.empty(); });
+    if (explained > 0 && !o.quiet)
+      std::fprintf(stderr, "motion: %zu of %zu step(s) with a collision-free motion%s\n",
+                   r.plan.size() - without, r.plan.size(),
+                   without ? " (the others above: the plan holds at its poses only; "
+                             "--plugin-option geometry:motion=require searches for motions)"
+                           : "");
+  }
   limits::Watchdog::phase("writing the plan");
   std::string written = o.plan_file;
   if (plan_via_rename) {
@@ -432,7 +461,8 @@ int run_plan(const PlanOptions& o) {
   } else if (!o.world_plan.empty() || !o.render.empty()) {
     std::vector<std::string> actions;
     for (uint32_t op : r.plan) actions.push_back(task.operator_name(op));
-    std::string json = world_plan_json(o.domain, o.problem, r.cost, actions, *world, r.worlds);
+    std::string json = world_plan_json(o.domain, o.problem, r.cost, actions, *world, r.worlds,
+                                       trajectories, blocked);
     if (!o.world_plan.empty()) {
       std::ofstream wp(o.world_plan);
       wp << json;

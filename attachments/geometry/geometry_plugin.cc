@@ -24,11 +24,13 @@
 #include <betty/plugin.hpp>
 #include <cctype>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "geometry/collision.h"
+#include "geometry/motion.h"
 #include "geometry/scene.h"
 #include "geometry/steps.h"
 #include "geometry/world_file.h"
@@ -80,9 +82,21 @@ class GeometryPlugin : public betty::Plugin {
   void configure(const std::map<std::string, std::string>& options,
                  const std::vector<std::string>& objects) override {
     for (const auto& [key, value] : options) {
-      if (key != "world" && key != "outcomes" && key != "cost-per-metre")
+      if (key != "world" && key != "outcomes" && key != "cost-per-metre" && key != "motion")
         throw std::invalid_argument("unknown option '" + key +
-                                    "' (known: world, outcomes, cost-per-metre)");
+                                    "' (known: world, outcomes, cost-per-metre, motion)");
+    }
+    if (auto m = options.find("motion"); m != options.end()) {
+      if (m->second == "off") {
+        motion_ = Motion::kOff;
+      } else if (m->second == "plan") {
+        motion_ = Motion::kPlan;
+      } else if (m->second == "require") {
+        motion_ = Motion::kRequire;
+      } else {
+        throw std::invalid_argument("option motion takes off, plan or require, not '" + m->second +
+                                    "'");
+      }
     }
     auto world = options.find("world");
     if (world == options.end())
@@ -102,6 +116,7 @@ class GeometryPlugin : public betty::Plugin {
         positive_option(options, "cost-per-metre", scene_.refine.cost_per_metre);
     collider_ = std::make_unique<geo::Collider>(scene_);
     steps_ = std::make_unique<geo::Steps>(scene_, *collider_);
+    motions_ = std::make_unique<geo::MotionPlanner>(scene_, *collider_);
     objects_ = objects;
     for (const std::string& o : objects) {
       if (o == scene_.actor.name) {
@@ -177,6 +192,27 @@ class GeometryPlugin : public betty::Plugin {
               static_cast<int64_t>(std::ceil(o.motion * scene_.refine.cost_per_metre - 1e-9)));
   }
 
+  // The motion between a found plan's worlds (geometry/motion.h). motion=require: a step
+  // without one is rejected (betty searches on without it); motion=plan (the default): every
+  // step is accepted, and the explanation gives the motion or says why there is none;
+  // motion=off: no motion is planned.
+  bool check_transition(std::string_view, const int32_t*, size_t, betty::World from,
+                        betty::World to) override {
+    return motion_ != Motion::kRequire || motion(from, to).found;
+  }
+  std::string explain_transition(std::string_view, const int32_t*, size_t, betty::World from,
+                                 betty::World to) override {
+    if (motion_ == Motion::kOff) return {};
+    const geo::Motion& m = motion(from, to);
+    if (!m.found) return "{\"reason\":" + json_string(m.reason) + "}";
+    std::string out = "{\"trajectory\":[";
+    for (size_t i = 1; i + 1 < m.worlds.size(); ++i) {
+      if (i > 1) out += ",";
+      out += geo::describe_json(scene_, m.worlds[i]);
+    }
+    return out + "]}";
+  }
+
   std::string describe(betty::World world) override {
     return geo::describe_json(scene_, state(world));
   }
@@ -206,9 +242,37 @@ class GeometryPlugin : public betty::Plugin {
     return geo::Piece::head();
   }
 
+  // The motion between two worlds, planned once (check and explanation ask for the same).
+  const geo::Motion& motion(betty::World from, betty::World to) {
+    std::string key(from.bytes());
+    key += '\0';
+    key += std::string(to.bytes());
+    auto it = motion_cache_.find(key);
+    if (it == motion_cache_.end())
+      it = motion_cache_.emplace(key, motions_->plan(state(from), state(to))).first;
+    return it->second;
+  }
+  static std::string json_string(const std::string& s) {
+    std::string out = "\"";
+    for (char c : s) {
+      if (c == '"' || c == '\\') {
+        out += '\\';
+        out += c;
+      } else if (static_cast<unsigned char>(c) < 0x20) {
+        out += ' ';
+      } else {
+        out += c;
+      }
+    }
+    return out + "\"";
+  }
+
   geo::Scene scene_;
   std::unique_ptr<geo::Collider> collider_;
   std::unique_ptr<geo::Steps> steps_;
+  std::unique_ptr<geo::MotionPlanner> motions_;
+  std::map<std::string, geo::Motion> motion_cache_;
+  enum class Motion { kOff, kPlan, kRequire } motion_ = Motion::kPlan;
   std::vector<std::string> objects_;
   std::vector<int> body_of_;  // per object: body index, kActorObject, or -1
 };

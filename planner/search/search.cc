@@ -885,6 +885,7 @@ SearchResult search(const Task& task, const SearchOptions& options) {
     }
     total.searches = round;
     bool accepted = true;
+    const size_t rejected_before = rejections.size();
     if (r.status == SearchStatus::kSolved) {
       for (size_t i = 0; i < r.plan.size(); ++i) {
         const Operator& op = task.operators[r.plan[i]];
@@ -904,8 +905,11 @@ SearchResult search(const Task& task, const SearchOptions& options) {
         std::snprintf(t, sizeof t, "[t=%.2fs] ",
                       std::chrono::duration<double>(Clock::now() - start).count());
         *options.progress << t << "transition check rejected " << rejections.size()
-                          << " step(s) so far; searching again (round " << round + 1 << ")\n"
-                          << std::flush;
+                          << " step(s) so far; searching again (round " << round + 1 << ")\n";
+        // What this round's plan ran into (the first few), so that a user sees why.
+        for (size_t i = rejected_before; i < rejections.size() && i < rejected_before + 2; ++i)
+          *options.progress << "  rejected: " << rejections[i] << "\n";
+        *options.progress << std::flush;
       }
     }
     if (accepted) {

@@ -1,4 +1,4 @@
-/* betty plugin API, ABI version 4: the whole contract between betty and a plugin.
+/* betty plugin API, ABI version 5: the whole contract between betty and a plugin.
  *
  * A plugin is a shared library that computes *attached predicates* and *attached effects* of a
  * PDDL domain against a *world state*. betty finds it by file (`--plugin path.so`) or by name in
@@ -7,13 +7,14 @@
  *     const betty_plugin_info* betty_plugin_entry_v1(void);
  *
  * The returned struct (static storage, valid while the library is loaded) starts with the ABI
- * version and the struct size; betty reads versions 1 to 4 and refuses any other, and a struct
+ * version and the struct size; betty reads versions 1 to 5 and refuses any other, and a struct
  * smaller than its version's. Only C types cross the boundary. Version 2 added `describe_world`
  * at the end of the info struct and `kind` at the end of betty_error; a version-1 plugin has
  * neither (betty then has no world descriptions and reads every error as BETTY_ERROR_PLUGIN).
  * Version 3 added the relaxed forms (below) at the end of the info struct, version 4
- * `describe_scene` after them (what all worlds share, described once). An older betty refuses
- * a newer plugin by its version.
+ * `describe_scene` after them (what all worlds share, described once), version 5
+ * `explain_transition` after that (why a step was rejected, and the motion of one accepted). An
+ * older betty refuses a newer plugin by its version.
  *
  * World states. A world state is a byte string whose meaning only the plugin knows (poses, a grid,
  * who holds what). betty interns it: equal bytes are the same world, so a plugin must encode a
@@ -83,7 +84,7 @@
 extern "C" {
 #endif
 
-#define BETTY_PLUGIN_ABI_VERSION 4u
+#define BETTY_PLUGIN_ABI_VERSION 5u
 #define BETTY_PLUGIN_ENTRY_NAME "betty_plugin_entry_v1"
 
 enum { BETTY_CAP_DETERMINISTIC = 1u, BETTY_CAP_THREAD_SAFE = 2u, BETTY_CAP_RELAXED = 4u };
@@ -185,6 +186,15 @@ typedef struct betty_plugin_info {
    * betty puts it in the geometric plan once, as "scene", so that the worlds need not repeat it.
    * Writing nothing means no description. */
   int (*describe_scene)(void* instance, betty_text* sink, betty_write_fn write, betty_error* error);
+  /* Since version 5, optional (may be NULL): explains what check_transition decided for the same
+   * step (betty asks right after a check). Writes one JSON object through `write`, or nothing:
+   * {"reason": TEXT} for a rejected step (what blocks it and where; betty shows it and lists it
+   * among the refinement's rejections), {"trajectory": [WORLD, ...]} for an accepted one (the
+   * worlds between `from` and `to`, both excluded, each described as describe_world describes
+   * a world; betty puts them in the geometric plan). */
+  int (*explain_transition)(void* instance, const char* action, const int32_t* args,
+                            uint32_t num_args, betty_bytes from, betty_bytes to, betty_text* sink,
+                            betty_write_fn write, betty_error* error);
 } betty_plugin_info;
 
 typedef const betty_plugin_info* (*betty_plugin_entry_fn)(void);

@@ -92,6 +92,13 @@ class Plugin {
                                 size_t /*num_args*/, World /*from*/, World /*to*/) {
     return true;
   }
+  // Why check_transition decided as it did for the same step, as one JSON object (plugin.h,
+  // explain_transition): {"reason": ...} for a rejection, {"trajectory": [...]} for the motion
+  // of an accepted step; empty: nothing to say.
+  virtual std::string explain_transition(std::string_view /*action*/, const int32_t* /*args*/,
+                                         size_t /*num_args*/, World /*from*/, World /*to*/) {
+    return {};
+  }
   // A JSON description of a world (for geometric plans); empty: none.
   virtual std::string describe(World /*world*/) { return {}; }
   // The relaxed form of a predicate listed in BETTY_PLUGIN_RELAXED: true whenever predicate()
@@ -183,6 +190,15 @@ struct Thunks {
                       : 0;
     });
   }
+  static int explain_transition(void* instance, const char* action, const int32_t* args,
+                                uint32_t num_args, betty_bytes from, betty_bytes to,
+                                betty_text* sink, betty_write_fn write, betty_error* error) {
+    return guarded(error, [&] {
+      std::string text = static_cast<T*>(instance)->explain_transition(
+          action, args, num_args, World{from.data, from.size}, World{to.data, to.size});
+      if (!text.empty()) write(sink, text.data(), text.size());
+    });
+  }
   static int relaxed(void* instance, uint32_t id, const int32_t* args, betty_bytes world,
                      int* value, betty_error* error) {
     return guarded(error, [&] {
@@ -253,6 +269,7 @@ betty_plugin_info make_info(const char* name, const char* version, uint32_t caps
       declares_check_transition<T>::value ? &Thunks<T>::check_transition : nullptr;
   info.describe_world = &Thunks<T>::describe_world;
   info.describe_scene = &Thunks<T>::describe_scene;
+  info.explain_transition = &Thunks<T>::explain_transition;
   return info;
 }
 

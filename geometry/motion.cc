@@ -1,0 +1,292 @@
+#include "geometry/motion.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "geometry/solve.h"
+
+namespace betty::geometry {
+
+namespace {
+
+using namespace solve;
+
+constexpr double kSmoothWeight = 1.0;
+
+// Squared steps between consecutive waypoints: the head's travel, and its turn times the lever.
+struct SmoothCost {
+  double lever;
+  template <typename T>
+  bool operator()(const T* p0, const T* q0, const T* p1, const T* q1, T* r) const {
+    for (int i = 0; i < 3; ++i) r[i] = T(kSmoothWeight) * (p1[i] - p0[i]);
+    for (int i = 0; i < 4; ++i) r[3 + i] = T(kSmoothWeight * lever) * (q1[i] - q0[i]);
+    return true;
+  }
+};
+
+double turn_between(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return Eigen::AngleAxisd(a.rotation().transpose() * b.rotation()).angle();
+}
+
+Eigen::Isometry3d interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double t) {
+  Eigen::Quaterniond qa(a.rotation()), qb(b.rotation());
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = qa.slerp(t, qb).toRotationMatrix();
+  X.translation() = (1 - t) * a.translation() + t * b.translation();
+  return X;
+}
+
+}  // namespace
+
+struct MotionPlanner::Setup {
+  WorldState along;  // the world on the way: carried bodies as in `from`, the rest where they lie
+  std::vector<MovingPiece> moving;
+  std::vector<Obstacle> obstacles;
+  std::vector<Pair> pairs;  // moving x obstacle, but the pairs that touch on purpose
+  double lever = 0;
+};
+
+MotionPlanner::Setup MotionPlanner::setup(const WorldState& from, const WorldState& to) const {
+  Setup out;
+  out.along = from;
+  out.moving = {{Piece::head(), Eigen::Isometry3d::Identity()},
+                {Piece::beak(), Eigen::Isometry3d::Identity()}};
+  if (collider_.has_environment())
+    out.obstacles.push_back({Piece::environment(), Eigen::Isometry3d::Identity()});
+  std::vector<int> changing;  // taken, hooked or let go in the step
+  out.lever = scene_.actor.grasp_point_A().norm();
+  for (size_t b = 0; b < from.bodies.size(); ++b) {
+    const int bi = static_cast<int>(b);
+    const bool before = held_by_actor(from, bi), after = held_by_actor(to, bi);
+    if (before && after) {
+      Eigen::Isometry3d X_AB = from.X_WA.inverse() * from.bodies[b].X_WB;
+      out.moving.push_back({Piece::of_body(from, bi), X_AB});
+      out.lever =
+          std::max(out.lever, X_AB.translation().norm() +
+                                  bounding_radius(scene_.bodies[b].shape_in(from.bodies[b].form)));
+      continue;
+    }
+    if (before != after) changing.push_back(bi);
+    // Let go: an obstacle where it comes to rest; otherwise where it lies before the step.
+    const WorldState& where = before ? to : from;
+    out.along.bodies[b] = where.bodies[b];
+    out.obstacles.push_back({Piece::of_body(where, bi), where.bodies[b].X_WB});
+  }
+  // The pairs that touch on purpose at an end of the step: a body taken or let go and the beak
+  // (the grip), a body hooked or unhooked and its tool (or whatever holds it at either end).
+  auto exempt = [&](Piece m, Piece o) {
+    if (o.kind != Piece::kBody) return false;
+    if (std::find(changing.begin(), changing.end(), o.body) == changing.end()) return false;
+    for (const WorldState* w : {&from, &to}) {
+      int holder = w->bodies[o.body].holder;
+      if (holder == BodyState::kActor && m.kind == Piece::kBeak) return true;
+      if (holder >= 0 && m.kind == Piece::kBody && m.body == holder) return true;
+    }
+    return false;
+  };
+  for (const MovingPiece& m : out.moving)
+    for (const Obstacle& o : out.obstacles)
+      if (!exempt(m.piece, o.piece)) out.pairs.push_back({m, o, true});
+  return out;
+}
+
+std::optional<MotionBlock> MotionPlanner::check(const WorldState& from, const WorldState& to,
+                                                const std::vector<Eigen::Isometry3d>& path,
+                                                int& samples) const {
+  const Setup s = setup(from, to);
+  // Twice the contact tolerance: both ends may rest within it on what they touch (a stick
+  // dragged along the table), and a sample between them a little deeper; passing through
+  // something is deeper by far.
+  const double tol = 2 * scene_.tolerances.contact;
+  double total = 0;
+  std::vector<double> lengths;
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    lengths.push_back((path[i + 1].translation() - path[i].translation()).norm() +
+                      s.lever * turn_between(path[i], path[i + 1]));
+    total += lengths.back();
+  }
+  // The head stays in its region; where a step left it a little outside (letting go draws the
+  // head back along a contact normal), no farther out than at the farther end.
+  auto outside = [&](const Eigen::Vector3d& p) {
+    double d = std::numeric_limits<double>::infinity();
+    for (const Eigen::AlignedBox3d& b : scene_.actor.region) d = std::min(d, b.exteriorDistance(p));
+    return d;
+  };
+  const double allowed =
+      std::max(outside(path.front().translation()), outside(path.back().translation())) + 1e-6;
+  double done = 0;
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    const int n = std::max(1, static_cast<int>(std::ceil(lengths[i] / options_.check_step)));
+    for (int j = 1; j <= n; ++j) {
+      const double t = static_cast<double>(j) / n;
+      const Eigen::Isometry3d X = interpolate(path[i], path[i + 1], t);
+      ++samples;
+      const double fraction = total > 0 ? (done + t * lengths[i]) / total : 1.0;
+      const Eigen::Vector3d head = X.translation();
+      if (outside(head) > allowed)
+        return MotionBlock{Piece::head(), Piece::head(), 0, fraction, static_cast<int>(i), head};
+      for (const Pair& pr : s.pairs) {
+        std::optional<Overlap> o =
+            collider_.overlap(pr.m.piece, X * pr.m.X_AP, pr.o.piece, pr.o.X_WO, false);
+        if (o && o->depth > tol)
+          return MotionBlock{pr.m.piece, pr.o.piece,          o->depth,
+                             fraction,   static_cast<int>(i), o->point};
+      }
+    }
+    done += lengths[i];
+  }
+  return std::nullopt;
+}
+
+std::string MotionPlanner::describe(const MotionBlock& b) const {
+  char where[96];
+  std::snprintf(where, sizeof where, " at %.0f%% of the way, near (%.3f, %.3f, %.3f)",
+                100 * b.fraction, b.point.x(), b.point.y(), b.point.z());
+  if (b.obstacle.kind == Piece::kHead)
+    return scene_.actor.name + "'s head leaves its region" + where;
+  char depth[48];
+  std::snprintf(depth, sizeof depth, " (%.1f mm deep)", 1000 * b.depth);
+  return collider_.name(b.moving, scene_) + " passes through " +
+         collider_.name(b.obstacle, scene_) + depth + where;
+}
+
+Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
+  Motion out;
+  const Setup s = setup(from, to);
+  // Waypoints about a centimetre of the chain's motion apart (at least options_.waypoints, at
+  // most 40), so that the optimised path cuts few corners between them.
+  const double span = (to.X_WA.translation() - from.X_WA.translation()).norm() +
+                      s.lever * turn_between(from.X_WA, to.X_WA);
+  const int k =
+      std::clamp(static_cast<int>(std::ceil(span / 0.01)) + 1, std::max(3, options_.waypoints), 40);
+  auto worlds_of = [&](const std::vector<Eigen::Isometry3d>& path) {
+    std::vector<WorldState> worlds;
+    for (size_t i = 0; i < path.size(); ++i) {
+      if (i == 0) {
+        worlds.push_back(from);
+      } else if (i + 1 == path.size()) {
+        worlds.push_back(to);
+      } else {
+        WorldState w = s.along;
+        move_actor(w, path[i]);
+        worlds.push_back(quantised(scene_, w));
+      }
+    }
+    return worlds;
+  };
+  auto finish = [&](const std::vector<Eigen::Isometry3d>& path) {
+    out.found = true;
+    out.path = path;
+    out.worlds = worlds_of(path);
+    out.length = 0;
+    for (size_t i = 0; i + 1 < path.size(); ++i)
+      out.length += (path[i + 1].translation() - path[i].translation()).norm() +
+                    s.lever * turn_between(path[i], path[i + 1]);
+    return out;
+  };
+  auto judge = [&](const std::vector<Eigen::Isometry3d>& path) {
+    ++out.attempts;
+    std::optional<MotionBlock> b = check(from, to, path, out.checked);
+    if (b) out.blocks.push_back(*b);
+    return !b;
+  };
+
+  // The straight path.
+  std::vector<Eigen::Isometry3d> straight;
+  for (int i = 0; i < k; ++i)
+    straight.push_back(interpolate(from.X_WA, to.X_WA, double(i) / (k - 1)));
+  if (judge(straight)) return finish(straight);
+
+  // Optimised from a start path: ends fixed, inner waypoints free in the region's bounding box.
+  Eigen::AlignedBox3d bounds;
+  for (const Eigen::AlignedBox3d& b : scene_.actor.region) bounds.extend(b);
+  auto optimise = [&](const std::vector<Eigen::Isometry3d>& start) {
+    std::vector<std::array<double, 7>> x(start.size());
+    for (size_t i = 0; i < start.size(); ++i) {
+      to_params(start[i], x[i].data(), x[i].data() + 3);
+      if (i > 0) {
+        double dot = 0;
+        for (int j = 3; j < 7; ++j) dot += x[i][j] * x[i - 1][j];
+        if (dot < 0)
+          for (int j = 3; j < 7; ++j) x[i][j] = -x[i][j];
+      }
+    }
+    ceres::Problem problem;
+    for (size_t i = 0; i < x.size(); ++i) {
+      problem.AddParameterBlock(x[i].data(), 3);
+      problem.AddParameterBlock(x[i].data() + 3, 4, new ceres::EigenQuaternionManifold);
+      if (i == 0 || i + 1 == x.size()) {
+        problem.SetParameterBlockConstant(x[i].data());
+        problem.SetParameterBlockConstant(x[i].data() + 3);
+        continue;
+      }
+      for (int j = 0; j < 3; ++j) {
+        problem.SetParameterLowerBound(x[i].data(), j, bounds.min()[j]);
+        problem.SetParameterUpperBound(x[i].data(), j, bounds.max()[j]);
+      }
+      problem.AddResidualBlock(new ClearanceCost(collider_, s.pairs), nullptr, x[i].data(),
+                               x[i].data() + 3);
+    }
+    for (size_t i = 0; i + 1 < x.size(); ++i)
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<SmoothCost, 7, 3, 4, 3, 4>(new SmoothCost{s.lever}),
+          nullptr, x[i].data(), x[i].data() + 3, x[i + 1].data(), x[i + 1].data() + 3);
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver_options(options_.max_iterations), &problem, &summary);
+    std::vector<Eigen::Isometry3d> path;
+    for (size_t i = 0; i < x.size(); ++i)
+      path.push_back(i == 0              ? from.X_WA
+                     : i + 1 == x.size() ? to.X_WA
+                                         : pose_of(x[i].data(), x[i].data() + 3));
+    return path;
+  };
+  std::vector<Eigen::Isometry3d> optimised = optimise(straight);
+  if (judge(optimised)) return finish(optimised);
+
+  // Lifted paths: rise to a height keeping the start's orientation, cross turning, come down in
+  // the end's orientation; a hop of a few centimetres (off the table), then the region's top.
+  const Eigen::Vector3d a = from.X_WA.translation(), b = to.X_WA.translation();
+  auto lifted = [&](double height) {
+    const Eigen::Vector3d a_up(a.x(), a.y(), std::max(a.z(), height)),
+        b_up(b.x(), b.y(), std::max(b.z(), height));
+    std::vector<Eigen::Isometry3d> path;
+    for (int i = 0; i < k; ++i) {
+      const double t = double(i) / (k - 1);
+      Eigen::Isometry3d X;
+      if (t <= 1.0 / 3) {
+        X = from.X_WA;
+        X.translation() = a + (a_up - a) * (3 * t);
+      } else if (t < 2.0 / 3) {
+        X = interpolate(from.X_WA, to.X_WA, 3 * t - 1);
+        X.translation() = a_up + (b_up - a_up) * (3 * t - 1);
+      } else {
+        X = to.X_WA;
+        X.translation() = b_up + (b - b_up) * (3 * t - 2);
+      }
+      path.push_back(X);
+    }
+    path.front() = from.X_WA;
+    path.back() = to.X_WA;
+    return path;
+  };
+  const double top = bounds.max().z();
+  const std::vector<std::string> tried = {"straight",    "optimised",
+                                          "with a hop",  "with a hop, optimised",
+                                          "via the top", "via the top, optimised"};
+  for (double height : {std::min(top, std::max(a.z(), b.z()) + 0.03), top}) {
+    std::vector<Eigen::Isometry3d> path = lifted(height);
+    if (judge(path)) return finish(path);
+    std::vector<Eigen::Isometry3d> optimised_path = optimise(path);
+    if (judge(optimised_path)) return finish(optimised_path);
+  }
+
+  out.reason = "no collision-free motion found:";
+  for (size_t i = 0; i < out.blocks.size() && i < tried.size(); ++i)
+    out.reason += std::string(i ? ";" : "") + " " + tried[i] + ", " + describe(out.blocks[i]);
+  return out;
+}
+
+}  // namespace betty::geometry

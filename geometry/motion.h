@@ -1,0 +1,89 @@
+// The actor's motion between two consecutive worlds of a plan (the low-level planner): a path of
+// head poses from the first world's to the second's, carrying along what the actor carries in
+// both, that no piece passes through anything on the way.
+//
+//   MotionPlanner planner(scene, collider);
+//   Motion m = planner.plan(from, to);
+//   if (!m.found) std::cerr << m.reason;   // which pieces block, where along the way
+//
+// The path is first the straight one (positions interpolated linearly, orientations by slerp).
+// Where it is blocked, its inner waypoints are optimised by Ceres (ends fixed): smoothness (the
+// squared steps between waypoints, turns weighted by the lever of what is carried) and clearance
+// (the overlap of every moving piece with every obstacle, as the steps' solves have it); then, if
+// still blocked, the same from a path that rises to the top of the region first. Every path is
+// judged by a dense check: samples so close that no point of the carried chain moves more than
+// `check_step` between two, each a collision query of every moving piece against every obstacle
+// (deeper than twice the contact tolerance is a collision: the ends may rest within it on what
+// they touch, as a stick dragged along the table does), and the head within its region.
+//
+// What moves: the head, the beak and every body the actor carries in both worlds, rigidly. A
+// body taken or hooked in the step (carried only at its end) is an obstacle where it lay; one let
+// go (carried only at its start) is an obstacle where it comes to rest. The pairs that touch on
+// purpose at an end are exempt: such a body and the beak, or the tool that hooks it or lets it
+// go. A body turns in the bill at the moment it is taken (geometry/steps.h: gripped_pose); that
+// turn is not part of the motion.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "geometry/collision.h"
+#include "geometry/scene.h"
+
+namespace betty::geometry {
+
+struct MotionOptions {
+  int waypoints = 8;  // at least, both ends included (long motions get about one per
+                      // centimetre of the chain's motion, up to 40)
+  double check_step = 0.002;  // m: the most any carried point moves between two checked samples
+  int max_iterations = 60;    // per optimisation
+};
+
+// Where a path is blocked: the first sample of the dense check that collides.
+struct MotionBlock {
+  Piece moving, obstacle;
+  double depth = 0;       // m; 0 where the head leaves its region instead
+  double fraction = 0;    // where along the path, 0 (start) to 1 (end)
+  int segment = 0;        // between waypoints segment and segment + 1
+  Eigen::Vector3d point;  // a deepest contact point, in W
+};
+
+struct Motion {
+  bool found = false;
+  std::vector<Eigen::Isometry3d> path;  // head poses, from's first and to's last
+  std::vector<WorldState> worlds;       // the worlds at those poses (carried bodies moved)
+  double length = 0;                    // m: the head's travel plus its turns times the lever
+  int checked = 0;                      // samples of the dense check, over every path tried
+  int attempts = 0;                     // paths judged (straight, optimised, via the top)
+  std::vector<MotionBlock> blocks;      // per path tried that failed, where it was blocked
+  std::string reason;                   // for a user: why no motion was found ("" if found)
+};
+
+class MotionPlanner {
+ public:
+  MotionPlanner(const Scene& scene, const Collider& collider, MotionOptions options = {})
+      : scene_(scene), collider_(collider), options_(options) {}
+
+  // A motion from `from` to `to`, consecutive worlds of a plan (the second the outcome of a step
+  // from the first).
+  Motion plan(const WorldState& from, const WorldState& to) const;
+
+  // The dense check of one path (poses from `from`'s head pose to `to`'s): the first block, or
+  // none. `samples` counts the samples checked.
+  std::optional<MotionBlock> check(const WorldState& from, const WorldState& to,
+                                   const std::vector<Eigen::Isometry3d>& path, int& samples) const;
+
+  std::string describe(const MotionBlock& block) const;
+
+ private:
+  struct Setup;
+  Setup setup(const WorldState& from, const WorldState& to) const;
+
+  const Scene& scene_;
+  const Collider& collider_;
+  MotionOptions options_;
+};
+
+}  // namespace betty::geometry
