@@ -523,6 +523,14 @@ std::vector<Picture> storyboard(const WorldPlan& plan, const StoryboardOptions& 
       if (!plan.steps[k].trajectory.empty())
         line3 += " Swept along its trajectory of " +
                  std::to_string(plan.steps[k].trajectory.size()) + " waypoint(s).";
+      if (!plan.steps[k].blocked.empty()) {
+        // The first path's block is enough for a caption ("PLUGIN: no collision-free motion
+        // found: straight, A passes through B ...; optimised, ...").
+        std::string why = plan.steps[k].blocked;
+        if (size_t cut = why.find(';'); cut != std::string::npos) why = why.substr(0, cut);
+        if (size_t at = why.find("found: "); at != std::string::npos) why = why.substr(at + 7);
+        line3 += " No collision-free motion found (" + why + "): the plan holds at its poses only.";
+      }
     } else {
       pic.file = "final.svg";
       pic.caption = "The final world, after step " + std::to_string(n) + " of " +

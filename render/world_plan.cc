@@ -305,6 +305,10 @@ WorldPlan parse_world_plan(std::string_view text, const std::string& file) {
       for (size_t k = 0; k < t->size(); ++k)
         s.trajectory.push_back(r.world((*t)[k], at + ".trajectory[" + std::to_string(k) + "]"));
     }
+    if (auto b = steps[i].find("blocked"); b != steps[i].end()) {
+      if (!b->is_string()) r.fail(at + ".blocked", "expected a text");
+      s.blocked = b->get<std::string>();
+    }
     plan.steps.push_back(std::move(s));
   }
   plan.final = r.world(r.member(j, "", "final"), "final");

@@ -70,6 +70,8 @@ struct Step {
   // Intermediate worlds of the step's motion, in order, where the plan has them (steps[i].
   // trajectory); empty: only the worlds before and after are known.
   std::vector<WorldView> trajectory;
+  // What the plugins say against the step where they found no motion (steps[i].blocked).
+  std::string blocked;
 };
 
 // A box of voxels in voxel indices: voxel (i, j, k) spans [i, i+1) * resolution along x, and so

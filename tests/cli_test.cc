@@ -707,6 +707,28 @@ TEST(CliGeometry, PlansTheOneStickScenarioAndWritesTheWorldPlan) {
     return 0.0;
   };
   EXPECT_LT(meat_x(wp["final"]), meat_x(wp["steps"][0]["world"]) - 0.03);
+  // Every step moves along a trajectory of waypoints (the motion between the worlds).
+  for (const auto& step : wp["steps"]) {
+    ASSERT_TRUE(step.contains("trajectory")) << step["action"];
+    EXPECT_GE(step["trajectory"].size(), 1u);
+    EXPECT_FALSE(step.contains("blocked"));
+  }
+  // Without motion planning, none.
+  Outcome off = run("plan " + kSource + "/domains/betty/domain.pddl " + dir +
+                    "one-stick.pddl --world " + dir + "one-stick.yaml --plan-file " + plan +
+                    " --world-plan " + world_plan + " --plugin-option geometry:motion=off");
+  ASSERT_EQ(off.code, 0) << off.output;
+  EXPECT_EQ(off.output.find("motion:"), std::string::npos) << off.output;
+  std::ifstream in_off(world_plan);
+  nlohmann::json wp_off = nlohmann::json::parse(in_off);
+  for (const auto& step : wp_off["steps"]) EXPECT_FALSE(step.contains("trajectory"));
+  Outcome bad = run("plan " + kSource + "/domains/betty/domain.pddl " + dir +
+                    "one-stick.pddl --world " + dir + "one-stick.yaml --plan-file " + plan +
+                    " --plugin-option geometry:motion=maybe");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.output.find("option motion takes off, plan or require, not 'maybe'"),
+            std::string::npos)
+      << bad.output;
   // The plan file validates with the world.
   Outcome v = run("validate " + kSource + "/domains/betty/domain.pddl " + dir + "one-stick.pddl " +
                   plan + " --world " + dir + "one-stick.yaml");

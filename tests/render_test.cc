@@ -275,6 +275,26 @@ TEST(Storyboard, ATrajectoryIsDrawnAsASweptTrace) {
   EXPECT_EQ(count(pics[0].svg, "class=\"trace\""), 0u);
 }
 
+TEST(Storyboard, AStepWithoutAMotionSaysWhatBlocksIt) {
+  json plan = small_plan(false);
+  plan["steps"][1]["blocked"] =
+      "geometry: no collision-free motion found: straight, stick passes through the "
+      "environment (3.0 mm deep) at 40% of the way; optimised, stick passes through the table";
+  std::vector<Picture> pics = storyboard(parse_world_plan(plan.dump(), "plan.json"));
+  std::string text = pics[1].svg;
+  // Captions wrap: compare the words.
+  text = std::regex_replace(text, std::regex("<[^>]*>"), " ");
+  text = std::regex_replace(text, std::regex("\\s+"), " ");
+  EXPECT_NE(text.find("No collision-free motion found (straight, stick passes through the "
+                      "environment (3.0 mm deep) at 40% of the way): the plan holds at its poses "
+                      "only."),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(pics[0].svg.find("No collision-free motion"), std::string::npos);
+  plan["steps"][1]["blocked"] = 7;
+  EXPECT_THROW(parse_world_plan(plan.dump(), "plan.json"), std::exception);
+}
+
 TEST(Viewer, IsOneSelfContainedPage) {
   WorldPlan p = parse_world_plan(small_plan(true).dump(), "plan.json");
   std::string html = viewer_html(p);
