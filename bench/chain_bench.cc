@@ -11,7 +11,9 @@
 //    the planner's worlds: status, wall and CPU seconds (the best of N runs), plan length and cost,
 //    expansions, the geometry plugin's calls and cache hits over its predicates and effects
 //    (PluginWorld::stats(); the relaxed answers the heuristics ask for apart), its seconds, and the
-//    seed's published time (Fig. 1, i7-5700HQ) where a scenario corresponds to one of its four.
+//    seed's published time (Fig. 1, i7-5700HQ) where a scenario corresponds to one of its four;
+//    then, apart from those times, the seconds spent planning the motions of the plan's steps
+//    (geometry/motion.h, as `betty plan` does after the search) and how many steps have one.
 // 2. Scaling over the chains: k, seconds, plan length, expansions, seconds per plan step, and
 //    least-squares fits of log(time) against log(k) (time ~ k^p) and against k (time ~ b^k).
 // Times are the machine's; plan lengths, costs, expansions and calls are deterministic.
@@ -52,6 +54,8 @@ struct Run {
   int64_t cost = 0;
   uint64_t expanded = 0, calls = 0, hits = 0, relaxed = 0;
   bool valid = false;
+  double motion_seconds = 0;  // planning the motions of the plan's steps, after the search
+  size_t moving = 0;          // steps with a collision-free motion
 };
 
 double cpu_seconds() {
@@ -111,6 +115,16 @@ Run plan(const std::string& domain, const Scenario& s, double limit) {
   }
   out.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.cpu = cpu_seconds() - c0;
+  // The motions, as `betty plan` plans them after the search (the plugin's motion=plan).
+  auto m0 = std::chrono::steady_clock::now();
+  if (r.status == planner::SearchStatus::kSolved) {
+    for (size_t i = 0; i < r.plan.size(); ++i) {
+      const planner::Operator& x = task.operators[r.plan[i]];
+      if (world.explain(x.action, x.args, r.worlds[i], r.worlds[i + 1]).reasons.empty())
+        ++out.moving;
+    }
+  }
+  out.motion_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - m0).count();
   out.length = r.plan.size();
   out.cost = r.cost;
   out.expanded = r.stats.expanded;
@@ -240,9 +254,9 @@ int main(int argc, char** argv) {
 
   std::printf("1. Scenarios (domains/betty, betty plan's defaults; limit %.0f s, best of %d)\n\n",
               limit, repeat);
-  std::printf("%-32s %-11s %8s %8s %6s %7s %8s %8s %8s %8s %9s %5s  %s\n", "scenario", "status",
-              "wall [s]", "cpu [s]", "steps", "cost", "expanded", "calls", "hits", "relaxed",
-              "plugin[s]", "valid", "seed Fig. 1 [s]");
+  std::printf("%-32s %-11s %8s %8s %6s %7s %8s %8s %8s %8s %9s %5s %9s %6s  %s\n", "scenario",
+              "status", "wall [s]", "cpu [s]", "steps", "cost", "expanded", "calls", "hits",
+              "relaxed", "plugin[s]", "valid", "motion[s]", "moving", "seed Fig. 1 [s]");
   std::vector<std::pair<int, Run>> chains;
   for (const Scenario& s : scenarios) {
     if (!only.empty() && s.name.find(only) == std::string::npos) continue;
@@ -254,13 +268,14 @@ int main(int argc, char** argv) {
     auto seed = kSeed.find(s.name);
     bool solved = best.status == "solved";
     std::printf(
-        "%-32s %-11s %8.3f %8.3f %6s %7s %8llu %8llu %8llu %8llu %9.3f %5s  %s\n", s.name.c_str(),
-        best.status.c_str(), best.wall, best.cpu,
+        "%-32s %-11s %8.3f %8.3f %6s %7s %8llu %8llu %8llu %8llu %9.3f %5s %9.3f %6s  %s\n",
+        s.name.c_str(), best.status.c_str(), best.wall, best.cpu,
         solved ? std::to_string(best.length).c_str() : "-",
         solved ? std::to_string(best.cost).c_str() : "-",
         static_cast<unsigned long long>(best.expanded), static_cast<unsigned long long>(best.calls),
         static_cast<unsigned long long>(best.hits), static_cast<unsigned long long>(best.relaxed),
-        best.plugin_seconds, solved ? (best.valid ? "yes" : "NO") : "-",
+        best.plugin_seconds, solved ? (best.valid ? "yes" : "NO") : "-", best.motion_seconds,
+        solved ? (std::to_string(best.moving) + "/" + std::to_string(best.length)).c_str() : "-",
         seed == kSeed.end() ? "-" : seed->second.c_str());
     std::fflush(stdout);
     if (s.k > 0) chains.emplace_back(s.k, best);

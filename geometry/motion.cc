@@ -39,6 +39,13 @@ Eigen::Isometry3d interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3
   return X;
 }
 
+double distance_to_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                           const Eigen::Vector3d& b) {
+  Eigen::Vector3d ab = b - a;
+  double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0;
+  return (a + t * ab - p).norm();
+}
+
 }  // namespace
 
 struct MotionPlanner::Setup {
@@ -93,6 +100,27 @@ MotionPlanner::Setup MotionPlanner::setup(const WorldState& from, const WorldSta
   return out;
 }
 
+// The pairs of `s` whose obstacle the path's chain can come near: the environment, and bodies
+// within the chain's lever (and their own size, and 2 cm) of the head's path.
+std::vector<MotionPlanner::PairRef> MotionPlanner::near(
+    const Setup& s, const std::vector<Eigen::Isometry3d>& path) const {
+  std::vector<PairRef> out;
+  for (size_t k = 0; k < s.pairs.size(); ++k) {
+    const Piece& o = s.pairs[k].o.piece;
+    if (o.kind == Piece::kBody) {
+      const Eigen::Vector3d c = s.pairs[k].o.X_WO.translation();
+      const double reach = s.lever + bounding_radius(scene_.bodies[o.body].shape_in(o.form)) + 0.02;
+      double d = std::numeric_limits<double>::infinity();
+      for (size_t i = 0; i + 1 < path.size(); ++i)
+        d = std::min(d, distance_to_segment(c, path[i].translation(), path[i + 1].translation()));
+      if (path.size() == 1) d = (c - path[0].translation()).norm();
+      if (d > reach) continue;
+    }
+    out.push_back(k);
+  }
+  return out;
+}
+
 std::optional<MotionBlock> MotionPlanner::check(const WorldState& from, const WorldState& to,
                                                 const std::vector<Eigen::Isometry3d>& path,
                                                 int& samples) const {
@@ -101,6 +129,7 @@ std::optional<MotionBlock> MotionPlanner::check(const WorldState& from, const Wo
   // dragged along the table), and a sample between them a little deeper; passing through
   // something is deeper by far.
   const double tol = 2 * scene_.tolerances.contact;
+  const std::vector<PairRef> pairs = near(s, path);
   double total = 0;
   std::vector<double> lengths;
   for (size_t i = 0; i + 1 < path.size(); ++i) {
@@ -128,7 +157,8 @@ std::optional<MotionBlock> MotionPlanner::check(const WorldState& from, const Wo
       const Eigen::Vector3d head = X.translation();
       if (outside(head) > allowed)
         return MotionBlock{Piece::head(), Piece::head(), 0, fraction, static_cast<int>(i), head};
-      for (const Pair& pr : s.pairs) {
+      for (size_t k : pairs) {
+        const Pair& pr = s.pairs[k];
         std::optional<Overlap> o =
             collider_.overlap(pr.m.piece, X * pr.m.X_AP, pr.o.piece, pr.o.X_WO, false);
         if (o && o->depth > tol)
@@ -214,6 +244,8 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
           for (int j = 3; j < 7; ++j) x[i][j] = -x[i][j];
       }
     }
+    std::vector<Pair> near_pairs;
+    for (size_t k : near(s, start)) near_pairs.push_back(s.pairs[k]);
     ceres::Problem problem;
     for (size_t i = 0; i < x.size(); ++i) {
       problem.AddParameterBlock(x[i].data(), 3);
@@ -227,7 +259,7 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
         problem.SetParameterLowerBound(x[i].data(), j, bounds.min()[j]);
         problem.SetParameterUpperBound(x[i].data(), j, bounds.max()[j]);
       }
-      problem.AddResidualBlock(new ClearanceCost(collider_, s.pairs), nullptr, x[i].data(),
+      problem.AddResidualBlock(new ClearanceCost(collider_, near_pairs), nullptr, x[i].data(),
                                x[i].data() + 3);
     }
     for (size_t i = 0; i + 1 < x.size(); ++i)
@@ -235,7 +267,17 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
           new ceres::AutoDiffCostFunction<SmoothCost, 7, 3, 4, 3, 4>(new SmoothCost{s.lever}),
           nullptr, x[i].data(), x[i].data() + 3, x[i + 1].data(), x[i + 1].data() + 3);
     ceres::Solver::Summary summary;
-    ceres::Solve(solver_options(options_.max_iterations), &problem, &summary);
+    // The waypoints form a chain: a sparse solver, where Ceres has one (dense QR was most of
+    // the time of a long motion).
+    ceres::Solver::Options so = solver_options(options_.max_iterations);
+    if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
+      so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+    } else if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)) {
+      so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      so.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+    }
+    ceres::Solve(so, &problem, &summary);
     std::vector<Eigen::Isometry3d> path;
     for (size_t i = 0; i < x.size(); ++i)
       path.push_back(i == 0              ? from.X_WA

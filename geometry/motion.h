@@ -35,10 +35,10 @@
 namespace betty::geometry {
 
 struct MotionOptions {
-  int waypoints = 8;  // at least, both ends included (long motions get about one per
-                      // centimetre of the chain's motion, up to 40)
+  int waypoints = 8;          // at least, both ends included (long motions get about one per
+                              // centimetre of the chain's motion, up to 40)
   double check_step = 0.002;  // m: the most any carried point moves between two checked samples
-  int max_iterations = 60;    // per optimisation
+  int max_iterations = 30;    // per optimisation
 };
 
 // Where a path is blocked: the first sample of the dense check that collides.
@@ -79,7 +79,9 @@ class MotionPlanner {
 
  private:
   struct Setup;
+  using PairRef = size_t;
   Setup setup(const WorldState& from, const WorldState& to) const;
+  std::vector<PairRef> near(const Setup& s, const std::vector<Eigen::Isometry3d>& path) const;
 
   const Scene& scene_;
   const Collider& collider_;

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Sets up and builds betty, then runs the main job: plan a geometric Betty scenario (a crow at a
-# table takes a short stick, rakes in a long stick and the meat with it, lets go and takes the
-# meat), with the geometry plugin computing every reach, hook and pose against the world file;
-# validate the plan and show it with the world of every step; draw it (a storyboard and a 3-D viewer).
+# table takes a short stick, rakes the meat in with it, lets go and takes the meat), with the
+# geometry plugin computing every reach, hook and pose against the world file and the motion
+# between them; validate the plan and show it with the world of every step; draw it (a
+# storyboard and a 3-D viewer).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh >/dev/null
