@@ -288,25 +288,25 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
   std::vector<Eigen::Isometry3d> optimised = optimise(straight);
   if (judge(optimised)) return finish(optimised);
 
-  // Lifted paths: rise to a height keeping the start's orientation, cross turning, come down in
-  // the end's orientation; a hop of a few centimetres (off the table), then the region's top.
+  // Paths through two intermediate points: the first segment in the start's orientation, the
+  // middle one turning, the last in the end's; the points held in the region's bounding box.
   const Eigen::Vector3d a = from.X_WA.translation(), b = to.X_WA.translation();
-  auto lifted = [&](double height) {
-    const Eigen::Vector3d a_up(a.x(), a.y(), std::max(a.z(), height)),
-        b_up(b.x(), b.y(), std::max(b.z(), height));
+  auto through = [&](Eigen::Vector3d p1, Eigen::Vector3d p2) {
+    p1 = p1.cwiseMax(bounds.min()).cwiseMin(bounds.max());
+    p2 = p2.cwiseMax(bounds.min()).cwiseMin(bounds.max());
     std::vector<Eigen::Isometry3d> path;
     for (int i = 0; i < k; ++i) {
       const double t = double(i) / (k - 1);
       Eigen::Isometry3d X;
       if (t <= 1.0 / 3) {
         X = from.X_WA;
-        X.translation() = a + (a_up - a) * (3 * t);
+        X.translation() = a + (p1 - a) * (3 * t);
       } else if (t < 2.0 / 3) {
         X = interpolate(from.X_WA, to.X_WA, 3 * t - 1);
-        X.translation() = a_up + (b_up - a_up) * (3 * t - 1);
+        X.translation() = p1 + (p2 - p1) * (3 * t - 1);
       } else {
         X = to.X_WA;
-        X.translation() = b_up + (b - b_up) * (3 * t - 2);
+        X.translation() = p2 + (b - p2) * (3 * t - 2);
       }
       path.push_back(X);
     }
@@ -314,13 +314,28 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
     path.back() = to.X_WA;
     return path;
   };
+  // A hop of a few centimetres (off the table), the region's top, and a retreat and approach
+  // along the heading (a tool drawn back out of where it is, and pushed into where it goes, along
+  // its own axis: into a channel, out of a tube), each then optimised.
   const double top = bounds.max().z();
-  const std::vector<std::string> tried = {"straight",    "optimised",
-                                          "with a hop",  "with a hop, optimised",
-                                          "via the top", "via the top, optimised"};
-  for (double height : {std::min(top, std::max(a.z(), b.z()) + 0.03), top}) {
-    std::vector<Eigen::Isometry3d> path = lifted(height);
+  const double hop = std::min(top, std::max(a.z(), b.z()) + 0.03);
+  constexpr double kBackOff = 0.06;
+  const Eigen::Vector3d back_a = a - kBackOff * from.X_WA.rotation().col(0),
+                        back_b = b - kBackOff * to.X_WA.rotation().col(0);
+  const std::vector<std::pair<std::string, std::pair<Eigen::Vector3d, Eigen::Vector3d>>> seeds = {
+      {"with a hop",
+       {Eigen::Vector3d(a.x(), a.y(), std::max(a.z(), hop)),
+        Eigen::Vector3d(b.x(), b.y(), std::max(b.z(), hop))}},
+      {"via the top",
+       {Eigen::Vector3d(a.x(), a.y(), std::max(a.z(), top)),
+        Eigen::Vector3d(b.x(), b.y(), std::max(b.z(), top))}},
+      {"drawn back and pushed in along the heading", {back_a, back_b}}};
+  std::vector<std::string> tried = {"straight", "optimised"};
+  for (const auto& [name, points] : seeds) {
+    std::vector<Eigen::Isometry3d> path = through(points.first, points.second);
+    tried.push_back(name);
     if (judge(path)) return finish(path);
+    tried.push_back(name + ", optimised");
     std::vector<Eigen::Isometry3d> optimised_path = optimise(path);
     if (judge(optimised_path)) return finish(optimised_path);
   }
