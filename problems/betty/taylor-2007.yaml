@@ -1,7 +1,8 @@
 # After Taylor et al. 2007 (Current Biology 17:1504), the meta-tool task: meat in a box out of reach;
 # a long stick in a toolbox, reachable only with a tool; a short stick free (../shared/TOOL-USE.md).
 # Assumed (metres): the crow at the table's near edge, its head free to move 12 cm back along the
-# perch; the short stick (10 cm, reach with the beak 16 cm) free on the table; the toolbox a
+# perch and from 2.5 to 19.5 cm above the table top (a crow stretching up: room to lift a stick
+# over a wall on the way, which the motion between the steps needs); the short stick (10 cm, reach with the beak 16 cm) free on the table; the toolbox a
 # channel of walls 3 cm high, open toward the crow, the long stick (25 cm, reach 31 cm) inside it,
 # its hook at its near end, 10 cm from the head's region: beyond the beak (6 cm), within the
 # short stick; the meat in a box of walls, open toward the crow, 25 cm from the region: beyond
@@ -26,7 +27,7 @@ actor:
   beak-radius: 0.003
   pose: {xyz: [0.05, 0.0, 0.15]}
   region:
-    - {min: [-0.12, -0.15, 0.13], max: [0.14, 0.15, 0.17]}
+    - {min: [-0.12, -0.15, 0.13], max: [0.14, 0.15, 0.30]}
 bodies:
   short-stick:
     capsule: {radius: 0.004, length: 0.10}

@@ -8,7 +8,8 @@
 # wire 3 mm thick (the contact tolerance is 1 mm, so a thinner wire would change nothing here)
 # lying on the table; bent, its last 15 mm turn up into a hook: the bent form is the 75 mm
 # shaft, its tip at the hook's end (the hook's curl is not a collision shape). The crow's head
-# may be before the tube, to its left or above its mouth (up to 10 cm), never within beak reach
+# may be before the tube, to its left or above its mouth (up to 21.5 cm: room to lift the bucket
+# out of the tube on the way, which the motion between the steps needs), never within beak reach
 # of the bucket (6 cm); the wire (9 cm) reaches it.
 notes: weir-2002 a wire bent into a hook lifts a bucket out of a vertical tube
 tolerances: {contact: 0.001}
@@ -28,7 +29,7 @@ actor:
   beak-radius: 0.003
   pose: {xyz: [0.08, -0.08, 0.15]}
   region:                          # the head's centre, never within beak reach of the bucket
-    - {min: [0.04, -0.15, 0.195], max: [0.30, 0.15, 0.30]}    # above the tube's mouth
+    - {min: [0.04, -0.15, 0.195], max: [0.30, 0.15, 0.42]}    # above the tube's mouth
     - {min: [0.04, -0.15, 0.13], max: [0.13, 0.15, 0.195]}    # before the tube
     - {min: [0.13, -0.15, 0.13], max: [0.30, -0.07, 0.195]}   # to its left
 bodies:

@@ -3,15 +3,17 @@
 # short -> medium -> long -> food (../shared/TOOL-USE.md).
 # Read from the paper: four horizontal tubes, what lies in three of them, the short tool free, the
 # order of use. Assumed (metres): the crow at the table's near edge (top at 0.105), its head free
-# along the edge; each tube is a channel without a roof (4 cm wide, walls 5.5 cm high and one voxel,
-# 5 mm, thick) along x, open toward the crow, side by side. Without a roof because betty checks a
-# drag at its end pose only (no motion between steps yet): a drag out of a closed tube would pass
-# through its roof. The channel walls still limit how a tool reaches in and where things lie.
-# The sticks are 4 mm thick, lying in their channels with the handle toward the crow and the
-# hook at that end (a tool's tip rakes the stick out by its near end); short 10 cm (reach, held, about 0.31 from the table edge), medium 18 cm (0.39), long 32 cm
-# (0.53). The medium stick's near end lies 2 cm inside its channel at x = 0.25, beyond the beak
-# (which reaches 0.20); the long one's at 0.36, beyond the short stick; the meat at 0.49, beyond
-# the medium stick. The fourth channel is empty. A floor 30 cm below the table's near edge catches
+# along the edge and from 2.5 to 19.5 cm above the table top (room to lift a stick out of its
+# channel on the way); each tube is a channel without a roof (4 cm wide, walls 5.5 cm high and
+# one voxel, 5 mm, thick) along x, open toward the crow, side by side. Without a roof because a
+# stick drawn out of a closed tube in one drag would need the head to travel back the stick's
+# length, farther than the perch allows (a crow pulls several times; one `bring` is one pull);
+# out of an open channel it is lifted over the wall. The sticks are 4 mm thick, lying in their
+# channels with the handle toward the crow and the hook at that end (a tool's tip rakes the
+# stick out by its near end); short 10 cm (reach, held, about 0.31 from the table edge), medium
+# 18 cm (0.39), long 32 cm (0.53). The medium stick's near end lies 2 cm inside its channel at
+# x = 0.25, beyond the beak (which reaches 0.20); the long one's at 0.36, beyond the short stick;
+# the meat at 0.49, beyond the medium stick. The fourth channel is empty. A floor 30 cm below the table's near edge catches
 # what is let go beyond it.
 notes: wimpenny-2009 short -> medium -> long -> food in channels (tubes without roofs)
 tolerances: {contact: 0.001}
@@ -40,7 +42,7 @@ actor:
   beak-radius: 0.003
   pose: {xyz: [0.05, 0.0, 0.15]}
   region:
-    - {min: [0.0, -0.25, 0.13], max: [0.14, 0.27, 0.17]}
+    - {min: [0.0, -0.25, 0.13], max: [0.14, 0.27, 0.30]}
 bodies:
   short-stick:   # on the table, its handle within beak reach
     capsule: {radius: 0.004, length: 0.10}
