@@ -259,5 +259,31 @@ TEST(ToolUse, EveryGeometricPlanIsAPlanOfTheRuleSet) {
   fs::remove_all(dir);
 }
 
+// A* proves the optimum among the outcomes the plugin offers where the space is small: LM-cut
+// (admissible with the plugin's relaxed forms) and blind search agree on the cost.
+TEST(ToolUse, AStarWithLmCutAndBlindAgreeOnAGeometricOptimum) {
+  const fs::path dir = fs::temp_directory_path() / ("betty-astar-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string problem = kSource + "/problems/betty/seed-s2";
+  auto cost_with = [&](const std::string& heuristic) {
+    fs::path plan = dir / (heuristic + ".plan"), out = dir / (heuristic + ".txt");
+    std::string cmd = std::string(BETTY_BINARY) + " plan " + kSource +
+                      "/domains/betty/domain.pddl " + problem + ".pddl --world " + problem +
+                      ".yaml --search astar --heuristic " + heuristic +
+                      " --plugin-option geometry:motion=off --quiet --time-limit 120 --plan-file " +
+                      plan.string() + " > " + out.string() + " 2>&1";
+    int status = std::system(cmd.c_str());
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd << "\n" << read(out);
+    std::smatch m;
+    std::string text = read(out);
+    EXPECT_TRUE(std::regex_search(text, m, std::regex(R"(plan cost: (\d+))"))) << text;
+    return m.size() > 1 ? std::stoll(m[1].str()) : -1;
+  };
+  long long lmcut = cost_with("lmcut"), blind = cost_with("blind");
+  EXPECT_GT(lmcut, 0);
+  EXPECT_EQ(lmcut, blind);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace betty
