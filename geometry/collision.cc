@@ -92,17 +92,21 @@ Hull hull_of(const fcl::CollisionGeometryd& g, const Eigen::Isometry3d& X_WG) {
   if (auto* cap = dynamic_cast<const fcl::Capsuled*>(&g))
     return {X_WG * Eigen::Vector3d(0, 0, -cap->lz / 2), X_WG * Eigen::Vector3d(0, 0, cap->lz / 2),
             cap->radius};
+  if (auto* sphere = dynamic_cast<const fcl::Sphered*>(&g))
+    return {X_WG.translation(), X_WG.translation(), sphere->radius};
   Eigen::Vector3d c = X_WG * g.aabb_center;
   return {c, c, g.aabb_radius};
 }
 
-// The distance between segments pq and rs (Ericson, Real-Time Collision Detection, 5.1.9).
-double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
-                        const Eigen::Vector3d& r, const Eigen::Vector3d& s) {
+// The closest points of segments pq and rs (Ericson, Real-Time Collision Detection, 5.1.9).
+std::pair<Eigen::Vector3d, Eigen::Vector3d> closest_points(const Eigen::Vector3d& p,
+                                                           const Eigen::Vector3d& q,
+                                                           const Eigen::Vector3d& r,
+                                                           const Eigen::Vector3d& s) {
   const Eigen::Vector3d d1 = q - p, d2 = s - r, w = p - r;
   const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(w);
   double t1 = 0, t2 = 0;
-  if (a <= 1e-18 && e <= 1e-18) return w.norm();
+  if (a <= 1e-18 && e <= 1e-18) return {p, r};
   if (a <= 1e-18) {
     t2 = std::clamp(f / e, 0.0, 1.0);
   } else {
@@ -122,7 +126,18 @@ double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
       }
     }
   }
-  return ((p + t1 * d1) - (r + t2 * d2)).norm();
+  return {p + t1 * d1, r + t2 * d2};
+}
+
+double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
+                        const Eigen::Vector3d& r, const Eigen::Vector3d& s) {
+  auto [a, b] = closest_points(p, q, r, s);
+  return (a - b).norm();
+}
+
+// A sphere or a capsule: its hull (a segment grown by a radius) is the shape itself.
+bool round(const fcl::CollisionGeometryd& g) {
+  return dynamic_cast<const fcl::Capsuled*>(&g) || dynamic_cast<const fcl::Sphered*>(&g);
 }
 
 struct Collider::Impl {
@@ -379,8 +394,21 @@ std::optional<Overlap> Collider::overlap(Piece a, const Eigen::Isometry3d& X_Wa,
     // Hulls apart: no overlap, without FCL's narrow phase (libccd runs its penetration search on
     // every pair it is given).
     const Hull h1 = hull_of(*geometry1, T1), h2 = hull_of(*geometry2, T2);
-    if (segment_distance(h1.a, h1.b, h2.a, h2.b) > h1.radius + h2.radius + 1e-9)
-      return std::nullopt;
+    const auto [c1, c2] = closest_points(h1.a, h1.b, h2.a, h2.b);
+    const double gap = (c2 - c1).norm();
+    if (gap > h1.radius + h2.radius + 1e-9) return std::nullopt;
+    // Two spheres or capsules: the overlap exactly, from their axes (libccd's penetration search
+    // gave crossing capsules depths of 16 to 20 mm where r1 + r2 is 8 mm). Axes that meet leave
+    // no direction: FCL's narrow phase then.
+    if (round(*geometry1) && round(*geometry2) && gap > 1e-9) {
+      const Eigen::Vector3d n = (c2 - c1) / gap;  // from the first toward the second
+      Overlap out;
+      out.depth = h1.radius + h2.radius - gap;
+      if (!(out.depth > 0)) return std::nullopt;
+      out.normal = first_is_a ? Eigen::Vector3d(-n) : n;
+      out.point = c1 + n * (h1.radius - out.depth / 2);
+      return out;
+    }
     fcl::CollisionObjectd o1(geometry1, T1), o2(geometry2, T2);
     fcl::collide(&o1, &o2, req, res);
     if (!res.isCollision()) return std::nullopt;

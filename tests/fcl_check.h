@@ -41,10 +41,46 @@ inline std::shared_ptr<fcl::CollisionGeometryd> fcl_environment(const Scene& sce
 }
 
 // The deepest penetration FCL's collide reports between two placed geometries (0: none).
+// A sphere or capsule as the segment (in W) and radius it is the ball-sweep of; false otherwise.
+inline bool as_swept_ball(const fcl::CollisionGeometryd& g, const Eigen::Isometry3d& X,
+                          Eigen::Vector3d& p, Eigen::Vector3d& q, double& r) {
+  if (auto* c = dynamic_cast<const fcl::Capsuled*>(&g)) {
+    p = X * Eigen::Vector3d(0, 0, -c->lz / 2);
+    q = X * Eigen::Vector3d(0, 0, c->lz / 2);
+    r = c->radius;
+    return true;
+  }
+  if (auto* s = dynamic_cast<const fcl::Sphered*>(&g)) {
+    p = q = X.translation();
+    r = s->radius;
+    return true;
+  }
+  return false;
+}
+
 inline double fcl_penetration(std::shared_ptr<fcl::CollisionGeometryd> a,
                               const Eigen::Isometry3d& X_Wa,
                               std::shared_ptr<fcl::CollisionGeometryd> b,
                               const Eigen::Isometry3d& X_Wb) {
+  // Spheres and capsules exactly: r1 + r2 less the distance of their segments, found by a
+  // ternary search over the first segment (the distance to the second is convex along it),
+  // not through FCL: libccd's penetration depth of crossing capsules is not exact.
+  Eigen::Vector3d p1, q1, p2, q2;
+  double r1 = 0, r2 = 0;
+  if (as_swept_ball(*a, X_Wa, p1, q1, r1) && as_swept_ball(*b, X_Wb, p2, q2, r2)) {
+    auto to_second = [&](double t) {
+      Eigen::Vector3d x = p1 + t * (q1 - p1), d = q2 - p2;
+      double u = d.squaredNorm() > 0 ? std::clamp((x - p2).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0;
+      return (x - (p2 + u * d)).norm();
+    };
+    double lo = 0, hi = 1;
+    for (int i = 0; i < 200; ++i) {
+      double m1 = lo + (hi - lo) / 3, m2 = hi - (hi - lo) / 3;
+      (to_second(m1) < to_second(m2) ? hi : lo) = (to_second(m1) < to_second(m2) ? m2 : m1);
+    }
+    double gap = std::min({to_second(0), to_second(1), to_second((lo + hi) / 2)});
+    return std::max(0.0, r1 + r2 - gap);
+  }
   fcl::CollisionObjectd oa(std::move(a), X_Wa), ob(std::move(b), X_Wb);
   fcl::CollisionRequestd req(16, true);
   fcl::CollisionResultd res;

@@ -157,6 +157,39 @@ TEST(Collider, SignedDistancesAgainstHandComputedCases) {
   EXPECT_NEAR(o->depth, 2 * c.padding() - 0.0002, 1e-5);
 }
 
+// Two 4 mm sticks crossing at right angles, their axes 5 mm apart: 3 mm deep exactly, pushed
+// apart along the line between the axes, however they slide along each other (libccd's
+// penetration search gave such pairs depths beyond the 8 mm their radii allow).
+TEST(Collider, CrossingSticksOverlapAsDeepAsTheirAxesAllow) {
+  const char* two = R"(actor:
+  pose: {xyz: [0, 0, 0.3]}
+  region:
+    - {min: [-0.1, -0.1, 0.25], max: [0.1, 0.1, 0.35]}
+bodies:
+  a:
+    capsule: {radius: 0.004, length: 0.2}
+    pose: {xyz: [0, 0, 0]}
+  b:
+    capsule: {radius: 0.004, length: 0.2}
+    pose: {xyz: [0, 0, 0.02], rpy: [0, 0, 1.5707963]}
+)";
+  Scene s = read_world_text(two, "two.yaml");
+  Collider c(s);
+  int a = s.body_index("a"), b = s.body_index("b");
+  for (double slide : {-0.08, -0.03, 0.0, 0.05}) {
+    SCOPED_TRACE(slide);
+    Eigen::Isometry3d X_a = Eigen::Isometry3d::Identity(), X_b = Eigen::Isometry3d::Identity();
+    X_a.translation() = Eigen::Vector3d(slide, 0, 0);
+    X_b.linear() = Eigen::Matrix3d(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()));
+    X_b.translation() = Eigen::Vector3d(0, 0.6 * slide, 0.005);
+    auto o = c.overlap(Piece::of_body(a), X_a, Piece::of_body(b), X_b, false);
+    ASSERT_TRUE(o);
+    EXPECT_NEAR(o->depth, 0.003, 1e-9);
+    EXPECT_NEAR(o->normal.z(), -1, 1e-9);  // a, below, separates downward
+    EXPECT_NEAR(o->point.z(), 0.0025, 1e-9);
+  }
+}
+
 TEST(Collider, BoxAgainstAnOctree) {
   const char* text = R"(environment:
   resolution: 0.01
