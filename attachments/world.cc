@@ -416,18 +416,21 @@ PluginWorld::Explanation PluginWorld::explain(int action, const std::vector<int>
     length = std::max(length, paths[i].size());
   }
   if (length == 0) return out;
+  // A plugin without a trajectory stays where the step starts: described once.
+  for (size_t i = 0; i < plugins_.size(); ++i) {
+    Bound& b = *plugins_[i];
+    if (!paths[i].empty() || !b.instance->has_describe()) continue;
+    std::string text = b.instance->describe_world(b.worlds[before[i]]);
+    if (text.empty()) continue;
+    paths[i] = nlohmann::json::array();
+    paths[i].push_back(nlohmann::json::parse(text, nullptr, false));
+  }
   nlohmann::json path = nlohmann::json::array();
   for (size_t k = 0; k < length; ++k) {
     nlohmann::json world = nlohmann::json::object();
-    for (size_t i = 0; i < plugins_.size(); ++i) {
-      Bound& b = *plugins_[i];
-      if (!paths[i].empty()) {
-        world[b.library->name()] = paths[i][std::min(k, paths[i].size() - 1)];
-      } else if (b.instance->has_describe()) {
-        std::string text = b.instance->describe_world(b.worlds[before[i]]);
-        if (!text.empty()) world[b.library->name()] = nlohmann::json::parse(text, nullptr, false);
-      }
-    }
+    for (size_t i = 0; i < plugins_.size(); ++i)
+      if (!paths[i].empty())
+        world[plugins_[i]->library->name()] = paths[i][std::min(k, paths[i].size() - 1)];
     path.push_back(std::move(world));
   }
   out.trajectory = path.dump();

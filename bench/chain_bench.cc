@@ -102,15 +102,9 @@ Run plan(const std::string& domain, const Scenario& s, double limit) {
   planner::SearchResult r = planner::search(task, o);
   out.status = status_name(r.status);
   if (r.status == planner::SearchStatus::kSolved) {
-    validator::Plan vp;
-    for (uint32_t op : r.plan) {
-      const planner::Operator& x = task.operators[op];
-      validator::PlanStep step;
-      step.action = d.actions[x.action].name;
-      for (int a : x.args) step.args.push_back(p.objects[a].name);
-      vp.steps.push_back(step);
-    }
-    validator::Result v = validator::validate(d, p, vp, &world, &r.worlds);
+    std::string text;
+    for (uint32_t op : r.plan) text += task.operator_name(op) + "\n";
+    validator::Result v = validator::validate(d, p, validator::parse_plan(text), &world, &r.worlds);
     out.valid = v.valid && v.cost == r.cost;
   }
   out.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

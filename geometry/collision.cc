@@ -75,12 +75,13 @@ Geom make_geom(const Shape& shape, double pad) {
 
 }  // namespace
 
-// What contains a piece: the points within `radius` of a segment (a capsule's axis, exactly; a
-// point, the centre of the bounding ball, for other shapes). Two pieces whose hulls are apart do
-// not overlap, and need no narrow phase.
+// What contains a piece: the points within `radius` of a segment (a capsule's axis or a sphere's
+// centre, exactly: the hull is the shape; a point, the centre of the bounding ball, for other
+// shapes). Two pieces whose hulls are apart do not overlap, and need no narrow phase.
 struct Hull {
   Eigen::Vector3d a, b;
   double radius;
+  bool exact = false;  // the hull is the shape (a sphere or a capsule)
   double distance(const Eigen::Vector3d& p) const {
     Eigen::Vector3d d = b - a;
     double t = d.squaredNorm() > 0 ? std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0;
@@ -91,11 +92,11 @@ struct Hull {
 Hull hull_of(const fcl::CollisionGeometryd& g, const Eigen::Isometry3d& X_WG) {
   if (auto* cap = dynamic_cast<const fcl::Capsuled*>(&g))
     return {X_WG * Eigen::Vector3d(0, 0, -cap->lz / 2), X_WG * Eigen::Vector3d(0, 0, cap->lz / 2),
-            cap->radius};
+            cap->radius, true};
   if (auto* sphere = dynamic_cast<const fcl::Sphered*>(&g))
-    return {X_WG.translation(), X_WG.translation(), sphere->radius};
+    return {X_WG.translation(), X_WG.translation(), sphere->radius, true};
   Eigen::Vector3d c = X_WG * g.aabb_center;
-  return {c, c, g.aabb_radius};
+  return {c, c, g.aabb_radius, false};
 }
 
 // The closest points of segments pq and rs (Ericson, Real-Time Collision Detection, 5.1.9).
@@ -133,11 +134,6 @@ double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
                         const Eigen::Vector3d& r, const Eigen::Vector3d& s) {
   auto [a, b] = closest_points(p, q, r, s);
   return (a - b).norm();
-}
-
-// A sphere or a capsule: its hull (a segment grown by a radius) is the shape itself.
-bool round(const fcl::CollisionGeometryd& g) {
-  return dynamic_cast<const fcl::Capsuled*>(&g) || dynamic_cast<const fcl::Sphered*>(&g);
 }
 
 struct Collider::Impl {
@@ -400,7 +396,7 @@ std::optional<Overlap> Collider::overlap(Piece a, const Eigen::Isometry3d& X_Wa,
     // Two spheres or capsules: the overlap exactly, from their axes (libccd's penetration search
     // gave crossing capsules depths of 16 to 20 mm where r1 + r2 is 8 mm). Axes that meet leave
     // no direction: FCL's narrow phase then.
-    if (round(*geometry1) && round(*geometry2) && gap > 1e-9) {
+    if (h1.exact && h2.exact && gap > 1e-9) {
       const Eigen::Vector3d n = (c2 - c1) / gap;  // from the first toward the second
       Overlap out;
       out.depth = h1.radius + h2.radius - gap;

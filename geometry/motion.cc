@@ -121,10 +121,9 @@ std::vector<MotionPlanner::PairRef> MotionPlanner::near(
   return out;
 }
 
-std::optional<MotionBlock> MotionPlanner::check(const WorldState& from, const WorldState& to,
+std::optional<MotionBlock> MotionPlanner::check(const Setup& s,
                                                 const std::vector<Eigen::Isometry3d>& path,
                                                 int& samples) const {
-  const Setup s = setup(from, to);
   // Twice the contact tolerance: both ends may rest within it on what they touch (a stick
   // dragged along the table), and a sample between them a little deeper; passing through
   // something is deeper by far.
@@ -219,7 +218,7 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
   };
   auto judge = [&](const std::vector<Eigen::Isometry3d>& path) {
     ++out.attempts;
-    std::optional<MotionBlock> b = check(from, to, path, out.checked);
+    std::optional<MotionBlock> b = check(s, path, out.checked);
     if (b) out.blocks.push_back(*b);
     return !b;
   };

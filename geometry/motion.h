@@ -71,17 +71,16 @@ class MotionPlanner {
   // from the first).
   Motion plan(const WorldState& from, const WorldState& to) const;
 
-  // The dense check of one path (poses from `from`'s head pose to `to`'s): the first block, or
-  // none. `samples` counts the samples checked.
-  std::optional<MotionBlock> check(const WorldState& from, const WorldState& to,
-                                   const std::vector<Eigen::Isometry3d>& path, int& samples) const;
-
   std::string describe(const MotionBlock& block) const;
 
  private:
   struct Setup;
   using PairRef = size_t;
   Setup setup(const WorldState& from, const WorldState& to) const;
+  // The dense check of one path (head poses, the step's start first and its end last): the first
+  // block, or none. `samples` counts the samples checked.
+  std::optional<MotionBlock> check(const Setup& s, const std::vector<Eigen::Isometry3d>& path,
+                                   int& samples) const;
   std::vector<PairRef> near(const Setup& s, const std::vector<Eigen::Isometry3d>& path) const;
 
   const Scene& scene_;

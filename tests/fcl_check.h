@@ -76,7 +76,11 @@ inline double fcl_penetration(std::shared_ptr<fcl::CollisionGeometryd> a,
     double lo = 0, hi = 1;
     for (int i = 0; i < 200; ++i) {
       double m1 = lo + (hi - lo) / 3, m2 = hi - (hi - lo) / 3;
-      (to_second(m1) < to_second(m2) ? hi : lo) = (to_second(m1) < to_second(m2) ? m2 : m1);
+      if (to_second(m1) < to_second(m2)) {
+        hi = m2;
+      } else {
+        lo = m1;
+      }
     }
     double gap = std::min({to_second(0), to_second(1), to_second((lo + hi) / 2)});
     return std::max(0.0, r1 + r2 - gap);

@@ -384,17 +384,9 @@ int run_plan(const PlanOptions& o) {
 
   // Validate against the lifted task before anything is written.
   limits::Watchdog::phase("validating the plan");
-  validator::Plan vp;
-  vp.file = o.plan_file;
   std::string text;
-  for (uint32_t op : r.plan) {
-    const planner::Operator& x = task.operators[op];
-    validator::PlanStep step;
-    step.action = d.actions[x.action].name;
-    for (int a : x.args) step.args.push_back(p.objects[a].name);
-    vp.steps.push_back(step);
-    text += task.operator_name(op) + "\n";
-  }
+  for (uint32_t op : r.plan) text += task.operator_name(op) + "\n";
+  const validator::Plan vp = validator::parse_plan(text, o.plan_file);
   validator::Result vr = validator::validate(d, p, vp, world.get(), world ? &r.worlds : nullptr);
   if (!vr.valid || vr.cost != r.cost) {
     std::cerr << "critical error: the plan found does not validate ("

@@ -26,6 +26,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -204,7 +205,7 @@ class GeometryPlugin : public betty::Plugin {
                                  betty::World to) override {
     if (motion_ == Motion::kOff) return {};
     const geo::Motion& m = motion(from, to);
-    if (!m.found) return "{\"reason\":" + json_string(m.reason) + "}";
+    if (!m.found) return nlohmann::json{{"reason", m.reason}}.dump();
     std::string out = "{\"trajectory\":[";
     for (size_t i = 1; i + 1 < m.worlds.size(); ++i) {
       if (i > 1) out += ",";
@@ -251,20 +252,6 @@ class GeometryPlugin : public betty::Plugin {
     if (it == motion_cache_.end())
       it = motion_cache_.emplace(key, motions_->plan(state(from), state(to))).first;
     return it->second;
-  }
-  static std::string json_string(const std::string& s) {
-    std::string out = "\"";
-    for (char c : s) {
-      if (c == '"' || c == '\\') {
-        out += '\\';
-        out += c;
-      } else if (static_cast<unsigned char>(c) < 0x20) {
-        out += ' ';
-      } else {
-        out += c;
-      }
-    }
-    return out + "\"";
   }
 
   geo::Scene scene_;
