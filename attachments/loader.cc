@@ -121,11 +121,13 @@ std::unique_ptr<LoadedPlugin> LoadedPlugin::open(const std::string& path) {
          "; rebuild it against this betty");
   }
   // Version 1 ended before describe_world, version 2 before the relaxed forms, version 3
-  // before describe_scene, version 4 before explain_transition.
+  // before describe_scene, version 4 before explain_transition, version 5 before
+  // known_rejection.
   size_t expected = info->abi_version == 1   ? offsetof(betty_plugin_info, describe_world)
                     : info->abi_version == 2 ? offsetof(betty_plugin_info, num_relaxed_predicates)
                     : info->abi_version == 3 ? offsetof(betty_plugin_info, describe_scene)
                     : info->abi_version == 4 ? offsetof(betty_plugin_info, explain_transition)
+                    : info->abi_version == 5 ? offsetof(betty_plugin_info, known_rejection)
                                              : sizeof(betty_plugin_info);
   if (info->struct_size < expected) {
     fail("its info struct has " + std::to_string(info->struct_size) + " bytes, expected " +
@@ -322,6 +324,28 @@ bool PluginInstance::check_transition(const std::string& action, const std::vect
                       call_text(step, args) + " with " + std::to_string(accepted) + ", not 0 or 1");
   }
   return accepted == 1;
+}
+
+bool PluginInstance::known_rejection(const std::string& action, const std::vector<int32_t>& args,
+                                     std::string_view from, std::string_view to) {
+  if (!has_known_rejection()) return false;
+  int rejected = -1;
+  betty_error err{};
+  betty_bytes f{reinterpret_cast<const uint8_t*>(from.data()), from.size()};
+  betty_bytes t{reinterpret_cast<const uint8_t*>(to.data()), to.size()};
+  int rc =
+      plugin_.info().known_rejection(instance_, action.c_str(), args.data(),
+                                     static_cast<uint32_t>(args.size()), f, t, &rejected, &err);
+  betty_symbol step{action.c_str(), static_cast<uint32_t>(args.size())};
+  if (rc != BETTY_OK) {
+    throw PluginError(plugin_.describe() + " failed to say whether it knows the step " +
+                      call_text(step, args) + " rejected: " + message_of(err));
+  }
+  if (rejected != 0 && rejected != 1) {
+    throw PluginError(plugin_.describe() + " answered known_rejection of " +
+                      call_text(step, args) + " with " + std::to_string(rejected) + ", not 0 or 1");
+  }
+  return rejected == 1;
 }
 
 bool PluginInstance::relaxed(uint32_t id, const std::vector<int32_t>& args,

@@ -100,6 +100,14 @@ class PluginInstance {
   // The relaxed form of predicate `id` (LoadedPlugin::relaxed() plugins only).
   bool relaxed(uint32_t id, const std::vector<int32_t>& args, std::string_view world);
   bool has_transition_check() const { return plugin_.info().check_transition != nullptr; }
+  // Whether the plugin already knows it would reject the step (ABI version 6, known_rejection);
+  // false for a plugin without that function.
+  bool known_rejection(const std::string& action, const std::vector<int32_t>& args,
+                       std::string_view from, std::string_view to);
+  bool has_known_rejection() const {
+    return plugin_.info().abi_version >= 6 && plugin_.info().known_rejection != nullptr &&
+           plugin_.info().check_transition != nullptr;
+  }
   // A JSON description of `world` (ABI version 2, describe_world), or "" when there is none.
   std::string describe_world(std::string_view world);
   bool has_describe() const;

@@ -53,7 +53,7 @@ struct PluginWorld::Bound {
   std::vector<char> has_relaxed;  // per plugin predicate: listed as having a relaxed form
   // Statistics per predicate, per effect, per relaxed form, and for the transition check.
   std::vector<SymbolStats> predicate_stats, effect_stats, relaxed_stats;
-  SymbolStats check_stats;
+  SymbolStats check_stats, known_stats;
 
   uint32_t intern(std::string bytes) {
     auto [it, fresh] = world_index.emplace(bytes, static_cast<uint32_t>(worlds.size()));
@@ -169,6 +169,7 @@ PluginWorld::PluginWorld(const pddl::Domain& domain, const pddl::Problem& proble
     for (uint32_t k = 0; k < info.num_predicates; ++k)
       b.relaxed_stats.push_back({std::string("relaxed ") + info.predicates[k].name});
     b.check_stats.name = "transition check";
+    b.known_stats.name = "known rejection";
   }
 }
 
@@ -335,7 +336,7 @@ double PluginWorld::plugin_seconds() const {
     for (const SymbolStats& s : b->predicate_stats) t += s.seconds;
     for (const SymbolStats& s : b->effect_stats) t += s.seconds;
     for (const SymbolStats& s : b->relaxed_stats) t += s.seconds;
-    t += b->check_stats.seconds;
+    t += b->check_stats.seconds + b->known_stats.seconds;
   }
   return t;
 }
@@ -352,6 +353,7 @@ std::vector<PluginWorld::PluginStats> PluginWorld::stats() const {
         ps.symbols.push_back(b->relaxed_stats[k]);
     }
     if (b->instance->has_transition_check()) ps.symbols.push_back(b->check_stats);
+    if (b->known_stats.calls > 0) ps.symbols.push_back(b->known_stats);
     out.push_back(std::move(ps));
   }
   return out;
@@ -387,6 +389,29 @@ std::string PluginWorld::describe(planner::WorldId w) {
     out += "\"" + b.library->name() + "\":" + text;
   }
   return out + "}";
+}
+
+bool PluginWorld::knows_rejections() const {
+  for (const auto& b : plugins_)
+    if (b->instance->has_known_rejection()) return true;
+  return false;
+}
+
+bool PluginWorld::known_rejected(int action, const std::vector<int>& args, planner::WorldId from,
+                                 planner::WorldId to) {
+  const std::string& name = domain_.actions[action].name;
+  std::vector<int32_t> a(args.begin(), args.end());
+  for (size_t i = 0; i < plugins_.size(); ++i) {
+    Bound& b = *plugins_[i];
+    if (!b.instance->has_known_rejection()) continue;
+    ++b.known_stats.calls;
+    Clock::time_point t0 = Clock::now();
+    const bool known = b.instance->known_rejection(name, a, b.worlds[worlds_.get(from)[i]],
+                                                   b.worlds[worlds_.get(to)[i]]);
+    b.known_stats.seconds += seconds_since(t0);
+    if (known) return true;
+  }
+  return false;
 }
 
 PluginWorld::Explanation PluginWorld::explain(int action, const std::vector<int>& args,

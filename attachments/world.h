@@ -52,6 +52,11 @@ class PluginWorld : public planner::WorldModel {
              std::vector<planner::WorldOutcome>& out) override;
   bool accepts(int action, const std::vector<int>& args, planner::WorldId from, planner::WorldId to,
                std::string& why) override;
+  // Whether some plugin with a transition check knows it would reject the step (ABI version 6,
+  // known_rejection).
+  bool knows_rejections() const override;
+  bool known_rejected(int action, const std::vector<int>& args, planner::WorldId from,
+                      planner::WorldId to) override;
 
   // Relaxed forms (ABI version 3) of the plugins that offer them, in the domain's indices.
   bool has_relaxation(int predicate) const override;

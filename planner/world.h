@@ -40,6 +40,14 @@ class WorldModel {
   // says who rejected it.
   virtual bool accepts(int action, const std::vector<int>& args, WorldId from, WorldId to,
                        std::string& why) = 0;
+  // During the searches after a rejection (SearchOptions::learn_rejections): whether the model
+  // already knows that accepts() would reject this step, so the search leaves it out before it
+  // is found in a plan (plugins' known_rejection). True only where accepts() would be false.
+  virtual bool knows_rejections() const { return false; }
+  virtual bool known_rejected(int /*action*/, const std::vector<int>& /*args*/, WorldId /*from*/,
+                              WorldId /*to*/) {
+    return false;
+  }
   // Time spent in plugin calls so far, for progress lines.
   virtual double plugin_seconds() const { return 0; }
 

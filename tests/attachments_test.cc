@@ -201,11 +201,22 @@ TEST(Attachments, RefinementForbidsRejectedTransitionsUntilThePlanIsAccepted) {
 TEST(Attachments, RefinementProvesUnsolvabilityWhenEveryPlanIsRejected) {
   auto l = testing::load_files(kGrid, grid_problem("corridor.pddl"));
   PluginWorld world(l->d, l->p, grid_config("corridor-near.map", true, "A-B"));
-  SearchResult r = planner::search(l->t, astar("lmcut", &world));
+  SearchOptions exact = astar("lmcut", &world);
+  exact.learn_rejections = false;
+  SearchResult r = planner::search(l->t, exact);
   EXPECT_EQ(r.status, SearchStatus::kUnsolvable);
   // (walk a b) is rejected with the door open and with it closed.
   EXPECT_EQ(r.stats.rejected_transitions, 2u);
+  EXPECT_EQ(r.stats.known_rejections, 0u);
   EXPECT_EQ(r.stats.searches, 3u);
+  // Learning: having rejected it once, the plugin knows (walk a b) is rejected in every world,
+  // and the second search leaves it out before it finds a plan with it.
+  PluginWorld learning(l->d, l->p, grid_config("corridor-near.map", true, "A-B"));
+  SearchResult learned = planner::search(l->t, astar("lmcut", &learning));
+  EXPECT_EQ(learned.status, SearchStatus::kUnsolvable);
+  EXPECT_EQ(learned.stats.rejected_transitions, 1u);
+  EXPECT_EQ(learned.stats.known_rejections, 1u);
+  EXPECT_EQ(learned.stats.searches, 2u);
 }
 
 // The counter plugin: the world is a number; (step) adds 1 at cost 1 or 2 at cost 3;

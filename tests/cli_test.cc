@@ -465,7 +465,7 @@ TEST(CliAttachments, APluginWrittenFromTheDocsPlansAndValidates) {
 TEST(CliAttachments, RejectionsProgressAndQuiet) {
   std::string args = "plan " + kGridDomain + " " + kGridProblems + "corridor.pddl --world " +
                      kGridProblems + "corridor-near.map --search astar --plan-file /dev/null";
-  Outcome r = run(args + " --plugin-option gridworld:forbid=A-B");
+  Outcome r = run(args + " --plugin-option gridworld:forbid=A-B --rejections exact");
   EXPECT_EQ(r.code, 11) << r.output;
   EXPECT_NE(r.output.find("rejected: step 1 (walk a b), the outcome of step cost 16 into world #"),
             std::string::npos)
@@ -485,6 +485,17 @@ TEST(CliAttachments, RejectionsProgressAndQuiet) {
         << r.output;
   }
   EXPECT_GE(stamps, 3) << r.output;  // search done (x3) and the rejection rounds
+  // Learning (the default): the walk rejected with the door closed is known to be rejected with
+  // it open, one search fewer.
+  Outcome learned = run(args + " --plugin-option gridworld:forbid=A-B");
+  EXPECT_EQ(learned.code, 11) << learned.output;
+  EXPECT_NE(learned.output.find("searches: 2\nrejected transitions: 1\nknown rejections: 1"),
+            std::string::npos)
+      << learned.output;
+  EXPECT_NE(learned.output.find("result: unsolvable with the 1 rejected transition(s) forbidden "
+                                "(and 1 known rejection(s)"),
+            std::string::npos)
+      << learned.output;
   // --quiet: no progress, grounding, attachment or search lines; the summary stays.
   Outcome q = run(args + " --quiet");
   EXPECT_EQ(q.code, 0) << q.output;

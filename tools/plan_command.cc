@@ -99,6 +99,11 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
   plan->add_flag("--no-deferred", o.no_deferred,
                  "astar with lmcut: evaluate every generated state at once, instead of giving it "
                  "the bound its parent's landmarks imply until it is about to be expanded");
+  plan->add_option("--rejections", o.rejections,
+                   "With attachments, after the transition check rejects a step: learn (the "
+                   "default; the next searches also leave out the steps a plugin knows it would "
+                   "reject for the same reason) | exact (forbid only the rejected steps)")
+      ->check(CLI::IsMember({"learn", "exact"}));
   plan->add_option("--weight", o.weight, "Weight of wastar (default 2)");
   plan->add_option(
       "--heuristic-costs", o.heuristic_costs,
@@ -178,6 +183,7 @@ int run_plan(const PlanOptions& o) {
   }
   so.recheck_sample = o.recheck_sample;
   so.deferred_evaluation = !o.no_deferred;
+  so.learn_rejections = o.rejections == "learn";
   so.weight = o.weight;
   so.preferred_operators = !o.no_preferred;
   std::string costs = !o.heuristic_costs.empty() ? o.heuristic_costs : greedy ? "one" : "normal";
@@ -348,9 +354,13 @@ int run_plan(const PlanOptions& o) {
                 (memory_limit + memory_allowance) >> 10);
   }
   if (world) {
-    std::printf("searches: %llu\nrejected transitions: %llu\nworlds: %zu\n",
-                static_cast<unsigned long long>(st.searches),
-                static_cast<unsigned long long>(st.rejected_transitions), world->num_worlds());
+    std::printf(
+        "searches: %llu\nrejected transitions: %llu\nknown rejections: %llu (of %llu asked)\n"
+        "worlds: %zu\n",
+        static_cast<unsigned long long>(st.searches),
+        static_cast<unsigned long long>(st.rejected_transitions),
+        static_cast<unsigned long long>(st.known_rejections),
+        static_cast<unsigned long long>(st.asked_rejections), world->num_worlds());
     for (const std::string& why : r.rejections) std::printf("rejected: %s\n", why.c_str());
     if (o.plugins.stats) world->print_stats(std::cout);
   }
@@ -361,10 +371,11 @@ int run_plan(const PlanOptions& o) {
     case planner::SearchStatus::kUnsolvable:
       if (st.rejected_transitions > 0) {
         std::printf(
-            "result: unsolvable with the %llu rejected transition(s) forbidden (the search space "
-            "was exhausted; without them forbidden there were plans, which the transition check "
-            "rejected)\n",
-            static_cast<unsigned long long>(st.rejected_transitions));
+            "result: unsolvable with the %llu rejected transition(s) forbidden (and %llu known "
+            "rejection(s); the search space was exhausted; without them forbidden there were "
+            "plans, which the transition check rejected)\n",
+            static_cast<unsigned long long>(st.rejected_transitions),
+            static_cast<unsigned long long>(st.known_rejections));
       } else {
         std::printf("result: unsolvable (%s)\n",
                     task.goal_unreachable ? "the goal can never hold: proved while grounding"

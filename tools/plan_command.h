@@ -15,6 +15,7 @@ struct PlanOptions {
   std::string recheck;    // empty: the default (lmcut-alt for astar with lmcut); "none": none
   uint64_t recheck_sample = 1000;
   bool no_deferred = false;
+  std::string rejections = "learn";  // learn | exact
   int weight = 2;
   std::string plan_file = "sas_plan";
   std::string world_plan;  // --world-plan FILE: the world before and after every step, as JSON

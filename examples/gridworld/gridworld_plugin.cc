@@ -16,7 +16,9 @@
 //                                               next to it (there and back)
 // Every answer is a breadth-first search on the map, so the plugin is deterministic and betty
 // caches it. Options: map=FILE (or world=FILE), and forbid=X-Y: the transition check rejects every
-// walk from place X to place Y (to exercise betty's refinement loop).
+// walk from place X to place Y (to exercise betty's refinement loop). Having rejected such a walk
+// once, the plugin knows it rejects it whatever the doors (known_rejection), so betty's next
+// searches leave out every walk X to Y, not only the one in the world it was rejected in.
 #include <algorithm>
 #include <array>
 #include <betty/plugin.hpp>
@@ -88,12 +90,24 @@ class GridWorld : public betty::Plugin {
 
   bool check_transition(std::string_view action, const int32_t* args, size_t num_args, betty::World,
                         betty::World) override {
-    if (action != "walk" || num_args != 2 || !forbid_from_) return true;
-    return !(objects_[args[0]] == std::string(1, forbid_from_) &&
-             objects_[args[1]] == std::string(1, forbid_to_));
+    if (!forbidden_walk(action, args, num_args)) return true;
+    rejected_ = true;
+    return false;
+  }
+  // The check does not look at the worlds: once it has rejected the walk, it knows it rejects
+  // that walk in every world.
+  bool known_rejection(std::string_view action, const int32_t* args, size_t num_args,
+                       betty::World, betty::World) override {
+    return rejected_ && forbidden_walk(action, args, num_args);
   }
 
  private:
+  bool forbidden_walk(std::string_view action, const int32_t* args, size_t num_args) const {
+    if (action != "walk" || num_args != 2 || !forbid_from_) return false;
+    return objects_[args[0]] == std::string(1, forbid_from_) &&
+           objects_[args[1]] == std::string(1, forbid_to_);
+  }
+
   void read_map(const std::string& file) {
     std::ifstream in(file);
     if (!in) throw std::invalid_argument("cannot read the map " + file);
@@ -199,6 +213,7 @@ class GridWorld : public betty::Plugin {
   std::vector<int> object_cell_, object_door_;
   std::vector<std::string> objects_;
   char forbid_from_ = 0, forbid_to_ = 0;
+  bool rejected_ = false;  // the check has rejected the forbidden walk
 };
 
 }  // namespace

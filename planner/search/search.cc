@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <tuple>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "planner/state.h"
 #include "planner/successors.h"
@@ -23,7 +24,25 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr int64_t kInf = Heuristic::kDeadEnd;
 // Transitions rejected by the world's transition check: operator, world before, world after.
-using Forbidden = std::set<std::tuple<uint32_t, WorldId, WorldId>>;
+using Transition = std::tuple<uint32_t, WorldId, WorldId>;
+using Forbidden = std::set<Transition>;
+
+struct TransitionHash {
+  size_t operator()(const Transition& t) const {
+    uint64_t h = (uint64_t{std::get<1>(t)} << 32 | std::get<2>(t)) * 0x9E3779B97F4A7C15ull;
+    return static_cast<size_t>(h ^ (h >> 29) ^ std::get<0>(t) * 0xC2B2AE3D27D4EB4Full);
+  }
+};
+
+// What the refinement rounds share: the transitions forbidden so far (rejected by the check, or
+// known by the world to be rejected), and, within a round, the transitions the world was asked
+// about and did not know (asked again next round: it learns from each rejection).
+struct Refinement {
+  Forbidden forbidden;
+  bool ask_world = false;  // learn_rejections, the world knows rejections, some step rejected
+  std::unordered_set<Transition, TransitionHash> asked;
+  uint64_t known = 0, asked_count = 0;
+};
 
 size_t resident_bytes() {
   std::ifstream statm("/proc/self/statm");
@@ -40,13 +59,13 @@ class Engine {
   // (planner/world.h; made once per search, shared by the refinement rounds), whose
   // `relaxed_facts` take their truth from the relaxed answers in each state's world.
   Engine(const Task& task, const Task& heuristic_task, const std::vector<FactId>& relaxed_facts,
-         const SearchOptions& opt, const Forbidden& forbidden, Clock::time_point start)
+         const SearchOptions& opt, Refinement& refinement, Clock::time_point start)
       : task_(task),
         relaxed_facts_(relaxed_facts),
         opt_(opt),
         world_(task.has_attachments() || opt.force_world_path ? opt.world : nullptr),
         attached_(world_ ? std::make_unique<AttachedFacts>(task, *world_) : nullptr),
-        forbidden_(forbidden),
+        refinement_(refinement),
         axioms_(task),
         registry_(task, world_ ? 1 : 0),
         successors_(task),
@@ -185,14 +204,27 @@ class Engine {
   }
 
   // With attachments: the outcomes of `op` from `parent`'s world that are not forbidden, into
-  // outcomes_.
+  // outcomes_. After a rejection, the world is asked once per round about each transition it did
+  // not know in an earlier one; what it knows it would reject is forbidden from then on.
   void compute_outcomes(StateId parent, uint32_t op) {
     WorldId w = world_of(parent);
     operator_outcomes(task_, *world_, op, w, outcomes_, scratch_);
-    if (forbidden_.empty()) return;
+    Refinement& r = refinement_;
+    if (r.forbidden.empty()) return;
     size_t k = 0;
     for (const WorldOutcome& o : outcomes_) {
-      if (!forbidden_.count({op, w, o.world})) outcomes_[k++] = o;
+      const Transition t{op, w, o.world};
+      if (r.forbidden.count(t)) continue;
+      if (r.ask_world && r.asked.insert(t).second) {
+        ++r.asked_count;
+        const Operator& info = task_.operators[op];
+        if (world_->known_rejected(info.action, info.args, w, o.world)) {
+          r.forbidden.insert(t);
+          ++r.known;
+          continue;
+        }
+      }
+      outcomes_[k++] = o;
     }
     outcomes_.resize(k);
   }
@@ -766,7 +798,7 @@ class Engine {
   const SearchOptions& opt_;
   WorldModel* world_;  // null for a task without attachments
   std::unique_ptr<AttachedFacts> attached_;
-  const Forbidden& forbidden_;
+  Refinement& refinement_;
   AxiomEvaluator axioms_;
   StateRegistry registry_;
   SuccessorGenerator successors_;
@@ -864,10 +896,10 @@ void SearchStatistics::add_round(const SearchStatistics& r) {
 
 SearchResult search(const Task& task, const SearchOptions& options) {
   Clock::time_point start = Clock::now();
-  Forbidden forbidden;
+  Refinement refinement;
   if (!task.has_attachments() && !options.force_world_path) {
     static const std::vector<FactId> kNone;
-    return Engine(task, task, kNone, options, forbidden, start).run();
+    return Engine(task, task, kNone, options, refinement, start).run();
   }
   if (!options.world) {
     throw std::invalid_argument("the task has semantic attachments but no world model was given");
@@ -876,14 +908,17 @@ SearchResult search(const Task& task, const SearchOptions& options) {
   SearchStatistics total;
   std::vector<std::string> rejections;
   for (uint64_t round = 1;; ++round) {
+    refinement.asked.clear();
     SearchResult r =
-        Engine(task, projection.task, projection.relaxed_facts, options, forbidden, start).run();
+        Engine(task, projection.task, projection.relaxed_facts, options, refinement, start).run();
     if (round == 1) {
       total = r.stats;
     } else {
       total.add_round(r.stats);
     }
     total.searches = round;
+    total.known_rejections = refinement.known;
+    total.asked_rejections = refinement.asked_count;
     bool accepted = true;
     const size_t rejected_before = rejections.size();
     if (r.status == SearchStatus::kSolved) {
@@ -891,7 +926,7 @@ SearchResult search(const Task& task, const SearchOptions& options) {
         const Operator& op = task.operators[r.plan[i]];
         std::string why;
         if (!options.world->accepts(op.action, op.args, r.worlds[i], r.worlds[i + 1], why)) {
-          forbidden.insert({r.plan[i], r.worlds[i], r.worlds[i + 1]});
+          refinement.forbidden.insert({r.plan[i], r.worlds[i], r.worlds[i + 1]});
           rejections.push_back("step " + std::to_string(i + 1) + " " +
                                task.operator_name(r.plan[i]) + ", the outcome of step cost " +
                                std::to_string(r.step_costs[i]) + " into world #" +
@@ -900,12 +935,17 @@ SearchResult search(const Task& task, const SearchOptions& options) {
           accepted = false;
         }
       }
+      if (!accepted)
+        refinement.ask_world = options.learn_rejections && options.world->knows_rejections();
       if (!accepted && options.progress) {
         char t[32];
         std::snprintf(t, sizeof t, "[t=%.2fs] ",
                       std::chrono::duration<double>(Clock::now() - start).count());
         *options.progress << t << "transition check rejected " << rejections.size()
-                          << " step(s) so far; searching again (round " << round + 1 << ")\n";
+                          << " step(s) so far";
+        if (refinement.known > 0)
+          *options.progress << ", " << refinement.known << " more left out as known rejections";
+        *options.progress << "; searching again (round " << round + 1 << ")\n";
         // What this round's plan ran into (the first few), so that a user sees why.
         for (size_t i = rejected_before; i < rejections.size() && i < rejected_before + 2; ++i)
           *options.progress << "  rejected: " << rejections[i] << "\n";

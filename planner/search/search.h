@@ -71,6 +71,10 @@ struct SearchOptions {
   size_t memory_limit_bytes = 0;     // 0: none
   std::ostream* progress = nullptr;  // progress lines, if given
   WorldModel* world = nullptr;       // required for a task with attachments
+  // After the transition check rejected a step: ask the world, for every transition the next
+  // searches are about to take, whether it knows it would reject it too (WorldModel::
+  // known_rejected), and leave those out. False: forbid only the rejected transitions themselves.
+  bool learn_rejections = true;
   // Measurement only (bench/attachment_bench): take the attachment code path (world word in
   // states, attached tests, outcomes, transition checks) on a task without attachments, with
   // `world` a model of one world.
@@ -99,6 +103,8 @@ struct SearchStatistics {
   size_t states = 0;
   uint64_t searches = 1;              // 1 + refinements after rejected transitions
   uint64_t rejected_transitions = 0;  // forbidden by the transition check
+  uint64_t known_rejections = 0;      // left out: the world knew it would reject them
+  uint64_t asked_rejections = 0;      // transitions asked about (WorldModel::known_rejected)
 
   // Adds the counts of one more search round (attachments: a refinement after rejected
   // transitions). The initial h is the first round's; the last round's expansions before its last

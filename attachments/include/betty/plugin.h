@@ -1,4 +1,4 @@
-/* betty plugin API, ABI version 5: the whole contract between betty and a plugin.
+/* betty plugin API, ABI version 6: the whole contract between betty and a plugin.
  *
  * A plugin is a shared library that computes *attached predicates* and *attached effects* of a
  * PDDL domain against a *world state*. betty finds it by file (`--plugin path.so`) or by name in
@@ -7,14 +7,16 @@
  *     const betty_plugin_info* betty_plugin_entry_v1(void);
  *
  * The returned struct (static storage, valid while the library is loaded) starts with the ABI
- * version and the struct size; betty reads versions 1 to 5 and refuses any other, and a struct
+ * version and the struct size; betty reads versions 1 to 6 and refuses any other, and a struct
  * smaller than its version's. Only C types cross the boundary. Version 2 added `describe_world`
  * at the end of the info struct and `kind` at the end of betty_error; a version-1 plugin has
  * neither (betty then has no world descriptions and reads every error as BETTY_ERROR_PLUGIN).
  * Version 3 added the relaxed forms (below) at the end of the info struct, version 4
  * `describe_scene` after them (what all worlds share, described once), version 5
- * `explain_transition` after that (why a step was rejected, and the motion of one accepted). An
- * older betty refuses a newer plugin by its version.
+ * `explain_transition` after that (why a step was rejected, and the motion of one accepted),
+ * version 6 `known_rejection` (the steps a plugin already knows it would reject, so that the
+ * search leaves them out before it finds a plan with them). An older betty refuses a newer plugin
+ * by its version.
  *
  * World states. A world state is a byte string whose meaning only the plugin knows (poses, a grid,
  * who holds what). betty interns it: equal bytes are the same world, so a plugin must encode a
@@ -30,7 +32,9 @@
  * successor worlds, each with a non-negative integer cost, reported through `add`; zero outcomes
  * mean the step is impossible in that world, several outcomes are alternatives (geometric
  * backtracking). `check_transition` (optional) may reject a transition of a found plan, e.g. when
- * no motion realises it; betty then forbids it and searches on.
+ * no motion realises it; betty then forbids it and searches on; `known_rejection` (optional)
+ * lets the next searches leave out, before they are found in a plan, the transitions the plugin
+ * can tell it would reject for the same reason.
  *
  * Errors. Every call returns BETTY_OK or BETTY_ERROR; on error it writes a message into `error`,
  * and may set its `kind` to BETTY_ERROR_INPUT when the fault lies in the user's input (a malformed
@@ -84,7 +88,7 @@
 extern "C" {
 #endif
 
-#define BETTY_PLUGIN_ABI_VERSION 5u
+#define BETTY_PLUGIN_ABI_VERSION 6u
 #define BETTY_PLUGIN_ENTRY_NAME "betty_plugin_entry_v1"
 
 enum { BETTY_CAP_DETERMINISTIC = 1u, BETTY_CAP_THREAD_SAFE = 2u, BETTY_CAP_RELAXED = 4u };
@@ -195,6 +199,18 @@ typedef struct betty_plugin_info {
   int (*explain_transition)(void* instance, const char* action, const int32_t* args,
                             uint32_t num_args, betty_bytes from, betty_bytes to, betty_text* sink,
                             betty_write_fn write, betty_error* error);
+  /* Since version 6, optional (may be NULL): what the plugin has learned from the steps it
+   * rejected. Once check_transition has rejected some step, betty asks this of every
+   * transition the search is about to take (each (action, args, from, to) at most once per
+   * search round), and leaves out those for which it sets *rejected to 1. Set 1 only where
+   * check_transition would reject the same step: betty forbids it without asking
+   * check_transition (a wrong 1 loses plans; a 0 only costs a later rejection). Where that needs
+   * the same work as the check (a motion planned), the plugin should do it only for steps that
+   * resemble one it rejected (the same blocked place, the same bodies in the way), and keep
+   * the answer for check_transition. */
+  int (*known_rejection)(void* instance, const char* action, const int32_t* args,
+                         uint32_t num_args, betty_bytes from, betty_bytes to, int* rejected,
+                         betty_error* error);
 } betty_plugin_info;
 
 typedef const betty_plugin_info* (*betty_plugin_entry_fn)(void);

@@ -99,6 +99,13 @@ class Plugin {
                                          size_t /*num_args*/, World /*from*/, World /*to*/) {
     return {};
   }
+  // During a search, after some step was rejected: whether check_transition would reject this
+  // step too (plugin.h, known_rejection). Only a class that overrides it is asked; true must
+  // mean that check_transition would reject it.
+  virtual bool known_rejection(std::string_view /*action*/, const int32_t* /*args*/,
+                               size_t /*num_args*/, World /*from*/, World /*to*/) {
+    return false;
+  }
   // A JSON description of a world (for geometric plans); empty: none.
   virtual std::string describe(World /*world*/) { return {}; }
   // The relaxed form of a predicate listed in BETTY_PLUGIN_RELAXED: true whenever predicate()
@@ -190,6 +197,16 @@ struct Thunks {
                       : 0;
     });
   }
+  static int known_rejection(void* instance, const char* action, const int32_t* args,
+                             uint32_t num_args, betty_bytes from, betty_bytes to, int* rejected,
+                             betty_error* error) {
+    return guarded(error, [&] {
+      *rejected = static_cast<T*>(instance)->known_rejection(
+                      action, args, num_args, World{from.data, from.size}, World{to.data, to.size})
+                      ? 1
+                      : 0;
+    });
+  }
   static int explain_transition(void* instance, const char* action, const int32_t* args,
                                 uint32_t num_args, betty_bytes from, betty_bytes to,
                                 betty_text* sink, betty_write_fn write, betty_error* error) {
@@ -231,6 +248,13 @@ struct declares_check_transition<T, std::void_t<decltype(&T::check_transition)>>
     : std::bool_constant<
           !std::is_same_v<decltype(&T::check_transition), decltype(&Plugin::check_transition)>> {};
 
+template <typename T, typename = void>
+struct declares_known_rejection : std::true_type {};
+template <typename T>
+struct declares_known_rejection<T, std::void_t<decltype(&T::known_rejection)>>
+    : std::bool_constant<
+          !std::is_same_v<decltype(&T::known_rejection), decltype(&Plugin::known_rejection)>> {};
+
 template <size_t N>
 constexpr uint32_t symbol_count(const betty_symbol (&)[N]) {
   return static_cast<uint32_t>(N);
@@ -270,6 +294,8 @@ betty_plugin_info make_info(const char* name, const char* version, uint32_t caps
   info.describe_world = &Thunks<T>::describe_world;
   info.describe_scene = &Thunks<T>::describe_scene;
   info.explain_transition = &Thunks<T>::explain_transition;
+  info.known_rejection =
+      declares_known_rejection<T>::value ? &Thunks<T>::known_rejection : nullptr;
   return info;
 }
 
