@@ -53,6 +53,22 @@ struct Piece {
   bool moves_with_actor() const { return kind == kHead || kind == kBeak; }
 };
 
+// A piece that moves with the actor, an obstacle that stays, and a pair of them to keep apart
+// (the motion planner's and the steps' solves).
+struct MovingPiece {
+  Piece piece;
+  Eigen::Isometry3d X_AP;  // the piece's frame in the actor's
+};
+struct Obstacle {
+  Piece piece;
+  Eigen::Isometry3d X_WO;
+};
+struct Pair {
+  MovingPiece m;
+  Obstacle o;
+  bool padded = true;  // false for the pair that touches on purpose (beak and what it takes)
+};
+
 // A collision shape fixed to a link of an arm (geometry/arm.h): the link's index in its chain and
 // the shape's pose in the link frame L (cylinders and capsules along the shape frame's x, as
 // everywhere in betty).

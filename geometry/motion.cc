@@ -15,6 +15,9 @@ namespace {
 using namespace solve;
 
 constexpr double kSmoothWeight = 1.0;
+// The farthest the head may be outside its region on the way, where an end of the step lies
+// outside it (letting go draws the head back along a contact normal).
+constexpr double kOutsideAllowance = 0.02;
 
 // Squared steps between consecutive waypoints: the head's travel, and its turn times the lever.
 struct SmoothCost {
@@ -44,6 +47,26 @@ double distance_to_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
   Eigen::Vector3d ab = b - a;
   double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0;
   return (a + t * ab - p).norm();
+}
+
+// Exactly equal, bit for bit: two computations from equal inputs give equal results.
+bool same(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return a.matrix() == b.matrix();
+}
+bool same(const Piece& a, const Piece& b) { return a == b && a.form == b.form; }
+bool same(const MovingPiece& a, const MovingPiece& b) {
+  return same(a.piece, b.piece) && same(a.X_AP, b.X_AP);
+}
+bool same(const Pair& a, const Pair& b) {
+  return same(a.m, b.m) && same(a.o.piece, b.o.piece) && same(a.o.X_WO, b.o.X_WO) &&
+         a.padded == b.padded;
+}
+template <typename T>
+bool same(const std::vector<T>& a, const std::vector<T>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (!same(a[i], b[i])) return false;
+  return true;
 }
 
 }  // namespace
@@ -144,7 +167,9 @@ std::optional<MotionBlock> MotionPlanner::check(const Setup& s,
     return d;
   };
   const double allowed =
-      std::max(outside(path.front().translation()), outside(path.back().translation())) + 1e-6;
+      std::min(kOutsideAllowance, std::max(outside(path.front().translation()),
+                                           outside(path.back().translation()))) +
+      1e-6;
   double done = 0;
   for (size_t i = 0; i + 1 < path.size(); ++i) {
     const int n = std::max(1, static_cast<int>(std::ceil(lengths[i] / options_.check_step)));
@@ -170,6 +195,182 @@ std::optional<MotionBlock> MotionPlanner::check(const Setup& s,
   return std::nullopt;
 }
 
+// The head's free space on a grid: per cell, the connected part it belongs to, or -1 where the
+// head does not fit or the cell is outside the region. Sound for separation (never splits
+// what the check would join): a path the check accepts has its samples at most check_step
+// apart (less than a cell), each at most kOutsideAllowance outside the region and with the head
+// at most 2 x contact deep in the environment; the sample's cell centre is within h (the half
+// cell diagonal) of it, so the head there is at most 2 x contact + h deep (the depth of a sphere
+// changes no faster than its centre moves) and at most kOutsideAllowance + h outside the region:
+// a free cell. Consecutive
+// samples lie in the same or neighbouring cells (26-neighbourhood), so the path's cells are
+// connected.
+struct MotionPlanner::HeadSpace {
+  Eigen::Vector3d origin;  // the centre of cell (0, 0, 0)
+  double cell = 0;
+  int parts = 0;
+  Eigen::Vector3i n;
+  std::vector<int> part;
+  int at(const Eigen::Vector3i& c) const {
+    for (int i = 0; i < 3; ++i)
+      if (c[i] < 0 || c[i] >= n[i]) return -1;
+    return part[(static_cast<size_t>(c.z()) * n.y() + c.y()) * n.x() + c.x()];
+  }
+  Eigen::Vector3i cell_of(const Eigen::Vector3d& p) const {
+    Eigen::Vector3d q = (p - origin) / cell;
+    return Eigen::Vector3i(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y())),
+                           static_cast<int>(std::lround(q.z())));
+  }
+  // The parts of the free cells next to p's cell (its own included).
+  std::vector<int> parts_near(const Eigen::Vector3d& p) const {
+    std::vector<int> out;
+    const Eigen::Vector3i c = cell_of(p);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          int k = at(c + Eigen::Vector3i(dx, dy, dz));
+          if (k >= 0 && std::find(out.begin(), out.end(), k) == out.end()) out.push_back(k);
+        }
+    return out;
+  }
+};
+
+const MotionPlanner::HeadSpace& MotionPlanner::head_space() const {
+  if (head_space_) return *head_space_;
+  auto hs = std::make_shared<HeadSpace>();
+  Eigen::AlignedBox3d bounds;
+  for (const Eigen::AlignedBox3d& b : scene_.actor.region) bounds.extend(b);
+  // 5 mm cells, coarser where the region is large (at most about 2^17 cells); at least the
+  // check's step, so that consecutive samples are in neighbouring cells.
+  const Eigen::Vector3d size = bounds.sizes();
+  hs->cell = std::max({0.005, std::cbrt(size.prod() / 131072.0), 1.01 * options_.check_step});
+  const double h = hs->cell * std::sqrt(3.0) / 2;
+  hs->origin = bounds.min();
+  for (int i = 0; i < 3; ++i) hs->n[i] = static_cast<int>(std::ceil(size[i] / hs->cell)) + 1;
+  const size_t cells = static_cast<size_t>(hs->n.prod());
+  hs->part.assign(cells, -1);
+  std::vector<char> free(cells, 0);
+  const double allowance = 2 * scene_.tolerances.contact + h + 1e-4;
+  for (int z = 0; z < hs->n.z(); ++z)
+    for (int y = 0; y < hs->n.y(); ++y)
+      for (int x = 0; x < hs->n.x(); ++x) {
+        const Eigen::Vector3d c = hs->origin + hs->cell * Eigen::Vector3d(x, y, z);
+        double out = std::numeric_limits<double>::infinity();
+        for (const Eigen::AlignedBox3d& b : scene_.actor.region) out = std::min(out, b.exteriorDistance(c));
+        if (out > kOutsideAllowance + h + 1e-6) continue;
+        if (collider_.has_environment()) {
+          Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+          X.translation() = c;
+          std::optional<Overlap> o = collider_.overlap(Piece::head(), X, Piece::environment(),
+                                                       Eigen::Isometry3d::Identity(), false);
+          if (o && o->depth > allowance) continue;
+        }
+        free[(static_cast<size_t>(z) * hs->n.y() + y) * hs->n.x() + x] = 1;
+      }
+  // Connected parts, 26-neighbourhood.
+  int parts = 0;
+  std::vector<Eigen::Vector3i> stack;
+  auto index = [&](const Eigen::Vector3i& c) {
+    return (static_cast<size_t>(c.z()) * hs->n.y() + c.y()) * hs->n.x() + c.x();
+  };
+  for (int z = 0; z < hs->n.z(); ++z)
+    for (int y = 0; y < hs->n.y(); ++y)
+      for (int x = 0; x < hs->n.x(); ++x) {
+        const Eigen::Vector3i seed(x, y, z);
+        if (!free[index(seed)] || hs->part[index(seed)] >= 0) continue;
+        hs->part[index(seed)] = parts;
+        stack.push_back(seed);
+        while (!stack.empty()) {
+          const Eigen::Vector3i c = stack.back();
+          stack.pop_back();
+          for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+              for (int dx = -1; dx <= 1; ++dx) {
+                const Eigen::Vector3i d = c + Eigen::Vector3i(dx, dy, dz);
+                if ((d.array() < 0).any() || (d.array() >= hs->n.array()).any()) continue;
+                if (!free[index(d)] || hs->part[index(d)] >= 0) continue;
+                hs->part[index(d)] = parts;
+                stack.push_back(d);
+              }
+        }
+        ++parts;
+      }
+  hs->parts = parts;
+  head_space_ = std::move(hs);
+  return *head_space_;
+}
+
+bool MotionPlanner::separated(const WorldState& from, const WorldState& to) const {
+  const Eigen::Vector3d a = from.X_WA.translation(), b = to.X_WA.translation();
+  const HeadSpace& hs = head_space();
+  const std::vector<int> pa = hs.parts_near(a), pb = hs.parts_near(b);
+  for (int k : pa)
+    if (std::find(pb.begin(), pb.end(), k) != pb.end()) return false;
+  return true;
+}
+
+std::vector<Eigen::Vector3d> MotionPlanner::head_cells(const Eigen::Vector3d& start,
+                                                       double& slack) const {
+  const HeadSpace& hs = head_space();
+  const std::vector<int> parts = hs.parts_near(start);
+  std::vector<Eigen::Vector3d> out;
+  slack = hs.cell * std::sqrt(3.0) / 2;
+  if (hs.parts <= 1 && !parts.empty()) return out;  // one part: the whole region
+  for (int z = 0; z < hs.n.z(); ++z)
+    for (int y = 0; y < hs.n.y(); ++y)
+      for (int x = 0; x < hs.n.x(); ++x) {
+        const int k = hs.at(Eigen::Vector3i(x, y, z));
+        if (k >= 0 && std::find(parts.begin(), parts.end(), k) != parts.end())
+          out.push_back(hs.origin + hs.cell * Eigen::Vector3d(x, y, z));
+      }
+  return out;
+}
+
+Likeness MotionPlanner::recognise(const std::vector<const Motion*>& failed,
+                                  const WorldState& from, const WorldState& to) const {
+  std::optional<Setup> s;  // made when some failure's ends or pieces could match
+  Likeness best = Likeness::kUnlike;
+  for (const Motion* f : failed) {
+    const MotionInputs& in = f->inputs;
+    const bool same_start = same(from.X_WA, in.start), same_end = same(to.X_WA, in.end);
+    if (!s) s = setup(from, to);
+    if (!same(s->moving, in.moving)) continue;
+    if (same_start && same_end) {
+      // Every path tried is the same, and so is every pair any of them comes near: the same
+      // computation, the same outcome.
+      std::vector<char> near_any(s->pairs.size(), 0);
+      for (const std::vector<Eigen::Isometry3d>& path : in.tried)
+        for (size_t k : near(*s, path)) near_any[k] = 1;
+      std::vector<Pair> near_pairs;
+      for (size_t k = 0; k < s->pairs.size(); ++k)
+        if (near_any[k]) near_pairs.push_back(s->pairs[k]);
+      if (same(near_pairs, in.near)) return Likeness::kSame;
+    }
+    if (same_start || same_end) {
+      best = Likeness::kAlike;
+      continue;
+    }
+    // The straight path passes near a place where a path of the failed motion was blocked, by
+    // the same moving piece, and what blocked it (the environment, the region, or a body) is
+    // still there.
+    const Eigen::Vector3d a = from.X_WA.translation(), b = to.X_WA.translation();
+    for (const MotionBlock& block : f->blocks) {
+      bool there = block.obstacle.kind != Piece::kBody;
+      for (const Pair& was : in.near) {
+        if (there) break;
+        if (!same(was.o.piece, block.obstacle) || !same(was.m.piece, block.moving)) continue;
+        for (const Pair& pr : s->pairs)
+          if (same(pr, was)) there = true;
+      }
+      if (there && distance_to_segment(block.point, a, b) <= s->lever + 0.02) {
+        best = Likeness::kAlike;
+        break;
+      }
+    }
+  }
+  return best;
+}
+
 std::string MotionPlanner::describe(const MotionBlock& b) const {
   char where[96];
   std::snprintf(where, sizeof where, " at %.0f%% of the way, near (%.3f, %.3f, %.3f)",
@@ -185,6 +386,10 @@ std::string MotionPlanner::describe(const MotionBlock& b) const {
 Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
   Motion out;
   const Setup s = setup(from, to);
+  out.inputs.start = from.X_WA;
+  out.inputs.end = to.X_WA;
+  out.inputs.moving = s.moving;
+  std::vector<char> near_any(s.pairs.size(), 0);
   // Waypoints about a centimetre of the chain's motion apart (at least options_.waypoints, at
   // most 40), so that the optimised path cuts few corners between them.
   const double span = (to.X_WA.translation() - from.X_WA.translation()).norm() +
@@ -218,6 +423,8 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
   };
   auto judge = [&](const std::vector<Eigen::Isometry3d>& path) {
     ++out.attempts;
+    out.inputs.tried.push_back(path);
+    for (size_t k : near(s, path)) near_any[k] = 1;
     std::optional<MotionBlock> b = check(s, path, out.checked);
     if (b) out.blocks.push_back(*b);
     return !b;
@@ -228,6 +435,18 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
   for (int i = 0; i < k; ++i)
     straight.push_back(interpolate(from.X_WA, to.X_WA, double(i) / (k - 1)));
   if (judge(straight)) return finish(straight);
+  if (separated(from, to)) {
+    char where[160];
+    const Eigen::Vector3d a = from.X_WA.translation(), b = to.X_WA.translation();
+    std::snprintf(where, sizeof where, " from (%.3f, %.3f, %.3f) to (%.3f, %.3f, %.3f)", a.x(),
+                  a.y(), a.z(), b.x(), b.y(), b.z());
+    out.reason = "no collision-free motion can exist: the environment parts the head's region, "
+                 "and no path of the head alone leads" +
+                 std::string(where) + "; straight, " + describe(out.blocks.back());
+    for (size_t k = 0; k < s.pairs.size(); ++k)
+      if (near_any[k]) out.inputs.near.push_back(s.pairs[k]);
+    return out;
+  }
 
   // Optimised from a start path: ends fixed, inner waypoints free in the region's bounding box.
   Eigen::AlignedBox3d bounds;
@@ -339,6 +558,8 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
     if (judge(optimised_path)) return finish(optimised_path);
   }
 
+  for (size_t k = 0; k < s.pairs.size(); ++k)
+    if (near_any[k]) out.inputs.near.push_back(s.pairs[k]);
   out.reason = "no collision-free motion found:";
   for (size_t i = 0; i < out.blocks.size() && i < tried.size(); ++i)
     out.reason += std::string(i ? ";" : "") + " " + tried[i] + ", " + describe(out.blocks[i]);

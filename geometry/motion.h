@@ -15,7 +15,8 @@
 // judged by a dense check: samples so close that no point of the carried chain moves more than
 // `check_step` between two, each a collision query of every moving piece against every obstacle
 // (deeper than twice the contact tolerance is a collision: the ends may rest within it on what
-// they touch, as a stick dragged along the table does), and the head within its region.
+// they touch, as a stick dragged along the table does), and the head within its region (or, where
+// an end of the step lies outside it, no farther out than that end, and at most 2 cm).
 //
 // What moves: the head, the beak and every body the actor carries in both worlds, rigidly. A
 // body taken or hooked in the step (carried only at its end) is an obstacle where it lay; one let
@@ -26,6 +27,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,6 +53,17 @@ struct MotionBlock {
   Eigen::Vector3d point;  // a deepest contact point, in W
 };
 
+// What a motion's outcome is a function of: its ends, what moves with the head (and where in
+// the head's frame), and the obstacles near some path it tried, with the paths tried. A step
+// whose worlds give the same inputs gets the same motion, or none, however else they differ
+// (bodies far from every path tried, the symbolic state, the action's name).
+struct MotionInputs {
+  Eigen::Isometry3d start = Eigen::Isometry3d::Identity(), end = Eigen::Isometry3d::Identity();
+  std::vector<MovingPiece> moving;
+  std::vector<Pair> near;  // the step's pairs whose obstacle is near some path tried
+  std::vector<std::vector<Eigen::Isometry3d>> tried;  // head poses of every path judged
+};
+
 struct Motion {
   bool found = false;
   std::vector<Eigen::Isometry3d> path;  // head poses, from's first and to's last
@@ -60,6 +73,16 @@ struct Motion {
   int attempts = 0;                     // paths judged (straight, optimised, via the top)
   std::vector<MotionBlock> blocks;      // per path tried that failed, where it was blocked
   std::string reason;                   // for a user: why no motion was found ("" if found)
+  MotionInputs inputs;
+};
+
+// How a step relates to motions that were not found (MotionPlanner::recognise).
+enum class Likeness {
+  kUnlike,  // nothing in common that the planner knows of
+  kAlike,   // what moves is the same, and the step shares an end with a failed motion, or its
+            // straight path passes near where one was blocked, by the same piece, with the
+            // obstacle that blocked it where it was: likely blocked too (plan it to know)
+  kSame,    // the same inputs as a failed motion (MotionInputs): no motion, without planning
 };
 
 class MotionPlanner {
@@ -73,6 +96,23 @@ class MotionPlanner {
 
   std::string describe(const MotionBlock& block) const;
 
+  // Whether no path of the head alone joins the two worlds' head positions: on a grid over the
+  // region, the cells where the head fits among the static environment (within the check's
+  // allowances grown by the half cell diagonal) fall apart into connected parts, and the two
+  // ends are in different ones. Then plan() finds no motion, nor would any planner judged by the
+  // same check (the head's overlap allowance, the region), so a step between such worlds is
+  // rejected without trying paths. The grid is built on first use (a collision query per cell).
+  bool separated(const WorldState& from, const WorldState& to) const;
+  // Where the head can get to from `start` by motions this check accepts, and by any sequence of
+  // them: the centres of the grid's cells in start's parts; every such head position lies
+  // within `slack` of one of them. Empty where the region is all one part (nothing to confine).
+  std::vector<Eigen::Vector3d> head_cells(const Eigen::Vector3d& start, double& slack) const;
+
+  // The closest relation of the step from `from` to `to` to any of `failed` (motions not
+  // found): kSame only if plan(from, to) would not find one either, by the same computation.
+  Likeness recognise(const std::vector<const Motion*>& failed, const WorldState& from,
+                     const WorldState& to) const;
+
  private:
   struct Setup;
   using PairRef = size_t;
@@ -83,9 +123,13 @@ class MotionPlanner {
                                    int& samples) const;
   std::vector<PairRef> near(const Setup& s, const std::vector<Eigen::Isometry3d>& path) const;
 
+  struct HeadSpace;
+  const HeadSpace& head_space() const;
+
   const Scene& scene_;
   const Collider& collider_;
   MotionOptions options_;
+  mutable std::shared_ptr<const HeadSpace> head_space_;  // made by the first separated()
 };
 
 }  // namespace betty::geometry

@@ -111,6 +111,8 @@ struct Tolerances {
 struct RefineOptions {
   int max_outcomes = 3;          // distinct local optima kept per step
   double cost_per_metre = 1000;  // outcome costs are motion in mm by default
+  // The geometry plugin's motion option where it is not given: plan, require or off.
+  std::string motion = "plan";
 };
 
 struct BodyState {

@@ -81,19 +81,9 @@ struct StayCost {
   }
 };
 
-struct MovingPiece {
-  Piece piece;
-  Eigen::Isometry3d X_AP;  // the piece's frame in the actor's
-};
-struct Obstacle {
-  Piece piece;
-  Eigen::Isometry3d X_WO;
-};
-struct Pair {
-  MovingPiece m;
-  Obstacle o;
-  bool padded = true;  // false for the pair that touches on purpose (beak and what it takes)
-};
+using geometry::MovingPiece;
+using geometry::Obstacle;
+using geometry::Pair;
 
 // The hinge max(0, margin - d) per (moving piece, obstacle) pair, with the derivative from FCL's
 // nearest points: d grows by n . (dp + dR(q) a_A) where a_A is the nearest point in the actor's

@@ -222,10 +222,7 @@ std::vector<StepOutcome> Steps::solve(const WorldState& s, const Goal& goal,
   const Crow& crow = scene_.actor;
   // Out of any reach: no head position in the region brings the point within its length.
   double reach = goal.point_A.norm() + tol;
-  bool in_reach = std::any_of(crow.region.begin(), crow.region.end(), [&](const auto& box) {
-    return distance_to_box(box, goal.target_W) <= reach;
-  });
-  if (!in_reach) {
+  if (!head_within(goal.target_W, reach)) {
     ++stats_.quick_rejects;
     return found;
   }
@@ -320,9 +317,17 @@ bool Steps::reachable_bound(const WorldState& s, int x) const {
   const double reach = scene_.actor.grasp_point_A().norm() + 2 * scene_.tolerances.contact + 1e-3;
   const Eigen::Vector3d handle =
       world_pose(scene_, s, x) * scene_.bodies[x].frame("handle", s.bodies[x].form);
-  return std::any_of(scene_.actor.region.begin(), scene_.actor.region.end(),
-                     [&](const auto& box) { return distance_to_box(box, handle) <= reach; }) &&
-         !enclosure_.shut_from_beak(handle);
+  return head_within(handle, reach) && !enclosure_.shut_from_beak(handle);
+}
+
+bool Steps::head_within(const Eigen::Vector3d& p, double reach) const {
+  if (!std::any_of(scene_.actor.region.begin(), scene_.actor.region.end(),
+                   [&](const auto& box) { return distance_to_box(box, p) <= reach; }))
+    return false;
+  if (!confined_) return true;
+  const double r2 = (reach + head_slack_) * (reach + head_slack_);
+  return std::any_of(head_cells_.begin(), head_cells_.end(),
+                     [&](const Eigen::Vector3d& c) { return (c - p).squaredNorm() <= r2; });
 }
 
 bool Steps::connectable_bound(const WorldState& s, int x, int y) const {
@@ -343,9 +348,7 @@ bool Steps::connectable_bound(const WorldState& s, int x, int y) const {
       scene_.actor.grasp_point_A().norm() + length + 2 * scene_.tolerances.contact + 1e-3;
   const Eigen::Vector3d hook =
       world_pose(scene_, s, x) * scene_.bodies[x].frame("hook", s.bodies[x].form);
-  return std::any_of(scene_.actor.region.begin(), scene_.actor.region.end(),
-                     [&](const auto& box) { return distance_to_box(box, hook) <= reach; }) &&
-         !enclosure_.shut_from_tool(hook, y);
+  return head_within(hook, reach) && !enclosure_.shut_from_tool(hook, y);
 }
 
 Steps::Goal Steps::grasp_goal(const WorldState& s, int x) const {

@@ -81,6 +81,16 @@ class Steps {
   bool reachable_bound(const WorldState& s, int x) const;
   bool connectable_bound(const WorldState& s, int x, int y) const;
 
+  // Where the head can get to (motions required: MotionPlanner::head_cells from the initial
+  // head position): every head position of a reachable world lies within `slack` of one of
+  // `cells`. The bounds, the predicates and the steps then count only what the head can reach
+  // from there; without it, the whole region.
+  void confine_head(std::vector<Eigen::Vector3d> cells, double slack) {
+    head_cells_ = std::move(cells);
+    head_slack_ = slack;
+    confined_ = true;
+  }
+
   // The beak takes x by its handle, x must be free and the beak empty, and holds it pointing
   // ahead: x turns about the vertical until its handle-to-tip direction lies along the heading,
   // its handle at the beak tip (gripped_pose below); crows hold a stick along the bill. The
@@ -126,10 +136,17 @@ class Steps {
   bool settle(WorldState& s, int x) const;
   double motion(const WorldState& from, const Eigen::Isometry3d& X_WA) const;
 
+  // Some head position the actor can get to is within `reach` of p: in some region box, and
+  // (confine_head) near one of the head cells.
+  bool head_within(const Eigen::Vector3d& p, double reach) const;
+
   const Scene& scene_;
   const Collider& collider_;
   Enclosure enclosure_;
   mutable StepStats stats_;
+  bool confined_ = false;
+  std::vector<Eigen::Vector3d> head_cells_;
+  double head_slack_ = 0;
 };
 
 }  // namespace betty::geometry

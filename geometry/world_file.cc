@@ -224,7 +224,7 @@ Scene read(const YAML::Node& root, const std::string& path,
   Scene scene;
   scene.file = path;
   r.expect_map(root, "the world",
-               {"environment", "actor", "bodies", "tolerances", "outcomes", "notes"});
+               {"environment", "actor", "bodies", "tolerances", "outcomes", "motion", "notes"});
 
   if (YAML::Node t = root["tolerances"]) {
     r.expect_map(t, "tolerances", {"contact", "position-quantum", "angle-quantum"});
@@ -242,6 +242,12 @@ Scene read(const YAML::Node& root, const std::string& path,
     if (v < 1 || v > 32 || v != std::floor(v))
       r.fail(k, "outcomes must be a whole number from 1 to 32");
     scene.refine.max_outcomes = static_cast<int>(v);
+  }
+  if (YAML::Node m = root["motion"]) {
+    scene.refine.motion = r.text(m, "motion");
+    if (scene.refine.motion != "plan" && scene.refine.motion != "require" &&
+        scene.refine.motion != "off")
+      r.fail(m, "motion must be plan, require or off");
   }
 
   auto env = std::make_shared<Environment>();

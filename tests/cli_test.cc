@@ -746,6 +746,60 @@ TEST(CliGeometry, PlansTheOneStickScenarioAndWritesTheWorldPlan) {
   EXPECT_EQ(v.code, 0) << v.output;
 }
 
+// Seed Scenario 3 with a pane between the crow and the target (problems/betty/seed-s3-pane):
+// the direct grasp is a pose the beak can take but no motion reaches it. Motions required (the
+// world file's default), the part of the region the head can get to counts, and the plan takes
+// the target with the stick through the slot; motions only planned, the one-step grasp is warned.
+TEST(CliGeometry, ThePaneScenarioNeedsTheStickWhenMotionsAreRequired) {
+  std::string dir = kSource + "/problems/betty/";
+  std::string plan = temp_file("pane.plan", "");
+  std::string args = "plan " + kSource + "/domains/betty/domain.pddl " + dir +
+                     "seed-s3-pane.pddl --world " + dir + "seed-s3-pane.yaml --plan-file " + plan;
+  Outcome r = run(args);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("plan length: 6\n"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("motion: 6 of 6 step(s) with a collision-free motion"),
+            std::string::npos)
+      << r.output;
+  std::ifstream in(plan);
+  std::string first;
+  std::getline(in, first);
+  EXPECT_EQ(first, "(grab t2 base)");
+  Outcome p = run(args + " --quiet --plugin-option geometry:motion=plan");
+  ASSERT_EQ(p.code, 0) << p.output;
+  EXPECT_NE(p.output.find("plan length: 1\n"), std::string::npos) << p.output;
+  EXPECT_NE(p.output.find("no collision-free motion can exist"), std::string::npos) << p.output;
+}
+
+// Learned rejections never cost a plan: A* over the pane scenario (without its long stick, to
+// keep it small) with the whole region counted (the obvious grasp is tried, and rejected for its
+// motion) finds the same optimal cost with rejections learned as with only the rejected
+// transitions forbidden, in fewer searches.
+TEST(CliGeometry, LearnedRejectionsKeepTheOptimalCostInFewerSearches) {
+  std::string dir = kSource + "/tests/data/";
+  std::string args = "plan " + kSource + "/domains/betty/domain.pddl " + dir +
+                     "pane-small.pddl --world " + dir +
+                     "pane-small.yaml --plan-file /dev/null --quiet --search astar "
+                     "--plugin-option geometry:head-space=region --plugin-option "
+                     "geometry:outcomes=2 --time-limit 300";
+  auto number = [](const std::string& out, const std::string& key) {
+    size_t at = out.find("\n" + key + ": ");
+    return at == std::string::npos ? -1LL
+                                   : std::atoll(out.c_str() + at + key.size() + 3);
+  };
+  Outcome exact = run(args + " --rejections exact");
+  Outcome learned = run(args + " --rejections learn");
+  ASSERT_EQ(exact.code, 0) << exact.output;
+  ASSERT_EQ(learned.code, 0) << learned.output;
+  EXPECT_EQ(number(learned.output, "plan cost"), number(exact.output, "plan cost"));
+  EXPECT_GT(number(exact.output, "plan cost"), 0);
+  EXPECT_LT(number(learned.output, "searches"), number(exact.output, "searches"));
+  EXPECT_LT(number(learned.output, "rejected transitions"),
+            number(exact.output, "rejected transitions"));
+  EXPECT_GT(number(learned.output, "known rejections"), 0);
+  EXPECT_EQ(number(exact.output, "known rejections"), 0);
+}
+
 TEST(CliGeometry, ABadWorldFileIsAnInputErrorWithItsPlace) {
   std::string world = temp_file("bad.yaml",
                                 "actor:\n  pose: {xyz: [0, 0, 0.1]}\n  region:\n"

@@ -569,13 +569,91 @@ TEST(Motion, OverAWallOrNotAtAll) {
       double highest = 0;
       for (const Eigen::Isometry3d& p : m.path) highest = std::max(highest, p.translation().z());
       EXPECT_GT(highest, top + scene.actor.head_radius);
+      EXPECT_FALSE(planner.separated(scene.initial, to));
     } else {
       EXPECT_FALSE(m.found);
       EXPECT_EQ(m.blocks.size(), static_cast<size_t>(m.attempts));
       EXPECT_NE(m.reason.find("passes through the environment"), std::string::npos) << m.reason;
       EXPECT_NE(m.reason.find("% of the way"), std::string::npos) << m.reason;
+      // The wall parts the region: no path of the head alone, said without trying more paths.
+      EXPECT_TRUE(planner.separated(scene.initial, to));
+      EXPECT_EQ(m.attempts, 1);
+      EXPECT_NE(m.reason.find("no collision-free motion can exist"), std::string::npos)
+          << m.reason;
+      // Where the head can get to from the start: the start's side of the wall only.
+      double slack = 0;
+      std::vector<Eigen::Vector3d> cells =
+          planner.head_cells(scene.initial.X_WA.translation(), slack);
+      ASSERT_FALSE(cells.empty());
+      EXPECT_GT(slack, 0);
+      for (const Eigen::Vector3d& c : cells) EXPECT_LT(c.x(), 0.2) << c.transpose();
+    }
+    // Separation is sound: wherever a motion is found between two head positions, they are not
+    // separated (random positions on both sides of the wall, at several heights).
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> ux(-0.1, 0.3), uy(-0.1, 0.1), uz(0.1, 0.4);
+    int found = 0, apart = 0;
+    for (int i = 0; i < 12; ++i) {
+      WorldState a = scene.initial, b = scene.initial;
+      Eigen::Isometry3d Xa = scene.initial.X_WA, Xb = scene.initial.X_WA;
+      Xa.translation() = Eigen::Vector3d(ux(rng), uy(rng), uz(rng));
+      Xb.translation() = Eigen::Vector3d(ux(rng), uy(rng), uz(rng));
+      move_actor(a, Xa);
+      move_actor(b, Xb);
+      const bool parted = planner.separated(a, b);
+      Motion ab = planner.plan(a, b);
+      found += ab.found;
+      apart += parted;
+      if (ab.found) {
+        EXPECT_FALSE(parted) << Xa.translation().transpose() << " to "
+                             << Xb.translation().transpose();
+      }
+    }
+    EXPECT_GT(found, 0);
+    if (top > 0.4) {
+      EXPECT_GT(apart, 0);
     }
   }
+}
+
+// A motion not found is recognised in a step with the same inputs (a body far from every path
+// tried moved), without planning; a body moved onto the path makes it another step.
+TEST(Motion, AStepWithTheSameInputsIsRecognisedAndOneWithABodyInTheWayIsNot) {
+  Scene scene = read_world_text(wall_world(0.6), "wall.yaml");
+  Collider collider(scene);
+  MotionPlanner planner(scene, collider);
+  WorldState to = scene.initial;
+  Eigen::Isometry3d X = scene.initial.X_WA;
+  X.translation() = Eigen::Vector3d(0.2, 0, 0.15);
+  move_actor(to, X);
+  Motion failed = planner.plan(scene.initial, to);
+  ASSERT_FALSE(failed.found);
+  const int ball = scene.body_index("ball");
+  ASSERT_GE(ball, 0);
+  auto moved = [&](WorldState w, const Eigen::Vector3d& p) {
+    w.bodies[ball].X_WB.translation() = p;
+    return quantised(scene, w);
+  };
+  const std::vector<const Motion*> known = {&failed};
+  // Far from every path tried: the same inputs, and indeed the same outcome.
+  const Eigen::Vector3d far(-0.05, 0.09, 0.39);
+  WorldState a = moved(scene.initial, far), b = moved(to, far);
+  EXPECT_EQ(planner.recognise(known, a, b), Likeness::kSame);
+  Motion again = planner.plan(a, b);
+  EXPECT_FALSE(again.found);
+  EXPECT_EQ(again.reason, failed.reason);
+  // On the straight path: not the same inputs (shared ends: alike, worth planning).
+  const Eigen::Vector3d on_path(0.1, 0.0, 0.15);
+  WorldState c = moved(scene.initial, on_path), d = moved(to, on_path);
+  EXPECT_EQ(planner.recognise(known, c, d), Likeness::kAlike);
+  // Another start and end, elsewhere: unlike.
+  WorldState e = scene.initial, f = to;
+  Eigen::Isometry3d Xe = scene.initial.X_WA, Xf = X;
+  Xe.translation() = Eigen::Vector3d(-0.05, 0.05, 0.35);
+  Xf.translation() = Eigen::Vector3d(-0.05, -0.05, 0.35);
+  move_actor(e, Xe);
+  move_actor(f, Xf);
+  EXPECT_EQ(planner.recognise(known, e, f), Likeness::kUnlike);
 }
 
 }  // namespace

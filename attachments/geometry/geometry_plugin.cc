@@ -20,7 +20,9 @@
 //
 // Costs are the motion in millimetres (option cost-per-metre, default 1000), rounded up. Options:
 // world=FILE (required), outcomes=K (distinct outcomes per step, overrides the world file),
-// cost-per-metre=C.
+// cost-per-metre=C, motion=plan|require|off (below), head-space=parts|region (with
+// motion=require: whether the predicates and steps count only the part of the region the head
+// can get to from where it starts, the default, or the whole region).
 #include <betty/plugin.hpp>
 #include <cctype>
 #include <cmath>
@@ -83,21 +85,17 @@ class GeometryPlugin : public betty::Plugin {
   void configure(const std::map<std::string, std::string>& options,
                  const std::vector<std::string>& objects) override {
     for (const auto& [key, value] : options) {
-      if (key != "world" && key != "outcomes" && key != "cost-per-metre" && key != "motion")
+      if (key != "world" && key != "outcomes" && key != "cost-per-metre" && key != "motion" &&
+          key != "head-space")
         throw std::invalid_argument("unknown option '" + key +
-                                    "' (known: world, outcomes, cost-per-metre, motion)");
+                                    "' (known: world, outcomes, cost-per-metre, motion, head-space)");
     }
-    if (auto m = options.find("motion"); m != options.end()) {
-      if (m->second == "off") {
-        motion_ = Motion::kOff;
-      } else if (m->second == "plan") {
-        motion_ = Motion::kPlan;
-      } else if (m->second == "require") {
-        motion_ = Motion::kRequire;
-      } else {
-        throw std::invalid_argument("option motion takes off, plan or require, not '" + m->second +
+    bool confine = true;
+    if (auto h = options.find("head-space"); h != options.end()) {
+      if (h->second != "parts" && h->second != "region")
+        throw std::invalid_argument("option head-space takes parts or region, not '" + h->second +
                                     "'");
-      }
+      confine = h->second == "parts";
     }
     auto world = options.find("world");
     if (world == options.end())
@@ -106,6 +104,21 @@ class GeometryPlugin : public betty::Plugin {
       scene_ = geo::read_world_file(world->second, objects);
     } catch (const geo::WorldFileError& e) {
       throw betty::InputError(e.what());
+    }
+    // The world file's motion (default plan), unless the option says otherwise.
+    const auto given = options.find("motion");
+    const std::string motion = given != options.end() ? given->second : scene_.refine.motion;
+    {
+      if (motion == "off") {
+        motion_ = Motion::kOff;
+      } else if (motion == "plan") {
+        motion_ = Motion::kPlan;
+      } else if (motion == "require") {
+        motion_ = Motion::kRequire;
+      } else {
+        throw std::invalid_argument("option motion takes off, plan or require, not '" + motion +
+                                    "'");
+      }
     }
     if (options.count("outcomes")) {
       double k = positive_option(options, "outcomes", 1);
@@ -118,6 +131,16 @@ class GeometryPlugin : public betty::Plugin {
     collider_ = std::make_unique<geo::Collider>(scene_);
     steps_ = std::make_unique<geo::Steps>(scene_, *collider_);
     motions_ = std::make_unique<geo::MotionPlanner>(scene_, *collider_);
+    // Motions required: the head stays in the part of its region it can get to from where it
+    // starts (the environment may part the region, as a pane does), so the bounds, predicates
+    // and steps count only head positions there.
+    confined_ = motion_ == Motion::kRequire && confine;
+    if (confined_) {
+      double slack = 0;
+      std::vector<Eigen::Vector3d> cells =
+          motions_->head_cells(scene_.initial.X_WA.translation(), slack);
+      if (!cells.empty()) steps_->confine_head(std::move(cells), slack);
+    }
     objects_ = objects;
     for (const std::string& o : objects) {
       if (o == scene_.actor.name) {
@@ -188,9 +211,12 @@ class GeometryPlugin : public betty::Plugin {
           break;
       }
     }
-    for (const geo::StepOutcome& o : outcomes)
+    for (const geo::StepOutcome& o : outcomes) {
+      // Motions required: an outcome the head cannot get to from here has none.
+      if (confined_ && motions_->separated(s, o.state)) continue;
       out.add(geo::encode(scene_, o.state),
               static_cast<int64_t>(std::ceil(o.motion * scene_.refine.cost_per_metre - 1e-9)));
+    }
   }
 
   // The motion between a found plan's worlds (geometry/motion.h). motion=require: a step
@@ -200,6 +226,28 @@ class GeometryPlugin : public betty::Plugin {
   bool check_transition(std::string_view, const int32_t*, size_t, betty::World from,
                         betty::World to) override {
     return motion_ != Motion::kRequire || motion(from, to).found;
+  }
+  // motion=require, after a rejection: a step whose head cannot get from its start to its end
+  // through the region (MotionPlanner::separated) or whose motion has the same inputs as one not
+  // found has none either (geometry::Likeness::kSame, no planning); a step alike one not found
+  // (the same chain carried, a shared end, or its straight path through the place where one was
+  // blocked, with the same obstacle there) has its motion planned now, kept for the check.
+  bool known_rejection(std::string_view, const int32_t*, size_t, betty::World from,
+                       betty::World to) override {
+    if (motion_ != Motion::kRequire || failed_.empty()) return false;
+    if (auto it = motion_cache_.find(key_of(from, to)); it != motion_cache_.end())
+      return !it->second.found;
+    const geo::WorldState a = state(from), b = state(to);
+    if (motions_->separated(a, b)) return true;
+    switch (motions_->recognise(failed_, a, b)) {
+      case geo::Likeness::kSame:
+        return true;
+      case geo::Likeness::kAlike:
+        return !motion(from, to).found;
+      case geo::Likeness::kUnlike:
+        break;
+    }
+    return false;
   }
   std::string explain_transition(std::string_view, const int32_t*, size_t, betty::World from,
                                  betty::World to) override {
@@ -244,13 +292,19 @@ class GeometryPlugin : public betty::Plugin {
   }
 
   // The motion between two worlds, planned once (check and explanation ask for the same).
-  const geo::Motion& motion(betty::World from, betty::World to) {
+  static std::string key_of(betty::World from, betty::World to) {
     std::string key(from.bytes());
     key += '\0';
     key += std::string(to.bytes());
+    return key;
+  }
+  const geo::Motion& motion(betty::World from, betty::World to) {
+    std::string key = key_of(from, to);
     auto it = motion_cache_.find(key);
-    if (it == motion_cache_.end())
+    if (it == motion_cache_.end()) {
       it = motion_cache_.emplace(key, motions_->plan(state(from), state(to))).first;
+      if (!it->second.found) failed_.push_back(&it->second);
+    }
     return it->second;
   }
 
@@ -259,7 +313,9 @@ class GeometryPlugin : public betty::Plugin {
   std::unique_ptr<geo::Steps> steps_;
   std::unique_ptr<geo::MotionPlanner> motions_;
   std::map<std::string, geo::Motion> motion_cache_;
+  std::vector<const geo::Motion*> failed_;  // the motions not found, in motion_cache_
   enum class Motion { kOff, kPlan, kRequire } motion_ = Motion::kPlan;
+  bool confined_ = false;  // motion=require, head-space=parts
   std::vector<std::string> objects_;
   std::vector<int> body_of_;  // per object: body index, kActorObject, or -1
 };

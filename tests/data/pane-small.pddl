@@ -1,0 +1,11 @@
+; problems/betty/seed-s3-pane.pddl without the long stick t1; world: pane-small.yaml.
+(define (problem pane-small)
+  (:domain betty)
+  (:objects base t2 obj target)
+  (:init (isBase base) (freeToBind base) (isTool t2)
+         (freeToBind t2) (freeToBind obj) (freeToBind target)
+         (freeToBeBound t2) (freeToBeBound obj) (freeToBeBound target)
+         (freeToBeUnbound base) (freeToBeUnbound t2) (freeToBeUnbound obj) (freeToBeUnbound target)
+         (= (total-cost) 0))
+  (:goal (grabbed target base))
+  (:metric minimize (total-cost)))
