@@ -2,6 +2,7 @@
 // chains (tools/chain_layout.h), two tables.
 //
 //   build/bench/chain_bench [--limit S] [--kmax K] [--only TEXT] [--repeat N]
+//   build/bench/chain_bench --rejections [--limit S]
 //
 // 1. Per scenario: each problems/betty/*.pddl with its .yaml, then the chains k = 1..K written
 //    by the generator into a temporary folder, for k = K the distractor, too-short and wall
@@ -16,6 +17,11 @@
 //    (geometry/motion.h, as `betty plan` does after the search) and how many steps have one.
 // 2. Scaling over the chains: k, seconds, plan length, expansions, seconds per plan step, and
 //    least-squares fits of log(time) against log(k) (time ~ k^p) and against k (time ~ b^k).
+// With --rejections, instead: 3. motions required (the plugin's motion=require) on worlds whose
+//    obvious plans have steps without a motion, each planned with rejections learned (ABI 6,
+//    known_rejection; the default) and exact (only the rejected transitions forbidden):
+//    searches, rejected transitions, known rejections (of those asked), seconds, plan length and
+//    cost. Same costs where both solve; learning should take fewer searches.
 // Times are the machine's; plan lengths, costs, expansions and calls are deterministic.
 #include <sys/resource.h>
 #include <unistd.h>
@@ -56,6 +62,14 @@ struct Run {
   bool valid = false;
   double motion_seconds = 0;  // planning the motions of the plan's steps, after the search
   size_t moving = 0;          // steps with a collision-free motion
+  uint64_t searches = 0, rejected = 0, known = 0, asked = 0;
+};
+
+// What differs from `betty plan`'s defaults (table 3).
+struct Setting {
+  std::vector<std::pair<std::string, std::string>> options;  // geometry plugin options
+  bool astar = false;
+  bool learn = true;
 };
 
 double cpu_seconds() {
@@ -82,7 +96,7 @@ const char* status_name(planner::SearchStatus s) {
 }
 
 // `betty plan DOMAIN PROBLEM --world WORLD` with its defaults, in this process.
-Run plan(const std::string& domain, const Scenario& s, double limit) {
+Run plan(const std::string& domain, const Scenario& s, double limit, const Setting& set = {}) {
   Run out;
   auto t0 = std::chrono::steady_clock::now();
   double c0 = cpu_seconds();
@@ -92,11 +106,17 @@ Run plan(const std::string& domain, const Scenario& s, double limit) {
   attachments::PluginWorld::Config config;
   config.plugin_files = {GEOMETRY_PLUGIN};
   config.common_options = {{"world", s.world}};
+  for (const auto& kv : set.options) config.options["geometry"].push_back(kv);
   attachments::PluginWorld world(d, p, config);
   planner::SearchOptions o;
   o.algorithm = planner::SearchAlgorithm::kLazyGreedy;
   o.heuristic = "lmcut";
   o.heuristic_cost_type = planner::CostType::kOne;
+  if (set.astar) {
+    o.algorithm = planner::SearchAlgorithm::kAStar;
+    o.heuristic_cost_type = planner::CostType::kNormal;
+  }
+  o.learn_rejections = set.learn;
   o.world = &world;
   o.time_limit_seconds = limit;
   planner::SearchResult r = planner::search(task, o);
@@ -122,6 +142,10 @@ Run plan(const std::string& domain, const Scenario& s, double limit) {
   out.length = r.plan.size();
   out.cost = r.cost;
   out.expanded = r.stats.expanded;
+  out.searches = r.stats.searches;
+  out.rejected = r.stats.rejected_transitions;
+  out.known = r.stats.known_rejections;
+  out.asked = r.stats.asked_rejections;
   out.plugin_seconds = world.plugin_seconds();
   for (const auto& ps : world.stats()) {
     for (const auto& sym : ps.symbols) {
@@ -170,12 +194,67 @@ Fit least_squares(const std::vector<double>& x, const std::vector<double>& y) {
   return f;
 }
 
+// Table 3: motions required, rejections learned against exact.
+int rejections_table(const std::string& src, const std::string& domain, double limit) {
+  fs::path tmp = fs::temp_directory_path() / ("betty-chain-bench-" + std::to_string(::getpid()));
+  fs::create_directories(tmp);
+  std::vector<std::pair<Scenario, Setting>> rows;
+  const std::vector<std::pair<std::string, std::string>> require = {{"motion", "require"}};
+  auto with = [&](std::vector<std::pair<std::string, std::string>> extra) {
+    extra.insert(extra.begin(), require.begin(), require.end());
+    return extra;
+  };
+  const std::string pane = src + "/problems/betty/seed-s3-pane",
+                    small = src + "/tests/data/pane-small";
+  rows.push_back({{"seed-s3-pane", pane + ".pddl", pane + ".yaml"}, {with({})}});
+  rows.push_back({{"seed-s3-pane head-space=region", pane + ".pddl", pane + ".yaml"},
+                  {with({{"head-space", "region"}})}});
+  rows.push_back({{"pane-small A* region outcomes=2", small + ".pddl", small + ".yaml"},
+                  {with({{"head-space", "region"}, {"outcomes", "2"}}), true}});
+  for (int k : {6, 8}) {
+    chain::Layout l;
+    l.sticks = k;
+    const std::string name = chain::problem_name(l);
+    std::ofstream(tmp / (name + ".yaml")) << chain::world_yaml(l);
+    std::ofstream(tmp / (name + ".pddl")) << chain::problem_pddl(l);
+    rows.push_back({{"generated " + name, (tmp / (name + ".pddl")).string(),
+                     (tmp / (name + ".yaml")).string()},
+                    {with({})}});
+  }
+  std::printf(
+      "3. Motions required (motion=require): rejections learned (ABI 6) and exact; limit %.0f s\n\n",
+      limit);
+  std::printf("%-34s %-6s %-11s %8s %8s %9s %9s %8s %6s %7s\n", "world", "mode", "status",
+              "searches", "rejected", "known", "asked", "wall [s]", "steps", "cost");
+  for (const auto& [sc, setting] : rows) {
+    for (bool learn : {false, true}) {
+      Setting st = setting;
+      st.learn = learn;
+      Run r = plan(domain, sc, limit, st);
+      const bool solved = r.status == "solved";
+      std::printf("%-34s %-6s %-11s %8llu %8llu %9llu %9llu %8.2f %6s %7s\n", sc.name.c_str(),
+                  learn ? "learn" : "exact", r.status.c_str(),
+                  static_cast<unsigned long long>(r.searches),
+                  static_cast<unsigned long long>(r.rejected),
+                  static_cast<unsigned long long>(r.known),
+                  static_cast<unsigned long long>(r.asked), r.wall,
+                  solved ? std::to_string(r.length).c_str() : "-",
+                  solved ? std::to_string(r.cost).c_str() : "-");
+      std::fflush(stdout);
+    }
+  }
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   double limit = 60;
   int kmax = 12, repeat = 1;
   std::string only;
+  bool rejections = false;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -191,11 +270,14 @@ int main(int argc, char** argv) {
       kmax = std::atoi(value().c_str());
     } else if (a == "--only") {
       only = value();
+    } else if (a == "--rejections") {
+      rejections = true;
     } else if (a == "--repeat") {
       repeat = std::max(1, std::atoi(value().c_str()));
     } else {
       std::fprintf(stderr,
-                   "usage: chain_bench [--limit S] [--kmax K] [--only TEXT] [--repeat N]\n");
+                   "usage: chain_bench [--limit S] [--kmax K] [--only TEXT] [--repeat N]\n"
+                   "       chain_bench --rejections [--limit S]\n");
       return 36;
     }
   }
@@ -204,6 +286,7 @@ int main(int argc, char** argv) {
     return 36;
   }
   const std::string src = BETTY_SOURCE_DIR, domain = src + "/domains/betty/domain.pddl";
+  if (rejections) return rejections_table(src, domain, limit);
   std::vector<Scenario> scenarios;
   std::vector<fs::path> shipped;
   for (const auto& f : fs::directory_iterator(src + "/problems/betty"))
