@@ -508,6 +508,10 @@ TEST(CliAttachments, RejectionsProgressAndQuiet) {
   EXPECT_NE(info.output.find("transition check: no"), std::string::npos) << info.output;
   info = run(std::string("plugin-info ") + COUNTER_PLUGIN);
   EXPECT_NE(info.output.find("transition check: yes"), std::string::npos) << info.output;
+  // ... and known_rejection likewise (ABI version 6).
+  EXPECT_NE(info.output.find("known rejections: no"), std::string::npos) << info.output;
+  info = run("plugin-info gridworld");
+  EXPECT_NE(info.output.find("known rejections: yes"), std::string::npos) << info.output;
 }
 
 // The plugin command line: a directory as world, the same plugin twice, a file that reports

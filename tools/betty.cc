@@ -236,6 +236,9 @@ int run_plugin_info(const std::string& plugin, const PluginOptions& o,
       std::printf("effect: %s/%u\n", info.effects[i].name, info.effects[i].arity);
     }
     std::printf("transition check: %s\n", info.check_transition ? "yes" : "no");
+    std::printf("known rejections: %s\n",
+                info.abi_version >= 6 && info.check_transition && info.known_rejection ? "yes"
+                                                                                      : "no");
     for (const std::string& name : named) {
       if (name != info.name) {
         std::cerr << "error: --plugin-option for plugin '" << name << "', but " << lib->path()
