@@ -342,10 +342,31 @@ bool PluginInstance::known_rejection(const std::string& action, const std::vecto
                       call_text(step, args) + " rejected: " + message_of(err));
   }
   if (rejected != 0 && rejected != 1) {
-    throw PluginError(plugin_.describe() + " answered known_rejection of " +
-                      call_text(step, args) + " with " + std::to_string(rejected) + ", not 0 or 1");
+    throw PluginError(plugin_.describe() + " answered known_rejection of " + call_text(step, args) +
+                      " with " + std::to_string(rejected) + ", not 0 or 1");
   }
   return rejected == 1;
+}
+
+int64_t PluginInstance::transition_cost(const std::string& action, const std::vector<int32_t>& args,
+                                        std::string_view from, std::string_view to) {
+  if (!has_transition_cost()) return 0;
+  int64_t extra = -1;
+  betty_error err{};
+  betty_bytes f{reinterpret_cast<const uint8_t*>(from.data()), from.size()};
+  betty_bytes t{reinterpret_cast<const uint8_t*>(to.data()), to.size()};
+  int rc = plugin_.info().transition_cost(instance_, action.c_str(), args.data(),
+                                          static_cast<uint32_t>(args.size()), f, t, &extra, &err);
+  betty_symbol step{action.c_str(), static_cast<uint32_t>(args.size())};
+  if (rc != BETTY_OK) {
+    throw PluginError(plugin_.describe() + " failed to cost the step " + call_text(step, args) +
+                      ": " + message_of(err));
+  }
+  if (extra < 0 || extra > (int64_t{1} << 40)) {
+    throw PluginError(plugin_.describe() + " gave the step " + call_text(step, args) +
+                      " the extra cost " + std::to_string(extra) + ", not in [0, 2^40]");
+  }
+  return extra;
 }
 
 bool PluginInstance::relaxed(uint32_t id, const std::vector<int32_t>& args,

@@ -104,6 +104,14 @@ class PluginInstance {
   // false for a plugin without that function.
   bool known_rejection(const std::string& action, const std::vector<int32_t>& args,
                        std::string_view from, std::string_view to);
+  // What an accepted step costs beyond its outcome's cost (ABI version 6, transition_cost);
+  // 0 for a plugin without that function.
+  int64_t transition_cost(const std::string& action, const std::vector<int32_t>& args,
+                          std::string_view from, std::string_view to);
+  bool has_transition_cost() const {
+    return plugin_.info().abi_version >= 6 && plugin_.info().transition_cost != nullptr &&
+           plugin_.info().check_transition != nullptr;
+  }
   bool has_known_rejection() const {
     return plugin_.info().abi_version >= 6 && plugin_.info().known_rejection != nullptr &&
            plugin_.info().check_transition != nullptr;

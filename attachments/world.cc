@@ -53,7 +53,7 @@ struct PluginWorld::Bound {
   std::vector<char> has_relaxed;  // per plugin predicate: listed as having a relaxed form
   // Statistics per predicate, per effect, per relaxed form, and for the transition check.
   std::vector<SymbolStats> predicate_stats, effect_stats, relaxed_stats;
-  SymbolStats check_stats, known_stats;
+  SymbolStats check_stats, known_stats, cost_stats;
 
   uint32_t intern(std::string bytes) {
     auto [it, fresh] = world_index.emplace(bytes, static_cast<uint32_t>(worlds.size()));
@@ -170,6 +170,7 @@ PluginWorld::PluginWorld(const pddl::Domain& domain, const pddl::Problem& proble
       b.relaxed_stats.push_back({std::string("relaxed ") + info.predicates[k].name});
     b.check_stats.name = "transition check";
     b.known_stats.name = "known rejection";
+    b.cost_stats.name = "transition cost";
   }
 }
 
@@ -336,7 +337,7 @@ double PluginWorld::plugin_seconds() const {
     for (const SymbolStats& s : b->predicate_stats) t += s.seconds;
     for (const SymbolStats& s : b->effect_stats) t += s.seconds;
     for (const SymbolStats& s : b->relaxed_stats) t += s.seconds;
-    t += b->check_stats.seconds + b->known_stats.seconds;
+    t += b->check_stats.seconds + b->known_stats.seconds + b->cost_stats.seconds;
   }
   return t;
 }
@@ -354,6 +355,7 @@ std::vector<PluginWorld::PluginStats> PluginWorld::stats() const {
     }
     if (b->instance->has_transition_check()) ps.symbols.push_back(b->check_stats);
     if (b->known_stats.calls > 0) ps.symbols.push_back(b->known_stats);
+    if (b->cost_stats.calls > 0) ps.symbols.push_back(b->cost_stats);
     out.push_back(std::move(ps));
   }
   return out;
@@ -389,6 +391,29 @@ std::string PluginWorld::describe(planner::WorldId w) {
     out += "\"" + b.library->name() + "\":" + text;
   }
   return out + "}";
+}
+
+bool PluginWorld::has_extra_costs() const {
+  for (const auto& b : plugins_)
+    if (b->instance->has_transition_cost()) return true;
+  return false;
+}
+
+int64_t PluginWorld::extra_cost(int action, const std::vector<int>& args, planner::WorldId from,
+                                planner::WorldId to) {
+  const std::string& name = domain_.actions[action].name;
+  std::vector<int32_t> a(args.begin(), args.end());
+  int64_t extra = 0;
+  for (size_t i = 0; i < plugins_.size(); ++i) {
+    Bound& b = *plugins_[i];
+    if (!b.instance->has_transition_cost()) continue;
+    ++b.cost_stats.calls;
+    Clock::time_point t0 = Clock::now();
+    extra += b.instance->transition_cost(name, a, b.worlds[worlds_.get(from)[i]],
+                                         b.worlds[worlds_.get(to)[i]]);
+    b.cost_stats.seconds += seconds_since(t0);
+  }
+  return extra;
 }
 
 bool PluginWorld::knows_rejections() const {

@@ -55,6 +55,10 @@ class PluginWorld : public planner::WorldModel {
   // Whether some plugin with a transition check knows it would reject the step (ABI version 6,
   // known_rejection).
   bool knows_rejections() const override;
+  // The sum of the plugins' transition_cost (ABI version 6) for the step.
+  bool has_extra_costs() const override;
+  int64_t extra_cost(int action, const std::vector<int>& args, planner::WorldId from,
+                     planner::WorldId to) override;
   bool known_rejected(int action, const std::vector<int>& args, planner::WorldId from,
                       planner::WorldId to) override;
 

@@ -222,7 +222,8 @@ int rejections_table(const std::string& src, const std::string& domain, double l
                     {with({})}});
   }
   std::printf(
-      "3. Motions required (motion=require): rejections learned (ABI 6) and exact; limit %.0f s\n\n",
+      "3. Motions required (motion=require): rejections learned (ABI 6) and exact; limit %.0f "
+      "s\n\n",
       limit);
   std::printf("%-34s %-6s %-11s %8s %8s %9s %9s %8s %6s %7s\n", "world", "mode", "status",
               "searches", "rejected", "known", "asked", "wall [s]", "steps", "cost");
@@ -232,14 +233,13 @@ int rejections_table(const std::string& src, const std::string& domain, double l
       st.learn = learn;
       Run r = plan(domain, sc, limit, st);
       const bool solved = r.status == "solved";
-      std::printf("%-34s %-6s %-11s %8llu %8llu %9llu %9llu %8.2f %6s %7s\n", sc.name.c_str(),
-                  learn ? "learn" : "exact", r.status.c_str(),
-                  static_cast<unsigned long long>(r.searches),
-                  static_cast<unsigned long long>(r.rejected),
-                  static_cast<unsigned long long>(r.known),
-                  static_cast<unsigned long long>(r.asked), r.wall,
-                  solved ? std::to_string(r.length).c_str() : "-",
-                  solved ? std::to_string(r.cost).c_str() : "-");
+      std::printf(
+          "%-34s %-6s %-11s %8llu %8llu %9llu %9llu %8.2f %6s %7s\n", sc.name.c_str(),
+          learn ? "learn" : "exact", r.status.c_str(), static_cast<unsigned long long>(r.searches),
+          static_cast<unsigned long long>(r.rejected), static_cast<unsigned long long>(r.known),
+          static_cast<unsigned long long>(r.asked), r.wall,
+          solved ? std::to_string(r.length).c_str() : "-",
+          solved ? std::to_string(r.cost).c_str() : "-");
       std::fflush(stdout);
     }
   }

@@ -53,7 +53,9 @@ double distance_to_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
 bool same(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return a.matrix() == b.matrix();
 }
-bool same(const Piece& a, const Piece& b) { return a == b && a.form == b.form; }
+bool same(const Piece& a, const Piece& b) {
+  return a == b && a.form == b.form;
+}
 bool same(const MovingPiece& a, const MovingPiece& b) {
   return same(a.piece, b.piece) && same(a.X_AP, b.X_AP);
 }
@@ -166,10 +168,9 @@ std::optional<MotionBlock> MotionPlanner::check(const Setup& s,
     for (const Eigen::AlignedBox3d& b : scene_.actor.region) d = std::min(d, b.exteriorDistance(p));
     return d;
   };
-  const double allowed =
-      std::min(kOutsideAllowance, std::max(outside(path.front().translation()),
-                                           outside(path.back().translation()))) +
-      1e-6;
+  const double allowed = std::min(kOutsideAllowance, std::max(outside(path.front().translation()),
+                                                              outside(path.back().translation()))) +
+                         1e-6;
   double done = 0;
   for (size_t i = 0; i + 1 < path.size(); ++i) {
     const int n = std::max(1, static_cast<int>(std::ceil(lengths[i] / options_.check_step)));
@@ -218,7 +219,8 @@ struct MotionPlanner::HeadSpace {
   }
   Eigen::Vector3i cell_of(const Eigen::Vector3d& p) const {
     Eigen::Vector3d q = (p - origin) / cell;
-    return Eigen::Vector3i(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y())),
+    return Eigen::Vector3i(static_cast<int>(std::lround(q.x())),
+                           static_cast<int>(std::lround(q.y())),
                            static_cast<int>(std::lround(q.z())));
   }
   // The parts of the free cells next to p's cell (its own included).
@@ -256,7 +258,8 @@ const MotionPlanner::HeadSpace& MotionPlanner::head_space() const {
       for (int x = 0; x < hs->n.x(); ++x) {
         const Eigen::Vector3d c = hs->origin + hs->cell * Eigen::Vector3d(x, y, z);
         double out = std::numeric_limits<double>::infinity();
-        for (const Eigen::AlignedBox3d& b : scene_.actor.region) out = std::min(out, b.exteriorDistance(c));
+        for (const Eigen::AlignedBox3d& b : scene_.actor.region)
+          out = std::min(out, b.exteriorDistance(c));
         if (out > kOutsideAllowance + h + 1e-6) continue;
         if (collider_.has_environment()) {
           Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -326,8 +329,8 @@ std::vector<Eigen::Vector3d> MotionPlanner::head_cells(const Eigen::Vector3d& st
   return out;
 }
 
-Likeness MotionPlanner::recognise(const std::vector<const Motion*>& failed,
-                                  const WorldState& from, const WorldState& to) const {
+Likeness MotionPlanner::recognise(const std::vector<const Motion*>& failed, const WorldState& from,
+                                  const WorldState& to) const {
   std::optional<Setup> s;  // made when some failure's ends or pieces could match
   Likeness best = Likeness::kUnlike;
   for (const Motion* f : failed) {
@@ -440,9 +443,10 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
     const Eigen::Vector3d a = from.X_WA.translation(), b = to.X_WA.translation();
     std::snprintf(where, sizeof where, " from (%.3f, %.3f, %.3f) to (%.3f, %.3f, %.3f)", a.x(),
                   a.y(), a.z(), b.x(), b.y(), b.z());
-    out.reason = "no collision-free motion can exist: the environment parts the head's region, "
-                 "and no path of the head alone leads" +
-                 std::string(where) + "; straight, " + describe(out.blocks.back());
+    out.reason =
+        "no collision-free motion can exist: the environment parts the head's region, "
+        "and no path of the head alone leads" +
+        std::string(where) + "; straight, " + describe(out.blocks.back());
     for (size_t k = 0; k < s.pairs.size(); ++k)
       if (near_any[k]) out.inputs.near.push_back(s.pairs[k]);
     return out;

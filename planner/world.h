@@ -48,6 +48,13 @@ class WorldModel {
                               WorldId /*to*/) {
     return false;
   }
+  // For an accepted step of a found plan: what it costs beyond its outcomes' cost (plugins'
+  // transition_cost), >= 0. The search adds it wherever it takes the transition again.
+  virtual bool has_extra_costs() const { return false; }
+  virtual int64_t extra_cost(int /*action*/, const std::vector<int>& /*args*/, WorldId /*from*/,
+                             WorldId /*to*/) {
+    return 0;
+  }
   // Time spent in plugin calls so far, for progress lines.
   virtual double plugin_seconds() const { return 0; }
 

@@ -508,8 +508,9 @@ TEST(CliAttachments, RejectionsProgressAndQuiet) {
   EXPECT_NE(info.output.find("transition check: no"), std::string::npos) << info.output;
   info = run(std::string("plugin-info ") + COUNTER_PLUGIN);
   EXPECT_NE(info.output.find("transition check: yes"), std::string::npos) << info.output;
-  // ... and known_rejection likewise (ABI version 6).
+  // ... and known_rejection and transition_cost likewise (ABI version 6).
   EXPECT_NE(info.output.find("known rejections: no"), std::string::npos) << info.output;
+  EXPECT_NE(info.output.find("transition costs: no"), std::string::npos) << info.output;
   info = run("plugin-info gridworld");
   EXPECT_NE(info.output.find("known rejections: yes"), std::string::npos) << info.output;
 }
@@ -737,9 +738,9 @@ TEST(CliGeometry, PlansTheOneStickScenarioAndWritesTheWorldPlan) {
   std::ifstream in_off(world_plan);
   nlohmann::json wp_off = nlohmann::json::parse(in_off);
   for (const auto& step : wp_off["steps"]) EXPECT_FALSE(step.contains("trajectory"));
-  Outcome bad = run("plan " + kSource + "/domains/betty/domain.pddl " + dir +
-                    "one-stick.pddl --world " + dir + "one-stick.yaml --plan-file " + plan +
-                    " --plugin-option geometry:motion=maybe");
+  Outcome bad =
+      run("plan " + kSource + "/domains/betty/domain.pddl " + dir + "one-stick.pddl --world " +
+          dir + "one-stick.yaml --plan-file " + plan + " --plugin-option geometry:motion=maybe");
   EXPECT_NE(bad.code, 0);
   EXPECT_NE(bad.output.find("option motion takes off, plan or require, not 'maybe'"),
             std::string::npos)
@@ -762,8 +763,7 @@ TEST(CliGeometry, ThePaneScenarioNeedsTheStickWhenMotionsAreRequired) {
   Outcome r = run(args);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("plan length: 6\n"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("motion: 6 of 6 step(s) with a collision-free motion"),
-            std::string::npos)
+  EXPECT_NE(r.output.find("motion: 6 of 6 step(s) with a collision-free motion"), std::string::npos)
       << r.output;
   std::ifstream in(plan);
   std::string first;
@@ -788,8 +788,7 @@ TEST(CliGeometry, LearnedRejectionsKeepTheOptimalCostInFewerSearches) {
                      "geometry:outcomes=2 --time-limit 300";
   auto number = [](const std::string& out, const std::string& key) {
     size_t at = out.find("\n" + key + ": ");
-    return at == std::string::npos ? -1LL
-                                   : std::atoll(out.c_str() + at + key.size() + 3);
+    return at == std::string::npos ? -1LL : std::atoll(out.c_str() + at + key.size() + 3);
   };
   Outcome exact = run(args + " --rejections exact");
   Outcome learned = run(args + " --rejections learn");
@@ -802,6 +801,33 @@ TEST(CliGeometry, LearnedRejectionsKeepTheOptimalCostInFewerSearches) {
             number(exact.output, "rejected transitions"));
   EXPECT_GT(number(learned.output, "known rejections"), 0);
   EXPECT_EQ(number(exact.output, "known rejections"), 0);
+}
+
+// Costs from motion (cost=motion): a step costs its motion's length where that is longer than
+// its estimate. A* with LM-cut (which does not see those costs, so stays admissible) finds the
+// same optimal cost as blind A*, and on this world the motions cost more than the estimates.
+TEST(CliGeometry, MotionCostsKeepAStarOptimalAgainstBlindSearch) {
+  std::string dir = kSource + "/tests/data/";
+  std::string args =
+      "plan " + kSource + "/domains/betty/domain.pddl " + dir + "pane-small.pddl --world " + dir +
+      "pane-small.yaml --plan-file /dev/null --quiet --search astar --time-limit 300";
+  auto number = [](const std::string& out, const std::string& key) {
+    size_t at = out.find("\n" + key + ": ");
+    return at == std::string::npos ? -1LL : std::atoll(out.c_str() + at + key.size() + 3);
+  };
+  Outcome estimate = run(args);
+  Outcome lmcut = run(args + " --plugin-option geometry:cost=motion");
+  Outcome blind = run(args + " --plugin-option geometry:cost=motion --heuristic blind");
+  ASSERT_EQ(estimate.code, 0) << estimate.output;
+  ASSERT_EQ(lmcut.code, 0) << lmcut.output;
+  ASSERT_EQ(blind.code, 0) << blind.output;
+  EXPECT_EQ(number(lmcut.output, "plan cost"), number(blind.output, "plan cost"));
+  EXPECT_GT(number(lmcut.output, "plan cost"), number(estimate.output, "plan cost"));
+  EXPECT_NE(lmcut.output.find("dearer than their outcomes said"), std::string::npos)
+      << lmcut.output;
+  Outcome bad = run(args + " --plugin-option geometry:cost=time");
+  EXPECT_NE(bad.output.find("option cost takes step or motion, not 'time'"), std::string::npos)
+      << bad.output;
 }
 
 TEST(CliGeometry, ABadWorldFileIsAnInputErrorWithItsPlace) {

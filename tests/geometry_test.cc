@@ -578,8 +578,7 @@ TEST(Motion, OverAWallOrNotAtAll) {
       // The wall parts the region: no path of the head alone, said without trying more paths.
       EXPECT_TRUE(planner.separated(scene.initial, to));
       EXPECT_EQ(m.attempts, 1);
-      EXPECT_NE(m.reason.find("no collision-free motion can exist"), std::string::npos)
-          << m.reason;
+      EXPECT_NE(m.reason.find("no collision-free motion can exist"), std::string::npos) << m.reason;
       // Where the head can get to from the start: the start's side of the wall only.
       double slack = 0;
       std::vector<Eigen::Vector3d> cells =

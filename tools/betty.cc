@@ -11,11 +11,11 @@
 #include "pddl/parser.h"
 #include "pddl/printer.h"
 #include "planner/grounder.h"
+#include "render/world_plan.h"
 #include "tools/common.h"
 #include "tools/exit_codes.h"
 #include "tools/plan_command.h"
 #include "tools/render_command.h"
-#include "render/world_plan.h"
 #include "validator/validator.h"
 
 namespace betty::cli {
@@ -236,9 +236,12 @@ int run_plugin_info(const std::string& plugin, const PluginOptions& o,
       std::printf("effect: %s/%u\n", info.effects[i].name, info.effects[i].arity);
     }
     std::printf("transition check: %s\n", info.check_transition ? "yes" : "no");
-    std::printf("known rejections: %s\n",
-                info.abi_version >= 6 && info.check_transition && info.known_rejection ? "yes"
-                                                                                      : "no");
+    std::printf(
+        "transition costs: %s\n",
+        info.abi_version >= 6 && info.check_transition && info.transition_cost ? "yes" : "no");
+    std::printf(
+        "known rejections: %s\n",
+        info.abi_version >= 6 && info.check_transition && info.known_rejection ? "yes" : "no");
     for (const std::string& name : named) {
       if (name != info.name) {
         std::cerr << "error: --plugin-option for plugin '" << name << "', but " << lib->path()

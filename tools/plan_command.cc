@@ -361,6 +361,11 @@ int run_plan(const PlanOptions& o) {
         static_cast<unsigned long long>(st.rejected_transitions),
         static_cast<unsigned long long>(st.known_rejections),
         static_cast<unsigned long long>(st.asked_rejections), world->num_worlds());
+    if (world->has_extra_costs()) {
+      std::printf("costed transitions: %llu (%llu dearer than their outcomes said)\n",
+                  static_cast<unsigned long long>(st.costed_transitions),
+                  static_cast<unsigned long long>(st.raised_transitions));
+    }
     for (const std::string& why : r.rejections) std::printf("rejected: %s\n", why.c_str());
     if (o.plugins.stats) world->print_stats(std::cout);
   }
@@ -401,7 +406,10 @@ int run_plan(const PlanOptions& o) {
   validator::Result vr = validator::validate(d, p, vp, world.get(), world ? &r.worlds : nullptr);
   if (!vr.valid || vr.cost != r.cost) {
     std::cerr << "critical error: the plan found does not validate ("
-              << (vr.valid ? "cost differs" : vr.message) << "); nothing written\n";
+              << (vr.valid ? "cost differs: " + std::to_string(vr.cost) + " validated, " +
+                                 std::to_string(r.cost) + " found"
+                           : vr.message)
+              << "); nothing written\n";
     return exit_code::kCriticalError;
   }
   text += "; cost = " + std::to_string(r.cost) +

@@ -614,14 +614,22 @@ Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const 
         return !world ||
                world->accepts(b.ex.last_action(), b.ex.last_args(), b.ex.world(), to, rejected);
       };
+      // What an accepted step costs beyond its outcome's cost (plugins' transition_cost), as
+      // the search adds it.
+      auto extra = [&](planner::WorldId to) -> int64_t {
+        return world && world->has_extra_costs()
+                   ? world->extra_cost(b.ex.last_action(), b.ex.last_args(), b.ex.world(), to)
+                   : 0;
+      };
       if (calls.empty()) {
         if (!accepted(b.ex.world())) {
           if (why.empty()) why = "the transition check rejects it: " + rejected;
           continue;
         }
+        const int64_t e = extra(b.ex.world());
         b.ex.compute_derived();
         b.path.push_back(b.ex.world());
-        next.push_back({std::move(b.ex), cost, b.outcome_cost, std::move(b.path)});
+        next.push_back({std::move(b.ex), cost + e, b.outcome_cost + e, std::move(b.path)});
         continue;
       }
       outcomes.assign(1, {b.ex.world(), 0});
@@ -640,12 +648,14 @@ Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const 
         reached = true;
         if (!accepted(o.world)) continue;
         any = true;
+        const int64_t e = extra(o.world);
         Executor ex = b.ex;
         ex.set_world(o.world);
         ex.compute_derived();
         std::vector<planner::WorldId> path = b.path;
         path.push_back(o.world);
-        next.push_back({std::move(ex), cost + o.cost, b.outcome_cost + o.cost, std::move(path)});
+        next.push_back(
+            {std::move(ex), cost + o.cost + e, b.outcome_cost + o.cost + e, std::move(path)});
       }
       if (!any && why.empty()) {
         why = outcomes.empty() ? "its attached effects have no outcome in this world (the step is "
@@ -679,11 +689,11 @@ Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const 
     if (next.size() > kMaxBranches) {
       r.failed_step = static_cast<int>(i);
       r.undecided = true;
-      r.message = "after step " + std::to_string(i + 1) + ": more than " +
-                  std::to_string(kMaxBranches) +
-                   " distinct combinations of attached-effect outcomes to follow; cannot decide whether "
-                  "this plan is valid (betty plan validates its own plans along the worlds it "
-                  "found)";
+      r.message =
+          "after step " + std::to_string(i + 1) + ": more than " + std::to_string(kMaxBranches) +
+          " distinct combinations of attached-effect outcomes to follow; cannot decide whether "
+          "this plan is valid (betty plan validates its own plans along the worlds it "
+          "found)";
       return r;
     }
     frontier = std::move(next);

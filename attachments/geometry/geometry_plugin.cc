@@ -22,7 +22,9 @@
 // world=FILE (required), outcomes=K (distinct outcomes per step, overrides the world file),
 // cost-per-metre=C, motion=plan|require|off (below), head-space=parts|region (with
 // motion=require: whether the predicates and steps count only the part of the region the head
-// can get to from where it starts, the default, or the whole region).
+// can get to from where it starts, the default, or the whole region), cost=step|motion (whether a
+// step of a found plan costs its estimate, the default, or the length of its motion where that is
+// longer: transition_cost).
 #include <betty/plugin.hpp>
 #include <cctype>
 #include <cmath>
@@ -86,9 +88,15 @@ class GeometryPlugin : public betty::Plugin {
                  const std::vector<std::string>& objects) override {
     for (const auto& [key, value] : options) {
       if (key != "world" && key != "outcomes" && key != "cost-per-metre" && key != "motion" &&
-          key != "head-space")
-        throw std::invalid_argument("unknown option '" + key +
-                                    "' (known: world, outcomes, cost-per-metre, motion, head-space)");
+          key != "head-space" && key != "cost")
+        throw std::invalid_argument(
+            "unknown option '" + key +
+            "' (known: world, outcomes, cost-per-metre, motion, head-space, cost)");
+    }
+    if (auto c = options.find("cost"); c != options.end()) {
+      if (c->second != "step" && c->second != "motion")
+        throw std::invalid_argument("option cost takes step or motion, not '" + c->second + "'");
+      motion_cost_ = c->second == "motion";
     }
     bool confine = true;
     if (auto h = options.find("head-space"); h != options.end()) {
@@ -214,8 +222,16 @@ class GeometryPlugin : public betty::Plugin {
     for (const geo::StepOutcome& o : outcomes) {
       // Motions required: an outcome the head cannot get to from here has none.
       if (confined_ && motions_->separated(s, o.state)) continue;
-      out.add(geo::encode(scene_, o.state),
-              static_cast<int64_t>(std::ceil(o.motion * scene_.refine.cost_per_metre - 1e-9)));
+      const std::string to = geo::encode(scene_, o.state);
+      const int64_t cost = millimetres(o.motion);
+      if (motion_cost_) {
+        std::string key(world.bytes());
+        key += '\0';
+        key += to;
+        auto [it, fresh] = outcome_cost_.emplace(std::move(key), cost);
+        if (!fresh) it->second = std::min(it->second, cost);
+      }
+      out.add(to, cost);
     }
   }
 
@@ -248,6 +264,17 @@ class GeometryPlugin : public betty::Plugin {
         break;
     }
     return false;
+  }
+  // cost=motion: a step costs the length of its motion where that is more than the step's
+  // estimate (the head's straight travel and turn, the outcome's cost): the difference.
+  int64_t transition_cost(std::string_view, const int32_t*, size_t, betty::World from,
+                          betty::World to) override {
+    if (!motion_cost_ || motion_ == Motion::kOff) return 0;
+    auto said = outcome_cost_.find(key_of(from, to));
+    if (said == outcome_cost_.end()) return 0;  // not one effect's outcome: no estimate to top up
+    const geo::Motion& m = motion(from, to);
+    if (!m.found) return 0;
+    return std::max<int64_t>(0, millimetres(m.length) - said->second);
   }
   std::string explain_transition(std::string_view, const int32_t*, size_t, betty::World from,
                                  betty::World to) override {
@@ -292,6 +319,9 @@ class GeometryPlugin : public betty::Plugin {
   }
 
   // The motion between two worlds, planned once (check and explanation ask for the same).
+  int64_t millimetres(double metres) const {
+    return static_cast<int64_t>(std::ceil(metres * scene_.refine.cost_per_metre - 1e-9));
+  }
   static std::string key_of(betty::World from, betty::World to) {
     std::string key(from.bytes());
     key += '\0';
@@ -315,7 +345,10 @@ class GeometryPlugin : public betty::Plugin {
   std::map<std::string, geo::Motion> motion_cache_;
   std::vector<const geo::Motion*> failed_;  // the motions not found, in motion_cache_
   enum class Motion { kOff, kPlan, kRequire } motion_ = Motion::kPlan;
-  bool confined_ = false;  // motion=require, head-space=parts
+  bool confined_ = false;     // motion=require, head-space=parts
+  bool motion_cost_ = false;  // cost=motion
+  // cost=motion: per (from, to) of an effect's outcome, the cost it was given (the least).
+  std::map<std::string, int64_t> outcome_cost_;
   std::vector<std::string> objects_;
   std::vector<int> body_of_;  // per object: body index, kActorObject, or -1
 };

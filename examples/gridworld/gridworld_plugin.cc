@@ -96,8 +96,8 @@ class GridWorld : public betty::Plugin {
   }
   // The check does not look at the worlds: once it has rejected the walk, it knows it rejects
   // that walk in every world.
-  bool known_rejection(std::string_view action, const int32_t* args, size_t num_args,
-                       betty::World, betty::World) override {
+  bool known_rejection(std::string_view action, const int32_t* args, size_t num_args, betty::World,
+                       betty::World) override {
     return rejected_ && forbidden_walk(action, args, num_args);
   }
 

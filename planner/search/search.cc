@@ -42,6 +42,10 @@ struct Refinement {
   bool ask_world = false;  // learn_rejections, the world knows rejections, some step rejected
   std::unordered_set<Transition, TransitionHash> asked;
   uint64_t known = 0, asked_count = 0;
+  // What the world said accepted steps cost beyond their outcomes' costs (WorldModel::
+  // extra_cost), added wherever a search takes the transition again.
+  std::unordered_map<Transition, int64_t, TransitionHash> extra;
+  uint64_t raised = 0;  // of those, the ones with an extra cost > 0
 };
 
 size_t resident_bytes() {
@@ -210,11 +214,13 @@ class Engine {
     WorldId w = world_of(parent);
     operator_outcomes(task_, *world_, op, w, outcomes_, scratch_);
     Refinement& r = refinement_;
-    if (r.forbidden.empty()) return;
+    if (r.forbidden.empty() && r.extra.empty()) return;
     size_t k = 0;
-    for (const WorldOutcome& o : outcomes_) {
+    for (WorldOutcome o : outcomes_) {
       const Transition t{op, w, o.world};
       if (r.forbidden.count(t)) continue;
+      if (!r.extra.empty())
+        if (auto it = r.extra.find(t); it != r.extra.end()) o.cost += it->second;
       if (r.ask_world && r.asked.insert(t).second) {
         ++r.asked_count;
         const Operator& info = task_.operators[op];
@@ -259,13 +265,17 @@ class Engine {
     outcomes_.swap(outcomes);
   }
 
-  // The cheapest cost of a step of the plan from world `from` to world `to`.
+  // The cheapest cost of a step of the plan from world `from` to world `to` (with what the world
+  // said it costs beyond that, where it did).
   int64_t step_cost(uint32_t op, WorldId from, WorldId to) {
     operator_outcomes(task_, *world_, op, from, outcomes_, scratch_);
     int64_t best = kInf;
     for (const WorldOutcome& o : outcomes_) {
       if (o.world == to) best = std::min(best, o.cost);
     }
+    if (!refinement_.extra.empty())
+      if (auto it = refinement_.extra.find({op, from, to}); it != refinement_.extra.end())
+        best += it->second;
     return task_.operators[op].cost + best;
   }
 
@@ -950,6 +960,42 @@ SearchResult search(const Task& task, const SearchOptions& options) {
         for (size_t i = rejected_before; i < rejections.size() && i < rejected_before + 2; ++i)
           *options.progress << "  rejected: " << rejections[i] << "\n";
         *options.progress << std::flush;
+      }
+    }
+    // Accepted: what its steps cost beyond their outcomes' costs (motions longer than the
+    // steps' estimates), asked once per transition. An optimal search looks again when a step
+    // grew dearer (costs only rise, and the heuristics do not see them, so they stay
+    // admissible); the others report the plan at its full cost.
+    if (accepted && r.status == SearchStatus::kSolved && options.world->has_extra_costs()) {
+      uint64_t raised_now = 0;
+      for (size_t i = 0; i < r.plan.size(); ++i) {
+        const Transition t{r.plan[i], r.worlds[i], r.worlds[i + 1]};
+        if (refinement.extra.count(t)) continue;
+        const Operator& op = task.operators[r.plan[i]];
+        const int64_t e =
+            options.world->extra_cost(op.action, op.args, r.worlds[i], r.worlds[i + 1]);
+        refinement.extra.emplace(t, e);
+        if (e > 0) {
+          ++raised_now;
+          r.step_costs[i] += e;
+          r.cost += e;
+        }
+      }
+      refinement.raised += raised_now;
+      total.costed_transitions = refinement.extra.size();
+      total.raised_transitions = refinement.raised;
+      if (raised_now > 0 && options.algorithm == SearchAlgorithm::kAStar) {
+        accepted = false;
+        if (options.progress) {
+          char t[32];
+          std::snprintf(t, sizeof t, "[t=%.2fs] ",
+                        std::chrono::duration<double>(Clock::now() - start).count());
+          *options.progress << t << raised_now
+                            << " step(s) of the plan cost more than their outcomes said; "
+                               "searching again with those costs (round "
+                            << round + 1 << ")\n"
+                            << std::flush;
+        }
       }
     }
     if (accepted) {

@@ -105,6 +105,8 @@ struct SearchStatistics {
   uint64_t rejected_transitions = 0;  // forbidden by the transition check
   uint64_t known_rejections = 0;      // left out: the world knew it would reject them
   uint64_t asked_rejections = 0;      // transitions asked about (WorldModel::known_rejected)
+  uint64_t costed_transitions = 0;    // accepted steps asked for their extra cost
+  uint64_t raised_transitions = 0;    // of those, the ones that cost more than their outcomes
 
   // Adds the counts of one more search round (attachments: a refinement after rejected
   // transitions). The initial h is the first round's; the last round's expansions before its last

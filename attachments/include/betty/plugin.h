@@ -208,9 +208,17 @@ typedef struct betty_plugin_info {
    * the same work as the check (a motion planned), the plugin should do it only for steps that
    * resemble one it rejected (the same blocked place, the same bodies in the way), and keep
    * the answer for check_transition. */
-  int (*known_rejection)(void* instance, const char* action, const int32_t* args,
-                         uint32_t num_args, betty_bytes from, betty_bytes to, int* rejected,
-                         betty_error* error);
+  int (*known_rejection)(void* instance, const char* action, const int32_t* args, uint32_t num_args,
+                         betty_bytes from, betty_bytes to, int* rejected, betty_error* error);
+  /* Since version 6, optional (may be NULL): for a step of a found plan that check_transition
+   * accepted, how much more the step costs than its outcome's cost said, now that the plugin has
+   * looked at it closely (the motion found is longer than the step's estimate): *extra >= 0.
+   * betty adds it to the step wherever a search takes that transition again, searches again
+   * where the search is optimal (A*) and a plan's step grew dearer, and its validator adds it
+   * too. For costs that stay admissible, the outcome's cost should be a lower bound of the
+   * step's real cost, and the extra the difference. */
+  int (*transition_cost)(void* instance, const char* action, const int32_t* args, uint32_t num_args,
+                         betty_bytes from, betty_bytes to, int64_t* extra, betty_error* error);
 } betty_plugin_info;
 
 typedef const betty_plugin_info* (*betty_plugin_entry_fn)(void);

@@ -106,6 +106,12 @@ class Plugin {
                                size_t /*num_args*/, World /*from*/, World /*to*/) {
     return false;
   }
+  // For an accepted step of a found plan: what it costs beyond its outcome's cost (plugin.h,
+  // transition_cost), >= 0. Only a class that overrides it is asked.
+  virtual int64_t transition_cost(std::string_view /*action*/, const int32_t* /*args*/,
+                                  size_t /*num_args*/, World /*from*/, World /*to*/) {
+    return 0;
+  }
   // A JSON description of a world (for geometric plans); empty: none.
   virtual std::string describe(World /*world*/) { return {}; }
   // The relaxed form of a predicate listed in BETTY_PLUGIN_RELAXED: true whenever predicate()
@@ -207,6 +213,14 @@ struct Thunks {
                       : 0;
     });
   }
+  static int transition_cost(void* instance, const char* action, const int32_t* args,
+                             uint32_t num_args, betty_bytes from, betty_bytes to, int64_t* extra,
+                             betty_error* error) {
+    return guarded(error, [&] {
+      *extra = static_cast<T*>(instance)->transition_cost(
+          action, args, num_args, World{from.data, from.size}, World{to.data, to.size});
+    });
+  }
   static int explain_transition(void* instance, const char* action, const int32_t* args,
                                 uint32_t num_args, betty_bytes from, betty_bytes to,
                                 betty_text* sink, betty_write_fn write, betty_error* error) {
@@ -255,6 +269,13 @@ struct declares_known_rejection<T, std::void_t<decltype(&T::known_rejection)>>
     : std::bool_constant<
           !std::is_same_v<decltype(&T::known_rejection), decltype(&Plugin::known_rejection)>> {};
 
+template <typename T, typename = void>
+struct declares_transition_cost : std::true_type {};
+template <typename T>
+struct declares_transition_cost<T, std::void_t<decltype(&T::transition_cost)>>
+    : std::bool_constant<
+          !std::is_same_v<decltype(&T::transition_cost), decltype(&Plugin::transition_cost)>> {};
+
 template <size_t N>
 constexpr uint32_t symbol_count(const betty_symbol (&)[N]) {
   return static_cast<uint32_t>(N);
@@ -294,8 +315,8 @@ betty_plugin_info make_info(const char* name, const char* version, uint32_t caps
   info.describe_world = &Thunks<T>::describe_world;
   info.describe_scene = &Thunks<T>::describe_scene;
   info.explain_transition = &Thunks<T>::explain_transition;
-  info.known_rejection =
-      declares_known_rejection<T>::value ? &Thunks<T>::known_rejection : nullptr;
+  info.known_rejection = declares_known_rejection<T>::value ? &Thunks<T>::known_rejection : nullptr;
+  info.transition_cost = declares_transition_cost<T>::value ? &Thunks<T>::transition_cost : nullptr;
   return info;
 }
 
