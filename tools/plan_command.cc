@@ -361,7 +361,7 @@ int run_plan(const PlanOptions& o) {
         static_cast<unsigned long long>(st.rejected_transitions),
         static_cast<unsigned long long>(st.known_rejections),
         static_cast<unsigned long long>(st.asked_rejections), world->num_worlds());
-    if (world->has_extra_costs()) {
+    if (st.raised_transitions > 0) {
       std::printf("costed transitions: %llu (%llu dearer than their outcomes said)\n",
                   static_cast<unsigned long long>(st.costed_transitions),
                   static_cast<unsigned long long>(st.raised_transitions));
