@@ -615,6 +615,45 @@ TEST(Motion, OverAWallOrNotAtAll) {
   }
 }
 
+// The separation grid (MotionPlanner::separated) rests on the head's depth in the environment
+// changing no faster than its centre moves, which holds for exact depths: the head's overlap
+// with the octree is, leaf by leaf, that of a sphere with a box, computed here by hand.
+TEST(Motion, TheHeadsDepthInTheEnvironmentIsExactAsTheSeparationGridNeeds) {
+  Scene scene = read_world_text(wall_world(0.6), "wall.yaml");
+  Collider collider(scene);
+  const double r = scene.actor.head_radius;
+  const std::vector<Eigen::AlignedBox3d> leaves = scene.environment->occupied_boxes();
+  ASSERT_FALSE(leaves.empty());
+  auto exact = [&](const Eigen::Vector3d& c) {
+    double deepest = -std::numeric_limits<double>::infinity();
+    for (const Eigen::AlignedBox3d& b : leaves) {
+      const double outside = b.exteriorDistance(c);
+      double inside = 0;
+      if (outside == 0) inside = std::min((c - b.min()).minCoeff(), (b.max() - c).minCoeff());
+      deepest = std::max(deepest, r - outside + inside);
+    }
+    return deepest;
+  };
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> ux(0.05, 0.15), uy(-0.05, 0.05), uz(0.1, 0.4);
+  int overlapping = 0;
+  for (int i = 0; i < 300; ++i) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = Eigen::Vector3d(ux(rng), uy(rng), uz(rng));
+    const double want = exact(X.translation());
+    std::optional<Overlap> o = collider.overlap(Piece::head(), X, Piece::environment(),
+                                                Eigen::Isometry3d::Identity(), false);
+    if (want > 1e-6) {
+      ASSERT_TRUE(o) << X.translation().transpose() << " " << want;
+      EXPECT_NEAR(o->depth, want, 1e-4) << X.translation().transpose();
+      ++overlapping;
+    } else if (want < -1e-6) {
+      EXPECT_FALSE(o) << X.translation().transpose() << " " << o->depth;
+    }
+  }
+  EXPECT_GT(overlapping, 50);
+}
+
 // A motion not found is recognised in a step with the same inputs (a body far from every path
 // tried moved), without planning; a body moved onto the path makes it another step.
 TEST(Motion, AStepWithTheSameInputsIsRecognisedAndOneWithABodyInTheWayIsNot) {
