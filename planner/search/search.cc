@@ -968,19 +968,22 @@ SearchResult search(const Task& task, const SearchOptions& options) {
     // admissible); the others report the plan at its full cost.
     if (accepted && r.status == SearchStatus::kSolved && options.world->has_extra_costs()) {
       uint64_t raised_now = 0;
+      // Asked now (a transition the plan takes twice counts twice); those known before are in
+      // the plan's costs already.
+      std::unordered_map<Transition, int64_t, TransitionHash> fresh;
       for (size_t i = 0; i < r.plan.size(); ++i) {
         const Transition t{r.plan[i], r.worlds[i], r.worlds[i + 1]};
         if (refinement.extra.count(t)) continue;
-        const Operator& op = task.operators[r.plan[i]];
-        const int64_t e =
-            options.world->extra_cost(op.action, op.args, r.worlds[i], r.worlds[i + 1]);
-        refinement.extra.emplace(t, e);
-        if (e > 0) {
-          ++raised_now;
-          r.step_costs[i] += e;
-          r.cost += e;
+        auto [it, is_new] = fresh.emplace(t, 0);
+        if (is_new) {
+          const Operator& op = task.operators[r.plan[i]];
+          it->second = options.world->extra_cost(op.action, op.args, r.worlds[i], r.worlds[i + 1]);
+          if (it->second > 0) ++raised_now;
         }
+        r.step_costs[i] += it->second;
+        r.cost += it->second;
       }
+      refinement.extra.insert(fresh.begin(), fresh.end());
       refinement.raised += raised_now;
       total.costed_transitions = refinement.extra.size();
       total.raised_transitions = refinement.raised;
