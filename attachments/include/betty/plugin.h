@@ -15,8 +15,9 @@
  * `describe_scene` after them (what all worlds share, described once), version 5
  * `explain_transition` after that (why a step was rejected, and the motion of one accepted),
  * version 6 `known_rejection` (the steps a plugin already knows it would reject, so that the
- * search leaves them out before it finds a plan with them). An older betty refuses a newer plugin
- * by its version.
+ * search leaves them out before it finds a plan with them) and `transition_cost` (what an
+ * accepted step costs beyond its outcome's cost: a motion longer than its estimate). An older
+ * betty refuses a newer plugin by its version.
  *
  * World states. A world state is a byte string whose meaning only the plugin knows (poses, a grid,
  * who holds what). betty interns it: equal bytes are the same world, so a plugin must encode a
