@@ -194,10 +194,23 @@ Fit least_squares(const std::vector<double>& x, const std::vector<double>& y) {
   return f;
 }
 
-// Table 3: motions required, rejections learned against exact.
-int rejections_table(const std::string& src, const std::string& domain, double limit) {
+// The bench's folder of generated worlds, and a chain layout written into it as a scenario.
+fs::path scratch_folder() {
   fs::path tmp = fs::temp_directory_path() / ("betty-chain-bench-" + std::to_string(::getpid()));
   fs::create_directories(tmp);
+  return tmp;
+}
+Scenario write_generated(const fs::path& tmp, const chain::Layout& l, int k) {
+  const std::string name = chain::problem_name(l);
+  std::ofstream(tmp / (name + ".yaml")) << chain::world_yaml(l);
+  std::ofstream(tmp / (name + ".pddl")) << chain::problem_pddl(l);
+  return {"generated " + name, (tmp / (name + ".pddl")).string(), (tmp / (name + ".yaml")).string(),
+          k};
+}
+
+// Table 3: motions required, rejections learned against exact.
+int rejections_table(const std::string& src, const std::string& domain, double limit) {
+  const fs::path tmp = scratch_folder();
   std::vector<std::pair<Scenario, Setting>> rows;
   const std::vector<std::pair<std::string, std::string>> require = {{"motion", "require"}};
   auto with = [&](std::vector<std::pair<std::string, std::string>> extra) {
@@ -214,12 +227,7 @@ int rejections_table(const std::string& src, const std::string& domain, double l
   for (int k : {6, 8}) {
     chain::Layout l;
     l.sticks = k;
-    const std::string name = chain::problem_name(l);
-    std::ofstream(tmp / (name + ".yaml")) << chain::world_yaml(l);
-    std::ofstream(tmp / (name + ".pddl")) << chain::problem_pddl(l);
-    rows.push_back({{"generated " + name, (tmp / (name + ".pddl")).string(),
-                     (tmp / (name + ".yaml")).string()},
-                    {with({})}});
+    rows.push_back({write_generated(tmp, l, k), {with({})}});
   }
   std::printf(
       "3. Motions required (motion=require): rejections learned (ABI 6) and exact; limit %.0f "
@@ -297,14 +305,9 @@ int main(int argc, char** argv) {
     w.replace_extension(".yaml");
     if (fs::exists(w)) scenarios.push_back({p.stem().string(), p.string(), w.string()});
   }
-  fs::path tmp = fs::temp_directory_path() / ("betty-chain-bench-" + std::to_string(::getpid()));
-  fs::create_directories(tmp);
+  const fs::path tmp = scratch_folder();
   auto generate = [&](const chain::Layout& l, int k) {
-    std::string name = chain::problem_name(l);
-    std::ofstream(tmp / (name + ".yaml")) << chain::world_yaml(l);
-    std::ofstream(tmp / (name + ".pddl")) << chain::problem_pddl(l);
-    scenarios.push_back({"generated " + name, (tmp / (name + ".pddl")).string(),
-                         (tmp / (name + ".yaml")).string(), k});
+    scenarios.push_back(write_generated(tmp, l, k));
   };
   for (int k = 1; k <= kmax; ++k) {
     chain::Layout l;

@@ -146,6 +146,17 @@ std::vector<MotionPlanner::PairRef> MotionPlanner::near(
   return out;
 }
 
+std::vector<Pair> MotionPlanner::near_pairs(
+    const Setup& s, const std::vector<std::vector<Eigen::Isometry3d>>& paths) const {
+  std::vector<char> near_any(s.pairs.size(), 0);
+  for (const std::vector<Eigen::Isometry3d>& path : paths)
+    for (size_t k : near(s, path)) near_any[k] = 1;
+  std::vector<Pair> out;
+  for (size_t k = 0; k < s.pairs.size(); ++k)
+    if (near_any[k]) out.push_back(s.pairs[k]);
+  return out;
+}
+
 std::optional<MotionBlock> MotionPlanner::check(const Setup& s,
                                                 const std::vector<Eigen::Isometry3d>& path,
                                                 int& samples) const {
@@ -203,36 +214,44 @@ std::optional<MotionBlock> MotionPlanner::check(const Setup& s,
 // at most 2 x contact deep in the environment; the sample's cell centre is within h (the half
 // cell diagonal) of it, so the head there is at most 2 x contact + h deep (the depth of a sphere
 // changes no faster than its centre moves) and at most kOutsideAllowance + h outside the region:
-// a free cell. Consecutive
-// samples lie in the same or neighbouring cells (26-neighbourhood), so the path's cells are
-// connected.
+// a free cell. Consecutive samples lie in the same or neighbouring cells (26-neighbourhood), so
+// the path's cells are connected.
 struct MotionPlanner::HeadSpace {
   Eigen::Vector3d origin;  // the centre of cell (0, 0, 0)
   double cell = 0;
   int parts = 0;
   Eigen::Vector3i n;
   std::vector<int> part;
-  int at(const Eigen::Vector3i& c) const {
-    for (int i = 0; i < 3; ++i)
-      if (c[i] < 0 || c[i] >= n[i]) return -1;
-    return part[(static_cast<size_t>(c.z()) * n.y() + c.y()) * n.x() + c.x()];
+  bool inside(const Eigen::Vector3i& c) const {
+    return (c.array() >= 0).all() && (c.array() < n.array()).all();
   }
+  size_t index(const Eigen::Vector3i& c) const {
+    return (static_cast<size_t>(c.z()) * n.y() + c.y()) * n.x() + c.x();
+  }
+  Eigen::Vector3d centre(const Eigen::Vector3i& c) const {
+    return origin + cell * c.cast<double>();
+  }
+  int at(const Eigen::Vector3i& c) const { return inside(c) ? part[index(c)] : -1; }
   Eigen::Vector3i cell_of(const Eigen::Vector3d& p) const {
     Eigen::Vector3d q = (p - origin) / cell;
     return Eigen::Vector3i(static_cast<int>(std::lround(q.x())),
                            static_cast<int>(std::lround(q.y())),
                            static_cast<int>(std::lround(q.z())));
   }
+  // Calls f(d) for the 26 neighbours d of c and c itself.
+  template <typename F>
+  static void around(const Eigen::Vector3i& c, F f) {
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) f(Eigen::Vector3i(c + Eigen::Vector3i(dx, dy, dz)));
+  }
   // The parts of the free cells next to p's cell (its own included).
   std::vector<int> parts_near(const Eigen::Vector3d& p) const {
     std::vector<int> out;
-    const Eigen::Vector3i c = cell_of(p);
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          int k = at(c + Eigen::Vector3i(dx, dy, dz));
-          if (k >= 0 && std::find(out.begin(), out.end(), k) == out.end()) out.push_back(k);
-        }
+    around(cell_of(p), [&](const Eigen::Vector3i& d) {
+      int k = at(d);
+      if (k >= 0 && std::find(out.begin(), out.end(), k) == out.end()) out.push_back(k);
+    });
     return out;
   }
 };
@@ -253,52 +272,40 @@ const MotionPlanner::HeadSpace& MotionPlanner::head_space() const {
   hs->part.assign(cells, -1);
   std::vector<char> free(cells, 0);
   const double allowance = 2 * scene_.tolerances.contact + h + 1e-4;
-  for (int z = 0; z < hs->n.z(); ++z)
-    for (int y = 0; y < hs->n.y(); ++y)
-      for (int x = 0; x < hs->n.x(); ++x) {
-        const Eigen::Vector3d c = hs->origin + hs->cell * Eigen::Vector3d(x, y, z);
-        double out = std::numeric_limits<double>::infinity();
-        for (const Eigen::AlignedBox3d& b : scene_.actor.region)
-          out = std::min(out, b.exteriorDistance(c));
-        if (out > kOutsideAllowance + h + 1e-6) continue;
-        if (collider_.has_environment()) {
-          Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-          X.translation() = c;
-          std::optional<Overlap> o = collider_.overlap(Piece::head(), X, Piece::environment(),
-                                                       Eigen::Isometry3d::Identity(), false);
-          if (o && o->depth > allowance) continue;
-        }
-        free[(static_cast<size_t>(z) * hs->n.y() + y) * hs->n.x() + x] = 1;
-      }
-  // Connected parts, 26-neighbourhood.
-  int parts = 0;
-  std::vector<Eigen::Vector3i> stack;
-  auto index = [&](const Eigen::Vector3i& c) {
-    return (static_cast<size_t>(c.z()) * hs->n.y() + c.y()) * hs->n.x() + c.x();
+  auto fits = [&](const Eigen::Vector3d& c) {
+    double out = std::numeric_limits<double>::infinity();
+    for (const Eigen::AlignedBox3d& b : scene_.actor.region)
+      out = std::min(out, b.exteriorDistance(c));
+    if (out > kOutsideAllowance + h + 1e-6) return false;
+    if (!collider_.has_environment()) return true;
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = c;
+    std::optional<Overlap> o = collider_.overlap(Piece::head(), X, Piece::environment(),
+                                                 Eigen::Isometry3d::Identity(), false);
+    return !o || o->depth <= allowance;
   };
+  std::vector<Eigen::Vector3i> all;
   for (int z = 0; z < hs->n.z(); ++z)
     for (int y = 0; y < hs->n.y(); ++y)
-      for (int x = 0; x < hs->n.x(); ++x) {
-        const Eigen::Vector3i seed(x, y, z);
-        if (!free[index(seed)] || hs->part[index(seed)] >= 0) continue;
-        hs->part[index(seed)] = parts;
-        stack.push_back(seed);
-        while (!stack.empty()) {
-          const Eigen::Vector3i c = stack.back();
-          stack.pop_back();
-          for (int dz = -1; dz <= 1; ++dz)
-            for (int dy = -1; dy <= 1; ++dy)
-              for (int dx = -1; dx <= 1; ++dx) {
-                const Eigen::Vector3i d = c + Eigen::Vector3i(dx, dy, dz);
-                if ((d.array() < 0).any() || (d.array() >= hs->n.array()).any()) continue;
-                if (!free[index(d)] || hs->part[index(d)] >= 0) continue;
-                hs->part[index(d)] = parts;
-                stack.push_back(d);
-              }
-        }
-        ++parts;
-      }
-  hs->parts = parts;
+      for (int x = 0; x < hs->n.x(); ++x) all.emplace_back(x, y, z);
+  for (const Eigen::Vector3i& c : all) free[hs->index(c)] = fits(hs->centre(c));
+  // Connected parts, 26-neighbourhood.
+  std::vector<Eigen::Vector3i> stack;
+  for (const Eigen::Vector3i& seed : all) {
+    if (!free[hs->index(seed)] || hs->part[hs->index(seed)] >= 0) continue;
+    hs->part[hs->index(seed)] = hs->parts;
+    stack.push_back(seed);
+    while (!stack.empty()) {
+      const Eigen::Vector3i c = stack.back();
+      stack.pop_back();
+      HeadSpace::around(c, [&](const Eigen::Vector3i& d) {
+        if (!hs->inside(d) || !free[hs->index(d)] || hs->part[hs->index(d)] >= 0) return;
+        hs->part[hs->index(d)] = hs->parts;
+        stack.push_back(d);
+      });
+    }
+    ++hs->parts;
+  }
   head_space_ = std::move(hs);
   return *head_space_;
 }
@@ -322,33 +329,26 @@ std::vector<Eigen::Vector3d> MotionPlanner::head_cells(const Eigen::Vector3d& st
   for (int z = 0; z < hs.n.z(); ++z)
     for (int y = 0; y < hs.n.y(); ++y)
       for (int x = 0; x < hs.n.x(); ++x) {
-        const int k = hs.at(Eigen::Vector3i(x, y, z));
+        const Eigen::Vector3i c(x, y, z);
+        const int k = hs.at(c);
         if (k >= 0 && std::find(parts.begin(), parts.end(), k) != parts.end())
-          out.push_back(hs.origin + hs.cell * Eigen::Vector3d(x, y, z));
+          out.push_back(hs.centre(c));
       }
   return out;
 }
 
 Likeness MotionPlanner::recognise(const std::vector<const Motion*>& failed, const WorldState& from,
                                   const WorldState& to) const {
-  std::optional<Setup> s;  // made when some failure's ends or pieces could match
+  if (failed.empty()) return Likeness::kUnlike;
+  const Setup s = setup(from, to);
   Likeness best = Likeness::kUnlike;
   for (const Motion* f : failed) {
     const MotionInputs& in = f->inputs;
     const bool same_start = same(from.X_WA, in.start), same_end = same(to.X_WA, in.end);
-    if (!s) s = setup(from, to);
-    if (!same(s->moving, in.moving)) continue;
-    if (same_start && same_end) {
-      // Every path tried is the same, and so is every pair any of them comes near: the same
-      // computation, the same outcome.
-      std::vector<char> near_any(s->pairs.size(), 0);
-      for (const std::vector<Eigen::Isometry3d>& path : in.tried)
-        for (size_t k : near(*s, path)) near_any[k] = 1;
-      std::vector<Pair> near_pairs;
-      for (size_t k = 0; k < s->pairs.size(); ++k)
-        if (near_any[k]) near_pairs.push_back(s->pairs[k]);
-      if (same(near_pairs, in.near)) return Likeness::kSame;
-    }
+    if (!same(s.moving, in.moving)) continue;
+    // Every path tried is the same, and so is every pair any of them comes near: the same
+    // computation, the same outcome.
+    if (same_start && same_end && same(near_pairs(s, in.tried), in.near)) return Likeness::kSame;
     if (same_start || same_end) {
       best = Likeness::kAlike;
       continue;
@@ -362,10 +362,10 @@ Likeness MotionPlanner::recognise(const std::vector<const Motion*>& failed, cons
       for (const Pair& was : in.near) {
         if (there) break;
         if (!same(was.o.piece, block.obstacle) || !same(was.m.piece, block.moving)) continue;
-        for (const Pair& pr : s->pairs)
+        for (const Pair& pr : s.pairs)
           if (same(pr, was)) there = true;
       }
-      if (there && distance_to_segment(block.point, a, b) <= s->lever + 0.02) {
+      if (there && distance_to_segment(block.point, a, b) <= s.lever + 0.02) {
         best = Likeness::kAlike;
         break;
       }
@@ -392,7 +392,6 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
   out.inputs.start = from.X_WA;
   out.inputs.end = to.X_WA;
   out.inputs.moving = s.moving;
-  std::vector<char> near_any(s.pairs.size(), 0);
   // Waypoints about a centimetre of the chain's motion apart (at least options_.waypoints, at
   // most 40), so that the optimised path cuts few corners between them.
   const double span = (to.X_WA.translation() - from.X_WA.translation()).norm() +
@@ -427,7 +426,6 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
   auto judge = [&](const std::vector<Eigen::Isometry3d>& path) {
     ++out.attempts;
     out.inputs.tried.push_back(path);
-    for (size_t k : near(s, path)) near_any[k] = 1;
     std::optional<MotionBlock> b = check(s, path, out.checked);
     if (b) out.blocks.push_back(*b);
     return !b;
@@ -447,8 +445,7 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
         "no collision-free motion can exist: the environment parts the head's region, "
         "and no path of the head alone leads" +
         std::string(where) + "; straight, " + describe(out.blocks.back());
-    for (size_t k = 0; k < s.pairs.size(); ++k)
-      if (near_any[k]) out.inputs.near.push_back(s.pairs[k]);
+    out.inputs.near = near_pairs(s, out.inputs.tried);
     return out;
   }
 
@@ -562,8 +559,7 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
     if (judge(optimised_path)) return finish(optimised_path);
   }
 
-  for (size_t k = 0; k < s.pairs.size(); ++k)
-    if (near_any[k]) out.inputs.near.push_back(s.pairs[k]);
+  out.inputs.near = near_pairs(s, out.inputs.tried);
   out.reason = "no collision-free motion found:";
   for (size_t i = 0; i < out.blocks.size() && i < tried.size(); ++i)
     out.reason += std::string(i ? ";" : "") + " " + tried[i] + ", " + describe(out.blocks[i]);

@@ -122,6 +122,9 @@ class MotionPlanner {
   std::optional<MotionBlock> check(const Setup& s, const std::vector<Eigen::Isometry3d>& path,
                                    int& samples) const;
   std::vector<PairRef> near(const Setup& s, const std::vector<Eigen::Isometry3d>& path) const;
+  // The pairs of `s` near some of `paths` (MotionInputs::near), in s's order.
+  std::vector<Pair> near_pairs(const Setup& s,
+                               const std::vector<std::vector<Eigen::Isometry3d>>& paths) const;
 
   struct HeadSpace;
   const HeadSpace& head_space() const;

@@ -547,16 +547,35 @@ bodies:
   return text;
 }
 
+// `w` with the head moved to p, its orientation kept.
+WorldState head_at(const WorldState& w, const Eigen::Vector3d& p) {
+  WorldState out = w;
+  Eigen::Isometry3d X = w.X_WA;
+  X.translation() = p;
+  move_actor(out, X);
+  return out;
+}
+
+// The wall world with its collider and motion planner.
+struct Wall {
+  explicit Wall(double top)
+      : scene(read_world_text(wall_world(top), "wall.yaml")),
+        collider(scene),
+        planner(scene, collider) {}
+  // The head across the wall from where it starts.
+  WorldState across() const { return head_at(scene.initial, {0.2, 0, 0.15}); }
+  Scene scene;
+  Collider collider;
+  MotionPlanner planner;
+};
+
 TEST(Motion, OverAWallOrNotAtAll) {
   for (double top : {0.25, 0.6}) {
     SCOPED_TRACE(top);
-    Scene scene = read_world_text(wall_world(top), "wall.yaml");
-    Collider collider(scene);
-    MotionPlanner planner(scene, collider);
-    WorldState to = scene.initial;
-    Eigen::Isometry3d X = scene.initial.X_WA;
-    X.translation() = Eigen::Vector3d(0.2, 0, 0.15);
-    move_actor(to, X);
+    Wall wall(top);
+    const Scene& scene = wall.scene;
+    const MotionPlanner& planner = wall.planner;
+    const WorldState to = wall.across();
     Motion m = planner.plan(scene.initial, to);
     ASSERT_FALSE(m.blocks.empty());  // the straight path goes through the wall
     EXPECT_EQ(m.blocks[0].obstacle.kind, Piece::kEnvironment);
@@ -593,19 +612,15 @@ TEST(Motion, OverAWallOrNotAtAll) {
     std::uniform_real_distribution<double> ux(-0.1, 0.3), uy(-0.1, 0.1), uz(0.1, 0.4);
     int found = 0, apart = 0;
     for (int i = 0; i < 12; ++i) {
-      WorldState a = scene.initial, b = scene.initial;
-      Eigen::Isometry3d Xa = scene.initial.X_WA, Xb = scene.initial.X_WA;
-      Xa.translation() = Eigen::Vector3d(ux(rng), uy(rng), uz(rng));
-      Xb.translation() = Eigen::Vector3d(ux(rng), uy(rng), uz(rng));
-      move_actor(a, Xa);
-      move_actor(b, Xb);
+      const Eigen::Vector3d pa(ux(rng), uy(rng), uz(rng));
+      const Eigen::Vector3d pb(ux(rng), uy(rng), uz(rng));
+      const WorldState a = head_at(scene.initial, pa), b = head_at(scene.initial, pb);
       const bool parted = planner.separated(a, b);
       Motion ab = planner.plan(a, b);
       found += ab.found;
       apart += parted;
       if (ab.found) {
-        EXPECT_FALSE(parted) << Xa.translation().transpose() << " to "
-                             << Xb.translation().transpose();
+        EXPECT_FALSE(parted) << pa.transpose() << " to " << pb.transpose();
       }
     }
     EXPECT_GT(found, 0);
@@ -619,8 +634,9 @@ TEST(Motion, OverAWallOrNotAtAll) {
 // changing no faster than its centre moves, which holds for exact depths: the head's overlap
 // with the octree is, leaf by leaf, that of a sphere with a box, computed here by hand.
 TEST(Motion, TheHeadsDepthInTheEnvironmentIsExactAsTheSeparationGridNeeds) {
-  Scene scene = read_world_text(wall_world(0.6), "wall.yaml");
-  Collider collider(scene);
+  Wall wall(0.6);
+  const Scene& scene = wall.scene;
+  const Collider& collider = wall.collider;
   const double r = scene.actor.head_radius;
   const std::vector<Eigen::AlignedBox3d> leaves = scene.environment->occupied_boxes();
   ASSERT_FALSE(leaves.empty());
@@ -657,13 +673,10 @@ TEST(Motion, TheHeadsDepthInTheEnvironmentIsExactAsTheSeparationGridNeeds) {
 // A motion not found is recognised in a step with the same inputs (a body far from every path
 // tried moved), without planning; a body moved onto the path makes it another step.
 TEST(Motion, AStepWithTheSameInputsIsRecognisedAndOneWithABodyInTheWayIsNot) {
-  Scene scene = read_world_text(wall_world(0.6), "wall.yaml");
-  Collider collider(scene);
-  MotionPlanner planner(scene, collider);
-  WorldState to = scene.initial;
-  Eigen::Isometry3d X = scene.initial.X_WA;
-  X.translation() = Eigen::Vector3d(0.2, 0, 0.15);
-  move_actor(to, X);
+  Wall wall(0.6);
+  const Scene& scene = wall.scene;
+  const MotionPlanner& planner = wall.planner;
+  const WorldState to = wall.across();
   Motion failed = planner.plan(scene.initial, to);
   ASSERT_FALSE(failed.found);
   const int ball = scene.body_index("ball");
@@ -685,12 +698,8 @@ TEST(Motion, AStepWithTheSameInputsIsRecognisedAndOneWithABodyInTheWayIsNot) {
   WorldState c = moved(scene.initial, on_path), d = moved(to, on_path);
   EXPECT_EQ(planner.recognise(known, c, d), Likeness::kAlike);
   // Another start and end, elsewhere: unlike.
-  WorldState e = scene.initial, f = to;
-  Eigen::Isometry3d Xe = scene.initial.X_WA, Xf = X;
-  Xe.translation() = Eigen::Vector3d(-0.05, 0.05, 0.35);
-  Xf.translation() = Eigen::Vector3d(-0.05, -0.05, 0.35);
-  move_actor(e, Xe);
-  move_actor(f, Xf);
+  const WorldState e = head_at(scene.initial, {-0.05, 0.05, 0.35});
+  const WorldState f = head_at(to, {-0.05, -0.05, 0.35});
   EXPECT_EQ(planner.recognise(known, e, f), Likeness::kUnlike);
 }
 

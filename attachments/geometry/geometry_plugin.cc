@@ -116,17 +116,14 @@ class GeometryPlugin : public betty::Plugin {
     // The world file's motion (default plan), unless the option says otherwise.
     const auto given = options.find("motion");
     const std::string motion = given != options.end() ? given->second : scene_.refine.motion;
-    {
-      if (motion == "off") {
-        motion_ = Motion::kOff;
-      } else if (motion == "plan") {
-        motion_ = Motion::kPlan;
-      } else if (motion == "require") {
-        motion_ = Motion::kRequire;
-      } else {
-        throw std::invalid_argument("option motion takes off, plan or require, not '" + motion +
-                                    "'");
-      }
+    if (motion == "off") {
+      motion_ = Motion::kOff;
+    } else if (motion == "plan") {
+      motion_ = Motion::kPlan;
+    } else if (motion == "require") {
+      motion_ = Motion::kRequire;
+    } else {
+      throw std::invalid_argument("option motion takes off, plan or require, not '" + motion + "'");
     }
     if (options.count("outcomes")) {
       double k = positive_option(options, "outcomes", 1);
@@ -225,10 +222,7 @@ class GeometryPlugin : public betty::Plugin {
       const std::string to = geo::encode(scene_, o.state);
       const int64_t cost = millimetres(o.motion);
       if (motion_cost_) {
-        std::string key(world.bytes());
-        key += '\0';
-        key += to;
-        auto [it, fresh] = outcome_cost_.emplace(std::move(key), cost);
+        auto [it, fresh] = outcome_cost_.emplace(key_of(world.bytes(), to), cost);
         if (!fresh) it->second = std::min(it->second, cost);
       }
       out.add(to, cost);
@@ -322,11 +316,14 @@ class GeometryPlugin : public betty::Plugin {
   int64_t millimetres(double metres) const {
     return static_cast<int64_t>(std::ceil(metres * scene_.refine.cost_per_metre - 1e-9));
   }
-  static std::string key_of(betty::World from, betty::World to) {
-    std::string key(from.bytes());
+  static std::string key_of(std::string_view from, std::string_view to) {
+    std::string key(from);
     key += '\0';
-    key += std::string(to.bytes());
+    key += to;
     return key;
+  }
+  static std::string key_of(betty::World from, betty::World to) {
+    return key_of(from.bytes(), to.bytes());
   }
   const geo::Motion& motion(betty::World from, betty::World to) {
     std::string key = key_of(from, to);
