@@ -706,7 +706,7 @@ std::vector<Collision> arm_collisions(const Arm& arm, const Collider& collider, 
   for (size_t k = 0; same && k < built.size(); ++k) same = built[k].link == arm.shapes[k].link;
   if (!same) throw ArmError("arm_collisions: the collider was not built with this arm's shapes");
   const std::vector<Eigen::Isometry3d> X_WL = link_poses(arm, q);
-  const double tolerance = scene.tolerances.contact;
+  const double tolerance = request.tolerance >= 0 ? request.tolerance : scene.tolerances.contact;
   std::vector<Collision> out;
   // Records a collision; true when the search should stop.
   auto collides = [&](Piece a, const Eigen::Isometry3d& X_Wa, Piece b,
@@ -721,7 +721,8 @@ std::vector<Collision> arm_collisions(const Arm& arm, const Collider& collider, 
     const Piece a = Piece::link_shape(static_cast<int>(k));
     const int link = arm.shapes[k].link;
     const Eigen::Isometry3d& X_WL_a = X_WL[link];
-    if (request.environment && collider.has_environment() &&
+    if (!request.gripper && link == arm.gripper.link) continue;
+    if (request.environment && collider.has_environment() && link != 0 &&
         collides(a, X_WL_a, Piece::environment(), I))
       return out;
     if (request.bodies) {
@@ -734,6 +735,8 @@ std::vector<Collision> arm_collisions(const Arm& arm, const Collider& collider, 
       for (size_t k2 = k + 1; k2 < arm.shapes.size(); ++k2) {
         const int link2 = arm.shapes[k2].link;
         if (std::abs(link2 - link) <= 1) continue;
+        // (Without the gripper's shapes: none of them either way.)
+        if (!request.gripper && link2 == arm.gripper.link) continue;
         if (collides(a, X_WL_a, Piece::link_shape(static_cast<int>(k2)), X_WL[link2])) return out;
       }
     }

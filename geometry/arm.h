@@ -214,12 +214,15 @@ struct ArmCollisionRequest {
   bool environment = true;     // link shapes against the environment
   bool bodies = true;          // against the bodies of the state
   bool self = true;            // against the shapes of links that are not neighbours
+  bool gripper = true;         // the gripper link's shapes too (false: the other links only)
   bool stop_at_first = false;  // a yes-or-no question: stop at the first collision
+  double tolerance = -1;       // m: how deep an overlap may be; < 0: the scene's contact tolerance
 };
 
 // Every overlap of the arm at q deeper than the scene's contact tolerance (Collision::a is a link
 // shape). Exempt: shapes of one link, and of neighbouring links (joined at their joint); a body
-// the actor holds (holder kActor) with the gripper link's shapes (it is in the grip). The collider
+// the actor holds (holder kActor) with the gripper link's shapes (it is in the grip); the base
+// link with the environment (it never moves: what it stands on is no collision). The collider
 // must have been built with arm.shapes (else ArmError).
 std::vector<Collision> arm_collisions(const Arm& arm, const Collider& collider, const Scene& scene,
                                       const WorldState& s, const Eigen::VectorXd& q,

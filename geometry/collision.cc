@@ -8,6 +8,7 @@
 #include <cmath>
 #include <optional>
 
+#include "geometry/arm.h"
 #include "geometry/overloaded.h"
 
 namespace betty::geometry {
@@ -137,7 +138,11 @@ double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
 }
 
 struct Collider::Impl {
-  Geom environment, head, beak;
+  Geom environment;
+  // The actor's pieces, each one or more shapes in the actor's frame: a crow's head sphere and
+  // beak capsule; an arm's hand (the gripper link's shapes) and no beak.
+  std::vector<Geom> head, beak;
+  int gripper_link = -1;  // an arm's: its shapes are the head, the other links' are pieces
   bool has_environment = false;
   std::shared_ptr<const octomap::OcTree> tree;
   fcl::detail::GJKSolver_libccd<double> solver;  // FCL's default narrow phase
@@ -228,14 +233,27 @@ struct Collider::Impl {
   std::vector<LinkShape> link_shapes;
   std::vector<Geom> links;  // link_shapes' geometry, placed in the link frame
 
+  // The shapes of a piece (the actor's may be several, or none).
+  std::vector<const Geom*> parts(Piece p) const {
+    std::vector<const Geom*> out;
+    if (p.kind == Piece::kHead || p.kind == Piece::kBeak) {
+      for (const Geom& g : p.kind == Piece::kHead ? head : beak) out.push_back(&g);
+    } else {
+      out.push_back(&geom(p));
+    }
+    return out;
+  }
+  std::optional<Overlap> shape_overlap(const Geom& ga, bool a_is_environment,
+                                      const Eigen::Isometry3d& X_Wa, const Geom& gb,
+                                      bool b_is_environment, const Eigen::Isometry3d& X_Wb,
+                                      bool padded) const;
   const Geom& geom(Piece p) const {
     switch (p.kind) {
       case Piece::kEnvironment:
         return environment;
       case Piece::kHead:
-        return head;
       case Piece::kBeak:
-        return beak;
+        throw GeometryError("the actor's pieces have several shapes (parts())");
       case Piece::kLink:
         return links.at(p.shape);
       case Piece::kBody:
@@ -257,19 +275,34 @@ Collider::Collider(const Scene& scene, const std::vector<LinkShape>& links)
     impl_->tree = scene.environment->tree;
   }
   const Crow& c = scene.actor;
-  impl_->head = make_geom(Sphere{c.head_radius}, padding_);
-  // The beak: a capsule from the head's centre whose rounded end reaches the grasp point.
-  double segment = std::max(1e-6, c.head_radius + c.beak_length - 2 * c.beak_radius);
-  Eigen::Isometry3d X_AB = z_to_x();
-  X_AB.translation() = Eigen::Vector3d(c.beak_radius + segment / 2, 0, 0);
-  impl_->beak = make_geom(Capsule{c.beak_radius, segment}, padding_);
-  impl_->beak.X_FG = X_AB;
+  if (scene.arm) {
+    // The hand: the gripper link's shapes, placed in the grasp frame (the actor frame A = G).
+    const Arm& arm = *scene.arm;
+    if (!links.empty() && links.size() != arm.shapes.size())
+      throw GeometryError("a collider for an arm actor is built with that arm's shapes");
+    impl_->gripper_link = arm.gripper.link;
+    const Eigen::Isometry3d X_GL = arm.gripper.X_LG.inverse();
+    for (const LinkShape& l : arm.shapes) {
+      if (l.link != arm.gripper.link) continue;
+      Geom g = make_geom(l.shape, padding_);
+      g.X_FG = X_GL * l.X_LS * g.X_FG;
+      impl_->head.push_back(std::move(g));
+    }
+  } else {
+    impl_->head.push_back(make_geom(Sphere{c.head_radius}, padding_));
+    // The beak: a capsule from the head's centre whose rounded end reaches the grasp point.
+    double segment = std::max(1e-6, c.head_radius + c.beak_length - 2 * c.beak_radius);
+    Eigen::Isometry3d X_AB = z_to_x();
+    X_AB.translation() = Eigen::Vector3d(c.beak_radius + segment / 2, 0, 0);
+    impl_->beak.push_back(make_geom(Capsule{c.beak_radius, segment}, padding_));
+    impl_->beak.back().X_FG = X_AB;
+  }
   for (const Body& b : scene.bodies) {
     impl_->bodies.push_back(make_geom(b.shape, padding_));
     impl_->bent_bodies.push_back(b.bent ? make_geom(b.bent->shape, padding_) : Geom{});
   }
-  impl_->link_shapes = links;
-  for (const LinkShape& l : links) {
+  impl_->link_shapes = scene.arm ? scene.arm->shapes : links;
+  for (const LinkShape& l : impl_->link_shapes) {
     Geom g = make_geom(l.shape, padding_);
     g.X_FG = l.X_LS * g.X_FG;
     impl_->links.push_back(std::move(g));
@@ -286,17 +319,13 @@ bool Collider::has_environment() const {
   return impl_->has_environment;
 }
 
-Proximity Collider::proximity(Piece a, const Eigen::Isometry3d& X_Wa, Piece b,
-                              const Eigen::Isometry3d& X_Wb) const {
-  ++queries_;
-  if (a.kind == Piece::kEnvironment && b.kind == Piece::kEnvironment)
-    throw GeometryError("no distance between the environment and itself");
-  const Geom& ga = impl_->geom(a);
-  const Geom& gb = impl_->geom(b);
+namespace {
+Proximity shape_proximity(const Geom& ga, const Eigen::Isometry3d& X_Wa, const Geom& gb,
+                          bool b_is_environment, const Eigen::Isometry3d& X_Wb) {
   Eigen::Isometry3d Ta = X_Wa * ga.X_FG, Tb = X_Wb * gb.X_FG;
   // FCL's first object is a, except that the environment always goes first (FCL swaps the
   // nearest points of shape-octree pairs).
-  const bool first_is_a = b.kind != Piece::kEnvironment;
+  const bool first_is_a = !b_is_environment;
   const Geom& g1 = first_is_a ? ga : gb;
   const Geom& g2 = first_is_a ? gb : ga;
   const Eigen::Isometry3d& T1 = first_is_a ? Ta : Tb;
@@ -359,15 +388,51 @@ Proximity Collider::proximity(Piece a, const Eigen::Isometry3d& X_Wa, Piece b,
   return out;
 }
 
+}  // namespace
+
+Proximity Collider::proximity(Piece a, const Eigen::Isometry3d& X_Wa, Piece b,
+                              const Eigen::Isometry3d& X_Wb) const {
+  ++queries_;
+  if (a.kind == Piece::kEnvironment && b.kind == Piece::kEnvironment)
+    throw GeometryError("no distance between the environment and itself");
+  // A piece of several shapes is as near as its nearest (as deep as its deepest).
+  std::optional<Proximity> best;
+  for (const Geom* ga : impl_->parts(a))
+    for (const Geom* gb : impl_->parts(b)) {
+      Proximity p = shape_proximity(*ga, X_Wa, *gb, b.kind == Piece::kEnvironment, X_Wb);
+      if (!best || p.distance < best->distance) best = p;
+    }
+  if (best) return *best;
+  Proximity none;  // a piece without shapes (an arm's beak) is nowhere
+  none.distance = std::numeric_limits<double>::infinity();
+  none.on_a = X_Wa.translation();
+  none.on_b = X_Wb.translation();
+  none.normal = Eigen::Vector3d::UnitZ();
+  return none;
+}
+
 std::optional<Overlap> Collider::overlap(Piece a, const Eigen::Isometry3d& X_Wa, Piece b,
                                          const Eigen::Isometry3d& X_Wb, bool padded) const {
   ++queries_;
   if (a.kind == Piece::kEnvironment && b.kind == Piece::kEnvironment)
     throw GeometryError("no overlap between the environment and itself");
-  const Geom& ga = impl_->geom(a);
-  const Geom& gb = impl_->geom(b);
+  std::optional<Overlap> best;
+  for (const Geom* ga : impl_->parts(a))
+    for (const Geom* gb : impl_->parts(b)) {
+      std::optional<Overlap> o = impl_->shape_overlap(*ga, a.kind == Piece::kEnvironment, X_Wa, *gb,
+                                                      b.kind == Piece::kEnvironment, X_Wb, padded);
+      if (o && (!best || o->depth > best->depth)) best = o;
+    }
+  return best;
+}
+
+std::optional<Overlap> Collider::Impl::shape_overlap(const Geom& ga, bool a_is_environment,
+                                                     const Eigen::Isometry3d& X_Wa, const Geom& gb,
+                                                     bool b_is_environment,
+                                                     const Eigen::Isometry3d& X_Wb,
+                                                     bool padded) const {
   // The environment goes first, as in proximity().
-  const bool first_is_a = b.kind != Piece::kEnvironment;
+  const bool first_is_a = !b_is_environment;
   const Geom& g1 = first_is_a ? ga : gb;
   const Geom& g2 = first_is_a ? gb : ga;
   Eigen::Isometry3d T1 = (first_is_a ? X_Wa : X_Wb) * g1.X_FG;
@@ -378,12 +443,12 @@ std::optional<Overlap> Collider::overlap(Piece a, const Eigen::Isometry3d& X_Wa,
   fcl::CollisionResultd res;
   std::optional<fcl::Contactd> leaf_contact;
   const fcl::Contactd* deepest = nullptr;
-  if (a.kind == Piece::kEnvironment || b.kind == Piece::kEnvironment) {
+  if (a_is_environment || b_is_environment) {
     // The environment: the tree's occupied leaves that may touch the piece, each a box, as FCL's
     // octree query takes them (the same narrow-phase call on the same boxes); the leaves are found
     // by a descent that tests each node's cube against the piece's hull, where FCL tests oriented
     // boxes (most of the time of a solve, before).
-    leaf_contact = impl_->deepest_leaf_contact(*geometry2, T2);
+    leaf_contact = deepest_leaf_contact(*geometry2, T2);
     if (!leaf_contact) return std::nullopt;
     deepest = &*leaf_contact;
   } else {
@@ -463,7 +528,7 @@ std::vector<Piece> Collider::pieces() const {
   std::vector<Piece> out;
   if (impl_->has_environment) out.push_back(Piece::environment());
   out.push_back(Piece::head());
-  out.push_back(Piece::beak());
+  if (!impl_->beak.empty()) out.push_back(Piece::beak());
   for (size_t b = 0; b < impl_->bodies.size(); ++b)
     out.push_back(Piece::of_body(static_cast<int>(b)));
   return out;
@@ -474,10 +539,11 @@ std::string Collider::name(Piece p, const Scene& scene) const {
     case Piece::kEnvironment:
       return "the environment";
     case Piece::kHead:
-      return scene.actor.name + "'s head";
+      return scene.actor.name + "'s " + scene.actor.head_word();
     case Piece::kBeak:
       return scene.actor.name + "'s beak";
     case Piece::kLink:
+      if (scene.arm) return scene.actor.name + "'s link " + scene.arm->links.at(impl_->link_shapes.at(p.shape).link);
       return "link " + std::to_string(impl_->link_shapes.at(p.shape).link) + "'s shape " +
              std::to_string(p.shape);
     case Piece::kBody:
@@ -493,15 +559,41 @@ std::vector<Collision> Collider::collisions(const Scene& scene, const WorldState
     if (p.kind == Piece::kBody) p.form = s.bodies[p.body].form;
   std::vector<Eigen::Isometry3d> frames;
   for (Piece p : all) frames.push_back(frame_of(p, scene, s));
+  // An arm's links but the hand (the head), where the state holds its joints; they move when
+  // the head does.
+  const bool arm = scene.arm && s.q.size() == scene.arm->dof();
+  if (arm) {
+    const std::vector<Eigen::Isometry3d> X_WL = link_poses(*scene.arm, s.q);
+    for (size_t k = 0; k < impl_->link_shapes.size(); ++k) {
+      if (impl_->link_shapes[k].link == impl_->gripper_link) continue;
+      all.push_back(Piece::link_shape(static_cast<int>(k)));
+      frames.push_back(frame_of(all.back(), X_WL));
+    }
+  }
   auto is_moved = [&](Piece p) {
-    return !moved || std::find(moved->begin(), moved->end(), p) != moved->end();
+    if (!moved) return true;
+    if (p.kind == Piece::kLink) p = Piece::head();
+    return std::find(moved->begin(), moved->end(), p) != moved->end();
+  };
+  auto link_of = [&](Piece p) {
+    return p.kind == Piece::kLink ? impl_->link_shapes.at(p.shape).link
+           : p.moves_with_actor() ? impl_->gripper_link
+                                  : -1;
+  };
+  // Links exempt from each other: one link's shapes, neighbours in the chain (joined at their
+  // joint), and the base link with the environment it stands on (it never moves).
+  auto links_exempt = [&](Piece a, Piece b) {
+    const int la = link_of(a), lb = link_of(b);
+    if (la >= 0 && lb >= 0) return std::abs(la - lb) <= 1;
+    return (la == 0 && b.kind == Piece::kEnvironment) || (lb == 0 && a.kind == Piece::kEnvironment);
   };
   std::vector<Collision> out;
   const double tol = scene.tolerances.contact;
   for (size_t i = 0; i < all.size(); ++i) {
     for (size_t j = i + 1; j < all.size(); ++j) {
       if (!is_moved(all[i]) && !is_moved(all[j])) continue;
-      if (exempt(all[i], all[j], s)) continue;
+      const bool link = all[i].kind == Piece::kLink || all[j].kind == Piece::kLink;
+      if (link ? links_exempt(all[i], all[j]) : exempt(all[i], all[j], s)) continue;
       std::optional<Overlap> o = overlap(all[i], frames[i], all[j], frames[j], false);
       if (o && o->depth > tol) out.push_back({all[i], all[j], -o->depth});
     }

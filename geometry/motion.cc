@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "geometry/arm.h"
 #include "geometry/solve.h"
 
 namespace betty::geometry {
@@ -79,17 +80,21 @@ struct MotionPlanner::Setup {
   std::vector<Obstacle> obstacles;
   std::vector<Pair> pairs;  // moving x obstacle, but the pairs that touch on purpose
   double lever = 0;
+  // An arm's joints at the two ends, and how far a point of its links or of what it carries
+  // can be from a joint's axis (a joint's turn by a moves no point farther than reach * a).
+  Eigen::VectorXd q_from, q_to;
+  double reach = 0;
 };
 
 MotionPlanner::Setup MotionPlanner::setup(const WorldState& from, const WorldState& to) const {
   Setup out;
   out.along = from;
-  out.moving = {{Piece::head(), Eigen::Isometry3d::Identity()},
-                {Piece::beak(), Eigen::Isometry3d::Identity()}};
+  out.moving = {{Piece::head(), Eigen::Isometry3d::Identity()}};
+  if (!scene_.arm) out.moving.push_back({Piece::beak(), Eigen::Isometry3d::Identity()});
   if (collider_.has_environment())
     out.obstacles.push_back({Piece::environment(), Eigen::Isometry3d::Identity()});
   std::vector<int> changing;  // taken, hooked or let go in the step
-  out.lever = scene_.actor.grasp_point_A().norm();
+  out.lever = scene_.arm ? kHandLever : scene_.actor.grasp_point_A().norm();
   for (size_t b = 0; b < from.bodies.size(); ++b) {
     const int bi = static_cast<int>(b);
     const bool before = held_by_actor(from, bi), after = held_by_actor(to, bi);
@@ -114,7 +119,8 @@ MotionPlanner::Setup MotionPlanner::setup(const WorldState& from, const WorldSta
     if (std::find(changing.begin(), changing.end(), o.body) == changing.end()) return false;
     for (const WorldState* w : {&from, &to}) {
       int holder = w->bodies[o.body].holder;
-      if (holder == BodyState::kActor && m.kind == Piece::kBeak) return true;
+      const Piece::Kind grip = scene_.arm ? Piece::kHead : Piece::kBeak;
+      if (holder == BodyState::kActor && m.kind == grip) return true;
       if (holder >= 0 && m.kind == Piece::kBody && m.body == holder) return true;
     }
     return false;
@@ -122,7 +128,64 @@ MotionPlanner::Setup MotionPlanner::setup(const WorldState& from, const WorldSta
   for (const MovingPiece& m : out.moving)
     for (const Obstacle& o : out.obstacles)
       if (!exempt(m.piece, o.piece)) out.pairs.push_back({m, o, true});
+  if (scene_.arm) {
+    out.q_from = from.q;
+    out.q_to = to.q;
+    // The links' offsets from the base along the chain, the hand's, and the carried chain's.
+    double r = out.lever;
+    for (const ArmJoint& j : scene_.arm->joints) r += j.X_PJ.translation().norm();
+    r += scene_.arm->gripper.X_LG.translation().norm();
+    for (const MovingPiece& m : out.moving)
+      if (m.piece.kind == Piece::kBody)
+        r = std::max(r, out.lever + m.X_AP.translation().norm() +
+                            bounding_radius(scene_.bodies[m.piece.body].shape_in(m.piece.form)));
+    out.reach = r;
+  }
   return out;
+}
+
+// One sample of a path: the hand (head), its chain, the region, and an arm's links at q.
+std::optional<MotionBlock> MotionPlanner::sample(const Setup& s, const std::vector<PairRef>& pairs,
+                                                 const Eigen::Isometry3d& X,
+                                                 const Eigen::VectorXd* q, double fraction,
+                                                 int segment, double allowed) const {
+  const double tol = 2 * scene_.tolerances.contact;
+  const Eigen::Vector3d head = X.translation();
+  if (outside(head) > allowed) {
+    MotionBlock b{Piece::head(), Piece::head(), 0, fraction, segment, head, {}};
+    return b;
+  }
+  for (size_t k : pairs) {
+    const Pair& pr = s.pairs[k];
+    std::optional<Overlap> o =
+        collider_.overlap(pr.m.piece, X * pr.m.X_AP, pr.o.piece, pr.o.X_WO, false);
+    if (o && o->depth > tol)
+      return MotionBlock{pr.m.piece, pr.o.piece, o->depth, fraction, segment, o->point, {}};
+  }
+  if (q) {
+    // The links but the hand (checked above with the chain): the environment, every body where
+    // it is on the way (the carried ones moved with the hand), and each other.
+    WorldState w = s.along;
+    move_actor(w, X);
+    ArmCollisionRequest request;
+    request.gripper = false;
+    request.stop_at_first = true;
+    request.tolerance = tol;
+    std::vector<Collision> hit = arm_collisions(*scene_.arm, collider_, scene_, w, *q, request);
+    if (!hit.empty()) {
+      const Eigen::Isometry3d X_WL =
+          link_poses(*scene_.arm, *q)[collider_.link_shapes().at(hit[0].a.shape).link];
+      return MotionBlock{hit[0].a,    hit[0].b, -hit[0].distance, fraction,
+                         segment,     X_WL.translation(), {}};
+    }
+  }
+  return std::nullopt;
+}
+
+double MotionPlanner::outside(const Eigen::Vector3d& p) const {
+  double d = std::numeric_limits<double>::infinity();
+  for (const Eigen::AlignedBox3d& b : scene_.actor.region) d = std::min(d, b.exteriorDistance(p));
+  return d;
 }
 
 // The pairs of `s` whose obstacle the path's chain can come near: the environment, and bodies
@@ -159,11 +222,8 @@ std::vector<Pair> MotionPlanner::near_pairs(
 
 std::optional<MotionBlock> MotionPlanner::check(const Setup& s,
                                                 const std::vector<Eigen::Isometry3d>& path,
-                                                int& samples) const {
-  // Twice the contact tolerance: both ends may rest within it on what they touch (a stick
-  // dragged along the table), and a sample between them a little deeper; passing through
-  // something is deeper by far.
-  const double tol = 2 * scene_.tolerances.contact;
+                                                int& samples,
+                                                std::vector<Eigen::VectorXd>* joints) const {
   const std::vector<PairRef> pairs = near(s, path);
   double total = 0;
   std::vector<double> lengths;
@@ -174,14 +234,30 @@ std::optional<MotionBlock> MotionPlanner::check(const Setup& s,
   }
   // The head stays in its region; where a step left it a little outside (letting go draws the
   // head back along a contact normal), no farther out than at the farther end.
-  auto outside = [&](const Eigen::Vector3d& p) {
-    double d = std::numeric_limits<double>::infinity();
-    for (const Eigen::AlignedBox3d& b : scene_.actor.region) d = std::min(d, b.exteriorDistance(p));
-    return d;
-  };
   const double allowed = std::min(kOutsideAllowance, std::max(outside(path.front().translation()),
                                                               outside(path.back().translation()))) +
                          1e-6;
+  // An arm follows the hand by inverse kinematics from the joints of the sample before; where a
+  // joint turns much between two samples (a posture near a singularity), the links are checked
+  // on joint-space samples between them too.
+  const bool arm = scene_.arm != nullptr;
+  Eigen::VectorXd q = s.q_from;
+  if (joints) {
+    joints->clear();
+    if (arm) joints->push_back(q);
+  }
+  auto links_between = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                           const Eigen::Isometry3d& X, double fraction,
+                           int segment) -> std::optional<MotionBlock> {
+    const double span = (b - a).cwiseAbs().maxCoeff() * s.reach;
+    const int m = static_cast<int>(std::ceil(span / options_.check_step));
+    for (int k = 1; k < m; ++k) {
+      const Eigen::VectorXd qk = a + (b - a) * (static_cast<double>(k) / m);
+      ++samples;
+      if (auto block = sample(s, {}, X, &qk, fraction, segment, 1e9)) return block;
+    }
+    return std::nullopt;
+  };
   double done = 0;
   for (size_t i = 0; i + 1 < path.size(); ++i) {
     const int n = std::max(1, static_cast<int>(std::ceil(lengths[i] / options_.check_step)));
@@ -190,19 +266,64 @@ std::optional<MotionBlock> MotionPlanner::check(const Setup& s,
       const Eigen::Isometry3d X = interpolate(path[i], path[i + 1], t);
       ++samples;
       const double fraction = total > 0 ? (done + t * lengths[i]) / total : 1.0;
-      const Eigen::Vector3d head = X.translation();
-      if (outside(head) > allowed)
-        return MotionBlock{Piece::head(), Piece::head(), 0, fraction, static_cast<int>(i), head};
-      for (size_t k : pairs) {
-        const Pair& pr = s.pairs[k];
-        std::optional<Overlap> o =
-            collider_.overlap(pr.m.piece, X * pr.m.X_AP, pr.o.piece, pr.o.X_WO, false);
-        if (o && o->depth > tol)
-          return MotionBlock{pr.m.piece, pr.o.piece,          o->depth,
-                             fraction,   static_cast<int>(i), o->point};
+      const int segment = static_cast<int>(i);
+      if (arm) {
+        IkTarget target;
+        target.p_WG = X.translation();
+        target.R_WG = X.rotation();
+        IkOptions options;
+        options.starts = 1;
+        options.max_solutions = 1;
+        const IkResult ik = solve_ik(*scene_.arm, target, q, options);
+        if (ik.solutions.empty())
+          return MotionBlock{Piece::head(), Piece::head(), 0, fraction, segment, X.translation(),
+                             "the arm cannot follow its hand"};
+        const Eigen::VectorXd next = ik.solutions[0].q;
+        if (auto block = links_between(q, next, X, fraction, segment)) return block;
+        q = next;
       }
+      if (auto block = sample(s, pairs, X, arm ? &q : nullptr, fraction, segment, allowed))
+        return block;
     }
     done += lengths[i];
+    if (arm && joints) joints->push_back(q);
+  }
+  if (arm) {
+    // The path's end in the end world's posture: the hand there, the joints a little apart at
+    // most (the inverse kinematics' tolerance); another posture would need a motion of its own.
+    if ((q - s.q_to).cwiseAbs().maxCoeff() > 0.05)
+      return MotionBlock{Piece::head(), Piece::head(), 0, 1.0,
+                         static_cast<int>(path.size()) - 2, path.back().translation(),
+                         "the arm reaches the end in another posture"};
+    if (auto block = links_between(q, s.q_to, path.back(), 1.0,
+                                   static_cast<int>(path.size()) - 2))
+      return block;
+    if (joints) joints->back() = s.q_to;
+  }
+  return std::nullopt;
+}
+
+std::optional<MotionBlock> MotionPlanner::check_joints(const Setup& s,
+                                                       const std::vector<Eigen::VectorXd>& qs,
+                                                       int& samples) const {
+  std::vector<Eigen::Isometry3d> hands;
+  for (const Eigen::VectorXd& q : qs) hands.push_back(gripper_pose(*scene_.arm, q));
+  const std::vector<PairRef> pairs = near(s, hands);
+  const double allowed = std::min(kOutsideAllowance, std::max(outside(hands.front().translation()),
+                                                              outside(hands.back().translation()))) +
+                         1e-6;
+  for (size_t i = 0; i + 1 < qs.size(); ++i) {
+    const double span = (qs[i + 1] - qs[i]).cwiseAbs().maxCoeff() * s.reach;
+    const int n = std::max(1, static_cast<int>(std::ceil(span / options_.check_step)));
+    for (int j = 1; j <= n; ++j) {
+      const double t = static_cast<double>(j) / n;
+      const Eigen::VectorXd q = qs[i] + (qs[i + 1] - qs[i]) * t;
+      ++samples;
+      const double fraction = (i + t) / static_cast<double>(qs.size() - 1);
+      if (auto block = sample(s, pairs, gripper_pose(*scene_.arm, q), &q, fraction,
+                              static_cast<int>(i), allowed))
+        return block;
+    }
   }
   return std::nullopt;
 }
@@ -311,6 +432,8 @@ const MotionPlanner::HeadSpace& MotionPlanner::head_space() const {
 }
 
 bool MotionPlanner::separated(const WorldState& from, const WorldState& to) const {
+  // The grid is of a crow's head; an arm's hand and links are another matter.
+  if (scene_.arm) return false;
   const Eigen::Vector3d a = from.X_WA.translation(), b = to.X_WA.translation();
   const HeadSpace& hs = head_space();
   const std::vector<int> pa = hs.parts_near(a), pb = hs.parts_near(b);
@@ -321,6 +444,8 @@ bool MotionPlanner::separated(const WorldState& from, const WorldState& to) cons
 
 std::vector<Eigen::Vector3d> MotionPlanner::head_cells(const Eigen::Vector3d& start,
                                                        double& slack) const {
+  slack = 0;
+  if (scene_.arm) return {};  // (separated())
   const HeadSpace& hs = head_space();
   const std::vector<int> parts = hs.parts_near(start);
   std::vector<Eigen::Vector3d> out;
@@ -348,7 +473,12 @@ Likeness MotionPlanner::recognise(const std::vector<const Motion*>& failed, cons
     if (!same(s.moving, in.moving)) continue;
     // Every path tried is the same, and so is every pair any of them comes near: the same
     // computation, the same outcome.
-    if (same_start && same_end && same(near_pairs(s, in.tried), in.near)) return Likeness::kSame;
+    // (An arm's links meet other things than the chain does: alike at most.)
+    if (same_start && same_end && same(near_pairs(s, in.tried), in.near)) {
+      if (!scene_.arm) return Likeness::kSame;
+      best = Likeness::kAlike;
+      continue;
+    }
     if (same_start || same_end) {
       best = Likeness::kAlike;
       continue;
@@ -378,8 +508,9 @@ std::string MotionPlanner::describe(const MotionBlock& b) const {
   char where[96];
   std::snprintf(where, sizeof where, " at %.0f%% of the way, near (%.3f, %.3f, %.3f)",
                 100 * b.fraction, b.point.x(), b.point.y(), b.point.z());
+  if (!b.note.empty()) return b.note + where;
   if (b.obstacle.kind == Piece::kHead)
-    return scene_.actor.name + "'s head leaves its region" + where;
+    return scene_.actor.name + "'s " + scene_.actor.head_word() + " leaves its region" + where;
   char depth[48];
   std::snprintf(depth, sizeof depth, " (%.1f mm deep)", 1000 * b.depth);
   return collider_.name(b.moving, scene_) + " passes through " +
@@ -398,6 +529,7 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
                       s.lever * turn_between(from.X_WA, to.X_WA);
   const int k =
       std::clamp(static_cast<int>(std::ceil(span / 0.01)) + 1, std::max(3, options_.waypoints), 40);
+  std::vector<Eigen::VectorXd> joints;  // an arm's, at the waypoints of the path judged last
   auto worlds_of = [&](const std::vector<Eigen::Isometry3d>& path) {
     std::vector<WorldState> worlds;
     for (size_t i = 0; i < path.size(); ++i) {
@@ -408,6 +540,7 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
       } else {
         WorldState w = s.along;
         move_actor(w, path[i]);
+        if (scene_.arm) w.q = joints.at(i);
         worlds.push_back(quantised(scene_, w));
       }
     }
@@ -426,9 +559,28 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
   auto judge = [&](const std::vector<Eigen::Isometry3d>& path) {
     ++out.attempts;
     out.inputs.tried.push_back(path);
-    std::optional<MotionBlock> b = check(s, path, out.checked);
+    std::optional<MotionBlock> b = check(s, path, out.checked, &joints);
     if (b) out.blocks.push_back(*b);
     return !b;
+  };
+  // An arm's joints turned straight from the start's to the end's, the hand where they put it.
+  auto judge_joints = [&]() {
+    std::vector<Eigen::VectorXd> qs;
+    std::vector<Eigen::Isometry3d> path;
+    for (int i = 0; i < k; ++i) {
+      const double t = double(i) / (k - 1);
+      qs.push_back(s.q_from + (s.q_to - s.q_from) * t);
+      path.push_back(i == 0 ? from.X_WA : i + 1 == k ? to.X_WA : gripper_pose(*scene_.arm, qs[i]));
+    }
+    ++out.attempts;
+    out.inputs.tried.push_back(path);
+    std::optional<MotionBlock> b = check_joints(s, qs, out.checked);
+    if (b) {
+      out.blocks.push_back(*b);
+      return std::optional<std::vector<Eigen::Isometry3d>>();
+    }
+    joints = qs;
+    return std::optional<std::vector<Eigen::Isometry3d>>(path);
   };
 
   // The straight path.
@@ -436,6 +588,11 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
   for (int i = 0; i < k; ++i)
     straight.push_back(interpolate(from.X_WA, to.X_WA, double(i) / (k - 1)));
   if (judge(straight)) return finish(straight);
+  std::vector<std::string> tried = {"straight"};
+  if (scene_.arm) {
+    tried.push_back("the joints turned straight");
+    if (auto path = judge_joints()) return finish(*path);
+  }
   if (separated(from, to)) {
     char where[160];
     const Eigen::Vector3d a = from.X_WA.translation(), b = to.X_WA.translation();
@@ -505,6 +662,7 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
     return path;
   };
   std::vector<Eigen::Isometry3d> optimised = optimise(straight);
+  tried.push_back("optimised");
   if (judge(optimised)) return finish(optimised);
 
   // Paths through two intermediate points: the first segment in the start's orientation, the
@@ -549,7 +707,6 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
        {Eigen::Vector3d(a.x(), a.y(), std::max(a.z(), top)),
         Eigen::Vector3d(b.x(), b.y(), std::max(b.z(), top))}},
       {"drawn back and pushed in along the heading", {back_a, back_b}}};
-  std::vector<std::string> tried = {"straight", "optimised"};
   for (const auto& [name, points] : seeds) {
     std::vector<Eigen::Isometry3d> path = through(points.first, points.second);
     tried.push_back(name);

@@ -50,7 +50,8 @@ struct MotionBlock {
   double depth = 0;       // m; 0 where the head leaves its region instead
   double fraction = 0;    // where along the path, 0 (start) to 1 (end)
   int segment = 0;        // between waypoints segment and segment + 1
-  Eigen::Vector3d point;  // a deepest contact point, in W
+  Eigen::Vector3d point;  // a deepest contact point, in W (an arm's link: the link's origin)
+  std::string note;       // where nothing collides: why the path fails (an arm's posture)
 };
 
 // What a motion's outcome is a function of: its ends, what moves with the head (and where in
@@ -67,7 +68,8 @@ struct MotionInputs {
 struct Motion {
   bool found = false;
   std::vector<Eigen::Isometry3d> path;  // head poses, from's first and to's last
-  std::vector<WorldState> worlds;       // the worlds at those poses (carried bodies moved)
+  std::vector<WorldState> worlds;       // the worlds at those poses (carried bodies moved, an
+                                        // arm's joints set)
   double length = 0;                    // m: the head's travel plus its turns times the lever
   int checked = 0;                      // samples of the dense check, over every path tried
   int attempts = 0;                     // paths judged (straight, optimised, via the top)
@@ -119,8 +121,18 @@ class MotionPlanner {
   Setup setup(const WorldState& from, const WorldState& to) const;
   // The dense check of one path (head poses, the step's start first and its end last): the first
   // block, or none. `samples` counts the samples checked.
+  // An arm follows the hand by inverse kinematics along the samples, its links checked too;
+  // `joints` gets its joints at the waypoints.
   std::optional<MotionBlock> check(const Setup& s, const std::vector<Eigen::Isometry3d>& path,
-                                   int& samples) const;
+                                   int& samples,
+                                   std::vector<Eigen::VectorXd>* joints = nullptr) const;
+  // An arm's path in joint space (waypoints, interpolated linearly), the hand where they put it.
+  std::optional<MotionBlock> check_joints(const Setup& s, const std::vector<Eigen::VectorXd>& qs,
+                                          int& samples) const;
+  std::optional<MotionBlock> sample(const Setup& s, const std::vector<PairRef>& pairs,
+                                    const Eigen::Isometry3d& X, const Eigen::VectorXd* q,
+                                    double fraction, int segment, double allowed) const;
+  double outside(const Eigen::Vector3d& p) const;  // how far p is outside the region
   std::vector<PairRef> near(const Setup& s, const std::vector<Eigen::Isometry3d>& path) const;
   // The pairs of `s` near some of `paths` (MotionInputs::near), in s's order.
   std::vector<Pair> near_pairs(const Setup& s,

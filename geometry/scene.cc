@@ -221,6 +221,9 @@ std::string encode(const Scene& scene, const WorldState& s) {
   out.reserve(1 + 28 * (1 + s.bodies.size()) + 4 * s.bodies.size());
   out.push_back(static_cast<char>(kFormat));
   put_pose(out, s.X_WA, scene.tolerances);
+  if (s.q.size() != scene.initial.q.size())
+    throw std::invalid_argument("a world without the arm's joints (or a crow's with joints)");
+  for (Eigen::Index i = 0; i < s.q.size(); ++i) put32(out, quantise(s.q[i], kJointQuantum));
   for (size_t i = 0; i < s.bodies.size(); ++i) {
     const BodyState& b = s.bodies[i];
     put32(out, b.holder);
@@ -237,6 +240,10 @@ WorldState decode(const Scene& scene, std::string_view bytes) {
   size_t at = 1;
   WorldState s;
   s.X_WA = get_pose(bytes, at, scene.tolerances);
+  if (scene.arm) {
+    s.q.resize(static_cast<Eigen::Index>(scene.initial.q.size()));
+    for (Eigen::Index i = 0; i < s.q.size(); ++i) s.q[i] = get32(bytes, at) * kJointQuantum;
+  }
   s.bodies.resize(scene.bodies.size());
   for (size_t i = 0; i < s.bodies.size(); ++i) {
     BodyState& b = s.bodies[i];

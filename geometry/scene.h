@@ -36,6 +36,8 @@ class OcTree;
 
 namespace betty::geometry {
 
+struct Arm;  // geometry/arm.h
+
 // Shapes in their own frame. Cylinders and capsules lie along the frame's x axis, centred at its
 // origin (sticks point along x); a capsule's `length` is that of its cylindrical part, so it spans
 // length + 2 radius.
@@ -90,15 +92,29 @@ struct Body {
   const Shape& shape_in(int form) const { return form == kBent && bent ? bent->shape : shape; }
 };
 
-// A crow: its head is a sphere, its beak a capsule from the head's centre along the head frame's
-// x axis, ending in the grasp point (beak tip) at head_radius + beak_length from the centre.
+// The actor. A crow: its head is a sphere, its beak a capsule from the head's centre along the
+// head frame's x axis, ending in the grasp point (beak tip) at head_radius + beak_length from the
+// centre. An arm (Scene::arm): the actor frame A is the arm's grasp frame G, its "head" the
+// shapes of the gripper link (the hand), its grasp point A's origin; what it holds lies along A's
+// x axis (between the fingers), and it approaches along A's z. The steps place the hand as they
+// place a crow's head, and the arm must then reach that pose (inverse kinematics) with every link
+// clear: WorldState::q.
+// An arm's hand: its size, the least lever its turns are weighed with (a crow's is its reach).
+constexpr double kHandLever = 0.1;  // m
+
 struct Crow {
+  enum class Kind : uint8_t { kCrow, kArm };
+  Kind kind = Kind::kCrow;
   std::string name = "crow";
   double head_radius = 0.02;
   double beak_length = 0.04;
   double beak_radius = 0.003;
-  std::vector<Eigen::AlignedBox3d> region;  // where the head's centre may be
-  Eigen::Vector3d grasp_point_A() const { return {head_radius + beak_length, 0, 0}; }
+  std::vector<Eigen::AlignedBox3d> region;  // where the head's centre (an arm's G) may be
+  bool is_arm() const { return kind == Kind::kArm; }
+  Eigen::Vector3d grasp_point_A() const {
+    return is_arm() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(head_radius + beak_length, 0, 0);
+  }
+  const char* head_word() const { return is_arm() ? "hand" : "head"; }  // for messages
 };
 
 struct Tolerances {
@@ -124,8 +140,11 @@ struct BodyState {
 };
 
 struct WorldState {
-  Eigen::Isometry3d X_WA = Eigen::Isometry3d::Identity();  // the actor (head) pose
+  Eigen::Isometry3d X_WA = Eigen::Isometry3d::Identity();  // the actor (head, or hand) pose
   std::vector<BodyState> bodies;                           // in Scene::bodies order
+  // An arm's joint positions (Arm::dof() of them; empty for a crow): X_WA is the grasp frame's
+  // pose at q, within the inverse kinematics' tolerance.
+  Eigen::VectorXd q;
 };
 
 // The static environment: an OctoMap occupancy tree (occupied leaves are obstacles, free and
@@ -150,6 +169,7 @@ struct Scene {
   std::shared_ptr<const Environment> environment;  // may hold an empty tree
   std::vector<Body> bodies;                        // sorted by name
   Crow actor;
+  std::shared_ptr<const Arm> arm;  // the actor's arm (actor.kind kArm), else null
   Tolerances tolerances;
   RefineOptions refine;
   WorldState initial;
@@ -170,7 +190,9 @@ bool held_by_actor(const WorldState& s, int b);
 // index of the free body at the root of its chain.
 int root_holder(const WorldState& s, int b);
 
-// Canonical bytes: the poses quantised by the scene's quanta, quaternions with w >= 0.
+// Canonical bytes: the poses quantised by the scene's quanta, quaternions with w >= 0, an arm's
+// joints in steps of kJointQuantum.
+constexpr double kJointQuantum = 1e-5;  // rad or m
 std::string encode(const Scene& scene, const WorldState& s);
 // Throws std::invalid_argument on bytes encode() did not produce for this scene.
 WorldState decode(const Scene& scene, std::string_view bytes);

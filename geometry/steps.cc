@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 
+#include "geometry/arm.h"
 #include "geometry/solve.h"
 
 namespace betty::geometry {
@@ -108,9 +109,10 @@ struct Steps::Pieces {
 
 Steps::Pieces Steps::pieces(const WorldState& s, double reach) const {
   Pieces out;
-  out.moving = {{Piece::head(), Eigen::Isometry3d::Identity()},
-                {Piece::beak(), Eigen::Isometry3d::Identity()}};
-  out.moved = {Piece::head(), Piece::beak()};
+  for (Piece p : actor_pieces()) {
+    out.moving.push_back({p, Eigen::Isometry3d::Identity()});
+    out.moved.push_back(p);
+  }
   if (collider_.has_environment())
     out.obstacles.push_back({Piece::environment(), Eigen::Isometry3d::Identity()});
   for (size_t b = 0; b < s.bodies.size(); ++b) {
@@ -167,8 +169,47 @@ struct Steps::Goal {
   bool picks_up = false;  // the step takes `touched` into the chain where it was (a grasp)
 };
 
+std::vector<Piece> Steps::actor_pieces() const {
+  if (scene_.arm) return {Piece::head()};  // the hand
+  return {Piece::head(), Piece::beak()};
+}
+
+bool Steps::place(WorldState& s, const Eigen::Isometry3d& X_WA) const {
+  if (!scene_.arm) {
+    move_actor(s, X_WA);
+    return true;
+  }
+  // The arm's joints for the hand at X_WA: inverse kinematics from the initial joints (so that
+  // the joints are a function of the hand's pose, not of the way there), the first solution
+  // whose links (but the hand, which the caller checks with what it carries) are clear.
+  const Arm& arm = *scene_.arm;
+  IkTarget target;
+  target.p_WG = X_WA.translation();
+  target.R_WG = X_WA.rotation();
+  IkOptions options;
+  options.position_tolerance = 2e-5;
+  options.angle_tolerance = 1e-4;
+  options.starts = 6;
+  const IkResult ik = solve_ik(arm, target, scene_.initial.q, options);
+  stats_.ik_solves += ik.solves;
+  ArmCollisionRequest links;
+  links.gripper = false;
+  links.stop_at_first = true;
+  for (const IkSolution& solution : ik.solutions) {
+    WorldState w = s;
+    move_actor(w, gripper_pose(arm, solution.q));
+    w.q = solution.q;
+    if (arm_collisions(arm, collider_, scene_, w, w.q, links).empty()) {
+      s = std::move(w);
+      return true;
+    }
+  }
+  ++stats_.ik_failures;
+  return false;
+}
+
 double Steps::lever(const WorldState& s) const {
-  double l = scene_.actor.grasp_point_A().norm();
+  double l = scene_.arm ? kHandLever : scene_.actor.grasp_point_A().norm();
   for (size_t b = 0; b < s.bodies.size(); ++b) {
     if (!held_by_actor(s, static_cast<int>(b))) continue;
     Eigen::Isometry3d X_AB = s.X_WA.inverse() * world_pose(scene_, s, static_cast<int>(b));
@@ -191,23 +232,31 @@ std::vector<Eigen::Isometry3d> Steps::starts(const WorldState& /*s*/,
   // worlds do not multiply through the actor's last position).
   std::vector<Eigen::Isometry3d> out;
   double reach = point_A.norm();
+  // An arm's hand keeps the initial hand's tilt, turned about the vertical to face the target.
+  const Eigen::Matrix3d& R0 = scene_.initial.X_WA.rotation();
+  const Eigen::Vector3d h0 = R0.col(0);
+  const double yaw0 = std::atan2(h0.y(), h0.x());
   for (const Eigen::AlignedBox3d& box : scene_.actor.region) {
     Eigen::Vector3d toward = target_W - box.center();
     Eigen::Vector3d u0 =
         toward.norm() > 1e-9 ? Eigen::Vector3d(toward.normalized()) : Eigen::Vector3d::UnitX();
-    std::vector<Eigen::Vector3d> heads;
+    std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> heads;  // position, facing
     // Aimed at the target straight from the box's centre and from either side, and the centre.
     for (double yaw : {0.0, 0.6, -0.6}) {
       Eigen::Vector3d u = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * u0;
-      heads.push_back(target_W - reach * u);
+      heads.emplace_back(target_W - reach * u, u);
     }
-    heads.push_back(box.center());
-    for (const Eigen::Vector3d& p0 : heads) {
+    heads.emplace_back(box.center(), u0);
+    for (const auto& [p0, u] : heads) {
       Eigen::Vector3d p = p0.cwiseMax(box.min()).cwiseMin(box.max());
       Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
       Eigen::Vector3d want = target_W - p;
-      if (point_A.norm() > 1e-9 && want.norm() > 1e-9)
+      if (scene_.arm) {
+        const double yaw = std::atan2(u.y(), u.x()) - yaw0;
+        X.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * R0;
+      } else if (point_A.norm() > 1e-9 && want.norm() > 1e-9) {
         X.linear() = Eigen::Quaterniond::FromTwoVectors(point_A, want).toRotationMatrix();
+      }
       X.translation() = p;
       out.push_back(X);
     }
@@ -267,7 +316,10 @@ std::vector<StepOutcome> Steps::solve(const WorldState& s, const Goal& goal,
       ++stats_.solves;
 
       WorldState next = s;
-      move_actor(next, pose_of(p, q));
+      if (!place(next, pose_of(p, q))) {
+        ++stats_.rejected;
+        continue;
+      }
       if (goal.apply) goal.apply(next);
       next = quantised(scene_, next);
       // The exact check, on the poses the world bytes hold.
@@ -409,9 +461,9 @@ bool Steps::touching(const WorldState& s, Piece a, Piece b) const {
   if (Collider::exempt(a, b, s) && !(a.moves_with_actor() && b.moves_with_actor())) return true;
   auto frame = [&](Piece p) { return collider_.frame_of(p, scene_, s); };
   if (a.moves_with_actor() || b.moves_with_actor()) {
-    // The actor touches by its head or its beak.
+    // The actor touches by its head or its beak (an arm by its hand).
     Piece other = a.moves_with_actor() ? b : a;
-    for (Piece mine : {Piece::head(), Piece::beak()}) {
+    for (Piece mine : actor_pieces()) {
       if (collider_.proximity(mine, s.X_WA, other, frame(other)).distance <=
           scene_.tolerances.contact)
         return true;
@@ -426,14 +478,13 @@ std::optional<WorldState> Steps::let_go(const WorldState& s, Piece holder, int x
   next.bodies[x].holder = BodyState::kFree;
   // A grip or a hook may overlap what it holds: once let go, the actor draws back along the
   // normal of the overlap until they only touch.
-  std::vector<Piece> moved{Piece::head(), Piece::beak()};
+  std::vector<Piece> moved = actor_pieces();
   for (size_t b = 0; b < next.bodies.size(); ++b)
     if (held_by_actor(next, static_cast<int>(b)))
       moved.push_back(Piece::of_body(next, static_cast<int>(b)));
   for (int attempt = 0; attempt < 3; ++attempt) {
     std::optional<Overlap> o;
-    for (Piece p : holder.moves_with_actor() ? std::vector<Piece>{Piece::head(), Piece::beak()}
-                                             : std::vector<Piece>{holder}) {
+    for (Piece p : holder.moves_with_actor() ? actor_pieces() : std::vector<Piece>{holder}) {
       auto d = collider_.overlap(p, collider_.frame_of(p, scene_, next), Piece::of_body(next, x),
                                  next.bodies[x].X_WB, false);
       if (d && (!o || d->depth > o->depth)) o = d;
@@ -442,7 +493,7 @@ std::optional<WorldState> Steps::let_go(const WorldState& s, Piece holder, int x
     if (!std::isfinite(o->depth)) return std::nullopt;
     Eigen::Isometry3d back = next.X_WA;
     back.translation() += o->normal * (o->depth + 0.5 * collider_.padding());
-    move_actor(next, back);
+    if (!place(next, back)) return std::nullopt;
   }
   if (!settle(next, x)) return std::nullopt;
   next = quantised(scene_, next);
@@ -467,7 +518,7 @@ bool Steps::settle(WorldState& s, int x) const {
   auto clear = [&](const WorldState& w) {
     for (const Collision& c : collider_.collisions(scene_, w, &moved)) {
       Piece other = std::find(moved.begin(), moved.end(), c.a) != moved.end() ? c.b : c.a;
-      if (other.moves_with_actor()) continue;
+      if (other.moves_with_actor() || other.kind == Piece::kLink) continue;
       if (other.kind == Piece::kBody && held_by_actor(w, other.body)) continue;
       return false;
     }
@@ -535,10 +586,12 @@ std::optional<StepOutcome> Steps::release(const WorldState& s, int x) const {
     return std::nullopt;
   }
   move_actor(rest, scene_.initial.X_WA);
+  rest.q = scene_.initial.q;
   rest = quantised(scene_, rest);
   bool empty = std::none_of(rest.bodies.begin(), rest.bodies.end(),
                             [](const BodyState& b) { return b.holder == BodyState::kActor; });
-  std::vector<Piece> moved{Piece::head(), Piece::beak(), Piece::of_body(x)};
+  std::vector<Piece> moved = actor_pieces();
+  moved.push_back(Piece::of_body(x));
   if (empty && collider_.collisions(scene_, rest, &moved).empty())
     return StepOutcome{rest, motion(s, rest.X_WA)};
   if (!next) return std::nullopt;
@@ -555,7 +608,7 @@ std::optional<StepOutcome> Steps::bend(const WorldState& s, int x) const {
   Eigen::Isometry3d& X = next.bodies[x].X_WB;
   X.translation() += X.rotation() * (body.frame("handle") - body.frame("handle", Body::kBent));
   next = quantised(scene_, next);
-  std::vector<Piece> moved{Piece::head(), Piece::beak()};
+  std::vector<Piece> moved = actor_pieces();
   for (size_t b = 0; b < next.bodies.size(); ++b)
     if (held_by_actor(next, static_cast<int>(b)))
       moved.push_back(Piece::of_body(next, static_cast<int>(b)));
@@ -580,7 +633,8 @@ std::vector<StepOutcome> Steps::bring(const WorldState& s, int x) const {
 
   // Every body not carried is an obstacle, near or far: the actor may go anywhere in its region.
   const auto [moving, moved, obstacles] = pieces(s, std::numeric_limits<double>::infinity());
-  const std::vector<MovingPiece> hand(moving.begin(), moving.begin() + 2);  // head and beak
+  const std::vector<MovingPiece> hand(moving.begin(),
+                                      moving.begin() + actor_pieces().size());  // head and beak
   std::vector<Pair> pairs, hand_pairs;
   for (const Obstacle& o : obstacles) {
     for (const MovingPiece& m : moving)
@@ -594,10 +648,13 @@ std::vector<StepOutcome> Steps::bring(const WorldState& s, int x) const {
     const Eigen::AlignedBox3d& box_a = crow.region[i];
     // Starts independent of where the actor is now (see starts()): at the box's centre, turned
     // about the vertical so that the chain points ahead, half or fully to either side.
+    // (An arm's hand turned likewise from the initial hand's orientation.)
     std::vector<Eigen::Isometry3d> a_starts;
+    const Eigen::Matrix3d R0 =
+        scene_.arm ? Eigen::Matrix3d(scene_.initial.X_WA.rotation()) : Eigen::Matrix3d::Identity();
     for (double yaw : {0.0, 0.8, -0.8, 1.57, -1.57}) {
       Eigen::Isometry3d a = Eigen::Isometry3d::Identity();
-      a.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      a.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * R0;
       a.translation() = box_a.center();
       a_starts.push_back(a);
     }
@@ -628,9 +685,9 @@ std::vector<StepOutcome> Steps::bring(const WorldState& s, int x) const {
         ++stats_.solves;
 
         WorldState next = s;
-        move_actor(next, pose_of(p, q));
+        bool ok = usable && place(next, pose_of(p, q));
         next = quantised(scene_, next);
-        bool ok = usable && collider_.collisions(scene_, next, &moved).empty();
+        ok = ok && collider_.collisions(scene_, next, &moved).empty();
         // Unhook x and let go of the tool in the beak, as the plan's next steps would (x comes to
         // rest, the tool comes to rest too, on x perhaps, the head draws back): can the empty
         // beak take x then?

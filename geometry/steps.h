@@ -51,6 +51,8 @@ struct StepStats {
   uint64_t iterations = 0;     // their iterations
   uint64_t rejected = 0;       // solutions refused by the exact check
   uint64_t quick_rejects = 0;  // answered without a solve (the target is out of any reach)
+  uint64_t ik_solves = 0;      // an arm's inverse kinematics: starts tried
+  uint64_t ik_failures = 0;    // hand poses the arm cannot take with its links clear
 };
 
 class Steps {
@@ -135,6 +137,12 @@ class Steps {
   // that lets it go has no outcome). No rolling, no toppling.
   bool settle(WorldState& s, int x) const;
   double motion(const WorldState& from, const Eigen::Isometry3d& X_WA) const;
+  // The actor's own pieces: a crow's head and beak, an arm's hand.
+  std::vector<Piece> actor_pieces() const;
+  // The actor at X_WA, carrying its chain: a crow's head goes there; an arm's hand goes there
+  // if the arm can put it there (inverse kinematics from the initial joints, the first solution
+  // whose other links are clear of everything), else false and s unchanged.
+  bool place(WorldState& s, const Eigen::Isometry3d& X_WA) const;
 
   // Some head position the actor can get to is within `reach` of p: in some region box, and
   // (confine_head) near one of the head cells.

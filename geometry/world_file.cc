@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 
+#include "geometry/arm.h"
 #include "geometry/collision.h"
 
 namespace betty::geometry {
@@ -300,11 +301,20 @@ Scene read(const YAML::Node& root, const std::string& path,
   };
 
   YAML::Node a = r.need(root, "actor", "the world");
-  r.expect_map(a, "actor",
-               {"name", "kind", "head-radius", "beak-length", "beak-radius", "pose", "region"});
   Crow& crow = scene.actor;
-  if (a["kind"] && r.text(a["kind"], "actor kind") != "crow")
-    r.fail(a["kind"], "actor kind '" + a["kind"].Scalar() + "' is not known (known: crow)");
+  const std::string kind = a.IsMap() && a["kind"] ? r.text(a["kind"], "actor kind") : "crow";
+  if (kind != "crow" && kind != "arm")
+    r.fail(a["kind"], "actor kind '" + kind + "' is not known (known: crow, arm)");
+  YAML::Node pose;  // where a collision of the actor in the initial world points
+  if (kind == "crow") {
+    r.expect_map(a, "actor",
+                 {"name", "kind", "head-radius", "beak-length", "beak-radius", "pose", "region"});
+  } else {
+    r.expect_map(a, "actor",
+                 {"name", "kind", "urdf", "base", "gripper-link", "joints", "region"});
+    crow.kind = Crow::Kind::kArm;
+    crow.name = "arm";
+  }
   if (a["name"]) {
     crow.name = lower(r.text(a["name"], "actor name"));
     check_name(a["name"], crow.name, "actor");
@@ -320,12 +330,44 @@ Scene read(const YAML::Node& root, const std::string& path,
   int k = 0;
   for (const YAML::Node& b : region)
     crow.region.push_back(r.box(b, "actor region box " + std::to_string(++k)));
-  YAML::Node pose = r.need(a, "pose", "actor");
-  scene.initial.X_WA = r.pose(pose, "actor pose");
+  if (crow.is_arm()) {
+    // The arm: its URDF, its base, its initial joints; the hand's pose is where they put it.
+    YAML::Node urdf = r.need(a, "urdf", "arm actor");
+    ArmOptions options;
+    options.X_WB = r.pose(r.need(a, "base", "arm actor"), "arm base");
+    if (a["gripper-link"]) options.gripper_link = r.text(a["gripper-link"], "arm gripper-link");
+    std::string file = r.resolve(r.text(urdf, "arm urdf"));
+    std::shared_ptr<Arm> arm;
+    try {
+      arm = std::make_shared<Arm>(read_urdf(file, options));
+    } catch (const ArmError& e) {
+      r.fail(urdf, e.what());
+    }
+    pose = r.need(a, "joints", "arm actor");
+    if (!pose.IsSequence() || static_cast<int>(pose.size()) != arm->dof())
+      r.fail(pose, "arm joints must be a list of " + std::to_string(arm->dof()) +
+                       " joint positions (rad or m), in the chain's order");
+    Eigen::VectorXd q(arm->dof());
+    for (int i = 0; i < arm->dof(); ++i) {
+      const ArmJoint& j = arm->joints[i];
+      q[i] = r.number(pose[i], "arm joint " + j.name);
+      if (q[i] < j.lower || q[i] > j.upper)
+        r.fail(pose[i], "arm joint " + j.name + " at " + fmt(q[i]) + " is outside its limits [" +
+                            fmt(j.lower) + ", " + fmt(j.upper) + "]");
+    }
+    scene.initial.q = q;
+    scene.initial.X_WA = gripper_pose(*arm, q);
+    scene.arm = std::move(arm);
+  } else {
+    pose = r.need(a, "pose", "actor");
+    scene.initial.X_WA = r.pose(pose, "actor pose");
+  }
   Eigen::Vector3d head = scene.initial.X_WA.translation();
   bool inside = std::any_of(crow.region.begin(), crow.region.end(),
                             [&](const Eigen::AlignedBox3d& b) { return b.contains(head); });
-  if (!inside) r.fail(pose, "the actor's head at " + fmt(head) + " is outside its region");
+  if (!inside)
+    r.fail(pose, std::string("the actor's ") + (crow.is_arm() ? "grasp frame" : "head") + " at " +
+                     fmt(head) + " is outside its region");
 
   std::map<std::string, YAML::Node> body_nodes;
   if (YAML::Node bodies = root["bodies"]) {

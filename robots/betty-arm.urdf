@@ -16,7 +16,8 @@
     wrist_pitch    about y   [-2.0, 2.0]   at the end of the forearm
     wrist_roll     about z   continuous    0.06 m beyond the wrist pitch, the flange
   The gripper (a palm and two fixed fingers) sits on a 2 cm flange; its grasp point, the leaf
-  link grasp_point, lies 8 cm beyond the flange between the fingers, its z axis the approach
+  link grasp_point, lies 8 cm beyond the flange between the fingers (which end 3 mm beyond it,
+  so that it can take a stick lying on the table by its axis), its z axis the approach
   axis. Collision shapes are cylinders (along their link's z, URDF's convention) and boxes.
 -->
 <robot name="betty-arm">
@@ -121,12 +122,12 @@
       <geometry><box size="0.04 0.09 0.02"/></geometry>
     </collision>
     <collision name="left_finger">
-      <origin xyz="0 0.035 0.055"/>
-      <geometry><box size="0.02 0.01 0.07"/></geometry>
+      <origin xyz="0 0.035 0.0515"/>
+      <geometry><box size="0.02 0.01 0.063"/></geometry>
     </collision>
     <collision name="right_finger">
-      <origin xyz="0 -0.035 0.055"/>
-      <geometry><box size="0.02 0.01 0.07"/></geometry>
+      <origin xyz="0 -0.035 0.0515"/>
+      <geometry><box size="0.02 0.01 0.063"/></geometry>
     </collision>
   </link>
 

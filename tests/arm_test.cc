@@ -118,7 +118,7 @@ TEST(ArmUrdf, ReadsTheExampleArm) {
   EXPECT_EQ(boxes, 3);
   const LinkShape& finger = arm.shapes[8];
   EXPECT_EQ(finger.link, 6);
-  EXPECT_TRUE(finger.X_LS.translation().isApprox(Eigen::Vector3d(0, 0.035, 0.075)));
+  EXPECT_TRUE(finger.X_LS.translation().isApprox(Eigen::Vector3d(0, 0.035, 0.0715)));
 }
 
 TEST(ArmUrdf, ErrorsNameTheFileAndWhatIsWrong) {
