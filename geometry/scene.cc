@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "geometry/arm.h"
 #include "geometry/overloaded.h"
 
 namespace betty::geometry {
@@ -288,11 +289,24 @@ std::string describe_json(const Scene& scene, const WorldState& s) {
   }
   const Crow& c = scene.actor;
   nlohmann::json actor = {{"name", c.name},
-                          {"kind", "crow"},
+                          {"kind", c.is_arm() ? "arm" : "crow"},
                           {"pose", pose_json(s.X_WA)},
-                          {"head_radius", c.head_radius},
-                          {"beak_length", c.beak_length},
-                          {"beak_radius", c.beak_radius}};
+                          {"head_radius", c.is_arm() ? 0.0 : c.head_radius},
+                          {"beak_length", c.is_arm() ? 0.0 : c.beak_length},
+                          {"beak_radius", c.is_arm() ? 0.0 : c.beak_radius}};
+  if (scene.arm && s.q.size() == scene.arm->dof()) {
+    // The arm: its joints, and every link shape where they put it.
+    const Arm& arm = *scene.arm;
+    nlohmann::json joints = nlohmann::json::array(), links = nlohmann::json::array();
+    for (Eigen::Index i = 0; i < s.q.size(); ++i) joints.push_back(std::round(s.q[i] * 1e6) / 1e6);
+    const std::vector<Eigen::Isometry3d> X_WL = link_poses(arm, s.q);
+    for (const LinkShape& l : arm.shapes)
+      links.push_back({{"name", arm.links[l.link]},
+                       {"pose", pose_json(X_WL[l.link] * l.X_LS)},
+                       {"shape", shape_json(l.shape)}});
+    actor["joints"] = joints;
+    actor["links"] = links;
+  }
   Eigen::Vector3d tip = s.X_WA * c.grasp_point_A();
   actor["beak_tip"] = {std::round(tip.x() * 1e6) / 1e6, std::round(tip.y() * 1e6) / 1e6,
                        std::round(tip.z() * 1e6) / 1e6};
@@ -305,12 +319,24 @@ std::string describe_scene_json(const Scene& scene) {
   for (const Eigen::AlignedBox3d& b : c.region) region.push_back(box_json(b));
   nlohmann::json out = {{"actor",
                          {{"name", c.name},
-                          {"kind", "crow"},
+                          {"kind", c.is_arm() ? "arm" : "crow"},
                           {"head_radius", c.head_radius},
                           {"beak_length", c.beak_length},
                           {"beak_radius", c.beak_radius},
                           {"region", region}}},
                         {"tolerances", {{"contact", scene.tolerances.contact}}}};
+  if (scene.arm) {
+    nlohmann::json joints = nlohmann::json::array();
+    for (const ArmJoint& j : scene.arm->joints)
+      joints.push_back({{"name", j.name},
+                        {"type", joint_type_name(j.type)},
+                        {"lower", std::isfinite(j.lower) ? nlohmann::json(j.lower) : nlohmann::json()},
+                        {"upper", std::isfinite(j.upper) ? nlohmann::json(j.upper) : nlohmann::json()}});
+    out["actor"]["arm"] = {{"robot", scene.arm->name},
+                           {"urdf", scene.arm->source},
+                           {"base", pose_json(scene.arm->X_WB)},
+                           {"joints", joints}};
+  }
   const Environment* env = scene.environment.get();
   if (env && env->tree) {
     // The binary OctoMap stream (max-likelihood occupancy, two bits a node): compact and exact,

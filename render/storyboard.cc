@@ -132,6 +132,11 @@ struct ActorShapes {
 };
 ActorShapes actor_shapes(const Panel& v, const ActorView& a) {
   ActorShapes s;
+  if (!a.links.empty()) {
+    // An arm: its link shapes, one path (the beak's empty).
+    for (const BodyView& l : a.links) s.head += silhouette(v, l.shape, l.X_WB, s.box);
+    return s;
+  }
   s.beak = stadium(v.px(a.X_WA.translation()), v.px(a.beak_tip),
                    std::max(a.beak_radius * v.scale, 1.0), s.box);
   s.head = stadium(v.px(a.X_WA.translation()), v.px(a.X_WA.translation()), a.head_radius * v.scale,
@@ -331,7 +336,10 @@ std::string panel_svg(const Panel& v, const WorldPlan& plan, const WorldView& w,
   std::string out = std::string("<g id=\"") + v.id() + "\" class=\"view\">";
   out += "<text class=\"view-title\" x=\"" + num(v.x0) + "\" y=\"" + num(v.y0 - 6) +
          "\" font-size=\"13\" font-weight=\"bold\" fill=\"#333\">" +
-         (v.top ? "Top view (from above)" : "Side view (from -y, the crow's right)") + "</text>";
+         (v.top ? std::string("Top view (from above)")
+                : "Side view (from -y, the " + std::string(w.actor.links.empty() ? "crow" : "arm") +
+                      "'s right)") +
+         "</text>";
   out += frame(v);
   out += environment;
   out += region_svg(v, plan.region);
@@ -629,7 +637,8 @@ std::vector<Picture> storyboard(const WorldPlan& plan, const StoryboardOptions& 
     svg += "<g id=\"legend\" font-size=\"11\" fill=\"#555\"><text x=\"" + num(kLeft) + "\" y=\"" +
            num(height - 24) + "\">" + xml_escape(env_text) + "</text><text x=\"" + num(kLeft) +
            "\" y=\"" + num(height - 9) +
-           "\">Dashed blue: where the head may be. Red outline and dot: held, and where. "
+           "\">Dashed blue: where the " + (w.actor.links.empty() ? "head" : "hand") +
+           " may be. Red outline and dot: held, and where. "
            "Dashed: the pose after the step; arrow: the move of its centre.</text></g>\n";
     svg += "</svg>\n";
     pic.svg = std::move(svg);

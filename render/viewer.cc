@@ -41,7 +41,13 @@ json world(const WorldView& w) {
     bodies.push_back(pose(b.X_WB));
     held.push_back(b.held_by.empty() ? json() : json(b.held_by));
   }
-  return {{"actor", pose(w.actor.X_WA)}, {"bodies", bodies}, {"held", held}};
+  json out = {{"actor", pose(w.actor.X_WA)}, {"bodies", bodies}, {"held", held}};
+  if (!w.actor.links.empty()) {
+    json links = json::array();
+    for (const BodyView& l : w.actor.links) links.push_back(pose(l.X_WB));
+    out["links"] = links;
+  }
+  return out;
 }
 
 json shape(const Shape& s) {
@@ -193,7 +199,7 @@ aside .sub { font-size: 12px; color: #666; margin: 0 14px 8px 14px; }
       <div id="status"></div>
     </div>
     <ol id="plan"></ol>
-    <div id="help">Drag to orbit, right-drag to pan, scroll to zoom. Keys: &larr; &rarr; step, space play. Red: held (the dot: where). Blue box: where the head may be.</div>
+    <div id="help">Drag to orbit, right-drag to pan, scroll to zoom. Keys: &larr; &rarr; step, space play. Red: held (the dot: where). Blue box: where the head (an arm: its hand) may be.</div>
   </aside>
 </div>
 <pre id="report" hidden></pre>
@@ -245,6 +251,9 @@ std::string viewer_html(const WorldPlan& plan) {
                    {"head_radius", a.head_radius},
                    {"beak_radius", a.beak_radius},
                    {"beak_reach", a.head_radius + plan.beak_length}};
+  json links = json::array();  // an arm's link shapes (their poses are in every world)
+  for (const BodyView& l : a.links) links.push_back({{"name", l.name}, {"shape", shape(l.shape)}});
+  data["actor"]["links"] = links;
   json region = json::array();
   for (const Eigen::AlignedBox3d& b : plan.region) region.push_back(box6(b));
   data["region"] = region;

@@ -205,14 +205,23 @@
 
   const actor = (function () {
     const a = data.actor, group = new THREE.Group();
-    group.add(new THREE.Mesh(new THREE.SphereBufferGeometry(a.head_radius, 32, 20),
-      new THREE.MeshLambertMaterial({ color: 0x3b3b3b })));
-    const beak = new THREE.Mesh(capsule(Math.max(a.beak_radius, 0.0005), a.beak_reach),
-      new THREE.MeshLambertMaterial({ color: 0x161616 }));
-    beak.position.x = a.beak_reach / 2;
-    group.add(beak);
+    // An arm: its link shapes, each placed by the world's link poses; a crow: head and beak.
+    const links = (a.links || []).map((l) => {
+      const mesh = new THREE.Mesh(geometry(l.shape, 0),
+        new THREE.MeshLambertMaterial({ color: 0x8a8f98 }));
+      scene.add(mesh);
+      return mesh;
+    });
+    if (!links.length) {
+      group.add(new THREE.Mesh(new THREE.SphereBufferGeometry(a.head_radius, 32, 20),
+        new THREE.MeshLambertMaterial({ color: 0x3b3b3b })));
+      const beak = new THREE.Mesh(capsule(Math.max(a.beak_radius, 0.0005), a.beak_reach),
+        new THREE.MeshLambertMaterial({ color: 0x161616 }));
+      beak.position.x = a.beak_reach / 2;
+      group.add(beak);
+    }
     scene.add(group);
-    return { group, div: label(a.name), radius: a.head_radius };
+    return { group, links, div: label(a.name), radius: links.length ? 0.03 : a.head_radius };
   })();
 
   // --- worlds and motion ----------------------------------------------------------------------
@@ -245,6 +254,7 @@
       g = u - i;
     }
     setPose(actor.group, a.actor, b && b.actor, g);
+    actor.links.forEach((mesh, i) => setPose(mesh, a.links[i], b && b.links[i], g));
     const held = data.worlds[f >= 1 ? k + 1 : k].held;
     bodies.forEach((body, i) => {
       setPose(body.group, a.bodies[i], b && b.bodies[i], g);

@@ -110,6 +110,23 @@ class Reader {
     w.actor.beak_tip = vec3(member(a, in + ".actor", "beak_tip"), in + ".actor.beak_tip");
     w.actor.head_radius = number(member(a, in + ".actor", "head_radius"), in + ".actor");
     w.actor.beak_radius = number(member(a, in + ".actor", "beak_radius"), in + ".actor");
+    if (auto links = a.find("links"); links != a.end()) {
+      const std::string at_links = in + ".actor.links";
+      if (!links->is_array()) fail(at_links, "expected a list");
+      for (size_t i = 0; i < links->size(); ++i) {
+        const std::string l = at_links + "[" + std::to_string(i) + "]";
+        BodyView v;
+        v.name = text(member((*links)[i], l, "name"), l + ".name");
+        v.X_WB = pose(member((*links)[i], l, "pose"), l + ".pose");
+        v.shape = shape(member((*links)[i], l, "shape"), l + ".shape");
+        w.actor.links.push_back(std::move(v));
+      }
+    }
+    if (auto joints = a.find("joints"); joints != a.end()) {
+      if (!joints->is_array()) fail(in + ".actor.joints", "expected a list");
+      for (size_t i = 0; i < joints->size(); ++i)
+        w.actor.joints.push_back(number((*joints)[i], in + ".actor.joints"));
+    }
     const json& bodies = member(g, in, "bodies");
     if (!bodies.is_array()) fail(in + ".bodies", "expected a list");
     for (size_t i = 0; i < bodies.size(); ++i) {
@@ -210,6 +227,7 @@ Eigen::AlignedBox3d WorldPlan::extent() const {
     b.extend(w.actor.X_WA.translation() - h);
     b.extend(w.actor.X_WA.translation() + h);
     b.extend(w.actor.beak_tip);
+    for (const BodyView& v : w.actor.links) b.extend(v.shape.world_bounds(v.X_WB));
     for (const BodyView& v : w.bodies) b.extend(v.shape.world_bounds(v.X_WB));
   };
   for (const Step& s : steps) {

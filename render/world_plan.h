@@ -55,8 +55,12 @@ struct BodyView {
 struct ActorView {
   std::string name;
   Eigen::Isometry3d X_WA = Eigen::Isometry3d::Identity();
-  Eigen::Vector3d beak_tip = Eigen::Vector3d::Zero();  // in W
-  double head_radius = 0, beak_radius = 0;
+  Eigen::Vector3d beak_tip = Eigen::Vector3d::Zero();  // in W (an arm's: its grasp point)
+  double head_radius = 0, beak_radius = 0;             // a crow's
+  // An arm's link shapes where its joints put them (name: the link's; X_WB: the shape's pose),
+  // and its joints; empty for a crow.
+  std::vector<BodyView> links;
+  std::vector<double> joints;
 };
 
 struct WorldView {

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "geometry/arm.h"
 #include "geometry/collision.h"
 #include "geometry/scene.h"
 
@@ -97,13 +98,29 @@ inline double fcl_penetration(std::shared_ptr<fcl::CollisionGeometryd> a,
 
 // Every non-exempt pair of pieces, by FCL directly (not through Collider): the deepest overlap.
 // `skip`, where given, exempts more pairs (e.g. the beak and a body it takes in a motion).
+// The deepest overlap of a state: every pair of pieces, but a holder and what it holds and the
+// pairs `skip` names, by FCL directly. An arm's pieces are its link shapes where s.q puts them
+// (link_poses), exempt with shapes of their own or a neighbouring link, the base link with the
+// environment; its gripper link's shapes hold what the actor holds, and `skip` sees them as the
+// beak (the piece that grips).
 inline double deepest_overlap(const Scene& scene, const WorldState& s,
                               const std::function<bool(Piece, Piece)>& skip = {}) {
+  const Arm* arm = scene.arm.get();
+  std::vector<Eigen::Isometry3d> X_WL;
+  if (arm) X_WL = link_poses(*arm, s.q);
+  auto link_of = [&](Piece p) { return p.kind == Piece::kLink ? arm->shapes[p.shape].link : -1; };
+  auto in_hand = [&](Piece p) {
+    return p.kind == Piece::kLink ? link_of(p) == arm->gripper.link : p.moves_with_actor();
+  };
   auto geometry =
       [&](Piece p) -> std::pair<std::shared_ptr<fcl::CollisionGeometryd>, Eigen::Isometry3d> {
     const Crow& c = scene.actor;
     if (p.kind == Piece::kEnvironment)
       return {fcl_environment(scene), Eigen::Isometry3d::Identity()};
+    if (p.kind == Piece::kLink) {
+      const LinkShape& l = arm->shapes[p.shape];
+      return fcl_shape(l.shape, X_WL[l.link] * l.X_LS);
+    }
     if (p.kind == Piece::kHead) return {std::make_shared<fcl::Sphered>(c.head_radius), s.X_WA};
     if (p.kind == Piece::kBeak) {
       double seg = c.head_radius + c.beak_length - 2 * c.beak_radius;
@@ -113,7 +130,13 @@ inline double deepest_overlap(const Scene& scene, const WorldState& s,
     }
     return fcl_shape(scene.bodies[p.body].shape_in(s.bodies[p.body].form), s.bodies[p.body].X_WB);
   };
-  std::vector<Piece> pieces{Piece::head(), Piece::beak()};
+  std::vector<Piece> pieces;
+  if (arm) {
+    for (size_t k = 0; k < arm->shapes.size(); ++k)
+      pieces.push_back(Piece::link_shape(static_cast<int>(k)));
+  } else {
+    pieces = {Piece::head(), Piece::beak()};
+  }
   if (scene.environment->tree) pieces.insert(pieces.begin(), Piece::environment());
   for (size_t b = 0; b < scene.bodies.size(); ++b)
     pieces.push_back(Piece::of_body(static_cast<int>(b)));
@@ -122,13 +145,20 @@ inline double deepest_overlap(const Scene& scene, const WorldState& s,
     for (size_t j = i + 1; j < pieces.size(); ++j) {
       Piece a = pieces[i], b = pieces[j];
       if (a.moves_with_actor() && b.moves_with_actor()) continue;
+      if (arm && link_of(a) >= 0 && link_of(b) >= 0 && std::abs(link_of(a) - link_of(b)) <= 1)
+        continue;
+      if (arm && ((link_of(a) == 0 && b.kind == Piece::kEnvironment) ||
+                  (link_of(b) == 0 && a.kind == Piece::kEnvironment)))
+        continue;
       auto held = [&](Piece h, Piece x) {
         return x.kind == Piece::kBody &&
-               (h.moves_with_actor() ? s.bodies[x.body].holder == BodyState::kActor
-                                     : h.kind == Piece::kBody && s.bodies[x.body].holder == h.body);
+               (in_hand(h) ? s.bodies[x.body].holder == BodyState::kActor
+                           : h.kind == Piece::kBody && s.bodies[x.body].holder == h.body);
       };
       if (held(a, b) || held(b, a)) continue;
-      if (skip && (skip(a, b) || skip(b, a))) continue;
+      const Piece sa = arm && in_hand(a) ? Piece::beak() : a;
+      const Piece sb = arm && in_hand(b) ? Piece::beak() : b;
+      if (skip && (skip(sa, sb) || skip(sb, sa))) continue;
       auto [ga, Ta] = geometry(a);
       auto [gb, Tb] = geometry(b);
       worst = std::max(worst, fcl_penetration(ga, Ta, gb, Tb));

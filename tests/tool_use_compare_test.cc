@@ -153,6 +153,11 @@ geometry::WorldState state_of(const geometry::Scene& scene, const nlohmann::json
   const nlohmann::json& g = world["geometry"];
   geometry::WorldState s = scene.initial;
   s.X_WA = pose(g["actor"]["pose"]);
+  if (g["actor"].contains("joints")) {
+    const nlohmann::json& q = g["actor"]["joints"];
+    s.q.resize(static_cast<Eigen::Index>(q.size()));
+    for (size_t i = 0; i < q.size(); ++i) s.q[static_cast<Eigen::Index>(i)] = q[i].get<double>();
+  }
   for (const nlohmann::json& b : g["bodies"]) {
     int i = scene.body_index(b["name"].get<std::string>());
     EXPECT_GE(i, 0) << b.dump();
