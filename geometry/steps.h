@@ -118,6 +118,11 @@ class Steps {
 
   const StepStats& stats() const { return stats_; }
 
+  // The actor at X_WA, carrying its chain: a crow's head goes there; an arm's hand goes there
+  // if the arm can put it there (inverse kinematics from the initial joints, the first solution
+  // whose other links are clear of everything), else false and s unchanged.
+  bool place(WorldState& s, const Eigen::Isometry3d& X_WA) const;
+
  private:
   struct Goal;
   struct Pieces;
@@ -139,10 +144,6 @@ class Steps {
   double motion(const WorldState& from, const Eigen::Isometry3d& X_WA) const;
   // The actor's own pieces: a crow's head and beak, an arm's hand.
   std::vector<Piece> actor_pieces() const;
-  // The actor at X_WA, carrying its chain: a crow's head goes there; an arm's hand goes there
-  // if the arm can put it there (inverse kinematics from the initial joints, the first solution
-  // whose other links are clear of everything), else false and s unchanged.
-  bool place(WorldState& s, const Eigen::Isometry3d& X_WA) const;
 
   // Some head position the actor can get to is within `reach` of p: in some region box, and
   // (confine_head) near one of the head cells.

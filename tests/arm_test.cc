@@ -7,9 +7,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
 
+#include "geometry/motion.h"
+#include "geometry/steps.h"
 #include "geometry/world_file.h"
 #include "tests/fcl_check.h"
 
@@ -644,6 +648,191 @@ TEST_F(ArmAtTheTable, FoldedLinksCollideWithEachOtherButNeighboursDoNot) {
   // A collider built without the arm's shapes is refused.
   Collider plain(scene);
   EXPECT_THROW(arm_collisions(arm, plain, scene, scene.initial, folded), ArmError);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The arm as the actor of a world file (problems/betty/seed-s1-arm.yaml)
+
+const std::string kArmWorld = BETTY_SOURCE_DIR "/problems/betty/seed-s1-arm.yaml";
+
+std::string arm_world_with(const std::string& from, const std::string& to) {
+  std::ifstream in(kArmWorld);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+std::string arm_world_error(const std::string& from, const std::string& to) {
+  try {
+    read_world_text(arm_world_with(from, to), kArmWorld);
+  } catch (const WorldFileError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ArmActor, TheWorldFileMountsTheArmAndItsHandIsWhereTheJointsPutIt) {
+  const Scene scene = read_world_file(kArmWorld);
+  ASSERT_TRUE(scene.arm);
+  EXPECT_TRUE(scene.actor.is_arm());
+  EXPECT_EQ(scene.arm->dof(), 6);
+  ASSERT_EQ(scene.initial.q.size(), 6);
+  EXPECT_TRUE(scene.arm->X_WB.translation().isApprox(Eigen::Vector3d(-0.25, 0, 0.105)));
+  const Eigen::Isometry3d X = gripper_pose(*scene.arm, scene.initial.q);
+  EXPECT_LT((X.translation() - scene.initial.X_WA.translation()).norm(), 2e-4);
+  EXPECT_LT(Eigen::AngleAxisd(X.rotation().transpose() * scene.initial.X_WA.rotation()).angle(),
+            1e-3);
+  // The hand points down, its x (along which it holds a stick) along the world's.
+  EXPECT_LT((X.rotation().col(2) - Eigen::Vector3d(0, 0, -1)).norm(), 1e-3);
+  EXPECT_LT((X.rotation().col(0) - Eigen::Vector3d(1, 0, 0)).norm(), 1e-3);
+  // The world bytes hold the joints: they come back from decode.
+  const WorldState back = decode(scene, encode(scene, scene.initial));
+  EXPECT_TRUE(back.q.isApprox(scene.initial.q, 1e-9));
+}
+
+TEST(ArmActor, ABadArmIsRefusedWithItsPlace) {
+  std::string e = arm_world_error("joints: [0, 0.4607, 1.9760, 0, 0.7049, 3.14159]",
+                                  "joints: [0, 0.4607, 1.9760]");
+  EXPECT_NE(e.find("seed-s1-arm.yaml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("must be a list of 6 joint positions"), std::string::npos) << e;
+  e = arm_world_error("joints: [0, 0.4607, 1.9760, 0, 0.7049, 3.14159]",
+                      "joints: [0, 0.4607, 3.5, 0, 0.7049, 3.14159]");
+  EXPECT_NE(e.find("arm joint elbow at 3.5 is outside its limits [-2.7, 2.7]"), std::string::npos)
+      << e;
+  e = arm_world_error("urdf: ../../robots/betty-arm.urdf", "urdf: ../../robots/none.urdf");
+  EXPECT_NE(e.find("none.urdf"), std::string::npos) << e;
+  e = arm_world_error("  kind: arm\n", "  kind: arm\n  head-radius: 0.02\n");
+  EXPECT_NE(e.find("head-radius"), std::string::npos) << e;
+  e = arm_world_error("  kind: arm\n", "  kind: robot\n");
+  EXPECT_NE(e.find("actor kind 'robot' is not known (known: crow, arm)"), std::string::npos) << e;
+  // The hand turned a quarter about its approach axis over T1: a finger through the stick, a
+  // collision in the initial world, named.
+  const Scene scene = read_world_file(kArmWorld);
+  const WorldState& w0 = scene.initial;
+  const Eigen::Vector3d over_t1 = w0.bodies[scene.body_index("t1")].X_WB *
+                                  Eigen::Vector3d(-0.075, 0, 0.002);  // 20 cm from the edge
+  const Eigen::Matrix3d turned =
+      w0.X_WA.rotation() * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const IkResult ik = solve_ik(*scene.arm, posed(over_t1, turned), w0.q);
+  ASSERT_FALSE(ik.solutions.empty());
+  std::string joints = "joints: [";
+  for (int i = 0; i < 6; ++i) joints += (i ? ", " : "") + std::to_string(ik.solutions[0].q[i]);
+  e = arm_world_error("joints: [0, 0.4607, 1.9760, 0, 0.7049, 3.14159]", joints + "]");
+  EXPECT_NE(e.find("base's hand and t1 are in collision in the initial world"), std::string::npos)
+      << e;
+}
+
+class ArmActorSteps : public testing::Test {
+ protected:
+  ArmActorSteps() : scene(read_world_file(kArmWorld)), collider(scene), steps(scene, collider) {}
+  // The arm puts its hand where the state says, within the IK's tolerances, within its joint
+  // limits, and nothing overlaps by FCL directly (the link shapes where the joints put them).
+  void expect_reached(const WorldState& s, const std::string& what) {
+    ASSERT_EQ(s.q.size(), 6) << what;
+    EXPECT_TRUE(within_limits(*scene.arm, s.q, 1e-9)) << what;
+    const Eigen::Isometry3d X = gripper_pose(*scene.arm, s.q);
+    EXPECT_LT((X.translation() - s.X_WA.translation()).norm(), 2e-4) << what;
+    EXPECT_LT(Eigen::AngleAxisd(X.rotation().transpose() * s.X_WA.rotation()).angle(), 2e-3)
+        << what;
+    EXPECT_LE(deepest_overlap(scene, s), scene.tolerances.contact + 1e-6) << what;
+  }
+  Scene scene;
+  Collider collider;
+  Steps steps;
+};
+
+TEST_F(ArmActorSteps, EveryOutcomeIsAPoseTheArmTakesWithItsLinksClear) {
+  const int t1 = scene.body_index("t1"), t3 = scene.body_index("t3");
+  const std::vector<StepOutcome> grasps = steps.grasp(scene.initial, t1);
+  ASSERT_FALSE(grasps.empty());
+  for (const StepOutcome& g : grasps) {
+    expect_reached(g.state, "grasp");
+    // The handle between the fingers, at the grasp point.
+    const Eigen::Vector3d handle = g.state.bodies[t1].X_WB * scene.bodies[t1].frame("handle");
+    EXPECT_LE((handle - g.state.X_WA.translation()).norm(), scene.tolerances.contact);
+  }
+  const std::vector<StepOutcome> hooks = steps.hook(grasps[0].state, t3, t1);
+  ASSERT_FALSE(hooks.empty());
+  for (const StepOutcome& h : hooks) expect_reached(h.state, "hook");
+  const std::vector<StepOutcome> brings = steps.bring(hooks[0].state, t3);
+  ASSERT_FALSE(brings.empty());
+  for (const StepOutcome& b : brings) expect_reached(b.state, "bring");
+  // T3 itself is out of the hand's reach: no grasp, and its reach bound says so.
+  EXPECT_TRUE(steps.grasp(scene.initial, t3).empty());
+  EXPECT_FALSE(steps.reachable_bound(scene.initial, t3));
+  EXPECT_GT(steps.stats().ik_solves, 0u);
+}
+
+TEST_F(ArmActorSteps, MotionsAreCollisionFreeByAnIndependentDenseCheck) {
+  const int t1 = scene.body_index("t1"), t3 = scene.body_index("t3");
+  MotionPlanner planner(scene, collider);
+  std::vector<WorldState> worlds{scene.initial};
+  worlds.push_back(steps.grasp(worlds.back(), t1).at(0).state);
+  worlds.push_back(steps.hook(worlds.back(), t3, t1).at(0).state);
+  for (size_t i = 0; i + 1 < worlds.size(); ++i) {
+    const WorldState &from = worlds[i], &to = worlds[i + 1];
+    const Motion m = planner.plan(from, to);
+    ASSERT_TRUE(m.found) << m.reason;
+    ASSERT_EQ(m.worlds.size(), m.path.size());
+    // What the step takes or hooks touches on purpose at the end; everything else is checked on
+    // joints turned linearly between the waypoints, 0.5 mrad apart.
+    const int taken = i == 0 ? t1 : t3;
+    int samples = 0;
+    for (size_t k = 0; k + 1 < m.worlds.size(); ++k) {
+      const WorldState &a = m.worlds[k], &b = m.worlds[k + 1];
+      ASSERT_EQ(a.q.size(), 6);
+      EXPECT_TRUE(within_limits(*scene.arm, a.q, 1e-9));
+      const int n = std::max(1, static_cast<int>((b.q - a.q).cwiseAbs().maxCoeff() / 5e-4));
+      for (int j = 0; j <= n; ++j) {
+        WorldState w = a;
+        w.q = a.q + (b.q - a.q) * (static_cast<double>(j) / n);
+        move_actor(w, gripper_pose(*scene.arm, w.q));
+        w.bodies[taken] = from.bodies[taken];
+        ++samples;
+        const double depth = deepest_overlap(scene, w, [&](Piece p, Piece o) {
+          return o.kind == Piece::kBody && o.body == taken &&
+                 (p.kind == Piece::kBeak || (p.kind == Piece::kBody && p.body == t1));
+        });
+        EXPECT_LE(depth, 2 * scene.tolerances.contact + 1e-4) << "step " << i << " sample " << j;
+      }
+    }
+    EXPECT_GT(samples, 20);
+  }
+}
+
+TEST(ArmActor, AMotionBlockedByTheArmsLinksIsRejectedWithItsReason) {
+  // A post in front of the forearm where the hand's own way (below it) is clear: a turn of the
+  // shoulder to the left sweeps the forearm through it.
+  Scene scene = read_world_text(
+      arm_world_with("    - {name: table, min: [0.12, -0.30, 0.085], max: [0.70, 0.30, 0.105]}\n",
+                     "    - {name: table, min: [0.12, -0.30, 0.085], max: [0.70, 0.30, 0.105]}\n"
+                     "    - {name: post, min: [-0.03, 0.05, 0.42], max: [0.05, 0.09, 0.70]}\n"),
+      kArmWorld);
+  Collider collider(scene);
+  Steps steps(scene, collider);
+  WorldState to = scene.initial;
+  Eigen::Isometry3d X = scene.initial.X_WA;
+  X.translation() += Eigen::Vector3d(0, 0.2, 0);
+  ASSERT_TRUE(steps.place(to, X));
+  to = quantised(scene, to);
+  MotionPlanner planner(scene, collider);
+  const Motion m = planner.plan(scene.initial, to);
+  EXPECT_FALSE(m.found);
+  EXPECT_NE(m.reason.find("base's link"), std::string::npos) << m.reason;
+  EXPECT_NE(m.reason.find("passes through the environment"), std::string::npos) << m.reason;
+  // FCL directly agrees: the joints turned straight put a link into the post.
+  double worst = 0;
+  for (int j = 0; j <= 100; ++j) {
+    WorldState w = scene.initial;
+    w.q = scene.initial.q + (to.q - scene.initial.q) * (j / 100.0);
+    move_actor(w, gripper_pose(*scene.arm, w.q));
+    worst = std::max(worst, deepest_overlap(scene, w));
+  }
+  EXPECT_GT(worst, 2 * scene.tolerances.contact);
 }
 
 }  // namespace
