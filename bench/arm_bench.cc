@@ -6,7 +6,12 @@
 // and their success rate for random reachable targets (the FK of random configurations within the
 // limits) by the kind of target and the number of solutions asked; link collision checks per
 // configuration (every link shape against the table's octree, the bodies and the other links) for
-// random configurations and for configurations reaching over the table.
+// random configurations and for configurations reaching over the table. Then the arm as the
+// actor of the seed's table scenarios (problems/betty/seed-s*-arm.yaml): per step of the plan a
+// tool-use plan takes there (take the tool, hook the target, bring it, unhook, let go, take the
+// target), the step's time and the IK starts it tried, and the motion to its first outcome: its
+// time, the samples of its dense check and the paths it judged; and the same for the crow's
+// worlds of those scenarios (seed-s*.yaml), the baseline.
 #include <ceres/jet.h>
 
 #include <chrono>
@@ -16,6 +21,8 @@
 #include <string>
 
 #include "geometry/arm.h"
+#include "geometry/motion.h"
+#include "geometry/steps.h"
 #include "geometry/world_file.h"
 
 using namespace betty::geometry;
@@ -194,5 +201,54 @@ int main(int argc, char** argv) {
     row(c.what, checks_n, t, note);
   }
   std::printf("(sink %.3g)\n", sink);
+
+  // The arm as the actor.
+  struct Scenario {
+    const char* name;
+    const char* tool;
+    const char* target;
+  };
+  const Scenario scenarios[] = {
+      {"seed-s1-arm", "t1", "t3"}, {"seed-s2-arm", "t1", "ball"}, {"seed-s4-arm", "t2", "target"},
+      // The crow's worlds of the same scenarios, as the baseline of this run.
+      {"seed-s1", "t1", "t3"},     {"seed-s2", "t1", "ball"},     {"seed-s4", "t3", "target"}};
+  std::printf("\n%-12s %-8s %8s %10s %8s %10s %8s %8s  %s\n", "scenario", "step", "outcomes",
+              "step ms", "IK starts", "motion ms", "samples", "paths", "motion");
+  for (const Scenario& sc : scenarios) {
+    const Scene world =
+        read_world_file(std::string(BETTY_SOURCE_DIR "/problems/betty/") + sc.name + ".yaml");
+    const Collider actor_collider(world);
+    const Steps steps(world, actor_collider);
+    const MotionPlanner planner(world, actor_collider);
+    const int tool = world.body_index(sc.tool), target = world.body_index(sc.target);
+    WorldState s = world.initial;
+    auto step = [&](const char* what, auto f) {
+      const uint64_t ik = steps.stats().ik_solves;
+      std::vector<StepOutcome> out;
+      const double ts = seconds([&] { out = f(s); });
+      if (out.empty()) {
+        std::printf("%-12s %-8s %8d %10.1f %8llu  (no outcome: the rest is skipped)\n", sc.name,
+                    what, 0, 1e3 * ts,
+                    static_cast<unsigned long long>(steps.stats().ik_solves - ik));
+        return false;
+      }
+      Motion m;
+      const double tm = seconds([&] { m = planner.plan(s, out[0].state); });
+      std::printf("%-12s %-8s %8zu %10.1f %8llu %10.1f %8d %8d  %s\n", sc.name, what, out.size(),
+                  1e3 * ts, static_cast<unsigned long long>(steps.stats().ik_solves - ik),
+                  1e3 * tm, m.checked, m.attempts, m.found ? "found" : m.reason.c_str());
+      s = out[0].state;
+      return true;
+    };
+    auto one = [](std::optional<StepOutcome> o) {
+      return o ? std::vector<StepOutcome>{*o} : std::vector<StepOutcome>{};
+    };
+    step("grasp", [&](const WorldState& w) { return steps.grasp(w, tool); }) &&
+        step("hook", [&](const WorldState& w) { return steps.hook(w, target, tool); }) &&
+        step("bring", [&](const WorldState& w) { return steps.bring(w, target); }) &&
+        step("unhook", [&](const WorldState& w) { return one(steps.unhook(w, target, tool)); }) &&
+        step("release", [&](const WorldState& w) { return one(steps.release(w, tool)); }) &&
+        step("grasp", [&](const WorldState& w) { return steps.grasp(w, target); });
+  }
   return 0;
 }
