@@ -578,6 +578,15 @@ std::vector<Eigen::VectorXd> ik_starts(const Arm& arm, const Eigen::VectorXd& se
     if (has_limits(arm.joints[i]))
       held[i] = std::clamp(seed[i], arm.joints[i].lower, arm.joints[i].upper);
   add(held);
+  // The seed with a continuous joint half a turn round: a target whose roll about such a joint
+  // is half a turn from the seed's leaves the seed at a saddle of the orientation residuals
+  // (their gradient along the joint is zero there), where the solve stops.
+  for (int i = 0; i < arm.dof() && static_cast<int>(out.size()) < options.starts; ++i) {
+    if (arm.joints[i].type != JointType::kContinuous) continue;
+    Eigen::VectorXd turned = held;
+    turned[i] += M_PI;
+    add(turned);
+  }
   if (static_cast<int>(out.size()) < options.starts) add(middle_configuration(arm));
   for (int n = 1; static_cast<int>(out.size()) < options.starts && n < 64 * options.starts; ++n) {
     Eigen::VectorXd u(arm.dof());

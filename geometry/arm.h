@@ -179,7 +179,8 @@ struct IkOptions {
   double position_tolerance = 1e-4;  // m: how far FK may put the grasp point from the target
   double angle_tolerance = 1e-3;     // rad: how far the approach axis or orientation may turn
   double orientation_weight = 0.2;   // m per rad: the orientation residuals against position's
-  int starts = 8;                    // the seed, the middle of the limits, then spread ones
+  int starts = 8;                    // the seed, the seed with each continuous joint half a
+                                     // turn round, the middle of the limits, then spread ones
   int max_iterations = 100;          // per start
   int max_solutions = 0;             // stop once this many distinct ones are found (0: all)
   double distinct = 1e-3;            // solutions closer than this in every joint are one

@@ -451,6 +451,26 @@ TEST(ArmIk, ReachesTheWholePoseOfRandomConfigurations) {
   EXPECT_GE(approached, 49);
 }
 
+TEST(ArmIk, AHandHalfATurnRoundFromTheSeedIsFoundFromTheTurnedSeed) {
+  // The hand pointing down over the table; the seed's wrist roll half a turn from the target's:
+  // from the seed alone the whole-pose solve stops at a saddle, the start with the wrist turned
+  // half a turn round (the second) finds it.
+  const Arm arm = read_urdf(kArmFile, mounted_at_the_table());
+  const Eigen::VectorXd q = vec({0, 0.673, 2.192, 0, 0.276, M_PI});
+  const Eigen::Isometry3d X_WG = gripper_pose(arm, q);
+  Eigen::VectorXd seed = q;
+  seed[5] = 0;
+  IkOptions one;
+  one.starts = 1;
+  EXPECT_TRUE(solve_ik(arm, posed(X_WG.translation(), X_WG.linear()), seed, one).solutions.empty());
+  IkOptions two;
+  two.starts = 2;
+  const IkResult r = solve_ik(arm, posed(X_WG.translation(), X_WG.linear()), seed, two);
+  ASSERT_FALSE(r.solutions.empty());
+  expect_valid(arm, posed(X_WG.translation(), X_WG.linear()), r, two);
+  EXPECT_NEAR(std::abs(r.solutions[0].q[5]), M_PI, 1e-3);
+}
+
 TEST(ArmIk, SolutionsAreDistinctSortedAndKeepContinuousJointsNearTheSeed) {
   const Arm arm = read_urdf(kArmFile, mounted_at_the_table());
   IkOptions options;
