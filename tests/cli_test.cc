@@ -751,6 +751,36 @@ TEST(CliGeometry, PlansTheOneStickScenarioAndWritesTheWorldPlan) {
   EXPECT_EQ(v.code, 0) << v.output;
 }
 
+// A plan whose outcomes branch into more combinations than the validator follows (chain-3's 16
+// steps, up to 3 outcomes each): valid along the cheapest it follows on, said so; its first 15
+// steps (the goal not reached) are undecided, not invalid: a combination set aside might reach it.
+TEST(CliGeometry, AValidatorBeamValidatesALongGeometricPlan) {
+  std::string dir = kSource + "/problems/betty/";
+  std::string plan = temp_file("chain-3.plan", ""), prefix = temp_file("chain-3-prefix.plan", "");
+  const std::string task = kSource + "/domains/betty/domain.pddl " + dir + "chain-3.pddl ";
+  Outcome r = run("plan " + task + "--world " + dir + "chain-3.yaml --plan-file " + plan +
+                  " --quiet");
+  ASSERT_EQ(r.code, 0) << r.output;
+  Outcome v = run("validate " + task + plan + " --world " + dir + "chain-3.yaml");
+  EXPECT_EQ(v.code, 0) << v.output;
+  EXPECT_NE(v.output.find("plan valid: 16 step(s)"), std::string::npos) << v.output;
+  EXPECT_NE(v.output.find("the cheapest among those it followed"), std::string::npos) << v.output;
+  {
+    std::ifstream in(plan);
+    std::ofstream out(prefix);
+    std::string line;
+    for (int k = 0; k < 15 && std::getline(in, line);) {
+      if (line.empty() || line[0] == ';') continue;
+      out << line << "\n";
+      ++k;
+    }
+  }
+  Outcome u = run("validate " + task + prefix + " --world " + dir + "chain-3.yaml");
+  EXPECT_EQ(u.code, 34) << u.output;
+  EXPECT_NE(u.output.find("cannot validate: after step"), std::string::npos) << u.output;
+  EXPECT_NE(u.output.find("none of them reaches the goal"), std::string::npos) << u.output;
+}
+
 // Seed Scenario 3 with a pane between the crow and the target (problems/betty/seed-s3-pane):
 // the direct grasp is a pose the beak can take but no motion reaches it. Motions required (the
 // world file's default), the part of the region the head can get to counts, and the plan takes

@@ -104,8 +104,11 @@ int run_validate(const std::string& domain_file, const std::string& problem_file
   validator::Result r = validator::validate(d, p, plan, world.get());
   if (world && plugins.stats) world->print_stats(std::cout);
   if (r.valid) {
-    std::printf("plan valid: %zu step(s), cost %lld (%s)\n", plan.steps.size(),
-                static_cast<long long>(r.cost), r.unit_cost ? "unit cost" : "general cost");
+    std::printf("plan valid: %zu step(s), cost %lld (%s)%s\n", plan.steps.size(),
+                static_cast<long long>(r.cost), r.unit_cost ? "unit cost" : "general cost",
+                r.followed_all ? ""
+                               : "; more combinations of outcomes were possible than the validator "
+                                 "follows: the cheapest among those it followed");
     return exit_code::kSuccess;
   }
   if (r.undecided) {

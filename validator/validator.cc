@@ -573,6 +573,7 @@ std::string step_text(const PlanStep& s) {
 
 Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const Plan& plan,
                 planner::WorldModel* world, const std::vector<planner::WorldId>* worlds) {
+  constexpr size_t kMaxBranches = validator::kMaxBranches, kBeam = validator::kBeam;
   Result r;
   r.unit_cost = !problem.minimize_total_cost;
   if (domain.has_attachments() && !world) {
@@ -594,6 +595,15 @@ Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const 
   }
   std::vector<AttachedCall> calls;
   std::vector<planner::WorldOutcome> outcomes, next_outcomes;
+  // The step after which combinations of outcomes were first set aside (-1: none was).
+  int pruned_at = -1;
+  auto undecided = [&](int step) {
+    return "after step " + std::to_string(step + 1) + " more than " +
+           std::to_string(kMaxBranches) +
+           " distinct combinations of attached-effect outcomes were possible, and the validator "
+           "followed the " +
+           std::to_string(kBeam) + " cheapest on from there";
+  };
   for (size_t i = 0; i < plan.steps.size(); ++i) {
     const PlanStep& s = plan.steps[i];
     std::vector<Branch> next;
@@ -666,6 +676,13 @@ Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const 
     }
     if (next.empty()) {
       r.failed_step = static_cast<int>(i);
+      if (pruned_at >= 0) {
+        // The combinations set aside might have gone on.
+        r.undecided = true;
+        r.message = undecided(pruned_at) + "; every one followed fails at step " +
+                    std::to_string(i + 1) + " " + step_text(s) + ": " + why;
+        return r;
+      }
       r.message = pddl::format_position(plan.file, s.loc) + "step " + std::to_string(i + 1) + " " +
                   step_text(s) + ": " + why;
       return r;
@@ -685,16 +702,18 @@ Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const 
       }
       next = std::move(merged);
     }
-    constexpr size_t kMaxBranches = 2000;
     if (next.size() > kMaxBranches) {
-      r.failed_step = static_cast<int>(i);
-      r.undecided = true;
-      r.message =
-          "after step " + std::to_string(i + 1) + ": more than " + std::to_string(kMaxBranches) +
-          " distinct combinations of attached-effect outcomes to follow; cannot decide whether "
-          "this plan is valid (betty plan validates its own plans along the worlds it "
-          "found)";
-      return r;
+      // Follow the cheapest so far (a beam): a plan they make valid is valid; one they do not
+      // is undecided, since the combinations set aside might have.
+      std::vector<size_t> order(next.size());
+      for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+      std::stable_sort(order.begin(), order.end(),
+                       [&](size_t a, size_t b) { return next[a].cost < next[b].cost; });
+      std::vector<Branch> kept;
+      kept.reserve(kBeam);
+      for (size_t k = 0; k < kBeam; ++k) kept.push_back(std::move(next[order[k]]));
+      next = std::move(kept);
+      if (pruned_at < 0) pruned_at = static_cast<int>(i);
     }
     frontier = std::move(next);
   }
@@ -709,10 +728,16 @@ Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const 
     }
   }
   if (!best) {
+    if (pruned_at >= 0) {
+      r.undecided = true;
+      r.message = undecided(pruned_at) + "; none of them reaches the goal: " + why;
+      return r;
+    }
     r.message = "after " + std::to_string(plan.steps.size()) + " step(s): " + why;
     return r;
   }
   r.cost = best->cost;
+  r.followed_all = pruned_at < 0;
   if (best->outcome_cost > 0) r.unit_cost = false;
   if (world) r.worlds = best->path;
   r.valid = true;

@@ -44,8 +44,13 @@ struct Result {
   int failed_step = -1;   // 0-based; -1 when valid or when the goal failed
   std::string message;    // why it is invalid (names the step and the condition)
   // Not decided: with attached effects of several outcomes, more combinations of outcomes than
-  // the validator follows (kMaxBranches); `valid` is false but the plan may be valid.
+  // the validator follows (kMaxBranches, then kBeam), and none of those it followed made the plan
+  // valid;
+  // `valid` is false but the plan may be valid.
   bool undecided = false;
+  // Valid, and every combination of outcomes was followed: `cost` is the cheapest. False where
+  // more than kMaxBranches were possible: `cost` is the cheapest among those followed.
+  bool followed_all = true;
   // With a world model and a valid plan: the world before each step and after the last, along
   // the cheapest sequence of outcomes that makes the plan valid (what `betty render` draws).
   std::vector<planner::WorldId> worlds;
@@ -53,11 +58,17 @@ struct Result {
 
 // With semantic attachments the domain's plugins answer through `world`: attached predicates in
 // the world of each step, attached effects giving the next world. Where an effect has several
-// outcomes the validator follows all of them (the plan is valid if some sequence of outcomes makes
-// it valid; the cost is the cheapest such), unless `worlds` (the world before each step, and the
+// outcomes the validator follows all of them, up to kMaxBranches combinations (the plan is valid
+// if some sequence of outcomes makes it valid; the cost is the cheapest such), unless `worlds`
+// (the world before each step, and the
 // last) names the outcome each step took, as search reports it. Every step is put to the world's
 // transition check (WorldModel::accepts), as planning does: an outcome it rejects is not
 // followed, and a step with no accepted outcome makes the plan invalid.
+// How many combinations of outcomes the validator follows after each step: all of them up to
+// kMaxBranches; where more are possible, from then on the kBeam cheapest so far (the others are
+// set aside: a plan they alone would make valid is undecided, never invalid).
+constexpr size_t kMaxBranches = 2000, kBeam = 256;
+
 Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const Plan& plan,
                 planner::WorldModel* world = nullptr,
                 const std::vector<planner::WorldId>* worlds = nullptr);
