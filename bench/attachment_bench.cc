@@ -21,6 +21,7 @@
 #include "bench/bench_util.h"
 #include "pddl/parser.h"
 #include "planner/grounder.h"
+#include "planner/search/defaults.h"
 #include "planner/search/search.h"
 
 namespace {
@@ -62,16 +63,14 @@ const Instance kInstances[] = {
     {"visitall-sat11-strips/domain.pddl", "visitall-sat11-strips/problem50.pddl", "lazy"},
 };
 
+// `betty plan`'s heuristics and costs without attachments (planner/search/defaults.h), for the
+// plain and the attached run alike (no recheck).
 planner::SearchOptions options_for(const std::string& config) {
   planner::SearchOptions o;
-  if (config == "astar") {
-    o.algorithm = planner::SearchAlgorithm::kAStar;
-    o.heuristic = "lmcut";
-  } else {
-    o.heuristic = "ff";
-    o.secondary_heuristics = {"lmcount"};
-    o.heuristic_cost_type = planner::CostType::kOne;
-  }
+  o.algorithm =
+      config == "astar" ? planner::SearchAlgorithm::kAStar : planner::SearchAlgorithm::kLazyGreedy;
+  planner::set_heuristics(o, planner::default_heuristics(o.algorithm, false));
+  o.heuristic_cost_type = planner::default_heuristic_costs(o.algorithm);
   return o;
 }
 

@@ -39,6 +39,7 @@
 #include "attachments/world.h"
 #include "pddl/parser.h"
 #include "planner/grounder.h"
+#include "planner/search/defaults.h"
 #include "planner/search/search.h"
 #include "tools/chain_layout.h"
 #include "validator/validator.h"
@@ -108,14 +109,13 @@ Run plan(const std::string& domain, const Scenario& s, double limit, const Setti
   config.common_options = {{"world", s.world}};
   for (const auto& kv : set.options) config.options["geometry"].push_back(kv);
   attachments::PluginWorld world(d, p, config);
+  // As `betty plan` searches with attachments (planner/search/defaults.h): lmcut, costs one for
+  // the lazy greedy search and the costs themselves for A* (no recheck: the plugin's worlds).
   planner::SearchOptions o;
-  o.algorithm = planner::SearchAlgorithm::kLazyGreedy;
-  o.heuristic = "lmcut";
-  o.heuristic_cost_type = planner::CostType::kOne;
-  if (set.astar) {
-    o.algorithm = planner::SearchAlgorithm::kAStar;
-    o.heuristic_cost_type = planner::CostType::kNormal;
-  }
+  o.algorithm =
+      set.astar ? planner::SearchAlgorithm::kAStar : planner::SearchAlgorithm::kLazyGreedy;
+  planner::set_heuristics(o, planner::default_heuristics(o.algorithm, true));
+  o.heuristic_cost_type = planner::default_heuristic_costs(o.algorithm);
   o.learn_rejections = set.learn;
   o.world = &world;
   o.time_limit_seconds = limit;

@@ -8,5 +8,6 @@ add_library(betty_planner
   heuristics/lmcut.cc
   heuristics/landmarks.cc
   search/search.cc
+  search/defaults.cc
   world.cc)
 target_link_libraries(betty_planner PUBLIC betty_pddl)

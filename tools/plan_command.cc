@@ -10,11 +10,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "attachments/world.h"
 #include "pddl/parser.h"
 #include "planner/grounder.h"
+#include "planner/search/defaults.h"
 #include "planner/search/search.h"
 #include "tools/common.h"
 #include "tools/exit_codes.h"
@@ -129,247 +132,165 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
   return plan;
 }
 
-int run_plan(const PlanOptions& o) {
-  // However the run ends, the watchdog must not fire after it (tools/limits.h).
-  struct Disarm {
-    ~Disarm() { limits::Watchdog::disarm(); }
-  } disarm_at_return;
-  auto t0 = std::chrono::steady_clock::now();
-  auto since_start = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
+namespace {
 
-  planner::SearchOptions so;
-  if (o.search == "astar") {
-    so.algorithm = planner::SearchAlgorithm::kAStar;
-  } else if (o.search == "wastar") {
-    so.algorithm = planner::SearchAlgorithm::kWeightedAStar;
-  } else if (o.search == "gbfs") {
-    so.algorithm = planner::SearchAlgorithm::kEagerGreedy;
-  } else if (o.search == "lazy_gbfs") {
-    so.algorithm = planner::SearchAlgorithm::kLazyGreedy;
-  } else {
-    std::cerr << "error: unknown search '" << o.search
-              << "' (known: astar, wastar, gbfs, lazy_gbfs)\n";
-    return exit_code::kUsageError;
-  }
-  bool greedy = so.algorithm == planner::SearchAlgorithm::kEagerGreedy ||
-                so.algorithm == planner::SearchAlgorithm::kLazyGreedy;
-  std::string heuristics = !o.heuristic.empty()                                    ? o.heuristic
-                           : so.algorithm == planner::SearchAlgorithm::kAStar      ? "lmcut"
-                           : so.algorithm == planner::SearchAlgorithm::kLazyGreedy ? "ff,lmcount"
-                                                                                   : "ff";
-  for (size_t start = 0; start <= heuristics.size();) {
-    size_t comma = heuristics.find(',', start);
-    std::string name =
-        heuristics.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    if (start == 0) {
-      so.heuristic = name;
-    } else {
-      so.secondary_heuristics.push_back(name);
-    }
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  if (o.recheck.empty()) {
-    // A* with LM-cut asks both tie-breakings (docs/search.md): never more expansions, and the
-    // recheck sample drops the second where it adds nothing.
-    if (so.algorithm == planner::SearchAlgorithm::kAStar && so.heuristic == "lmcut" &&
-        so.secondary_heuristics.empty()) {
-      so.recheck_heuristic = "lmcut-alt";
-    }
-  } else if (o.recheck != "none") {
-    so.recheck_heuristic = o.recheck;
-  }
+// The search's configuration from the command line: names turned into enums, and the defaults
+// of planner/search/defaults.h where a value is not given (the heuristics as without
+// attachments: finish_configuration() knows whether there are any). Returns a usage error or "".
+std::string configure(const PlanOptions& o, planner::SearchOptions& so) {
+  std::optional<planner::SearchAlgorithm> algorithm = planner::algorithm_named(o.search);
+  if (!algorithm)
+    return "unknown search '" + o.search + "' (known: " + planner::kAlgorithmNames + ")";
+  so.algorithm = *algorithm;
+  planner::set_heuristics(
+      so, o.heuristic.empty() ? planner::default_heuristics(so.algorithm, false) : o.heuristic);
+  so.recheck_heuristic = o.recheck.empty()     ? planner::default_recheck(so)
+                         : o.recheck == "none" ? ""
+                                               : o.recheck;
   so.recheck_sample = o.recheck_sample;
   so.deferred_evaluation = !o.no_deferred;
   so.learn_rejections = o.rejections == "learn";
   so.weight = o.weight;
   so.preferred_operators = !o.no_preferred;
-  std::string costs = !o.heuristic_costs.empty() ? o.heuristic_costs : greedy ? "one" : "normal";
-  if (costs == "normal") {
-    so.heuristic_cost_type = planner::CostType::kNormal;
-  } else if (costs == "one") {
-    so.heuristic_cost_type = planner::CostType::kOne;
-  } else if (costs == "plusone") {
-    so.heuristic_cost_type = planner::CostType::kPlusOne;
+  if (o.heuristic_costs.empty()) {
+    so.heuristic_cost_type = planner::default_heuristic_costs(so.algorithm);
+  } else if (auto costs = planner::cost_type_named(o.heuristic_costs)) {
+    so.heuristic_cost_type = *costs;
   } else {
-    std::cerr << "error: --heuristic-costs takes normal, one or plusone, not '" << costs << "'\n";
-    return exit_code::kUsageError;
+    return "--heuristic-costs takes normal, one or plusone, not '" + o.heuristic_costs + "'";
   }
-  double time_limit = std::numeric_limits<double>::infinity();
-  if (!o.time_limit.empty() && !parse_duration(o.time_limit, time_limit)) {
-    std::cerr << "error: --time-limit '" << o.time_limit
-              << "' is not a positive duration (e.g. 30, 30s, 5m)\n";
-    return exit_code::kUsageError;
-  }
-  size_t memory_limit = 0;
-  if (!o.memory_limit.empty() && !parse_memory(o.memory_limit, memory_limit)) {
-    std::cerr << "error: --memory-limit '" << o.memory_limit
-              << "' is not a positive size (e.g. 512M, 2G)\n";
-    return exit_code::kUsageError;
-  }
-  so.time_limit_seconds = time_limit;
-  so.memory_limit_bytes = memory_limit;
-  if (std::string why = planner::check_options(so); !why.empty()) {
-    std::cerr << "error: " << why << "\n";
-    return exit_code::kUsageError;
-  }
-  // The limits hold for the whole run (tools/limits.h): a watchdog ends the process shortly after
-  // the deadline wherever the time goes, and the address space is capped at the memory limit (plus
-  // what is mapped but not resident at start).
-  if (std::isfinite(time_limit)) {
+  so.time_limit_seconds = std::numeric_limits<double>::infinity();
+  if (!o.time_limit.empty() && !parse_duration(o.time_limit, so.time_limit_seconds))
+    return "--time-limit '" + o.time_limit + "' is not a positive duration (e.g. 30, 30s, 5m)";
+  so.memory_limit_bytes = 0;
+  if (!o.memory_limit.empty() && !parse_memory(o.memory_limit, so.memory_limit_bytes))
+    return "--memory-limit '" + o.memory_limit + "' is not a positive size (e.g. 512M, 2G)";
+  return planner::check_options(so);
+}
+
+// With attachments the default heuristics are other ones (planner::default_heuristics), and
+// with them the default recheck.
+void finish_configuration(const PlanOptions& o, planner::SearchOptions& so, bool attachments) {
+  if (!attachments || !o.heuristic.empty()) return;
+  planner::set_heuristics(so, planner::default_heuristics(so.algorithm, true));
+  if (o.recheck.empty()) so.recheck_heuristic = planner::default_recheck(so);
+}
+
+// The limits hold for the whole run (tools/limits.h): a watchdog ends the process shortly after
+// the deadline wherever the time goes, and the address space is capped at the memory limit (plus
+// what is mapped but not resident at start: the allowance, returned).
+size_t start_limits(const planner::SearchOptions& so, std::chrono::steady_clock::time_point t0,
+                    bool quiet) {
+  if (std::isfinite(so.time_limit_seconds)) {
     limits::Watchdog::start(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                     std::chrono::duration<double>(time_limit)));
+                                     std::chrono::duration<double>(so.time_limit_seconds)));
   }
   limits::Watchdog::phase("parsing");
-  size_t memory_allowance = 0;
-  if (memory_limit) {
-    memory_allowance = limits::set_memory_ceiling(memory_limit);
-    size_t allowance = memory_allowance;
-    if (!o.quiet) {
-      std::fprintf(stderr, "memory limit: %.1f MiB (address space capped at %.1f MiB: %s)\n",
-                   memory_limit / 1048576.0, (memory_limit + allowance) / 1048576.0,
-                   allowance ? "the limit plus the program's mapped but non-resident pages"
-                             : "not capped; only the search checks its resident size");
-    }
+  if (!so.memory_limit_bytes) return 0;
+  const size_t allowance = limits::set_memory_ceiling(so.memory_limit_bytes);
+  if (!quiet) {
+    std::fprintf(stderr, "memory limit: %.1f MiB (address space capped at %.1f MiB: %s)\n",
+                 so.memory_limit_bytes / 1048576.0, (so.memory_limit_bytes + allowance) / 1048576.0,
+                 allowance ? "the limit plus the program's mapped but non-resident pages"
+                           : "not capped; only the search checks its resident size");
   }
+  return allowance;
+}
 
-  // Refuse an unwritable plan file now rather than after a long search. A regular (or new) plan
-  // file is written to a temporary file beside it and renamed into place, so that it is never
-  // left half-written; anything else (/dev/null, a pipe) is written directly.
-  std::filesystem::path plan_path(o.plan_file);
-  bool plan_via_rename = true;
-  {
-    std::filesystem::path dir =
-        plan_path.has_parent_path() ? plan_path.parent_path() : std::filesystem::path(".");
+// Validates the plan found against the lifted task, along the worlds the search went through;
+// its text (with the cost line) in `text`. False, said on stderr, if it does not validate or its
+// cost differs: nothing may then be written.
+bool validate_found(const pddl::Domain& d, const pddl::Problem& p, const planner::Task& task,
+                    const planner::SearchResult& r, attachments::PluginWorld* world,
+                    const std::string& plan_file, std::string& text) {
+  text.clear();
+  for (uint32_t op : r.plan) text += task.operator_name(op) + "\n";
+  const validator::Plan vp = validator::parse_plan(text, plan_file);
+  validator::Result vr = validator::validate(d, p, vp, world, world ? &r.worlds : nullptr);
+  if (!vr.valid || vr.cost != r.cost) {
+    std::cerr << "critical error: the plan found does not validate ("
+              << (vr.valid ? "cost differs: " + std::to_string(vr.cost) + " validated, " +
+                                 std::to_string(r.cost) + " found"
+                           : vr.message)
+              << "); nothing written\n";
+    return false;
+  }
+  text += "; cost = " + std::to_string(r.cost) +
+          (vr.unit_cost ? " (unit cost)\n" : " (general cost)\n");
+  return true;
+}
+
+// Where the plan goes: a regular (or new) plan file is written to a temporary file beside it and
+// renamed into place, so that it is never left half-written; anything else (/dev/null, a pipe)
+// is written directly.
+struct PlanFile {
+  std::string name;
+  std::filesystem::path path;
+  bool via_rename = true;
+};
+
+// Refuses an unwritable plan file now rather than after a long search.
+bool check_plan_file(const std::string& name, PlanFile& out) {
+  out.name = name;
+  out.path = name;
+  std::filesystem::path dir =
+      out.path.has_parent_path() ? out.path.parent_path() : std::filesystem::path(".");
+  std::error_code ec;
+  std::filesystem::file_status st = std::filesystem::status(out.path, ec);
+  bool exists = std::filesystem::exists(st);
+  out.via_rename = !exists || std::filesystem::is_regular_file(st);
+  bool dir_writable = std::filesystem::is_directory(dir, ec) && ::access(dir.c_str(), W_OK) == 0;
+  return !std::filesystem::is_directory(st) &&
+         (out.via_rename ? dir_writable && (!exists || ::access(out.path.c_str(), W_OK) == 0)
+                         : ::access(out.path.c_str(), W_OK) == 0);
+}
+
+// Writes the plan (the watchdog removes a temporary file it interrupts); false if it could not.
+bool write_plan(const PlanFile& file, const std::string& text) {
+  std::string written = file.name;
+  if (file.via_rename) {
+    written = (file.path.has_parent_path() ? file.path.parent_path().string() + "/" : "") + "." +
+              file.path.filename().string() + ".betty-" + std::to_string(::getpid()) + ".tmp";
+    limits::Watchdog::temporary_file(written.c_str());
+  } else {
+    limits::Watchdog::disarm();
+  }
+  std::ofstream out(written);
+  out << text;
+  out.close();
+  bool ok = static_cast<bool>(out);
+  if (file.via_rename) {
+    limits::Watchdog::disarm();  // in time: the plan goes into place, whatever the clock says now
     std::error_code ec;
-    std::filesystem::file_status st = std::filesystem::status(plan_path, ec);
-    bool exists = std::filesystem::exists(st);
-    plan_via_rename = !exists || std::filesystem::is_regular_file(st);
-    bool dir_writable = std::filesystem::is_directory(dir, ec) && ::access(dir.c_str(), W_OK) == 0;
-    bool writable =
-        !std::filesystem::is_directory(st) &&
-        (plan_via_rename ? dir_writable && (!exists || ::access(plan_path.c_str(), W_OK) == 0)
-                         : ::access(plan_path.c_str(), W_OK) == 0);
-    if (!writable) {
-      std::cerr << "error: cannot write the plan file " << o.plan_file << "\n";
-      return exit_code::kUsageError;
-    }
+    if (ok) std::filesystem::rename(written, file.path, ec);
+    if (!ok || ec) std::filesystem::remove(written, ec);
+    ok = ok && !ec;
   }
+  return ok;
+}
 
-  if (std::string why; !o.render.empty() && !prepare_output_directory(o.render, why)) {
-    std::cerr << "error: --render: " << why << "\n";
-    return exit_code::kUsageError;
-  }
-
-  pddl::Domain d = pddl::parse_domain_file(o.domain);
-  pddl::Problem p = pddl::parse_problem_file(o.problem, d);
-  print_warnings(d, &p);
-  planner::GroundingStats gs;
-  limits::Watchdog::phase("grounding");
-  planner::Task task = planner::ground(d, p, &gs);
-  if (!o.quiet) {
-    std::fprintf(stderr, "grounded: %zu facts, %zu operators, %zu axioms in %.3f s\n",
-                 task.num_facts(), task.operators.size(), task.axioms.size(), gs.seconds);
-  }
-  limits::Watchdog::phase("starting the plugins");
-  std::string usage_error;
-  std::unique_ptr<attachments::PluginWorld> world = make_world(d, p, o.plugins, usage_error);
-  if (!usage_error.empty()) {
-    std::cerr << "error: " << usage_error << "\n";
-    return exit_code::kUsageError;
-  }
-  if (world) {
-    if (!o.quiet) {
-      std::fprintf(stderr, "attachments: %zu attached facts, %zu plugin(s)\n",
-                   task.num_attached_facts, d.plugins.size());
-    }
-    so.world = world.get();
-    // With attachments the default heuristic is LM-cut, whatever the search (docs/search.md):
-    // plugin calls cost far more than a heuristic evaluation, so the better-informed heuristic
-    // pays for itself (on problems/betty/two-sticks h_FF finds no plan in 60 s), and LM-cut sees
-    // negative preconditions where h_FF drops them.
-    if (o.heuristic.empty()) {
-      so.heuristic = "lmcut";
-      so.secondary_heuristics.clear();
-    }
-  }
-  if (since_start() > time_limit) {
-    std::fprintf(stderr, "out of time while grounding\n");
-    return exit_code::kOutOfTime;
-  }
-  so.time_limit_seconds = time_limit - since_start();
-  if (!o.quiet) {
-    so.progress = &std::cerr;
-    // The heuristics the search uses (with attachments the default differs from the one parsed).
-    std::string used = so.heuristic;
-    for (const std::string& h : so.secondary_heuristics) used += "," + h;
-    std::fprintf(stderr, "search: %s with %s%s%s (heuristic costs: %s)\n", o.search.c_str(),
-                 used.c_str(), so.recheck_heuristic.empty() ? "" : ", rechecked with ",
-                 so.recheck_heuristic.c_str(), costs.c_str());
-  }
-
-  limits::Watchdog::phase("search (with its heuristics and plugin calls)");
-  planner::SearchResult r = planner::search(task, so);
-  limits::Watchdog::phase("the report of the search");
+// The search's report on stdout: its counts, times and memory, and the refinement's.
+void print_report(const planner::SearchResult& r, const planner::SearchOptions& so,
+                  double total_seconds, size_t memory_allowance,
+                  const attachments::PluginWorld* world, bool plugin_stats) {
   rusage ru;
   getrusage(RUSAGE_SELF, &ru);
-  const auto& st = r.stats;
-  std::printf(
-      "expanded: %llu\nevaluated: %llu\ngenerated: %llu\nreopened: %llu\ndead ends: %llu\n",
-      static_cast<unsigned long long>(st.expanded), static_cast<unsigned long long>(st.evaluated),
-      static_cast<unsigned long long>(st.generated), static_cast<unsigned long long>(st.reopened),
-      static_cast<unsigned long long>(st.dead_ends));
-  std::printf("initial h: %lld\n", static_cast<long long>(st.initial_h));
-  if (!so.recheck_heuristic.empty()) {
-    std::printf("rechecked: %llu (raised %llu, lower %llu; %llu not asked: their value was h+)\n",
-                static_cast<unsigned long long>(st.rechecked),
-                static_cast<unsigned long long>(st.raised),
-                static_cast<unsigned long long>(st.recheck_lower),
-                static_cast<unsigned long long>(st.recheck_skipped));
-    using Choice = planner::SearchStatistics::RecheckChoice;
-    if (st.recheck_choice == Choice::kPair) {
-      std::printf("recheck choice: both heuristics\n");
-    } else {
-      std::printf("recheck choice: %s alone after %llu expansions\n",
-                  st.recheck_choice == Choice::kRecheckAlone ? so.recheck_heuristic.c_str()
-                                                             : so.heuristic.c_str(),
-                  static_cast<unsigned long long>(st.recheck_choice_expanded));
-    }
-  }
-  if (st.deferred > 0) {
-    std::printf("deferred: %llu (evaluated when about to be expanded; %llu then went back)\n",
-                static_cast<unsigned long long>(st.deferred),
-                static_cast<unsigned long long>(st.deferred_raised));
-  }
-  if (so.algorithm == planner::SearchAlgorithm::kAStar) {
-    std::printf("expanded until last jump: %llu\n",
-                static_cast<unsigned long long>(st.expanded_until_last_jump));
-  }
+  planner::print_search_statistics(stdout, r.stats, so);
   std::printf("states: %zu\nsearch time: %.3f s\ntotal time: %.3f s\npeak memory: %ld KB\n",
-              st.states, st.search_seconds, since_start(), ru.ru_maxrss);
-  if (memory_limit) {
+              r.stats.states, r.stats.search_seconds, total_seconds, ru.ru_maxrss);
+  if (so.memory_limit_bytes) {
     std::printf("peak address space: %zu KB (capped at %zu KB)\n", peak_address_space_kb(),
-                (memory_limit + memory_allowance) >> 10);
+                (so.memory_limit_bytes + memory_allowance) >> 10);
   }
   if (world) {
-    std::printf(
-        "searches: %llu\nrejected transitions: %llu\nknown rejections: %llu (of %llu asked)\n"
-        "worlds: %zu\n",
-        static_cast<unsigned long long>(st.searches),
-        static_cast<unsigned long long>(st.rejected_transitions),
-        static_cast<unsigned long long>(st.known_rejections),
-        static_cast<unsigned long long>(st.asked_rejections), world->num_worlds());
-    if (st.raised_transitions > 0) {
-      std::printf("costed transitions: %llu (%llu dearer than their outcomes said)\n",
-                  static_cast<unsigned long long>(st.costed_transitions),
-                  static_cast<unsigned long long>(st.raised_transitions));
-    }
-    for (const std::string& why : r.rejections) std::printf("rejected: %s\n", why.c_str());
-    if (o.plugins.stats) world->print_stats(std::cout);
+    planner::print_refinement_statistics(stdout, r, world->num_worlds());
+    if (plugin_stats) world->print_stats(std::cout);
   }
+}
 
+// The result line of a search that found no plan, and its exit code.
+int report_no_plan(const planner::SearchResult& r, const planner::Task& task) {
+  const planner::SearchStatistics& st = r.stats;
   switch (r.status) {
     case planner::SearchStatus::kSolved:
       break;
@@ -397,98 +318,154 @@ int run_plan(const PlanOptions& o) {
       std::printf("result: out of memory\n");
       return exit_code::kOutOfMemory;
   }
+  return exit_code::kCriticalError;  // (not reached: a solved search has a plan)
+}
+
+// The plugins' word on each step (ABI version 5): the motion that realises it, or why there is
+// none (the geometry plugin's motion=plan, its default, accepts such steps and says so here).
+void explain_steps(const planner::SearchResult& r, const planner::Task& task,
+                   attachments::PluginWorld& world, bool quiet,
+                   std::vector<std::string>& trajectories, std::vector<std::string>& blocked) {
+  size_t explained = 0;
+  for (size_t i = 0; i < r.plan.size(); ++i) {
+    const planner::Operator& op = task.operators[r.plan[i]];
+    attachments::PluginWorld::Explanation e =
+        world.explain(op.action, op.args, r.worlds[i], r.worlds[i + 1]);
+    trajectories.push_back(e.trajectory);
+    std::string why;
+    for (const std::string& reason : e.reasons) why += (why.empty() ? "" : "; ") + reason;
+    blocked.push_back(why);
+    if (!e.trajectory.empty() || !why.empty()) ++explained;
+    if (!why.empty())
+      std::fprintf(stderr, "warning: step %zu %s: %s\n", i + 1,
+                   task.operator_name(r.plan[i]).c_str(), why.c_str());
+  }
+  size_t without = std::count_if(blocked.begin(), blocked.end(),
+                                 [](const std::string& b) { return !b.empty(); });
+  if (explained > 0 && !quiet)
+    std::fprintf(stderr, "motion: %zu of %zu step(s) with a collision-free motion%s\n",
+                 r.plan.size() - without, r.plan.size(),
+                 without ? " (the others above: the plan holds at its poses only; "
+                           "--plugin-option geometry:motion=require searches for motions)"
+                         : "");
+}
+
+// --world-plan and --render: the world of every step as JSON, and its pictures.
+int write_world_outputs(const PlanOptions& o, const planner::SearchResult& r,
+                        const planner::Task& task, attachments::PluginWorld* world,
+                        const std::vector<std::string>& trajectories,
+                        const std::vector<std::string>& blocked) {
+  if (o.world_plan.empty() && o.render.empty()) return exit_code::kSuccess;
+  if (!world) {
+    std::cerr << "warning: --world-plan/--render: the domain has no attachments, no world plan "
+                 "written and nothing drawn\n";
+    return exit_code::kSuccess;
+  }
+  std::vector<std::string> actions;
+  for (uint32_t op : r.plan) actions.push_back(task.operator_name(op));
+  std::string json = world_plan_json(o.domain, o.problem, r.cost, actions, *world, r.worlds,
+                                     trajectories, blocked);
+  if (!o.world_plan.empty()) {
+    std::ofstream wp(o.world_plan);
+    wp << json;
+    wp.close();
+    if (!wp) {
+      std::cerr << "error: cannot write the world plan to " << o.world_plan << "\n";
+      return exit_code::kCriticalError;
+    }
+    std::printf("world plan: %zu worlds written to %s\n", r.worlds.size(), o.world_plan.c_str());
+  }
+  if (!o.render.empty()) {
+    std::string name = o.world_plan.empty() ? "the world plan of " + o.plan_file : o.world_plan;
+    return render_world_plan(json, name, o.render, 1000, true);
+  }
+  return exit_code::kSuccess;
+}
+
+}  // namespace
+
+// Configure, check the outputs, parse, ground, start the plugins, search, report, validate,
+// explain the steps, write the plan and the world outputs: each step below, in that order.
+int run_plan(const PlanOptions& o) {
+  // However the run ends, the watchdog must not fire after it (tools/limits.h).
+  struct Disarm {
+    ~Disarm() { limits::Watchdog::disarm(); }
+  } disarm_at_return;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto since_start = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  auto usage = [](const std::string& why) {
+    std::cerr << "error: " << why << "\n";
+    return exit_code::kUsageError;
+  };
+
+  planner::SearchOptions so;
+  if (std::string why = configure(o, so); !why.empty()) return usage(why);
+  const double time_limit = so.time_limit_seconds;
+  const size_t memory_allowance = start_limits(so, t0, o.quiet);
+  PlanFile plan_file;
+  if (!check_plan_file(o.plan_file, plan_file))
+    return usage("cannot write the plan file " + o.plan_file);
+  if (std::string why; !o.render.empty() && !prepare_output_directory(o.render, why))
+    return usage("--render: " + why);
+
+  pddl::Domain d = pddl::parse_domain_file(o.domain);
+  pddl::Problem p = pddl::parse_problem_file(o.problem, d);
+  print_warnings(d, &p);
+  planner::GroundingStats gs;
+  limits::Watchdog::phase("grounding");
+  planner::Task task = planner::ground(d, p, &gs);
+  if (!o.quiet) {
+    std::fprintf(stderr, "grounded: %zu facts, %zu operators, %zu axioms in %.3f s\n",
+                 task.num_facts(), task.operators.size(), task.axioms.size(), gs.seconds);
+  }
+  limits::Watchdog::phase("starting the plugins");
+  std::string usage_error;
+  std::unique_ptr<attachments::PluginWorld> world = make_world(d, p, o.plugins, usage_error);
+  if (!usage_error.empty()) return usage(usage_error);
+  if (world && !o.quiet) {
+    std::fprintf(stderr, "attachments: %zu attached facts, %zu plugin(s)\n",
+                 task.num_attached_facts, d.plugins.size());
+  }
+  so.world = world.get();
+  finish_configuration(o, so, world != nullptr);
+  if (since_start() > time_limit) {
+    std::fprintf(stderr, "out of time while grounding\n");
+    return exit_code::kOutOfTime;
+  }
+  so.time_limit_seconds = time_limit - since_start();
+  if (!o.quiet) {
+    so.progress = &std::cerr;
+    std::fprintf(stderr, "search: %s with %s%s%s (heuristic costs: %s)\n", o.search.c_str(),
+                 planner::heuristics_of(so).c_str(),
+                 so.recheck_heuristic.empty() ? "" : ", rechecked with ",
+                 so.recheck_heuristic.c_str(), planner::cost_type_name(so.heuristic_cost_type));
+  }
+
+  limits::Watchdog::phase("search (with its heuristics and plugin calls)");
+  planner::SearchResult r = planner::search(task, so);
+  limits::Watchdog::phase("the report of the search");
+  print_report(r, so, since_start(), memory_allowance, world.get(), o.plugins.stats);
+  if (r.status != planner::SearchStatus::kSolved) return report_no_plan(r, task);
 
   // Validate against the lifted task before anything is written.
   limits::Watchdog::phase("validating the plan");
   std::string text;
-  for (uint32_t op : r.plan) text += task.operator_name(op) + "\n";
-  const validator::Plan vp = validator::parse_plan(text, o.plan_file);
-  validator::Result vr = validator::validate(d, p, vp, world.get(), world ? &r.worlds : nullptr);
-  if (!vr.valid || vr.cost != r.cost) {
-    std::cerr << "critical error: the plan found does not validate ("
-              << (vr.valid ? "cost differs: " + std::to_string(vr.cost) + " validated, " +
-                                 std::to_string(r.cost) + " found"
-                           : vr.message)
-              << "); nothing written\n";
+  if (!validate_found(d, p, task, r, world.get(), o.plan_file, text))
     return exit_code::kCriticalError;
-  }
-  text += "; cost = " + std::to_string(r.cost) +
-          (vr.unit_cost ? " (unit cost)\n" : " (general cost)\n");
-  // The plugins' word on each step (ABI version 5): the motion that realises it, or why there is
-  // none (the geometry plugin's motion=plan, its default, accepts such steps and says so here).
   std::vector<std::string> trajectories, blocked;
   if (world) {
     limits::Watchdog::phase("planning the motions between the worlds");
-    size_t explained = 0;
-    for (size_t i = 0; i < r.plan.size(); ++i) {
-      const planner::Operator& op = task.operators[r.plan[i]];
-      attachments::PluginWorld::Explanation e =
-          world->explain(op.action, op.args, r.worlds[i], r.worlds[i + 1]);
-      trajectories.push_back(e.trajectory);
-      std::string why;
-      for (const std::string& reason : e.reasons) why += (why.empty() ? "" : "; ") + reason;
-      blocked.push_back(why);
-      if (!e.trajectory.empty() || !why.empty()) ++explained;
-      if (!why.empty())
-        std::fprintf(stderr, "warning: step %zu %s: %s\n", i + 1,
-                     task.operator_name(r.plan[i]).c_str(), why.c_str());
-    }
-    size_t without = std::count_if(blocked.begin(), blocked.end(),
-                                   [](const std::string& b) { return !b.empty(); });
-    if (explained > 0 && !o.quiet)
-      std::fprintf(stderr, "motion: %zu of %zu step(s) with a collision-free motion%s\n",
-                   r.plan.size() - without, r.plan.size(),
-                   without ? " (the others above: the plan holds at its poses only; "
-                             "--plugin-option geometry:motion=require searches for motions)"
-                           : "");
+    explain_steps(r, task, *world, o.quiet, trajectories, blocked);
   }
   limits::Watchdog::phase("writing the plan");
-  std::string written = o.plan_file;
-  if (plan_via_rename) {
-    written = (plan_path.has_parent_path() ? plan_path.parent_path().string() + "/" : "") + "." +
-              plan_path.filename().string() + ".betty-" + std::to_string(::getpid()) + ".tmp";
-    limits::Watchdog::temporary_file(written.c_str());
-  } else {
-    limits::Watchdog::disarm();
-  }
-  std::ofstream out(written);
-  out << text;
-  out.close();
-  bool ok = static_cast<bool>(out);
-  if (plan_via_rename) {
-    limits::Watchdog::disarm();  // in time: the plan goes into place, whatever the clock says now
-    std::error_code ec;
-    if (ok) std::filesystem::rename(written, plan_path, ec);
-    if (!ok || ec) std::filesystem::remove(written, ec);
-    ok = ok && !ec;
-  }
-  if (!ok) {
+  if (!write_plan(plan_file, text)) {
     std::cerr << "error: cannot write the plan to " << o.plan_file << "\n";
     return exit_code::kCriticalError;
   }
-  if ((!o.world_plan.empty() || !o.render.empty()) && !world) {
-    std::cerr << "warning: --world-plan/--render: the domain has no attachments, no world plan "
-                 "written and nothing drawn\n";
-  } else if (!o.world_plan.empty() || !o.render.empty()) {
-    std::vector<std::string> actions;
-    for (uint32_t op : r.plan) actions.push_back(task.operator_name(op));
-    std::string json = world_plan_json(o.domain, o.problem, r.cost, actions, *world, r.worlds,
-                                       trajectories, blocked);
-    if (!o.world_plan.empty()) {
-      std::ofstream wp(o.world_plan);
-      wp << json;
-      wp.close();
-      if (!wp) {
-        std::cerr << "error: cannot write the world plan to " << o.world_plan << "\n";
-        return exit_code::kCriticalError;
-      }
-      std::printf("world plan: %zu worlds written to %s\n", r.worlds.size(), o.world_plan.c_str());
-    }
-    if (!o.render.empty()) {
-      std::string name = o.world_plan.empty() ? "the world plan of " + o.plan_file : o.world_plan;
-      if (int rc = render_world_plan(json, name, o.render, 1000, true); rc != 0) return rc;
-    }
-  }
+  if (int rc = write_world_outputs(o, r, task, world.get(), trajectories, blocked); rc != 0)
+    return rc;
   std::printf(
       "plan length: %zu\nplan cost: %lld\nresult: solved, plan validated and written to %s\n",
       r.plan.size(), static_cast<long long>(r.cost), o.plan_file.c_str());
