@@ -270,6 +270,21 @@ void check_heuristic_order(const Task& task, int samples, int walk, bool some_ex
   }
 }
 
+// The one list of heuristics: every name makes its heuristic, of that name; an unknown one none.
+TEST(Heuristics, TheRegistryMakesEveryHeuristicItNames) {
+  auto l = load_files(BETTY_SOURCE_DIR "/domains/tool-use/domain.pddl",
+                      BETTY_SOURCE_DIR "/problems/tool-use/three-sticks.pddl");
+  for (const HeuristicInfo& info : heuristics()) {
+    std::unique_ptr<Heuristic> h = make_heuristic(info.name, l->t, CostType::kNormal);
+    ASSERT_NE(h, nullptr) << info.name;
+    EXPECT_EQ(h->name(), info.name);
+    EXPECT_EQ(heuristic_info(info.name), &info);
+  }
+  EXPECT_EQ(make_heuristic("nonsense", l->t, CostType::kNormal), nullptr);
+  EXPECT_EQ(heuristic_info("nonsense"), nullptr);
+  EXPECT_EQ(heuristic_names(true), "blind, hmax, lmcut, lmcut-alt");
+}
+
 TEST(Heuristics, HmaxBelowLmCutBelowOptimalOnSampledStates) {
   auto blocks = load_files(kBench + "/blocks/domain.pddl", kBench + "/blocks/probBLOCKS-6-0.pddl");
   check_heuristic_order(blocks->t, 25, 20);

@@ -31,7 +31,6 @@ class BlindHeuristic : public Heuristic {
   int64_t evaluate(const uint64_t* bits, std::vector<uint32_t>*) override {
     return is_goal(task_, bits) ? 0 : min_cost_;
   }
-  bool admissible() const override { return true; }
   std::string name() const override { return "blind"; }
 
  private:
@@ -48,7 +47,6 @@ class GoalCountHeuristic : public Heuristic {
     for (FactId f : task_.goal_neg) h += test_bit(bits, f) ? 1 : 0;
     return h;
   }
-  bool admissible() const override { return false; }
   std::string name() const override { return "goalcount"; }
 
  private:
@@ -56,6 +54,27 @@ class GoalCountHeuristic : public Heuristic {
 };
 
 }  // namespace
+
+const std::vector<HeuristicInfo>& heuristics() {
+  static const std::vector<HeuristicInfo> all = {
+      {"blind", true, false},     {"goalcount", false, false}, {"hmax", true, false},
+      {"hadd", false, false},     {"ff", false, false},        {"lmcut", true, false},
+      {"lmcut-alt", true, false}, {"lmcount", false, true}};
+  return all;
+}
+
+const HeuristicInfo* heuristic_info(const std::string& name) {
+  for (const HeuristicInfo& h : heuristics())
+    if (name == h.name) return &h;
+  return nullptr;
+}
+
+std::string heuristic_names(bool admissible_only) {
+  std::string out;
+  for (const HeuristicInfo& h : heuristics())
+    if (h.admissible || !admissible_only) out += (out.empty() ? "" : ", ") + std::string(h.name);
+  return out;
+}
 
 std::unique_ptr<Heuristic> make_heuristic(const std::string& name, const Task& task,
                                           CostType cost_type) {

@@ -51,7 +51,6 @@ class Heuristic {
   // Estimates the cost from `bits`. When `preferred` is given and the heuristic provides preferred
   // operators, it is filled with candidate operator ids (the search keeps the applicable ones).
   virtual int64_t evaluate(const uint64_t* bits, std::vector<uint32_t>* preferred) = 0;
-  virtual bool admissible() const = 0;
   virtual bool provides_preferred() const { return false; }
   // Whether the value of the last evaluate() call is known to be h+, the optimal cost of the
   // delete relaxation described below (each relaxed operator with its task operator's full
@@ -83,8 +82,19 @@ class Heuristic {
   }
 };
 
-// Creates a heuristic by name ("blind", "goalcount", "hmax", "hadd", "ff", "lmcut", "lmcut-alt",
-// "lmcount"); returns nullptr for an unknown name.
+// Every heuristic by name, with what a search must know of it before it makes one: the one list
+// of names (make_heuristic makes each of them, check_options and the CLI's messages list them).
+struct HeuristicInfo {
+  const char* name;
+  bool admissible;      // never above the cost of a cheapest plan (the task's costs)
+  bool path_dependent;  // its value depends on the path to the state (lmcount): no recheck
+};
+const std::vector<HeuristicInfo>& heuristics();
+const HeuristicInfo* heuristic_info(const std::string& name);  // nullptr for an unknown name
+// The names, comma-separated, in heuristics() order (only the admissible ones, or all).
+std::string heuristic_names(bool admissible_only = false);
+
+// Creates a heuristic by name (one of heuristics()); returns nullptr for an unknown name.
 std::unique_ptr<Heuristic> make_heuristic(const std::string& name, const Task& task,
                                           CostType cost_type);
 

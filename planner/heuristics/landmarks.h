@@ -34,7 +34,6 @@ class LandmarkCountHeuristic : public Heuristic {
   int64_t evaluate(const uint64_t* bits, std::vector<uint32_t>* preferred) override;
   int64_t evaluate_state(uint32_t id, const uint64_t* bits,
                          std::vector<uint32_t>* preferred) override;
-  bool admissible() const override { return false; }
   bool path_dependent() const override { return true; }
   void notify_initial(uint32_t id, const uint64_t* bits) override;
   void notify_transition(uint32_t parent, uint32_t child, const uint64_t* child_bits,

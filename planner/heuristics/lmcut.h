@@ -36,7 +36,6 @@ class LmCutHeuristic : public Heuristic {
  public:
   LmCutHeuristic(const Task& task, CostType cost_type, LmCutTies ties = LmCutTies::kLastReached);
   int64_t evaluate(const uint64_t* bits, std::vector<uint32_t>* preferred) override;
-  bool admissible() const override { return true; }
   bool at_most_h_plus() const override { return true; }
   // True when the value equals the cost of the relaxed plan read off the first h_max exploration's
   // achievers: then it is h+ (LM-cut never exceeds the cost of a relaxed plan). Computed when

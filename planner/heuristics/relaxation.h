@@ -61,7 +61,6 @@ class RelaxationHeuristic : public Heuristic {
   RelaxationHeuristic(const Task& task, CostType cost_type, Kind kind);
 
   int64_t evaluate(const uint64_t* bits, std::vector<uint32_t>* preferred) override;
-  bool admissible() const override { return kind_ == Kind::kMax; }
   bool at_most_h_plus() const override { return kind_ == Kind::kMax; }
   bool provides_preferred() const override { return kind_ == Kind::kFF; }
   std::string name() const override;

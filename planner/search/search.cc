@@ -835,20 +835,6 @@ class Engine {
   int64_t best_h_ = kInf, best_h_g_ = 0;
 };
 
-constexpr const char* kKnownHeuristics[] = {"blind", "goalcount", "hmax",      "hadd",
-                                            "ff",    "lmcut",     "lmcut-alt", "lmcount"};
-constexpr const char* kAdmissibleHeuristics[] = {"blind", "hmax", "lmcut", "lmcut-alt"};
-
-bool one_of(const std::string& name, const auto& names) {
-  return std::find(std::begin(names), std::end(names), name) != std::end(names);
-}
-
-std::string list(const auto& names) {
-  std::string out;
-  for (const char* n : names) out += (out.empty() ? "" : ", ") + std::string(n);
-  return out;
-}
-
 }  // namespace
 
 std::string check_options(const SearchOptions& o) {
@@ -856,8 +842,8 @@ std::string check_options(const SearchOptions& o) {
   all.insert(all.end(), o.secondary_heuristics.begin(), o.secondary_heuristics.end());
   if (!o.recheck_heuristic.empty()) all.push_back(o.recheck_heuristic);
   for (const std::string& h : all) {
-    if (!one_of(h, kKnownHeuristics))
-      return "unknown heuristic '" + h + "' (known: " + list(kKnownHeuristics) + ")";
+    if (!heuristic_info(h))
+      return "unknown heuristic '" + h + "' (known: " + heuristic_names() + ")";
   }
   if (!o.secondary_heuristics.empty() && o.algorithm != SearchAlgorithm::kLazyGreedy) {
     return "several heuristics (alternating open lists) are supported by lazy_gbfs only";
@@ -865,16 +851,16 @@ std::string check_options(const SearchOptions& o) {
   if (!o.recheck_heuristic.empty()) {
     if (o.algorithm == SearchAlgorithm::kLazyGreedy)
       return "a recheck heuristic is supported by the eager searches (astar, wastar, gbfs) only";
-    if (o.recheck_heuristic == "lmcount")
-      return "lmcount depends on the path and cannot serve as a recheck heuristic";
+    if (heuristic_info(o.recheck_heuristic)->path_dependent)
+      return o.recheck_heuristic + " depends on the path and cannot serve as a recheck heuristic";
   }
   if (o.algorithm == SearchAlgorithm::kWeightedAStar && o.weight < 1)
     return "the weight must be at least 1";
   if (o.algorithm == SearchAlgorithm::kAStar) {
     for (const std::string& h : {o.heuristic, o.recheck_heuristic}) {
-      if (h.empty() || one_of(h, kAdmissibleHeuristics)) continue;
+      if (h.empty() || heuristic_info(h)->admissible) continue;
       return "A* guarantees optimal plans only with admissible heuristics (" +
-             list(kAdmissibleHeuristics) + "); '" + h +
+             heuristic_names(true) + "); '" + h +
              "' is not admissible: use wastar or gbfs/lazy_gbfs for satisficing search";
     }
     if (o.heuristic_cost_type != CostType::kNormal)
