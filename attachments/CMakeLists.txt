@@ -1,4 +1,4 @@
-add_library(betty_attachments loader.cc world.cc)
+add_library(betty_attachments loader.cc plugin_world.cc)
 target_include_directories(betty_attachments PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

@@ -83,7 +83,7 @@ void check_relaxed(const std::string& where, const betty_plugin_info& info) {
 
 // The sink betty hands to plugins: it copies every reported world.
 struct Sink {
-  std::vector<WorldOutcome> outcomes;
+  std::vector<PluginOutcome> outcomes;
 };
 extern "C" void collect_outcome(betty_outcomes* sink, betty_bytes world, int64_t cost) {
   auto* s = reinterpret_cast<Sink*>(sink);
@@ -279,7 +279,7 @@ bool PluginInstance::predicate(uint32_t id, const std::vector<int32_t>& args,
   return value == 1;
 }
 
-std::vector<WorldOutcome> PluginInstance::effect(uint32_t id, const std::vector<int32_t>& args,
+std::vector<PluginOutcome> PluginInstance::effect(uint32_t id, const std::vector<int32_t>& args,
                                                  std::string_view world) {
   const betty_symbol& s = plugin_.info().effects[id];
   if (args.size() != s.arity) {
@@ -295,7 +295,7 @@ std::vector<WorldOutcome> PluginInstance::effect(uint32_t id, const std::vector<
     throw PluginError(plugin_.describe() + " failed on effect " + call_text(s, args) + ": " +
                       message_of(err));
   }
-  for (const WorldOutcome& o : sink.outcomes) {
+  for (const PluginOutcome& o : sink.outcomes) {
     if (o.cost < 0 || o.cost > BETTY_MAX_COST) {
       throw PluginError(plugin_.describe() + " gave effect " + call_text(s, args) + " the cost " +
                         std::to_string(o.cost) + "; costs must be between 0 and 2^40");

@@ -76,7 +76,9 @@ std::vector<std::string> split_path(const std::string& path);
 // The directories of the BETTY_PLUGIN_PATH environment variable (colon-separated).
 std::vector<std::string> plugin_path_from_environment();
 
-struct WorldOutcome {
+// An outcome as a plugin gives it: the next world's bytes and the step's cost (PluginWorld interns
+// the bytes into a planner::WorldOutcome).
+struct PluginOutcome {
   std::string world;
   int64_t cost;
 };
@@ -92,7 +94,7 @@ class PluginInstance {
 
   std::string initial_world();
   bool predicate(uint32_t id, const std::vector<int32_t>& args, std::string_view world);
-  std::vector<WorldOutcome> effect(uint32_t id, const std::vector<int32_t>& args,
+  std::vector<PluginOutcome> effect(uint32_t id, const std::vector<int32_t>& args,
                                    std::string_view world);
   // True when the plugin has no check or accepts the step `action` `args` from `from` to `to`.
   bool check_transition(const std::string& action, const std::vector<int32_t>& args,

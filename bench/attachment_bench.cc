@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "attachments/world.h"
+#include "attachments/plugin_world.h"
 #include "bench/bench_util.h"
 #include "pddl/parser.h"
 #include "planner/grounder.h"

@@ -36,7 +36,7 @@
 #include <string>
 #include <vector>
 
-#include "attachments/world.h"
+#include "attachments/plugin_world.h"
 #include "pddl/parser.h"
 #include "planner/grounder.h"
 #include "planner/search/defaults.h"

@@ -14,7 +14,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "attachments/world.h"
+#include "attachments/plugin_world.h"
 #include "geometry/collision.h"
 #include "geometry/steps.h"
 #include "geometry/world_file.h"

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "attachments/world.h"
+#include "attachments/plugin_world.h"
 #include "planner/search/search.h"
 #include "tests/test_util.h"
 #include "validator/validator.h"

@@ -7,7 +7,7 @@
 #include <new>
 
 #include "attachments/loader.h"
-#include "attachments/world.h"
+#include "attachments/plugin_world.h"
 #include "pddl/parser.h"
 #include "pddl/printer.h"
 #include "planner/grounder.h"

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <iostream>
 
-#include "attachments/world.h"
+#include "attachments/plugin_world.h"
 
 namespace betty::cli {
 

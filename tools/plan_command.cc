@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "attachments/world.h"
+#include "attachments/plugin_world.h"
 #include "pddl/parser.h"
 #include "planner/grounder.h"
 #include "planner/search/defaults.h"

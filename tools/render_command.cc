@@ -8,7 +8,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "attachments/world.h"
+#include "attachments/plugin_world.h"
 #include "pddl/parser.h"
 #include "render/output.h"
 #include "render/world_plan.h"

@@ -3,7 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "attachments/world.h"
+#include "attachments/plugin_world.h"
 
 namespace betty::cli {
 

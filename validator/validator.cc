@@ -30,11 +30,11 @@ struct KeyHash {
 using AtomSet = std::unordered_set<AtomKey, KeyHash>;
 
 // A derived-predicate rule instantiated for one head atom: a small tree over ground atoms.
-struct GNode {
+struct AtomTree {
   enum class Kind : uint8_t { kTrue, kFalse, kAtom, kNegAtom, kAnd, kOr };
   Kind kind = Kind::kTrue;
   AtomKey atom;
-  std::vector<GNode> ch;
+  std::vector<AtomTree> ch;
 };
 
 // A call of an attached effect made by a step: effect index and objects.
@@ -281,15 +281,15 @@ class Executor {
   }
 
   // ---- derived predicates ----
-  GNode ground(const Formula& f, std::vector<int>& bind) {
+  AtomTree ground(const Formula& f, std::vector<int>& bind) {
     using K = Formula::Kind;
     auto val = [&](const Term& t) {
       return t.kind == Term::Kind::kObject ? t.index : bind[t.index];
     };
-    GNode g;
+    AtomTree g;
     auto constant = [](bool b) {
-      GNode c;
-      c.kind = b ? GNode::Kind::kTrue : GNode::Kind::kFalse;
+      AtomTree c;
+      c.kind = b ? AtomTree::Kind::kTrue : AtomTree::Kind::kFalse;
       return c;
     };
     switch (f.kind) {
@@ -302,12 +302,12 @@ class Executor {
       case K::kAtom: {
         AtomKey k = key(f.predicate, f.args, bind);
         if (!fluent_[f.predicate]) return constant(static_.count(k) > 0);
-        g.kind = GNode::Kind::kAtom;
+        g.kind = AtomTree::Kind::kAtom;
         g.atom = std::move(k);
         return g;
       }
       case K::kNot: {
-        GNode s = ground(f.sub[0], bind);
+        AtomTree s = ground(f.sub[0], bind);
         return negate(std::move(s));
       }
       case K::kImply: {
@@ -325,11 +325,11 @@ class Executor {
       case K::kExists:
       case K::kForall: {
         bool conj = f.kind == K::kAnd || f.kind == K::kForall;
-        g.kind = conj ? GNode::Kind::kAnd : GNode::Kind::kOr;
+        g.kind = conj ? AtomTree::Kind::kAnd : AtomTree::Kind::kOr;
         bool decided = false;
-        auto absorb = [&](GNode c) {
-          if (c.kind == (conj ? GNode::Kind::kTrue : GNode::Kind::kFalse)) return true;
-          if (c.kind == (conj ? GNode::Kind::kFalse : GNode::Kind::kTrue)) {
+        auto absorb = [&](AtomTree c) {
+          if (c.kind == (conj ? AtomTree::Kind::kTrue : AtomTree::Kind::kFalse)) return true;
+          if (c.kind == (conj ? AtomTree::Kind::kFalse : AtomTree::Kind::kTrue)) {
             decided = true;
             return false;
           }
@@ -352,45 +352,45 @@ class Executor {
     return g;
   }
 
-  static GNode negate(GNode g) {
+  static AtomTree negate(AtomTree g) {
     switch (g.kind) {
-      case GNode::Kind::kTrue:
-        g.kind = GNode::Kind::kFalse;
+      case AtomTree::Kind::kTrue:
+        g.kind = AtomTree::Kind::kFalse;
         return g;
-      case GNode::Kind::kFalse:
-        g.kind = GNode::Kind::kTrue;
+      case AtomTree::Kind::kFalse:
+        g.kind = AtomTree::Kind::kTrue;
         return g;
-      case GNode::Kind::kAtom:
-        g.kind = GNode::Kind::kNegAtom;
+      case AtomTree::Kind::kAtom:
+        g.kind = AtomTree::Kind::kNegAtom;
         return g;
-      case GNode::Kind::kNegAtom:
-        g.kind = GNode::Kind::kAtom;
+      case AtomTree::Kind::kNegAtom:
+        g.kind = AtomTree::Kind::kAtom;
         return g;
-      case GNode::Kind::kAnd:
-      case GNode::Kind::kOr:
-        g.kind = g.kind == GNode::Kind::kAnd ? GNode::Kind::kOr : GNode::Kind::kAnd;
+      case AtomTree::Kind::kAnd:
+      case AtomTree::Kind::kOr:
+        g.kind = g.kind == AtomTree::Kind::kAnd ? AtomTree::Kind::kOr : AtomTree::Kind::kAnd;
         for (auto& c : g.ch) c = negate(std::move(c));
         return g;
     }
     return g;
   }
 
-  bool eval(const GNode& g) const {
+  bool eval(const AtomTree& g) const {
     switch (g.kind) {
-      case GNode::Kind::kTrue:
+      case AtomTree::Kind::kTrue:
         return true;
-      case GNode::Kind::kFalse:
+      case AtomTree::Kind::kFalse:
         return false;
-      case GNode::Kind::kAtom:
+      case AtomTree::Kind::kAtom:
         return atom_true(g.atom);
-      case GNode::Kind::kNegAtom:
+      case AtomTree::Kind::kNegAtom:
         return !atom_true(g.atom);
-      case GNode::Kind::kAnd:
+      case AtomTree::Kind::kAnd:
         for (const auto& c : g.ch) {
           if (!eval(c)) return false;
         }
         return true;
-      case GNode::Kind::kOr:
+      case AtomTree::Kind::kOr:
         for (const auto& c : g.ch) {
           if (eval(c)) return true;
         }
@@ -443,8 +443,8 @@ class Executor {
       std::vector<int> bind(r.variables.size(), -1);
       while (true) {
         for (size_t i = 0; i < arity; ++i) bind[i] = doms[i][idx[i]];
-        GNode g = ground(r.body, bind);
-        if (g.kind != GNode::Kind::kFalse) {
+        AtomTree g = ground(r.body, bind);
+        if (g.kind != AtomTree::Kind::kFalse) {
           AtomKey head{r.predicate};
           for (size_t i = 0; i < arity; ++i) head.push_back(bind[i]);
           rules.push_back({stratum[r.predicate], std::move(head), std::move(g)});
@@ -486,7 +486,7 @@ class Executor {
   struct DerivedRule {
     int stratum;
     AtomKey head;
-    GNode body;
+    AtomTree body;
   };
 
   const pddl::Domain& d_;

@@ -1,4 +1,4 @@
-#include "attachments/world.h"
+#include "attachments/plugin_world.h"
 
 #include <chrono>
 #include <cstdio>
@@ -284,11 +284,11 @@ void PluginWorld::apply(int effect, const std::vector<int>& args, planner::World
   }
   ++st.calls;
   Clock::time_point t0 = Clock::now();
-  std::vector<WorldOutcome> next = b.instance->effect(
+  std::vector<PluginOutcome> next = b.instance->effect(
       static_cast<uint32_t>(index), std::vector<int32_t>(args.begin(), args.end()), b.worlds[pw]);
   st.seconds += seconds_since(t0);
   uint32_t first = static_cast<uint32_t>(b.effect_outcomes.size());
-  for (WorldOutcome& o : next) b.effect_outcomes.emplace_back(b.intern(std::move(o.world)), o.cost);
+  for (PluginOutcome& o : next) b.effect_outcomes.emplace_back(b.intern(std::move(o.world)), o.cost);
   uint32_t last = static_cast<uint32_t>(b.effect_outcomes.size());
   if (b.cached) {
     b.effect_keys.insert(key_.data(), static_cast<uint32_t>(key_.size()));
