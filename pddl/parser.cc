@@ -98,6 +98,13 @@ class Parser {
   void action_section();
   void derived_section();
   void attachments_section(bool effects, SourceLocation loc);
+  // Problem sections; p_ and cd_ are the problem and its domain.
+  void objects_section();
+  void init_section();
+  void init_function_value();
+  void init_atom(const Token& head);
+  void metric_section();
+  void type_objects();  // Problem::objects_of_type, through the type hierarchy
 
   // ---- formulas ----
   struct Scope {
@@ -871,90 +878,9 @@ Problem Parser::problem(const Domain& domain) {
     } else if (s == ":requirements") {
       requirements(req, sec.loc);
     } else if (s == ":objects") {
-      auto raw = typed_list(TokenKind::kName, "an object name");
-      for (auto& r : raw) {
-        std::string name(r.name->text);
-        auto types = resolve_types(r.types);
-        auto it = p.object_index.find(name);
-        if (it != p.object_index.end()) {
-          if (it->second < static_cast<int>(domain.constants.size())) {
-            p.warnings.push_back(
-                {file_.file, r.name->loc,
-                 "object " + quote(name) + " is already a constant of the domain"});
-            continue;
-          }
-          fail(r.name->loc, "object " + quote(name) + " is declared twice");
-        }
-        p.object_index.emplace(name, static_cast<int>(p.objects.size()));
-        p.objects.push_back({name, std::move(types), r.name->loc});
-      }
+      objects_section();
     } else if (s == ":init") {
-      while (!at_close()) {
-        expect_open("to start an initial fact");
-        const Token& head = expect_name("a predicate name or '='");
-        if (head.text == "=") {
-          expect_open("before a function name");
-          const Token& fn = expect_name("a function name");
-          auto it = domain.function_index.find(std::string(fn.text));
-          if (it == domain.function_index.end()) fail(fn.loc, "unknown function " + quote(fn.text));
-          InitFunctionValue v;
-          v.function = it->second;
-          while (!at_close()) {
-            const Token& o = expect_name("an object name");
-            auto oi = p.object_index.find(std::string(o.text));
-            if (oi == p.object_index.end()) fail(o.loc, "undeclared object " + quote(o.text));
-            v.args.push_back(oi->second);
-          }
-          next();
-          const FunctionDecl& fd = domain.functions[v.function];
-          check_arity("function", fd.name, fd.params.size(), v.args.size(), fn.loc);
-          const Token& num = next();
-          if (num.kind != TokenKind::kNumber)
-            fail(num.loc, "expected a number, found " + describe(num));
-          auto [ptr, ec] =
-              std::from_chars(num.text.data(), num.text.data() + num.text.size(), v.value);
-          if (ec != std::errc() || ptr != num.text.data() + num.text.size()) {
-            fail(num.loc, "function value " + quote(num.text) + " is not an integer", kUnsupported);
-          }
-          p.init_values.push_back(std::move(v));
-          expect_close("after the function value");
-          continue;
-        }
-        if (head.text == "not") {  // closed world: a negative initial literal says nothing new
-          expect_open("after 'not'");
-          while (!at_close()) next();
-          next();
-          expect_close("after the negated fact");
-          continue;
-        }
-        if (head.text == "at" && peek().kind == TokenKind::kNumber) {
-          fail(head.loc, "timed initial literals are not supported", kUnsupported);
-        }
-        auto it = domain.predicate_index.find(std::string(head.text));
-        if (it == domain.predicate_index.end())
-          fail(head.loc, "unknown predicate " + quote(head.text));
-        const PredicateDecl& pd = domain.predicates[it->second];
-        if (pd.derived)
-          fail(head.loc, "derived predicate " + quote(pd.name) + " cannot be in :init");
-        if (pd.attached()) {
-          fail(head.loc, "attached predicate " + quote(pd.name) + " is computed by plugin " +
-                             quote(domain.plugins[pd.plugin].name) + " and cannot be in :init");
-        }
-        InitAtom a;
-        a.predicate = it->second;
-        while (!at_close()) {
-          const Token& o = next();
-          if (o.kind != TokenKind::kName && o.kind != TokenKind::kNumber) {
-            fail(o.loc, "expected an object name, found " + describe(o));
-          }
-          auto oi = p.object_index.find(std::string(o.text));
-          if (oi == p.object_index.end()) fail(o.loc, "undeclared object " + quote(o.text));
-          a.args.push_back(oi->second);
-        }
-        check_arity("predicate", pd.name, pd.params.size(), a.args.size(), head.loc);
-        next();
-        p.init.push_back(std::move(a));
-      }
+      init_section();
     } else if (s == ":goal") {
       seen_goal = true;
       scope_ = {&p.goal_variables, {}};
@@ -963,16 +889,7 @@ Problem Parser::problem(const Domain& domain) {
       in_precondition_ = false;
       scope_ = {nullptr, {}};
     } else if (s == ":metric") {
-      const Token& dir = expect_name("'minimize'");
-      if (dir.text != "minimize")
-        fail(dir.loc, "only (:metric minimize (total-cost)) is supported", kUnsupported);
-      expect_open("before 'total-cost'");
-      const Token& fn = expect_name("'total-cost'");
-      if (fn.text != "total-cost")
-        fail(fn.loc, "only (:metric minimize (total-cost)) is supported", kUnsupported);
-      expect_close("after 'total-cost'");
-      if (domain.total_cost_function < 0) fail(fn.loc, "the domain does not declare 'total-cost'");
-      p.minimize_total_cost = true;
+      metric_section();
     } else if (s == ":constraints") {
       fail(sec.loc, "problem constraints are not supported", kUnsupported);
     } else {
@@ -985,8 +902,123 @@ Problem Parser::problem(const Domain& domain) {
     fail(peek().loc, "unexpected " + describe(peek()) + " after the problem definition");
   if (p.domain_name.empty()) fail(end.loc, "problem has no (:domain ...) section");
   if (!seen_goal) fail(end.loc, "problem has no (:goal ...) section");
+  type_objects();
+  emit_requirement_warnings(req, p.warnings);
+  return p;
+}
 
-  // Objects of each type, through the hierarchy.
+void Parser::objects_section() {
+  Problem& p = *p_;
+  auto raw = typed_list(TokenKind::kName, "an object name");
+  for (auto& r : raw) {
+    std::string name(r.name->text);
+    auto types = resolve_types(r.types);
+    auto it = p.object_index.find(name);
+    if (it != p.object_index.end()) {
+      if (it->second < static_cast<int>(cd_->constants.size())) {
+        p.warnings.push_back({file_.file, r.name->loc,
+                              "object " + quote(name) + " is already a constant of the domain"});
+        continue;
+      }
+      fail(r.name->loc, "object " + quote(name) + " is declared twice");
+    }
+    p.object_index.emplace(name, static_cast<int>(p.objects.size()));
+    p.objects.push_back({name, std::move(types), r.name->loc});
+  }
+}
+
+void Parser::init_section() {
+  while (!at_close()) {
+    expect_open("to start an initial fact");
+    const Token& head = expect_name("a predicate name or '='");
+    if (head.text == "=") {
+      init_function_value();
+    } else if (head.text == "not") {  // closed world: a negative initial literal says nothing new
+      expect_open("after 'not'");
+      while (!at_close()) next();
+      next();
+      expect_close("after the negated fact");
+    } else {
+      init_atom(head);
+    }
+  }
+}
+
+// (= (f o1 ... on) N), after the '='.
+void Parser::init_function_value() {
+  Problem& p = *p_;
+  expect_open("before a function name");
+  const Token& fn = expect_name("a function name");
+  auto it = cd_->function_index.find(std::string(fn.text));
+  if (it == cd_->function_index.end()) fail(fn.loc, "unknown function " + quote(fn.text));
+  InitFunctionValue v;
+  v.function = it->second;
+  while (!at_close()) {
+    const Token& o = expect_name("an object name");
+    auto oi = p.object_index.find(std::string(o.text));
+    if (oi == p.object_index.end()) fail(o.loc, "undeclared object " + quote(o.text));
+    v.args.push_back(oi->second);
+  }
+  next();
+  const FunctionDecl& fd = cd_->functions[v.function];
+  check_arity("function", fd.name, fd.params.size(), v.args.size(), fn.loc);
+  const Token& num = next();
+  if (num.kind != TokenKind::kNumber) fail(num.loc, "expected a number, found " + describe(num));
+  auto [ptr, ec] = std::from_chars(num.text.data(), num.text.data() + num.text.size(), v.value);
+  if (ec != std::errc() || ptr != num.text.data() + num.text.size()) {
+    fail(num.loc, "function value " + quote(num.text) + " is not an integer", kUnsupported);
+  }
+  p.init_values.push_back(std::move(v));
+  expect_close("after the function value");
+}
+
+// (p o1 ... on), after the predicate's name.
+void Parser::init_atom(const Token& head) {
+  Problem& p = *p_;
+  const Domain& domain = *cd_;
+  if (head.text == "at" && peek().kind == TokenKind::kNumber) {
+    fail(head.loc, "timed initial literals are not supported", kUnsupported);
+  }
+  auto it = domain.predicate_index.find(std::string(head.text));
+  if (it == domain.predicate_index.end()) fail(head.loc, "unknown predicate " + quote(head.text));
+  const PredicateDecl& pd = domain.predicates[it->second];
+  if (pd.derived) fail(head.loc, "derived predicate " + quote(pd.name) + " cannot be in :init");
+  if (pd.attached()) {
+    fail(head.loc, "attached predicate " + quote(pd.name) + " is computed by plugin " +
+                       quote(domain.plugins[pd.plugin].name) + " and cannot be in :init");
+  }
+  InitAtom a;
+  a.predicate = it->second;
+  while (!at_close()) {
+    const Token& o = next();
+    if (o.kind != TokenKind::kName && o.kind != TokenKind::kNumber) {
+      fail(o.loc, "expected an object name, found " + describe(o));
+    }
+    auto oi = p.object_index.find(std::string(o.text));
+    if (oi == p.object_index.end()) fail(o.loc, "undeclared object " + quote(o.text));
+    a.args.push_back(oi->second);
+  }
+  check_arity("predicate", pd.name, pd.params.size(), a.args.size(), head.loc);
+  next();
+  p.init.push_back(std::move(a));
+}
+
+void Parser::metric_section() {
+  const Token& dir = expect_name("'minimize'");
+  if (dir.text != "minimize")
+    fail(dir.loc, "only (:metric minimize (total-cost)) is supported", kUnsupported);
+  expect_open("before 'total-cost'");
+  const Token& fn = expect_name("'total-cost'");
+  if (fn.text != "total-cost")
+    fail(fn.loc, "only (:metric minimize (total-cost)) is supported", kUnsupported);
+  expect_close("after 'total-cost'");
+  if (cd_->total_cost_function < 0) fail(fn.loc, "the domain does not declare 'total-cost'");
+  p_->minimize_total_cost = true;
+}
+
+void Parser::type_objects() {
+  const Domain& domain = *cd_;
+  Problem& p = *p_;
   size_t nt = domain.types.size();
   std::vector<std::vector<int>> ancestors(nt);
   for (size_t t = 0; t < nt; ++t) {
@@ -1013,8 +1045,6 @@ Problem Parser::problem(const Domain& domain) {
       }
     }
   }
-  emit_requirement_warnings(req, p.warnings);
-  return p;
 }
 
 }  // namespace
