@@ -1,0 +1,251 @@
+// Heuristic tests: the registry, values against h* and each other on sampled states (shared
+// benchmarks), the richer PDDL (conditional effects, axioms, negative preconditions), landmarks.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <memory>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "planner/heuristics/heuristic.h"
+#include "planner/heuristics/landmarks.h"
+#include "planner/state.h"
+#include "planner/successors.h"
+#include "tests/search_util.h"
+#include "tests/test_util.h"
+
+namespace betty::planner {
+namespace {
+
+const std::string kBench = BETTY_BENCHMARKS_DIR;
+
+using testing::load_files;
+using testing::load_strings;
+using testing::Loaded;
+
+// h* by blind A* from `bits` (a copy of the task with that initial state).
+int64_t optimal_cost_from(const Task& task, const uint64_t* bits) {
+  Task copy = task;
+  copy.init.clear();
+  for (FactId f = 0; f < task.num_facts(); ++f) {
+    if (!task.facts[f].derived && test_bit(bits, f)) copy.init.push_back(f);
+  }
+  SearchResult r = search(copy, astar("blind"));
+  return r.status == SearchStatus::kSolved ? r.cost : Heuristic::kDeadEnd;
+}
+
+// On states sampled by random walks: hmax <= lmcut <= h* (with either tie-breaking), and
+// blind <= h*.
+// `some_exact`: some sampled LM-cut value must be recognised as h+ (rare with conditional
+// effects, whose relaxed operators each count the operator's full cost in the relaxed plan).
+void check_heuristic_order(const Task& task, int samples, int walk, bool some_exact = true) {
+  AxiomEvaluator axioms(task);
+  StateRegistry reg(task);
+  SuccessorGenerator gen(task);
+  auto hmax = make_heuristic("hmax", task, CostType::kNormal);
+  auto lmcut = make_heuristic("lmcut", task, CostType::kNormal);
+  auto alt = make_heuristic("lmcut-alt", task, CostType::kNormal);
+  auto blind = make_heuristic("blind", task, CostType::kNormal);
+  std::mt19937 rng(12345);
+  std::vector<uint32_t> ops;
+  int exact = 0;
+  for (int s = 0; s < samples; ++s) {
+    std::vector<uint64_t> bits = reg.initial_bits(axioms), next(bits.size());
+    int steps = static_cast<int>(rng() % (walk + 1));
+    for (int k = 0; k < steps; ++k) {
+      gen.applicable(bits.data(), ops);
+      if (ops.empty()) break;
+      gen.apply(ops[rng() % ops.size()], bits.data(), next.data());
+      axioms.evaluate(next.data());
+      bits.swap(next);
+    }
+    int64_t star = optimal_cost_from(task, bits.data());
+    int64_t hm = hmax->evaluate(bits.data(), nullptr), lc = lmcut->evaluate(bits.data(), nullptr);
+    bool lc_exact = lmcut->last_value_is_h_plus();
+    int64_t la = alt->evaluate(bits.data(), nullptr);
+    bool la_exact = alt->last_value_is_h_plus();
+    // A value known to be h+ bounds every other delete-relaxation estimate.
+    if (lc_exact) {
+      EXPECT_LE(la, lc) << "sample " << s;
+    }
+    if (la_exact) {
+      EXPECT_LE(lc, la) << "sample " << s;
+    }
+    exact += lc_exact ? 1 : 0;
+    EXPECT_LE(hm, lc) << "sample " << s;
+    EXPECT_LE(hm, la) << "sample " << s;
+    EXPECT_EQ(lc == Heuristic::kDeadEnd, la == Heuristic::kDeadEnd) << "sample " << s;
+    EXPECT_LE(blind->evaluate(bits.data(), nullptr), star) << "sample " << s;
+    if (star == Heuristic::kDeadEnd) {
+      continue;  // a dead end: any value is admissible
+    }
+    EXPECT_LE(lc, star) << "sample " << s;
+    EXPECT_LE(la, star) << "sample " << s;
+    // Successor bounds (deferred evaluation): value minus the operator's loss is at most the
+    // successor's h*. Checked on a few samples: each successor needs a blind search.
+    if (s % 8 != 0) continue;
+    alt->evaluate(bits.data(), nullptr);
+    lmcut->evaluate(bits.data(), nullptr);
+    gen.applicable(bits.data(), ops);
+    for (uint32_t op : ops) {
+      std::vector<uint64_t> child(bits.size());
+      gen.apply(op, bits.data(), child.data());
+      axioms.evaluate(child.data());
+      int64_t child_star = optimal_cost_from(task, child.data());
+      int64_t loss = lmcut->successor_loss(op), loss_alt = alt->successor_loss(op);
+      EXPECT_GE(loss, 0);
+      EXPECT_LE(loss, task.operators[op].cost);
+      if (child_star == Heuristic::kDeadEnd) continue;
+      EXPECT_LE(lc - loss, child_star) << "sample " << s << " op " << op;
+      EXPECT_LE(la - loss_alt, child_star) << "sample " << s << " op " << op;
+    }
+  }
+  if (some_exact) {
+    EXPECT_GT(exact, 0) << "no sampled value was recognised as h+";
+  }
+}
+
+// The one list of heuristics: every name makes its heuristic, of that name; an unknown one none.
+TEST(Heuristics, TheRegistryMakesEveryHeuristicItNames) {
+  auto l = load_files(BETTY_SOURCE_DIR "/domains/tool-use/domain.pddl",
+                      BETTY_SOURCE_DIR "/problems/tool-use/three-sticks.pddl");
+  for (const HeuristicInfo& info : heuristics()) {
+    std::unique_ptr<Heuristic> h = make_heuristic(info.name, l->t, CostType::kNormal);
+    ASSERT_NE(h, nullptr) << info.name;
+    EXPECT_EQ(h->name(), info.name);
+    EXPECT_EQ(heuristic_info(info.name), &info);
+  }
+  EXPECT_EQ(make_heuristic("nonsense", l->t, CostType::kNormal), nullptr);
+  EXPECT_EQ(heuristic_info("nonsense"), nullptr);
+  EXPECT_EQ(heuristic_names(true), "blind, hmax, lmcut, lmcut-alt");
+}
+
+TEST(Heuristics, HmaxBelowLmCutBelowOptimalOnSampledStates) {
+  auto blocks = load_files(kBench + "/blocks/domain.pddl", kBench + "/blocks/probBLOCKS-6-0.pddl");
+  check_heuristic_order(blocks->t, 25, 20);
+  auto depot = load_files(kBench + "/depot/domain.pddl", kBench + "/depot/p02.pddl");
+  check_heuristic_order(depot->t, 15, 15);
+}
+
+TEST(Heuristics, AdmissibleWithConditionalEffectsAndAxioms) {
+  // A lift whose stop action serves, with conditional effects, every passenger for that floor;
+  // `all-served` is derived. Shared costs keep LM-cut admissible here.
+  const char* domain = R"(
+  (define (domain lift) (:requirements :adl :derived-predicates)
+    (:types floor passenger)
+    (:predicates (lift-at ?f - floor) (boarded ?p - passenger) (served ?p - passenger)
+                 (destin ?p - passenger ?f - floor) (origin ?p - passenger ?f - floor) (next ?a ?b - floor)
+                 (all-served))
+    (:derived (all-served) (forall (?p - passenger) (served ?p)))
+    (:action stop :parameters (?f - floor) :precondition (lift-at ?f)
+      :effect (and (forall (?p - passenger) (when (and (boarded ?p) (destin ?p ?f))
+                                               (and (served ?p) (not (boarded ?p)))))
+                   (forall (?p - passenger) (when (and (origin ?p ?f) (not (served ?p))) (boarded ?p)))))
+    (:action move :parameters (?a ?b - floor) :precondition (and (lift-at ?a) (or (next ?a ?b) (next ?b ?a)))
+      :effect (and (lift-at ?b) (not (lift-at ?a)))))
+  )";
+  const char* problem = R"(
+  (define (problem p) (:domain lift)
+    (:objects f1 f2 f3 f4 - floor p1 p2 p3 p4 - passenger)
+    (:init (lift-at f2) (next f1 f2) (next f2 f3) (next f3 f4)
+           (origin p1 f1) (destin p1 f4) (origin p2 f4) (destin p2 f1)
+           (origin p3 f2) (destin p3 f3) (origin p4 f3) (destin p4 f1))
+    (:goal (all-served))))";
+  auto l = load_strings(domain, problem);
+  ASSERT_TRUE(l->t.has_conditional_effects());
+  ASSERT_TRUE(l->t.has_axioms());
+  check_heuristic_order(l->t, 30, 12, /*some_exact=*/false);
+  SearchResult blind = solve(*l, astar("blind"));
+  SearchResult lmcut = solve(*l, astar("lmcut"));
+  SearchResult hmax = solve(*l, astar("hmax"));
+  ASSERT_EQ(blind.status, SearchStatus::kSolved);
+  EXPECT_EQ(lmcut.cost, blind.cost);
+  EXPECT_EQ(hmax.cost, blind.cost);
+}
+
+TEST(Heuristics, LmCutCountsNegativePreconditions) {
+  // A door must be closed before it is locked; closing it unlocks the latch as a conditional
+  // effect. With "closed" as a negative condition on "open", LM-cut must pay for closing: h* = 2
+  // from the start (close, lock). Relaxing the negative precondition away gave 1.
+  const char* domain = R"(
+  (define (domain door) (:requirements :negative-preconditions :conditional-effects)
+    (:predicates (open ?d) (locked ?d) (latched ?d) (door ?d))
+    (:action close :parameters (?d) :precondition (door ?d)
+      :effect (and (not (open ?d)) (when (latched ?d) (not (latched ?d)))))
+    (:action lock :parameters (?d) :precondition (and (door ?d) (not (open ?d)) (not (latched ?d)))
+      :effect (locked ?d))
+    (:action open :parameters (?d) :precondition (door ?d) :effect (and (open ?d) (latched ?d))))
+  )";
+  const char* problem = R"(
+  (define (problem p) (:domain door) (:objects d1 d2 d3)
+    (:init (door d1) (door d2) (door d3) (open d1) (open d2) (latched d2))
+    (:goal (and (locked d1) (locked d2) (locked d3) (not (open d3))))))";
+  auto l = load_strings(domain, problem);
+  AxiomEvaluator axioms(l->t);
+  StateRegistry reg(l->t);
+  auto init = reg.initial_bits(axioms);
+  for (const char* name : {"lmcut", "lmcut-alt"}) {
+    auto h = make_heuristic(name, l->t, CostType::kNormal);
+    EXPECT_EQ(h->evaluate(init.data(), nullptr), 5) << name;  // close d1, d2; lock d1, d2, d3
+  }
+  SearchResult blind = solve(*l, astar("blind"));
+  ASSERT_EQ(blind.status, SearchStatus::kSolved);
+  EXPECT_EQ(blind.cost, 5);
+  EXPECT_EQ(solve(*l, astar("lmcut")).cost, 5);
+  check_heuristic_order(l->t, 40, 8);
+}
+
+TEST(Landmarks, ToolUseChainHasTheExpectedLandmarks) {
+  auto l = load_files(BETTY_SOURCE_DIR "/domains/tool-use/domain.pddl",
+                      BETTY_SOURCE_DIR "/problems/tool-use/three-sticks.pddl");
+  auto h = make_heuristic("lmcount", l->t, CostType::kOne);
+  auto* lm = dynamic_cast<LandmarkCountHeuristic*>(h.get());
+  ASSERT_NE(lm, nullptr);
+  std::set<std::string> names;
+  for (FactId f : lm->landmarks()) names.insert(l->t.fact_name(f));
+  // Every plan holds each stick in turn and brings s2, s3 and the meat within reach.
+  for (const char* f :
+       {"(holding s1)", "(holding s2)", "(holding s3)", "(in-reach s2)", "(in-reach s3)",
+        "(in-reach meat)", "(eaten meat)", "(beak-free)", "(in-reach s1)"}) {
+    EXPECT_TRUE(names.count(f)) << f;
+  }
+  // Orderings: (holding s3) needs (in-reach s3), which needs (holding s2).
+  auto index = [&](const std::string& n) {
+    for (size_t i = 0; i < lm->landmarks().size(); ++i) {
+      if (l->t.fact_name(lm->landmarks()[i]) == n) return static_cast<uint32_t>(i);
+    }
+    return uint32_t{0xffffffff};
+  };
+  const auto& preds = lm->predecessors()[index("(holding s3)")];
+  EXPECT_TRUE(std::count(preds.begin(), preds.end(), index("(in-reach s3)")));
+  EXPECT_TRUE(std::count(preds.begin(), preds.end(), index("(holding s2)")));
+  EXPECT_FALSE(std::count(preds.begin(), preds.end(), index("(eaten meat)")));
+}
+
+TEST(Landmarks, CountFollowsThePath) {
+  auto l = load_files(BETTY_SOURCE_DIR "/domains/tool-use/domain.pddl",
+                      BETTY_SOURCE_DIR "/problems/tool-use/two-sticks.pddl");
+  LandmarkCountHeuristic lm(l->t);
+  AxiomEvaluator axioms(l->t);
+  StateRegistry reg(l->t);
+  SuccessorGenerator gen(l->t);
+  auto [s0, fresh] = reg.insert(reg.initial_bits(axioms).data());
+  lm.notify_initial(s0, reg.bits(s0));
+  int64_t h0 = lm.evaluate_state(s0, reg.bits(s0), nullptr);
+  // Initially true landmarks (beak-free, in-reach short-stick) are accepted already.
+  EXPECT_EQ(h0, static_cast<int64_t>(lm.num_landmarks()) - 2);
+  std::vector<uint32_t> ops;
+  gen.applicable(reg.bits(s0), ops);
+  ASSERT_EQ(ops.size(), 1u);  // pick-up short-stick
+  std::vector<uint64_t> next(reg.words());
+  gen.apply(ops[0], reg.bits(s0), next.data());
+  auto [s1, fresh1] = reg.insert(next.data());
+  lm.notify_transition(s0, s1, reg.bits(s1), fresh1);
+  // (holding short-stick) is accepted now; (beak-free) is false again but is not a goal.
+  EXPECT_EQ(lm.evaluate_state(s1, reg.bits(s1), nullptr), h0 - 1);
+}
+
+}  // namespace
+}  // namespace betty::planner

@@ -1,0 +1,47 @@
+// Helpers of the search and heuristic tests: a search whose plan the lifted validator checks,
+// and A* configurations.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "planner/search/search.h"
+#include "tests/test_util.h"
+#include "validator/validator.h"
+
+namespace betty::planner {
+
+// Runs the search and checks the plan with the lifted validator.
+inline SearchResult solve(const testing::Loaded& l, SearchOptions o) {
+  SearchResult r = search(l.t, o);
+  if (r.status == SearchStatus::kSolved) {
+    validator::Plan plan;
+    for (uint32_t op : r.plan) {
+      validator::PlanStep s;
+      s.action = l.d.actions[l.t.operators[op].action].name;
+      for (int a : l.t.operators[op].args) s.args.push_back(l.p.objects[a].name);
+      plan.steps.push_back(s);
+    }
+    validator::Result v = validator::validate(l.d, l.p, plan);
+    EXPECT_TRUE(v.valid) << v.message;
+    EXPECT_EQ(v.cost, r.cost);
+  }
+  return r;
+}
+
+inline SearchOptions astar(const std::string& h) {
+  SearchOptions o;
+  o.algorithm = SearchAlgorithm::kAStar;
+  o.heuristic = h;
+  return o;
+}
+
+// A* with `h`, each state rechecked with `recheck` before expansion.
+inline SearchOptions astar(const std::string& h, const std::string& recheck) {
+  SearchOptions o = astar(h);
+  o.recheck_heuristic = recheck;
+  return o;
+}
+
+}  // namespace betty::planner
