@@ -4,8 +4,10 @@
 //   Proximity d = collider.proximity(Piece::body(2), X_W2, Piece::environment(), I);
 //   for (const Collision& c : collider.collisions(scene, state)) ...   // what penetrates
 //
-// A Piece is anything with a shape: the environment (the OctoMap tree), the crow's head and beak,
-// a body, and the shapes of an arm's links (geometry/arm.h) when the Collider is built with them.
+// A Piece is anything with a shape: the environment (the OctoMap tree), the crow's head and beak
+// (an arm actor's hand: the head piece of the gripper link's shapes, and no beak), a body, and the
+// shapes of an arm's links (geometry/arm.h). A piece of several shapes overlaps as its deepest
+// and is as near as its nearest.
 // proximity() gives a signed distance (negative: penetration depth), the nearest points and a unit
 // normal along which moving the first piece separates it from the second. A pair FCL cannot answer
 // (no result, no contact on an overlap) throws GeometryError: it is never reported as "no
@@ -100,8 +102,11 @@ class Collider {
  public:
   // `links`: the shapes of an arm's links, pieces of kind kLink (Piece::link_shape(k) is
   // links[k]); their frame is the link's (frame_of with the link poses), so overlap() takes the
-  // link pose and places the shape by its X_LS. They are not among pieces() and collisions():
-  // a WorldState holds no joint positions (geometry/arm.h checks an arm's configurations).
+  // link pose and places the shape by its X_LS. A scene whose actor is an arm (Scene::arm) brings
+  // its own (`links` empty or the same): its gripper link's shapes are the head, and
+  // collisions() counts the other links where the state's joints (WorldState::q) put them
+  // (neighbouring links exempt from each other, the base link from the environment). They are
+  // not among pieces().
   explicit Collider(const Scene& scene, const std::vector<LinkShape>& links = {});
   ~Collider();
   Collider(const Collider&) = delete;
