@@ -254,6 +254,38 @@ TEST_F(ViewerInBrowser, FirstAndLastStepShowTheSceneAndWhatMoved) {
 // A terrain of many heights (eight shades of boxes, each band drawn by its own instanced mesh)
 // fills the view: every band is drawn where its boxes are. (three.js r111 drew every band at the
 // first band's places when the bands shared one geometry: most of the terrain was missing.)
+// An arm's plan (problems/betty/seed-s3-arm): the viewer loads without errors and draws the
+// arm's links, moved by the world's link poses: the same plan without them looks otherwise.
+TEST_F(ViewerInBrowser, AnArmsLinksAreDrawn) {
+  const std::string task = kSource + "/domains/betty/domain.pddl " + kSource +
+                           "/problems/betty/seed-s3-arm.pddl --world " + kSource +
+                           "/problems/betty/seed-s3-arm.yaml";
+  std::string cmd = kBetty + " plan " + task + " --quiet --plan-file " +
+                    (dir_ / "arm.plan").string() + " --world-plan " + (dir_ / "arm.json").string() +
+                    " > " + (dir_ / "arm.out").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << read(dir_ / "arm.out");
+  json plan = json::parse(read(dir_ / "arm.json"));
+  auto strip = [](json& world) { world["geometry"]["actor"].erase("links"); };
+  for (json& step : plan["steps"]) {
+    ASSERT_TRUE(step["world"]["geometry"]["actor"].contains("links"));
+    strip(step["world"]);
+    for (json& w : step["trajectory"]) strip(w);
+  }
+  strip(plan["final"]);
+  std::ofstream(dir_ / "arm-without-links.json") << plan.dump();
+  for (const char* name : {"arm", "arm-without-links"}) {
+    cmd = kBetty + " render --world-plan " + (dir_ / (std::string(name) + ".json")).string() +
+          " --no-png --out " + (dir_ / name).string() + " > " + (dir_ / "render.out").string() +
+          " 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << read(dir_ / "render.out");
+  }
+  Shot with = load("0", dir_ / "arm" / "viewer.html");
+  Shot without = load("0", dir_ / "arm-without-links" / "viewer.html");
+  EXPECT_EQ(with.report.value("status", std::string("none")), "ok") << with.report.dump();
+  EXPECT_TRUE(with.report["errors"].empty()) << with.report.dump();
+  EXPECT_GT(changed(with.image, without.image, 0, 0, 860, 800), 0.02);
+}
+
 TEST_F(ViewerInBrowser, EveryHeightBandOfATerrainIsDrawn) {
   octomap::OcTree tree(0.01);
   for (int x = 0; x < 80; ++x)
