@@ -573,7 +573,6 @@ std::string step_text(const PlanStep& s) {
 
 Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const Plan& plan,
                 planner::WorldModel* world, const std::vector<planner::WorldId>* worlds) {
-  constexpr size_t kMaxBranches = validator::kMaxBranches, kBeam = validator::kBeam;
   Result r;
   r.unit_cost = !problem.minimize_total_cost;
   if (domain.has_attachments() && !world) {
