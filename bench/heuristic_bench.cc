@@ -130,7 +130,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "heuristic_bench: unknown heuristic '%s'\n", name.c_str());
         return 2;
       }
-      if (h->path_dependent()) {
+      if (h->info().path_dependent) {
         std::fprintf(stderr, "heuristic_bench: '%s' depends on the path\n", name.c_str());
         return 2;
       }
@@ -140,13 +140,16 @@ int main(int argc, char** argv) {
         int64_t sum = 0;
         uint64_t dead = 0, h_plus = 0;
         auto t0 = std::chrono::steady_clock::now();
+        betty::planner::EvaluationRequest ask;
+        ask.h_plus = true;
+        betty::planner::Evaluation e;
         for (long s = 0; s < states; ++s) {
-          int64_t v = h->evaluate(sample.data() + static_cast<size_t>(s) * words, nullptr);
-          if (v == Heuristic::kDeadEnd) {
+          h->evaluate(Heuristic::kNoState, sample.data() + static_cast<size_t>(s) * words, ask, e);
+          if (e.value == Heuristic::kDeadEnd) {
             ++dead;
           } else {
-            sum += v;
-            if (h->last_value_is_h_plus()) ++h_plus;
+            sum += e.value;
+            if (e.is_h_plus) ++h_plus;
           }
         }
         double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

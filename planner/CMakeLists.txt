@@ -8,6 +8,11 @@ add_library(betty_planner
   heuristics/lmcut.cc
   heuristics/landmarks.cc
   search/search.cc
+  search/engine.cc
+  search/eager_search.cc
+  search/lazy_search.cc
+  search/algorithms.cc
   search/defaults.cc
   world.cc)
+betty_include_root(betty_planner planner)
 target_link_libraries(betty_planner PUBLIC betty_pddl)

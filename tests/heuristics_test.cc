@@ -62,10 +62,13 @@ void check_heuristic_order(const Task& task, int samples, int walk, bool some_ex
       bits.swap(next);
     }
     int64_t star = optimal_cost_from(task, bits.data());
-    int64_t hm = hmax->evaluate(bits.data(), nullptr), lc = lmcut->evaluate(bits.data(), nullptr);
-    bool lc_exact = lmcut->last_value_is_h_plus();
-    int64_t la = alt->evaluate(bits.data(), nullptr);
-    bool la_exact = alt->last_value_is_h_plus();
+    EvaluationRequest ask;
+    ask.h_plus = ask.successor_losses = true;
+    Evaluation ec, ea;
+    lmcut->evaluate(Heuristic::kNoState, bits.data(), ask, ec);
+    alt->evaluate(Heuristic::kNoState, bits.data(), ask, ea);
+    const int64_t hm = hmax->value(bits.data()), lc = ec.value, la = ea.value;
+    const bool lc_exact = ec.is_h_plus, la_exact = ea.is_h_plus;
     // A value known to be h+ bounds every other delete-relaxation estimate.
     if (lc_exact) {
       EXPECT_LE(la, lc) << "sample " << s;
@@ -77,7 +80,7 @@ void check_heuristic_order(const Task& task, int samples, int walk, bool some_ex
     EXPECT_LE(hm, lc) << "sample " << s;
     EXPECT_LE(hm, la) << "sample " << s;
     EXPECT_EQ(lc == Heuristic::kDeadEnd, la == Heuristic::kDeadEnd) << "sample " << s;
-    EXPECT_LE(blind->evaluate(bits.data(), nullptr), star) << "sample " << s;
+    EXPECT_LE(blind->value(bits.data()), star) << "sample " << s;
     if (star == Heuristic::kDeadEnd) {
       continue;  // a dead end: any value is admissible
     }
@@ -86,15 +89,13 @@ void check_heuristic_order(const Task& task, int samples, int walk, bool some_ex
     // Successor bounds (deferred evaluation): value minus the operator's loss is at most the
     // successor's h*. Checked on a few samples: each successor needs a blind search.
     if (s % 8 != 0) continue;
-    alt->evaluate(bits.data(), nullptr);
-    lmcut->evaluate(bits.data(), nullptr);
     gen.applicable(bits.data(), ops);
     for (uint32_t op : ops) {
       std::vector<uint64_t> child(bits.size());
       gen.apply(op, bits.data(), child.data());
       axioms.evaluate(child.data());
       int64_t child_star = optimal_cost_from(task, child.data());
-      int64_t loss = lmcut->successor_loss(op), loss_alt = alt->successor_loss(op);
+      int64_t loss = ec.successor_loss(op), loss_alt = ea.successor_loss(op);
       EXPECT_GE(loss, 0);
       EXPECT_LE(loss, task.operators[op].cost);
       if (child_star == Heuristic::kDeadEnd) continue;
@@ -188,7 +189,7 @@ TEST(Heuristics, LmCutCountsNegativePreconditions) {
   auto init = reg.initial_bits(axioms);
   for (const char* name : {"lmcut", "lmcut-alt"}) {
     auto h = make_heuristic(name, l->t, CostType::kNormal);
-    EXPECT_EQ(h->evaluate(init.data(), nullptr), 5) << name;  // close d1, d2; lock d1, d2, d3
+    EXPECT_EQ(h->value(init.data()), 5) << name;  // close d1, d2; lock d1, d2, d3
   }
   SearchResult blind = solve(*l, astar("blind"));
   ASSERT_EQ(blind.status, SearchStatus::kSolved);
@@ -233,7 +234,7 @@ TEST(Landmarks, CountFollowsThePath) {
   SuccessorGenerator gen(l->t);
   auto [s0, fresh] = reg.insert(reg.initial_bits(axioms).data());
   lm.notify_initial(s0, reg.bits(s0));
-  int64_t h0 = lm.evaluate_state(s0, reg.bits(s0), nullptr);
+  int64_t h0 = lm.value(reg.bits(s0), s0);
   // Initially true landmarks (beak-free, in-reach short-stick) are accepted already.
   EXPECT_EQ(h0, static_cast<int64_t>(lm.num_landmarks()) - 2);
   std::vector<uint32_t> ops;
@@ -244,7 +245,7 @@ TEST(Landmarks, CountFollowsThePath) {
   auto [s1, fresh1] = reg.insert(next.data());
   lm.notify_transition(s0, s1, reg.bits(s1), fresh1);
   // (holding short-stick) is accepted now; (beak-free) is false again but is not a goal.
-  EXPECT_EQ(lm.evaluate_state(s1, reg.bits(s1), nullptr), h0 - 1);
+  EXPECT_EQ(lm.value(reg.bits(s1), s1), h0 - 1);
 }
 
 }  // namespace

@@ -129,7 +129,7 @@ TEST(Search, LmCutInitialValuesAgreeWithFastDownward) {
     StateRegistry reg(l->t);
     auto init = reg.initial_bits(axioms);
     auto h = make_heuristic("lmcut", l->t, CostType::kNormal);
-    int64_t ours = h->evaluate(init.data(), nullptr);
+    int64_t ours = h->value(init.data());
     int64_t fd = std::stoll(row.at("fd_lmcut_init_h"));
     ++recorded;
     equal += ours == fd ? 1 : 0;
@@ -252,7 +252,7 @@ TEST(Search, TimeLimitIsHonoured) {
 
 // The recheck heuristic (asked before expansion, the larger value counting) keeps A* optimal, and
 // with LM-cut's two tie-breakings it raises some states' values and never costs expansions before
-// the last f-layer on these tasks. (Across the shared set, see docs/search.md.)
+// the last f-layer on these tasks. (Across the shared set, see docs/measurements.md.)
 TEST(Search, RecheckKeepsAStarOptimal) {
   for (const char* p : {"blocks/probBLOCKS-8-0.pddl", "gripper/prob03.pddl", "depot/p02.pddl",
                         "satellite/p05-pfile5.pddl"}) {

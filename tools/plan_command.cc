@@ -113,7 +113,7 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
       "normal | one | plusone: costs the heuristic sees (default: one for greedy searches, normal "
       "otherwise)");
   plan->add_flag("--no-preferred", o.no_preferred,
-                 "Do not use preferred operators in greedy search");
+                 "Do not use preferred operators in lazy greedy search");
   plan->add_option("--plan-file", o.plan_file, "Where the plan goes (default sas_plan)");
   plan->add_option("--world-plan", o.world_plan,
                    "With attachments: write the geometric plan (the world before every step and "
@@ -138,10 +138,10 @@ namespace {
 // of planner/search/defaults.h where a value is not given (the heuristics as without
 // attachments: finish_configuration() knows whether there are any). Returns a usage error or "".
 std::string configure(const PlanOptions& o, planner::SearchOptions& so) {
-  std::optional<planner::SearchAlgorithm> algorithm = planner::algorithm_named(o.search);
+  const planner::AlgorithmInfo* algorithm = planner::algorithm_named(o.search);
   if (!algorithm)
-    return "unknown search '" + o.search + "' (known: " + planner::kAlgorithmNames + ")";
-  so.algorithm = *algorithm;
+    return "unknown search '" + o.search + "' (known: " + planner::algorithm_names() + ")";
+  so.algorithm = algorithm->algorithm;
   planner::set_heuristics(
       so, o.heuristic.empty() ? planner::default_heuristics(so.algorithm, false) : o.heuristic);
   so.recheck_heuristic = o.recheck.empty()     ? planner::default_recheck(so)

@@ -23,15 +23,14 @@ bool is_goal(const Task& task, const uint64_t* bits) {
 
 class BlindHeuristic : public Heuristic {
  public:
-  BlindHeuristic(const Task& task, CostType cost_type) : task_(task) {
+  BlindHeuristic(const Task& task, CostType cost_type) : Heuristic("blind"), task_(task) {
     for (const Operator& op : task.operators)
       min_cost_ = std::min(min_cost_, adjusted_cost(op.cost, cost_type));
     if (task.operators.empty()) min_cost_ = 0;
   }
-  int64_t evaluate(const uint64_t* bits, std::vector<uint32_t>*) override {
+  int64_t compute(uint32_t, const uint64_t* bits, const EvaluationRequest&, Evaluation&) override {
     return is_goal(task_, bits) ? 0 : min_cost_;
   }
-  std::string name() const override { return "blind"; }
 
  private:
   const Task& task_;
@@ -40,14 +39,13 @@ class BlindHeuristic : public Heuristic {
 
 class GoalCountHeuristic : public Heuristic {
  public:
-  explicit GoalCountHeuristic(const Task& task) : task_(task) {}
-  int64_t evaluate(const uint64_t* bits, std::vector<uint32_t>*) override {
+  explicit GoalCountHeuristic(const Task& task) : Heuristic("goalcount"), task_(task) {}
+  int64_t compute(uint32_t, const uint64_t* bits, const EvaluationRequest&, Evaluation&) override {
     int64_t h = 0;
     for (FactId f : task_.goal_pos) h += test_bit(bits, f) ? 0 : 1;
     for (FactId f : task_.goal_neg) h += test_bit(bits, f) ? 1 : 0;
     return h;
   }
-  std::string name() const override { return "goalcount"; }
 
  private:
   const Task& task_;
@@ -56,10 +54,15 @@ class GoalCountHeuristic : public Heuristic {
 }  // namespace
 
 const std::vector<HeuristicInfo>& heuristics() {
-  static const std::vector<HeuristicInfo> all = {
-      {"blind", true, false},     {"goalcount", false, false}, {"hmax", true, false},
-      {"hadd", false, false},     {"ff", false, false},        {"lmcut", true, false},
-      {"lmcut-alt", true, false}, {"lmcount", false, true}};
+  // name, admissible, path-dependent, preferred operators, successor bounds, at most h+
+  static const std::vector<HeuristicInfo> all = {{"blind", true, false, false, false, false},
+                                                 {"goalcount", false, false, false, false, false},
+                                                 {"hmax", true, false, false, false, true},
+                                                 {"hadd", false, false, false, false, false},
+                                                 {"ff", false, false, true, false, false},
+                                                 {"lmcut", true, false, false, true, true},
+                                                 {"lmcut-alt", true, false, false, true, true},
+                                                 {"lmcount", false, true, false, false, false}};
   return all;
 }
 

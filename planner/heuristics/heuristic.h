@@ -31,10 +31,12 @@
 // every cost 1 (`kOne`) or cost + 1 (`kPlusOne`), chosen by the search configuration.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "planner/task.h"
@@ -43,56 +45,105 @@ namespace betty::planner {
 
 enum class CostType { kNormal, kOne, kPlusOne };
 
-class Heuristic {
- public:
-  static constexpr int64_t kDeadEnd = std::numeric_limits<int64_t>::max();
-
-  virtual ~Heuristic() = default;
-  // Estimates the cost from `bits`. When `preferred` is given and the heuristic provides preferred
-  // operators, it is filled with candidate operator ids (the search keeps the applicable ones).
-  virtual int64_t evaluate(const uint64_t* bits, std::vector<uint32_t>* preferred) = 0;
-  virtual bool provides_preferred() const { return false; }
-  // Whether the value of the last evaluate() call is known to be h+, the optimal cost of the
-  // delete relaxation described below (each relaxed operator with its task operator's full
-  // cost): then no heuristic that never exceeds h+ can give more.
-  virtual bool last_value_is_h_plus() { return false; }
-  // Whether every value is at most h+ (hmax, lmcut): such a heuristic cannot raise a value for
-  // which last_value_is_h_plus() held.
-  virtual bool at_most_h_plus() const { return false; }
-  // Successor bounds (lmcut, lmcut-alt): after an evaluation with a finite value v, v -
-  // successor_loss(op) is at most h* of the successor by task operator `op` of the evaluated
-  // state. LM-cut: the cost its cuts took from `op`; the cuts without `op` are landmarks of that
-  // successor too (a plan from it, after `op`, is a plan from the state), and their costs stay an
-  // admissible cost partitioning.
-  virtual bool offers_successor_bounds() const { return false; }
-  virtual int64_t successor_loss(uint32_t /*op*/) const { return 0; }
-  virtual std::string name() const = 0;
-
-  // Path-dependent heuristics (landmark counting) keep data per state (a StateId of the search's
-  // registry). The search reports the initial state and every transition to a state that is not
-  // yet closed, before evaluating it; `first_time` says the child was just reached for the first
-  // time. Others ignore these calls and evaluate the bits alone.
-  virtual bool path_dependent() const { return false; }
-  virtual void notify_initial(uint32_t /*id*/, const uint64_t* /*bits*/) {}
-  virtual void notify_transition(uint32_t /*parent*/, uint32_t /*child*/,
-                                 const uint64_t* /*child_bits*/, bool /*first_time*/) {}
-  virtual int64_t evaluate_state(uint32_t /*id*/, const uint64_t* bits,
-                                 std::vector<uint32_t>* preferred) {
-    return evaluate(bits, preferred);
-  }
-};
-
 // Every heuristic by name, with what a search must know of it before it makes one: the one list
-// of names (make_heuristic makes each of them, check_options and the CLI's messages list them).
+// of names and properties (make_heuristic makes each of them, check_options, the searches and the
+// CLI's messages read them here).
 struct HeuristicInfo {
   const char* name;
-  bool admissible;      // never above the cost of a cheapest plan (the task's costs)
-  bool path_dependent;  // its value depends on the path to the state (lmcount): no recheck
+  bool admissible;        // never above the cost of a cheapest plan (the task's costs)
+  bool path_dependent;    // its value depends on the path to the state (lmcount): no recheck
+  bool preferred;         // provides preferred operators (ff)
+  bool successor_bounds;  // offers successor bounds (lmcut, lmcut-alt; see Evaluation)
+  bool at_most_h_plus;    // every value is at most h+ (hmax, lmcut, lmcut-alt)
 };
 const std::vector<HeuristicInfo>& heuristics();
 const HeuristicInfo* heuristic_info(const std::string& name);  // nullptr for an unknown name
 // The names, comma-separated, in heuristics() order (only the admissible ones, or all).
 std::string heuristic_names(bool admissible_only = false);
+
+// What a caller asks of an evaluation beyond its value. What a heuristic does not provide (see
+// its HeuristicInfo) stays empty or false.
+struct EvaluationRequest {
+  bool preferred = false;         // preferred operators
+  bool h_plus = false;            // whether the value is known to be h+
+  bool successor_losses = false;  // successor bounds
+};
+
+// What one evaluation found. The caller owns it and may reuse it across evaluations (its vectors
+// keep their capacity), so that evaluating allocates nothing once warm.
+struct Evaluation {
+  int64_t value = 0;  // the estimate, or Heuristic::kDeadEnd
+  // Asked for: the value is known to be h+, the optimal cost of the delete relaxation described
+  // above (each relaxed operator with its task operator's full cost); then no heuristic that
+  // never exceeds h+ can give more.
+  bool is_h_plus = false;
+  // Asked for: candidate operator ids (the search keeps the applicable ones). h_FF: the relaxed
+  // plan's operators that are applicable in the state (helpful actions).
+  std::vector<uint32_t> preferred;
+  // Asked for, with a finite value v: (task operator, loss) in ascending operator order, losses
+  // positive, every operator not listed with loss 0, such that v - loss(op) is at most h* of the
+  // successor by `op` of the evaluated state. LM-cut: the cost its cuts took from `op`; the cuts
+  // without `op` are landmarks of that successor too (a plan from it, after `op`, is a plan from
+  // the state), and their costs stay an admissible cost partitioning.
+  std::vector<std::pair<uint32_t, int64_t>> successor_losses;
+
+  // The loss of `op` in successor_losses (0 when not listed).
+  int64_t successor_loss(uint32_t op) const {
+    auto it = std::lower_bound(successor_losses.begin(), successor_losses.end(),
+                               std::pair<uint32_t, int64_t>{op, 0},
+                               [](const auto& a, const auto& b) { return a.first < b.first; });
+    return it != successor_losses.end() && it->first == op ? it->second : 0;
+  }
+};
+
+class Heuristic {
+ public:
+  static constexpr int64_t kDeadEnd = std::numeric_limits<int64_t>::max();
+  // The `state` of an evaluation outside a search's registry (benches, tests).
+  static constexpr uint32_t kNoState = 0xffffffffu;
+
+  virtual ~Heuristic() = default;
+  Heuristic(const Heuristic&) = delete;
+  Heuristic& operator=(const Heuristic&) = delete;
+
+  const HeuristicInfo& info() const { return info_; }
+  std::string name() const { return info_.name; }
+
+  // Estimates the cost from `bits` and fills `out` with what `ask` asks for. `state` is the
+  // state's id in the search's registry (path-dependent heuristics read what they noted for it;
+  // others ignore it), or kNoState.
+  void evaluate(uint32_t state, const uint64_t* bits, const EvaluationRequest& ask,
+                Evaluation& out) {
+    out.is_h_plus = false;
+    out.preferred.clear();
+    out.successor_losses.clear();
+    out.value = compute(state, bits, ask, out);
+  }
+  // The value alone (nothing else is asked, so nothing is allocated).
+  int64_t value(const uint64_t* bits, uint32_t state = kNoState) {
+    Evaluation e;
+    evaluate(state, bits, {}, e);
+    return e.value;
+  }
+
+  // Path-dependent heuristics (landmark counting) keep data per state (a StateId of the search's
+  // registry). The search reports the initial state and every transition to a state that is not
+  // yet closed, before evaluating it; `first_time` says the child was just reached for the first
+  // time. Others ignore these calls and evaluate the bits alone.
+  virtual void notify_initial(uint32_t /*id*/, const uint64_t* /*bits*/) {}
+  virtual void notify_transition(uint32_t /*parent*/, uint32_t /*child*/,
+                                 const uint64_t* /*child_bits*/, bool /*first_time*/) {}
+
+ protected:
+  // `name`: the heuristic's entry in heuristics().
+  explicit Heuristic(const char* name) : info_(*heuristic_info(name)) {}
+  // The value; fills the other fields of `out` (cleared) that `ask` asks for and info() offers.
+  virtual int64_t compute(uint32_t state, const uint64_t* bits, const EvaluationRequest& ask,
+                          Evaluation& out) = 0;
+
+ private:
+  const HeuristicInfo& info_;
+};
 
 // Creates a heuristic by name (one of heuristics()); returns nullptr for an unknown name.
 std::unique_ptr<Heuristic> make_heuristic(const std::string& name, const Task& task,

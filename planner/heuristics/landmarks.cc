@@ -16,7 +16,7 @@ constexpr size_t kMaxLabelBytes = size_t{256} << 20;
 
 }  // namespace
 
-LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task) {
+LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task) : Heuristic("lmcount") {
   RelaxedTask rt(task, CostType::kOne);
   const size_t np = rt.num_props, w = (np + 63) / 64;
   std::vector<uint64_t> init((task.num_facts() + 63) / 64 + 1, 0);
@@ -160,22 +160,19 @@ void LandmarkCountHeuristic::notify_transition(uint32_t parent, uint32_t child,
   }
 }
 
-int64_t LandmarkCountHeuristic::evaluate_state(uint32_t id, const uint64_t* bits,
-                                               std::vector<uint32_t>* preferred) {
-  if (id >= known_.size() || !known_[id]) return evaluate(bits, preferred);
+int64_t LandmarkCountHeuristic::compute(uint32_t id, const uint64_t* bits, const EvaluationRequest&,
+                                        Evaluation&) {
+  if (id >= known_.size() || !known_[id]) {
+    int64_t h = 0;
+    for (FactId f : landmarks_) h += test_bit(bits, f) ? 0 : 1;
+    return h;
+  }
   const uint64_t* acc = accepted(id);
   int64_t h = static_cast<int64_t>(landmarks_.size());
   for (size_t k = 0; k < words_; ++k) h -= __builtin_popcountll(acc[k]);
   for (size_t i = 0; i < landmarks_.size(); ++i) {
     if (is_goal_[i] && test_bit(acc, static_cast<FactId>(i)) && !test_bit(bits, landmarks_[i])) ++h;
   }
-  return h;
-}
-
-// Without path information: the landmarks that do not hold in the state.
-int64_t LandmarkCountHeuristic::evaluate(const uint64_t* bits, std::vector<uint32_t>*) {
-  int64_t h = 0;
-  for (FactId f : landmarks_) h += test_bit(bits, f) ? 0 : 1;
   return h;
 }
 

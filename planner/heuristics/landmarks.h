@@ -31,19 +31,20 @@ class LandmarkCountHeuristic : public Heuristic {
  public:
   explicit LandmarkCountHeuristic(const Task& task);
 
-  int64_t evaluate(const uint64_t* bits, std::vector<uint32_t>* preferred) override;
-  int64_t evaluate_state(uint32_t id, const uint64_t* bits,
-                         std::vector<uint32_t>* preferred) override;
-  bool path_dependent() const override { return true; }
   void notify_initial(uint32_t id, const uint64_t* bits) override;
   void notify_transition(uint32_t parent, uint32_t child, const uint64_t* child_bits,
                          bool first_time) override;
-  std::string name() const override { return "lmcount"; }
 
   size_t num_landmarks() const { return landmarks_.size(); }
   // Fact ids of the landmarks, and for each its ordered predecessors (indices into landmarks()).
   const std::vector<FactId>& landmarks() const { return landmarks_; }
   const std::vector<std::vector<uint32_t>>& predecessors() const { return preds_; }
+
+ protected:
+  // With what was noted for `state` (along the paths to it): the count above. Without (kNoState,
+  // or a state never reported): the landmarks that do not hold in it.
+  int64_t compute(uint32_t state, const uint64_t* bits, const EvaluationRequest& ask,
+                  Evaluation& out) override;
 
  private:
   uint64_t* accepted(uint32_t id);

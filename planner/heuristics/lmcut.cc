@@ -8,7 +8,10 @@
 namespace betty::planner {
 
 LmCutHeuristic::LmCutHeuristic(const Task& task, CostType cost_type, LmCutTies ties)
-    : task_(task), rt_(task, cost_type, /*negative_conditions=*/true), ties_(ties) {
+    : Heuristic(ties == LmCutTies::kLastReached ? "lmcut" : "lmcut-alt"),
+      task_(task),
+      rt_(task, cost_type, /*negative_conditions=*/true),
+      ties_(ties) {
   for (const auto& op : rt_.ops) {
     op_base_cost_.push_back(
         op.source < 0 ? 0 : adjusted_cost(task.operators[op.source].cost, cost_type));
@@ -341,16 +344,35 @@ int64_t LmCutHeuristic::relaxed_plan_cost() {
   return cost;
 }
 
-int64_t LmCutHeuristic::evaluate(const uint64_t* bits, std::vector<uint32_t>*) {
-  return ties_ == LmCutTies::kLastReached ? evaluate_with<LmCutTies::kLastReached>(bits)
-                                          : evaluate_with<LmCutTies::kFirstQueued>(bits);
+int64_t LmCutHeuristic::compute(uint32_t, const uint64_t* bits, const EvaluationRequest& ask,
+                                Evaluation& out) {
+  cut_sources_.clear();
+  const int64_t h = ties_ == LmCutTies::kLastReached
+                        ? evaluate_with<LmCutTies::kLastReached>(bits, ask.successor_losses)
+                        : evaluate_with<LmCutTies::kFirstQueued>(bits, ask.successor_losses);
+  if (h == kDeadEnd) return h;
+  if (ask.h_plus) {
+    const int64_t plan_cost = relaxed_plan_cost();
+    assert(h <= plan_cost);  // LM-cut never exceeds the cost of a relaxed plan
+    out.is_h_plus = h == plan_cost;
+  }
+  if (ask.successor_losses) {
+    // The cost the cuts took from each task operator: read off its first relaxed operator (they
+    // all share it).
+    std::sort(cut_sources_.begin(), cut_sources_.end());
+    cut_sources_.erase(std::unique(cut_sources_.begin(), cut_sources_.end()), cut_sources_.end());
+    for (uint32_t op : cut_sources_) {
+      const uint32_t u = ops_of_source_[ops_of_source_begin_[op]];
+      out.successor_losses.emplace_back(op, op_base_cost_[u] - op_cost_[u]);
+    }
+  }
+  return h;
 }
 
 template <LmCutTies kTies>
-int64_t LmCutHeuristic::evaluate_with(const uint64_t* bits) {
+int64_t LmCutHeuristic::evaluate_with(const uint64_t* bits, bool note_cuts) {
   rt_.state_props(task_, bits, state_props_);
   std::copy(op_base_cost_.begin(), op_base_cost_.end(), op_cost_.begin());
-  last_h_ = kDeadEnd;
   first_exploration<kTies>();
   if (hmax_[rt_.goal_prop] == kDeadEnd) return kDeadEnd;
   int64_t h = 0;
@@ -370,17 +392,11 @@ int64_t LmCutHeuristic::evaluate_with(const uint64_t* bits) {
         reduced_sources_.push_back(static_cast<uint32_t>(s));
       }
     }
+    if (note_cuts)
+      cut_sources_.insert(cut_sources_.end(), reduced_sources_.begin(), reduced_sources_.end());
     incremental_exploration<kTies>(m);
   }
-  last_h_ = h;
   return h;
-}
-
-bool LmCutHeuristic::last_value_is_h_plus() {
-  if (last_h_ == kDeadEnd) return false;
-  int64_t plan_cost = relaxed_plan_cost();
-  assert(last_h_ <= plan_cost);  // LM-cut never exceeds the cost of a relaxed plan
-  return last_h_ == plan_cost;
 }
 
 }  // namespace betty::planner

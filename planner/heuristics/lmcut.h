@@ -17,7 +17,9 @@
 //
 // Extension to conditional effects and axioms: relaxed operators that stem from one task operator
 // share one remaining cost; a cut reduces each task operator at most once (see heuristic.h for
-// why that stays admissible). Axioms are free relaxed operators. Negative conditions are ignored.
+// why that stays admissible). Axioms are free relaxed operators. Negative conditions on basic
+// facts are kept as complement propositions (RelaxedTask with negative_conditions); those on
+// derived facts are dropped.
 #pragma once
 
 #include <vector>
@@ -35,26 +37,18 @@ enum class LmCutTies { kLastReached, kFirstQueued };
 class LmCutHeuristic : public Heuristic {
  public:
   LmCutHeuristic(const Task& task, CostType cost_type, LmCutTies ties = LmCutTies::kLastReached);
-  int64_t evaluate(const uint64_t* bits, std::vector<uint32_t>* preferred) override;
-  bool at_most_h_plus() const override { return true; }
-  // True when the value equals the cost of the relaxed plan read off the first h_max exploration's
-  // achievers: then it is h+ (LM-cut never exceeds the cost of a relaxed plan). Computed when
-  // asked, from what the last evaluation left.
-  bool last_value_is_h_plus() override;
-  bool offers_successor_bounds() const override { return true; }
-  int64_t successor_loss(uint32_t op) const override {
-    uint32_t b = ops_of_source_begin_[op];
-    if (b == ops_of_source_begin_[op + 1]) return 0;  // no relaxed operator: in no cut
-    uint32_t u = ops_of_source_[b];
-    return op_base_cost_[u] - op_cost_[u];
-  }
-  std::string name() const override {
-    return ties_ == LmCutTies::kLastReached ? "lmcut" : "lmcut-alt";
-  }
+
+ protected:
+  // The value; asked for, whether it is h+ (it equals the cost of the relaxed plan read off the
+  // first h_max exploration's achievers: LM-cut never exceeds the cost of a relaxed plan), and the
+  // successor losses (what the cuts took from each operator).
+  int64_t compute(uint32_t state, const uint64_t* bits, const EvaluationRequest& ask,
+                  Evaluation& out) override;
 
  private:
+  // `note_cuts`: collect the task operators the cuts reduced into cut_sources_.
   template <LmCutTies kTies>
-  int64_t evaluate_with(const uint64_t* bits);
+  int64_t evaluate_with(const uint64_t* bits, bool note_cuts);
   template <LmCutTies kTies>
   void first_exploration();     // from state_props_
   int64_t relaxed_plan_cost();  // of the plan along achiever_
@@ -86,15 +80,15 @@ class LmCutHeuristic : public Heuristic {
   std::vector<uint32_t> reduced_stamp_;
   uint32_t stamp_ = 0;
   std::vector<int64_t> hmax_;
-  std::vector<int32_t> achiever_;  // per prop: the relaxed op that set its first h_max, or -1
-  int64_t last_h_ = kDeadEnd;
+  std::vector<int32_t> achiever_;     // per prop: the relaxed op that set its first h_max, or -1
   std::vector<uint32_t> plan_stamp_;  // per relaxed op: plan_round_ when in the relaxed plan
   uint32_t plan_round_ = 0;
   std::vector<int32_t> unsatisfied_, supporter_;  // per relaxed op; supporter: chosen precondition
   std::vector<int64_t> supporter_cost_;  // per relaxed op: h_max of the chosen precondition
   std::vector<uint32_t> ops_of_source_begin_, ops_of_source_;  // CSR: task op -> its relaxed ops
-  std::vector<uint32_t> reduced_sources_;
-  std::vector<int32_t> chosen_head_;                // per proposition: first op choosing it, or -1
+  std::vector<uint32_t> reduced_sources_;  // the task operators the current cut reduced
+  std::vector<uint32_t> cut_sources_;      // asked for: those of every cut, with repetitions
+  std::vector<int32_t> chosen_head_;       // per proposition: first op choosing it, or -1
   std::vector<int32_t> chosen_next_, chosen_prev_;  // per relaxed op
   // Per relaxed op: zone_stamp_ when it has a positive cost and an effect in the current goal
   // zone, so that the cut search recognises cut operators without scanning their effects.

@@ -148,26 +148,30 @@ void RelaxedTask::state_props(const Task& task, const uint64_t* bits,
   out.push_back(true_prop);
 }
 
+namespace {
+
+const char* name_of(RelaxationHeuristic::Kind kind) {
+  switch (kind) {
+    case RelaxationHeuristic::Kind::kMax:
+      return "hmax";
+    case RelaxationHeuristic::Kind::kAdd:
+      return "hadd";
+    case RelaxationHeuristic::Kind::kFF:
+      break;
+  }
+  return "ff";
+}
+
+}  // namespace
+
 RelaxationHeuristic::RelaxationHeuristic(const Task& task, CostType cost_type, Kind kind)
-    : task_(task), rt_(task, cost_type), kind_(kind) {
+    : Heuristic(name_of(kind)), task_(task), rt_(task, cost_type), kind_(kind) {
   cost_.assign(rt_.num_props, 0);
   supporter_.assign(rt_.num_props, -1);
   unsatisfied_.assign(rt_.ops.size(), 0);
   acc_.assign(rt_.ops.size(), 0);
   marked_op_.assign(task.operators.size(), 0);
   marked_prop_.assign(rt_.num_props, 0);
-}
-
-std::string RelaxationHeuristic::name() const {
-  switch (kind_) {
-    case Kind::kMax:
-      return "hmax";
-    case Kind::kAdd:
-      return "hadd";
-    case Kind::kFF:
-      return "ff";
-  }
-  return "";
 }
 
 void RelaxationHeuristic::explore(const uint64_t* bits) {
@@ -254,7 +258,9 @@ void RelaxationHeuristic::explore(const uint64_t* bits) {
   }
 }
 
-int64_t RelaxationHeuristic::evaluate(const uint64_t* bits, std::vector<uint32_t>* preferred) {
+int64_t RelaxationHeuristic::compute(uint32_t, const uint64_t* bits, const EvaluationRequest& ask,
+                                     Evaluation& out) {
+  std::vector<uint32_t>* preferred = ask.preferred && kind_ == Kind::kFF ? &out.preferred : nullptr;
   explore(bits);
   int64_t goal = cost_[rt_.goal_prop];
   if (goal == Heuristic::kDeadEnd) return Heuristic::kDeadEnd;

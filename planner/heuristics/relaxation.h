@@ -60,10 +60,9 @@ class RelaxationHeuristic : public Heuristic {
   enum class Kind { kMax, kAdd, kFF };
   RelaxationHeuristic(const Task& task, CostType cost_type, Kind kind);
 
-  int64_t evaluate(const uint64_t* bits, std::vector<uint32_t>* preferred) override;
-  bool at_most_h_plus() const override { return kind_ == Kind::kMax; }
-  bool provides_preferred() const override { return kind_ == Kind::kFF; }
-  std::string name() const override;
+ protected:
+  int64_t compute(uint32_t state, const uint64_t* bits, const EvaluationRequest& ask,
+                  Evaluation& out) override;
 
  private:
   void explore(const uint64_t* bits);

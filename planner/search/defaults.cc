@@ -2,17 +2,8 @@
 
 namespace betty::planner {
 
-std::optional<SearchAlgorithm> algorithm_named(std::string_view name) {
-  if (name == "astar") return SearchAlgorithm::kAStar;
-  if (name == "wastar") return SearchAlgorithm::kWeightedAStar;
-  if (name == "gbfs") return SearchAlgorithm::kEagerGreedy;
-  if (name == "lazy_gbfs") return SearchAlgorithm::kLazyGreedy;
-  return std::nullopt;
-}
-
 std::string default_heuristics(SearchAlgorithm algorithm, bool attachments) {
-  if (attachments || algorithm == SearchAlgorithm::kAStar) return "lmcut";
-  return algorithm == SearchAlgorithm::kLazyGreedy ? "ff,lmcount" : "ff";
+  return attachments ? "lmcut" : algorithm_info(algorithm).default_heuristics;
 }
 
 void set_heuristics(SearchOptions& options, const std::string& list) {
@@ -38,16 +29,14 @@ std::string heuristics_of(const SearchOptions& options) {
 }
 
 std::string default_recheck(const SearchOptions& options) {
-  return options.algorithm == SearchAlgorithm::kAStar && options.heuristic == "lmcut" &&
+  return algorithm_info(options.algorithm).optimal && options.heuristic == "lmcut" &&
                  options.secondary_heuristics.empty()
              ? "lmcut-alt"
              : "";
 }
 
 CostType default_heuristic_costs(SearchAlgorithm algorithm) {
-  return algorithm == SearchAlgorithm::kEagerGreedy || algorithm == SearchAlgorithm::kLazyGreedy
-             ? CostType::kOne
-             : CostType::kNormal;
+  return algorithm_info(algorithm).default_heuristic_costs;
 }
 
 std::optional<CostType> cost_type_named(std::string_view name) {
@@ -99,7 +88,7 @@ void print_search_statistics(std::FILE* out, const SearchStatistics& st,
     std::fprintf(out, "deferred: %llu (evaluated when about to be expanded; %llu then went back)\n",
                  ull(st.deferred), ull(st.deferred_raised));
   }
-  if (options.algorithm == SearchAlgorithm::kAStar)
+  if (algorithm_info(options.algorithm).optimal)
     std::fprintf(out, "expanded until last jump: %llu\n", ull(st.expanded_until_last_jump));
 }
 

@@ -2,7 +2,7 @@
 // place, so that the CLI and the benches configure and describe a search alike.
 //
 //   SearchOptions so;
-//   so.algorithm = *algorithm_named("astar");
+//   so.algorithm = algorithm_named("astar")->algorithm;             // planner/search/algorithms.h
 //   set_heuristics(so, default_heuristics(so.algorithm, /*attachments=*/false));  // "lmcut"
 //   so.recheck_heuristic = default_recheck(so);                                   // "lmcut-alt"
 //   so.heuristic_cost_type = default_heuristic_costs(so.algorithm);               // normal
@@ -15,19 +15,18 @@
 #include <string>
 #include <string_view>
 
+#include "planner/search/algorithms.h"
 #include "planner/search/search.h"
 
 namespace betty::planner {
 
-// astar, wastar, gbfs, lazy_gbfs; none for another name.
-std::optional<SearchAlgorithm> algorithm_named(std::string_view name);
-inline constexpr const char* kAlgorithmNames = "astar, wastar, gbfs, lazy_gbfs";
-
 // The heuristics where none are given, as a comma-separated list (the first guides the search,
-// the others are lazy greedy search's further open lists): lmcut for A*, ff,lmcount for lazy
-// greedy search, ff for the other two. With semantic attachments lmcut whatever the algorithm
+// the others are lazy greedy search's further open lists): the algorithm's (algorithms.h: lmcut
+// for A*, ff,lmcount for lazy greedy search, ff for the other two). With semantic attachments
+// lmcut whatever the algorithm
 // (docs/search.md): plugin calls cost far more than a heuristic evaluation, so the better-informed
-// heuristic pays for itself, and LM-cut sees negative preconditions where h_FF drops them.
+// heuristic pays for itself, and LM-cut sees negative preconditions on basic facts where h_FF
+// drops them.
 std::string default_heuristics(SearchAlgorithm algorithm, bool attachments);
 // "a,b,c": heuristic a, secondary heuristics b and c (names are checked by check_options).
 void set_heuristics(SearchOptions& options, const std::string& list);
@@ -39,8 +38,8 @@ std::string heuristics_of(const SearchOptions& options);
 // nothing; docs/search.md), else none ("").
 std::string default_recheck(const SearchOptions& options);
 
-// How heuristics count operator costs where it is not given: one for the greedy searches (they
-// look for a short plan first), the costs themselves for A* and weighted A*.
+// How heuristics count operator costs where it is not given: the algorithm's (one for the greedy
+// searches: they look for a short plan first; the costs themselves for A* and weighted A*).
 CostType default_heuristic_costs(SearchAlgorithm algorithm);
 // normal, one, plusone; none for another name.
 std::optional<CostType> cost_type_named(std::string_view name);

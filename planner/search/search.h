@@ -64,7 +64,7 @@ struct SearchOptions {
   // about to be expanded; a state whose key then rises goes back to the open list.
   bool deferred_evaluation = true;
   int weight = 1;                   // kWeightedAStar
-  bool preferred_operators = true;  // greedy searches, with a heuristic that provides them
+  bool preferred_operators = true;  // kLazyGreedy, with a heuristic that provides them
   int boost = 1000;                 // kLazyGreedy with preferred operators
   CostType heuristic_cost_type = CostType::kNormal;
   double time_limit_seconds = std::numeric_limits<double>::infinity();

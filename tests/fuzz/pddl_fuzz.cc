@@ -34,8 +34,9 @@ using betty::planner::Heuristic;
 }
 
 // The admissible heuristics on the initial state, then A* with each (LM-cut with deferred and
-// with immediate evaluation, and rechecked with the other tie-breaking) under a short time limit: every plan found must validate with the cost
-// the search reports, and the configurations that finish must agree on the optimal cost.
+// with immediate evaluation, and rechecked with the other tie-breaking) under a short time limit:
+// every plan found must validate with the cost the search reports, and the configurations that
+// finish must agree on the optimal cost.
 void check_search(const betty::pddl::Domain& d, const betty::pddl::Problem& p,
                   const betty::planner::Task& task) {
   using namespace betty::planner;
@@ -46,10 +47,12 @@ void check_search(const betty::pddl::Domain& d, const betty::pddl::Problem& p,
   auto hmax = make_heuristic("hmax", task, CostType::kNormal);
   auto lmcut = make_heuristic("lmcut", task, CostType::kNormal);
   auto alt = make_heuristic("lmcut-alt", task, CostType::kNormal);
-  int64_t hm = hmax->evaluate(init.data(), nullptr);
-  int64_t lc = lmcut->evaluate(init.data(), nullptr);
-  bool exact = lmcut->last_value_is_h_plus();
-  int64_t la = alt->evaluate(init.data(), nullptr);
+  EvaluationRequest ask;
+  ask.h_plus = ask.successor_losses = true;
+  Evaluation ec;
+  lmcut->evaluate(Heuristic::kNoState, init.data(), ask, ec);
+  const int64_t hm = hmax->value(init.data()), lc = ec.value, la = alt->value(init.data());
+  const bool exact = ec.is_h_plus;
   if ((hm == Heuristic::kDeadEnd) != (lc == Heuristic::kDeadEnd) ||
       (lc == Heuristic::kDeadEnd) != (la == Heuristic::kDeadEnd))
     fail("the relaxation heuristics disagree on a dead end");
@@ -58,13 +61,12 @@ void check_search(const betty::pddl::Domain& d, const betty::pddl::Problem& p,
   // Successor bounds: an operator's loss lies between 0 and its cost, and the bound (value minus
   // loss) is 0 at a goal successor, whose h* is 0.
   if (lc != Heuristic::kDeadEnd) {
-    lmcut->evaluate(init.data(), nullptr);
     SuccessorGenerator successors(task);
     std::vector<uint32_t> ops;
     successors.applicable(init.data(), ops);
     std::vector<uint64_t> child(init.size());
     for (uint32_t op : ops) {
-      int64_t loss = lmcut->successor_loss(op);
+      int64_t loss = ec.successor_loss(op);
       if (loss < 0 || loss > task.operators[op].cost) fail("a successor loss out of range");
       successors.apply(op, init.data(), child.data());
       axioms.evaluate(child.data());
