@@ -41,6 +41,22 @@ find_package(yaml-cpp REQUIRED)
 # Shared data (IPC benchmarks with reference results) lives beside the project folder.
 set(BETTY_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH "Folder with benchmarks/")
 
+# Each library's include root holds its own folder alone (a link to it), so that a target sees
+# the headers of the libraries it links and no others: `#include "planner/task.h"` compiles only
+# where betty_planner is linked, and the build enforces the layers (pddl <- planner <- validator,
+# attachments <- tools; geometry and render beside them).
+function(betty_include_root target folder)
+  set(root ${CMAKE_BINARY_DIR}/include/${target})
+  file(MAKE_DIRECTORY ${root})
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${folder} ${root}/${folder} SYMBOLIC)
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "EXECUTABLE")
+    target_include_directories(${target} PRIVATE ${root})
+  else()
+    target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${root}>)
+  endif()
+endfunction()
+
 add_subdirectory(pddl)
 add_subdirectory(planner)
 add_subdirectory(validator)

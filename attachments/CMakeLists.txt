@@ -1,7 +1,6 @@
 add_library(betty_attachments loader.cc plugin_world.cc)
-target_include_directories(betty_attachments PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_include_directories(betty_attachments PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+betty_include_root(betty_attachments attachments)
 target_link_libraries(betty_attachments PUBLIC betty_planner
   PRIVATE ${CMAKE_DL_LIBS} nlohmann_json::nlohmann_json)
 

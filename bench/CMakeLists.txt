@@ -1,5 +1,6 @@
 add_executable(ground_bench ground_bench.cc)
 target_link_libraries(ground_bench PRIVATE betty_planner)
+target_include_directories(ground_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(ground_bench PRIVATE BETTY_BENCHMARKS_DIR="${BETTY_SHARED_DIR}/benchmarks")
 
 add_executable(search_bench search_bench.cc)

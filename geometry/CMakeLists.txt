@@ -5,7 +5,7 @@ find_package(assimp REQUIRED)
 find_package(urdfdom REQUIRED)
 add_library(betty_geometry STATIC scene.cc collision.cc world_file.cc enclosure.cc steps.cc motion.cc arm.cc)
 set_target_properties(betty_geometry PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(betty_geometry PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+betty_include_root(betty_geometry geometry)
 target_link_libraries(betty_geometry PUBLIC Eigen3::Eigen
   PRIVATE fcl ccd octomap octomath Ceres::ceres yaml-cpp nlohmann_json::nlohmann_json assimp::assimp
   urdfdom::urdfdom_model console_bridge::console_bridge)

@@ -1,2 +1,2 @@
 add_library(betty_pddl diagnostics.cc lexer.cc parser.cc printer.cc)
-target_include_directories(betty_pddl PUBLIC ${PROJECT_SOURCE_DIR})
+betty_include_root(betty_pddl pddl)

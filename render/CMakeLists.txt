@@ -18,7 +18,7 @@ set(BETTY_VIEWER_JS ${CMAKE_CURRENT_SOURCE_DIR}/viewer.js)
 
 add_library(betty_render STATIC world_plan.cc base64.cc voxel_views.cc storyboard.cc svg.cc
   viewer.cc assets.cc output.cc)
-target_include_directories(betty_render PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+betty_include_root(betty_render render)
 target_link_libraries(betty_render PUBLIC Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json)
 set_source_files_properties(assets.cc PROPERTIES

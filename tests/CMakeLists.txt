@@ -98,6 +98,7 @@ endif()
 add_executable(betty_geometry_tests geometry_test.cc)
 target_link_libraries(betty_geometry_tests PRIVATE betty_geometry fcl ccd octomap octomath GTest::gtest_main)
 target_compile_definitions(betty_geometry_tests PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(betty_geometry_tests PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(betty_geometry_tests PROPERTIES TIMEOUT 300)
 
 # The arm (geometry/arm.h): URDF through urdfdom, kinematics, IK with Ceres, link collisions

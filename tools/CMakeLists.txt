@@ -1,6 +1,6 @@
 add_executable(betty betty.cc common.cc limits.cc plan_command.cc render_command.cc world_plan.cc)
 target_link_libraries(betty PRIVATE betty_planner betty_validator betty_attachments betty_render CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_include_directories(betty PRIVATE ${PROJECT_SOURCE_DIR})
+betty_include_root(betty tools)
 # Default plugin directories, relative to the betty executable: in the build tree (build/plugins)
 # and installed (<prefix>/<libdir>/betty/plugins).
 include(GNUInstallDirs)
@@ -10,6 +10,6 @@ target_compile_definitions(betty PRIVATE
 # k-tool chains for domains/betty (docs/tool-use.md): the layout as a library, for the generator
 # and the bench.
 add_library(betty_chain STATIC chain_layout.cc)
-target_include_directories(betty_chain PUBLIC ${PROJECT_SOURCE_DIR})
+betty_include_root(betty_chain tools)
 add_executable(chain_world chain_world.cc)
 target_link_libraries(chain_world PRIVATE betty_chain CLI11::CLI11)
