@@ -1,6 +1,14 @@
 add_library(betty_planner
   task.cc
   grounder.cc
+  grounding/normal_form.cc
+  grounding/strata.cc
+  grounding/datalog.cc
+  grounding/rules.cc
+  grounding/conditions.cc
+  grounding/instantiate.cc
+  grounding/relevance.cc
+  grounding/renumber.cc
   state.cc
   successors.cc
   heuristics/basic.cc

@@ -4,7 +4,7 @@
 //   planner::GroundingStats stats;
 //   planner::Task task = planner::ground(d, p, &stats);
 //
-// Steps (docs/grounding.md has the details):
+// Steps (docs/grounding.md has the details; planner/grounding/ has one file per phase):
 //  1. Conditions are put in negation normal form; `imply` becomes `or`.
 //  2. A Datalog program over-approximates what is reachable when delete effects and negative
 //     conditions are ignored: one rule per action (its necessary positive atoms, with parameter
