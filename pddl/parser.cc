@@ -118,6 +118,8 @@ class Parser {
   std::vector<int> declare_variables(const char* what);
   Effect effect(int depth, bool allow_cost);
   Effect literal_effect(SourceLocation loc, bool negated);
+  // After "(increase": the cost increase into `e` (a number or a cost function term).
+  void increase_effect(Effect& e);
   void check_arity(const char* kind, const std::string& name, size_t expected, size_t given,
                    SourceLocation loc) const;
   std::string definition_header(std::string_view kind, std::string_view other);
@@ -577,6 +579,44 @@ Effect Parser::literal_effect(SourceLocation loc, bool negated) {
   return e;
 }
 
+void Parser::increase_effect(Effect& e) {
+  e.kind = Effect::Kind::kIncrease;
+  expect_open("before 'total-cost'");
+  const Token& fn = expect_name("'total-cost'");
+  if (fn.text != "total-cost") {
+    fail(fn.loc,
+         "only (increase (total-cost) ...) is supported, not numeric fluent " + quote(fn.text),
+         kUnsupported);
+  }
+  if (d_->total_cost_function < 0) fail(fn.loc, "'total-cost' is not declared in :functions");
+  expect_close("after 'total-cost'");
+  const Token& v = peek();
+  if (v.kind == TokenKind::kNumber) {
+    next();
+    int64_t value = 0;
+    auto [ptr, ec] = std::from_chars(v.text.data(), v.text.data() + v.text.size(), value);
+    if (ec != std::errc() || ptr != v.text.data() + v.text.size()) {
+      fail(v.loc, "action cost " + quote(v.text) + " is not an integer", kUnsupported);
+    }
+    if (value < 0) fail(v.loc, "action cost " + quote(v.text) + " is negative");
+    e.increase_value = value;
+  } else if (v.kind == TokenKind::kOpen) {
+    next();
+    const Token& f = expect_name("a cost function name");
+    auto it = d_->function_index.find(std::string(f.text));
+    if (it == d_->function_index.end()) fail(f.loc, "unknown function " + quote(f.text));
+    if (it->second == d_->total_cost_function)
+      fail(f.loc, "total-cost cannot be increased by itself");
+    e.increase_function = it->second;
+    while (!at_close()) e.args.push_back(term("as a function argument"));
+    next();
+    const FunctionDecl& fd = d_->functions[it->second];
+    check_arity("function", fd.name, fd.params.size(), e.args.size(), f.loc);
+  } else {
+    fail(v.loc, "expected a number or a function term after (total-cost), found " + describe(v));
+  }
+}
+
 Effect Parser::effect(int depth, bool allow_cost) {
   const Token& open = next();
   if (open.kind != TokenKind::kOpen)
@@ -628,41 +668,7 @@ Effect Parser::effect(int depth, bool allow_cost) {
   }
   if (h == "increase") {
     usage_.mark(usage_.costs, head.loc);
-    e.kind = Effect::Kind::kIncrease;
-    expect_open("before 'total-cost'");
-    const Token& fn = expect_name("'total-cost'");
-    if (fn.text != "total-cost") {
-      fail(fn.loc,
-           "only (increase (total-cost) ...) is supported, not numeric fluent " + quote(fn.text),
-           kUnsupported);
-    }
-    if (d_->total_cost_function < 0) fail(fn.loc, "'total-cost' is not declared in :functions");
-    expect_close("after 'total-cost'");
-    const Token& v = peek();
-    if (v.kind == TokenKind::kNumber) {
-      next();
-      int64_t value = 0;
-      auto [ptr, ec] = std::from_chars(v.text.data(), v.text.data() + v.text.size(), value);
-      if (ec != std::errc() || ptr != v.text.data() + v.text.size()) {
-        fail(v.loc, "action cost " + quote(v.text) + " is not an integer", kUnsupported);
-      }
-      if (value < 0) fail(v.loc, "action cost " + quote(v.text) + " is negative");
-      e.increase_value = value;
-    } else if (v.kind == TokenKind::kOpen) {
-      next();
-      const Token& f = expect_name("a cost function name");
-      auto it = d_->function_index.find(std::string(f.text));
-      if (it == d_->function_index.end()) fail(f.loc, "unknown function " + quote(f.text));
-      if (it->second == d_->total_cost_function)
-        fail(f.loc, "total-cost cannot be increased by itself");
-      e.increase_function = it->second;
-      while (!at_close()) e.args.push_back(term("as a function argument"));
-      next();
-      const FunctionDecl& fd = d_->functions[it->second];
-      check_arity("function", fd.name, fd.params.size(), e.args.size(), f.loc);
-    } else {
-      fail(v.loc, "expected a number or a function term after (total-cost), found " + describe(v));
-    }
+    increase_effect(e);
     expect_close("after the increase");
     return e;
   }

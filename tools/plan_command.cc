@@ -382,10 +382,28 @@ int write_world_outputs(const PlanOptions& o, const planner::SearchResult& r,
   return exit_code::kSuccess;
 }
 
+// The grounded task, with its counts on stderr unless `quiet`.
+planner::Task ground_task(const pddl::Domain& d, const pddl::Problem& p, bool quiet) {
+  planner::GroundingStats gs;
+  planner::Task task = planner::ground(d, p, &gs);
+  if (!quiet) {
+    std::fprintf(stderr, "grounded: %zu facts, %zu operators, %zu axioms in %.3f s\n",
+                 task.num_facts(), task.operators.size(), task.axioms.size(), gs.seconds);
+  }
+  return task;
+}
+
+// "search: ALGORITHM with HEURISTICS ..." on stderr, and the progress lines after it.
+void announce_search(const std::string& search, planner::SearchOptions& so) {
+  so.progress = &std::cerr;
+  std::fprintf(stderr, "search: %s with %s%s%s (heuristic costs: %s)\n", search.c_str(),
+               planner::heuristics_of(so).c_str(),
+               so.recheck_heuristic.empty() ? "" : ", rechecked with ",
+               so.recheck_heuristic.c_str(), planner::cost_type_name(so.heuristic_cost_type));
+}
+
 }  // namespace
 
-// Configure, check the outputs, parse, ground, start the plugins, search, report, validate,
-// explain the steps, write the plan and the world outputs: each step below, in that order.
 int run_plan(const PlanOptions& o) {
   // However the run ends, the watchdog must not fire after it (tools/limits.h).
   struct Disarm {
@@ -413,13 +431,8 @@ int run_plan(const PlanOptions& o) {
   pddl::Domain d = pddl::parse_domain_file(o.domain);
   pddl::Problem p = pddl::parse_problem_file(o.problem, d);
   print_warnings(d, &p);
-  planner::GroundingStats gs;
   limits::Watchdog::phase("grounding");
-  planner::Task task = planner::ground(d, p, &gs);
-  if (!o.quiet) {
-    std::fprintf(stderr, "grounded: %zu facts, %zu operators, %zu axioms in %.3f s\n",
-                 task.num_facts(), task.operators.size(), task.axioms.size(), gs.seconds);
-  }
+  planner::Task task = ground_task(d, p, o.quiet);
   limits::Watchdog::phase("starting the plugins");
   std::string usage_error;
   std::unique_ptr<attachments::PluginWorld> world = make_world(d, p, o.plugins, usage_error);
@@ -435,13 +448,7 @@ int run_plan(const PlanOptions& o) {
     return exit_code::kOutOfTime;
   }
   so.time_limit_seconds = time_limit - since_start();
-  if (!o.quiet) {
-    so.progress = &std::cerr;
-    std::fprintf(stderr, "search: %s with %s%s%s (heuristic costs: %s)\n", o.search.c_str(),
-                 planner::heuristics_of(so).c_str(),
-                 so.recheck_heuristic.empty() ? "" : ", rechecked with ",
-                 so.recheck_heuristic.c_str(), planner::cost_type_name(so.heuristic_cost_type));
-  }
+  if (!o.quiet) announce_search(o.search, so);
 
   limits::Watchdog::phase("search (with its heuristics and plugin calls)");
   planner::SearchResult r = planner::search(task, so);

@@ -571,176 +571,212 @@ std::string step_text(const PlanStep& s) {
 
 }  // namespace
 
-Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const Plan& plan,
-                planner::WorldModel* world, const std::vector<planner::WorldId>* worlds) {
-  Result r;
-  r.unit_cost = !problem.minimize_total_cost;
-  if (domain.has_attachments() && !world) {
-    r.message = "the domain has semantic attachments: validating needs its plugins";
+namespace {
+
+// One branch per combination of attached-effect outcomes still possible (one without).
+struct Branch {
+  Executor ex;
+  int64_t cost, outcome_cost;
+  std::vector<planner::WorldId> path;  // the worlds so far, the initial one first
+};
+
+// validate(): the plan's steps applied to every branch in turn, branches in the same state and
+// world merged, and beyond kMaxBranches the kBeam cheapest followed.
+class PlanRun {
+ public:
+  PlanRun(const Plan& plan, planner::WorldModel* world, const std::vector<planner::WorldId>* worlds)
+      : plan_(plan), world_(world), worlds_(worlds) {}
+
+  Result run(const pddl::Domain& domain, const pddl::Problem& problem) {
+    Result r;
+    r.unit_cost = !problem.minimize_total_cost;
+    if (domain.has_attachments() && !world_) {
+      r.message = "the domain has semantic attachments: validating needs its plugins";
+      return r;
+    }
+    std::vector<Branch> frontier;
+    frontier.push_back({Executor(domain, problem, world_), 0, 0, {}});
+    frontier[0].path.push_back(frontier[0].ex.world());
+    if (worlds_ && !worlds_->empty() && (*worlds_)[0] != frontier[0].ex.world()) {
+      r.message = "the plan's first world is not the initial world";
+      return r;
+    }
+    for (size_t i = 0; i < plan_.steps.size(); ++i) {
+      const PlanStep& s = plan_.steps[i];
+      std::vector<Branch> next;
+      std::string why;
+      for (Branch& b : frontier) apply(b, s, i, next, why);
+      if (next.empty()) {
+        r.failed_step = static_cast<int>(i);
+        r.undecided = pruned_at_ >= 0;  // the combinations set aside might have gone on
+        r.message = r.undecided ? undecided() + "; every one followed fails at step " +
+                                      std::to_string(i + 1) + " " + step_text(s) + ": " + why
+                                : pddl::format_position(plan_.file, s.loc) + "step " +
+                                      std::to_string(i + 1) + " " + step_text(s) + ": " + why;
+        return r;
+      }
+      merge(next);
+      if (next.size() > kMaxBranches) keep_cheapest(next, i);
+      frontier = std::move(next);
+    }
+    return finish(frontier, r);
+  }
+
+ private:
+  // Applies step `s` (number i) to branch `b`: its successors, one per outcome the plugins
+  // accept (and the plan's worlds allow), go to `next`; `why` gets the first reason a branch
+  // fails.
+  void apply(Branch& b, const PlanStep& s, size_t i, std::vector<Branch>& next, std::string& why) {
+    calls_.clear();
+    int64_t cost = b.cost;
+    std::string w = b.ex.apply(s, cost, calls_);
+    if (w.empty() && b.ex.undefined_cost()) w = "its cost is not defined in :init";
+    if (!w.empty()) {
+      if (why.empty()) why = w;
+      return;
+    }
+    // The plugins' transition checks, as in planning (docs/plugins.md, "Refinement"): every
+    // step, also one that leaves the world unchanged.
+    std::string rejected;
+    auto accepted = [&](planner::WorldId to) {
+      return !world_ ||
+             world_->accepts(b.ex.last_action(), b.ex.last_args(), b.ex.world(), to, rejected);
+    };
+    // What an accepted step costs beyond its outcome's cost (plugins' transition_cost), as the
+    // search adds it.
+    auto extra = [&](planner::WorldId to) -> int64_t {
+      return world_ && world_->has_extra_costs()
+                 ? world_->extra_cost(b.ex.last_action(), b.ex.last_args(), b.ex.world(), to)
+                 : 0;
+    };
+    if (calls_.empty()) {
+      if (!accepted(b.ex.world())) {
+        if (why.empty()) why = "the transition check rejects it: " + rejected;
+        return;
+      }
+      const int64_t e = extra(b.ex.world());
+      b.ex.compute_derived();
+      b.path.push_back(b.ex.world());
+      next.push_back({std::move(b.ex), cost + e, b.outcome_cost + e, std::move(b.path)});
+      return;
+    }
+    outcomes_of_calls(b.ex.world());
+    bool any = false, reached = false;
+    for (const planner::WorldOutcome& o : outcomes_) {
+      if (worlds_ && i + 1 < worlds_->size() && o.world != (*worlds_)[i + 1]) continue;
+      reached = true;
+      if (!accepted(o.world)) continue;
+      any = true;
+      const int64_t e = extra(o.world);
+      Executor ex = b.ex;
+      ex.set_world(o.world);
+      ex.compute_derived();
+      std::vector<planner::WorldId> path = b.path;
+      path.push_back(o.world);
+      next.push_back(
+          {std::move(ex), cost + o.cost + e, b.outcome_cost + o.cost + e, std::move(path)});
+    }
+    if (!any && why.empty()) {
+      why = outcomes_.empty() ? "its attached effects have no outcome in this world (the step is "
+                                "impossible there)"
+            : !reached        ? "its attached effects cannot reach the world the plan says"
+                              : "the transition check rejects every outcome: " + rejected;
+    }
+  }
+
+  // The outcomes of the attached effects in calls_, one after the other, from world `from`.
+  void outcomes_of_calls(planner::WorldId from) {
+    outcomes_.assign(1, {from, 0});
+    for (const AttachedCall& c : calls_) {
+      next_outcomes_.clear();
+      for (const planner::WorldOutcome& o : outcomes_) {
+        const size_t first = next_outcomes_.size();
+        world_->apply(c.effect, c.args, o.world, next_outcomes_);
+        for (size_t k = first; k < next_outcomes_.size(); ++k) next_outcomes_[k].cost += o.cost;
+      }
+      outcomes_.swap(next_outcomes_);
+    }
+  }
+
+  // Branches in the same state and world become one, the cheapest.
+  static void merge(std::vector<Branch>& next) {
+    if (next.size() < 2) return;
+    std::map<std::vector<int32_t>, size_t> seen;
+    std::vector<Branch> merged;
+    for (Branch& b : next) {
+      auto [it, fresh] = seen.emplace(b.ex.fingerprint(), merged.size());
+      if (fresh) {
+        merged.push_back(std::move(b));
+      } else if (b.cost < merged[it->second].cost) {
+        merged[it->second].cost = b.cost;
+        merged[it->second].outcome_cost = b.outcome_cost;
+        merged[it->second].path = std::move(b.path);
+      }
+    }
+    next = std::move(merged);
+  }
+
+  // Follows the cheapest so far (a beam) after step i: a plan they make valid is valid; one they
+  // do not is undecided, since the combinations set aside might have.
+  void keep_cheapest(std::vector<Branch>& next, size_t i) {
+    std::vector<size_t> order(next.size());
+    for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return next[a].cost < next[b].cost; });
+    std::vector<Branch> kept;
+    kept.reserve(kBeam);
+    for (size_t k = 0; k < kBeam; ++k) kept.push_back(std::move(next[order[k]]));
+    next = std::move(kept);
+    if (pruned_at_ < 0) pruned_at_ = static_cast<int>(i);
+  }
+
+  // The goal test on every branch left: valid with the cheapest branch that reaches the goal.
+  Result& finish(std::vector<Branch>& frontier, Result& r) const {
+    std::string why;
+    const Branch* best = nullptr;
+    for (Branch& b : frontier) {
+      std::string w = b.ex.check_goal();
+      if (w.empty()) {
+        if (!best || b.cost < best->cost) best = &b;
+      } else if (why.empty()) {
+        why = w;
+      }
+    }
+    if (!best) {
+      r.undecided = pruned_at_ >= 0;
+      r.message = r.undecided ? undecided() + "; none of them reaches the goal: " + why
+                              : "after " + std::to_string(plan_.steps.size()) + " step(s): " + why;
+      return r;
+    }
+    r.cost = best->cost;
+    r.followed_all = pruned_at_ < 0;
+    if (best->outcome_cost > 0) r.unit_cost = false;
+    if (world_) r.worlds = best->path;
+    r.valid = true;
     return r;
   }
-  // One branch per combination of attached-effect outcomes still possible (one without).
-  struct Branch {
-    Executor ex;
-    int64_t cost, outcome_cost;
-    std::vector<planner::WorldId> path;  // the worlds so far, the initial one first
-  };
-  std::vector<Branch> frontier;
-  frontier.push_back({Executor(domain, problem, world), 0, 0, {}});
-  frontier[0].path.push_back(frontier[0].ex.world());
-  if (worlds && !worlds->empty() && (*worlds)[0] != frontier[0].ex.world()) {
-    r.message = "the plan's first world is not the initial world";
-    return r;
-  }
-  std::vector<AttachedCall> calls;
-  std::vector<planner::WorldOutcome> outcomes, next_outcomes;
-  // The step after which combinations of outcomes were first set aside (-1: none was).
-  int pruned_at = -1;
-  auto undecided = [&](int step) {
-    return "after step " + std::to_string(step + 1) + " more than " +
+
+  std::string undecided() const {
+    return "after step " + std::to_string(pruned_at_ + 1) + " more than " +
            std::to_string(kMaxBranches) +
            " distinct combinations of attached-effect outcomes were possible, and the validator "
            "followed the " +
            std::to_string(kBeam) + " cheapest on from there";
-  };
-  for (size_t i = 0; i < plan.steps.size(); ++i) {
-    const PlanStep& s = plan.steps[i];
-    std::vector<Branch> next;
-    std::string why;
-    for (Branch& b : frontier) {
-      calls.clear();
-      int64_t cost = b.cost;
-      std::string w = b.ex.apply(s, cost, calls);
-      if (w.empty() && b.ex.undefined_cost()) w = "its cost is not defined in :init";
-      if (!w.empty()) {
-        if (why.empty()) why = w;
-        continue;
-      }
-      // The plugins' transition checks, as in planning (docs/plugins.md, "Refinement"): every
-      // step, also one that leaves the world unchanged.
-      std::string rejected;
-      auto accepted = [&](planner::WorldId to) {
-        return !world ||
-               world->accepts(b.ex.last_action(), b.ex.last_args(), b.ex.world(), to, rejected);
-      };
-      // What an accepted step costs beyond its outcome's cost (plugins' transition_cost), as
-      // the search adds it.
-      auto extra = [&](planner::WorldId to) -> int64_t {
-        return world && world->has_extra_costs()
-                   ? world->extra_cost(b.ex.last_action(), b.ex.last_args(), b.ex.world(), to)
-                   : 0;
-      };
-      if (calls.empty()) {
-        if (!accepted(b.ex.world())) {
-          if (why.empty()) why = "the transition check rejects it: " + rejected;
-          continue;
-        }
-        const int64_t e = extra(b.ex.world());
-        b.ex.compute_derived();
-        b.path.push_back(b.ex.world());
-        next.push_back({std::move(b.ex), cost + e, b.outcome_cost + e, std::move(b.path)});
-        continue;
-      }
-      outcomes.assign(1, {b.ex.world(), 0});
-      for (const AttachedCall& c : calls) {
-        next_outcomes.clear();
-        for (const planner::WorldOutcome& o : outcomes) {
-          size_t first = next_outcomes.size();
-          world->apply(c.effect, c.args, o.world, next_outcomes);
-          for (size_t k = first; k < next_outcomes.size(); ++k) next_outcomes[k].cost += o.cost;
-        }
-        outcomes.swap(next_outcomes);
-      }
-      bool any = false, reached = false;
-      for (const planner::WorldOutcome& o : outcomes) {
-        if (worlds && i + 1 < worlds->size() && o.world != (*worlds)[i + 1]) continue;
-        reached = true;
-        if (!accepted(o.world)) continue;
-        any = true;
-        const int64_t e = extra(o.world);
-        Executor ex = b.ex;
-        ex.set_world(o.world);
-        ex.compute_derived();
-        std::vector<planner::WorldId> path = b.path;
-        path.push_back(o.world);
-        next.push_back(
-            {std::move(ex), cost + o.cost + e, b.outcome_cost + o.cost + e, std::move(path)});
-      }
-      if (!any && why.empty()) {
-        why = outcomes.empty() ? "its attached effects have no outcome in this world (the step is "
-                                 "impossible there)"
-              : !reached       ? "its attached effects cannot reach the world the plan says"
-                               : "the transition check rejects every outcome: " + rejected;
-      }
-    }
-    if (next.empty()) {
-      r.failed_step = static_cast<int>(i);
-      if (pruned_at >= 0) {
-        // The combinations set aside might have gone on.
-        r.undecided = true;
-        r.message = undecided(pruned_at) + "; every one followed fails at step " +
-                    std::to_string(i + 1) + " " + step_text(s) + ": " + why;
-        return r;
-      }
-      r.message = pddl::format_position(plan.file, s.loc) + "step " + std::to_string(i + 1) + " " +
-                  step_text(s) + ": " + why;
-      return r;
-    }
-    if (next.size() > 1) {  // merge branches in the same state and world, keeping the cheapest
-      std::map<std::vector<int32_t>, size_t> seen;
-      std::vector<Branch> merged;
-      for (Branch& b : next) {
-        auto [it, fresh] = seen.emplace(b.ex.fingerprint(), merged.size());
-        if (fresh) {
-          merged.push_back(std::move(b));
-        } else if (b.cost < merged[it->second].cost) {
-          merged[it->second].cost = b.cost;
-          merged[it->second].outcome_cost = b.outcome_cost;
-          merged[it->second].path = std::move(b.path);
-        }
-      }
-      next = std::move(merged);
-    }
-    if (next.size() > kMaxBranches) {
-      // Follow the cheapest so far (a beam): a plan they make valid is valid; one they do not
-      // is undecided, since the combinations set aside might have.
-      std::vector<size_t> order(next.size());
-      for (size_t k = 0; k < order.size(); ++k) order[k] = k;
-      std::stable_sort(order.begin(), order.end(),
-                       [&](size_t a, size_t b) { return next[a].cost < next[b].cost; });
-      std::vector<Branch> kept;
-      kept.reserve(kBeam);
-      for (size_t k = 0; k < kBeam; ++k) kept.push_back(std::move(next[order[k]]));
-      next = std::move(kept);
-      if (pruned_at < 0) pruned_at = static_cast<int>(i);
-    }
-    frontier = std::move(next);
   }
-  std::string why;
-  const Branch* best = nullptr;
-  for (Branch& b : frontier) {
-    std::string w = b.ex.check_goal();
-    if (w.empty()) {
-      if (!best || b.cost < best->cost) best = &b;
-    } else if (why.empty()) {
-      why = w;
-    }
-  }
-  if (!best) {
-    if (pruned_at >= 0) {
-      r.undecided = true;
-      r.message = undecided(pruned_at) + "; none of them reaches the goal: " + why;
-      return r;
-    }
-    r.message = "after " + std::to_string(plan.steps.size()) + " step(s): " + why;
-    return r;
-  }
-  r.cost = best->cost;
-  r.followed_all = pruned_at < 0;
-  if (best->outcome_cost > 0) r.unit_cost = false;
-  if (world) r.worlds = best->path;
-  r.valid = true;
-  return r;
+
+  const Plan& plan_;
+  planner::WorldModel* world_;
+  const std::vector<planner::WorldId>* worlds_;
+  int pruned_at_ = -1;  // the step after which combinations were first set aside (-1: none was)
+  std::vector<AttachedCall> calls_;
+  std::vector<planner::WorldOutcome> outcomes_, next_outcomes_;
+};
+
+}  // namespace
+
+Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const Plan& plan,
+                planner::WorldModel* world, const std::vector<planner::WorldId>* worlds) {
+  return PlanRun(plan, world, worlds).run(domain, problem);
 }
 
 }  // namespace betty::validator

@@ -14,6 +14,76 @@ namespace {
 // Label sets of more than this many bytes are not computed; the goal facts are the landmarks then.
 constexpr size_t kMaxLabelBytes = size_t{256} << 20;
 
+// Label propagation to the fixpoint (the equation above): label[p * w ...] receives LM(p), w
+// words each. Returns whether the goal proposition was reached.
+bool propagate_labels(const Task& task, const RelaxedTask& rt, const std::vector<uint64_t>& init,
+                      size_t w, std::vector<uint64_t>& label) {
+  const size_t np = rt.num_props;
+  std::vector<uint64_t> scratch(w);
+  label.assign(np * w, 0);
+  std::vector<char> assigned(np, 0), queued(np, 0);
+  std::vector<int32_t> unsatisfied(rt.ops.size());
+  for (size_t u = 0; u < rt.ops.size(); ++u)
+    unsatisfied[u] = static_cast<int32_t>(rt.ops[u].pre_end - rt.ops[u].pre_begin);
+  std::deque<uint32_t> queue;
+  auto assign = [&](uint32_t p) {
+    assigned[p] = 1;
+    for (uint32_t i = rt.precondition_of_begin[p]; i < rt.precondition_of_begin[p + 1]; ++i)
+      --unsatisfied[rt.precondition_of[i]];
+  };
+  auto enqueue = [&](uint32_t p) {
+    if (!queued[p]) {
+      queued[p] = 1;
+      queue.push_back(p);
+    }
+  };
+  for (uint32_t f = 0; f < task.num_facts(); ++f) {
+    if (test_bit(init.data(), f)) {
+      set_bit(&label[f * w], f);
+      assign(f);
+      enqueue(f);
+    }
+  }
+  set_bit(&label[rt.true_prop * w], rt.true_prop);
+  assign(rt.true_prop);
+  enqueue(rt.true_prop);
+  while (!queue.empty()) {
+    uint32_t p = queue.front();
+    queue.pop_front();
+    queued[p] = 0;
+    for (uint32_t i = rt.precondition_of_begin[p]; i < rt.precondition_of_begin[p + 1]; ++i) {
+      uint32_t u = rt.precondition_of[i];
+      if (unsatisfied[u] != 0) continue;
+      const RelaxedTask::Op& op = rt.ops[u];
+      std::fill(scratch.begin(), scratch.end(), 0);
+      for (uint32_t j = op.pre_begin; j < op.pre_end; ++j) {
+        const uint64_t* l = &label[static_cast<size_t>(rt.pre[j]) * w];
+        for (size_t k = 0; k < w; ++k) scratch[k] |= l[k];
+      }
+      for (uint32_t j = op.eff_begin; j < op.eff_end; ++j) {
+        uint32_t e = rt.eff[j];
+        uint64_t* l = &label[static_cast<size_t>(e) * w];
+        if (!assigned[e]) {
+          std::copy(scratch.begin(), scratch.end(), l);
+          set_bit(l, e);
+          assign(e);
+          enqueue(e);
+          continue;
+        }
+        bool changed = false;
+        for (size_t k = 0; k < w; ++k) {
+          uint64_t keep = scratch[k] | (k == e / 64 ? uint64_t{1} << (e % 64) : 0);
+          uint64_t next = l[k] & keep;
+          changed |= next != l[k];
+          l[k] = next;
+        }
+        if (changed) enqueue(e);
+      }
+    }
+  }
+  return assigned[rt.goal_prop] != 0;
+}
+
 }  // namespace
 
 LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task) : Heuristic("lmcount") {
@@ -25,76 +95,13 @@ LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task) : Heuristic("lm
     for (FactId f : task.init) set_bit(init.data(), f);
     axioms.evaluate(init.data());
   }
-  std::vector<FactId> goal_landmarks;
+  std::vector<uint64_t> label;
   if (np * w * 8 <= kMaxLabelBytes) {
-    std::vector<uint64_t> label(np * w, 0), scratch(w);
-    std::vector<char> assigned(np, 0), queued(np, 0);
-    std::vector<int32_t> unsatisfied(rt.ops.size());
-    for (size_t u = 0; u < rt.ops.size(); ++u)
-      unsatisfied[u] = static_cast<int32_t>(rt.ops[u].pre_end - rt.ops[u].pre_begin);
-    std::deque<uint32_t> queue;
-    auto assign = [&](uint32_t p) {
-      assigned[p] = 1;
-      for (uint32_t i = rt.precondition_of_begin[p]; i < rt.precondition_of_begin[p + 1]; ++i)
-        --unsatisfied[rt.precondition_of[i]];
-    };
-    auto enqueue = [&](uint32_t p) {
-      if (!queued[p]) {
-        queued[p] = 1;
-        queue.push_back(p);
-      }
-    };
-    for (uint32_t f = 0; f < task.num_facts(); ++f) {
-      if (test_bit(init.data(), f)) {
-        set_bit(&label[f * w], f);
-        assign(f);
-        enqueue(f);
-      }
-    }
-    set_bit(&label[rt.true_prop * w], rt.true_prop);
-    assign(rt.true_prop);
-    enqueue(rt.true_prop);
-    while (!queue.empty()) {
-      uint32_t p = queue.front();
-      queue.pop_front();
-      queued[p] = 0;
-      for (uint32_t i = rt.precondition_of_begin[p]; i < rt.precondition_of_begin[p + 1]; ++i) {
-        uint32_t u = rt.precondition_of[i];
-        if (unsatisfied[u] != 0) continue;
-        const RelaxedTask::Op& op = rt.ops[u];
-        std::fill(scratch.begin(), scratch.end(), 0);
-        for (uint32_t j = op.pre_begin; j < op.pre_end; ++j) {
-          const uint64_t* l = &label[static_cast<size_t>(rt.pre[j]) * w];
-          for (size_t k = 0; k < w; ++k) scratch[k] |= l[k];
-        }
-        for (uint32_t j = op.eff_begin; j < op.eff_end; ++j) {
-          uint32_t e = rt.eff[j];
-          uint64_t* l = &label[static_cast<size_t>(e) * w];
-          if (!assigned[e]) {
-            std::copy(scratch.begin(), scratch.end(), l);
-            set_bit(l, e);
-            assign(e);
-            enqueue(e);
-            continue;
-          }
-          bool changed = false;
-          for (size_t k = 0; k < w; ++k) {
-            uint64_t keep = scratch[k] | (k == e / 64 ? uint64_t{1} << (e % 64) : 0);
-            uint64_t next = l[k] & keep;
-            changed |= next != l[k];
-            l[k] = next;
-          }
-          if (changed) enqueue(e);
-        }
-      }
-    }
-    if (assigned[rt.goal_prop]) {
+    if (propagate_labels(task, rt, init, w, label)) {
       const uint64_t* goal = &label[static_cast<size_t>(rt.goal_prop) * w];
       for (uint32_t f = 0; f < task.num_facts(); ++f) {
         if (test_bit(goal, f)) landmarks_.push_back(f);
       }
-      std::vector<int32_t> index(task.num_facts(), -1);
-      for (size_t i = 0; i < landmarks_.size(); ++i) index[landmarks_[i]] = static_cast<int32_t>(i);
       preds_.assign(landmarks_.size(), {});
       for (size_t i = 0; i < landmarks_.size(); ++i) {
         const uint64_t* l = &label[static_cast<size_t>(landmarks_[i]) * w];

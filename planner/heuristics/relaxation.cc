@@ -32,97 +32,113 @@ int64_t adjusted_cost(int64_t cost, CostType type) {
   return cost;
 }
 
+namespace {
+
+// complement[f]: the proposition "not f" of each basic fact required false somewhere, numbered
+// from rt.num_props on (recorded in rt.complements), or -1 (the negative condition is dropped).
+std::vector<int64_t> make_complements(const Task& task, RelaxedTask& rt) {
+  const uint32_t nf = static_cast<uint32_t>(task.num_facts());
+  std::vector<int64_t> complement(nf, -1);
+  auto require = [&](const std::vector<FactId>& neg) {
+    for (FactId f : neg) {
+      // An attached atom (also one a projection keeps as a fact, with its relaxed truth) has no
+      // complement: its negation may hold wherever the world says so.
+      if (complement[f] < 0 && !task.facts[f].derived && !task.facts[f].attached) complement[f] = 0;
+    }
+  };
+  for (const Operator& op : task.operators) {
+    require(op.pre_neg);
+    for (const Effect& e : op.effects) require(e.cond_neg);
+  }
+  for (const Axiom& a : task.axioms) require(a.body_neg);
+  require(task.goal_neg);
+  for (uint32_t f = 0; f < nf; ++f) {
+    if (complement[f] < 0) continue;
+    complement[f] = rt.num_props++;
+    rt.complements.emplace_back(f, static_cast<uint32_t>(complement[f]));
+  }
+  return complement;
+}
+
+// Appends the positive conditions and the complements of the negative ones to `out`.
+void add_condition(const std::vector<int64_t>& complement, const std::vector<FactId>& pos,
+                   const std::vector<FactId>& neg, std::vector<uint32_t>& out) {
+  out.insert(out.end(), pos.begin(), pos.end());
+  for (FactId f : neg) {
+    if (complement[f] >= 0) out.push_back(static_cast<uint32_t>(complement[f]));
+  }
+}
+
+void add_op(RelaxedTask& rt, std::vector<uint32_t> p, const std::vector<uint32_t>& e,
+            int32_t source, int64_t cost) {
+  std::sort(p.begin(), p.end());
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.empty()) p.push_back(rt.true_prop);
+  RelaxedTask::Op op;
+  op.pre_begin = static_cast<uint32_t>(rt.pre.size());
+  rt.pre.insert(rt.pre.end(), p.begin(), p.end());
+  op.pre_end = static_cast<uint32_t>(rt.pre.size());
+  op.eff_begin = static_cast<uint32_t>(rt.eff.size());
+  rt.eff.insert(rt.eff.end(), e.begin(), e.end());
+  op.eff_end = static_cast<uint32_t>(rt.eff.size());
+  op.source = source;
+  op.cost = cost;
+  rt.ops.push_back(op);
+}
+
+// The relaxed operators of task operator `o`: one for its unconditional effects, one for each
+// conditional effect (its condition added to the precondition).
+void add_operator(RelaxedTask& rt, const Task& task, uint32_t o, CostType cost_type,
+                  const std::vector<int64_t>& complement) {
+  const Operator& op = task.operators[o];
+  const int64_t c = adjusted_cost(op.cost, cost_type);
+  std::vector<uint32_t> precondition;
+  add_condition(complement, op.pre_pos, op.pre_neg, precondition);
+  std::vector<uint32_t> unconditional;
+  for (const Effect& e : op.effects) {
+    uint32_t added;  // the proposition this effect makes true in the relaxation
+    if (e.add) {
+      added = e.fact;
+    } else if (complement[e.fact] >= 0) {
+      added = static_cast<uint32_t>(complement[e.fact]);
+    } else {
+      continue;
+    }
+    if (e.cond_pos.empty() && e.cond_neg.empty()) {
+      unconditional.push_back(added);
+    } else {
+      std::vector<uint32_t> p = precondition;
+      add_condition(complement, e.cond_pos, e.cond_neg, p);
+      add_op(rt, std::move(p), {added}, static_cast<int32_t>(o), c);
+    }
+  }
+  if (!unconditional.empty()) {
+    std::sort(unconditional.begin(), unconditional.end());
+    unconditional.erase(std::unique(unconditional.begin(), unconditional.end()),
+                        unconditional.end());
+    add_op(rt, precondition, unconditional, static_cast<int32_t>(o), c);
+  }
+}
+
+}  // namespace
+
 RelaxedTask::RelaxedTask(const Task& task, CostType cost_type, bool negative_conditions) {
-  uint32_t nf = static_cast<uint32_t>(task.num_facts());
+  const uint32_t nf = static_cast<uint32_t>(task.num_facts());
   goal_prop = nf;
   true_prop = nf + 1;
   num_props = nf + 2;
-  // complement[f]: the proposition "not f", or -1 (no complement: the negative condition is
-  // dropped).
-  std::vector<int64_t> complement(nf, -1);
-  if (negative_conditions) {
-    auto require = [&](const std::vector<FactId>& neg) {
-      for (FactId f : neg) {
-        // An attached atom (also one a projection keeps as a fact, with its relaxed truth)
-        // has no complement: its negation may hold wherever the world says so.
-        if (complement[f] < 0 && !task.facts[f].derived && !task.facts[f].attached)
-          complement[f] = 0;
-      }
-    };
-    for (const Operator& op : task.operators) {
-      require(op.pre_neg);
-      for (const Effect& e : op.effects) require(e.cond_neg);
-    }
-    for (const Axiom& a : task.axioms) require(a.body_neg);
-    require(task.goal_neg);
-    for (uint32_t f = 0; f < nf; ++f) {
-      if (complement[f] < 0) continue;
-      complement[f] = num_props++;
-      complements.emplace_back(f, static_cast<uint32_t>(complement[f]));
-    }
-  }
-  // The positive conditions and the complements of the negative ones.
-  auto condition = [&](const std::vector<FactId>& pos, const std::vector<FactId>& neg,
-                       std::vector<uint32_t>& out) {
-    out.insert(out.end(), pos.begin(), pos.end());
-    for (FactId f : neg) {
-      if (complement[f] >= 0) out.push_back(static_cast<uint32_t>(complement[f]));
-    }
-  };
-  auto add_op = [&](std::vector<uint32_t> p, const std::vector<uint32_t>& e, int32_t source,
-                    int64_t cost) {
-    std::sort(p.begin(), p.end());
-    p.erase(std::unique(p.begin(), p.end()), p.end());
-    if (p.empty()) p.push_back(true_prop);
-    Op op;
-    op.pre_begin = static_cast<uint32_t>(pre.size());
-    pre.insert(pre.end(), p.begin(), p.end());
-    op.pre_end = static_cast<uint32_t>(pre.size());
-    op.eff_begin = static_cast<uint32_t>(eff.size());
-    eff.insert(eff.end(), e.begin(), e.end());
-    op.eff_end = static_cast<uint32_t>(eff.size());
-    op.source = source;
-    op.cost = cost;
-    ops.push_back(op);
-  };
-  for (uint32_t o = 0; o < task.operators.size(); ++o) {
-    const Operator& op = task.operators[o];
-    int64_t c = adjusted_cost(op.cost, cost_type);
-    std::vector<uint32_t> precondition;
-    condition(op.pre_pos, op.pre_neg, precondition);
-    std::vector<uint32_t> unconditional;
-    for (const Effect& e : op.effects) {
-      uint32_t added;  // the proposition this effect makes true in the relaxation
-      if (e.add) {
-        added = e.fact;
-      } else if (complement[e.fact] >= 0) {
-        added = static_cast<uint32_t>(complement[e.fact]);
-      } else {
-        continue;
-      }
-      if (e.cond_pos.empty() && e.cond_neg.empty()) {
-        unconditional.push_back(added);
-      } else {
-        std::vector<uint32_t> p = precondition;
-        condition(e.cond_pos, e.cond_neg, p);
-        add_op(std::move(p), {added}, static_cast<int32_t>(o), c);
-      }
-    }
-    if (!unconditional.empty()) {
-      std::sort(unconditional.begin(), unconditional.end());
-      unconditional.erase(std::unique(unconditional.begin(), unconditional.end()),
-                          unconditional.end());
-      add_op(precondition, unconditional, static_cast<int32_t>(o), c);
-    }
-  }
+  const std::vector<int64_t> complement =
+      negative_conditions ? make_complements(task, *this) : std::vector<int64_t>(nf, -1);
+  for (uint32_t o = 0; o < task.operators.size(); ++o)
+    add_operator(*this, task, o, cost_type, complement);
   for (const Axiom& a : task.axioms) {
     std::vector<uint32_t> body;
-    condition(a.body_pos, a.body_neg, body);
-    add_op(std::move(body), {a.head}, -1, 0);
+    add_condition(complement, a.body_pos, a.body_neg, body);
+    add_op(*this, std::move(body), {a.head}, -1, 0);
   }
   std::vector<uint32_t> goal;
-  condition(task.goal_pos, task.goal_neg, goal);
-  add_op(std::move(goal), {goal_prop}, -1, 0);
+  add_condition(complement, task.goal_pos, task.goal_neg, goal);
+  add_op(*this, std::move(goal), {goal_prop}, -1, 0);
 
   std::vector<std::pair<uint32_t, uint32_t>> pre_pairs, eff_pairs;
   for (uint32_t u = 0; u < ops.size(); ++u) {
@@ -174,6 +190,8 @@ RelaxationHeuristic::RelaxationHeuristic(const Task& task, CostType cost_type, K
   marked_prop_.assign(rt_.num_props, 0);
 }
 
+// One function of about 80 lines: the generalised Dijkstra exploration every h_max, h_add and h_FF
+// evaluation runs, with its bucket and heap queues inline (the hot loop of those heuristics).
 void RelaxationHeuristic::explore(const uint64_t* bits) {
   constexpr int64_t kInf = Heuristic::kDeadEnd;
   std::fill(cost_.begin(), cost_.end(), kInf);
