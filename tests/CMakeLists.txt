@@ -165,3 +165,14 @@ target_compile_definitions(betty_chain_tests PRIVATE
   BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(betty_chain_tests betty chain_world geometry)
 gtest_discover_tests(betty_chain_tests PROPERTIES TIMEOUT 600)
+
+# The include roots enforce the layers: a planner header is not found with betty_pddl's root
+# alone, and is with betty_planner's and betty_pddl's (its real dependencies).
+add_test(NAME Build.LayersKeepPlannerOutOfPddl
+  COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${CMAKE_BINARY_DIR}/include/betty_pddl
+    ${CMAKE_CURRENT_SOURCE_DIR}/data/layers/includes_planner.cc)
+set_tests_properties(Build.LayersKeepPlannerOutOfPddl PROPERTIES
+  PASS_REGULAR_EXPRESSION "planner/task.h: No such file")
+add_test(NAME Build.LayersLetPlannerSeePddl
+  COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${CMAKE_BINARY_DIR}/include/betty_pddl
+    -I${CMAKE_BINARY_DIR}/include/betty_planner ${CMAKE_CURRENT_SOURCE_DIR}/data/layers/includes_planner.cc)
