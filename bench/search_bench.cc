@@ -1,6 +1,8 @@
 // Search benchmark: runs `betty plan` with one configuration on every shared instance, end to end
 // (a fresh process each: parsing, grounding, search, validation), and prints a table beside Fast
-// Downward's reference results, with ratios, and a summary line.
+// Downward's reference results, with ratios and betty's peak memory, then a table per domain
+// (coverage of both, median time ratio, median and worst cost ratio, median memory) and a summary
+// line.
 //
 //   search_bench --config satisficing|optimal [--limit SECONDS] [--betty PATH] [--only SUBSTRING]
 //                [--solved-only] [BENCHMARKS_DIR] [-- EXTRA BETTY ARGUMENTS]
@@ -55,6 +57,37 @@ double field(const std::string& out, const std::string& key) {
 
 using betty::bench::median;
 
+// What one domain's instances gave.
+struct DomainTally {
+  int instances = 0, solved = 0, fd_solved = 0, both = 0;
+  std::vector<double> time_ratios, cost_ratios, memory_mb;
+};
+
+double worst(const std::vector<double>& v) {
+  return v.empty() ? 0 : *std::max_element(v.begin(), v.end());
+}
+
+void print_domains(const std::map<std::string, DomainTally>& domains, const char* fd_name) {
+  std::printf("\n%-28s %5s %6s %6s %11s %11s %10s %8s\n", "domain", "inst", "betty", fd_name,
+              "time_ratio", "cost_ratio", "worst_cost", "mem_MB");
+  DomainTally all;
+  for (const auto& [name, d] : domains) {
+    std::printf("%-28s %5d %6d %6d %11.3f %11.3f %10.3f %8.1f\n", name.c_str(), d.instances,
+                d.solved, d.fd_solved, median(d.time_ratios), median(d.cost_ratios),
+                worst(d.cost_ratios), median(d.memory_mb));
+    all.instances += d.instances;
+    all.solved += d.solved;
+    all.fd_solved += d.fd_solved;
+    all.both += d.both;
+    all.time_ratios.insert(all.time_ratios.end(), d.time_ratios.begin(), d.time_ratios.end());
+    all.cost_ratios.insert(all.cost_ratios.end(), d.cost_ratios.begin(), d.cost_ratios.end());
+    all.memory_mb.insert(all.memory_mb.end(), d.memory_mb.begin(), d.memory_mb.end());
+  }
+  std::printf("%-28s %5d %6d %6d %11.3f %11.3f %10.3f %8.1f\n", "all", all.instances, all.solved,
+              all.fd_solved, median(all.time_ratios), median(all.cost_ratios),
+              worst(all.cost_ratios), median(all.memory_mb));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -94,12 +127,13 @@ int main(int argc, char** argv) {
   std::printf("config: %s (betty plan%s%s), limit %.0f s per instance\n", config.c_str(),
               args.c_str(), extra.c_str(), limit);
   if (optimal) {
-    std::printf("%-44s %6s %6s %10s %10s %9s %9s %8s %8s %7s\n", "instance", "cost", "fd", "exp_lj",
-                "fd_exp_lj", "exp/s", "fd_exp/s", "time_s", "fd_s", "ratio");
+    std::printf("%-44s %6s %6s %10s %10s %9s %9s %8s %8s %7s %7s\n", "instance", "cost", "fd",
+                "exp_lj", "fd_exp_lj", "exp/s", "fd_exp/s", "time_s", "fd_s", "ratio", "mem_MB");
   } else {
-    std::printf("%-44s %6s %6s %10s %10s %8s %8s %7s\n", "instance", "cost", "fd", "expanded",
-                "fd_exp", "time_s", "fd_s", "ratio");
+    std::printf("%-44s %6s %6s %10s %10s %8s %8s %7s %7s\n", "instance", "cost", "fd", "expanded",
+                "fd_exp", "time_s", "fd_s", "ratio", "mem_MB");
   }
+  std::map<std::string, DomainTally> domains;
   int solved = 0, fd_solved = 0, both = 0, same_cost = 0, cost_mismatch = 0, fewer_exp = 0,
       faster_eps = 0, compared = 0;
   std::vector<double> ratios;
@@ -135,7 +169,16 @@ int main(int argc, char** argv) {
         ok ? std::to_string(static_cast<long long>(cost)) : "rc=" + std::to_string(code);
     std::string fdc = fd_ok ? std::to_string(static_cast<long long>(fd_cost)) : "-";
     double ratio = ok && fd_ok && fd_s > 0 ? wall / fd_s : -1;
+    const double memory_mb = ok ? field(out, "peak memory") / 1024 : -1;
+    DomainTally& dom = domains[c[col["domain"]]];
+    ++dom.instances;
+    dom.solved += ok ? 1 : 0;
+    dom.fd_solved += fd_ok ? 1 : 0;
+    if (ok) dom.memory_mb.push_back(memory_mb);
     if (ok && fd_ok) {
+      ++dom.both;
+      if (ratio > 0) dom.time_ratios.push_back(ratio);
+      if (fd_cost > 0) dom.cost_ratios.push_back(cost / fd_cost);
       ++both;
       ratios.push_back(ratio);
       if (optimal) {
@@ -160,15 +203,17 @@ int main(int argc, char** argv) {
           faster_eps += eps >= fd_eps ? 1 : 0;
         }
       }
-      std::printf("%-44s %6s %6s %10.0f %10.0f %9.0f %9.0f %8.2f %8.2f %7.3f\n", problem.c_str(),
-                  costs.c_str(), fdc.c_str(), ok ? lj : -1, fd_lj, eps, fd_eps, wall, fd_s, ratio);
+      std::printf("%-44s %6s %6s %10.0f %10.0f %9.0f %9.0f %8.2f %8.2f %7.3f %7.1f\n",
+                  problem.c_str(), costs.c_str(), fdc.c_str(), ok ? lj : -1, fd_lj, eps, fd_eps,
+                  wall, fd_s, ratio, memory_mb);
     } else {
-      std::printf("%-44s %6s %6s %10.0f %10.0f %8.2f %8.2f %7.3f\n", problem.c_str(), costs.c_str(),
-                  fdc.c_str(), ok ? field(out, "expanded") : -1, num(c[col["fd_lama_expansions"]]),
-                  wall, fd_s, ratio);
+      std::printf("%-44s %6s %6s %10.0f %10.0f %8.2f %8.2f %7.3f %7.1f\n", problem.c_str(),
+                  costs.c_str(), fdc.c_str(), ok ? field(out, "expanded") : -1,
+                  num(c[col["fd_lama_expansions"]]), wall, fd_s, ratio, memory_mb);
     }
     std::fflush(stdout);
   }
+  print_domains(domains, optimal ? "fd_opt" : "lama");
   if (optimal) {
     std::printf(
         "summary: solved %d (FD %d), both %d, same optimal cost %d, different cost %d, expansions "
