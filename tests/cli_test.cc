@@ -407,6 +407,47 @@ namespace {
 const std::string kGridDomain = kSource + "/domains/gridworld/domain.pddl";
 const std::string kGridProblems = kSource + "/problems/gridworld/";
 
+// --anytime writes every cheaper plan as it is found (PLAN.1, PLAN.2, ...), each validated, and
+// here, on a small task, proves the last one optimal.
+TEST(Cli, AnytimeWritesEachCheaperPlan) {
+  const std::string plan = temp_file("anytime.plan", "");
+  for (int k = 1; k < 50; ++k) fs::remove(plan + "." + std::to_string(k));
+  const std::string domain = kBench + "/blocks/domain.pddl";
+  const std::string problem = kBench + "/blocks/probBLOCKS-8-0.pddl";
+  Outcome res = run("plan " + domain + " " + problem + " --anytime --plan-file " + plan);
+  ASSERT_EQ(res.code, 0) << res.output;
+  EXPECT_NE(res.output.find("cheapest proved optimal: yes"), std::string::npos) << res.output;
+  EXPECT_NE(res.output.find("plan cost: 18\n"), std::string::npos) << res.output;
+  int plans = 0;
+  long previous = -1;
+  while (fs::exists(plan + "." + std::to_string(plans + 1))) {
+    ++plans;
+    std::ifstream in(plan + "." + std::to_string(plans));
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const size_t at = text.find("; cost = ");
+    ASSERT_NE(at, std::string::npos) << text;
+    const long cost = std::stol(text.substr(at + 9));
+    if (previous >= 0) {
+      EXPECT_LT(cost, previous);
+    }
+    previous = cost;
+    Outcome v =
+        run("validate " + domain + " " + problem + " " + plan + "." + std::to_string(plans));
+    EXPECT_EQ(v.code, 0) << v.output;
+  }
+  EXPECT_GE(plans, 2) << res.output;  // the first (greedy) plan costs more here
+  EXPECT_EQ(previous, 18);
+  EXPECT_NE(res.output.find("plans: " + std::to_string(plans) + "\n"), std::string::npos)
+      << res.output;
+  // Not with semantic attachments (usage error).
+  res = run("plan " + kGridDomain + " " + kGridProblems + "corridor.pddl --world " + kGridProblems +
+            "corridor-near.map --anytime --plan-file " + plan);
+  EXPECT_EQ(res.code, 36) << res.output;
+  EXPECT_NE(res.output.find("--anytime is for tasks without semantic attachments"),
+            std::string::npos)
+      << res.output;
+}
+
 TEST(CliAttachments, PlansWithThePluginFromTheDefaultPath) {
   std::string plan = temp_file("grid.plan", "");
   Outcome r = run("plan " + kGridDomain + " " + kGridProblems + "corridor.pddl --world " +
@@ -758,8 +799,8 @@ TEST(CliGeometry, AValidatorBeamValidatesALongGeometricPlan) {
   std::string dir = kSource + "/problems/betty/";
   std::string plan = temp_file("chain-3.plan", ""), prefix = temp_file("chain-3-prefix.plan", "");
   const std::string task = kSource + "/domains/betty/domain.pddl " + dir + "chain-3.pddl ";
-  Outcome r = run("plan " + task + "--world " + dir + "chain-3.yaml --plan-file " + plan +
-                  " --quiet");
+  Outcome r =
+      run("plan " + task + "--world " + dir + "chain-3.yaml --plan-file " + plan + " --quiet");
   ASSERT_EQ(r.code, 0) << r.output;
   Outcome v = run("validate " + task + plan + " --world " + dir + "chain-3.yaml");
   EXPECT_EQ(v.code, 0) << v.output;

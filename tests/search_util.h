@@ -12,21 +12,24 @@
 
 namespace betty::planner {
 
+// Checks a search's plan with the lifted validator: valid, and of the cost the search said.
+inline void expect_valid(const testing::Loaded& l, const SearchResult& r) {
+  validator::Plan plan;
+  for (uint32_t op : r.plan) {
+    validator::PlanStep s;
+    s.action = l.d.actions[l.t.operators[op].action].name;
+    for (int a : l.t.operators[op].args) s.args.push_back(l.p.objects[a].name);
+    plan.steps.push_back(s);
+  }
+  validator::Result v = validator::validate(l.d, l.p, plan);
+  EXPECT_TRUE(v.valid) << v.message;
+  EXPECT_EQ(v.cost, r.cost);
+}
+
 // Runs the search and checks the plan with the lifted validator.
 inline SearchResult solve(const testing::Loaded& l, SearchOptions o) {
   SearchResult r = search(l.t, o);
-  if (r.status == SearchStatus::kSolved) {
-    validator::Plan plan;
-    for (uint32_t op : r.plan) {
-      validator::PlanStep s;
-      s.action = l.d.actions[l.t.operators[op].action].name;
-      for (int a : l.t.operators[op].args) s.args.push_back(l.p.objects[a].name);
-      plan.steps.push_back(s);
-    }
-    validator::Result v = validator::validate(l.d, l.p, plan);
-    EXPECT_TRUE(v.valid) << v.message;
-    EXPECT_EQ(v.cost, r.cost);
-  }
+  if (r.status == SearchStatus::kSolved) expect_valid(l, r);
   return r;
 }
 

@@ -17,6 +17,7 @@
 #include "attachments/plugin_world.h"
 #include "pddl/parser.h"
 #include "planner/grounder.h"
+#include "planner/search/anytime.h"
 #include "planner/search/defaults.h"
 #include "planner/search/search.h"
 #include "tools/common.h"
@@ -112,6 +113,11 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
       "--heuristic-costs", o.heuristic_costs,
       "normal | one | plusone: costs the heuristic sees (default: one for greedy searches, normal "
       "otherwise)");
+  plan->add_flag(
+      "--anytime", o.anytime,
+      "After the first plan, keep looking for cheaper ones until the time limit (weighted "
+      "A* with weights 5, 3, 2, 1, pruned at the best cost); each plan goes to "
+      "PLAN_FILE.1, PLAN_FILE.2, ... (without semantic attachments)");
   plan->add_flag("--no-preferred", o.no_preferred,
                  "Do not use preferred operators in lazy greedy search");
   plan->add_option("--plan-file", o.plan_file, "Where the plan goes (default sas_plan)");
@@ -402,6 +408,55 @@ void announce_search(const std::string& search, planner::SearchOptions& so) {
                so.recheck_heuristic.c_str(), planner::cost_type_name(so.heuristic_cost_type));
 }
 
+// --anytime: every plan found is validated and written to PLAN_FILE.k as soon as it is found
+// (the search goes on meanwhile); the report is the cheapest plan's, with the counts of all
+// searches.
+template <typename SinceStart>
+int run_anytime(const PlanOptions& o, const pddl::Domain& d, const pddl::Problem& p,
+                const planner::Task& task, const planner::SearchOptions& so,
+                const SinceStart& since_start, size_t memory_allowance) {
+  std::vector<std::string> written;
+  bool failed = false;
+  auto on_plan = [&](const planner::SearchResult& r, size_t k) {
+    limits::Watchdog::phase("validating and writing an anytime plan");
+    const std::string name = o.plan_file + "." + std::to_string(k);
+    std::string text;
+    PlanFile file;
+    if (!validate_found(d, p, task, r, nullptr, name, text)) {
+      failed = true;
+      return false;
+    }
+    if (!check_plan_file(name, file) || !write_plan(file, text)) {
+      std::cerr << "error: cannot write the plan to " << name << "\n";
+      failed = true;
+      return false;
+    }
+    written.push_back(name);
+    if (!o.quiet) {
+      std::fprintf(stderr, "[t=%.2fs] plan %zu: cost %lld, %zu steps, written to %s\n",
+                   since_start(), k, static_cast<long long>(r.cost), r.plan.size(), name.c_str());
+    }
+    limits::Watchdog::phase("anytime search (with its heuristics)");
+    return true;
+  };
+  limits::Watchdog::phase("anytime search (with its heuristics)");
+  planner::AnytimeResult a = planner::anytime_search(task, so, planner::AnytimeOptions{}, on_plan);
+  limits::Watchdog::phase("the report of the search");
+  planner::SearchResult& best = a.best;
+  best.stats = a.total;
+  print_report(best, so, since_start(), memory_allowance, nullptr, o.plugins.stats);
+  if (failed) return exit_code::kCriticalError;
+  if (best.status != planner::SearchStatus::kSolved) return report_no_plan(best, task);
+  std::printf("anytime searches: %zu\nplans: %zu\ncheapest proved optimal: %s\n", a.searches,
+              a.plans, a.proved_optimal ? "yes" : "no");
+  std::printf(
+      "plan length: %zu\nplan cost: %lld\nresult: solved, %zu plan(s) validated and written to "
+      "%s.1 to %s (the last is the cheapest)\n",
+      best.plan.size(), static_cast<long long>(best.cost), written.size(), o.plan_file.c_str(),
+      written.back().c_str());
+  return exit_code::kSuccess;
+}
+
 }  // namespace
 
 int run_plan(const PlanOptions& o) {
@@ -450,6 +505,10 @@ int run_plan(const PlanOptions& o) {
   so.time_limit_seconds = time_limit - since_start();
   if (!o.quiet) announce_search(o.search, so);
 
+  if (o.anytime) {
+    if (world) return usage("--anytime is for tasks without semantic attachments");
+    return run_anytime(o, d, p, task, so, since_start, memory_allowance);
+  }
   limits::Watchdog::phase("search (with its heuristics and plugin calls)");
   planner::SearchResult r = planner::search(task, so);
   limits::Watchdog::phase("the report of the search");

@@ -15,6 +15,7 @@ struct PlanOptions {
   std::string recheck;    // empty: the default (lmcut-alt for astar with lmcut); "none": none
   uint64_t recheck_sample = 1000;
   bool no_deferred = false;
+  bool anytime = false;              // keep improving after the first plan: PLAN_FILE.1, .2, ...
   std::string rejections = "learn";  // learn | exact
   int weight = 2;
   std::string plan_file = "sas_plan";

@@ -139,7 +139,10 @@ SearchStatus EagerSearch::search() {
     }
     expand(e.id);
   }
-  return SearchStatus::kUnsolvable;
+  // Without reopening, a state closed on a path the bound later cut short may lie on a cheaper
+  // plan: the space under a cost bound is then not known exhausted.
+  return greedy_ && opt_.cost_bound != kNoCostBound ? SearchStatus::kUnsolvedIncomplete
+                                                     : SearchStatus::kUnsolvable;
 }
 
 // A deferred state is evaluated now, and the recheck heuristic asked; a state whose key rose
@@ -202,7 +205,7 @@ void EagerSearch::expand(StateId id) {
       if (next_loss < b.end && next_loss->first == op) bound -= next_loss->second;
       bound = std::max<int64_t>(bound, 0);
     }
-    for_each_successor(id, op, [&](StateId s, bool is_new, int64_t cost) {
+    for_each_successor(id, op, opt_.cost_bound - g, [&](StateId s, bool is_new, int64_t cost) {
       const int64_t ng = g + cost;
       Node& m = node(s);
       if (m.dead) return;

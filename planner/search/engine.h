@@ -10,7 +10,7 @@
 //     using SearchEngine::SearchEngine;
 //     SearchStatus search() override {
 //       StateId s = initial_state();
-//       ... evaluate(s, {}, eval_); applicable(s, ops); for_each_successor(s, op, f); ...
+//       ... evaluate(s, {}, eval_); applicable(s, ops); for_each_successor(s, op, budget, f); ...
 //       if (is_goal(s)) { goal_state_ = s; return SearchStatus::kSolved; }
 //     }
 //   };
@@ -124,11 +124,13 @@ class SearchEngine {
   void compute_outcomes(StateId parent, uint32_t op);
   // With attachments: the successor of `parent` by `op` with outcome `o`, interned.
   std::pair<StateId, bool> world_successor(StateId parent, uint32_t op, const WorldOutcome& o);
-  // Calls f(successor, is_new, cost) for every successor of `parent` by `op`.
+  // Calls f(successor, is_new, cost) for every successor of `parent` by `op` whose cost is below
+  // `budget` (the others are not generated).
   template <typename F>
-  void for_each_successor(StateId parent, uint32_t op, F&& f) {
+  void for_each_successor(StateId parent, uint32_t op, int64_t budget, F&& f) {
     const int64_t op_cost = task_.operators[op].cost;
     if (!world_) {
+      if (op_cost >= budget) return;
       auto [s, is_new] = successor(parent, op);
       f(s, is_new, op_cost);
       return;
@@ -137,6 +139,7 @@ class SearchEngine {
     std::vector<WorldOutcome> outcomes;
     outcomes.swap(outcomes_);  // f may not reenter, but keep the buffer ours while it runs
     for (const WorldOutcome& o : outcomes) {
+      if (op_cost + o.cost >= budget) continue;
       auto [s, is_new] = world_successor(parent, op, o);
       f(s, is_new, op_cost + o.cost);
     }

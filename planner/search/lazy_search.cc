@@ -72,7 +72,10 @@ SearchStatus LazySearch::search() {
       goal_state_ = current;
       return SearchStatus::kSolved;
     }
-    if (!take_next(current)) return SearchStatus::kUnsolvable;
+    // Without reopening, the space under a cost bound is not known exhausted (eager_search.cc).
+    if (!take_next(current))
+      return opt_.cost_bound != kNoCostBound ? SearchStatus::kUnsolvedIncomplete
+                                             : SearchStatus::kUnsolvable;
   }
 }
 
@@ -156,8 +159,10 @@ bool LazySearch::take_next(StateId& current) {
       if (e.outcome >= outcomes_.size()) continue;
       const WorldOutcome o = outcomes_[e.outcome];
       cost += o.cost;
+      if (parent_g + cost >= opt_.cost_bound) continue;  // pruned by the bound: not generated
       std::tie(s, is_new) = world_successor(e.parent, e.op, o);
     } else {
+      if (parent_g + cost >= opt_.cost_bound) continue;
       std::tie(s, is_new) = successor(e.parent, e.op);
     }
     Node& m = node(s);

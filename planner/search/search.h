@@ -43,6 +43,8 @@ namespace betty::planner {
 
 enum class SearchAlgorithm { kAStar, kWeightedAStar, kEagerGreedy, kLazyGreedy };
 
+inline constexpr int64_t kNoCostBound = std::numeric_limits<int64_t>::max();
+
 struct SearchOptions {
   SearchAlgorithm algorithm = SearchAlgorithm::kLazyGreedy;
   std::string heuristic = "ff";
@@ -68,6 +70,11 @@ struct SearchOptions {
   int boost = 1000;                 // kLazyGreedy with preferred operators
   CostType heuristic_cost_type = CostType::kNormal;
   double time_limit_seconds = std::numeric_limits<double>::infinity();
+  // Prune every path whose cost reaches this bound (states with g >= cost_bound are not
+  // generated): only plans cheaper than it are found. A* and weighted A*, which reopen states,
+  // prove by exhausting the space that there is none (kUnsolvable; anytime improvement,
+  // planner/search/anytime.h); the greedy searches, which do not, end kUnsolvedIncomplete.
+  int64_t cost_bound = kNoCostBound;
   size_t memory_limit_bytes = 0;     // 0: none
   std::ostream* progress = nullptr;  // progress lines, if given
   WorldModel* world = nullptr;       // required for a task with attachments
