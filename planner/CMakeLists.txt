@@ -1,6 +1,7 @@
 add_library(betty_planner
   task.cc
   grounder.cc
+  pair_reachability.cc
   grounding/normal_form.cc
   grounding/strata.cc
   grounding/datalog.cc
@@ -20,6 +21,7 @@ add_library(betty_planner
   search/eager_search.cc
   search/lazy_search.cc
   search/algorithms.cc
+  search/anytime.cc
   search/defaults.cc
   world.cc)
 betty_include_root(betty_planner planner)

@@ -36,28 +36,7 @@ std::unique_ptr<Loaded> load_benchmark(const std::string& instance) {
 }
 
 std::vector<std::map<std::string, std::string>> reference() {
-  std::ifstream in(kBench + "/reference.tsv");
-  std::vector<std::map<std::string, std::string>> rows;
-  std::string line;
-  std::getline(in, line);
-  auto split = [](const std::string& s) {
-    std::vector<std::string> out;
-    size_t start = 0;
-    while (true) {
-      size_t tab = s.find('\t', start);
-      out.push_back(s.substr(start, tab == std::string::npos ? std::string::npos : tab - start));
-      if (tab == std::string::npos) return out;
-      start = tab + 1;
-    }
-  };
-  std::vector<std::string> header = split(line);
-  while (std::getline(in, line)) {
-    auto cols = split(line);
-    std::map<std::string, std::string> row;
-    for (size_t i = 0; i < header.size() && i < cols.size(); ++i) row[header[i]] = cols[i];
-    rows.push_back(row);
-  }
-  return rows;
+  return reference_rows(kBench);
 }
 
 // Optimal costs of Fast Downward's astar(lmcut()) for the instances it solved quickly.

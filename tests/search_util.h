@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <map>
 #include <string>
+#include <vector>
 
 #include "planner/search/search.h"
 #include "tests/test_util.h"
@@ -31,6 +34,32 @@ inline SearchResult solve(const testing::Loaded& l, SearchOptions o) {
   SearchResult r = search(l.t, o);
   if (r.status == SearchStatus::kSolved) expect_valid(l, r);
   return r;
+}
+
+// The rows of the shared set's reference.tsv, by column name.
+inline std::vector<std::map<std::string, std::string>> reference_rows(const std::string& bench) {
+  std::ifstream in(bench + "/reference.tsv");
+  std::vector<std::map<std::string, std::string>> rows;
+  std::string line;
+  std::getline(in, line);
+  auto split = [](const std::string& s) {
+    std::vector<std::string> out;
+    size_t start = 0;
+    while (true) {
+      size_t tab = s.find('\t', start);
+      out.push_back(s.substr(start, tab == std::string::npos ? std::string::npos : tab - start));
+      if (tab == std::string::npos) return out;
+      start = tab + 1;
+    }
+  };
+  std::vector<std::string> header = split(line);
+  while (std::getline(in, line)) {
+    auto cols = split(line);
+    std::map<std::string, std::string> row;
+    for (size_t i = 0; i < header.size() && i < cols.size(); ++i) row[header[i]] = cols[i];
+    rows.push_back(row);
+  }
+  return rows;
 }
 
 inline SearchOptions astar(const std::string& h) {

@@ -311,7 +311,10 @@ int report_no_plan(const planner::SearchResult& r, const planner::Task& task) {
       } else {
         std::printf("result: unsolvable (%s)\n",
                     task.goal_unreachable ? "the goal can never hold: proved while grounding"
-                                          : "the search space was exhausted");
+                    : st.goal_pairs_unreachable
+                        ? "two goal facts can never hold together: proved by pairwise "
+                          "reachability from the initial state"
+                        : "the search space was exhausted");
       }
       return exit_code::kUnsolvable;
     case planner::SearchStatus::kUnsolvedIncomplete:

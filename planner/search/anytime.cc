@@ -44,7 +44,7 @@ AnytimeResult anytime_search(const Task& task, const SearchOptions& first_option
     ++out.searches;
     const double seconds = out.total.search_seconds + r.stats.search_seconds;
     out.total.add_round(r.stats);
-    out.total.search_seconds = seconds;  // each search has a clock of its own
+    out.total.search_seconds = seconds;           // each search has a clock of its own
     if (r.status == SearchStatus::kUnsolvable) {  // no plan below the bound: the best is optimal
       out.proved_optimal = true;
       break;

@@ -142,7 +142,7 @@ SearchStatus EagerSearch::search() {
   // Without reopening, a state closed on a path the bound later cut short may lie on a cheaper
   // plan: the space under a cost bound is then not known exhausted.
   return greedy_ && opt_.cost_bound != kNoCostBound ? SearchStatus::kUnsolvedIncomplete
-                                                     : SearchStatus::kUnsolvable;
+                                                    : SearchStatus::kUnsolvable;
 }
 
 // A deferred state is evaluated now, and the recheck heuristic asked; a state whose key rose

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <ostream>
 
+#include "planner/pair_reachability.h"
+
 namespace betty::planner {
 
 namespace {
@@ -233,6 +235,21 @@ std::vector<uint32_t> SearchEngine::extract_plan(StateId goal, std::vector<State
 void SearchEngine::check_limits() {
   double t = elapsed();
   if (t > opt_.time_limit_seconds) throw LimitReached{SearchStatus::kOutOfTime};
+  if (!pairs_checked_ && opt_.pair_check_after_seconds >= 0 && t >= opt_.pair_check_after_seconds) {
+    pairs_checked_ = true;
+    if (goal_pairs(task_) == PairVerdict::kUnreachable) {
+      stats_.goal_pairs_unreachable = true;
+      if (opt_.progress) {
+        char line[160];
+        std::snprintf(line, sizeof line,
+                      "[t=%.2fs] pairwise reachability: two goal facts can never hold together; "
+                      "the task is unsolvable\n",
+                      t);
+        *opt_.progress << line << std::flush;
+      }
+      throw LimitReached{SearchStatus::kUnsolvable};
+    }
+  }
   if (opt_.memory_limit_bytes && ++memory_checks_ % 1024 == 0 &&
       resident_bytes() > opt_.memory_limit_bytes) {
     throw LimitReached{SearchStatus::kOutOfMemory};

@@ -203,6 +203,7 @@ class SearchEngine {
   SearchClock::time_point start_;
   double last_report_ = 0;
   uint64_t memory_checks_ = 0;
+  bool pairs_checked_ = false;  // check_limits(): the pair check ran
 };
 
 }  // namespace betty::planner

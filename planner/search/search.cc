@@ -62,6 +62,7 @@ void SearchStatistics::add_round(const SearchStatistics& r) {
   recheck_choice = r.recheck_choice;
   recheck_choice_expanded = r.recheck_choice_expanded;
   search_seconds = r.search_seconds;
+  goal_pairs_unreachable = goal_pairs_unreachable || r.goal_pairs_unreachable;
   states = std::max(states, r.states);
 }
 

@@ -75,6 +75,11 @@ struct SearchOptions {
   // prove by exhausting the space that there is none (kUnsolvable; anytime improvement,
   // planner/search/anytime.h); the greedy searches, which do not, end kUnsolvedIncomplete.
   int64_t cost_bound = kNoCostBound;
+  // After this many seconds of search without a plan, the goal is checked once by pairwise
+  // reachability (planner/pair_reachability.h): a pair of goal facts that can never hold together
+  // ends the search kUnsolvable. Later rather than at the start, since most tasks are solved
+  // before it would pay off; negative: never.
+  double pair_check_after_seconds = 1.0;
   size_t memory_limit_bytes = 0;     // 0: none
   std::ostream* progress = nullptr;  // progress lines, if given
   WorldModel* world = nullptr;       // required for a task with attachments
@@ -108,12 +113,13 @@ struct SearchStatistics {
   int64_t initial_h = 0;
   double search_seconds = 0;
   size_t states = 0;
-  uint64_t searches = 1;              // 1 + refinements after rejected transitions
-  uint64_t rejected_transitions = 0;  // forbidden by the transition check
-  uint64_t known_rejections = 0;      // left out: the world knew it would reject them
-  uint64_t asked_rejections = 0;      // transitions asked about (WorldModel::known_rejected)
-  uint64_t costed_transitions = 0;    // accepted steps asked for their extra cost
-  uint64_t raised_transitions = 0;    // of those, the ones that cost more than their outcomes
+  uint64_t searches = 1;                // 1 + refinements after rejected transitions
+  uint64_t rejected_transitions = 0;    // forbidden by the transition check
+  uint64_t known_rejections = 0;        // left out: the world knew it would reject them
+  uint64_t asked_rejections = 0;        // transitions asked about (WorldModel::known_rejected)
+  uint64_t costed_transitions = 0;      // accepted steps asked for their extra cost
+  uint64_t raised_transitions = 0;      // of those, the ones that cost more than their outcomes
+  bool goal_pairs_unreachable = false;  // the pair check proved the task unsolvable
 
   // Adds the counts of one more search round (attachments: a refinement after rejected
   // transitions). The initial h is the first round's; the last round's expansions before its last
