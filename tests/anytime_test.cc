@@ -68,14 +68,17 @@ TEST(Search, ACostBoundPrunesEveryPathThatReachesIt) {
   for (const char* p : {"blocks/probBLOCKS-6-0.pddl", "gripper/prob03.pddl"}) {
     auto l = load_benchmark(p);
     const int64_t optimum = solve(*l, astar("lmcut")).cost;
-    for (SearchAlgorithm alg : {SearchAlgorithm::kAStar, SearchAlgorithm::kWeightedAStar,
-                                SearchAlgorithm::kEagerGreedy, SearchAlgorithm::kLazyGreedy}) {
+    for (SearchAlgorithm alg :
+         {SearchAlgorithm::kAStar, SearchAlgorithm::kWeightedAStar, SearchAlgorithm::kEagerGreedy,
+          SearchAlgorithm::kLazyGreedy, SearchAlgorithm::kLazyWeightedAStar}) {
       SearchOptions o;
       o.algorithm = alg;
       o.heuristic = alg == SearchAlgorithm::kAStar ? "lmcut" : "ff";
       o.weight = 2;
       o.cost_bound = optimum;
-      const bool reopens = alg == SearchAlgorithm::kAStar || alg == SearchAlgorithm::kWeightedAStar;
+      const bool reopens = alg == SearchAlgorithm::kAStar ||
+                           alg == SearchAlgorithm::kWeightedAStar ||
+                           alg == SearchAlgorithm::kLazyWeightedAStar;
       EXPECT_EQ(solve(*l, o).status,
                 reopens ? SearchStatus::kUnsolvable : SearchStatus::kUnsolvedIncomplete)
           << p;

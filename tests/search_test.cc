@@ -151,7 +151,9 @@ TEST(Search, EverySatisficingConfigurationFindsValidPlans) {
                                  {SearchAlgorithm::kEagerGreedy, "goalcount", {}, ""},
                                  {SearchAlgorithm::kWeightedAStar, "hadd", {}, ""},
                                  {SearchAlgorithm::kEagerGreedy, "goalcount", {}, "ff"},
-                                 {SearchAlgorithm::kWeightedAStar, "ff", {}, "hadd"}};
+                                 {SearchAlgorithm::kWeightedAStar, "ff", {}, "hadd"},
+                                 {SearchAlgorithm::kLazyWeightedAStar, "ff", {"lmcount"}, ""},
+                                 {SearchAlgorithm::kLazyWeightedAStar, "ff", {}, ""}};
   for (const char* p :
        {"blocks/probBLOCKS-8-0.pddl", "logistics00/probLOGISTICS-8-0.pddl",
         "elevators-sat08-strips/p03.pddl", "miconic-fulladl/f10-0.pddl",
@@ -346,7 +348,7 @@ TEST(Search, InadmissibleHeuristicsAreRefusedForAStar) {
   SearchOptions several;
   several.algorithm = SearchAlgorithm::kEagerGreedy;
   several.secondary_heuristics = {"goalcount"};
-  EXPECT_NE(check_options(several).find("lazy_gbfs only"), std::string::npos);
+  EXPECT_NE(check_options(several).find("lazy_gbfs and lazy_wastar only"), std::string::npos);
 }
 
 }  // namespace

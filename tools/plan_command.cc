@@ -81,14 +81,13 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
   plan->add_option("problem", o.problem, "Problem file")->required();
   plan->add_option(
       "--search", o.search,
-      "astar | wastar | gbfs | lazy_gbfs (default lazy_gbfs: lazy greedy best-first with preferred "
-      "operators)");
+      "astar | wastar | gbfs | lazy_gbfs | lazy_wastar (default lazy_gbfs: lazy greedy best-first "
+      "with preferred operators)");
   plan->add_option(
       "--heuristic", o.heuristic,
-      "blind | goalcount | hmax | hadd | ff | lmcut | lmcut-alt | lmcount; lazy_gbfs takes a "
-      "comma-separated list whose heuristics alternate (default: lmcut with attachments, else "
-      "ff,lmcount for lazy_gbfs, ff "
-      "for gbfs and wastar, lmcut for astar)");
+      "blind | goalcount | hmax | hadd | ff | lmcut | lmcut-alt | lmcount; the lazy searches take "
+      "a comma-separated list whose heuristics alternate (default: lmcut with attachments, else "
+      "ff,lmcount for the lazy searches, ff for gbfs and wastar, lmcut for astar)");
   plan->add_option(
       "--recheck", o.recheck,
       "astar | wastar | gbfs: a second heuristic asked for each state about to be expanded, the "
@@ -108,7 +107,7 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
                    "default; the next searches also leave out the steps a plugin knows it would "
                    "reject for the same reason) | exact (forbid only the rejected steps)")
       ->check(CLI::IsMember({"learn", "exact"}));
-  plan->add_option("--weight", o.weight, "Weight of wastar (default 2)");
+  plan->add_option("--weight", o.weight, "Weight of wastar and lazy_wastar (default 2)");
   plan->add_option(
       "--heuristic-costs", o.heuristic_costs,
       "normal | one | plusone: costs the heuristic sees (default: one for greedy searches, normal "
@@ -443,7 +442,8 @@ int run_anytime(const PlanOptions& o, const pddl::Domain& d, const pddl::Problem
     return true;
   };
   limits::Watchdog::phase("anytime search (with its heuristics)");
-  planner::AnytimeResult a = planner::anytime_search(task, so, planner::AnytimeOptions{}, on_plan);
+  const planner::AnytimeOptions anytime;  // (not AnytimeOptions{}: GCC 12 fails on that here)
+  planner::AnytimeResult a = planner::anytime_search(task, so, anytime, on_plan);
   limits::Watchdog::phase("the report of the search");
   planner::SearchResult& best = a.best;
   best.stats = a.total;

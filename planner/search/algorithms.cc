@@ -9,6 +9,7 @@ std::unique_ptr<SearchEngine> make_astar(const SearchSetup& setup);           //
 std::unique_ptr<SearchEngine> make_weighted_astar(const SearchSetup& setup);  // eager_search.cc
 std::unique_ptr<SearchEngine> make_eager_greedy(const SearchSetup& setup);    // eager_search.cc
 std::unique_ptr<SearchEngine> make_lazy_greedy(const SearchSetup& setup);     // lazy_search.cc
+std::unique_ptr<SearchEngine> make_lazy_weighted_astar(const SearchSetup& setup);  // lazy_search.cc
 
 const std::vector<AlgorithmInfo>& algorithms() {
   using A = SearchAlgorithm;
@@ -22,6 +23,8 @@ const std::vector<AlgorithmInfo>& algorithms() {
       {A::kEagerGreedy, "gbfs", "ff", C::kOne, false, false, true, false, make_eager_greedy},
       {A::kLazyGreedy, "lazy_gbfs", "ff,lmcount", C::kOne, false, false, false, true,
        make_lazy_greedy},
+      {A::kLazyWeightedAStar, "lazy_wastar", "ff,lmcount", C::kNormal, false, true, false, true,
+       make_lazy_weighted_astar},
   };
   return all;
 }

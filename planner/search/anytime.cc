@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <ostream>
 
+#include "planner/search/algorithms.h"
+
 namespace betty::planner {
 
 AnytimeResult anytime_search(const Task& task, const SearchOptions& first_options,
@@ -22,9 +24,9 @@ AnytimeResult anytime_search(const Task& task, const SearchOptions& first_option
   if (!on_plan(out.best, 1)) return out;
 
   SearchOptions next = first_options;
-  next.algorithm = SearchAlgorithm::kWeightedAStar;
+  next.algorithm = anytime.algorithm;
   next.heuristic = anytime.heuristic;
-  next.secondary_heuristics.clear();
+  next.secondary_heuristics = anytime.secondary_heuristics;
   next.recheck_heuristic.clear();
   next.heuristic_cost_type = anytime.heuristic_cost_type;
   for (size_t round = 0; !anytime.weights.empty(); ++round) {
@@ -36,8 +38,9 @@ AnytimeResult anytime_search(const Task& task, const SearchOptions& first_option
     if (next.progress) {
       char line[160];
       std::snprintf(line, sizeof line,
-                    "[anytime t=%.2fs] weighted A* with weight %d for a plan cheaper than %lld\n",
-                    elapsed(), next.weight, static_cast<long long>(out.best.cost));
+                    "[anytime t=%.2fs] %s with weight %d for a plan cheaper than %lld\n", elapsed(),
+                    algorithm_info(next.algorithm).name, next.weight,
+                    static_cast<long long>(out.best.cost));
       *next.progress << line << std::flush;
     }
     SearchResult r = search(task, next);

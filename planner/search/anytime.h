@@ -1,7 +1,8 @@
 // Anytime plan improvement (as LAMA 2011 does it): after the first plan, weighted A* searches
 // with decreasing weights, the task's own costs and every path pruned at the best cost found, each
 // from scratch, until the time is up or a search exhausts its space, which proves the best plan
-// optimal.
+// optimal. By default the searches are lazy weighted A* with h_FF and landmark counting in
+// alternation and preferred operators (lazy_wastar), as LAMA's.
 //
 //   planner::AnytimeOptions a;                       // weights 5, 3, 2, 1, then 1 again
 //   planner::AnytimeResult r = planner::anytime_search(task, first_options, a,
@@ -25,9 +26,13 @@ namespace betty::planner {
 struct AnytimeOptions {
   // The weights of the improvement searches in turn; the last one repeats until the end.
   std::vector<int> weights = {5, 3, 2, 1};
-  // Their heuristic (an eager weighted A*'s: ff, hadd, lmcut, ...), and how it counts costs:
-  // plusone, as LAMA's later iterations, so that zero-cost operators still count.
+  // Their algorithm (one that reopens states: kLazyWeightedAStar or kWeightedAStar, so that an
+  // exhausted search proves that no cheaper plan exists), heuristics as `betty plan --heuristic`
+  // takes them (the first gives the preferred operators), and how they count costs: plusone, as
+  // LAMA's later iterations, so that zero-cost operators still count.
+  SearchAlgorithm algorithm = SearchAlgorithm::kLazyWeightedAStar;
   std::string heuristic = "ff";
+  std::vector<std::string> secondary_heuristics;
   CostType heuristic_cost_type = CostType::kPlusOne;
 };
 

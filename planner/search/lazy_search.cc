@@ -1,5 +1,5 @@
-// Lazy greedy best-first search with alternating open lists and preferred operators (search.h
-// describes it).
+// Lazy best-first search with alternating open lists and preferred operators: greedy (search.h
+// describes it), or weighted A* (keys g + w * h, with reopening), as LAMA's iterations.
 #include <algorithm>
 #include <iterator>
 #include <memory>
@@ -15,7 +15,10 @@ namespace {
 
 class LazySearch : public SearchEngine {
  public:
-  explicit LazySearch(const SearchSetup& setup);
+  // weight 0: greedy (keys h, no reopening); else keys g + weight * h, with the parent's h and
+  // the successor's g (the operator's cost; with attachments not yet its outcome's), and a state
+  // reached more cheaply is expanded again.
+  LazySearch(const SearchSetup& setup, int64_t weight);
 
  protected:
   SearchStatus search() override;
@@ -34,6 +37,12 @@ class LazySearch : public SearchEngine {
   // are exhausted.
   bool take_next(StateId& s);
 
+  // The key of a pair from a parent with value h and path cost g.
+  int64_t key(int64_t h, int64_t g, uint32_t op) const {
+    return weight_ == 0 ? h : g + task_.operators[op].cost + weight_ * h;
+  }
+
+  const int64_t weight_;
   bool use_preferred_ = false;
   size_t nh_ = 1;  // heuristics: the primary and the secondary ones
   std::vector<std::unique_ptr<Heuristic>> secondary_;
@@ -48,7 +57,8 @@ class LazySearch : public SearchEngine {
   std::vector<uint32_t> ops_, pref_applicable_;
 };
 
-LazySearch::LazySearch(const SearchSetup& setup) : SearchEngine(setup) {
+LazySearch::LazySearch(const SearchSetup& setup, int64_t weight)
+    : SearchEngine(setup), weight_(weight) {
   for (const std::string& name : opt_.secondary_heuristics) {
     secondary_.push_back(make_heuristic(name, setup.heuristic_task, opt_.heuristic_cost_type));
     if (secondary_.back()->info().path_dependent)
@@ -74,8 +84,8 @@ SearchStatus LazySearch::search() {
     }
     // Without reopening, the space under a cost bound is not known exhausted (eager_search.cc).
     if (!take_next(current))
-      return opt_.cost_bound != kNoCostBound ? SearchStatus::kUnsolvedIncomplete
-                                             : SearchStatus::kUnsolvable;
+      return weight_ == 0 && opt_.cost_bound != kNoCostBound ? SearchStatus::kUnsolvedIncomplete
+                                                             : SearchStatus::kUnsolvable;
   }
 }
 
@@ -126,10 +136,11 @@ bool LazySearch::evaluate_and_queue(StateId s) {
     std::set_intersection(ops_.begin(), ops_.end(), preferred.begin(), preferred.end(),
                           std::back_inserter(pref_applicable_));
   }
+  const int64_t g = n.g;
   for (size_t k = 0; k < nh_; ++k) {
-    for (uint32_t op : ops_) lists_[k].push(hs_[k], {s, op});
+    for (uint32_t op : ops_) lists_[k].push(key(hs_[k], g, op), {s, op});
     if (use_preferred_) {
-      for (uint32_t op : pref_applicable_) lists_[nh_ + k].push(hs_[k], {s, op});
+      for (uint32_t op : pref_applicable_) lists_[nh_ + k].push(key(hs_[k], g, op), {s, op});
     }
   }
   return false;
@@ -146,7 +157,7 @@ bool LazySearch::take_next(StateId& current) {
     int64_t key = 0;
     const Pair e = lists_[pick].pop(key);
     ++priority_[pick];
-    const int64_t parent_g = node(e.parent).g;
+    const int64_t parent_g = node(e.parent).g;  // weighted: perhaps lower than when queued
     int64_t cost = task_.operators[e.op].cost;
     StateId s;
     bool is_new;
@@ -166,9 +177,14 @@ bool LazySearch::take_next(StateId& current) {
       std::tie(s, is_new) = successor(e.parent, e.op);
     }
     Node& m = node(s);
-    if (!is_new && m.closed) continue;
+    if (!is_new && m.closed) {
+      // Weighted: reached more cheaply, the state is evaluated and expanded again.
+      if (weight_ == 0 || m.dead || parent_g + cost >= m.g) continue;
+      m.closed = false;
+      ++stats_.reopened;
+    }
     notify(e.parent, s, is_new);
-    if (is_new) {
+    if (is_new || !m.closed) {
       m.g = parent_g + cost;
       m.parent = e.parent;
       m.op = e.op;
@@ -181,7 +197,11 @@ bool LazySearch::take_next(StateId& current) {
 }  // namespace
 
 std::unique_ptr<SearchEngine> make_lazy_greedy(const SearchSetup& setup) {
-  return std::make_unique<LazySearch>(setup);
+  return std::make_unique<LazySearch>(setup, 0);
+}
+
+std::unique_ptr<SearchEngine> make_lazy_weighted_astar(const SearchSetup& setup) {
+  return std::make_unique<LazySearch>(setup, setup.options.weight);
 }
 
 }  // namespace betty::planner

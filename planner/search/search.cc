@@ -22,7 +22,8 @@ std::string check_options(const SearchOptions& o) {
   }
   const AlgorithmInfo& a = algorithm_info(o.algorithm);
   if (!o.secondary_heuristics.empty() && !a.several_heuristics) {
-    return "several heuristics (alternating open lists) are supported by lazy_gbfs only";
+    return "several heuristics (alternating open lists) are supported by lazy_gbfs and lazy_wastar "
+           "only";
   }
   if (!o.recheck_heuristic.empty()) {
     if (!a.recheck)

@@ -15,6 +15,9 @@
 //                   operators, one list of preferred successors per heuristic; the lists take
 //                   turns (lowest priority first), and every new best value of any heuristic
 //                   boosts the preferred lists by `boost` turns (as in LAMA's first iteration).
+//   kLazyWeightedAStar  the same lists and preferred operators, keyed by g + w * h (the parent's
+//                   h, the successor's g), reopening states reached more cheaply (as LAMA's later
+//                   iterations).
 // Goal tests happen on expansion. The search is deterministic: same task, same options, same plan.
 //
 // Every algorithm is complete on finite tasks: exhausting the space proves unsolvability.
@@ -41,7 +44,13 @@
 
 namespace betty::planner {
 
-enum class SearchAlgorithm { kAStar, kWeightedAStar, kEagerGreedy, kLazyGreedy };
+enum class SearchAlgorithm {
+  kAStar,
+  kWeightedAStar,
+  kEagerGreedy,
+  kLazyGreedy,
+  kLazyWeightedAStar
+};
 
 inline constexpr int64_t kNoCostBound = std::numeric_limits<int64_t>::max();
 
