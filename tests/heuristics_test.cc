@@ -63,7 +63,9 @@ void check_heuristic_order(const Task& task, int samples, int walk, bool some_ex
     }
     int64_t star = optimal_cost_from(task, bits.data());
     EvaluationRequest ask;
-    ask.h_plus = ask.successor_losses = true;
+    gen.applicable(bits.data(), ops);
+    ask.h_plus = true;
+    ask.losses_of = &ops;
     Evaluation ec, ea;
     lmcut->evaluate(Heuristic::kNoState, bits.data(), ask, ec);
     alt->evaluate(Heuristic::kNoState, bits.data(), ask, ea);

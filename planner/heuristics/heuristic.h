@@ -64,9 +64,11 @@ std::string heuristic_names(bool admissible_only = false);
 // What a caller asks of an evaluation beyond its value. What a heuristic does not provide (see
 // its HeuristicInfo) stays empty or false.
 struct EvaluationRequest {
-  bool preferred = false;         // preferred operators
-  bool h_plus = false;            // whether the value is known to be h+
-  bool successor_losses = false;  // successor bounds
+  bool preferred = false;  // preferred operators
+  bool h_plus = false;     // whether the value is known to be h+
+  // Successor bounds for these operators (ascending ids; the state's applicable ones, say), or
+  // none.
+  const std::vector<uint32_t>* losses_of = nullptr;
 };
 
 // What one evaluation found. The caller owns it and may reuse it across evaluations (its vectors
@@ -80,11 +82,11 @@ struct Evaluation {
   // Asked for: candidate operator ids (the search keeps the applicable ones). h_FF: the relaxed
   // plan's operators that are applicable in the state (helpful actions).
   std::vector<uint32_t> preferred;
-  // Asked for, with a finite value v: (task operator, loss) in ascending operator order, losses
-  // positive, every operator not listed with loss 0, such that v - loss(op) is at most h* of the
-  // successor by `op` of the evaluated state. LM-cut: the cost its cuts took from `op`; the cuts
-  // without `op` are landmarks of that successor too (a plan from it, after `op`, is a plan from
-  // the state), and their costs stay an admissible cost partitioning.
+  // Asked for, with a finite value v: (task operator, loss) for the operators asked about, in
+  // their order, losses positive (an operator not listed has loss 0), such that v - loss(op) is at
+  // most h* of the successor by `op` of the evaluated state. LM-cut: the cost its cuts took from
+  // `op`; the cuts without `op` are landmarks of that successor too (a plan from it, after `op`, is
+  // a plan from the state), and their costs stay an admissible cost partitioning.
   std::vector<std::pair<uint32_t, int64_t>> successor_losses;
 
   // The loss of `op` in successor_losses (0 when not listed).

@@ -346,31 +346,30 @@ int64_t LmCutHeuristic::relaxed_plan_cost() {
 
 int64_t LmCutHeuristic::compute(uint32_t, const uint64_t* bits, const EvaluationRequest& ask,
                                 Evaluation& out) {
-  cut_sources_.clear();
-  const int64_t h = ties_ == LmCutTies::kLastReached
-                        ? evaluate_with<LmCutTies::kLastReached>(bits, ask.successor_losses)
-                        : evaluate_with<LmCutTies::kFirstQueued>(bits, ask.successor_losses);
+  const int64_t h = ties_ == LmCutTies::kLastReached ? evaluate_with<LmCutTies::kLastReached>(bits)
+                                                     : evaluate_with<LmCutTies::kFirstQueued>(bits);
   if (h == kDeadEnd) return h;
   if (ask.h_plus) {
     const int64_t plan_cost = relaxed_plan_cost();
     assert(h <= plan_cost);  // LM-cut never exceeds the cost of a relaxed plan
     out.is_h_plus = h == plan_cost;
   }
-  if (ask.successor_losses) {
-    // The cost the cuts took from each task operator: read off its first relaxed operator (they
-    // all share it).
-    std::sort(cut_sources_.begin(), cut_sources_.end());
-    cut_sources_.erase(std::unique(cut_sources_.begin(), cut_sources_.end()), cut_sources_.end());
-    for (uint32_t op : cut_sources_) {
-      const uint32_t u = ops_of_source_[ops_of_source_begin_[op]];
-      out.successor_losses.emplace_back(op, op_base_cost_[u] - op_cost_[u]);
+  if (ask.losses_of) {
+    // The cost the cuts took from each operator asked about: read off its first relaxed operator
+    // (they all share it); an operator without relaxed operators is in no cut.
+    for (uint32_t op : *ask.losses_of) {
+      const uint32_t b = ops_of_source_begin_[op];
+      if (b == ops_of_source_begin_[op + 1]) continue;
+      const uint32_t u = ops_of_source_[b];
+      if (op_base_cost_[u] > op_cost_[u])
+        out.successor_losses.emplace_back(op, op_base_cost_[u] - op_cost_[u]);
     }
   }
   return h;
 }
 
 template <LmCutTies kTies>
-int64_t LmCutHeuristic::evaluate_with(const uint64_t* bits, bool note_cuts) {
+int64_t LmCutHeuristic::evaluate_with(const uint64_t* bits) {
   rt_.state_props(task_, bits, state_props_);
   std::copy(op_base_cost_.begin(), op_base_cost_.end(), op_cost_.begin());
   first_exploration<kTies>();
@@ -392,8 +391,6 @@ int64_t LmCutHeuristic::evaluate_with(const uint64_t* bits, bool note_cuts) {
         reduced_sources_.push_back(static_cast<uint32_t>(s));
       }
     }
-    if (note_cuts)
-      cut_sources_.insert(cut_sources_.end(), reduced_sources_.begin(), reduced_sources_.end());
     incremental_exploration<kTies>(m);
   }
   return h;

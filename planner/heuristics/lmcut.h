@@ -41,14 +41,13 @@ class LmCutHeuristic : public Heuristic {
  protected:
   // The value; asked for, whether it is h+ (it equals the cost of the relaxed plan read off the
   // first h_max exploration's achievers: LM-cut never exceeds the cost of a relaxed plan), and the
-  // successor losses (what the cuts took from each operator).
+  // successor losses (what the cuts took from each operator asked about).
   int64_t compute(uint32_t state, const uint64_t* bits, const EvaluationRequest& ask,
                   Evaluation& out) override;
 
  private:
-  // `note_cuts`: collect the task operators the cuts reduced into cut_sources_.
   template <LmCutTies kTies>
-  int64_t evaluate_with(const uint64_t* bits, bool note_cuts);
+  int64_t evaluate_with(const uint64_t* bits);
   template <LmCutTies kTies>
   void first_exploration();     // from state_props_
   int64_t relaxed_plan_cost();  // of the plan along achiever_
@@ -86,9 +85,8 @@ class LmCutHeuristic : public Heuristic {
   std::vector<int32_t> unsatisfied_, supporter_;  // per relaxed op; supporter: chosen precondition
   std::vector<int64_t> supporter_cost_;  // per relaxed op: h_max of the chosen precondition
   std::vector<uint32_t> ops_of_source_begin_, ops_of_source_;  // CSR: task op -> its relaxed ops
-  std::vector<uint32_t> reduced_sources_;  // the task operators the current cut reduced
-  std::vector<uint32_t> cut_sources_;      // asked for: those of every cut, with repetitions
-  std::vector<int32_t> chosen_head_;       // per proposition: first op choosing it, or -1
+  std::vector<uint32_t> reduced_sources_;           // the task operators the current cut reduced
+  std::vector<int32_t> chosen_head_;                // per proposition: first op choosing it, or -1
   std::vector<int32_t> chosen_next_, chosen_prev_;  // per relaxed op
   // Per relaxed op: zone_stamp_ when it has a positive cost and an effect in the current goal
   // zone, so that the cut search recognises cut operators without scanning their effects.

@@ -46,19 +46,30 @@ class EagerSearch : public SearchEngine {
   int64_t evaluate_new(StateId id) {
     Held& held = held_[evaluator_ == heuristic_.get() ? 0 : 1];
     held.id = id;
-    return evaluate(id, request_of(*evaluator_), held.e);
+    return evaluate(id, request_of(*evaluator_, id), held.e);
   }
   // The recheck heuristic's value of `id` (not counted as an evaluation).
   int64_t recheck(StateId id) {
     held_[1].id = id;
-    recheck_->evaluate(id, heuristic_bits(id), request_of(*recheck_), held_[1].e);
+    recheck_->evaluate(id, heuristic_bits(id), request_of(*recheck_, id), held_[1].e);
     return held_[1].e.value;
   }
-  EvaluationRequest request_of(const Heuristic& h) const {
+  // What the search will use of an evaluation of `id` by `h`: with deferred evaluation, the
+  // losses of `id`'s applicable operators; for the first heuristic with a recheck heuristic that
+  // never exceeds h+, whether its value is h+.
+  EvaluationRequest request_of(const Heuristic& h, StateId id) {
     EvaluationRequest ask;
-    ask.successor_losses = deferred_ && h.info().successor_bounds;
+    if (deferred_ && h.info().successor_bounds) ask.losses_of = &applicable_of(id);
     ask.h_plus = &h == heuristic_.get() && recheck_ && recheck_->info().at_most_h_plus;
     return ask;
+  }
+  // The applicable operators of `id`, computed once for the state in hand.
+  const std::vector<uint32_t>& applicable_of(StateId id) {
+    if (applicable_state_ != id) {
+      applicable(id, applicable_ops_);
+      applicable_state_ = id;
+    }
+    return applicable_ops_;
   }
   // A value and what it loses per operator ((operator, loss), ascending): successor bounds.
   struct Bounds {
@@ -91,6 +102,8 @@ class EagerSearch : public SearchEngine {
   std::vector<StoredBounds> stored_bounds_;  // index 0: none
   std::vector<std::pair<uint32_t, int64_t>> stored_losses_;
   std::vector<uint32_t> ops_;
+  std::vector<uint32_t> applicable_ops_;  // applicable_of()
+  StateId applicable_state_ = kNoState;
 };
 
 EagerSearch::EagerSearch(const SearchSetup& setup, bool greedy, int64_t weight, bool may_defer)
@@ -196,7 +209,11 @@ void EagerSearch::expand(StateId id) {
   const bool bounded = successor_bounds(id, n.bounds, b);  // n is not used after this
   const std::pair<uint32_t, int64_t>* next_loss = bounded ? b.begin : nullptr;
   const bool reopen = !greedy_;
-  applicable(id, ops_);
+  if (deferred_) {
+    ops_ = applicable_of(id);  // the losses were asked for these
+  } else {
+    applicable(id, ops_);
+  }
   for (uint32_t op : ops_) {
     int64_t bound = 0;
     if (bounded) {

@@ -48,7 +48,7 @@ void check_search(const betty::pddl::Domain& d, const betty::pddl::Problem& p,
   auto lmcut = make_heuristic("lmcut", task, CostType::kNormal);
   auto alt = make_heuristic("lmcut-alt", task, CostType::kNormal);
   EvaluationRequest ask;
-  ask.h_plus = ask.successor_losses = true;
+  ask.h_plus = true;
   Evaluation ec;
   lmcut->evaluate(Heuristic::kNoState, init.data(), ask, ec);
   const int64_t hm = hmax->value(init.data()), lc = ec.value, la = alt->value(init.data());
@@ -64,6 +64,9 @@ void check_search(const betty::pddl::Domain& d, const betty::pddl::Problem& p,
     SuccessorGenerator successors(task);
     std::vector<uint32_t> ops;
     successors.applicable(init.data(), ops);
+    EvaluationRequest with_losses;
+    with_losses.losses_of = &ops;
+    lmcut->evaluate(Heuristic::kNoState, init.data(), with_losses, ec);
     std::vector<uint64_t> child(init.size());
     for (uint32_t op : ops) {
       int64_t loss = ec.successor_loss(op);
