@@ -87,19 +87,6 @@ SearchResult SearchEngine::run() {
   return r;
 }
 
-bool SearchEngine::is_goal(StateId id) {
-  const uint64_t* bits = registry_.bits(id);
-  for (size_t i = 0; i < goal_pos_.size(); ++i) {
-    if ((bits[i] & goal_pos_[i]) != goal_pos_[i] || (bits[i] & goal_neg_[i]) != 0) return false;
-  }
-  if (goal_attached_.empty()) return true;
-  attached_->set_world(world_of(id));
-  for (uint32_t lit : goal_attached_) {
-    if (!attached_->holds_literal(lit)) return false;
-  }
-  return true;
-}
-
 StateId SearchEngine::initial_state() {
   std::vector<uint64_t> b;
   if (world_) {
@@ -111,24 +98,6 @@ StateId SearchEngine::initial_state() {
     b = registry_.initial_bits(axioms_);
   }
   return registry_.insert(b.data()).first;
-}
-
-void SearchEngine::applicable(StateId id, std::vector<uint32_t>& ops) {
-  successors_.applicable(registry_.bits(id), ops);
-  if (!world_) return;
-  attached_->set_world(world_of(id));
-  size_t k = 0;
-  for (uint32_t op : ops) {
-    if (successors_.attached_hold(op, *attached_)) ops[k++] = op;
-  }
-  ops.resize(k);
-}
-
-std::pair<StateId, bool> SearchEngine::successor(StateId parent, uint32_t op) {
-  successors_.apply(op, registry_.bits(parent), buffer_.data());
-  axioms_.evaluate(buffer_.data());
-  ++stats_.generated;
-  return registry_.insert(buffer_.data());
 }
 
 void SearchEngine::compute_outcomes(StateId parent, uint32_t op) {
@@ -167,21 +136,8 @@ std::pair<StateId, bool> SearchEngine::world_successor(StateId parent, uint32_t 
   return registry_.insert(buffer_.data());
 }
 
-int64_t SearchEngine::step_cost(uint32_t op, WorldId from, WorldId to) {
-  operator_outcomes(task_, *world_, op, from, outcomes_, scratch_);
-  int64_t best = kInf;
-  for (const WorldOutcome& o : outcomes_) {
-    if (o.world == to) best = std::min(best, o.cost);
-  }
-  if (!refinement_.extra.empty())
-    if (auto it = refinement_.extra.find({op, from, to}); it != refinement_.extra.end())
-      best += it->second;
-  return task_.operators[op].cost + best;
-}
-
-const uint64_t* SearchEngine::heuristic_bits(StateId id) {
+const uint64_t* SearchEngine::relaxed_heuristic_bits(StateId id) {
   const uint64_t* bits = registry_.bits(id);
-  if (relaxed_facts_.empty()) return bits;
   uint64_t* out = heuristic_buffer_.data();
   std::copy(bits, bits + sym_words_, out);
   std::fill(out + sym_words_, out + heuristic_buffer_.size(), 0);
@@ -201,11 +157,16 @@ const uint64_t* SearchEngine::heuristic_bits(StateId id) {
   return out;
 }
 
-int64_t SearchEngine::evaluate(StateId id, const EvaluationRequest& ask, Evaluation& out) {
-  check_limits();
-  ++stats_.evaluated;
-  evaluator_->evaluate(id, heuristic_bits(id), ask, out);
-  return out.value;
+int64_t SearchEngine::step_cost(uint32_t op, WorldId from, WorldId to) {
+  operator_outcomes(task_, *world_, op, from, outcomes_, scratch_);
+  int64_t best = kInf;
+  for (const WorldOutcome& o : outcomes_) {
+    if (o.world == to) best = std::min(best, o.cost);
+  }
+  if (!refinement_.extra.empty())
+    if (auto it = refinement_.extra.find({op, from, to}); it != refinement_.extra.end())
+      best += it->second;
+  return task_.operators[op].cost + best;
 }
 
 void SearchEngine::notify(StateId parent, StateId child, bool first_time) {
@@ -232,9 +193,7 @@ std::vector<uint32_t> SearchEngine::extract_plan(StateId goal, std::vector<State
   return plan;
 }
 
-void SearchEngine::check_limits() {
-  double t = elapsed();
-  if (t > opt_.time_limit_seconds) throw LimitReached{SearchStatus::kOutOfTime};
+void SearchEngine::check_other_limits(double t) {
   if (!pairs_checked_ && opt_.pair_check_after_seconds >= 0 && t >= opt_.pair_check_after_seconds) {
     pairs_checked_ = true;
     if (goal_pairs(task_) == PairVerdict::kUnreachable) {

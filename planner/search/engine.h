@@ -182,6 +182,11 @@ class SearchEngine {
 
  private:
   std::vector<uint32_t> extract_plan(StateId goal, std::vector<StateId>& path);
+  // heuristic_bits() with relaxed facts.
+  const uint64_t* relaxed_heuristic_bits(StateId id);
+  // The rest of check_limits(), when one of them may be due: the pair check, the memory limit,
+  // the progress report.
+  void check_other_limits(double t);
   // The cheapest cost of a step of the plan from world `from` to world `to` (with what the world
   // said it costs beyond that, where it did).
   int64_t step_cost(uint32_t op, WorldId from, WorldId to);
@@ -205,5 +210,59 @@ class SearchEngine {
   uint64_t memory_checks_ = 0;
   bool pairs_checked_ = false;  // check_limits(): the pair check ran
 };
+
+// ---- the hot path, inline ----
+
+inline bool SearchEngine::is_goal(StateId id) {
+  const uint64_t* bits = registry_.bits(id);
+  for (size_t i = 0; i < goal_pos_.size(); ++i) {
+    if ((bits[i] & goal_pos_[i]) != goal_pos_[i] || (bits[i] & goal_neg_[i]) != 0) return false;
+  }
+  if (goal_attached_.empty()) return true;
+  attached_->set_world(world_of(id));
+  for (uint32_t lit : goal_attached_) {
+    if (!attached_->holds_literal(lit)) return false;
+  }
+  return true;
+}
+
+inline void SearchEngine::applicable(StateId id, std::vector<uint32_t>& ops) {
+  successors_.applicable(registry_.bits(id), ops);
+  if (!world_) return;
+  attached_->set_world(world_of(id));
+  size_t k = 0;
+  for (uint32_t op : ops) {
+    if (successors_.attached_hold(op, *attached_)) ops[k++] = op;
+  }
+  ops.resize(k);
+}
+
+inline std::pair<StateId, bool> SearchEngine::successor(StateId parent, uint32_t op) {
+  successors_.apply(op, registry_.bits(parent), buffer_.data());
+  axioms_.evaluate(buffer_.data());
+  ++stats_.generated;
+  return registry_.insert(buffer_.data());
+}
+
+inline int64_t SearchEngine::evaluate(StateId id, const EvaluationRequest& ask, Evaluation& out) {
+  check_limits();
+  ++stats_.evaluated;
+  evaluator_->evaluate(id, heuristic_bits(id), ask, out);
+  return out.value;
+}
+
+inline const uint64_t* SearchEngine::heuristic_bits(StateId id) {
+  const uint64_t* bits = registry_.bits(id);
+  return relaxed_facts_.empty() ? bits : relaxed_heuristic_bits(id);
+}
+
+inline void SearchEngine::check_limits() {
+  const double t = elapsed();
+  if (t > opt_.time_limit_seconds) throw LimitReached{SearchStatus::kOutOfTime};
+  if ((!pairs_checked_ && opt_.pair_check_after_seconds >= 0 &&
+       t >= opt_.pair_check_after_seconds) ||
+      opt_.memory_limit_bytes || (opt_.progress && t - last_report_ > 5.0))
+    check_other_limits(t);
+}
 
 }  // namespace betty::planner

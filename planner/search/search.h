@@ -88,7 +88,7 @@ struct SearchOptions {
   // reachability (planner/pair_reachability.h): a pair of goal facts that can never hold together
   // ends the search kUnsolvable. Later rather than at the start, since most tasks are solved
   // before it would pay off; negative: never.
-  double pair_check_after_seconds = 1.0;
+  double pair_check_after_seconds = 5.0;
   size_t memory_limit_bytes = 0;     // 0: none
   std::ostream* progress = nullptr;  // progress lines, if given
   WorldModel* world = nullptr;       // required for a task with attachments
