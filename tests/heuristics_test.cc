@@ -242,6 +242,13 @@ TEST(Landmarks, CountFollowsThePath) {
   std::vector<uint32_t> ops;
   gen.applicable(reg.bits(s0), ops);
   ASSERT_EQ(ops.size(), 1u);  // pick-up short-stick
+  // It achieves a landmark due next, (holding short-stick): a preferred operator.
+  EvaluationRequest ask;
+  ask.preferred = true;
+  Evaluation e;
+  lm.evaluate(s0, reg.bits(s0), ask, e);
+  EXPECT_EQ(e.value, h0);
+  EXPECT_NE(std::find(e.preferred.begin(), e.preferred.end(), ops[0]), e.preferred.end());
   std::vector<uint64_t> next(reg.words());
   gen.apply(ops[0], reg.bits(s0), next.data());
   auto [s1, fresh1] = reg.insert(next.data());

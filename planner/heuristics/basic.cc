@@ -62,7 +62,7 @@ const std::vector<HeuristicInfo>& heuristics() {
                                                  {"ff", false, false, true, false, false},
                                                  {"lmcut", true, false, false, true, true},
                                                  {"lmcut-alt", true, false, false, true, true},
-                                                 {"lmcount", false, true, false, false, false}};
+                                                 {"lmcount", false, true, true, false, false}};
   return all;
 }
 

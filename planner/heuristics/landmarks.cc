@@ -122,6 +122,16 @@ LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task) : Heuristic("lm
   }
   words_ = std::max<size_t>(1, (landmarks_.size() + 63) / 64);
   scratch_.assign(words_, 0);
+  // The achievers of each landmark: the operators that add it (also conditionally).
+  std::vector<int32_t> index(task.num_facts(), -1);
+  for (size_t i = 0; i < landmarks_.size(); ++i) index[landmarks_[i]] = static_cast<int32_t>(i);
+  achievers_.assign(landmarks_.size(), {});
+  for (uint32_t o = 0; o < task.operators.size(); ++o) {
+    for (const Effect& e : task.operators[o].effects) {
+      if (e.add && index[e.fact] >= 0) achievers_[index[e.fact]].push_back(o);
+    }
+  }
+  for (auto& a : achievers_) a.erase(std::unique(a.begin(), a.end()), a.end());
 }
 
 uint64_t* LandmarkCountHeuristic::accepted(uint32_t id) {
@@ -167,8 +177,8 @@ void LandmarkCountHeuristic::notify_transition(uint32_t parent, uint32_t child,
   }
 }
 
-int64_t LandmarkCountHeuristic::compute(uint32_t id, const uint64_t* bits, const EvaluationRequest&,
-                                        Evaluation&) {
+int64_t LandmarkCountHeuristic::compute(uint32_t id, const uint64_t* bits,
+                                        const EvaluationRequest& ask, Evaluation& out) {
   if (id >= known_.size() || !known_[id]) {
     int64_t h = 0;
     for (FactId f : landmarks_) h += test_bit(bits, f) ? 0 : 1;
@@ -178,7 +188,19 @@ int64_t LandmarkCountHeuristic::compute(uint32_t id, const uint64_t* bits, const
   int64_t h = static_cast<int64_t>(landmarks_.size());
   for (size_t k = 0; k < words_; ++k) h -= __builtin_popcountll(acc[k]);
   for (size_t i = 0; i < landmarks_.size(); ++i) {
-    if (is_goal_[i] && test_bit(acc, static_cast<FactId>(i)) && !test_bit(bits, landmarks_[i])) ++h;
+    if (is_goal_[i] && test_bit(acc, static_cast<FactId>(i)) && !test_bit(bits, landmarks_[i])) {
+      ++h;
+      if (ask.preferred) add_achievers(i, out.preferred);  // required again
+    }
+  }
+  if (ask.preferred) {
+    // The achievers of the landmarks due next: not accepted, all their predecessors accepted.
+    for (size_t i = 0; i < landmarks_.size(); ++i) {
+      if (test_bit(acc, static_cast<FactId>(i))) continue;
+      bool ready = true;
+      for (uint32_t j : preds_[i]) ready = ready && test_bit(acc, j);
+      if (ready) add_achievers(i, out.preferred);
+    }
   }
   return h;
 }

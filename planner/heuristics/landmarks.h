@@ -19,6 +19,10 @@
 // (each landmark counts 1, as in LAMA's first iteration). Not admissible. A landmark that is not
 // accepted and not relaxed-reachable from s would prove a dead end; that test is left to the other
 // heuristics of the search.
+//
+// Preferred operators (as LAMA's): the achievers of the landmarks due next (not accepted, their
+// predecessors accepted) and of the accepted goal landmarks that are false again; the search keeps
+// the applicable ones.
 #pragma once
 
 #include <vector>
@@ -48,13 +52,17 @@ class LandmarkCountHeuristic : public Heuristic {
 
  private:
   uint64_t* accepted(uint32_t id);
+  void add_achievers(size_t landmark, std::vector<uint32_t>& out) const {
+    out.insert(out.end(), achievers_[landmark].begin(), achievers_[landmark].end());
+  }
 
   std::vector<FactId> landmarks_;
   std::vector<std::vector<uint32_t>> preds_;
-  std::vector<char> is_goal_;       // per landmark
-  size_t words_ = 0;                // of an accepted set
-  std::vector<uint64_t> accepted_;  // per state, words_ each
-  std::vector<char> known_;         // per state: accepted set assigned
+  std::vector<char> is_goal_;                     // per landmark
+  std::vector<std::vector<uint32_t>> achievers_;  // per landmark: the operators that add it
+  size_t words_ = 0;                              // of an accepted set
+  std::vector<uint64_t> accepted_;                // per state, words_ each
+  std::vector<char> known_;                       // per state: accepted set assigned
   std::vector<uint64_t> scratch_;
 };
 

@@ -53,7 +53,7 @@ class LazySearch : public SearchEngine {
   std::vector<int64_t> priority_;
   std::vector<int64_t> hs_, best_;  // per heuristic: the current state's value, the best one
   bool first_ = true;
-  Evaluation evaluation_;
+  Evaluation evaluation_, secondary_evaluation_;
   std::vector<uint32_t> ops_, pref_applicable_;
 };
 
@@ -65,6 +65,8 @@ LazySearch::LazySearch(const SearchSetup& setup, int64_t weight)
       path_dependent_.push_back(secondary_.back().get());
   }
   use_preferred_ = opt_.preferred_operators && heuristic_->info().preferred;
+  for (const auto& h : secondary_)
+    use_preferred_ |= opt_.preferred_operators && h->info().preferred;
   nh_ = 1 + secondary_.size();
   lists_.resize(use_preferred_ ? 2 * nh_ : nh_);
   priority_.assign(lists_.size(), 0);
@@ -95,8 +97,16 @@ bool LazySearch::evaluate_and_queue(StateId s) {
   hs_[0] = evaluate(s, ask, evaluation_);
   bool dead = hs_[0] == kInf;
   for (size_t k = 1; k < nh_ && !dead; ++k) {
-    hs_[k] = secondary_[k - 1]->value(heuristic_bits(s), s);
+    // The preferred operators are those of every heuristic that provides them.
+    Heuristic& h = *secondary_[k - 1];
+    EvaluationRequest more;
+    more.preferred = use_preferred_ && h.info().preferred;
+    h.evaluate(s, heuristic_bits(s), more, secondary_evaluation_);
+    hs_[k] = secondary_evaluation_.value;
     dead = hs_[k] == kInf;
+    evaluation_.preferred.insert(evaluation_.preferred.end(),
+                                 secondary_evaluation_.preferred.begin(),
+                                 secondary_evaluation_.preferred.end());
   }
   Node& n = node(s);
   n.h = hs_[0];
@@ -132,6 +142,7 @@ bool LazySearch::evaluate_and_queue(StateId s) {
   if (use_preferred_) {
     std::vector<uint32_t>& preferred = evaluation_.preferred;
     std::sort(preferred.begin(), preferred.end());
+    preferred.erase(std::unique(preferred.begin(), preferred.end()), preferred.end());
     pref_applicable_.clear();
     std::set_intersection(ops_.begin(), ops_.end(), preferred.begin(), preferred.end(),
                           std::back_inserter(pref_applicable_));

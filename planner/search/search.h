@@ -58,7 +58,8 @@ struct SearchOptions {
   SearchAlgorithm algorithm = SearchAlgorithm::kLazyGreedy;
   std::string heuristic = "ff";
   // kLazyGreedy: further heuristics, each with its own open list(s) in the alternation (as LAMA
-  // alternates h_FF with its landmark heuristic). Preferred operators come from `heuristic`.
+  // alternates h_FF with its landmark heuristic). Preferred operators come from every heuristic
+  // that provides them (ff, lmcount).
   std::vector<std::string> secondary_heuristics;
   // Eager searches (A*, weighted A*, eager GBFS): a second heuristic asked once for each state
   // about to be expanded; the larger value counts, and a state whose key rises goes back to the
