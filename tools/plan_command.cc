@@ -112,11 +112,10 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
       "--heuristic-costs", o.heuristic_costs,
       "normal | one | plusone: costs the heuristic sees (default: one for greedy searches, normal "
       "otherwise)");
-  plan->add_flag(
-      "--anytime", o.anytime,
-      "After the first plan, keep looking for cheaper ones until the time limit (weighted "
-      "A* with weights 5, 3, 2, 1, pruned at the best cost); each plan goes to "
-      "PLAN_FILE.1, PLAN_FILE.2, ... (without semantic attachments)");
+  plan->add_flag("--anytime", o.anytime,
+                 "After the first plan, keep looking for cheaper ones until the time limit (lazy "
+                 "weighted A* with weights 5, 3, 2, 1, pruned at the best cost); each plan goes to "
+                 "PLAN_FILE.1, PLAN_FILE.2, ... (without semantic attachments)");
   plan->add_flag("--no-preferred", o.no_preferred,
                  "Do not use preferred operators in lazy greedy search");
   plan->add_option("--plan-file", o.plan_file, "Where the plan goes (default sas_plan)");
