@@ -230,7 +230,7 @@ TEST(Landmarks, ToolUseChainHasTheExpectedLandmarks) {
 TEST(Landmarks, CountFollowsThePath) {
   auto l = load_files(BETTY_SOURCE_DIR "/domains/tool-use/domain.pddl",
                       BETTY_SOURCE_DIR "/problems/tool-use/two-sticks.pddl");
-  LandmarkCountHeuristic lm(l->t);
+  LandmarkCountHeuristic lm(l->t, CostType::kOne);
   AxiomEvaluator axioms(l->t);
   StateRegistry reg(l->t);
   SuccessorGenerator gen(l->t);

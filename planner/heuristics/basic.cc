@@ -92,7 +92,7 @@ std::unique_ptr<Heuristic> make_heuristic(const std::string& name, const Task& t
   if (name == "lmcut") return std::make_unique<LmCutHeuristic>(task, cost_type);
   if (name == "lmcut-alt")
     return std::make_unique<LmCutHeuristic>(task, cost_type, LmCutTies::kFirstQueued);
-  if (name == "lmcount") return std::make_unique<LandmarkCountHeuristic>(task);
+  if (name == "lmcount") return std::make_unique<LandmarkCountHeuristic>(task, cost_type);
   return nullptr;
 }
 

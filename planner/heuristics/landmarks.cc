@@ -86,7 +86,8 @@ bool propagate_labels(const Task& task, const RelaxedTask& rt, const std::vector
 
 }  // namespace
 
-LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task) : Heuristic("lmcount") {
+LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task, CostType cost_type)
+    : Heuristic("lmcount") {
   RelaxedTask rt(task, CostType::kOne);
   const size_t np = rt.num_props, w = (np + 63) / 64;
   std::vector<uint64_t> init((task.num_facts() + 63) / 64 + 1, 0);
@@ -132,6 +133,16 @@ LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task) : Heuristic("lm
     }
   }
   for (auto& a : achievers_) a.erase(std::unique(a.begin(), a.end()), a.end());
+  // Each landmark's cost: its cheapest achiever's (1 with unit costs or none).
+  cost_.assign(landmarks_.size(), 1);
+  for (size_t i = 0; i < landmarks_.size(); ++i) {
+    if (achievers_[i].empty()) continue;
+    int64_t c = kDeadEnd;
+    for (uint32_t o : achievers_[i])
+      c = std::min(c, adjusted_cost(task.operators[o].cost, cost_type));
+    cost_[i] = c;
+    unit_ = unit_ && c == 1;
+  }
 }
 
 uint64_t* LandmarkCountHeuristic::accepted(uint32_t id) {
@@ -181,15 +192,22 @@ int64_t LandmarkCountHeuristic::compute(uint32_t id, const uint64_t* bits,
                                         const EvaluationRequest& ask, Evaluation& out) {
   if (id >= known_.size() || !known_[id]) {
     int64_t h = 0;
-    for (FactId f : landmarks_) h += test_bit(bits, f) ? 0 : 1;
+    for (size_t i = 0; i < landmarks_.size(); ++i)
+      h += test_bit(bits, landmarks_[i]) ? 0 : cost_[i];
     return h;
   }
   const uint64_t* acc = accepted(id);
-  int64_t h = static_cast<int64_t>(landmarks_.size());
-  for (size_t k = 0; k < words_; ++k) h -= __builtin_popcountll(acc[k]);
+  int64_t h = 0;
+  if (unit_) {
+    h = static_cast<int64_t>(landmarks_.size());
+    for (size_t k = 0; k < words_; ++k) h -= __builtin_popcountll(acc[k]);
+  } else {
+    for (size_t i = 0; i < landmarks_.size(); ++i)
+      h += test_bit(acc, static_cast<FactId>(i)) ? 0 : cost_[i];
+  }
   for (size_t i = 0; i < landmarks_.size(); ++i) {
     if (is_goal_[i] && test_bit(acc, static_cast<FactId>(i)) && !test_bit(bits, landmarks_[i])) {
-      ++h;
+      h += cost_[i];
       if (ask.preferred) add_achievers(i, out.preferred);  // required again
     }
   }

@@ -14,9 +14,11 @@
 // ordered predecessors were accepted in the parent. When a state is reached again on another path,
 // its accepted set is the intersection. The value is
 //
-//   h(s) = |landmarks| - |accepted(s)| + |accepted goal landmarks false in s|
+//   h(s) = cost(landmarks not accepted in s) + cost(accepted goal landmarks false in s)
 //
-// (each landmark counts 1, as in LAMA's first iteration). Not admissible. A landmark that is not
+// where a landmark costs what its cheapest achiever costs in the search's cost type (as LAMA's
+// landmark heuristic; with `one`, the default of the greedy searches, each counts 1). Not
+// admissible. A landmark that is not
 // accepted and not relaxed-reachable from s would prove a dead end; that test is left to the other
 // heuristics of the search.
 //
@@ -33,7 +35,8 @@ namespace betty::planner {
 
 class LandmarkCountHeuristic : public Heuristic {
  public:
-  explicit LandmarkCountHeuristic(const Task& task);
+  // `cost_type`: how landmarks cost (each its cheapest achiever's cost).
+  LandmarkCountHeuristic(const Task& task, CostType cost_type);
 
   void notify_initial(uint32_t id, const uint64_t* bits) override;
   void notify_transition(uint32_t parent, uint32_t child, const uint64_t* child_bits,
@@ -60,6 +63,8 @@ class LandmarkCountHeuristic : public Heuristic {
   std::vector<std::vector<uint32_t>> preds_;
   std::vector<char> is_goal_;                     // per landmark
   std::vector<std::vector<uint32_t>> achievers_;  // per landmark: the operators that add it
+  std::vector<int64_t> cost_;                     // per landmark: its cheapest achiever's cost
+  bool unit_ = true;                              // every landmark costs 1
   size_t words_ = 0;                              // of an accepted set
   std::vector<uint64_t> accepted_;                // per state, words_ each
   std::vector<char> known_;                       // per state: accepted set assigned
