@@ -61,6 +61,30 @@ TEST(Anytime, TheCallerCanStopAfterAPlan) {
   EXPECT_FALSE(a.proved_optimal);
 }
 
+// A goal true initially: the empty plan, proved optimal by the next search (nothing costs less than
+// 0), and no more plans.
+TEST(Anytime, AnInitialGoalEndsAtTheEmptyPlan) {
+  auto l = testing::load_strings(
+      "(define (domain d) (:predicates (a) (b)) (:action ab :precondition (a) :effect (b)))",
+      "(define (problem p) (:domain d) (:init (a)) (:goal (a)))");
+  size_t plans = 0;
+  AnytimeResult a =
+      anytime_search(l->t, SearchOptions{}, AnytimeOptions{}, [&](const SearchResult& r, size_t) {
+        EXPECT_TRUE(r.plan.empty());
+        return ++plans < 10;
+      });
+  EXPECT_EQ(plans, 1u);
+  EXPECT_EQ(a.best.cost, 0);
+  EXPECT_TRUE(a.proved_optimal);
+  for (SearchAlgorithm alg : {SearchAlgorithm::kAStar, SearchAlgorithm::kLazyGreedy}) {
+    SearchOptions o;
+    o.algorithm = alg;
+    o.heuristic = "blind";
+    o.cost_bound = 0;
+    EXPECT_EQ(search(l->t, o).status, SearchStatus::kUnsolvable);
+  }
+}
+
 // A search under a cost bound finds only cheaper plans: at the optimal cost none, one above it
 // an optimal plan. A* and weighted A* prove there is none and find the optimal one; the greedy
 // searches, which do not reopen states, may miss it and then say their search was incomplete.

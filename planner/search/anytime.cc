@@ -53,6 +53,7 @@ AnytimeResult anytime_search(const Task& task, const SearchOptions& first_option
       break;
     }
     if (r.status != SearchStatus::kSolved) break;  // out of time or memory
+    if (r.cost >= out.best.cost) break;            // (cannot happen: the bound prunes it)
     out.best = std::move(r);
     ++out.plans;
     if (!on_plan(out.best, out.plans)) break;

@@ -1,8 +1,9 @@
 // Anytime plan improvement (as LAMA 2011 does it): after the first plan, weighted A* searches
 // with decreasing weights, the task's own costs and every path pruned at the best cost found, each
 // from scratch, until the time is up or a search exhausts its space, which proves the best plan
-// optimal. By default the searches are lazy weighted A* with h_FF and landmark counting in
-// alternation and preferred operators (lazy_wastar), as LAMA's.
+// optimal. By default the searches are lazy weighted A* (lazy_wastar) with h_FF and its
+// preferred operators; LAMA's alternation with landmark counting did no better here
+// (docs/measurements.md).
 //
 //   planner::AnytimeOptions a;                       // weights 5, 3, 2, 1, then 1 again
 //   planner::AnytimeResult r = planner::anytime_search(task, first_options, a,

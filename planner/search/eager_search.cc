@@ -117,6 +117,7 @@ EagerSearch::EagerSearch(const SearchSetup& setup, bool greedy, int64_t weight, 
 }
 
 SearchStatus EagerSearch::search() {
+  if (opt_.cost_bound <= 0) return SearchStatus::kUnsolvable;  // no plan is cheaper than 0
   const StateId init = initial_state();
   notify(kNoState, init, true);
   Node& n0 = node(init);

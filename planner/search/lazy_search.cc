@@ -75,6 +75,7 @@ LazySearch::LazySearch(const SearchSetup& setup, int64_t weight)
 }
 
 SearchStatus LazySearch::search() {
+  if (opt_.cost_bound <= 0) return SearchStatus::kUnsolvable;  // no plan is cheaper than 0
   const StateId init = initial_state();
   node(init).g = 0;
   notify(kNoState, init, true);
