@@ -57,9 +57,9 @@ inline constexpr int64_t kNoCostBound = std::numeric_limits<int64_t>::max();
 struct SearchOptions {
   SearchAlgorithm algorithm = SearchAlgorithm::kLazyGreedy;
   std::string heuristic = "ff";
-  // kLazyGreedy: further heuristics, each with its own open list(s) in the alternation (as LAMA
-  // alternates h_FF with its landmark heuristic). Preferred operators come from every heuristic
-  // that provides them (ff, lmcount).
+  // The lazy searches: further heuristics, each with its own open list(s) in the alternation (as
+  // LAMA alternates h_FF with its landmark heuristic). Preferred operators come from every
+  // heuristic that provides them (ff, lmcount).
   std::vector<std::string> secondary_heuristics;
   // Eager searches (A*, weighted A*, eager GBFS): a second heuristic asked once for each state
   // about to be expanded; the larger value counts, and a state whose key rises goes back to the
@@ -76,8 +76,8 @@ struct SearchOptions {
   // about to be expanded; a state whose key then rises goes back to the open list.
   bool deferred_evaluation = true;
   int weight = 1;                   // kWeightedAStar
-  bool preferred_operators = true;  // kLazyGreedy, with a heuristic that provides them
-  int boost = 1000;                 // kLazyGreedy with preferred operators
+  bool preferred_operators = true;  // the lazy searches, with a heuristic that provides them
+  int boost = 1000;                 // the lazy searches with preferred operators
   CostType heuristic_cost_type = CostType::kNormal;
   double time_limit_seconds = std::numeric_limits<double>::infinity();
   // Prune every path whose cost reaches this bound (states with g >= cost_bound are not
