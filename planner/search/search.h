@@ -75,7 +75,7 @@ struct SearchOptions {
   // generated state gets the bound its parent's evaluation gives and is evaluated only when it is
   // about to be expanded; a state whose key then rises goes back to the open list.
   bool deferred_evaluation = true;
-  int weight = 1;                   // kWeightedAStar
+  int weight = 1;                   // kWeightedAStar, kLazyWeightedAStar
   bool preferred_operators = true;  // the lazy searches, with a heuristic that provides them
   int boost = 1000;                 // the lazy searches with preferred operators
   CostType heuristic_cost_type = CostType::kNormal;
