@@ -108,6 +108,7 @@ class EagerSearch : public SearchEngine {
 
 EagerSearch::EagerSearch(const SearchSetup& setup, bool greedy, int64_t weight, bool may_defer)
     : SearchEngine(setup), greedy_(greedy), weight_(weight) {
+  reopens_ = !greedy;
   if (!opt_.recheck_heuristic.empty()) {
     recheck_ =
         make_heuristic(opt_.recheck_heuristic, setup.heuristic_task, opt_.heuristic_cost_type);
@@ -117,7 +118,6 @@ EagerSearch::EagerSearch(const SearchSetup& setup, bool greedy, int64_t weight, 
 }
 
 SearchStatus EagerSearch::search() {
-  if (opt_.cost_bound <= 0) return SearchStatus::kUnsolvable;  // no plan is cheaper than 0
   const StateId init = initial_state();
   notify(kNoState, init, true);
   Node& n0 = node(init);
@@ -153,10 +153,7 @@ SearchStatus EagerSearch::search() {
     }
     expand(e.id);
   }
-  // Without reopening, a state closed on a path the bound later cut short may lie on a cheaper
-  // plan: the space under a cost bound is then not known exhausted.
-  return greedy_ && opt_.cost_bound != kNoCostBound ? SearchStatus::kUnsolvedIncomplete
-                                                    : SearchStatus::kUnsolvable;
+  return SearchStatus::kUnsolvable;
 }
 
 // A deferred state is evaluated now, and the recheck heuristic asked; a state whose key rose

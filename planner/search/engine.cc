@@ -61,7 +61,15 @@ SearchEngine::SearchEngine(const SearchSetup& setup)
 SearchResult SearchEngine::run() {
   SearchResult r;
   try {
-    r.status = task_.goal_unreachable ? SearchStatus::kUnsolvable : search();
+    if (task_.goal_unreachable || opt_.cost_bound <= 0) {  // no plan costs less than 0
+      r.status = SearchStatus::kUnsolvable;
+    } else {
+      r.status = search();
+      // Without reopening, a state closed on a path the bound later cut short may lie on a
+      // cheaper plan: the space under a cost bound is then not known exhausted.
+      if (r.status == SearchStatus::kUnsolvable && !reopens_ && opt_.cost_bound != kNoCostBound)
+        r.status = SearchStatus::kUnsolvedIncomplete;
+    }
   } catch (const LimitReached& limit) {
     r.status = limit.status;
   } catch (const std::bad_alloc&) {

@@ -179,6 +179,9 @@ class SearchEngine {
   StateId goal_state_ = kNoState;
   SearchStatistics stats_;
   int64_t best_h_ = kInf, best_h_g_ = 0;  // the progress reports' best h, and its g
+  // Whether the algorithm expands a closed state again when it is reached more cheaply; without,
+  // an exhausted space under SearchOptions::cost_bound is no proof (run() says incomplete).
+  bool reopens_ = true;
 
  private:
   std::vector<uint32_t> extract_plan(StateId goal, std::vector<StateId>& path);

@@ -59,6 +59,7 @@ class LazySearch : public SearchEngine {
 
 LazySearch::LazySearch(const SearchSetup& setup, int64_t weight)
     : SearchEngine(setup), weight_(weight) {
+  reopens_ = weight != 0;
   for (const std::string& name : opt_.secondary_heuristics) {
     secondary_.push_back(make_heuristic(name, setup.heuristic_task, opt_.heuristic_cost_type));
     if (secondary_.back()->info().path_dependent)
@@ -75,7 +76,6 @@ LazySearch::LazySearch(const SearchSetup& setup, int64_t weight)
 }
 
 SearchStatus LazySearch::search() {
-  if (opt_.cost_bound <= 0) return SearchStatus::kUnsolvable;  // no plan is cheaper than 0
   const StateId init = initial_state();
   node(init).g = 0;
   notify(kNoState, init, true);
@@ -85,10 +85,7 @@ SearchStatus LazySearch::search() {
       goal_state_ = current;
       return SearchStatus::kSolved;
     }
-    // Without reopening, the space under a cost bound is not known exhausted (eager_search.cc).
-    if (!take_next(current))
-      return weight_ == 0 && opt_.cost_bound != kNoCostBound ? SearchStatus::kUnsolvedIncomplete
-                                                             : SearchStatus::kUnsolvable;
+    if (!take_next(current)) return SearchStatus::kUnsolvable;
   }
 }
 
