@@ -2,6 +2,7 @@ add_library(betty_planner
   task.cc
   grounder.cc
   pair_reachability.cc
+  invariants.cc
   grounding/normal_form.cc
   grounding/strata.cc
   grounding/datalog.cc

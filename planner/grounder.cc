@@ -5,6 +5,7 @@
 #include <chrono>
 
 #include "planner/grounding/grounder.h"
+#include "planner/invariants.h"
 
 namespace betty::planner {
 
@@ -27,7 +28,14 @@ Task Grounder::run(GroundingStats* stats) {
   Relevance relevance = find_relevant();  // backward from the goal
   drop_irrelevant(relevance);             // operators, effects, axioms, initial facts
   renumber(relevance.facts);              // irrelevant facts go, attached facts come last
-  if (stats) report(start, *stats);
+  InvariantStats invariants;
+  task_.mutex_groups = find_mutex_groups(task_, &invariants);  // planner/invariants.h
+  if (stats) {
+    report(start, *stats);
+    stats->invariant_candidates = invariants.candidates;
+    stats->invariants_truncated = invariants.truncated;
+    stats->invariant_seconds = invariants.seconds;
+  }
   return std::move(task_);
 }
 

@@ -19,6 +19,7 @@
 //  5. Derived predicates are stratified (negation must not pass through recursion).
 //  6. What cannot matter for the goal is pruned (backward relevance): operators that change no
 //     relevant fact, effects on irrelevant facts, irrelevant facts and their axioms.
+//  7. Invariant synthesis finds the task's mutex groups (planner/invariants.h).
 //
 // The Task keeps pointers to the domain and problem, which must outlive it.
 #pragma once
@@ -35,6 +36,9 @@ struct GroundingStats {
   size_t action_instances = 0;  // reachable action instances before instantiation
   size_t auxiliary_facts = 0;
   size_t irrelevant_operators = 0, irrelevant_facts = 0;  // pruned: they cannot matter for the goal
+  size_t invariant_candidates = 0;  // candidates the invariant synthesis checked
+  bool invariants_truncated = false;  // its work limit stopped it (the groups found are sound)
+  double invariant_seconds = 0;       // its share of `seconds`
 };
 
 // Throws pddl::InputError for problems only found while grounding (an undefined action cost, a

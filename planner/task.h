@@ -87,6 +87,9 @@ struct Task {
   std::vector<FactId> goal_pos, goal_neg;
   bool unit_cost = true;          // no (:metric minimize (total-cost)): every operator costs 1
   bool goal_unreachable = false;  // grounding proved the goal unreachable
+  // Sets of basic facts of which at most one holds in every reachable state (planner/invariants.h;
+  // grounding finds them). Each is sorted and has two facts or more; groups may overlap.
+  std::vector<std::vector<FactId>> mutex_groups;
 
   size_t num_facts() const { return facts.size(); }
   bool has_axioms() const { return !axioms.empty(); }

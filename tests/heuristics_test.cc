@@ -257,5 +257,53 @@ TEST(Landmarks, CountFollowsThePath) {
   EXPECT_EQ(lm.value(reg.bits(s1), s1), h0 - 1);
 }
 
+constexpr const char* kBlocks = R"(
+(define (domain blocks) (:requirements :strips)
+  (:predicates (on ?x ?y) (ontable ?x) (clear ?x) (handempty) (holding ?x))
+  (:action pick-up :parameters (?x)
+    :precondition (and (clear ?x) (ontable ?x) (handempty))
+    :effect (and (not (ontable ?x)) (not (clear ?x)) (not (handempty)) (holding ?x)))
+  (:action put-down :parameters (?x)
+    :precondition (holding ?x)
+    :effect (and (not (holding ?x)) (clear ?x) (handempty) (ontable ?x)))
+  (:action stack :parameters (?x ?y)
+    :precondition (and (holding ?x) (clear ?y))
+    :effect (and (not (holding ?x)) (not (clear ?y)) (clear ?x) (handempty) (on ?x ?y)))
+  (:action unstack :parameters (?x ?y)
+    :precondition (and (on ?x ?y) (clear ?x) (handempty))
+    :effect (and (holding ?x) (clear ?y) (not (clear ?x)) (not (handempty)) (not (on ?x ?y)))))
+)";
+
+// Building a on b on c from the table: stacking b on c needs (holding b), which is mutex with
+// (on a b) (one mutex group holds (clear b), (holding b) and every (on ? b)), so (on b c) is
+// reasonably ordered before (on a b); and not the other way round.
+TEST(Landmarks, AGoalThatAnotherGoalUndoesComesAfterIt) {
+  auto l = testing::load_strings(kBlocks, R"(
+(define (problem tower) (:domain blocks) (:objects a b c)
+  (:init (ontable a) (ontable b) (ontable c) (clear a) (clear b) (clear c) (handempty))
+  (:goal (and (on a b) (on b c))))
+)");
+  LandmarkCountHeuristic lm(l->t, CostType::kOne);
+  auto index = [&](const std::string& n) {
+    for (size_t i = 0; i < lm.landmarks().size(); ++i) {
+      if (l->t.fact_name(lm.landmarks()[i]) == n) return static_cast<uint32_t>(i);
+    }
+    return uint32_t{0xffffffff};
+  };
+  const uint32_t ab = index("(on a b)"), bc = index("(on b c)");
+  ASSERT_NE(ab, 0xffffffffu);
+  ASSERT_NE(bc, 0xffffffffu);
+  const auto& before_ab = lm.predecessors()[ab];
+  const auto& before_bc = lm.predecessors()[bc];
+  EXPECT_TRUE(std::count(before_ab.begin(), before_ab.end(), bc));
+  EXPECT_FALSE(std::count(before_bc.begin(), before_bc.end(), ab));
+  EXPECT_GE(lm.num_reasonable_orderings(), 1u);
+  // Without mutex groups there is nothing to order by.
+  Task bare = l->t;
+  bare.mutex_groups.clear();
+  LandmarkCountHeuristic plain(bare, CostType::kOne);
+  EXPECT_EQ(plain.num_reasonable_orderings(), 0u);
+}
+
 }  // namespace
 }  // namespace betty::planner

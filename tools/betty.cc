@@ -11,6 +11,7 @@
 #include "pddl/parser.h"
 #include "pddl/printer.h"
 #include "planner/grounder.h"
+#include "planner/state.h"
 #include "render/world_plan.h"
 #include "tools/common.h"
 #include "tools/exit_codes.h"
@@ -64,6 +65,11 @@ int run_ground(const std::string& domain_file, const std::string& problem_file, 
       for (auto f : ax.body_neg) std::cout << " (not " << task.fact_name(f) << ")";
       std::cout << "\n";
     }
+    for (const auto& group : task.mutex_groups) {
+      std::cout << "mutex group";
+      for (auto f : group) std::cout << " " << task.fact_name(f);
+      std::cout << "\n";
+    }
     std::cout << "goal";
     for (auto f : task.goal_pos) std::cout << " " << task.fact_name(f);
     for (auto f : task.goal_neg) std::cout << " (not " << task.fact_name(f) << ")";
@@ -81,6 +87,17 @@ int run_ground(const std::string& domain_file, const std::string& problem_file, 
   std::printf("irrelevant: %zu operators and %zu facts pruned\n", stats.irrelevant_operators,
               stats.irrelevant_facts);
   std::printf("axioms: %zu in %d strata\n", task.axioms.size(), task.num_strata);
+  {
+    planner::StatePacker packer(task);
+    std::printf("mutex groups: %zu (%zu candidates checked%s, %.6f s)\n", task.mutex_groups.size(),
+                stats.invariant_candidates,
+                stats.invariants_truncated ? ", stopped at the work limit" : "",
+                stats.invariant_seconds);
+    std::printf("state: %zu bits packed in %zu words (%zu finite-domain variables), %zu words "
+                "unpacked\n",
+                packer.packed_bits(), packer.packed_words(), packer.num_variables(),
+                packer.unpacked_words());
+  }
   std::printf("relaxed reachability facts: %zu\n", stats.relaxed_facts);
   std::printf("costs: %s\n", task.unit_cost ? "unit" : "general (minimize total-cost)");
   std::printf("goal: %s\n", task.goal_unreachable ? "unreachable (proved while grounding)"
@@ -279,7 +296,7 @@ int main(int argc, char** argv) {
   auto* ground = app.add_subcommand("ground", "Parse and ground a task; print counts and times");
   ground->add_option("domain", domain, "Domain file")->required();
   ground->add_option("problem", problem, "Problem file")->required();
-  ground->add_flag("--list", list, "Print every fact, operator, axiom and the goal");
+  ground->add_flag("--list", list, "Print every fact, operator, axiom, mutex group and the goal");
 
   auto* validate = app.add_subcommand("validate", "Check a plan against a domain and problem");
   validate->add_option("domain", domain, "Domain file")->required();

@@ -280,8 +280,10 @@ void print_report(const planner::SearchResult& r, const planner::SearchOptions& 
   rusage ru;
   getrusage(RUSAGE_SELF, &ru);
   planner::print_search_statistics(stdout, r.stats, so);
-  std::printf("states: %zu\nsearch time: %.3f s\ntotal time: %.3f s\npeak memory: %ld KB\n",
-              r.stats.states, r.stats.search_seconds, total_seconds, ru.ru_maxrss);
+  std::printf("states: %zu\nstate size: %zu bytes (%zu unpacked)\n", r.stats.states,
+              r.stats.state_bytes, r.stats.unpacked_state_bytes);
+  std::printf("search time: %.3f s\ntotal time: %.3f s\npeak memory: %ld KB\n",
+              r.stats.search_seconds, total_seconds, ru.ru_maxrss);
   if (so.memory_limit_bytes) {
     std::printf("peak address space: %zu KB (capped at %zu KB)\n", peak_address_space_kb(),
                 (so.memory_limit_bytes + memory_allowance) >> 10);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstring>
 #include <deque>
+#include <iterator>
+#include <set>
 
 #include "planner/heuristics/relaxation.h"
 #include "planner/state.h"
@@ -84,6 +86,151 @@ bool propagate_labels(const Task& task, const RelaxedTask& rt, const std::vector
   return assigned[rt.goal_prop] != 0;
 }
 
+// Reasonable orderings (Hoffmann, Porteous and Sebastia 2004, as LAMA approximates them). A
+// landmark L' that does not hold initially *interferes* with a landmark L when achieving L' would
+// make L false: L' and L are mutex (a mutex group of the task holds both), or every achiever of L'
+// deletes L, or every achiever of L' requires a fact that is mutex with L. L' is then ordered
+// before L when L must stay true once reached: L is a goal, or L and L' are both required by
+// every achiever of a third landmark. Reaching L first would mean reaching it again. Orderings
+// that would close a cycle (with the natural ones or each other) are left out. Adds the orderings
+// to `preds`; returns how many.
+size_t add_reasonable_orderings(const Task& task, const std::vector<FactId>& landmarks,
+                                const std::vector<char>& is_goal,
+                                const std::vector<std::vector<uint32_t>>& achievers,
+                                const std::vector<uint64_t>& init,
+                                std::vector<std::vector<uint32_t>>& preds) {
+  const size_t n = landmarks.size();
+  if (task.mutex_groups.empty() || n == 0) return 0;
+  size_t goals = 0;
+  for (char g : is_goal) goals += g;
+  if (goals * n > (size_t{1} << 26)) return 0;  // too many pairs to weigh
+  // The mutex groups of each fact, for mutex(a, b).
+  std::vector<std::vector<uint32_t>> groups_of(task.num_facts());
+  for (uint32_t g = 0; g < task.mutex_groups.size(); ++g)
+    for (FactId f : task.mutex_groups[g]) groups_of[f].push_back(g);
+  auto mutex = [&](FactId a, FactId b) {
+    if (a == b) return false;
+    const auto &x = groups_of[a], &y = groups_of[b];
+    for (size_t i = 0, j = 0; i < x.size() && j < y.size();) {
+      if (x[i] == y[j]) return true;
+      x[i] < y[j] ? ++i : ++j;
+    }
+    return false;
+  };
+  // What every achiever of a landmark requires and what every one deletes (unconditionally).
+  auto shared = [&](const std::vector<uint32_t>& ops, bool deletes) {
+    std::vector<FactId> out;
+    for (size_t k = 0; k < ops.size(); ++k) {
+      const Operator& op = task.operators[ops[k]];
+      std::vector<FactId> mine;
+      if (deletes) {
+        for (const Effect& e : op.effects)
+          if (!e.add && e.cond_pos.empty() && e.cond_neg.empty()) mine.push_back(e.fact);
+      } else {
+        mine = op.pre_pos;
+      }
+      std::sort(mine.begin(), mine.end());
+      mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
+      if (k == 0) {
+        out = std::move(mine);
+      } else {
+        std::vector<FactId> both;
+        std::set_intersection(out.begin(), out.end(), mine.begin(), mine.end(),
+                              std::back_inserter(both));
+        out.swap(both);
+      }
+      if (out.empty()) break;
+    }
+    return out;
+  };
+  std::vector<std::vector<FactId>> shared_pre(n), shared_del(n);
+  for (size_t j = 0; j < n; ++j) {
+    if (achievers[j].empty() || test_bit(init.data(), landmarks[j])) continue;
+    shared_pre[j] = shared(achievers[j], false);
+    shared_del[j] = shared(achievers[j], true);
+  }
+  std::vector<std::vector<uint32_t>> natural = preds;
+  for (auto& p : natural) std::sort(p.begin(), p.end());
+  std::vector<std::vector<uint32_t>> reasonable(n);
+  // Whether achieving landmark j would make landmark i false; and the ordering j before i when
+  // it would and the two are not ordered yet.
+  auto interferes = [&](size_t j, size_t i) {
+    const FactId l = landmarks[i];
+    if (mutex(landmarks[j], l)) return true;
+    if (std::binary_search(shared_del[j].begin(), shared_del[j].end(), l)) return true;
+    for (FactId q : shared_pre[j])
+      if (mutex(q, l)) return true;
+    return false;
+  };
+  auto consider = [&](size_t j, size_t i) {
+    if (j == i || achievers[j].empty() || test_bit(init.data(), landmarks[j])) return;
+    if (std::binary_search(natural[i].begin(), natural[i].end(), j)) return;
+    if (std::binary_search(natural[j].begin(), natural[j].end(), i)) return;
+    if (interferes(j, i)) reasonable[i].push_back(static_cast<uint32_t>(j));
+  };
+  for (size_t i = 0; i < n; ++i) {
+    if (!is_goal[i]) continue;
+    for (size_t j = 0; j < n; ++j) consider(j, i);
+  }
+  // Two landmarks that every achiever of a third requires must hold together: the one whose
+  // achieving would make the other false comes first.
+  std::vector<int32_t> index(task.num_facts(), -1);
+  for (size_t i = 0; i < n; ++i) index[landmarks[i]] = static_cast<int32_t>(i);
+  for (size_t k = 0; k < n; ++k) {
+    std::vector<size_t> needed;
+    for (FactId q : shared_pre[k])
+      if (index[q] >= 0) needed.push_back(static_cast<size_t>(index[q]));
+    for (size_t i : needed) {
+      if (is_goal[i]) continue;  // done above
+      for (size_t j : needed) consider(j, i);
+    }
+  }
+  for (auto& r : reasonable) {
+    std::sort(r.begin(), r.end());
+    r.erase(std::unique(r.begin(), r.end()), r.end());
+  }
+  // Depth-first over the orderings (predecessor to successor); a reasonable ordering that reaches
+  // a landmark on the current path closes a cycle and goes.
+  std::vector<std::vector<std::pair<uint32_t, bool>>> succ(n);  // (successor, reasonable)
+  for (size_t i = 0; i < n; ++i) {
+    for (uint32_t j : natural[i]) succ[j].push_back({static_cast<uint32_t>(i), false});
+    for (uint32_t j : reasonable[i]) succ[j].push_back({static_cast<uint32_t>(i), true});
+  }
+  std::vector<char> state(n, 0);  // 0 new, 1 on the path, 2 done
+  std::set<std::pair<uint32_t, uint32_t>> dropped;  // (predecessor, successor)
+  for (size_t root = 0; root < n; ++root) {
+    if (state[root]) continue;
+    std::vector<std::pair<uint32_t, size_t>> stack{{static_cast<uint32_t>(root), 0}};
+    state[root] = 1;
+    while (!stack.empty()) {
+      auto& [v, next] = stack.back();
+      if (next == succ[v].size()) {
+        state[v] = 2;
+        stack.pop_back();
+        continue;
+      }
+      auto [w, is_reasonable] = succ[v][next++];
+      if (state[w] == 1) {
+        if (is_reasonable) dropped.insert({v, w});
+        continue;
+      }
+      if (state[w] == 0) {
+        state[w] = 1;
+        stack.push_back({w, 0});
+      }
+    }
+  }
+  size_t added = 0;
+  for (size_t i = 0; i < n; ++i) {
+    for (uint32_t j : reasonable[i]) {
+      if (dropped.count({j, static_cast<uint32_t>(i)})) continue;
+      preds[i].push_back(j);
+      ++added;
+    }
+  }
+  return added;
+}
+
 }  // namespace
 
 LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task, CostType cost_type)
@@ -133,6 +280,8 @@ LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task, CostType cost_t
     }
   }
   for (auto& a : achievers_) a.erase(std::unique(a.begin(), a.end()), a.end());
+  reasonable_orderings_ =
+      add_reasonable_orderings(task, landmarks_, is_goal_, achievers_, init, preds_);
   // Each landmark's cost: its cheapest achiever's (1 with unit costs or none).
   cost_.assign(landmarks_.size(), 1);
   for (size_t i = 0; i < landmarks_.size(); ++i) {

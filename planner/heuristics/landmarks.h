@@ -43,6 +43,7 @@ class LandmarkCountHeuristic : public Heuristic {
                          bool first_time) override;
 
   size_t num_landmarks() const { return landmarks_.size(); }
+  size_t num_reasonable_orderings() const { return reasonable_orderings_; }
   // Fact ids of the landmarks, and for each its ordered predecessors (indices into landmarks()).
   const std::vector<FactId>& landmarks() const { return landmarks_; }
   const std::vector<std::vector<uint32_t>>& predecessors() const { return preds_; }
@@ -65,6 +66,7 @@ class LandmarkCountHeuristic : public Heuristic {
   std::vector<std::vector<uint32_t>> achievers_;  // per landmark: the operators that add it
   std::vector<int64_t> cost_;                     // per landmark: its cheapest achiever's cost
   bool unit_ = true;                              // every landmark costs 1
+  size_t reasonable_orderings_ = 0;
   size_t words_ = 0;                              // of an accepted set
   std::vector<uint64_t> accepted_;                // per state, words_ each
   std::vector<char> known_;                       // per state: accepted set assigned

@@ -77,6 +77,8 @@ SearchResult SearchEngine::run() {
   }
   stats_.search_seconds = elapsed();
   stats_.states = registry_.size();
+  stats_.state_bytes = registry_.stored_words() * 8;
+  stats_.unpacked_state_bytes = registry_.words() * 8;
   if (r.status == SearchStatus::kSolved) {
     std::vector<StateId> path;
     r.plan = extract_plan(goal_state_, path);

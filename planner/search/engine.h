@@ -110,7 +110,7 @@ class SearchEngine {
 
   // ---- states and successors ----
   WorldId world_of(StateId id) const {
-    return static_cast<WorldId>(registry_.bits(id)[sym_words_]);
+    return static_cast<WorldId>(registry_.extra(id)[0]);
   }
   bool is_goal(StateId id);
   StateId initial_state();
