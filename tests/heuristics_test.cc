@@ -253,8 +253,13 @@ TEST(Landmarks, CountFollowsThePath) {
   gen.apply(ops[0], reg.bits(s0), next.data());
   auto [s1, fresh1] = reg.insert(next.data());
   lm.notify_transition(s0, s1, reg.bits(s1), fresh1);
-  // (holding short-stick) is accepted now; (beak-free) is false again but is not a goal.
-  EXPECT_EQ(lm.value(reg.bits(s1), s1), h0 - 1);
+  // (holding short-stick) is accepted now; (beak-free) is false again and counts again: every
+  // achiever of (holding long-stick), not accepted yet, requires it (a greedy-necessary ordering).
+  EXPECT_EQ(lm.value(reg.bits(s1), s1), h0);
+  // Asked without a state (no path to go by), it counts the landmarks false in the state.
+  EXPECT_EQ(lm.value(reg.bits(s1)),
+            static_cast<int64_t>(std::count_if(lm.landmarks().begin(), lm.landmarks().end(),
+                                               [&](FactId f) { return !test_bit(reg.bits(s1), f); })));
 }
 
 constexpr const char* kBlocks = R"(

@@ -86,38 +86,15 @@ bool propagate_labels(const Task& task, const RelaxedTask& rt, const std::vector
   return assigned[rt.goal_prop] != 0;
 }
 
-// Reasonable orderings (Hoffmann, Porteous and Sebastia 2004, as LAMA approximates them). A
-// landmark L' that does not hold initially *interferes* with a landmark L when achieving L' would
-// make L false: L' and L are mutex (a mutex group of the task holds both), or every achiever of L'
-// deletes L, or every achiever of L' requires a fact that is mutex with L. L' is then ordered
-// before L when L must stay true once reached: L is a goal, or L and L' are both required by
-// every achiever of a third landmark. Reaching L first would mean reaching it again. Orderings
-// that would close a cycle (with the natural ones or each other) are left out. Adds the orderings
-// to `preds`; returns how many.
-size_t add_reasonable_orderings(const Task& task, const std::vector<FactId>& landmarks,
-                                const std::vector<char>& is_goal,
-                                const std::vector<std::vector<uint32_t>>& achievers,
-                                const std::vector<uint64_t>& init,
-                                std::vector<std::vector<uint32_t>>& preds) {
-  const size_t n = landmarks.size();
-  if (task.mutex_groups.empty() || n == 0) return 0;
-  size_t goals = 0;
-  for (char g : is_goal) goals += g;
-  if (goals * n > (size_t{1} << 26)) return 0;  // too many pairs to weigh
-  // The mutex groups of each fact, for mutex(a, b).
-  std::vector<std::vector<uint32_t>> groups_of(task.num_facts());
-  for (uint32_t g = 0; g < task.mutex_groups.size(); ++g)
-    for (FactId f : task.mutex_groups[g]) groups_of[f].push_back(g);
-  auto mutex = [&](FactId a, FactId b) {
-    if (a == b) return false;
-    const auto &x = groups_of[a], &y = groups_of[b];
-    for (size_t i = 0, j = 0; i < x.size() && j < y.size();) {
-      if (x[i] == y[j]) return true;
-      x[i] < y[j] ? ++i : ++j;
-    }
-    return false;
-  };
-  // What every achiever of a landmark requires and what every one deletes (unconditionally).
+// What every achiever of each landmark requires, and what every one deletes (unconditionally);
+// empty for the landmarks that hold initially or have no achiever.
+struct SharedByAchievers {
+  std::vector<std::vector<FactId>> pre, del;
+};
+
+SharedByAchievers shared_by_achievers(const Task& task, const std::vector<FactId>& landmarks,
+                                      const std::vector<std::vector<uint32_t>>& achievers,
+                                      const std::vector<uint64_t>& init) {
   auto shared = [&](const std::vector<uint32_t>& ops, bool deletes) {
     std::vector<FactId> out;
     for (size_t k = 0; k < ops.size(); ++k) {
@@ -143,12 +120,50 @@ size_t add_reasonable_orderings(const Task& task, const std::vector<FactId>& lan
     }
     return out;
   };
-  std::vector<std::vector<FactId>> shared_pre(n), shared_del(n);
-  for (size_t j = 0; j < n; ++j) {
+  SharedByAchievers s;
+  s.pre.resize(landmarks.size());
+  s.del.resize(landmarks.size());
+  for (size_t j = 0; j < landmarks.size(); ++j) {
     if (achievers[j].empty() || test_bit(init.data(), landmarks[j])) continue;
-    shared_pre[j] = shared(achievers[j], false);
-    shared_del[j] = shared(achievers[j], true);
+    s.pre[j] = shared(achievers[j], false);
+    s.del[j] = shared(achievers[j], true);
   }
+  return s;
+}
+
+// Reasonable orderings (Hoffmann, Porteous and Sebastia 2004, as LAMA approximates them). A
+// landmark L' that does not hold initially *interferes* with a landmark L when achieving L' would
+// make L false: L' and L are mutex (a mutex group of the task holds both), or every achiever of L'
+// deletes L, or every achiever of L' requires a fact that is mutex with L. L' is then ordered
+// before L when L must stay true once reached: L is a goal, or L and L' are both required by
+// every achiever of a third landmark. Reaching L first would mean reaching it again. Orderings
+// that would close a cycle (with the natural ones or each other) are left out. Adds the orderings
+// to `preds`; returns how many.
+size_t add_reasonable_orderings(const Task& task, const std::vector<FactId>& landmarks,
+                                const std::vector<char>& is_goal,
+                                const std::vector<std::vector<uint32_t>>& achievers,
+                                const std::vector<uint64_t>& init, const SharedByAchievers& shared,
+                                std::vector<std::vector<uint32_t>>& preds) {
+  const auto& shared_pre = shared.pre;
+  const auto& shared_del = shared.del;
+  const size_t n = landmarks.size();
+  if (task.mutex_groups.empty() || n == 0) return 0;
+  size_t goals = 0;
+  for (char g : is_goal) goals += g;
+  if (goals * n > (size_t{1} << 26)) return 0;  // too many pairs to weigh
+  // The mutex groups of each fact, for mutex(a, b).
+  std::vector<std::vector<uint32_t>> groups_of(task.num_facts());
+  for (uint32_t g = 0; g < task.mutex_groups.size(); ++g)
+    for (FactId f : task.mutex_groups[g]) groups_of[f].push_back(g);
+  auto mutex = [&](FactId a, FactId b) {
+    if (a == b) return false;
+    const auto &x = groups_of[a], &y = groups_of[b];
+    for (size_t i = 0, j = 0; i < x.size() && j < y.size();) {
+      if (x[i] == y[j]) return true;
+      x[i] < y[j] ? ++i : ++j;
+    }
+    return false;
+  };
   std::vector<std::vector<uint32_t>> natural = preds;
   for (auto& p : natural) std::sort(p.begin(), p.end());
   std::vector<std::vector<uint32_t>> reasonable(n);
@@ -280,8 +295,16 @@ LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task, CostType cost_t
     }
   }
   for (auto& a : achievers_) a.erase(std::unique(a.begin(), a.end()), a.end());
+  const SharedByAchievers shared = shared_by_achievers(task, landmarks_, achievers_, init);
   reasonable_orderings_ =
-      add_reasonable_orderings(task, landmarks_, is_goal_, achievers_, init, preds_);
+      add_reasonable_orderings(task, landmarks_, is_goal_, achievers_, init, shared, preds_);
+  // Greedy-necessary orderings: a landmark that every achiever of another requires holds just
+  // before that one is first reached.
+  gn_successors_.assign(landmarks_.size(), {});
+  for (size_t k = 0; k < landmarks_.size(); ++k) {
+    for (FactId q : shared.pre[k])
+      if (index[q] >= 0) gn_successors_[index[q]].push_back(static_cast<uint32_t>(k));
+  }
   // Each landmark's cost: its cheapest achiever's (1 with unit costs or none).
   cost_.assign(landmarks_.size(), 1);
   for (size_t i = 0; i < landmarks_.size(); ++i) {
@@ -354,10 +377,16 @@ int64_t LandmarkCountHeuristic::compute(uint32_t id, const uint64_t* bits,
     for (size_t i = 0; i < landmarks_.size(); ++i)
       h += test_bit(acc, static_cast<FactId>(i)) ? 0 : cost_[i];
   }
+  // Required again: accepted, false now, and a goal or needed (greedy-necessarily) by a landmark
+  // not accepted yet.
   for (size_t i = 0; i < landmarks_.size(); ++i) {
-    if (is_goal_[i] && test_bit(acc, static_cast<FactId>(i)) && !test_bit(bits, landmarks_[i])) {
+    if (!test_bit(acc, static_cast<FactId>(i)) || test_bit(bits, landmarks_[i])) continue;
+    bool again = is_goal_[i];
+    for (size_t k = 0; !again && k < gn_successors_[i].size(); ++k)
+      again = !test_bit(acc, gn_successors_[i][k]);
+    if (again) {
       h += cost_[i];
-      if (ask.preferred) add_achievers(i, out.preferred);  // required again
+      if (ask.preferred) add_achievers(i, out.preferred);
     }
   }
   if (ask.preferred) {

@@ -14,17 +14,20 @@
 // ordered predecessors were accepted in the parent. When a state is reached again on another path,
 // its accepted set is the intersection. The value is
 //
-//   h(s) = cost(landmarks not accepted in s) + cost(accepted goal landmarks false in s)
+//   h(s) = cost(landmarks not accepted in s) + cost(landmarks required again in s)
 //
-// where a landmark costs what its cheapest achiever costs in the search's cost type (as LAMA's
-// landmark heuristic; with `one`, the default of the greedy searches, each counts 1). Not
-// admissible. A landmark that is not
-// accepted and not relaxed-reachable from s would prove a dead end; that test is left to the other
-// heuristics of the search.
+// where a landmark is required again when it is accepted, false in s, and a goal or required by
+// every achiever of a landmark not accepted yet (a greedy-necessary ordering, as LAMA's), and a
+// landmark costs what its cheapest achiever costs in the search's cost type (as LAMA's landmark
+// heuristic; with `one`, the default of the greedy searches, each counts 1). Not admissible. A
+// landmark that is not accepted and not relaxed-reachable from s would prove a dead end; that
+// test is left to the other heuristics of the search.
 //
 // Preferred operators (as LAMA's): the achievers of the landmarks due next (not accepted, their
-// predecessors accepted) and of the accepted goal landmarks that are false again; the search keeps
-// the applicable ones.
+// predecessors accepted) and of the landmarks required again; the search keeps the applicable ones.
+//
+// Orderings: the natural ones of the labels, and reasonable ones from the task's mutex groups
+// (planner/invariants.h): see add_reasonable_orderings in landmarks.cc.
 #pragma once
 
 #include <vector>
@@ -64,6 +67,8 @@ class LandmarkCountHeuristic : public Heuristic {
   std::vector<std::vector<uint32_t>> preds_;
   std::vector<char> is_goal_;                     // per landmark
   std::vector<std::vector<uint32_t>> achievers_;  // per landmark: the operators that add it
+  // per landmark: the landmarks whose every achiever requires it (greedy-necessary orderings)
+  std::vector<std::vector<uint32_t>> gn_successors_;
   std::vector<int64_t> cost_;                     // per landmark: its cheapest achiever's cost
   bool unit_ = true;                              // every landmark costs 1
   size_t reasonable_orderings_ = 0;
