@@ -310,5 +310,49 @@ TEST(Landmarks, AGoalThatAnotherGoalUndoesComesAfterIt) {
   EXPECT_EQ(plain.num_reasonable_orderings(), 0u);
 }
 
+// Every way to finish needs one key, and there are two: neither is a landmark, (has k1) or
+// (has k2) is, ordered before (done). Taking a key reaches it.
+TEST(Landmarks, OneOfTwoKeysIsADisjunctiveLandmark) {
+  auto l = testing::load_strings(R"(
+(define (domain keys) (:requirements :strips :typing)
+  (:types key)
+  (:predicates (free) (has ?k - key) (done))
+  (:action take :parameters (?k - key) :precondition (free) :effect (and (has ?k) (not (free))))
+  (:action finish :parameters (?k - key) :precondition (has ?k) :effect (done)))
+)",
+                                 "(define (problem p) (:domain keys) (:objects k1 k2 - key) "
+                                 "(:init (free)) (:goal (done)))");
+  const Task& t = l->t;
+  LandmarkCountHeuristic lm(t, CostType::kOne);
+  ASSERT_EQ(lm.num_disjunctive(), 1u);
+  size_t d = lm.num_landmarks(), done = lm.num_landmarks();
+  for (size_t i = 0; i < lm.num_landmarks(); ++i) {
+    if (lm.members(i).size() == 2) d = i;
+    if (t.fact_name(lm.landmarks()[i]) == "(done)") done = i;
+  }
+  ASSERT_LT(d, lm.num_landmarks());
+  ASSERT_LT(done, lm.num_landmarks());
+  std::set<std::string> names;
+  for (FactId f : lm.members(d)) names.insert(t.fact_name(f));
+  EXPECT_EQ(names, (std::set<std::string>{"(has k1)", "(has k2)"}));
+  const auto& before_done = lm.predecessors()[done];
+  EXPECT_TRUE(std::count(before_done.begin(), before_done.end(), d));
+  // Initially (done) and the disjunction are to go; after taking a key, only (done).
+  AxiomEvaluator axioms(t);
+  StateRegistry reg(t);
+  SuccessorGenerator gen(t);
+  auto [s0, fresh] = reg.insert(reg.initial_bits(axioms).data());
+  lm.notify_initial(s0, reg.bits(s0));
+  EXPECT_EQ(lm.value(reg.bits(s0), s0), 2);
+  std::vector<uint32_t> ops;
+  gen.applicable(reg.bits(s0), ops);
+  ASSERT_EQ(ops.size(), 2u);
+  std::vector<uint64_t> next(reg.words());
+  gen.apply(ops[1], reg.bits(s0), next.data());
+  auto [s1, fresh1] = reg.insert(next.data());
+  lm.notify_transition(s0, s1, reg.bits(s1), fresh1);
+  EXPECT_EQ(lm.value(reg.bits(s1), s1), 1);
+}
+
 }  // namespace
 }  // namespace betty::planner

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <deque>
 #include <iterator>
+#include <map>
 #include <set>
 
 #include "planner/heuristics/relaxation.h"
@@ -15,6 +16,10 @@ namespace {
 
 // Label sets of more than this many bytes are not computed; the goal facts are the landmarks then.
 constexpr size_t kMaxLabelBytes = size_t{256} << 20;
+// Disjunctive landmarks of more facts than this are not made (as LAMA's), nor more than
+// kMaxDisjunctive of them.
+constexpr size_t kMaxDisjunctionSize = 4;
+constexpr size_t kMaxDisjunctive = 2000;
 
 // Label propagation to the fixpoint (the equation above): label[p * w ...] receives LM(p), w
 // words each. Returns whether the goal proposition was reached.
@@ -283,8 +288,6 @@ LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task, CostType cost_t
     is_goal_[i] =
         std::find(task.goal_pos.begin(), task.goal_pos.end(), landmarks_[i]) != task.goal_pos.end();
   }
-  words_ = std::max<size_t>(1, (landmarks_.size() + 63) / 64);
-  scratch_.assign(words_, 0);
   // The achievers of each landmark: the operators that add it (also conditionally).
   std::vector<int32_t> index(task.num_facts(), -1);
   for (size_t i = 0; i < landmarks_.size(); ++i) index[landmarks_[i]] = static_cast<int32_t>(i);
@@ -305,6 +308,11 @@ LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task, CostType cost_t
     for (FactId q : shared.pre[k])
       if (index[q] >= 0) gn_successors_[index[q]].push_back(static_cast<uint32_t>(k));
   }
+  members_.resize(landmarks_.size());
+  for (size_t i = 0; i < landmarks_.size(); ++i) members_[i] = {landmarks_[i]};
+  if (!label.empty()) add_disjunctive_landmarks(task, init, index, label, w);
+  words_ = std::max<size_t>(1, (landmarks_.size() + 63) / 64);
+  scratch_.assign(words_, 0);
   // Each landmark's cost: its cheapest achiever's (1 with unit costs or none).
   cost_.assign(landmarks_.size(), 1);
   for (size_t i = 0; i < landmarks_.size(); ++i) {
@@ -315,6 +323,92 @@ LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task, CostType cost_t
     cost_[i] = c;
     unit_ = unit_ && c == 1;
   }
+}
+
+void LandmarkCountHeuristic::add_disjunctive_landmarks(const Task& task,
+                                                       const std::vector<uint64_t>& init,
+                                                       const std::vector<int32_t>& index,
+                                                       const std::vector<uint64_t>& label,
+                                                       size_t w) {
+  // The operators that add each fact.
+  std::vector<std::vector<uint32_t>> adders(task.num_facts());
+  for (uint32_t o = 0; o < task.operators.size(); ++o) {
+    for (const Effect& e : task.operators[o].effects)
+      if (e.add) adders[e.fact].push_back(o);
+  }
+  std::map<std::vector<FactId>, uint32_t> known;
+  std::deque<uint32_t> queue;
+  for (uint32_t i = 0; i < landmarks_.size(); ++i)
+    if (!test_bit(init.data(), landmarks_[i]) && !achievers_[i].empty()) queue.push_back(i);
+  std::map<int, std::vector<FactId>> by_predicate;
+  std::map<int, size_t> achievers_with;
+  while (!queue.empty() && num_disjunctive_ < kMaxDisjunctive) {
+    const uint32_t k = queue.front();
+    queue.pop_front();
+    // Per predicate, the facts of it that the achievers of k require, and how many achievers
+    // require one.
+    by_predicate.clear();
+    achievers_with.clear();
+    for (uint32_t o : achievers_[k]) {
+      std::vector<int> mine;
+      for (FactId q : task.operators[o].pre_pos) {
+        const FactInfo& info = task.facts[q];
+        if (info.predicate < 0 || info.derived || info.attached) continue;
+        by_predicate[info.predicate].push_back(q);
+        mine.push_back(info.predicate);
+      }
+      std::sort(mine.begin(), mine.end());
+      mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
+      for (int p : mine) ++achievers_with[p];
+    }
+    for (auto& [p, facts] : by_predicate) {
+      if (achievers_with[p] != achievers_[k].size()) continue;
+      std::sort(facts.begin(), facts.end());
+      facts.erase(std::unique(facts.begin(), facts.end()), facts.end());
+      if (facts.size() < 2 || facts.size() > kMaxDisjunctionSize) continue;
+      // A fact that holds initially satisfies it at once; a fact landmark implies it.
+      if (std::any_of(facts.begin(), facts.end(), [&](FactId f) {
+            return test_bit(init.data(), f) || index[f] >= 0;
+          }))
+        continue;
+      auto [it, is_new] = known.insert({facts, static_cast<uint32_t>(members_.size())});
+      const uint32_t d = it->second;
+      if (is_new) {
+        members_.push_back(facts);
+        landmarks_.push_back(facts.front());
+        is_goal_.push_back(0);
+        std::vector<uint32_t> ach;
+        for (FactId f : facts) ach.insert(ach.end(), adders[f].begin(), adders[f].end());
+        std::sort(ach.begin(), ach.end());
+        ach.erase(std::unique(ach.begin(), ach.end()), ach.end());
+        achievers_.push_back(std::move(ach));
+        // Natural predecessors: the fact landmarks that come before every one of its facts.
+        std::vector<uint32_t> before;
+        for (size_t j = 0; j < members_.size() - 1; ++j) {
+          if (members_[j].size() != 1) continue;
+          bool all = true;
+          for (FactId f : facts)
+            all = all && test_bit(&label[static_cast<size_t>(f) * w], members_[j][0]);
+          if (all) before.push_back(static_cast<uint32_t>(j));
+        }
+        preds_.push_back(std::move(before));
+        gn_successors_.push_back({});
+        ++num_disjunctive_;
+        if (!achievers_.back().empty()) queue.push_back(d);
+      }
+      if (std::find(preds_[k].begin(), preds_[k].end(), d) == preds_[k].end()) {
+        preds_[k].push_back(d);  // every achiever of k requires one of its facts
+        gn_successors_[d].push_back(k);
+      }
+    }
+  }
+}
+
+bool LandmarkCountHeuristic::holds(size_t i, const uint64_t* bits) const {
+  if (members_[i].size() == 1) return test_bit(bits, landmarks_[i]);
+  for (FactId f : members_[i])
+    if (test_bit(bits, f)) return true;
+  return false;
 }
 
 uint64_t* LandmarkCountHeuristic::accepted(uint32_t id) {
@@ -330,7 +424,7 @@ void LandmarkCountHeuristic::notify_initial(uint32_t id, const uint64_t* bits) {
   uint64_t* acc = accepted(id);
   std::fill(acc, acc + words_, 0);
   for (size_t i = 0; i < landmarks_.size(); ++i) {
-    if (test_bit(bits, landmarks_[i])) set_bit(acc, static_cast<FactId>(i));
+    if (holds(i, bits)) set_bit(acc, static_cast<FactId>(i));
   }
   known_[id] = 1;
 }
@@ -341,7 +435,7 @@ void LandmarkCountHeuristic::notify_transition(uint32_t parent, uint32_t child,
   const uint64_t* from = accepted(parent);
   std::copy(from, from + words_, scratch_.begin());
   for (size_t i = 0; i < landmarks_.size(); ++i) {
-    if (test_bit(from, static_cast<FactId>(i)) || !test_bit(child_bits, landmarks_[i])) continue;
+    if (test_bit(from, static_cast<FactId>(i)) || !holds(i, child_bits)) continue;
     bool ready = true;
     for (uint32_t j : preds_[i]) {
       if (!test_bit(from, j)) {
@@ -365,7 +459,7 @@ int64_t LandmarkCountHeuristic::compute(uint32_t id, const uint64_t* bits,
   if (id >= known_.size() || !known_[id]) {
     int64_t h = 0;
     for (size_t i = 0; i < landmarks_.size(); ++i)
-      h += test_bit(bits, landmarks_[i]) ? 0 : cost_[i];
+      h += holds(i, bits) ? 0 : cost_[i];
     return h;
   }
   const uint64_t* acc = accepted(id);
@@ -380,7 +474,7 @@ int64_t LandmarkCountHeuristic::compute(uint32_t id, const uint64_t* bits,
   // Required again: accepted, false now, and a goal or needed (greedy-necessarily) by a landmark
   // not accepted yet.
   for (size_t i = 0; i < landmarks_.size(); ++i) {
-    if (!test_bit(acc, static_cast<FactId>(i)) || test_bit(bits, landmarks_[i])) continue;
+    if (!test_bit(acc, static_cast<FactId>(i)) || holds(i, bits)) continue;
     bool again = is_goal_[i];
     for (size_t k = 0; !again && k < gn_successors_[i].size(); ++k)
       again = !test_bit(acc, gn_successors_[i][k]);

@@ -47,8 +47,12 @@ class LandmarkCountHeuristic : public Heuristic {
 
   size_t num_landmarks() const { return landmarks_.size(); }
   size_t num_reasonable_orderings() const { return reasonable_orderings_; }
-  // Fact ids of the landmarks, and for each its ordered predecessors (indices into landmarks()).
+  size_t num_disjunctive() const { return num_disjunctive_; }
+  // The landmarks: the fact landmarks first, then the disjunctive ones. landmarks()[i] is the
+  // fact of a fact landmark and the first fact of a disjunctive one; members(i) has all.
+  // predecessors() gives each landmark's ordered predecessors (indices).
   const std::vector<FactId>& landmarks() const { return landmarks_; }
+  const std::vector<FactId>& members(size_t i) const { return members_[i]; }
   const std::vector<std::vector<uint32_t>>& predecessors() const { return preds_; }
 
  protected:
@@ -59,11 +63,22 @@ class LandmarkCountHeuristic : public Heuristic {
 
  private:
   uint64_t* accepted(uint32_t id);
+  bool holds(size_t i, const uint64_t* bits) const;  // one of its facts holds in `bits`
+  // Disjunctive landmarks (as LAMA's): when every achiever of a landmark requires a fact of
+  // predicate P, one of those facts holds before it is reached; a set of at most four facts, none
+  // of them true initially nor a fact landmark, is a landmark ordered before it
+  // (greedy-necessarily). Found from each landmark in turn, the new ones included. `index` maps a
+  // fact to its fact landmark (-1: none); `label` holds the facts' labels, `w` words each.
+  void add_disjunctive_landmarks(const Task& task, const std::vector<uint64_t>& init,
+                                 const std::vector<int32_t>& index,
+                                 const std::vector<uint64_t>& label, size_t w);
   void add_achievers(size_t landmark, std::vector<uint32_t>& out) const {
     out.insert(out.end(), achievers_[landmark].begin(), achievers_[landmark].end());
   }
 
   std::vector<FactId> landmarks_;
+  std::vector<std::vector<FactId>> members_;  // per landmark: its facts (one for a fact landmark)
+  size_t num_disjunctive_ = 0;
   std::vector<std::vector<uint32_t>> preds_;
   std::vector<char> is_goal_;                     // per landmark
   std::vector<std::vector<uint32_t>> achievers_;  // per landmark: the operators that add it
