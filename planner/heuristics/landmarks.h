@@ -1,4 +1,4 @@
-// Fact landmarks and the landmark-count heuristic (in the spirit of LAMA's).
+// Landmarks and the landmark-count heuristic (in the spirit of LAMA's).
 //
 // Landmarks: facts that every plan makes true at some point. They are computed once, from the
 // initial state, by label propagation over the delete relaxation (planner/heuristics/relaxation.h):
@@ -6,8 +6,10 @@
 //   LM(p) = {p}                                    for facts of the initial state
 //   LM(p) = {p} ∪ ⋂ over achievers a of p of ⋃ over preconditions q of a of LM(q)   otherwise
 //
-// iterated to the fixpoint (the sets only shrink once assigned). The landmarks are LM(goal); for a
-// landmark p, the other landmarks in LM(p) must be true before p (natural orderings).
+// iterated to the fixpoint (the sets only shrink once assigned). The fact landmarks are LM(goal);
+// for a landmark p, the other landmarks in LM(p) must be true before p (natural orderings). Then
+// disjunctive landmarks (add_disjunctive_landmarks below): sets of facts one of which every plan
+// makes true. A disjunctive landmark holds in a state when one of its facts does.
 //
 // Counting is path-dependent: along the path to a state the search reports each transition, and a
 // landmark is *accepted* in a state when it was accepted in the parent, or it holds now and all its
