@@ -80,9 +80,9 @@ class Synthesis {
 
  private:
   struct Op {
-    std::vector<FactId> adds;         // distinct basic facts added (under any condition)
-    std::vector<FactId> del_in_pre;   // required, deleted unconditionally and not added
-    std::vector<FactId> pre;          // pre_pos, sorted
+    std::vector<FactId> adds;        // distinct basic facts added (under any condition)
+    std::vector<FactId> del_in_pre;  // required, deleted unconditionally and not added
+    std::vector<FactId> pre;         // pre_pos, sorted
   };
 
   bool basic(FactId f) const {
@@ -123,8 +123,7 @@ class Synthesis {
         x.del_in_pre.push_back(e.fact);
       }
       std::sort(x.del_in_pre.begin(), x.del_in_pre.end());
-      x.del_in_pre.erase(std::unique(x.del_in_pre.begin(), x.del_in_pre.end()),
-                         x.del_in_pre.end());
+      x.del_in_pre.erase(std::unique(x.del_in_pre.begin(), x.del_in_pre.end()), x.del_in_pre.end());
       for (FactId a : x.adds) adders[a].push_back(static_cast<uint32_t>(o));
     }
     adders_begin_.assign(n + 1, 0);
@@ -160,8 +159,7 @@ class Synthesis {
     }
   }
 
-  void check_instance(const Candidate& c, const std::vector<int>& key,
-                      std::vector<FactId>& group) {
+  void check_instance(const Candidate& c, const std::vector<int>& key, std::vector<FactId>& group) {
     const uint32_t stamp = ++stamp_;
     int initially = 0;
     for (FactId f : group) {

@@ -37,14 +37,15 @@ namespace betty::planner {
 
 struct InvariantStats {
   double seconds = 0;
-  size_t candidates = 0;  // candidates checked
-  size_t groups = 0;      // mutex groups found (of two facts or more, distinct)
+  size_t candidates = 0;   // candidates checked
+  size_t groups = 0;       // mutex groups found (of two facts or more, distinct)
   bool truncated = false;  // the work limit stopped the refinement early (the groups are sound)
 };
 
 // The mutex groups of `task` (of at least two facts each, each sorted, none repeated). Sound for
 // the states reachable from the initial state by the operators.
-std::vector<std::vector<FactId>> find_mutex_groups(const Task& task, InvariantStats* stats = nullptr);
+std::vector<std::vector<FactId>> find_mutex_groups(const Task& task,
+                                                   InvariantStats* stats = nullptr);
 
 // Disjoint groups covering as many basic facts as possible, chosen greedily from
 // task.mutex_groups (each time the group with the most facts not yet covered, as Fast Downward's

@@ -132,7 +132,9 @@ class StateRegistry {
 
  private:
   static constexpr size_t kCacheSlots = 4;
-  const uint64_t* stored(StateId id) const { return data_.data() + static_cast<size_t>(id) * stride_; }
+  const uint64_t* stored(StateId id) const {
+    return data_.data() + static_cast<size_t>(id) * stride_;
+  }
   uint64_t hash(const uint64_t* stored) const;
   void grow();
   // The cache slot for `id` (least recently used one when it is not cached, marked for id).

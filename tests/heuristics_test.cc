@@ -207,7 +207,7 @@ TEST(Landmarks, ToolUseChainHasTheExpectedLandmarks) {
   auto* lm = dynamic_cast<LandmarkCountHeuristic*>(h.get());
   ASSERT_NE(lm, nullptr);
   std::set<std::string> names;
-  for (FactId f : lm->landmarks()) names.insert(l->t.fact_name(f));
+  for (size_t i = 0; i < lm->num_landmarks(); ++i) names.insert(lm->name(l->t, i));
   // Every plan holds each stick in turn and brings s2, s3 and the meat within reach.
   for (const char* f :
        {"(holding s1)", "(holding s2)", "(holding s3)", "(in-reach s2)", "(in-reach s3)",
@@ -217,7 +217,7 @@ TEST(Landmarks, ToolUseChainHasTheExpectedLandmarks) {
   // Orderings: (holding s3) needs (in-reach s3), which needs (holding s2).
   auto index = [&](const std::string& n) {
     for (size_t i = 0; i < lm->landmarks().size(); ++i) {
-      if (l->t.fact_name(lm->landmarks()[i]) == n) return static_cast<uint32_t>(i);
+      if (lm->name(l->t, i) == n) return static_cast<uint32_t>(i);
     }
     return uint32_t{0xffffffff};
   };
@@ -237,8 +237,10 @@ TEST(Landmarks, CountFollowsThePath) {
   auto [s0, fresh] = reg.insert(reg.initial_bits(axioms).data());
   lm.notify_initial(s0, reg.bits(s0));
   int64_t h0 = lm.value(reg.bits(s0), s0);
-  // Initially true landmarks (beak-free, in-reach short-stick) are accepted already.
-  EXPECT_EQ(h0, static_cast<int64_t>(lm.num_landmarks()) - 2);
+  // Initially true landmarks (beak-free, in-reach short-stick, and the complements "not
+  // in-reach" of the long stick and the meat, which raking requires) are accepted already.
+  EXPECT_EQ(lm.num_landmarks(), 9u);
+  EXPECT_EQ(h0, static_cast<int64_t>(lm.num_landmarks()) - 4);
   std::vector<uint32_t> ops;
   gen.applicable(reg.bits(s0), ops);
   ASSERT_EQ(ops.size(), 1u);  // pick-up short-stick
@@ -253,13 +255,21 @@ TEST(Landmarks, CountFollowsThePath) {
   gen.apply(ops[0], reg.bits(s0), next.data());
   auto [s1, fresh1] = reg.insert(next.data());
   lm.notify_transition(s0, s1, reg.bits(s1), fresh1);
-  // (holding short-stick) is accepted now; (beak-free) is false again and counts again: every
-  // achiever of (holding long-stick), not accepted yet, requires it (a greedy-necessary ordering).
-  EXPECT_EQ(lm.value(reg.bits(s1), s1), h0);
+  // (holding short-stick) is accepted now; (beak-free) is false again but is not a goal.
+  EXPECT_EQ(lm.value(reg.bits(s1), s1), h0 - 1);
   // Asked without a state (no path to go by), it counts the landmarks false in the state.
-  EXPECT_EQ(lm.value(reg.bits(s1)),
-            static_cast<int64_t>(std::count_if(lm.landmarks().begin(), lm.landmarks().end(),
-                                               [&](FactId f) { return !test_bit(reg.bits(s1), f); })));
+  EXPECT_EQ(lm.value(reg.bits(s1)), static_cast<int64_t>(lm.num_landmarks()) - 4);
+  // lmcount-gn counts (beak-free) again: every achiever of (holding long-stick), not accepted
+  // yet, requires it (a greedy-necessary ordering).
+  LandmarkCountHeuristic gn(l->t, CostType::kOne, "lmcount-gn");
+  gn.notify_initial(s0, reg.bits(s0));
+  gn.notify_transition(s0, s1, reg.bits(s1), true);
+  EXPECT_EQ(gn.value(reg.bits(s1), s1), h0);
+  // lmcount-natural has no complements: (beak-free), (in-reach short-stick) are accepted at once.
+  LandmarkCountHeuristic natural(l->t, CostType::kOne, "lmcount-natural");
+  EXPECT_EQ(natural.num_landmarks(), 7u);
+  natural.notify_initial(s0, reg.bits(s0));
+  EXPECT_EQ(natural.value(reg.bits(s0), s0), 5);
 }
 
 constexpr const char* kBlocks = R"(
@@ -291,7 +301,7 @@ TEST(Landmarks, AGoalThatAnotherGoalUndoesComesAfterIt) {
   LandmarkCountHeuristic lm(l->t, CostType::kOne);
   auto index = [&](const std::string& n) {
     for (size_t i = 0; i < lm.landmarks().size(); ++i) {
-      if (l->t.fact_name(lm.landmarks()[i]) == n) return static_cast<uint32_t>(i);
+      if (lm.name(l->t, i) == n) return static_cast<uint32_t>(i);
     }
     return uint32_t{0xffffffff};
   };
@@ -328,7 +338,7 @@ TEST(Landmarks, OneOfTwoKeysIsADisjunctiveLandmark) {
   size_t d = lm.num_landmarks(), done = lm.num_landmarks();
   for (size_t i = 0; i < lm.num_landmarks(); ++i) {
     if (lm.members(i).size() == 2) d = i;
-    if (t.fact_name(lm.landmarks()[i]) == "(done)") done = i;
+    if (lm.name(t, i) == "(done)") done = i;
   }
   ASSERT_LT(d, lm.num_landmarks());
   ASSERT_LT(done, lm.num_landmarks());

@@ -69,7 +69,8 @@ TEST(Invariants, GripperHasItsThreeKindsOfGroup) {
 // An action that adds a second fact without deleting the first breaks the group; one that adds
 // two facts of a group at once does too.
 TEST(Invariants, AGroupThatAnActionCanOverfillIsNotOne) {
-  auto l = testing::load_strings(R"(
+  auto l =
+      testing::load_strings(R"(
 (define (domain d) (:requirements :strips)
   (:predicates (p) (q) (r) (s))
   (:action pq :precondition (p) :effect (and (q) (not (p))))
@@ -78,7 +79,7 @@ TEST(Invariants, AGroupThatAnActionCanOverfillIsNotOne) {
   (:action rs :precondition (r) :effect (and (s) (not (r))))
   (:action sr :precondition (s) :effect (and (r) (s) (not (p)))))
 )",
-                                 "(define (problem x) (:domain d) (:init (p)) (:goal (and (q) (s))))");
+                            "(define (problem x) (:domain d) (:init (p)) (:goal (and (q) (s))))");
   const Task& t = l->t;
   EXPECT_TRUE(has_group(t, {"(p)", "(q)"}));
   for (const auto& g : t.mutex_groups) {

@@ -93,10 +93,11 @@ int run_ground(const std::string& domain_file, const std::string& problem_file, 
                 stats.invariant_candidates,
                 stats.invariants_truncated ? ", stopped at the work limit" : "",
                 stats.invariant_seconds);
-    std::printf("state: %zu bits packed in %zu words (%zu finite-domain variables), %zu words "
-                "unpacked\n",
-                packer.packed_bits(), packer.packed_words(), packer.num_variables(),
-                packer.unpacked_words());
+    std::printf(
+        "state: %zu bits packed in %zu words (%zu finite-domain variables), %zu words "
+        "unpacked\n",
+        packer.packed_bits(), packer.packed_words(), packer.num_variables(),
+        packer.unpacked_words());
   }
   std::printf("relaxed reachability facts: %zu\n", stats.relaxed_facts);
   std::printf("costs: %s\n", task.unit_cost ? "unit" : "general (minimize total-cost)");

@@ -85,7 +85,8 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
       "with preferred operators)");
   plan->add_option(
       "--heuristic", o.heuristic,
-      "blind | goalcount | hmax | hadd | ff | lmcut | lmcut-alt | lmcount; the lazy searches take "
+      "blind | goalcount | hmax | hadd | ff | lmcut | lmcut-alt | lmcount | lmcount-gn | "
+      "lmcount-natural; the lazy searches take "
       "a comma-separated list whose heuristics alternate (default: lmcut with attachments, else "
       "ff,lmcount for the lazy searches, ff for gbfs and wastar, lmcut for astar)");
   plan->add_option(

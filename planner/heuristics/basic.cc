@@ -55,14 +55,17 @@ class GoalCountHeuristic : public Heuristic {
 
 const std::vector<HeuristicInfo>& heuristics() {
   // name, admissible, path-dependent, preferred operators, successor bounds, at most h+
-  static const std::vector<HeuristicInfo> all = {{"blind", true, false, false, false, false},
-                                                 {"goalcount", false, false, false, false, false},
-                                                 {"hmax", true, false, false, false, true},
-                                                 {"hadd", false, false, false, false, false},
-                                                 {"ff", false, false, true, false, false},
-                                                 {"lmcut", true, false, false, true, true},
-                                                 {"lmcut-alt", true, false, false, true, true},
-                                                 {"lmcount", false, true, true, false, false}};
+  static const std::vector<HeuristicInfo> all = {
+      {"blind", true, false, false, false, false},
+      {"goalcount", false, false, false, false, false},
+      {"hmax", true, false, false, false, true},
+      {"hadd", false, false, false, false, false},
+      {"ff", false, false, true, false, false},
+      {"lmcut", true, false, false, true, true},
+      {"lmcut-alt", true, false, false, true, true},
+      {"lmcount", false, true, true, false, false},
+      {"lmcount-gn", false, true, true, false, false},
+      {"lmcount-natural", false, true, true, false, false}};
   return all;
 }
 
@@ -92,7 +95,8 @@ std::unique_ptr<Heuristic> make_heuristic(const std::string& name, const Task& t
   if (name == "lmcut") return std::make_unique<LmCutHeuristic>(task, cost_type);
   if (name == "lmcut-alt")
     return std::make_unique<LmCutHeuristic>(task, cost_type, LmCutTies::kFirstQueued);
-  if (name == "lmcount") return std::make_unique<LandmarkCountHeuristic>(task, cost_type);
+  if (name == "lmcount" || name == "lmcount-gn" || name == "lmcount-natural")
+    return std::make_unique<LandmarkCountHeuristic>(task, cost_type, name);
   return nullptr;
 }
 

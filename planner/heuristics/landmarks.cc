@@ -22,9 +22,10 @@ constexpr size_t kMaxDisjunctionSize = 4;
 constexpr size_t kMaxDisjunctive = 2000;
 
 // Label propagation to the fixpoint (the equation above): label[p * w ...] receives LM(p), w
-// words each. Returns whether the goal proposition was reached.
-bool propagate_labels(const Task& task, const RelaxedTask& rt, const std::vector<uint64_t>& init,
-                      size_t w, std::vector<uint64_t>& label) {
+// words each; `init` holds the propositions true initially. Returns whether the goal proposition
+// was reached.
+bool propagate_labels(const RelaxedTask& rt, const std::vector<uint64_t>& init, size_t w,
+                      std::vector<uint64_t>& label) {
   const size_t np = rt.num_props;
   std::vector<uint64_t> scratch(w);
   label.assign(np * w, 0);
@@ -44,16 +45,13 @@ bool propagate_labels(const Task& task, const RelaxedTask& rt, const std::vector
       queue.push_back(p);
     }
   };
-  for (uint32_t f = 0; f < task.num_facts(); ++f) {
-    if (test_bit(init.data(), f)) {
-      set_bit(&label[f * w], f);
-      assign(f);
-      enqueue(f);
+  for (uint32_t p = 0; p < np; ++p) {  // `init` holds true_prop and the true complements too
+    if (test_bit(init.data(), p)) {
+      set_bit(&label[static_cast<size_t>(p) * w], p);
+      assign(p);
+      enqueue(p);
     }
   }
-  set_bit(&label[rt.true_prop * w], rt.true_prop);
-  assign(rt.true_prop);
-  enqueue(rt.true_prop);
   while (!queue.empty()) {
     uint32_t p = queue.front();
     queue.pop_front();
@@ -91,13 +89,15 @@ bool propagate_labels(const Task& task, const RelaxedTask& rt, const std::vector
   return assigned[rt.goal_prop] != 0;
 }
 
-// What every achiever of each landmark requires, and what every one deletes (unconditionally);
-// empty for the landmarks that hold initially or have no achiever.
+// What every achiever of each landmark requires, and what every one makes false
+// (unconditionally), as propositions of the relaxation (facts and complements, `complement` by
+// fact); empty for the landmarks that hold initially or have no achiever.
 struct SharedByAchievers {
   std::vector<std::vector<FactId>> pre, del;
 };
 
-SharedByAchievers shared_by_achievers(const Task& task, const std::vector<FactId>& landmarks,
+SharedByAchievers shared_by_achievers(const Task& task, const std::vector<int64_t>& complement,
+                                      const std::vector<FactId>& landmarks,
                                       const std::vector<std::vector<uint32_t>>& achievers,
                                       const std::vector<uint64_t>& init) {
   auto shared = [&](const std::vector<uint32_t>& ops, bool deletes) {
@@ -105,11 +105,19 @@ SharedByAchievers shared_by_achievers(const Task& task, const std::vector<FactId
     for (size_t k = 0; k < ops.size(); ++k) {
       const Operator& op = task.operators[ops[k]];
       std::vector<FactId> mine;
-      if (deletes) {
-        for (const Effect& e : op.effects)
-          if (!e.add && e.cond_pos.empty() && e.cond_neg.empty()) mine.push_back(e.fact);
+      if (deletes) {  // deleting f makes f false; adding f makes "not f" false
+        for (const Effect& e : op.effects) {
+          if (!e.cond_pos.empty() || !e.cond_neg.empty()) continue;
+          if (!e.add) {
+            mine.push_back(e.fact);
+          } else if (complement[e.fact] >= 0) {
+            mine.push_back(static_cast<FactId>(complement[e.fact]));
+          }
+        }
       } else {
         mine = op.pre_pos;
+        for (FactId f : op.pre_neg)
+          if (complement[f] >= 0) mine.push_back(static_cast<FactId>(complement[f]));
       }
       std::sort(mine.begin(), mine.end());
       mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
@@ -144,7 +152,8 @@ SharedByAchievers shared_by_achievers(const Task& task, const std::vector<FactId
 // every achiever of a third landmark. Reaching L first would mean reaching it again. Orderings
 // that would close a cycle (with the natural ones or each other) are left out. Adds the orderings
 // to `preds`; returns how many.
-size_t add_reasonable_orderings(const Task& task, const std::vector<FactId>& landmarks,
+size_t add_reasonable_orderings(const Task& task, const RelaxedTask& rt,
+                                const std::vector<FactId>& landmarks,
                                 const std::vector<char>& is_goal,
                                 const std::vector<std::vector<uint32_t>>& achievers,
                                 const std::vector<uint64_t>& init, const SharedByAchievers& shared,
@@ -152,14 +161,20 @@ size_t add_reasonable_orderings(const Task& task, const std::vector<FactId>& lan
   const auto& shared_pre = shared.pre;
   const auto& shared_del = shared.del;
   const size_t n = landmarks.size();
-  if (task.mutex_groups.empty() || n == 0) return 0;
+  if ((task.mutex_groups.empty() && rt.complements.empty()) || n == 0) return 0;
   size_t goals = 0;
   for (char g : is_goal) goals += g;
   if (goals * n > (size_t{1} << 26)) return 0;  // too many pairs to weigh
-  // The mutex groups of each fact, for mutex(a, b).
-  std::vector<std::vector<uint32_t>> groups_of(task.num_facts());
-  for (uint32_t g = 0; g < task.mutex_groups.size(); ++g)
+  // The mutex groups of each proposition, for mutex(a, b): the task's, and a fact with its
+  // complement.
+  std::vector<std::vector<uint32_t>> groups_of(rt.num_props);
+  uint32_t g = 0;
+  for (; g < task.mutex_groups.size(); ++g)
     for (FactId f : task.mutex_groups[g]) groups_of[f].push_back(g);
+  for (const auto& [f, c] : rt.complements) {
+    groups_of[f].push_back(g);
+    groups_of[c].push_back(g++);
+  }
   auto mutex = [&](FactId a, FactId b) {
     if (a == b) return false;
     const auto &x = groups_of[a], &y = groups_of[b];
@@ -194,7 +209,7 @@ size_t add_reasonable_orderings(const Task& task, const std::vector<FactId>& lan
   }
   // Two landmarks that every achiever of a third requires must hold together: the one whose
   // achieving would make the other false comes first.
-  std::vector<int32_t> index(task.num_facts(), -1);
+  std::vector<int32_t> index(rt.num_props, -1);
   for (size_t i = 0; i < n; ++i) index[landmarks[i]] = static_cast<int32_t>(i);
   for (size_t k = 0; k < n; ++k) {
     std::vector<size_t> needed;
@@ -216,7 +231,7 @@ size_t add_reasonable_orderings(const Task& task, const std::vector<FactId>& lan
     for (uint32_t j : natural[i]) succ[j].push_back({static_cast<uint32_t>(i), false});
     for (uint32_t j : reasonable[i]) succ[j].push_back({static_cast<uint32_t>(i), true});
   }
-  std::vector<char> state(n, 0);  // 0 new, 1 on the path, 2 done
+  std::vector<char> state(n, 0);                    // 0 new, 1 on the path, 2 done
   std::set<std::pair<uint32_t, uint32_t>> dropped;  // (predecessor, successor)
   for (size_t root = 0; root < n; ++root) {
     if (state[root]) continue;
@@ -253,22 +268,44 @@ size_t add_reasonable_orderings(const Task& task, const std::vector<FactId>& lan
 
 }  // namespace
 
-LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task, CostType cost_type)
-    : Heuristic("lmcount") {
-  RelaxedTask rt(task, CostType::kOne);
+LandmarkOptions LandmarkOptions::named(const std::string& name) {
+  LandmarkOptions o;
+  if (name == "lmcount-gn") o.greedy_necessary_again = true;
+  if (name == "lmcount-natural") o.complements = o.disjunctive = o.reasonable = false;
+  return o;
+}
+
+LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task, CostType cost_type,
+                                               const std::string& name)
+    : Heuristic(name.c_str()), options_(LandmarkOptions::named(name)) {
+  // Landmarks are propositions of the relaxation with complements ("not f" for the facts that
+  // conditions require false), as Fast Downward's finite-domain variables give its landmarks the
+  // values "f is false".
+  RelaxedTask rt(task, CostType::kOne, /*negative_conditions=*/options_.complements);
   const size_t np = rt.num_props, w = (np + 63) / 64;
-  std::vector<uint64_t> init((task.num_facts() + 63) / 64 + 1, 0);
+  num_facts_ = task.num_facts();
+  std::vector<int64_t> complement(task.num_facts(), -1);
+  for (const auto& [f, c] : rt.complements) {
+    complement[f] = c;
+    complement_of_.push_back(f);
+  }
+  first_complement_ = rt.true_prop + 1;
+  std::vector<uint64_t> init(w + 1, 0);  // the propositions true initially
   {
+    std::vector<uint64_t> bits((task.num_facts() + 63) / 64 + 1, 0);
     AxiomEvaluator axioms(task);
-    for (FactId f : task.init) set_bit(init.data(), f);
-    axioms.evaluate(init.data());
+    for (FactId f : task.init) set_bit(bits.data(), f);
+    axioms.evaluate(bits.data());
+    std::vector<uint32_t> props;
+    rt.state_props(task, bits.data(), props);
+    for (uint32_t p : props) set_bit(init.data(), p);
   }
   std::vector<uint64_t> label;
   if (np * w * 8 <= kMaxLabelBytes) {
-    if (propagate_labels(task, rt, init, w, label)) {
+    if (propagate_labels(rt, init, w, label)) {
       const uint64_t* goal = &label[static_cast<size_t>(rt.goal_prop) * w];
-      for (uint32_t f = 0; f < task.num_facts(); ++f) {
-        if (test_bit(goal, f)) landmarks_.push_back(f);
+      for (uint32_t p = 0; p < np; ++p) {
+        if (p != rt.goal_prop && p != rt.true_prop && test_bit(goal, p)) landmarks_.push_back(p);
       }
       preds_.assign(landmarks_.size(), {});
       for (size_t i = 0; i < landmarks_.size(); ++i) {
@@ -279,28 +316,36 @@ LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task, CostType cost_t
       }
     }
   }
+  std::vector<FactId> goals(task.goal_pos.begin(), task.goal_pos.end());
+  for (FactId f : task.goal_neg)
+    if (complement[f] >= 0) goals.push_back(static_cast<FactId>(complement[f]));
   if (landmarks_.empty()) {  // labels too large, or the goal is relaxed-unreachable
-    landmarks_.assign(task.goal_pos.begin(), task.goal_pos.end());
+    landmarks_ = goals;
     preds_.assign(landmarks_.size(), {});
   }
   is_goal_.assign(landmarks_.size(), 0);
-  for (size_t i = 0; i < landmarks_.size(); ++i) {
-    is_goal_[i] =
-        std::find(task.goal_pos.begin(), task.goal_pos.end(), landmarks_[i]) != task.goal_pos.end();
-  }
-  // The achievers of each landmark: the operators that add it (also conditionally).
-  std::vector<int32_t> index(task.num_facts(), -1);
+  for (size_t i = 0; i < landmarks_.size(); ++i)
+    is_goal_[i] = std::find(goals.begin(), goals.end(), landmarks_[i]) != goals.end();
+  // The achievers of each landmark: the operators that make it true (also conditionally).
+  std::vector<int32_t> index(np, -1);
   for (size_t i = 0; i < landmarks_.size(); ++i) index[landmarks_[i]] = static_cast<int32_t>(i);
   achievers_.assign(landmarks_.size(), {});
-  for (uint32_t o = 0; o < task.operators.size(); ++o) {
-    for (const Effect& e : task.operators[o].effects) {
-      if (e.add && index[e.fact] >= 0) achievers_[index[e.fact]].push_back(o);
+  for (size_t i = 0; i < landmarks_.size(); ++i) {
+    const uint32_t p = landmarks_[i];
+    for (uint32_t k = rt.achievers_begin[p]; k < rt.achievers_begin[p + 1]; ++k) {
+      const int32_t source = rt.ops[rt.achievers[k]].source;
+      if (source >= 0) achievers_[i].push_back(static_cast<uint32_t>(source));
     }
+    std::sort(achievers_[i].begin(), achievers_[i].end());
+    achievers_[i].erase(std::unique(achievers_[i].begin(), achievers_[i].end()),
+                        achievers_[i].end());
   }
-  for (auto& a : achievers_) a.erase(std::unique(a.begin(), a.end()), a.end());
-  const SharedByAchievers shared = shared_by_achievers(task, landmarks_, achievers_, init);
-  reasonable_orderings_ =
-      add_reasonable_orderings(task, landmarks_, is_goal_, achievers_, init, shared, preds_);
+  const SharedByAchievers shared =
+      shared_by_achievers(task, complement, landmarks_, achievers_, init);
+  if (options_.reasonable) {
+    reasonable_orderings_ =
+        add_reasonable_orderings(task, rt, landmarks_, is_goal_, achievers_, init, shared, preds_);
+  }
   // Greedy-necessary orderings: a landmark that every achiever of another requires holds just
   // before that one is first reached.
   gn_successors_.assign(landmarks_.size(), {});
@@ -310,7 +355,8 @@ LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task, CostType cost_t
   }
   members_.resize(landmarks_.size());
   for (size_t i = 0; i < landmarks_.size(); ++i) members_[i] = {landmarks_[i]};
-  if (!label.empty()) add_disjunctive_landmarks(task, init, index, label, w);
+  if (!label.empty() && options_.disjunctive)
+    add_disjunctive_landmarks(task, init, index, label, w);
   words_ = std::max<size_t>(1, (landmarks_.size() + 63) / 64);
   scratch_.assign(words_, 0);
   // Each landmark's cost: its cheapest achiever's (1 with unit costs or none).
@@ -337,6 +383,7 @@ void LandmarkCountHeuristic::add_disjunctive_landmarks(const Task& task,
       if (e.add) adders[e.fact].push_back(o);
   }
   std::map<std::vector<FactId>, uint32_t> known;
+  std::vector<char> in_disjunction(task.num_facts(), 0);
   std::deque<uint32_t> queue;
   for (uint32_t i = 0; i < landmarks_.size(); ++i)
     if (!test_bit(init.data(), landmarks_[i]) && !achievers_[i].empty()) queue.push_back(i);
@@ -367,13 +414,18 @@ void LandmarkCountHeuristic::add_disjunctive_landmarks(const Task& task,
       facts.erase(std::unique(facts.begin(), facts.end()), facts.end());
       if (facts.size() < 2 || facts.size() > kMaxDisjunctionSize) continue;
       // A fact that holds initially satisfies it at once; a fact landmark implies it.
-      if (std::any_of(facts.begin(), facts.end(), [&](FactId f) {
-            return test_bit(init.data(), f) || index[f] >= 0;
-          }))
+      if (std::any_of(facts.begin(), facts.end(),
+                      [&](FactId f) { return test_bit(init.data(), f) || index[f] >= 0; }))
+        continue;
+      auto found = known.find(facts);
+      // A set that shares a fact with another disjunctive landmark is left out (as LAMA does).
+      if (found == known.end() &&
+          std::any_of(facts.begin(), facts.end(), [&](FactId f) { return in_disjunction[f]; }))
         continue;
       auto [it, is_new] = known.insert({facts, static_cast<uint32_t>(members_.size())});
       const uint32_t d = it->second;
       if (is_new) {
+        for (FactId f : facts) in_disjunction[f] = 1;
         members_.push_back(facts);
         landmarks_.push_back(facts.front());
         is_goal_.push_back(0);
@@ -405,10 +457,22 @@ void LandmarkCountHeuristic::add_disjunctive_landmarks(const Task& task,
 }
 
 bool LandmarkCountHeuristic::holds(size_t i, const uint64_t* bits) const {
-  if (members_[i].size() == 1) return test_bit(bits, landmarks_[i]);
-  for (FactId f : members_[i])
-    if (test_bit(bits, f)) return true;
+  for (FactId p : members_[i]) {
+    if (p < num_facts_ ? test_bit(bits, p) : !test_bit(bits, complement_of_[p - first_complement_]))
+      return true;
+  }
   return false;
+}
+
+std::string LandmarkCountHeuristic::name(const Task& task, size_t i) const {
+  auto one = [&](FactId p) {
+    return p < num_facts_ ? task.fact_name(p)
+                          : "(not " + task.fact_name(complement_of_[p - first_complement_]) + ")";
+  };
+  if (members_[i].size() == 1) return one(members_[i][0]);
+  std::string s = "(or";
+  for (FactId p : members_[i]) s += " " + one(p);
+  return s + ")";
 }
 
 uint64_t* LandmarkCountHeuristic::accepted(uint32_t id) {
@@ -458,8 +522,7 @@ int64_t LandmarkCountHeuristic::compute(uint32_t id, const uint64_t* bits,
                                         const EvaluationRequest& ask, Evaluation& out) {
   if (id >= known_.size() || !known_[id]) {
     int64_t h = 0;
-    for (size_t i = 0; i < landmarks_.size(); ++i)
-      h += holds(i, bits) ? 0 : cost_[i];
+    for (size_t i = 0; i < landmarks_.size(); ++i) h += holds(i, bits) ? 0 : cost_[i];
     return h;
   }
   const uint64_t* acc = accepted(id);
@@ -471,12 +534,13 @@ int64_t LandmarkCountHeuristic::compute(uint32_t id, const uint64_t* bits,
     for (size_t i = 0; i < landmarks_.size(); ++i)
       h += test_bit(acc, static_cast<FactId>(i)) ? 0 : cost_[i];
   }
-  // Required again: accepted, false now, and a goal or needed (greedy-necessarily) by a landmark
-  // not accepted yet.
+  // Required again: accepted, false now, and a goal, or (lmcount-gn) needed greedy-necessarily
+  // by a landmark not accepted yet.
+  const bool gn_again = options_.greedy_necessary_again;
   for (size_t i = 0; i < landmarks_.size(); ++i) {
     if (!test_bit(acc, static_cast<FactId>(i)) || holds(i, bits)) continue;
     bool again = is_goal_[i];
-    for (size_t k = 0; !again && k < gn_successors_[i].size(); ++k)
+    for (size_t k = 0; gn_again && !again && k < gn_successors_[i].size(); ++k)
       again = !test_bit(acc, gn_successors_[i][k]);
     if (again) {
       h += cost_[i];

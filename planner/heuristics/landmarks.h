@@ -32,16 +32,31 @@
 // (planner/invariants.h): see add_reasonable_orderings in landmarks.cc.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "planner/heuristics/heuristic.h"
 
 namespace betty::planner {
 
+// What the landmarks and their counting include. LandmarkOptions::named gives each heuristic
+// name's: `lmcount` all but greedy_necessary_again; `lmcount-gn` all; `lmcount-natural` the fact
+// landmarks with their natural orderings only (betty's landmarks until 2026-12-20).
+struct LandmarkOptions {
+  bool complements = true;  // landmarks "not f" (facts that conditions require false)
+  bool disjunctive = true;  // disjunctive landmarks
+  bool reasonable = true;   // reasonable orderings from the mutex groups
+  // Required again also when a landmark not accepted yet needs it greedy-necessarily (not only
+  // when it is a goal).
+  bool greedy_necessary_again = false;
+  static LandmarkOptions named(const std::string& name);
+};
+
 class LandmarkCountHeuristic : public Heuristic {
  public:
-  // `cost_type`: how landmarks cost (each its cheapest achiever's cost).
-  LandmarkCountHeuristic(const Task& task, CostType cost_type);
+  // `cost_type`: how landmarks cost (each its cheapest achiever's cost). `name`: lmcount,
+  // lmcount-gn or lmcount-natural (LandmarkOptions).
+  LandmarkCountHeuristic(const Task& task, CostType cost_type, const std::string& name = "lmcount");
 
   void notify_initial(uint32_t id, const uint64_t* bits) override;
   void notify_transition(uint32_t parent, uint32_t child, const uint64_t* child_bits,
@@ -50,11 +65,14 @@ class LandmarkCountHeuristic : public Heuristic {
   size_t num_landmarks() const { return landmarks_.size(); }
   size_t num_reasonable_orderings() const { return reasonable_orderings_; }
   size_t num_disjunctive() const { return num_disjunctive_; }
-  // The landmarks: the fact landmarks first, then the disjunctive ones. landmarks()[i] is the
-  // fact of a fact landmark and the first fact of a disjunctive one; members(i) has all.
-  // predecessors() gives each landmark's ordered predecessors (indices).
+  // The landmarks, as propositions of the relaxation with complements (planner/heuristics/
+  // relaxation.h: a fact id, or a complement "not f"): the single ones first, then the
+  // disjunctive ones. landmarks()[i] is the proposition of a single landmark and the first one of
+  // a disjunctive one; members(i) has all; name() says them as PDDL. predecessors() gives each
+  // landmark's ordered predecessors (indices).
   const std::vector<FactId>& landmarks() const { return landmarks_; }
   const std::vector<FactId>& members(size_t i) const { return members_[i]; }
+  std::string name(const Task& task, size_t i) const;  // "(on a b)", "(not (clear c))", "(or ...)"
   const std::vector<std::vector<uint32_t>>& predecessors() const { return preds_; }
 
  protected:
@@ -68,9 +86,10 @@ class LandmarkCountHeuristic : public Heuristic {
   bool holds(size_t i, const uint64_t* bits) const;  // one of its facts holds in `bits`
   // Disjunctive landmarks (as LAMA's): when every achiever of a landmark requires a fact of
   // predicate P, one of those facts holds before it is reached; a set of at most four facts, none
-  // of them true initially nor a fact landmark, is a landmark ordered before it
-  // (greedy-necessarily). Found from each landmark in turn, the new ones included. `index` maps a
-  // fact to its fact landmark (-1: none); `label` holds the facts' labels, `w` words each.
+  // of them true initially, a fact landmark or in another disjunctive landmark, is a landmark
+  // ordered before it (greedy-necessarily). Found from each landmark in turn, the new ones
+  // included. `index` maps a fact to its fact landmark (-1: none); `label` holds the facts' labels,
+  // `w` words each.
   void add_disjunctive_landmarks(const Task& task, const std::vector<uint64_t>& init,
                                  const std::vector<int32_t>& index,
                                  const std::vector<uint64_t>& label, size_t w);
@@ -78,20 +97,24 @@ class LandmarkCountHeuristic : public Heuristic {
     out.insert(out.end(), achievers_[landmark].begin(), achievers_[landmark].end());
   }
 
+  LandmarkOptions options_;
   std::vector<FactId> landmarks_;
-  std::vector<std::vector<FactId>> members_;  // per landmark: its facts (one for a fact landmark)
+  std::vector<std::vector<FactId>> members_;  // per landmark: its propositions
+  size_t num_facts_ = 0;                      // propositions below it are facts
+  FactId first_complement_ = 0;               // complement_of_[p - first_complement_] is false
+  std::vector<FactId> complement_of_;         // when proposition p holds
   size_t num_disjunctive_ = 0;
   std::vector<std::vector<uint32_t>> preds_;
   std::vector<char> is_goal_;                     // per landmark
   std::vector<std::vector<uint32_t>> achievers_;  // per landmark: the operators that add it
   // per landmark: the landmarks whose every achiever requires it (greedy-necessary orderings)
   std::vector<std::vector<uint32_t>> gn_successors_;
-  std::vector<int64_t> cost_;                     // per landmark: its cheapest achiever's cost
-  bool unit_ = true;                              // every landmark costs 1
+  std::vector<int64_t> cost_;  // per landmark: its cheapest achiever's cost
+  bool unit_ = true;           // every landmark costs 1
   size_t reasonable_orderings_ = 0;
-  size_t words_ = 0;                              // of an accepted set
-  std::vector<uint64_t> accepted_;                // per state, words_ each
-  std::vector<char> known_;                       // per state: accepted set assigned
+  size_t words_ = 0;                // of an accepted set
+  std::vector<uint64_t> accepted_;  // per state, words_ each
+  std::vector<char> known_;         // per state: accepted set assigned
   std::vector<uint64_t> scratch_;
 };
 
