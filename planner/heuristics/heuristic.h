@@ -17,8 +17,12 @@
 //   lmcut       landmark-cut over the delete relaxation. Admissible.
 //   lmcut-alt   the same with the mirrored tie-breaking between equally expensive preconditions
 //               (planner/heuristics/lmcut.h). Admissible.
-//   lmcount     landmark counting (planner/heuristics/landmarks.h): fact landmarks of the delete
-//               relaxation, accepted along the path. Not admissible; path-dependent.
+//   lmcount     landmark counting (planner/heuristics/landmarks.h): fact, complement and
+//               disjunctive landmarks of the delete relaxation with natural and reasonable
+//               orderings, accepted along the path. Not admissible; path-dependent.
+//   lmcount-gn  the same, with landmarks also required again by greedy-necessary orderings.
+//   lmcount-natural  fact landmarks with natural orderings only (betty's lmcount until
+//               2026-12-20).
 //
 // Delete relaxation here: negative conditions are ignored, each conditional effect becomes its own
 // relaxed operator whose precondition adds the effect condition, and axioms are relaxed operators
