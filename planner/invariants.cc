@@ -110,7 +110,8 @@ class Synthesis {
     for (size_t o = 0; o < task_.operators.size(); ++o) {
       const Operator& op = task_.operators[o];
       Op& x = ops_[o];
-      x.pre = op.pre_pos;
+      for (FactId f : op.pre_pos)  // basic facts only (attached ones are numbered from n on)
+        if (f < n && basic(f)) x.pre.push_back(f);
       std::sort(x.pre.begin(), x.pre.end());
       for (const Effect& e : op.effects)
         if (e.add && e.fact < n && basic(e.fact)) x.adds.push_back(e.fact);

@@ -13,7 +13,7 @@
 //
 //   StateRegistry reg(task);
 //   StateId s0 = reg.insert(initial_bits).first;    // initial_bits: reg.initial_bits(axioms)
-//   const uint64_t* bits = reg.bits(s0);            // valid until four other states are asked
+//   const uint64_t* bits = reg.bits(s0);            // valid until the next insert() (see bits())
 //
 // Search keeps per-state data (g, parent, operator) in arrays indexed by StateId, so a node costs
 // the packed bits plus a few words. The registry knows nothing about search.
@@ -118,8 +118,9 @@ class StateRegistry {
   const StatePacker& packer() const { return packer_; }
   // Interns `bits` (words() long); returns its id and whether it is new.
   std::pair<StateId, bool> insert(const uint64_t* bits);
-  // The unpacked bits of state `id`, valid until bits() or insert() has been called for four
-  // other states.
+  // The unpacked bits of state `id`. Valid until the next insert() of a new state (the stored
+  // bits themselves, when packer().identity()), or until bits() or insert() has been called for
+  // four other states (a packing registry's cache).
   const uint64_t* bits(StateId id) const;
   // The extra words of state `id` (stored as given).
   const uint64_t* extra(StateId id) const { return stored(id) + (stride_ - extra_words_); }

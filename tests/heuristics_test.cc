@@ -364,5 +364,36 @@ TEST(Landmarks, OneOfTwoKeysIsADisjunctiveLandmark) {
   EXPECT_EQ(lm.value(reg.bits(s1), s1), 1);
 }
 
+// (done) has two achievers, but one of them needs (r), which only (done) leads to: finish-a is the
+// only possible first achiever, so what it requires, (p) and (q), holds just before (done) is
+// first reached (greedy-necessary orderings); finish-b alone requires just (p).
+TEST(Landmarks, GreedyNecessaryOrderingsComeFromTheFirstAchievers) {
+  auto l = testing::load_strings(R"(
+(define (domain first) (:requirements :strips)
+  (:predicates (p) (q) (r) (done) (start))
+  (:action get-p :precondition (start) :effect (p))
+  (:action get-q :precondition (start) :effect (q))
+  (:action finish-a :precondition (and (p) (q)) :effect (done))
+  (:action make-r :precondition (done) :effect (r))
+  (:action finish-b :precondition (and (p) (r)) :effect (done)))
+)",
+                                 "(define (problem x) (:domain first) (:init (start)) "
+                                 "(:goal (done)))");
+  LandmarkCountHeuristic lm(l->t, CostType::kOne);
+  auto index = [&](const std::string& n) {
+    for (size_t i = 0; i < lm.num_landmarks(); ++i)
+      if (lm.name(l->t, i) == n) return static_cast<uint32_t>(i);
+    return uint32_t{0xffffffff};
+  };
+  const uint32_t done = index("(done)"), p = index("(p)"), q = index("(q)");
+  ASSERT_NE(done, 0xffffffffu);
+  ASSERT_NE(q, 0xffffffffu);
+  std::vector<uint32_t> gn = lm.greedy_necessary_predecessors(done);
+  std::sort(gn.begin(), gn.end());
+  std::vector<uint32_t> want = {p, q};
+  std::sort(want.begin(), want.end());
+  EXPECT_EQ(gn, want);
+}
+
 }  // namespace
 }  // namespace betty::planner

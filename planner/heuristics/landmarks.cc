@@ -20,6 +20,8 @@ constexpr size_t kMaxLabelBytes = size_t{256} << 20;
 // kMaxDisjunctive of them.
 constexpr size_t kMaxDisjunctionSize = 4;
 constexpr size_t kMaxDisjunctive = 2000;
+// Reasonable orderings beyond this many are not weighed (each costs a search of the orderings).
+constexpr size_t kMaxReasonable = 20000;
 
 // Label propagation to the fixpoint (the equation above): label[p * w ...] receives LM(p), w
 // words each; `init` holds the propositions true initially. Returns whether the goal proposition
@@ -89,7 +91,8 @@ bool propagate_labels(const RelaxedTask& rt, const std::vector<uint64_t>& init, 
   return assigned[rt.goal_prop] != 0;
 }
 
-// What every achiever of each landmark requires, and what every one makes false
+// What every given achiever (the possible first ones) of each landmark requires, and what every
+// one makes false
 // (unconditionally), as propositions of the relaxation (facts and complements, `complement` by
 // fact); empty for the landmarks that hold initially or have no achiever.
 struct SharedByAchievers {
@@ -144,14 +147,122 @@ SharedByAchievers shared_by_achievers(const Task& task, const std::vector<int64_
   return s;
 }
 
+// The possible first achievers of a landmark (as in Richter, Helmert and Westphal's landmark
+// generation): its achievers whose preconditions are relaxed-reachable from the initial state
+// without the landmark, that is without the relaxed operators that make one of its propositions
+// true. Every plan reaches the landmark first by one of them, so what they all require holds just
+// before (greedy-necessary orderings). Past a budget of work, all achievers are the answer.
+class FirstAchievers {
+ public:
+  FirstAchievers(const RelaxedTask& rt, const std::vector<uint64_t>& init)
+      : rt_(rt), init_(init), reached_(rt.num_props), unsatisfied_(rt.ops.size()) {}
+
+  std::vector<uint32_t> of(const std::vector<FactId>& props, const std::vector<uint32_t>& all) {
+    if (work_ > kBudget || all.size() < 2) return all;
+    std::fill(reached_.begin(), reached_.end(), 0);
+    for (size_t u = 0; u < rt_.ops.size(); ++u)
+      unsatisfied_[u] = static_cast<int32_t>(rt_.ops[u].pre_end - rt_.ops[u].pre_begin);
+    auto makes_true = [&](uint32_t u) {
+      for (uint32_t j = rt_.ops[u].eff_begin; j < rt_.ops[u].eff_end; ++j)
+        if (std::find(props.begin(), props.end(), rt_.eff[j]) != props.end()) return true;
+      return false;
+    };
+    queue_.clear();
+    for (uint32_t p = 0; p < rt_.num_props; ++p) {
+      if (test_bit(init_.data(), p)) {
+        reached_[p] = 1;
+        queue_.push_back(p);
+      }
+    }
+    while (!queue_.empty()) {
+      const uint32_t p = queue_.back();
+      queue_.pop_back();
+      for (uint32_t i = rt_.precondition_of_begin[p]; i < rt_.precondition_of_begin[p + 1]; ++i) {
+        const uint32_t u = rt_.precondition_of[i];
+        ++work_;
+        if (--unsatisfied_[u] != 0 || makes_true(u)) continue;
+        for (uint32_t j = rt_.ops[u].eff_begin; j < rt_.ops[u].eff_end; ++j) {
+          if (!reached_[rt_.eff[j]]) {
+            reached_[rt_.eff[j]] = 1;
+            queue_.push_back(rt_.eff[j]);
+          }
+        }
+      }
+    }
+    work_ += rt_.ops.size();
+    std::vector<uint32_t> first;
+    for (FactId p : props) {
+      for (uint32_t k = rt_.achievers_begin[p]; k < rt_.achievers_begin[p + 1]; ++k) {
+        const uint32_t u = rt_.achievers[k];
+        if (unsatisfied_[u] == 0 && rt_.ops[u].source >= 0)
+          first.push_back(static_cast<uint32_t>(rt_.ops[u].source));
+      }
+    }
+    std::sort(first.begin(), first.end());
+    first.erase(std::unique(first.begin(), first.end()), first.end());
+    return first.empty() ? all : first;
+  }
+
+ private:
+  static constexpr uint64_t kBudget = uint64_t{25} << 20;
+  const RelaxedTask& rt_;
+  const std::vector<uint64_t>& init_;
+  std::vector<char> reached_;
+  std::vector<int32_t> unsatisfied_;
+  std::vector<uint32_t> queue_;
+  uint64_t work_ = 0;
+};
+
+// The landmarks' orderings as a graph (predecessor to successor), for adding orderings without
+// closing a cycle: a landmark in a cycle would wait for itself and never be accepted. The natural
+// orderings of the labels are acyclic (a label holds only propositions assigned before).
+class OrderingGraph {
+ public:
+  explicit OrderingGraph(const std::vector<std::vector<uint32_t>>& preds) : succ_(preds.size()) {
+    for (uint32_t i = 0; i < preds.size(); ++i)
+      for (uint32_t j : preds[i]) succ_[j].push_back(i);
+  }
+  // Orders `before` before `after` (in `preds` and here) unless `after` already leads to
+  // `before`; says whether it did. A landmark new to `preds` gets a node.
+  bool add(uint32_t before, uint32_t after, std::vector<std::vector<uint32_t>>& preds) {
+    if (std::max(before, after) >= succ_.size()) succ_.resize(std::max(before, after) + 1);
+    if (before == after || leads(after, before)) return false;
+    succ_[before].push_back(after);
+    preds[after].push_back(before);
+    return true;
+  }
+
+ private:
+  bool leads(uint32_t from, uint32_t to) {
+    seen_.assign(succ_.size(), 0);
+    stack_.assign(1, from);
+    seen_[from] = 1;
+    while (!stack_.empty()) {
+      const uint32_t v = stack_.back();
+      stack_.pop_back();
+      if (v == to) return true;
+      for (uint32_t w : succ_[v]) {
+        if (!seen_[w]) {
+          seen_[w] = 1;
+          stack_.push_back(w);
+        }
+      }
+    }
+    return false;
+  }
+  std::vector<std::vector<uint32_t>> succ_;
+  std::vector<char> seen_;
+  std::vector<uint32_t> stack_;
+};
+
 // Reasonable orderings (Hoffmann, Porteous and Sebastia 2004, as LAMA approximates them). A
 // landmark L' that does not hold initially *interferes* with a landmark L when achieving L' would
-// make L false: L' and L are mutex (a mutex group of the task holds both), or every achiever of L'
-// deletes L, or every achiever of L' requires a fact that is mutex with L. L' is then ordered
+// make L false: L' and L are mutex (a mutex group of the task holds both), or every possible first
+// achiever of L' deletes L or requires a fact that is mutex with L. L' is then ordered
 // before L when L must stay true once reached: L is a goal, or L and L' are both required by
-// every achiever of a third landmark. Reaching L first would mean reaching it again. Orderings
-// that would close a cycle (with the natural ones or each other) are left out. Adds the orderings
-// to `preds`; returns how many.
+// every possible first achiever of a third landmark. Reaching L first would mean reaching it again.
+// Orderings that would close a cycle (with the natural ones or each other) are left out. Adds the
+// orderings to `preds`; returns how many.
 size_t add_reasonable_orderings(const Task& task, const RelaxedTask& rt,
                                 const std::vector<FactId>& landmarks,
                                 const std::vector<char>& is_goal,
@@ -207,8 +318,8 @@ size_t add_reasonable_orderings(const Task& task, const RelaxedTask& rt,
     if (!is_goal[i]) continue;
     for (size_t j = 0; j < n; ++j) consider(j, i);
   }
-  // Two landmarks that every achiever of a third requires must hold together: the one whose
-  // achieving would make the other false comes first.
+  // Two landmarks that every possible first achiever of a third requires hold together: the one
+  // whose achieving would make the other false comes first.
   std::vector<int32_t> index(rt.num_props, -1);
   for (size_t i = 0; i < n; ++i) index[landmarks[i]] = static_cast<int32_t>(i);
   for (size_t k = 0; k < n; ++k) {
@@ -224,43 +335,14 @@ size_t add_reasonable_orderings(const Task& task, const RelaxedTask& rt,
     std::sort(r.begin(), r.end());
     r.erase(std::unique(r.begin(), r.end()), r.end());
   }
-  // Depth-first over the orderings (predecessor to successor); a reasonable ordering that reaches
-  // a landmark on the current path closes a cycle and goes.
-  std::vector<std::vector<std::pair<uint32_t, bool>>> succ(n);  // (successor, reasonable)
-  for (size_t i = 0; i < n; ++i) {
-    for (uint32_t j : natural[i]) succ[j].push_back({static_cast<uint32_t>(i), false});
-    for (uint32_t j : reasonable[i]) succ[j].push_back({static_cast<uint32_t>(i), true});
-  }
-  std::vector<char> state(n, 0);                    // 0 new, 1 on the path, 2 done
-  std::set<std::pair<uint32_t, uint32_t>> dropped;  // (predecessor, successor)
-  for (size_t root = 0; root < n; ++root) {
-    if (state[root]) continue;
-    std::vector<std::pair<uint32_t, size_t>> stack{{static_cast<uint32_t>(root), 0}};
-    state[root] = 1;
-    while (!stack.empty()) {
-      auto& [v, next] = stack.back();
-      if (next == succ[v].size()) {
-        state[v] = 2;
-        stack.pop_back();
-        continue;
-      }
-      auto [w, is_reasonable] = succ[v][next++];
-      if (state[w] == 1) {
-        if (is_reasonable) dropped.insert({v, w});
-        continue;
-      }
-      if (state[w] == 0) {
-        state[w] = 1;
-        stack.push_back({w, 0});
-      }
-    }
-  }
-  size_t added = 0;
-  for (size_t i = 0; i < n; ++i) {
+  // One at a time, each kept unless the landmarks' orderings already lead from its successor to
+  // its predecessor (it would close a cycle).
+  OrderingGraph graph(preds);
+  size_t added = 0, tried = 0;
+  for (size_t i = 0; i < n && tried < kMaxReasonable; ++i) {
     for (uint32_t j : reasonable[i]) {
-      if (dropped.count({j, static_cast<uint32_t>(i)})) continue;
-      preds[i].push_back(j);
-      ++added;
+      if (++tried > kMaxReasonable) break;
+      if (graph.add(j, static_cast<uint32_t>(i), preds)) ++added;
     }
   }
   return added;
@@ -340,14 +422,20 @@ LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task, CostType cost_t
     achievers_[i].erase(std::unique(achievers_[i].begin(), achievers_[i].end()),
                         achievers_[i].end());
   }
+  FirstAchievers first(rt, init);
+  std::vector<std::vector<uint32_t>> first_achievers(landmarks_.size());
+  for (size_t i = 0; i < landmarks_.size(); ++i) {
+    if (!test_bit(init.data(), landmarks_[i]))
+      first_achievers[i] = first.of({landmarks_[i]}, achievers_[i]);
+  }
   const SharedByAchievers shared =
-      shared_by_achievers(task, complement, landmarks_, achievers_, init);
+      shared_by_achievers(task, complement, landmarks_, first_achievers, init);
   if (options_.reasonable) {
     reasonable_orderings_ =
         add_reasonable_orderings(task, rt, landmarks_, is_goal_, achievers_, init, shared, preds_);
   }
-  // Greedy-necessary orderings: a landmark that every achiever of another requires holds just
-  // before that one is first reached.
+  // Greedy-necessary orderings: a landmark that every possible first achiever of another requires
+  // holds just before that one is first reached.
   gn_successors_.assign(landmarks_.size(), {});
   for (size_t k = 0; k < landmarks_.size(); ++k) {
     for (FactId q : shared.pre[k])
@@ -356,7 +444,8 @@ LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task, CostType cost_t
   members_.resize(landmarks_.size());
   for (size_t i = 0; i < landmarks_.size(); ++i) members_[i] = {landmarks_[i]};
   if (!label.empty() && options_.disjunctive)
-    add_disjunctive_landmarks(task, init, index, label, w);
+    add_disjunctive_landmarks(task, init, index, label, w, first_achievers,
+                              [&](size_t d) { return first.of(members_[d], achievers_[d]); });
   words_ = std::max<size_t>(1, (landmarks_.size() + 63) / 64);
   scratch_.assign(words_, 0);
   // Each landmark's cost: its cheapest achiever's (1 with unit costs or none).
@@ -374,8 +463,9 @@ LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task, CostType cost_t
 void LandmarkCountHeuristic::add_disjunctive_landmarks(const Task& task,
                                                        const std::vector<uint64_t>& init,
                                                        const std::vector<int32_t>& index,
-                                                       const std::vector<uint64_t>& label,
-                                                       size_t w) {
+                                                       const std::vector<uint64_t>& label, size_t w,
+                                                       std::vector<std::vector<uint32_t>>& first,
+                                                       const FirstOf& first_of) {
   // The operators that add each fact.
   std::vector<std::vector<uint32_t>> adders(task.num_facts());
   for (uint32_t o = 0; o < task.operators.size(); ++o) {
@@ -384,9 +474,10 @@ void LandmarkCountHeuristic::add_disjunctive_landmarks(const Task& task,
   }
   std::map<std::vector<FactId>, uint32_t> known;
   std::vector<char> in_disjunction(task.num_facts(), 0);
+  OrderingGraph graph(preds_);
   std::deque<uint32_t> queue;
   for (uint32_t i = 0; i < landmarks_.size(); ++i)
-    if (!test_bit(init.data(), landmarks_[i]) && !achievers_[i].empty()) queue.push_back(i);
+    if (!test_bit(init.data(), landmarks_[i]) && !first[i].empty()) queue.push_back(i);
   std::map<int, std::vector<FactId>> by_predicate;
   std::map<int, size_t> achievers_with;
   while (!queue.empty() && num_disjunctive_ < kMaxDisjunctive) {
@@ -396,7 +487,7 @@ void LandmarkCountHeuristic::add_disjunctive_landmarks(const Task& task,
     // require one.
     by_predicate.clear();
     achievers_with.clear();
-    for (uint32_t o : achievers_[k]) {
+    for (uint32_t o : first[k]) {
       std::vector<int> mine;
       for (FactId q : task.operators[o].pre_pos) {
         const FactInfo& info = task.facts[q];
@@ -409,7 +500,7 @@ void LandmarkCountHeuristic::add_disjunctive_landmarks(const Task& task,
       for (int p : mine) ++achievers_with[p];
     }
     for (auto& [p, facts] : by_predicate) {
-      if (achievers_with[p] != achievers_[k].size()) continue;
+      if (achievers_with[p] != first[k].size()) continue;
       std::sort(facts.begin(), facts.end());
       facts.erase(std::unique(facts.begin(), facts.end()), facts.end());
       if (facts.size() < 2 || facts.size() > kMaxDisjunctionSize) continue;
@@ -443,15 +534,17 @@ void LandmarkCountHeuristic::add_disjunctive_landmarks(const Task& task,
             all = all && test_bit(&label[static_cast<size_t>(f) * w], members_[j][0]);
           if (all) before.push_back(static_cast<uint32_t>(j));
         }
-        preds_.push_back(std::move(before));
+        preds_.push_back({});
+        for (uint32_t j : before) graph.add(j, d, preds_);
         gn_successors_.push_back({});
         ++num_disjunctive_;
-        if (!achievers_.back().empty()) queue.push_back(d);
+        first.push_back(first_of(d));
+        if (!first.back().empty()) queue.push_back(d);
       }
-      if (std::find(preds_[k].begin(), preds_[k].end(), d) == preds_[k].end()) {
-        preds_[k].push_back(d);  // every achiever of k requires one of its facts
+      // Every possible first achiever of k requires one of its facts.
+      if (std::find(preds_[k].begin(), preds_[k].end(), d) == preds_[k].end() &&
+          graph.add(d, k, preds_))
         gn_successors_[d].push_back(k);
-      }
     }
   }
 }
@@ -473,6 +566,15 @@ std::string LandmarkCountHeuristic::name(const Task& task, size_t i) const {
   std::string s = "(or";
   for (FactId p : members_[i]) s += " " + one(p);
   return s + ")";
+}
+
+std::vector<uint32_t> LandmarkCountHeuristic::greedy_necessary_predecessors(size_t i) const {
+  std::vector<uint32_t> out;
+  for (uint32_t j = 0; j < gn_successors_.size(); ++j) {
+    if (std::find(gn_successors_[j].begin(), gn_successors_[j].end(), i) != gn_successors_[j].end())
+      out.push_back(j);
+  }
+  return out;
 }
 
 uint64_t* LandmarkCountHeuristic::accepted(uint32_t id) {

@@ -18,8 +18,9 @@
 //
 //   h(s) = cost(landmarks not accepted in s) + cost(landmarks required again in s)
 //
-// where a landmark is required again when it is accepted, false in s, and a goal or required by
-// every achiever of a landmark not accepted yet (a greedy-necessary ordering, as LAMA's), and a
+// where a landmark is required again when it is accepted, false in s, and a goal (with lmcount-gn
+// also when every possible first achiever of a landmark not accepted yet requires it: a
+// greedy-necessary ordering, as LAMA's), and a
 // landmark costs what its cheapest achiever costs in the search's cost type (as LAMA's landmark
 // heuristic; with `one`, the default of the greedy searches, each counts 1). Not admissible. A
 // landmark that is not accepted and not relaxed-reachable from s would prove a dead end; that
@@ -32,6 +33,7 @@
 // (planner/invariants.h): see add_reasonable_orderings in landmarks.cc.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -73,6 +75,8 @@ class LandmarkCountHeuristic : public Heuristic {
   const std::vector<FactId>& landmarks() const { return landmarks_; }
   const std::vector<FactId>& members(size_t i) const { return members_[i]; }
   std::string name(const Task& task, size_t i) const;  // "(on a b)", "(not (clear c))", "(or ...)"
+  // Per landmark: the landmarks that every possible first achiever of it requires (indices).
+  std::vector<uint32_t> greedy_necessary_predecessors(size_t i) const;
   const std::vector<std::vector<uint32_t>>& predecessors() const { return preds_; }
 
  protected:
@@ -84,15 +88,21 @@ class LandmarkCountHeuristic : public Heuristic {
  private:
   uint64_t* accepted(uint32_t id);
   bool holds(size_t i, const uint64_t* bits) const;  // one of its facts holds in `bits`
-  // Disjunctive landmarks (as LAMA's): when every achiever of a landmark requires a fact of
+  // Disjunctive landmarks (as LAMA's): when every possible first achiever of a landmark (see
+  // FirstAchievers in landmarks.cc) requires a fact of
   // predicate P, one of those facts holds before it is reached; a set of at most four facts, none
   // of them true initially, a fact landmark or in another disjunctive landmark, is a landmark
   // ordered before it (greedy-necessarily). Found from each landmark in turn, the new ones
   // included. `index` maps a fact to its fact landmark (-1: none); `label` holds the facts' labels,
   // `w` words each.
+  // `first` holds each landmark's possible first achievers and gets the new ones', which
+  // `first_of` computes.
+  using FirstOf = std::function<std::vector<uint32_t>(size_t landmark)>;
   void add_disjunctive_landmarks(const Task& task, const std::vector<uint64_t>& init,
                                  const std::vector<int32_t>& index,
-                                 const std::vector<uint64_t>& label, size_t w);
+                                 const std::vector<uint64_t>& label, size_t w,
+                                 std::vector<std::vector<uint32_t>>& first,
+                                 const FirstOf& first_of);
   void add_achievers(size_t landmark, std::vector<uint32_t>& out) const {
     out.insert(out.end(), achievers_[landmark].begin(), achievers_[landmark].end());
   }
@@ -107,7 +117,8 @@ class LandmarkCountHeuristic : public Heuristic {
   std::vector<std::vector<uint32_t>> preds_;
   std::vector<char> is_goal_;                     // per landmark
   std::vector<std::vector<uint32_t>> achievers_;  // per landmark: the operators that add it
-  // per landmark: the landmarks whose every achiever requires it (greedy-necessary orderings)
+  // per landmark: the landmarks whose every possible first achiever requires it
+  // (greedy-necessary orderings)
   std::vector<std::vector<uint32_t>> gn_successors_;
   std::vector<int64_t> cost_;  // per landmark: its cheapest achiever's cost
   bool unit_ = true;           // every landmark costs 1
