@@ -31,25 +31,9 @@ std::set<std::string> operator_names(const Task& t) {
   return s;
 }
 
-const char* kGripper = R"(
-(define (domain g) (:requirements :strips :typing :equality :negative-preconditions)
-  (:types room ball gripper)
-  (:predicates (at-robby ?r - room) (at ?b - ball ?r - room) (free ?g - gripper)
-               (carry ?b - ball ?g - gripper) (adjacent ?a ?b - room))
-  (:action move :parameters (?from ?to - room)
-    :precondition (and (at-robby ?from) (adjacent ?from ?to) (not (= ?from ?to)))
-    :effect (and (at-robby ?to) (not (at-robby ?from))))
-  (:action pick :parameters (?b - ball ?r - room ?g - gripper)
-    :precondition (and (at ?b ?r) (at-robby ?r) (free ?g))
-    :effect (and (carry ?b ?g) (not (at ?b ?r)) (not (free ?g))))
-  (:action drop :parameters (?b - ball ?r - room ?g - gripper)
-    :precondition (and (carry ?b ?g) (at-robby ?r))
-    :effect (and (at ?b ?r) (free ?g) (not (carry ?b ?g)))))
-)";
-
 TEST(Grounder, ReachabilityPrunesAtomsAndOperators) {
   // Rooms a, b, c; c is not adjacent to anything, and a-a is "adjacent" but excluded by (not (=)).
-  auto l = load(kGripper, R"(
+  auto l = load(testing::kGripper, R"(
     (define (problem p) (:domain g)
       (:objects a b c - room x - ball l r - gripper)
       (:init (at-robby a) (at x a) (free l) (free r) (adjacent a b) (adjacent b a) (adjacent a a))
@@ -77,7 +61,7 @@ TEST(Grounder, ReachabilityPrunesAtomsAndOperators) {
 }
 
 TEST(Grounder, StaticallyFalseGoalIsDetected) {
-  auto l = load(kGripper, R"(
+  auto l = load(testing::kGripper, R"(
     (define (problem p) (:domain g)
       (:objects a b c - room x - ball l - gripper)
       (:init (at-robby a) (at x a) (free l) (adjacent a b))

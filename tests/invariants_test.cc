@@ -19,25 +19,11 @@ namespace {
 
 const std::string kBench = BETTY_BENCHMARKS_DIR;
 
-constexpr const char* kGripper = R"(
-(define (domain gripper) (:requirements :strips :typing)
-  (:types room ball gripper)
-  (:predicates (at-robby ?r - room) (at ?b - ball ?r - room) (free ?g - gripper)
-               (carry ?b - ball ?g - gripper))
-  (:action move :parameters (?from ?to - room)
-    :precondition (at-robby ?from) :effect (and (at-robby ?to) (not (at-robby ?from))))
-  (:action pick :parameters (?b - ball ?r - room ?g - gripper)
-    :precondition (and (at ?b ?r) (at-robby ?r) (free ?g))
-    :effect (and (carry ?b ?g) (not (at ?b ?r)) (not (free ?g))))
-  (:action drop :parameters (?b - ball ?r - room ?g - gripper)
-    :precondition (and (carry ?b ?g) (at-robby ?r))
-    :effect (and (at ?b ?r) (free ?g) (not (carry ?b ?g)))))
-)";
-
 constexpr const char* kGripperProblem = R"(
-(define (problem two) (:domain gripper)
+(define (problem two) (:domain g)
   (:objects ra rb - room b1 b2 - ball left right - gripper)
-  (:init (at-robby ra) (at b1 ra) (at b2 ra) (free left) (free right))
+  (:init (at-robby ra) (at b1 ra) (at b2 ra) (free left) (free right) (adjacent ra rb)
+         (adjacent rb ra))
   (:goal (and (at b1 rb) (at b2 rb))))
 )";
 
@@ -55,7 +41,7 @@ bool has_group(const Task& t, const std::set<std::string>& wanted) {
 // The robot is in one room; a ball is in one room or one gripper (the refinement joins carry to
 // at); a gripper is free or holds one ball (free joins carry, with the ball counted).
 TEST(Invariants, GripperHasItsThreeKindsOfGroup) {
-  auto l = testing::load_strings(kGripper, kGripperProblem);
+  auto l = testing::load_strings(testing::kGripper, kGripperProblem);
   const Task& t = l->t;
   EXPECT_TRUE(has_group(t, {"(at-robby ra)", "(at-robby rb)"}));
   EXPECT_TRUE(has_group(t, {"(at b1 ra)", "(at b1 rb)", "(carry b1 left)", "(carry b1 right)"}));
@@ -141,15 +127,16 @@ std::string gripper_30() {
     init += " (at " + ball + " ra)";
     goal += " (at " + ball + " rc)";
   }
-  return "(define (problem thirty) (:domain gripper) (:objects ra rb rc - room" + objects +
-         " - ball left right - gripper) (:init (at-robby ra) (free left) (free right)" + init +
-         ") (:goal (and" + goal + ")))";
+  return "(define (problem thirty) (:domain g) (:objects ra rb rc - room" + objects +
+         " - ball left right - gripper) (:init (at-robby ra) (free left) (free right)"
+         " (adjacent ra rb) (adjacent rb rc) (adjacent rc ra)" +
+         init + ") (:goal (and" + goal + ")))";
 }
 
 // A packing registry gives back each state's bits and extra words, whichever order they are
 // asked in and however many were asked between.
 TEST(Invariants, ThePackingRegistryGivesStatesBack) {
-  auto l = testing::load_strings(kGripper, gripper_30());
+  auto l = testing::load_strings(testing::kGripper, gripper_30());
   const Task& t = l->t;
   AxiomEvaluator axioms(t);
   StateRegistry reg(t, /*extra_words=*/1);

@@ -10,6 +10,23 @@
 
 namespace betty::testing {
 
+// Gripper with adjacent rooms: a robot moves between rooms and carries balls in its grippers.
+inline constexpr const char* kGripper = R"(
+(define (domain g) (:requirements :strips :typing :equality :negative-preconditions)
+  (:types room ball gripper)
+  (:predicates (at-robby ?r - room) (at ?b - ball ?r - room) (free ?g - gripper)
+               (carry ?b - ball ?g - gripper) (adjacent ?a ?b - room))
+  (:action move :parameters (?from ?to - room)
+    :precondition (and (at-robby ?from) (adjacent ?from ?to) (not (= ?from ?to)))
+    :effect (and (at-robby ?to) (not (at-robby ?from))))
+  (:action pick :parameters (?b - ball ?r - room ?g - gripper)
+    :precondition (and (at ?b ?r) (at-robby ?r) (free ?g))
+    :effect (and (carry ?b ?g) (not (at ?b ?r)) (not (free ?g))))
+  (:action drop :parameters (?b - ball ?r - room ?g - gripper)
+    :precondition (and (carry ?b ?g) (at-robby ?r))
+    :effect (and (at ?b ?r) (free ?g) (not (carry ?b ?g)))))
+)";
+
 struct Loaded {
   pddl::Domain d;
   pddl::Problem p;
