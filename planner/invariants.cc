@@ -82,7 +82,7 @@ class Synthesis {
   struct Op {
     std::vector<FactId> adds;        // distinct basic facts added (under any condition)
     std::vector<FactId> del_in_pre;  // required, deleted unconditionally and not added
-    std::vector<FactId> pre;         // pre_pos, sorted
+    std::vector<FactId> pre;         // the basic facts of pre_pos, sorted
   };
 
   bool basic(FactId f) const {
@@ -110,11 +110,11 @@ class Synthesis {
     for (size_t o = 0; o < task_.operators.size(); ++o) {
       const Operator& op = task_.operators[o];
       Op& x = ops_[o];
-      for (FactId f : op.pre_pos)  // basic facts only (attached ones are numbered from n on)
-        if (f < n && basic(f)) x.pre.push_back(f);
+      for (FactId f : op.pre_pos)  // not attached ones: numbered from n on, beyond the arrays
+        if (basic(f)) x.pre.push_back(f);
       std::sort(x.pre.begin(), x.pre.end());
       for (const Effect& e : op.effects)
-        if (e.add && e.fact < n && basic(e.fact)) x.adds.push_back(e.fact);
+        if (e.add && basic(e.fact)) x.adds.push_back(e.fact);
       std::sort(x.adds.begin(), x.adds.end());
       x.adds.erase(std::unique(x.adds.begin(), x.adds.end()), x.adds.end());
       for (const Effect& e : op.effects) {

@@ -17,6 +17,8 @@
 #include "attachments/plugin_world.h"
 #include "pddl/parser.h"
 #include "planner/grounder.h"
+#include "planner/heuristics/heuristic.h"
+#include "planner/search/algorithms.h"
 #include "planner/search/anytime.h"
 #include "planner/search/defaults.h"
 #include "planner/search/search.h"
@@ -79,16 +81,14 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
       app.add_subcommand("plan", "Find a plan; write it (after validating it) to the plan file");
   plan->add_option("domain", o.domain, "Domain file")->required();
   plan->add_option("problem", o.problem, "Problem file")->required();
-  plan->add_option(
-      "--search", o.search,
-      "astar | wastar | gbfs | lazy_gbfs | lazy_wastar (default lazy_gbfs: lazy greedy best-first "
-      "with preferred operators)");
-  plan->add_option(
-      "--heuristic", o.heuristic,
-      "blind | goalcount | hmax | hadd | ff | lmcut | lmcut-alt | lmcount | lmcount-gn | "
-      "lmcount-natural; the lazy searches take "
-      "a comma-separated list whose heuristics alternate (default: lmcut with attachments, else "
-      "ff,lmcount for the lazy searches, ff for gbfs and wastar, lmcut for astar)");
+  plan->add_option("--search", o.search,
+                   planner::algorithm_names() +
+                       " (default lazy_gbfs: lazy greedy best-first with preferred operators)");
+  plan->add_option("--heuristic", o.heuristic,
+                   planner::heuristic_names() +
+                       "; the lazy searches take a comma-separated list whose heuristics "
+                       "alternate (default: lmcut with attachments, else ff,lmcount for the lazy "
+                       "searches, ff for gbfs and wastar, lmcut for astar)");
   plan->add_option(
       "--recheck", o.recheck,
       "astar | wastar | gbfs: a second heuristic asked for each state about to be expanded, the "

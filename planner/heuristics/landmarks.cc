@@ -422,30 +422,33 @@ LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task, CostType cost_t
     achievers_[i].erase(std::unique(achievers_[i].begin(), achievers_[i].end()),
                         achievers_[i].end());
   }
-  FirstAchievers first(rt, init);
-  std::vector<std::vector<uint32_t>> first_achievers(landmarks_.size());
-  for (size_t i = 0; i < landmarks_.size(); ++i) {
-    if (!test_bit(init.data(), landmarks_[i]))
-      first_achievers[i] = first.of({landmarks_[i]}, achievers_[i]);
-  }
-  const SharedByAchievers shared =
-      shared_by_achievers(task, complement, landmarks_, first_achievers, init);
-  if (options_.reasonable) {
-    reasonable_orderings_ =
-        add_reasonable_orderings(task, rt, landmarks_, is_goal_, achievers_, init, shared, preds_);
-  }
-  // Greedy-necessary orderings: a landmark that every possible first achiever of another requires
-  // holds just before that one is first reached.
-  gn_successors_.assign(landmarks_.size(), {});
-  for (size_t k = 0; k < landmarks_.size(); ++k) {
-    for (FactId q : shared.pre[k])
-      if (index[q] >= 0) gn_successors_[index[q]].push_back(static_cast<uint32_t>(k));
-  }
   members_.resize(landmarks_.size());
   for (size_t i = 0; i < landmarks_.size(); ++i) members_[i] = {landmarks_[i]};
-  if (!label.empty() && options_.disjunctive)
-    add_disjunctive_landmarks(task, init, index, label, w, first_achievers,
-                              [&](size_t d) { return first.of(members_[d], achievers_[d]); });
+  gn_successors_.assign(landmarks_.size(), {});
+  // The possible first achievers and what they share, for the options that order by them.
+  if (options_.reasonable || options_.disjunctive || options_.greedy_necessary_again) {
+    FirstAchievers first(rt, init);
+    std::vector<std::vector<uint32_t>> first_achievers(landmarks_.size());
+    for (size_t i = 0; i < landmarks_.size(); ++i) {
+      if (!test_bit(init.data(), landmarks_[i]))
+        first_achievers[i] = first.of({landmarks_[i]}, achievers_[i]);
+    }
+    const SharedByAchievers shared =
+        shared_by_achievers(task, complement, landmarks_, first_achievers, init);
+    if (options_.reasonable) {
+      reasonable_orderings_ = add_reasonable_orderings(task, rt, landmarks_, is_goal_, achievers_,
+                                                       init, shared, preds_);
+    }
+    // Greedy-necessary orderings: a landmark that every possible first achiever of another
+    // requires holds just before that one is first reached.
+    for (size_t k = 0; k < landmarks_.size(); ++k) {
+      for (FactId q : shared.pre[k])
+        if (index[q] >= 0) gn_successors_[index[q]].push_back(static_cast<uint32_t>(k));
+    }
+    if (!label.empty() && options_.disjunctive)
+      add_disjunctive_landmarks(task, init, index, label, w, first_achievers,
+                                [&](size_t d) { return first.of(members_[d], achievers_[d]); });
+  }
   words_ = std::max<size_t>(1, (landmarks_.size() + 63) / 64);
   scratch_.assign(words_, 0);
   // Each landmark's cost: its cheapest achiever's (1 with unit costs or none).

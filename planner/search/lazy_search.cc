@@ -186,18 +186,17 @@ bool LazySearch::take_next(StateId& current) {
       std::tie(s, is_new) = successor(e.parent, e.op);
     }
     Node& m = node(s);
-    if (!is_new && m.closed) {
-      // Weighted: reached more cheaply, the state is evaluated and expanded again.
+    // A state met again was evaluated and closed then. Weighted: reached more cheaply, it is
+    // evaluated and expanded again.
+    if (!is_new) {
       if (weight_ == 0 || m.dead || parent_g + cost >= m.g) continue;
       m.closed = false;
       ++stats_.reopened;
     }
     notify(e.parent, s, is_new);
-    if (is_new || !m.closed) {
-      m.g = parent_g + cost;
-      m.parent = e.parent;
-      m.op = e.op;
-    }
+    m.g = parent_g + cost;
+    m.parent = e.parent;
+    m.op = e.op;
     current = s;
     return true;
   }
