@@ -223,6 +223,36 @@ TEST(Search, NegativePreconditionsAreRespected) {
   EXPECT_EQ(l->t.operator_name(r.plan.back()), "(lock)");
 }
 
+// Greedy searches see unit costs by default, so both ways to the goal look alike to the heuristic;
+// the successors are queued cheapest first, and the cheap way wins the tie although its operator
+// is declared (and grounded) second. (Preferred operators are left out: FF's relaxed plan would
+// prefer the first achiever, whatever it costs.)
+TEST(Search, GreedyTiesGoToTheCheaperOperator) {
+  auto l = load_strings(R"(
+(define (domain ties) (:requirements :strips :action-costs)
+  (:predicates (start) (done))
+  (:functions (total-cost))
+  (:action dear :precondition (start) :effect (and (done) (increase (total-cost) 10)))
+  (:action cheap :precondition (start) :effect (and (done) (increase (total-cost) 1))))
+)",
+                        "(define (problem p) (:domain ties) (:init (start) (= (total-cost) 0)) "
+                        "(:goal (done)) (:metric minimize (total-cost)))");
+  ASSERT_EQ(l->t.operators.size(), 2u);
+  ASSERT_EQ(l->t.operator_name(0), "(dear)");
+  for (SearchAlgorithm a : {SearchAlgorithm::kEagerGreedy, SearchAlgorithm::kLazyGreedy}) {
+    for (const char* h : {"ff", "goalcount"}) {
+      SearchOptions o;
+      o.algorithm = a;
+      o.heuristic = h;
+      o.heuristic_cost_type = CostType::kOne;
+      o.preferred_operators = false;
+      SearchResult r = solve(*l, o);
+      ASSERT_EQ(r.status, SearchStatus::kSolved) << h;
+      EXPECT_EQ(r.cost, 1) << h << " " << static_cast<int>(a);
+    }
+  }
+}
+
 TEST(Search, TimeLimitIsHonoured) {
   auto l = load_files(kBench + "/gripper/domain.pddl", kBench + "/gripper/prob12.pddl");
   SearchOptions o = astar("blind");

@@ -212,6 +212,7 @@ void EagerSearch::expand(StateId id) {
   } else {
     applicable(id, ops_);
   }
+  if (greedy_ && !bounded) cheapest_first(ops_);  // equal h: the cheaper step first
   for (uint32_t op : ops_) {
     int64_t bound = 0;
     if (bounded) {

@@ -37,6 +37,8 @@ SearchEngine::SearchEngine(const SearchSetup& setup)
   evaluator_ = heuristic_.get();
   if (heuristic_->info().path_dependent) path_dependent_.push_back(heuristic_.get());
   sym_words_ = registry_.symbolic_words();
+  for (const auto& op : task_.operators)
+    uniform_costs_ = uniform_costs_ && op.cost == task_.operators.front().cost;
   goal_pos_.assign(sym_words_, 0);
   goal_neg_.assign(sym_words_, 0);
   for (FactId f : task_.goal_pos) {

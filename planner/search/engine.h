@@ -19,6 +19,7 @@
 // which throws LimitReached; run() turns that into the result's status.
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -116,6 +117,16 @@ class SearchEngine {
   StateId initial_state();
   // Operators applicable in state `id` (ascending): symbolic tests first, then attached ones.
   void applicable(StateId id, std::vector<uint32_t>& ops);
+  // Reorders `ops` (ascending) cheapest first by the task's costs, by index on equal cost: the
+  // order in which the greedy searches queue successors, so that ties between equal heuristic
+  // values go to the cheaper step. Nothing to do when every operator costs the same.
+  void cheapest_first(std::vector<uint32_t>& ops) const {
+    if (uniform_costs_) return;
+    std::sort(ops.begin(), ops.end(), [&](uint32_t a, uint32_t b) {
+      const int64_t ca = task_.operators[a].cost, cb = task_.operators[b].cost;
+      return ca != cb ? ca < cb : a < b;
+    });
+  }
   // Successor of `parent` by `op`, interned (a task without attachments).
   std::pair<StateId, bool> successor(StateId parent, uint32_t op);
   // With attachments: the outcomes of `op` from `parent`'s world that are not forbidden, into
@@ -203,6 +214,7 @@ class SearchEngine {
   SuccessorGenerator successors_;
   std::vector<Node> nodes_;
   size_t sym_words_ = 0;
+  bool uniform_costs_ = true;  // every operator costs the same
   std::vector<uint64_t> goal_pos_, goal_neg_, buffer_;
   std::vector<uint64_t> heuristic_buffer_;                         // heuristic_bits()
   std::unordered_map<WorldId, std::vector<FactId>> relaxed_true_;  // per world: relaxed atoms on

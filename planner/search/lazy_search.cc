@@ -145,6 +145,8 @@ bool LazySearch::evaluate_and_queue(StateId s) {
     std::set_intersection(ops_.begin(), ops_.end(), preferred.begin(), preferred.end(),
                           std::back_inserter(pref_applicable_));
   }
+  cheapest_first(ops_);
+  cheapest_first(pref_applicable_);
   const int64_t g = n.g;
   for (size_t k = 0; k < nh_; ++k) {
     for (uint32_t op : ops_) lists_[k].push(key(hs_[k], g, op), {s, op});
