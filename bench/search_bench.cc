@@ -16,6 +16,7 @@
 //              (fd_opt_*), on the instances where FD ran; compares costs, expansions before the
 //              last f-layer and expansions per second.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -137,6 +138,8 @@ int main(int argc, char** argv) {
   int solved = 0, fd_solved = 0, both = 0, same_cost = 0, cost_mismatch = 0, fewer_exp = 0,
       faster_eps = 0, compared = 0;
   std::vector<double> ratios;
+  // One plan file per bench process, so that two benches can run side by side.
+  const std::string plan_file = "/tmp/betty_search_bench." + std::to_string(getpid()) + ".plan";
   while (std::getline(in, line)) {
     auto c = split(line);
     std::string problem = c[col["problem_file"]];
@@ -149,7 +152,7 @@ int main(int argc, char** argv) {
     fd_solved += fd_ok ? 1 : 0;
     std::string cmd = betty + " plan " + dir + "/" + c[col["domain_file"]] + " " + dir + "/" +
                       problem + args + extra +
-                      " --quiet --plan-file /tmp/betty_search_bench.plan --time-limit " +
+                      " --quiet --plan-file " + plan_file + " --time-limit " +
                       std::to_string(limit) + " 2>/dev/null";
     auto t0 = std::chrono::steady_clock::now();
     FILE* pipe = popen(cmd.c_str(), "r");

@@ -87,7 +87,7 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
   plan->add_option("--heuristic", o.heuristic,
                    planner::heuristic_names() +
                        "; the lazy searches take a comma-separated list whose heuristics "
-                       "alternate (default: lmcut with attachments, else ff,lmcount for the lazy "
+                       "alternate (default: lmcut with attachments, else ff,lmcount-gn for the lazy "
                        "searches, ff for gbfs and wastar, lmcut for astar)");
   plan->add_option(
       "--recheck", o.recheck,

@@ -24,8 +24,9 @@
 //   lmcount-natural  fact landmarks with natural orderings only (betty's lmcount until
 //               2026-12-20).
 //
-// Delete relaxation here: negative conditions are ignored (lmcut and lmcount keep those on basic
-// facts as complement propositions, planner/heuristics/relaxation.h), each conditional effect
+// Delete relaxation here: negative conditions on basic facts become complement propositions
+// (planner/heuristics/relaxation.h; lmcount-natural drops them), those on derived facts and
+// attached atoms are dropped, each conditional effect
 // becomes its own relaxed operator whose precondition adds the effect condition, and axioms are
 // relaxed operators of cost 0. This over-approximates what is reachable, so hmax and lmcut stay
 // admissible on tasks with conditional effects and derived predicates. In lmcut the relaxed

@@ -486,6 +486,29 @@ void LandmarkCountHeuristic::add_disjunctive_landmarks(const Task& task,
   while (!queue.empty() && num_disjunctive_ < kMaxDisjunctive) {
     const uint32_t k = queue.front();
     queue.pop_front();
+    if (members_[k].size() > 1) {
+      // A disjunctive landmark's greedy-necessary predecessors: the fact landmarks that every
+      // possible first achiever requires (for a fact landmark, the caller found them).
+      std::vector<FactId> common;
+      for (size_t n = 0; n < first[k].size(); ++n) {
+        std::vector<FactId> mine = task.operators[first[k][n]].pre_pos;
+        std::sort(mine.begin(), mine.end());
+        if (n == 0) {
+          common = std::move(mine);
+        } else {
+          std::vector<FactId> both;
+          std::set_intersection(common.begin(), common.end(), mine.begin(), mine.end(),
+                                std::back_inserter(both));
+          common.swap(both);
+        }
+      }
+      for (FactId q : common) {
+        if (index[q] < 0) continue;
+        const uint32_t j = static_cast<uint32_t>(index[q]);
+        const bool ordered = std::find(preds_[k].begin(), preds_[k].end(), j) != preds_[k].end();
+        if (ordered || graph.add(j, k, preds_)) gn_successors_[j].push_back(k);
+      }
+    }
     // Per predicate, the facts of it that the achievers of k require, and how many achievers
     // require one.
     by_predicate.clear();

@@ -181,7 +181,10 @@ const char* name_of(RelaxationHeuristic::Kind kind) {
 }  // namespace
 
 RelaxationHeuristic::RelaxationHeuristic(const Task& task, CostType cost_type, Kind kind)
-    : Heuristic(name_of(kind)), task_(task), rt_(task, cost_type), kind_(kind) {
+    : Heuristic(name_of(kind)),
+      task_(task),
+      rt_(task, cost_type, /*negative_conditions=*/true),
+      kind_(kind) {
   cost_.assign(rt_.num_props, 0);
   supporter_.assign(rt_.num_props, -1);
   unsatisfied_.assign(rt_.ops.size(), 0);
@@ -240,6 +243,12 @@ void RelaxationHeuristic::explore(const uint64_t* bits) {
     if (test_bit(bits, f)) {
       cost_[f] = 0;
       push(0, f);
+    }
+  }
+  for (const auto& [f, c] : rt_.complements) {
+    if (!test_bit(bits, f)) {
+      cost_[c] = 0;
+      push(0, c);
     }
   }
   cost_[rt_.true_prop] = 0;

@@ -21,9 +21,9 @@ const std::vector<AlgorithmInfo>& algorithms() {
       {A::kWeightedAStar, "wastar", "ff", C::kNormal, false, true, true, false,
        make_weighted_astar},
       {A::kEagerGreedy, "gbfs", "ff", C::kOne, false, false, true, false, make_eager_greedy},
-      {A::kLazyGreedy, "lazy_gbfs", "ff,lmcount", C::kOne, false, false, false, true,
+      {A::kLazyGreedy, "lazy_gbfs", "ff,lmcount-gn", C::kOne, false, false, false, true,
        make_lazy_greedy},
-      {A::kLazyWeightedAStar, "lazy_wastar", "ff,lmcount", C::kNormal, false, true, false, true,
+      {A::kLazyWeightedAStar, "lazy_wastar", "ff,lmcount-gn", C::kNormal, false, true, false, true,
        make_lazy_weighted_astar},
   };
   return all;

@@ -22,11 +22,9 @@ namespace betty::planner {
 
 // The heuristics where none are given, as a comma-separated list (the first guides the search,
 // the others are lazy greedy search's further open lists): the algorithm's (algorithms.h: lmcut
-// for A*, ff,lmcount for lazy greedy search, ff for the other two). With semantic attachments
-// lmcut whatever the algorithm
-// (docs/search.md): plugin calls cost far more than a heuristic evaluation, so the better-informed
-// heuristic pays for itself, and LM-cut sees negative preconditions on basic facts where h_FF
-// drops them.
+// for A*, ff,lmcount-gn for the lazy searches, ff for the other two). With semantic attachments
+// lmcut whatever the algorithm (docs/search.md): plugin calls cost far more than a heuristic
+// evaluation, so the better-informed heuristic pays for itself.
 std::string default_heuristics(SearchAlgorithm algorithm, bool attachments);
 // "a,b,c": heuristic a, secondary heuristics b and c (names are checked by check_options).
 void set_heuristics(SearchOptions& options, const std::string& list);

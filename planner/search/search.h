@@ -1,7 +1,8 @@
 // Forward state-space search.
 //
-//   planner::SearchOptions opt;               // defaults: lazy greedy best-first with ff +
-//   preferred ops opt.algorithm = planner::SearchAlgorithm::kAStar; opt.heuristic = "lmcut";
+//   planner::SearchOptions opt;  // defaults: lazy greedy best-first with ff, preferred operators
+//   opt.algorithm = planner::SearchAlgorithm::kAStar;
+//   opt.heuristic = "lmcut";
 //   planner::SearchResult r = planner::search(task, opt);
 //   if (r.status == planner::SearchStatus::kSolved) ... r.plan (operator ids), r.cost
 //
