@@ -193,10 +193,19 @@ TEST(Heuristics, LmCutCountsNegativePreconditions) {
     auto h = make_heuristic(name, l->t, CostType::kNormal);
     EXPECT_EQ(h->value(init.data()), 5) << name;  // close d1, d2; lock d1, d2, d3
   }
+  // The other relaxation heuristics keep the negative conditions too. h_FF: the same five steps
+  // (closing d2 also clears its latch); h_max: lock d1 or d2 after closing it; h_add: 2 for d1, 3
+  // for d2 (close, close again for the latch, lock), 1 for d3. Dropping them gave 3, 1 and 3.
+  const std::map<std::string, int64_t> want = {{"ff", 5}, {"hmax", 2}, {"hadd", 6}};
+  for (const auto& [name, value] : want) {
+    auto h = make_heuristic(name, l->t, CostType::kNormal);
+    EXPECT_EQ(h->value(init.data()), value) << name;
+  }
   SearchResult blind = solve(*l, astar("blind"));
   ASSERT_EQ(blind.status, SearchStatus::kSolved);
   EXPECT_EQ(blind.cost, 5);
   EXPECT_EQ(solve(*l, astar("lmcut")).cost, 5);
+  EXPECT_EQ(solve(*l, astar("hmax")).cost, 5);
   check_heuristic_order(l->t, 40, 8);
 }
 
@@ -347,6 +356,11 @@ TEST(Landmarks, OneOfTwoKeysIsADisjunctiveLandmark) {
   EXPECT_EQ(names, (std::set<std::string>{"(has k1)", "(has k2)"}));
   const auto& before_done = lm.predecessors()[done];
   EXPECT_TRUE(std::count(before_done.begin(), before_done.end(), d));
+  // Both possible first achievers of the disjunction require (free): it holds just before the
+  // disjunction is first reached (a greedy-necessary ordering).
+  std::vector<uint32_t> gn = lm.greedy_necessary_predecessors(d);
+  ASSERT_EQ(gn.size(), 1u);
+  EXPECT_EQ(lm.name(t, gn[0]), "(free)");
   // Initially (done) and the disjunction are to go; after taking a key, only (done).
   AxiomEvaluator axioms(t);
   StateRegistry reg(t);

@@ -26,13 +26,12 @@
 //
 // Delete relaxation here: negative conditions on basic facts become complement propositions
 // (planner/heuristics/relaxation.h; lmcount-natural drops them), those on derived facts and
-// attached atoms are dropped, each conditional effect
-// becomes its own relaxed operator whose precondition adds the effect condition, and axioms are
-// relaxed operators of cost 0. This over-approximates what is reachable, so hmax and lmcut stay
-// admissible on tasks with conditional effects and derived predicates. In lmcut the relaxed
-// operators that stem from one operator share that operator's cost: a cut reduces the shared cost
-// once, which keeps the cost partitioning admissible (a plain split would count one operator's cost
-// several times).
+// attached atoms are dropped, each conditional effect becomes its own relaxed operator whose
+// precondition adds the effect condition, and axioms are relaxed operators of cost 0. This
+// over-approximates what is reachable, so hmax and lmcut stay admissible on tasks with conditional
+// effects and derived predicates. In lmcut the relaxed operators that stem from one operator share
+// that operator's cost: a cut reduces the shared cost once, which keeps the cost partitioning
+// admissible (a plain split would count one operator's cost several times).
 //
 // Cost types: heuristics estimate with the operators' costs as the task defines them (`kNormal`),
 // every cost 1 (`kOne`) or cost + 1 (`kPlusOne`), chosen by the search configuration.

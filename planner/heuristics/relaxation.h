@@ -10,15 +10,15 @@
 //   - the goal operator: the positive goal facts -> the goal proposition, cost 0.
 // `source` names the task operator a relaxed operator stems from (-1 for axioms and the goal).
 //
-// Negative conditions are dropped, unless `negative_conditions` is set: then each basic fact f
-// that some precondition, effect condition, axiom body or the goal requires false gets a
-// complement proposition "not f", numbered after the artificial ones. It holds in the states where
-// f is false and is added by every (relaxed) operator that deletes f, with that delete's
-// condition; the requirement "f false" becomes the precondition "not f". Every plan is still a
-// relaxed plan (whenever f is false after having been true, a step deleted it), so h+ stays a
-// lower bound, and operators that need f false are no longer free of that requirement: Fast
-// Downward's translation gets the same from the "false" value of f's variable. Derived facts
-// keep their negative conditions dropped (no operator deletes them).
+// Negative conditions are dropped, unless `negative_conditions` is set (every heuristic but
+// lmcount-natural sets it): then each basic fact f that some precondition, effect condition, axiom
+// body or the goal requires false gets a complement proposition "not f", numbered after the
+// artificial ones. It holds in the states where f is false and is added by every (relaxed) operator
+// that deletes f, with that delete's condition; the requirement "f false" becomes the precondition
+// "not f". Every plan is still a relaxed plan (whenever f is false after having been true, a step
+// deleted it), so h+ stays a lower bound, and operators that need f false are no longer free of
+// that requirement: Fast Downward's translation gets the same from the "false" value of f's
+// variable. Derived facts keep their negative conditions dropped (no operator deletes them).
 #pragma once
 
 #include <cstdint>
