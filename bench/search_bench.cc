@@ -151,9 +151,8 @@ int main(int argc, char** argv) {
     if (solved_only && !fd_ok) continue;
     fd_solved += fd_ok ? 1 : 0;
     std::string cmd = betty + " plan " + dir + "/" + c[col["domain_file"]] + " " + dir + "/" +
-                      problem + args + extra +
-                      " --quiet --plan-file " + plan_file + " --time-limit " +
-                      std::to_string(limit) + " 2>/dev/null";
+                      problem + args + extra + " --quiet --plan-file " + plan_file +
+                      " --time-limit " + std::to_string(limit) + " 2>/dev/null";
     auto t0 = std::chrono::steady_clock::now();
     FILE* pipe = popen(cmd.c_str(), "r");
     std::string out = "\n";

@@ -92,57 +92,60 @@ bool propagate_labels(const RelaxedTask& rt, const std::vector<uint64_t>& init, 
 }
 
 // What every given achiever (the possible first ones) of each landmark requires, and what every
-// one makes false
-// (unconditionally), as propositions of the relaxation (facts and complements, `complement` by
-// fact); empty for the landmarks that hold initially or have no achiever.
+// one makes false (unconditionally), as propositions of the relaxation (facts and complements,
+// `complement` by fact); empty for the landmarks that hold initially or have no achiever.
 struct SharedByAchievers {
   std::vector<std::vector<FactId>> pre, del;
 };
+
+// The propositions that every operator of `ops` requires (deletes = false) or makes false
+// (deletes = true: deleting f makes f false, adding f makes "not f" false), sorted.
+std::vector<FactId> shared_by(const Task& task, const std::vector<int64_t>& complement,
+                              const std::vector<uint32_t>& ops, bool deletes) {
+  std::vector<FactId> out;
+  for (size_t k = 0; k < ops.size(); ++k) {
+    const Operator& op = task.operators[ops[k]];
+    std::vector<FactId> mine;
+    if (deletes) {
+      for (const Effect& e : op.effects) {
+        if (!e.cond_pos.empty() || !e.cond_neg.empty()) continue;
+        if (!e.add) {
+          mine.push_back(e.fact);
+        } else if (complement[e.fact] >= 0) {
+          mine.push_back(static_cast<FactId>(complement[e.fact]));
+        }
+      }
+    } else {
+      mine = op.pre_pos;
+      for (FactId f : op.pre_neg)
+        if (complement[f] >= 0) mine.push_back(static_cast<FactId>(complement[f]));
+    }
+    std::sort(mine.begin(), mine.end());
+    mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
+    if (k == 0) {
+      out = std::move(mine);
+    } else {
+      std::vector<FactId> both;
+      std::set_intersection(out.begin(), out.end(), mine.begin(), mine.end(),
+                            std::back_inserter(both));
+      out.swap(both);
+    }
+    if (out.empty()) break;
+  }
+  return out;
+}
 
 SharedByAchievers shared_by_achievers(const Task& task, const std::vector<int64_t>& complement,
                                       const std::vector<FactId>& landmarks,
                                       const std::vector<std::vector<uint32_t>>& achievers,
                                       const std::vector<uint64_t>& init) {
-  auto shared = [&](const std::vector<uint32_t>& ops, bool deletes) {
-    std::vector<FactId> out;
-    for (size_t k = 0; k < ops.size(); ++k) {
-      const Operator& op = task.operators[ops[k]];
-      std::vector<FactId> mine;
-      if (deletes) {  // deleting f makes f false; adding f makes "not f" false
-        for (const Effect& e : op.effects) {
-          if (!e.cond_pos.empty() || !e.cond_neg.empty()) continue;
-          if (!e.add) {
-            mine.push_back(e.fact);
-          } else if (complement[e.fact] >= 0) {
-            mine.push_back(static_cast<FactId>(complement[e.fact]));
-          }
-        }
-      } else {
-        mine = op.pre_pos;
-        for (FactId f : op.pre_neg)
-          if (complement[f] >= 0) mine.push_back(static_cast<FactId>(complement[f]));
-      }
-      std::sort(mine.begin(), mine.end());
-      mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
-      if (k == 0) {
-        out = std::move(mine);
-      } else {
-        std::vector<FactId> both;
-        std::set_intersection(out.begin(), out.end(), mine.begin(), mine.end(),
-                              std::back_inserter(both));
-        out.swap(both);
-      }
-      if (out.empty()) break;
-    }
-    return out;
-  };
   SharedByAchievers s;
   s.pre.resize(landmarks.size());
   s.del.resize(landmarks.size());
   for (size_t j = 0; j < landmarks.size(); ++j) {
     if (achievers[j].empty() || test_bit(init.data(), landmarks[j])) continue;
-    s.pre[j] = shared(achievers[j], false);
-    s.del[j] = shared(achievers[j], true);
+    s.pre[j] = shared_by(task, complement, achievers[j], false);
+    s.del[j] = shared_by(task, complement, achievers[j], true);
   }
   return s;
 }
@@ -446,7 +449,7 @@ LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task, CostType cost_t
         if (index[q] >= 0) gn_successors_[index[q]].push_back(static_cast<uint32_t>(k));
     }
     if (!label.empty() && options_.disjunctive)
-      add_disjunctive_landmarks(task, init, index, label, w, first_achievers,
+      add_disjunctive_landmarks(task, complement, init, index, label, w, first_achievers,
                                 [&](size_t d) { return first.of(members_[d], achievers_[d]); });
   }
   words_ = std::max<size_t>(1, (landmarks_.size() + 63) / 64);
@@ -463,12 +466,10 @@ LandmarkCountHeuristic::LandmarkCountHeuristic(const Task& task, CostType cost_t
   }
 }
 
-void LandmarkCountHeuristic::add_disjunctive_landmarks(const Task& task,
-                                                       const std::vector<uint64_t>& init,
-                                                       const std::vector<int32_t>& index,
-                                                       const std::vector<uint64_t>& label, size_t w,
-                                                       std::vector<std::vector<uint32_t>>& first,
-                                                       const FirstOf& first_of) {
+void LandmarkCountHeuristic::add_disjunctive_landmarks(
+    const Task& task, const std::vector<int64_t>& complement, const std::vector<uint64_t>& init,
+    const std::vector<int32_t>& index, const std::vector<uint64_t>& label, size_t w,
+    std::vector<std::vector<uint32_t>>& first, const FirstOf& first_of) {
   // The operators that add each fact.
   std::vector<std::vector<uint32_t>> adders(task.num_facts());
   for (uint32_t o = 0; o < task.operators.size(); ++o) {
@@ -489,20 +490,7 @@ void LandmarkCountHeuristic::add_disjunctive_landmarks(const Task& task,
     if (members_[k].size() > 1) {
       // A disjunctive landmark's greedy-necessary predecessors: the fact landmarks that every
       // possible first achiever requires (for a fact landmark, the caller found them).
-      std::vector<FactId> common;
-      for (size_t n = 0; n < first[k].size(); ++n) {
-        std::vector<FactId> mine = task.operators[first[k][n]].pre_pos;
-        std::sort(mine.begin(), mine.end());
-        if (n == 0) {
-          common = std::move(mine);
-        } else {
-          std::vector<FactId> both;
-          std::set_intersection(common.begin(), common.end(), mine.begin(), mine.end(),
-                                std::back_inserter(both));
-          common.swap(both);
-        }
-      }
-      for (FactId q : common) {
+      for (FactId q : shared_by(task, complement, first[k], false)) {
         if (index[q] < 0) continue;
         const uint32_t j = static_cast<uint32_t>(index[q]);
         const bool ordered = std::find(preds_[k].begin(), preds_[k].end(), j) != preds_[k].end();

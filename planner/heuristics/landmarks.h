@@ -96,9 +96,12 @@ class LandmarkCountHeuristic : public Heuristic {
   // included. `index` maps a fact to its fact landmark (-1: none); `label` holds the facts' labels,
   // `w` words each.
   // `first` holds each landmark's possible first achievers and gets the new ones', which
-  // `first_of` computes.
+  // `first_of` computes. A new disjunctive landmark's greedy-necessary predecessors are the fact
+  // landmarks that all its possible first achievers require (`complement`: the complement
+  // proposition of each fact, or -1).
   using FirstOf = std::function<std::vector<uint32_t>(size_t landmark)>;
-  void add_disjunctive_landmarks(const Task& task, const std::vector<uint64_t>& init,
+  void add_disjunctive_landmarks(const Task& task, const std::vector<int64_t>& complement,
+                                 const std::vector<uint64_t>& init,
                                  const std::vector<int32_t>& index,
                                  const std::vector<uint64_t>& label, size_t w,
                                  std::vector<std::vector<uint32_t>>& first,

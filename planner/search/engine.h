@@ -110,9 +110,7 @@ class SearchEngine {
   }
 
   // ---- states and successors ----
-  WorldId world_of(StateId id) const {
-    return static_cast<WorldId>(registry_.extra(id)[0]);
-  }
+  WorldId world_of(StateId id) const { return static_cast<WorldId>(registry_.extra(id)[0]); }
   bool is_goal(StateId id);
   StateId initial_state();
   // Operators applicable in state `id` (ascending): symbolic tests first, then attached ones.
