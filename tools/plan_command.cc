@@ -84,11 +84,15 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
   plan->add_option("--search", o.search,
                    planner::algorithm_names() +
                        " (default lazy_gbfs: lazy greedy best-first with preferred operators)");
+  // The defaults per algorithm, from the table of algorithms (planner/search/algorithms.cc).
+  std::string defaults;
+  for (const planner::AlgorithmInfo& a : planner::algorithms())
+    defaults += std::string(defaults.empty() ? "" : ", ") + a.default_heuristics + " for " + a.name;
   plan->add_option("--heuristic", o.heuristic,
                    planner::heuristic_names() +
                        "; the lazy searches take a comma-separated list whose heuristics "
-                       "alternate (default: lmcut with attachments, else ff,lmcount-gn for the lazy "
-                       "searches, ff for gbfs and wastar, lmcut for astar)");
+                       "alternate (default: lmcut with attachments, else " +
+                       defaults + ")");
   plan->add_option(
       "--recheck", o.recheck,
       "astar | wastar | gbfs: a second heuristic asked for each state about to be expanded, the "
