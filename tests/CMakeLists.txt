@@ -3,7 +3,7 @@ include(GoogleTest)
 
 add_executable(betty_unit_tests parser_test.cc grounder_test.cc validator_test.cc search_test.cc
   anytime_test.cc pair_reachability_test.cc invariants_test.cc
-  heuristics_test.cc state_test.cc betty_strips_test.cc)
+  heuristics_test.cc state_test.cc betty_strips_test.cc plan_reduction_test.cc)
 target_link_libraries(betty_unit_tests PRIVATE betty_planner betty_validator GTest::gtest_main)
 target_include_directories(betty_unit_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(betty_unit_tests PRIVATE BETTY_BENCHMARKS_DIR="${BETTY_SHARED_DIR}/benchmarks"

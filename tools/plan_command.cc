@@ -123,6 +123,9 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
                  "PLAN_FILE.1, PLAN_FILE.2, ... (without semantic attachments)");
   plan->add_flag("--no-preferred", o.no_preferred,
                  "Do not use preferred operators in lazy greedy search");
+  plan->add_flag("--no-plan-reduction", o.no_plan_reduction,
+                 "Keep the steps the rest of the plan does not need (by default each plan found "
+                 "loses them, without semantic attachments)");
   plan->add_option("--plan-file", o.plan_file, "Where the plan goes (default sas_plan)");
   plan->add_option("--world-plan", o.world_plan,
                    "With attachments: write the geometric plan (the world before every step and "
@@ -161,6 +164,7 @@ std::string configure(const PlanOptions& o, planner::SearchOptions& so) {
   so.learn_rejections = o.rejections == "learn";
   so.weight = o.weight;
   so.preferred_operators = !o.no_preferred;
+  so.reduce_plan = !o.no_plan_reduction;
   if (o.heuristic_costs.empty()) {
     so.heuristic_cost_type = planner::default_heuristic_costs(so.algorithm);
   } else if (auto costs = planner::cost_type_named(o.heuristic_costs)) {

@@ -24,6 +24,7 @@ struct PlanOptions {
   std::string time_limit, memory_limit;
   std::string heuristic_costs;  // empty: the algorithm's default
   bool no_preferred = false;
+  bool no_plan_reduction = false;  // keep the steps the plan does not need
   bool quiet = false;
   PluginOptions plugins;
 };

@@ -90,6 +90,10 @@ void print_search_statistics(std::FILE* out, const SearchStatistics& st,
   }
   if (algorithm_info(options.algorithm).optimal)
     std::fprintf(out, "expanded until last jump: %llu\n", ull(st.expanded_until_last_jump));
+  if (st.reduced_steps > 0) {
+    std::fprintf(out, "plan reduction: %llu step(s), cost %lld, left out\n", ull(st.reduced_steps),
+                 static_cast<long long>(st.reduced_cost));
+  }
 }
 
 void print_refinement_statistics(std::FILE* out, const SearchResult& result, size_t worlds) {

@@ -9,6 +9,7 @@
 
 #include "planner/search/algorithms.h"
 #include "planner/search/engine.h"
+#include "planner/search/plan_reduction.h"
 
 namespace betty::planner {
 
@@ -192,6 +193,26 @@ class Refiner {
   uint64_t raised_now_ = 0;
 };
 
+// The plan of `r` without the steps it does not need, within the time left.
+void reduce(const Task& task, const SearchOptions& options, SearchClock::time_point start,
+            SearchResult& r) {
+  auto deadline = SearchClock::time_point::max();
+  if (options.time_limit_seconds < 1e9) {
+    deadline = start + std::chrono::duration_cast<SearchClock::duration>(
+                           std::chrono::duration<double>(options.time_limit_seconds));
+  }
+  const PlanReduction red = reduce_plan(task, r.plan, deadline);
+  r.cost -= red.removed_cost;
+  r.stats.reduced_steps = red.removed_steps;
+  r.stats.reduced_cost = red.removed_cost;
+  if (options.progress && red.removed_steps > 0) {
+    *options.progress << timestamp(start) << "plan reduced by " << red.removed_steps
+                      << " unneeded step(s), cost " << red.removed_cost << " less"
+                      << (red.stopped_at_deadline ? " (stopped at the time limit)" : "") << "\n"
+                      << std::flush;
+  }
+}
+
 }  // namespace
 
 SearchResult search(const Task& task, const SearchOptions& options) {
@@ -200,7 +221,9 @@ SearchResult search(const Task& task, const SearchOptions& options) {
     static const std::vector<FactId> kNone;
     Refinement refinement;
     const SearchSetup setup{task, task, kNone, options, refinement, start};
-    return algorithm_info(options.algorithm).make(setup)->run();
+    SearchResult r = algorithm_info(options.algorithm).make(setup)->run();
+    if (r.status == SearchStatus::kSolved && options.reduce_plan) reduce(task, options, start, r);
+    return r;
   }
   if (!options.world) {
     throw std::invalid_argument("the task has semantic attachments but no world model was given");

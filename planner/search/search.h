@@ -20,6 +20,7 @@
 //                   h, the successor's g), reopening states reached more cheaply (as LAMA's later
 //                   iterations).
 // Goal tests happen on expansion. The search is deterministic: same task, same options, same plan.
+// The plan found then loses the steps it does not need (SearchOptions::reduce_plan).
 //
 // Every algorithm is complete on finite tasks: exhausting the space proves unsolvability.
 //
@@ -102,6 +103,9 @@ struct SearchOptions {
   // states, attached tests, outcomes, transition checks) on a task without attachments, with
   // `world` a model of one world.
   bool force_world_path = false;
+  // A plan found (task without attachments) loses the steps the rest of it does not need
+  // (planner/search/plan_reduction.h), within the time limit; `cost` is then the reduced plan's.
+  bool reduce_plan = true;
 };
 
 enum class SearchStatus { kSolved, kUnsolvable, kUnsolvedIncomplete, kOutOfTime, kOutOfMemory };
@@ -132,6 +136,9 @@ struct SearchStatistics {
   uint64_t costed_transitions = 0;      // accepted steps asked for their extra cost
   uint64_t raised_transitions = 0;      // of those, the ones that cost more than their outcomes
   bool goal_pairs_unreachable = false;  // the pair check proved the task unsolvable
+  // reduce_plan: the steps and the cost the reduction took out of the plan found
+  uint64_t reduced_steps = 0;
+  int64_t reduced_cost = 0;
 
   // Adds the counts of one more search round (attachments: a refinement after rejected
   // transitions). The initial h is the first round's; the last round's expansions before its last

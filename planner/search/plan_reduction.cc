@@ -1,0 +1,97 @@
+#include "planner/search/plan_reduction.h"
+
+#include "planner/state.h"
+#include "planner/successors.h"
+
+namespace betty::planner {
+
+namespace {
+
+class Reducer {
+ public:
+  explicit Reducer(const Task& task)
+      : task_(task), gen_(task), axioms_(task), words_(gen_.words()), next_(words_) {}
+
+  // States before each step of `plan` (plan.size() + 1 of them, words_ each).
+  void replay_all(const std::vector<uint32_t>& plan) {
+    states_.assign((plan.size() + 1) * words_, 0);
+    for (FactId f : task_.init) set_bit(states_.data(), f);
+    axioms_.evaluate(states_.data());
+    for (size_t i = 0; i < plan.size(); ++i) {
+      gen_.apply(plan[i], state(i), state(i + 1));
+      axioms_.evaluate(state(i + 1));
+    }
+  }
+
+  // Leaves out step `i` and every later step no longer applicable. True (and `kept` the steps
+  // after i that remain) when the goal still holds at the end.
+  bool try_without(const std::vector<uint32_t>& plan, size_t i, std::vector<uint32_t>& kept) {
+    kept.clear();
+    cur_.assign(state(i), state(i) + words_);
+    for (size_t j = i + 1; j < plan.size(); ++j) {
+      if (!gen_.is_applicable(plan[j], cur_.data())) continue;
+      gen_.apply(plan[j], cur_.data(), next_.data());
+      axioms_.evaluate(next_.data());
+      cur_.swap(next_);
+      kept.push_back(plan[j]);
+    }
+    for (FactId f : task_.goal_pos) {
+      if (!test_bit(cur_.data(), f)) return false;
+    }
+    for (FactId f : task_.goal_neg) {
+      if (test_bit(cur_.data(), f)) return false;
+    }
+    return true;
+  }
+
+  uint64_t* state(size_t i) { return states_.data() + i * words_; }
+
+ private:
+  const Task& task_;
+  SuccessorGenerator gen_;
+  AxiomEvaluator axioms_;
+  size_t words_;
+  std::vector<uint64_t> states_, cur_, next_;
+};
+
+int64_t cost_of(const Task& task, const std::vector<uint32_t>& ops, size_t begin, size_t end) {
+  int64_t c = 0;
+  for (size_t i = begin; i < end; ++i) c += task.operators[ops[i]].cost;
+  return c;
+}
+
+}  // namespace
+
+PlanReduction reduce_plan(const Task& task, std::vector<uint32_t>& plan,
+                          std::chrono::steady_clock::time_point deadline) {
+  PlanReduction out;
+  if (task.has_attachments() || plan.empty()) return out;
+  Reducer r(task);
+  std::vector<uint32_t> kept;
+  for (bool changed = true; changed;) {
+    changed = false;
+    ++out.passes;
+    r.replay_all(plan);
+    for (size_t i = 0; i < plan.size(); ++i) {
+      if (std::chrono::steady_clock::now() >= deadline) {
+        out.stopped_at_deadline = true;
+        return out;
+      }
+      if (!r.try_without(plan, i, kept)) continue;
+      // `kept` is a subsequence of the steps after i: the plan is shorter and no dearer.
+      const int64_t saved = cost_of(task, plan, i, plan.size()) - cost_of(task, kept, 0, kept.size());
+      const size_t removed = plan.size() - i - kept.size();
+      plan.resize(i);
+      plan.insert(plan.end(), kept.begin(), kept.end());
+      out.removed_steps += removed;
+      out.removed_cost += saved;
+      changed = true;
+      // The states before steps up to i are unchanged; those after it are replayed again.
+      r.replay_all(plan);
+      --i;  // step i is now the next step of the old plan: try it too (wraps to 0 at i = 0)
+    }
+  }
+  return out;
+}
+
+}  // namespace betty::planner
