@@ -72,23 +72,24 @@ PlanReduction reduce_plan(const Task& task, std::vector<uint32_t>& plan,
     changed = false;
     ++out.passes;
     r.replay_all(plan);
-    for (size_t i = 0; i < plan.size(); ++i) {
+    for (size_t i = 0; i < plan.size();) {
       if (std::chrono::steady_clock::now() >= deadline) {
         out.stopped_at_deadline = true;
         return out;
       }
-      if (!r.try_without(plan, i, kept)) continue;
+      if (!r.try_without(plan, i, kept)) {
+        ++i;
+        continue;
+      }
       // `kept` is a subsequence of the steps after i: the plan is shorter and no dearer.
-      const int64_t saved = cost_of(task, plan, i, plan.size()) - cost_of(task, kept, 0, kept.size());
-      const size_t removed = plan.size() - i - kept.size();
+      out.removed_cost += cost_of(task, plan, i, plan.size()) - cost_of(task, kept, 0, kept.size());
+      out.removed_steps += plan.size() - i - kept.size();
       plan.resize(i);
       plan.insert(plan.end(), kept.begin(), kept.end());
-      out.removed_steps += removed;
-      out.removed_cost += saved;
       changed = true;
-      // The states before steps up to i are unchanged; those after it are replayed again.
+      // The states up to step i are the same; the ones after it are replayed. Step i is now the
+      // next one of the old plan, and is tried in turn.
       r.replay_all(plan);
-      --i;  // step i is now the next step of the old plan: try it too (wraps to 0 at i = 0)
     }
   }
   return out;
