@@ -78,8 +78,8 @@ TEST(PlanReduction, LeavesOutADetour) {
   auto l = rooms("(and (at r3) (lit r2))");
   // r1 -> r2, flip, back to r1, in again, flip again, on to r3: the first visit is a detour (the
   // second flip does its work), and the reduction starts with its first step.
-  std::vector<uint32_t> plan = ops(
-      *l, {"(move r1 r2)", "(flip r2)", "(move r2 r1)", "(move r1 r2)", "(flip r2)", "(move r2 r3)"});
+  std::vector<uint32_t> plan = ops(*l, {"(move r1 r2)", "(flip r2)", "(move r2 r1)", "(move r1 r2)",
+                                        "(flip r2)", "(move r2 r3)"});
   expect_valid_plan(*l, plan);
   PlanReduction red = reduce_plan(l->t, plan);
   EXPECT_EQ(names(*l, plan),
@@ -119,7 +119,8 @@ TEST(PlanReduction, KeepsWhatConditionalEffectsDerivedFactsAndDeletesNeed) {
 
 TEST(PlanReduction, AStopAtTheDeadlineKeepsAValidPlan) {
   auto l = rooms("(lit r2)");
-  std::vector<uint32_t> plan = ops(*l, {"(move r1 r2)", "(move r2 r1)", "(move r1 r2)", "(flip r2)"});
+  std::vector<uint32_t> plan =
+      ops(*l, {"(move r1 r2)", "(move r2 r1)", "(move r1 r2)", "(flip r2)"});
   const std::vector<uint32_t> before = plan;
   PlanReduction red = reduce_plan(l->t, plan, std::chrono::steady_clock::now());
   EXPECT_TRUE(red.stopped_at_deadline);
@@ -130,7 +131,8 @@ TEST(PlanReduction, AStopAtTheDeadlineKeepsAValidPlan) {
 // is valid, no dearer, and says what it left out.
 TEST(PlanReduction, SearchReportsTheReducedPlan) {
   const std::string bench = BETTY_BENCHMARKS_DIR;
-  auto l = testing::load_files(bench + "/blocks/domain.pddl", bench + "/blocks/probBLOCKS-6-0.pddl");
+  auto l =
+      testing::load_files(bench + "/blocks/domain.pddl", bench + "/blocks/probBLOCKS-6-0.pddl");
   SearchOptions o;  // as `betty plan` has it by default
   set_heuristics(o, default_heuristics(o.algorithm, false));
   o.heuristic_cost_type = default_heuristic_costs(o.algorithm);

@@ -33,8 +33,8 @@ struct PlanReduction {
 
 // Reduces `plan` (operator ids of `task`, a valid plan) in place. Does nothing for a task with
 // attachments.
-PlanReduction reduce_plan(const Task& task, std::vector<uint32_t>& plan,
-                          std::chrono::steady_clock::time_point deadline =
-                              std::chrono::steady_clock::time_point::max());
+PlanReduction reduce_plan(
+    const Task& task, std::vector<uint32_t>& plan,
+    std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max());
 
 }  // namespace betty::planner

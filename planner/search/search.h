@@ -129,8 +129,8 @@ struct SearchStatistics {
   double search_seconds = 0;
   size_t states = 0;
   size_t state_bytes = 0, unpacked_state_bytes = 0;  // a state in the registry, and unpacked
-  uint64_t searches = 1;                // 1 + refinements after rejected transitions
-  uint64_t rejected_transitions = 0;    // forbidden by the transition check
+  uint64_t searches = 1;                             // 1 + refinements after rejected transitions
+  uint64_t rejected_transitions = 0;                 // forbidden by the transition check
   uint64_t known_rejections = 0;        // left out: the world knew it would reject them
   uint64_t asked_rejections = 0;        // transitions asked about (WorldModel::known_rejected)
   uint64_t costed_transitions = 0;      // accepted steps asked for their extra cost
