@@ -168,6 +168,66 @@ TEST(Heuristics, AdmissibleWithConditionalEffectsAndAxioms) {
   EXPECT_EQ(hmax.cost, blind.cost);
 }
 
+// A goal that wants a derived fact false: (alarm) holds while some room has smoke, and venting a
+// room clears it. h* = 2. The relaxation reaches "not alarm" once every axiom deriving it has a
+// false body (the complement of each (smoke r)), so the heuristics see both vents; dropping the
+// condition, as before, gave 0 everywhere.
+TEST(Heuristics, NegatedDerivedGoalsCount) {
+  auto l = load_strings(R"(
+  (define (domain alarm) (:requirements :derived-predicates :negative-preconditions)
+    (:predicates (smoke ?r) (room ?r) (alarm))
+    (:derived (alarm) (exists (?r) (smoke ?r)))
+    (:action vent :parameters (?r) :precondition (and (room ?r) (smoke ?r))
+      :effect (not (smoke ?r))))
+  )",
+                        R"(
+  (define (problem p) (:domain alarm) (:objects r1 r2 r3)
+    (:init (room r1) (room r2) (room r3) (smoke r1) (smoke r2))
+    (:goal (not (alarm))))
+  )");
+  AxiomEvaluator axioms(l->t);
+  StateRegistry reg(l->t);
+  auto init = reg.initial_bits(axioms);
+  const std::map<std::string, int64_t> want = {
+      {"hmax", 1}, {"hadd", 2}, {"ff", 2}, {"lmcut", 2}, {"lmcut-alt", 2}};
+  for (const auto& [name, value] : want) {
+    auto h = make_heuristic(name, l->t, CostType::kNormal);
+    EXPECT_EQ(h->value(init.data()), value) << name;
+  }
+  EXPECT_EQ(solve(*l, astar("lmcut")).cost, 2);
+  check_heuristic_order(l->t, 20, 4);
+}
+
+// A derived fact on a positive cycle: (linked a b) holds through a -> c -> b, and (linked c b)
+// through c -> a -> c -> b as well; only c -> b can be cut, which makes both false. The negated
+// bodies alone would need "not (linked a b)" to reach "not (linked c b)" and the other way round,
+// and a least fixpoint reaches neither: a false dead end. Such negations are left free instead
+// (h = 0 <= h* = 1).
+TEST(Heuristics, NegatedCyclicDerivedFactsStayFree) {
+  auto l = load_strings(R"(
+  (define (domain links) (:requirements :derived-predicates :negative-preconditions)
+    (:predicates (edge ?x ?y) (linked ?x ?y) (cuttable ?x ?y))
+    (:derived (linked ?x ?y) (or (edge ?x ?y) (exists (?z) (and (edge ?x ?z) (linked ?z ?y)))))
+    (:action cut :parameters (?x ?y) :precondition (and (cuttable ?x ?y) (edge ?x ?y))
+      :effect (not (edge ?x ?y))))
+  )",
+                        R"(
+  (define (problem p) (:domain links) (:objects a b c)
+    (:init (edge a c) (edge c a) (edge c b) (cuttable c b))
+    (:goal (not (linked a b))))
+  )");
+  AxiomEvaluator axioms(l->t);
+  StateRegistry reg(l->t);
+  auto init = reg.initial_bits(axioms);
+  for (const char* name : {"hmax", "hadd", "ff", "lmcut"}) {
+    auto h = make_heuristic(name, l->t, CostType::kNormal);
+    EXPECT_EQ(h->value(init.data()), 0) << name;
+  }
+  SearchResult r = solve(*l, astar("lmcut"));
+  ASSERT_EQ(r.status, SearchStatus::kSolved);
+  EXPECT_EQ(r.cost, 1);
+}
+
 TEST(Heuristics, LmCutCountsNegativePreconditions) {
   // A door must be closed before it is locked; closing it unlocks the latch as a conditional
   // effect. With "closed" as a negative condition on "open", LM-cut must pay for closing: h* = 2

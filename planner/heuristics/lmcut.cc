@@ -10,7 +10,7 @@ namespace betty::planner {
 LmCutHeuristic::LmCutHeuristic(const Task& task, CostType cost_type, LmCutTies ties)
     : Heuristic(ties == LmCutTies::kLastReached ? "lmcut" : "lmcut-alt"),
       task_(task),
-      rt_(task, cost_type, /*negative_conditions=*/true),
+      rt_(task, cost_type, /*negative_conditions=*/true, /*derived_negations=*/true),
       ties_(ties) {
   for (const auto& op : rt_.ops) {
     op_base_cost_.push_back(

@@ -34,17 +34,86 @@ int64_t adjusted_cost(int64_t cost, CostType type) {
 
 namespace {
 
-// complement[f]: the proposition "not f" of each basic fact required false somewhere, numbered
-// from rt.num_props on (recorded in rt.complements), or -1 (the negative condition is dropped).
-std::vector<int64_t> make_complements(const Task& task, RelaxedTask& rt) {
+// The derived facts that lie on a cycle of positive dependencies (d's axiom has e in its positive
+// body, e's has d, ...): "d is false" cannot be told from the negated bodies of such facts (a least
+// fixpoint would never reach it), so their complements are left free.
+std::vector<char> positively_cyclic(const Task& task) {
+  const uint32_t nf = static_cast<uint32_t>(task.num_facts());
+  std::vector<std::vector<uint32_t>> edges(nf);
+  for (const Axiom& a : task.axioms) {
+    for (FactId f : a.body_pos)
+      if (task.facts[f].derived) edges[a.head].push_back(f);
+  }
+  // Tarjan's strongly connected components, iteratively.
+  std::vector<int32_t> index(nf, -1), low(nf, 0);
+  std::vector<char> on_stack(nf, 0), cyclic(nf, 0);
+  std::vector<uint32_t> stack;
+  std::vector<std::pair<uint32_t, uint32_t>> calls;  // (fact, next edge)
+  int32_t counter = 0;
+  for (uint32_t root = 0; root < nf; ++root) {
+    if (index[root] >= 0 || edges[root].empty()) continue;
+    calls.emplace_back(root, 0);
+    while (!calls.empty()) {
+      auto& [v, next] = calls.back();
+      if (next == 0 && index[v] < 0) {
+        index[v] = low[v] = counter++;
+        stack.push_back(v);
+        on_stack[v] = 1;
+      }
+      if (next < edges[v].size()) {
+        const uint32_t w = edges[v][next++];
+        if (w == v) cyclic[v] = 1;
+        if (index[w] < 0) {
+          calls.emplace_back(w, 0);
+        } else if (on_stack[w]) {
+          low[v] = std::min(low[v], index[w]);
+        }
+        continue;
+      }
+      const uint32_t done = v;
+      calls.pop_back();
+      if (!calls.empty()) low[calls.back().first] = std::min(low[calls.back().first], low[done]);
+      if (low[done] != index[done]) continue;
+      std::vector<uint32_t> component;
+      uint32_t w;
+      do {
+        w = stack.back();
+        stack.pop_back();
+        on_stack[w] = 0;
+        component.push_back(w);
+      } while (w != done);
+      if (component.size() > 1)
+        for (uint32_t c : component) cyclic[c] = 1;
+    }
+  }
+  return cyclic;
+}
+
+// complement[f]: the proposition "not f" of each fact required false somewhere, numbered from
+// rt.num_props on (basic facts first, recorded in rt.complements, then derived ones, in
+// rt.derived_complements), or -1 (the negative condition is dropped). Derived facts get one only
+// with `derived_negations`; the positive body facts of their axioms then need one too.
+std::vector<int64_t> make_complements(const Task& task, RelaxedTask& rt, bool derived_negations) {
   const uint32_t nf = static_cast<uint32_t>(task.num_facts());
   std::vector<int64_t> complement(nf, -1);
-  auto require = [&](const std::vector<FactId>& neg) {
-    for (FactId f : neg) {
-      // An attached atom (also one a projection keeps as a fact, with its relaxed truth) has no
-      // complement: its negation may hold wherever the world says so.
-      if (complement[f] < 0 && !task.facts[f].derived && !task.facts[f].attached) complement[f] = 0;
+  std::vector<std::vector<uint32_t>> axioms_of;
+  if (derived_negations) {
+    axioms_of.resize(nf);
+    for (uint32_t i = 0; i < task.axioms.size(); ++i) axioms_of[task.axioms[i].head].push_back(i);
+  }
+  std::vector<FactId> derived_queue;
+  auto need = [&](FactId f) {
+    // An attached atom (also one a projection keeps as a fact, with its relaxed truth) has no
+    // complement: its negation may hold wherever the world says so.
+    if (complement[f] >= 0 || task.facts[f].attached) return;
+    if (task.facts[f].derived) {
+      if (!derived_negations) return;
+      derived_queue.push_back(f);
     }
+    complement[f] = 0;
+  };
+  auto require = [&](const std::vector<FactId>& neg) {
+    for (FactId f : neg) need(f);
   };
   for (const Operator& op : task.operators) {
     require(op.pre_neg);
@@ -52,10 +121,20 @@ std::vector<int64_t> make_complements(const Task& task, RelaxedTask& rt) {
   }
   for (const Axiom& a : task.axioms) require(a.body_neg);
   require(task.goal_neg);
+  while (!derived_queue.empty()) {  // "d false" needs "f false" for f in d's positive bodies
+    const FactId d = derived_queue.back();
+    derived_queue.pop_back();
+    for (uint32_t i : axioms_of[d]) require(task.axioms[i].body_pos);
+  }
   for (uint32_t f = 0; f < nf; ++f) {
-    if (complement[f] < 0) continue;
+    if (complement[f] < 0 || task.facts[f].derived) continue;
     complement[f] = rt.num_props++;
     rt.complements.emplace_back(f, static_cast<uint32_t>(complement[f]));
+  }
+  for (uint32_t f = 0; f < nf; ++f) {
+    if (complement[f] < 0 || !task.facts[f].derived) continue;
+    complement[f] = rt.num_props++;
+    rt.derived_complements.emplace_back(f, static_cast<uint32_t>(complement[f]));
   }
   return complement;
 }
@@ -122,13 +201,15 @@ void add_operator(RelaxedTask& rt, const Task& task, uint32_t o, CostType cost_t
 
 }  // namespace
 
-RelaxedTask::RelaxedTask(const Task& task, CostType cost_type, bool negative_conditions) {
+RelaxedTask::RelaxedTask(const Task& task, CostType cost_type, bool negative_conditions,
+                         bool derived_negations) {
   const uint32_t nf = static_cast<uint32_t>(task.num_facts());
   goal_prop = nf;
   true_prop = nf + 1;
   num_props = nf + 2;
   const std::vector<int64_t> complement =
-      negative_conditions ? make_complements(task, *this) : std::vector<int64_t>(nf, -1);
+      negative_conditions ? make_complements(task, *this, derived_negations)
+                          : std::vector<int64_t>(nf, -1);
   for (uint32_t o = 0; o < task.operators.size(); ++o)
     add_operator(*this, task, o, cost_type, complement);
   for (const Axiom& a : task.axioms) {
@@ -136,6 +217,7 @@ RelaxedTask::RelaxedTask(const Task& task, CostType cost_type, bool negative_con
     add_condition(complement, a.body_pos, a.body_neg, body);
     add_op(*this, std::move(body), {a.head}, -1, 0);
   }
+  if (!derived_complements.empty()) add_derived_negations(task, complement);
   std::vector<uint32_t> goal;
   add_condition(complement, task.goal_pos, task.goal_neg, goal);
   add_op(*this, std::move(goal), {goal_prop}, -1, 0);
@@ -161,7 +243,48 @@ void RelaxedTask::state_props(const Task& task, const uint64_t* bits,
   for (const auto& [f, c] : complements) {
     if (!test_bit(bits, f)) out.push_back(c);
   }
+  for (const auto& [f, c] : derived_complements) {
+    if (!test_bit(bits, f)) out.push_back(c);
+  }
   out.push_back(true_prop);
+}
+
+void RelaxedTask::add_derived_negations(const Task& task, const std::vector<int64_t>& complement) {
+  const std::vector<char> cyclic = positively_cyclic(task);
+  std::vector<std::vector<uint32_t>> axioms_of(task.num_facts());
+  for (uint32_t i = 0; i < task.axioms.size(); ++i) axioms_of[task.axioms[i].head].push_back(i);
+  for (const auto& [d, not_d] : derived_complements) {
+    if (cyclic[d]) {  // left free, as a dropped condition is
+      add_op(*this, {true_prop}, {not_d}, -1, 0);
+      continue;
+    }
+    // d is false once every axiom deriving it has a false body literal: a proposition per axiom,
+    // reached from the complement of any positive body fact or from any negative one.
+    std::vector<uint32_t> all_false;
+    for (uint32_t i : axioms_of[d]) {
+      const Axiom& a = task.axioms[i];
+      const uint32_t body_false = num_props++;
+      all_false.push_back(body_false);
+      bool free = false;
+      for (FactId f : a.body_pos) {
+        if (complement[f] >= 0) {
+          add_op(*this, {static_cast<uint32_t>(complement[f])}, {body_false}, -1, 0);
+        } else {
+          free = true;  // an attached atom
+        }
+      }
+      for (FactId f : a.body_neg) {
+        if (task.facts[f].attached) {
+          free = true;
+        } else {
+          add_op(*this, {f}, {body_false}, -1, 0);
+        }
+      }
+      if (free) add_op(*this, {true_prop}, {body_false}, -1, 0);
+    }
+    // Without axioms d never holds, and "not d" is true in every state (state_props).
+    if (!all_false.empty()) add_op(*this, std::move(all_false), {not_d}, -1, 0);
+  }
 }
 
 namespace {
@@ -183,7 +306,7 @@ const char* name_of(RelaxationHeuristic::Kind kind) {
 RelaxationHeuristic::RelaxationHeuristic(const Task& task, CostType cost_type, Kind kind)
     : Heuristic(name_of(kind)),
       task_(task),
-      rt_(task, cost_type, /*negative_conditions=*/true),
+      rt_(task, cost_type, /*negative_conditions=*/true, /*derived_negations=*/true),
       kind_(kind) {
   cost_.assign(rt_.num_props, 0);
   supporter_.assign(rt_.num_props, -1);

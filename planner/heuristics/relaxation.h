@@ -18,7 +18,18 @@
 // "not f". Every plan is still a relaxed plan (whenever f is false after having been true, a step
 // deleted it), so h+ stays a lower bound, and operators that need f false are no longer free of
 // that requirement: Fast Downward's translation gets the same from the "false" value of f's
-// variable. Derived facts keep their negative conditions dropped (no operator deletes them).
+// variable.
+//
+// Derived facts required false get complements as well with `derived_negations` (h_max, h_add,
+// h_FF and LM-cut set it): "not d" holds in the states where d is false, and is reached once every
+// axiom with head d has a false body literal (the complement of a positive body fact, itself
+// reached the same way when that fact is derived, or a negative body fact made true); a proposition
+// per axiom stands for "its body is false", so the negation takes no more operators than the
+// axioms' bodies have literals. Whenever d turns false in a plan, each of its axioms has lost a
+// body literal by then, so every plan is still a relaxed plan. A derived fact on a cycle of
+// positive dependencies keeps its negation free (the relaxation cannot tell that it turns false),
+// as do bodies with attached atoms. Without `derived_negations` (the landmarks), negative
+// conditions on derived facts are dropped.
 #pragma once
 
 #include <cstdint>
@@ -44,14 +55,21 @@ struct RelaxedTask {
   std::vector<uint32_t> precondition_of;
   std::vector<uint32_t> achievers_begin;  // CSR: props -> ops that add it
   std::vector<uint32_t> achievers;
-  // With negative_conditions: (basic fact, its complement proposition), by fact.
+  // With negative_conditions: (basic fact, its complement proposition), by fact, numbered
+  // contiguously from true_prop + 1 on; with derived_negations also (derived fact, complement),
+  // numbered after them, and then the propositions "this axiom's body is false".
   std::vector<std::pair<uint32_t, uint32_t>> complements;
+  std::vector<std::pair<uint32_t, uint32_t>> derived_complements;
 
-  RelaxedTask(const Task& task, CostType cost_type, bool negative_conditions = false);
+  RelaxedTask(const Task& task, CostType cost_type, bool negative_conditions = false,
+              bool derived_negations = false);
 
   // The propositions true in the state `bits`: its facts, the complements of the false ones, and
   // true_prop.
   void state_props(const Task& task, const uint64_t* bits, std::vector<uint32_t>& out) const;
+
+ private:
+  void add_derived_negations(const Task& task, const std::vector<int64_t>& complement);
 };
 
 // h_max, h_add and h_FF: one generalized Dijkstra exploration, parameterised.
