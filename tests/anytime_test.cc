@@ -44,7 +44,9 @@ TEST(Anytime, CostsFallToTheOptimumWhichIsProved) {
     EXPECT_EQ(a.best.cost, costs.back()) << p;
     EXPECT_TRUE(a.proved_optimal) << p;
     EXPECT_EQ(a.best.cost, optimum) << p;
-    EXPECT_EQ(a.searches, a.plans + 1) << p;  // the last search found nothing cheaper
+    // The last search found nothing cheaper; the ones between may have found plans that, once
+    // reduced, were no cheaper than the best (the bounds follow the plans as found).
+    EXPECT_GE(a.searches, a.plans + 1) << p;
   }
 }
 

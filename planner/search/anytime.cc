@@ -23,6 +23,12 @@ AnytimeResult anytime_search(const Task& task, const SearchOptions& first_option
   out.plans = 1;
   if (!on_plan(out.best, 1)) return out;
 
+  // The improvement searches are pruned at the cheapest plan as the search found it, before plan
+  // reduction (SearchOptions::reduce_plan): a bound that the reduction tightened would send the
+  // weighted searches, the first ones above all, through the whole space under it (blocks-15: the
+  // first plan of 170 steps reduced to 56, and no plan cheaper in 60 s, where the bound of 170 led
+  // to 44). A plan is passed on when its reduced cost beats the best one.
+  int64_t bound = out.best.cost + out.best.stats.reduced_cost;
   SearchOptions next = first_options;
   next.algorithm = anytime.algorithm;
   next.heuristic = anytime.heuristic;
@@ -34,13 +40,13 @@ AnytimeResult anytime_search(const Task& task, const SearchOptions& first_option
     if (!(left > 0)) break;
     next.time_limit_seconds = left;
     next.weight = anytime.weights[std::min(round, anytime.weights.size() - 1)];
-    next.cost_bound = out.best.cost;
+    next.cost_bound = bound;
     if (next.progress) {
       char line[160];
       std::snprintf(line, sizeof line,
                     "[anytime t=%.2fs] %s with weight %d for a plan cheaper than %lld\n", elapsed(),
                     algorithm_info(next.algorithm).name, next.weight,
-                    static_cast<long long>(out.best.cost));
+                    static_cast<long long>(bound));
       *next.progress << line << std::flush;
     }
     SearchResult r = search(task, next);
@@ -53,7 +59,8 @@ AnytimeResult anytime_search(const Task& task, const SearchOptions& first_option
       break;
     }
     if (r.status != SearchStatus::kSolved) break;  // out of time or memory
-    if (r.cost >= out.best.cost) break;            // (cannot happen: the bound prunes it)
+    bound = r.cost + r.stats.reduced_cost;         // below the last bound: the bound prunes
+    if (r.cost >= out.best.cost) continue;         // reduced, still not cheaper than the best
     out.best = std::move(r);
     ++out.plans;
     if (!on_plan(out.best, out.plans)) break;

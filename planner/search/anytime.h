@@ -1,5 +1,6 @@
 // Anytime plan improvement (as LAMA 2011 does it): after the first plan, weighted A* searches
-// with decreasing weights, the task's own costs and every path pruned at the best cost found, each
+// with decreasing weights, the task's own costs and every path pruned at the best cost found (the
+// cost the search found it at, before plan reduction: planner/search/anytime.cc says why), each
 // from scratch, until the time is up or a search exhausts its space, which proves the best plan
 // optimal. By default the searches are lazy weighted A* (lazy_wastar) with h_FF and its
 // preferred operators; LAMA's alternation with landmark counting did no better here
