@@ -66,6 +66,9 @@ AnytimeResult anytime_search(const Task& task, const SearchOptions& first_option
     if (!on_plan(out.best, out.plans)) break;
   }
   out.total.searches = out.searches;
+  // What the reduction took out of the plan reported, not the sum over the searches.
+  out.total.reduced_steps = out.best.stats.reduced_steps;
+  out.total.reduced_cost = out.best.stats.reduced_cost;
   return out;
 }
 

@@ -136,7 +136,8 @@ struct SearchStatistics {
   uint64_t costed_transitions = 0;      // accepted steps asked for their extra cost
   uint64_t raised_transitions = 0;      // of those, the ones that cost more than their outcomes
   bool goal_pairs_unreachable = false;  // the pair check proved the task unsolvable
-  // reduce_plan: the steps and the cost the reduction took out of the plan found
+  // reduce_plan: the steps and the cost the reduction took out of the plan found (anytime_search:
+  // out of the plan it reports)
   uint64_t reduced_steps = 0;
   int64_t reduced_cost = 0;
 
