@@ -39,6 +39,16 @@ inline void set_bit(uint64_t* bits, FactId f) {
 inline void clear_bit(uint64_t* bits, FactId f) {
   bits[f >> 6] &= ~(uint64_t{1} << (f & 63));
 }
+// The symbolic goal of `task` holds in `bits` (attached goal literals are not asked).
+inline bool goal_holds(const Task& task, const uint64_t* bits) {
+  for (FactId f : task.goal_pos) {
+    if (!test_bit(bits, f)) return false;
+  }
+  for (FactId f : task.goal_neg) {
+    if (test_bit(bits, f)) return false;
+  }
+  return true;
+}
 
 // Computes derived facts: a least fixpoint per stratum, with counters (linear in the axioms).
 class AxiomEvaluator {

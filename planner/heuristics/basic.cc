@@ -11,16 +11,6 @@ namespace betty::planner {
 
 namespace {
 
-bool is_goal(const Task& task, const uint64_t* bits) {
-  for (FactId f : task.goal_pos) {
-    if (!test_bit(bits, f)) return false;
-  }
-  for (FactId f : task.goal_neg) {
-    if (test_bit(bits, f)) return false;
-  }
-  return true;
-}
-
 class BlindHeuristic : public Heuristic {
  public:
   BlindHeuristic(const Task& task, CostType cost_type) : Heuristic("blind"), task_(task) {
@@ -29,7 +19,7 @@ class BlindHeuristic : public Heuristic {
     if (task.operators.empty()) min_cost_ = 0;
   }
   int64_t compute(uint32_t, const uint64_t* bits, const EvaluationRequest&, Evaluation&) override {
-    return is_goal(task_, bits) ? 0 : min_cost_;
+    return goal_holds(task_, bits) ? 0 : min_cost_;
   }
 
  private:

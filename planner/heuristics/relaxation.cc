@@ -93,14 +93,11 @@ std::vector<char> positively_cyclic(const Task& task) {
 // rt.num_props on (basic facts first, recorded in rt.complements, then derived ones, in
 // rt.derived_complements), or -1 (the negative condition is dropped). Derived facts get one only
 // with `derived_negations`; the positive body facts of their axioms then need one too.
-std::vector<int64_t> make_complements(const Task& task, RelaxedTask& rt, bool derived_negations) {
+// `axioms_of` (the axioms by head) is empty without them.
+std::vector<int64_t> make_complements(const Task& task, RelaxedTask& rt, bool derived_negations,
+                                      const std::vector<std::vector<uint32_t>>& axioms_of) {
   const uint32_t nf = static_cast<uint32_t>(task.num_facts());
   std::vector<int64_t> complement(nf, -1);
-  std::vector<std::vector<uint32_t>> axioms_of;
-  if (derived_negations) {
-    axioms_of.resize(nf);
-    for (uint32_t i = 0; i < task.axioms.size(); ++i) axioms_of[task.axioms[i].head].push_back(i);
-  }
   std::vector<FactId> derived_queue;
   auto need = [&](FactId f) {
     // An attached atom (also one a projection keeps as a fact, with its relaxed truth) has no
@@ -207,8 +204,13 @@ RelaxedTask::RelaxedTask(const Task& task, CostType cost_type, bool negative_con
   goal_prop = nf;
   true_prop = nf + 1;
   num_props = nf + 2;
+  std::vector<std::vector<uint32_t>> axioms_of;  // by head, for the derived negations
+  if (negative_conditions && derived_negations) {
+    axioms_of.resize(nf);
+    for (uint32_t i = 0; i < task.axioms.size(); ++i) axioms_of[task.axioms[i].head].push_back(i);
+  }
   const std::vector<int64_t> complement =
-      negative_conditions ? make_complements(task, *this, derived_negations)
+      negative_conditions ? make_complements(task, *this, derived_negations, axioms_of)
                           : std::vector<int64_t>(nf, -1);
   for (uint32_t o = 0; o < task.operators.size(); ++o)
     add_operator(*this, task, o, cost_type, complement);
@@ -217,7 +219,7 @@ RelaxedTask::RelaxedTask(const Task& task, CostType cost_type, bool negative_con
     add_condition(complement, a.body_pos, a.body_neg, body);
     add_op(*this, std::move(body), {a.head}, -1, 0);
   }
-  if (!derived_complements.empty()) add_derived_negations(task, complement);
+  if (!derived_complements.empty()) add_derived_negations(task, complement, axioms_of);
   std::vector<uint32_t> goal;
   add_condition(complement, task.goal_pos, task.goal_neg, goal);
   add_op(*this, std::move(goal), {goal_prop}, -1, 0);
@@ -234,25 +236,12 @@ RelaxedTask::RelaxedTask(const Task& task, CostType cost_type, bool negative_con
 void RelaxedTask::state_props(const Task& task, const uint64_t* bits,
                               std::vector<uint32_t>& out) const {
   out.clear();
-  size_t words = (task.num_facts() + 63) / 64;
-  for (size_t w = 0; w < words; ++w) {
-    for (uint64_t word = bits[w]; word; word &= word - 1) {
-      out.push_back(static_cast<uint32_t>(w * 64 + __builtin_ctzll(word)));
-    }
-  }
-  for (const auto& [f, c] : complements) {
-    if (!test_bit(bits, f)) out.push_back(c);
-  }
-  for (const auto& [f, c] : derived_complements) {
-    if (!test_bit(bits, f)) out.push_back(c);
-  }
-  out.push_back(true_prop);
+  for_each_state_prop(task, bits, [&](uint32_t p) { out.push_back(p); });
 }
 
-void RelaxedTask::add_derived_negations(const Task& task, const std::vector<int64_t>& complement) {
+void RelaxedTask::add_derived_negations(const Task& task, const std::vector<int64_t>& complement,
+                                        const std::vector<std::vector<uint32_t>>& axioms_of) {
   const std::vector<char> cyclic = positively_cyclic(task);
-  std::vector<std::vector<uint32_t>> axioms_of(task.num_facts());
-  for (uint32_t i = 0; i < task.axioms.size(); ++i) axioms_of[task.axioms[i].head].push_back(i);
   for (const auto& [d, not_d] : derived_complements) {
     if (cyclic[d]) {  // left free, as a dropped condition is
       add_op(*this, {true_prop}, {not_d}, -1, 0);
@@ -361,21 +350,10 @@ void RelaxationHeuristic::explore(const uint64_t* bits) {
     heap_.pop_back();
     return true;
   };
-  uint32_t nf = static_cast<uint32_t>(task_.num_facts());
-  for (uint32_t f = 0; f < nf; ++f) {
-    if (test_bit(bits, f)) {
-      cost_[f] = 0;
-      push(0, f);
-    }
-  }
-  for (const auto& [f, c] : rt_.complements) {
-    if (!test_bit(bits, f)) {
-      cost_[c] = 0;
-      push(0, c);
-    }
-  }
-  cost_[rt_.true_prop] = 0;
-  push(0, rt_.true_prop);
+  rt_.for_each_state_prop(task_, bits, [&](uint32_t p) {
+    cost_[p] = 0;
+    push(0, p);
+  });
   bool is_max = kind_ == Kind::kMax;
   int64_t c;
   uint32_t p;

@@ -65,11 +65,27 @@ struct RelaxedTask {
               bool derived_negations = false);
 
   // The propositions true in the state `bits`: its facts, the complements of the false ones, and
-  // true_prop.
+  // true_prop (f(p) for each, in that order; state_props collects them).
+  template <typename F>
+  void for_each_state_prop(const Task& task, const uint64_t* bits, F f) const {
+    const size_t words = (task.num_facts() + 63) / 64;
+    for (size_t w = 0; w < words; ++w) {
+      for (uint64_t word = bits[w]; word; word &= word - 1)
+        f(static_cast<uint32_t>(w * 64 + __builtin_ctzll(word)));
+    }
+    for (const auto& [fact, c] : complements) {
+      if (!((bits[fact >> 6] >> (fact & 63)) & 1)) f(c);
+    }
+    for (const auto& [fact, c] : derived_complements) {
+      if (!((bits[fact >> 6] >> (fact & 63)) & 1)) f(c);
+    }
+    f(true_prop);
+  }
   void state_props(const Task& task, const uint64_t* bits, std::vector<uint32_t>& out) const;
 
  private:
-  void add_derived_negations(const Task& task, const std::vector<int64_t>& complement);
+  void add_derived_negations(const Task& task, const std::vector<int64_t>& complement,
+                             const std::vector<std::vector<uint32_t>>& axioms_of);
 };
 
 // h_max, h_add and h_FF: one generalized Dijkstra exploration, parameterised.

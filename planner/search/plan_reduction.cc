@@ -1,5 +1,7 @@
 #include "planner/search/plan_reduction.h"
 
+#include <algorithm>
+
 #include "planner/state.h"
 #include "planner/successors.h"
 
@@ -12,12 +14,16 @@ class Reducer {
   explicit Reducer(const Task& task)
       : task_(task), gen_(task), axioms_(task), words_(gen_.words()), next_(words_) {}
 
-  // States before each step of `plan` (plan.size() + 1 of them, words_ each).
-  void replay_all(const std::vector<uint32_t>& plan) {
-    states_.assign((plan.size() + 1) * words_, 0);
-    for (FactId f : task_.init) set_bit(states_.data(), f);
-    axioms_.evaluate(states_.data());
-    for (size_t i = 0; i < plan.size(); ++i) {
+  // The states before each step of `plan` (plan.size() + 1 of them, words_ each), from step
+  // `from` on (the ones before it are kept).
+  void replay(const std::vector<uint32_t>& plan, size_t from = 0) {
+    states_.resize((plan.size() + 1) * words_);
+    if (from == 0) {
+      std::fill(states_.begin(), states_.begin() + words_, 0);
+      for (FactId f : task_.init) set_bit(states_.data(), f);
+      axioms_.evaluate(states_.data());
+    }
+    for (size_t i = from; i < plan.size(); ++i) {
       gen_.apply(plan[i], state(i), state(i + 1));
       axioms_.evaluate(state(i + 1));
     }
@@ -35,13 +41,7 @@ class Reducer {
       cur_.swap(next_);
       kept.push_back(plan[j]);
     }
-    for (FactId f : task_.goal_pos) {
-      if (!test_bit(cur_.data(), f)) return false;
-    }
-    for (FactId f : task_.goal_neg) {
-      if (test_bit(cur_.data(), f)) return false;
-    }
-    return true;
+    return goal_holds(task_, cur_.data());
   }
 
   uint64_t* state(size_t i) { return states_.data() + i * words_; }
@@ -71,7 +71,7 @@ PlanReduction reduce_plan(const Task& task, std::vector<uint32_t>& plan,
   for (bool changed = true; changed;) {
     changed = false;
     ++out.passes;
-    r.replay_all(plan);
+    r.replay(plan);
     for (size_t i = 0; i < plan.size();) {
       if (std::chrono::steady_clock::now() >= deadline) {
         out.stopped_at_deadline = true;
@@ -89,7 +89,7 @@ PlanReduction reduce_plan(const Task& task, std::vector<uint32_t>& plan,
       changed = true;
       // The states up to step i are the same; the ones after it are replayed. Step i is now the
       // next one of the old plan, and is tried in turn.
-      r.replay_all(plan);
+      r.replay(plan, i);
     }
   }
   return out;
