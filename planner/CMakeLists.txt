@@ -24,6 +24,7 @@ add_library(betty_planner
   search/algorithms.cc
   search/anytime.cc
   search/defaults.cc
+  search/plan_neighbourhood.cc
   search/plan_reduction.cc
   world.cc)
 betty_include_root(betty_planner planner)

@@ -408,13 +408,15 @@ const std::string kGridDomain = kSource + "/domains/gridworld/domain.pddl";
 const std::string kGridProblems = kSource + "/problems/gridworld/";
 
 // --anytime writes every cheaper plan as it is found (PLAN.1, PLAN.2, ...), each validated, and
-// here, on a small task, proves the last one optimal.
+// here, on a small task, proves the last one optimal. Without the plan neighbourhood search, whose
+// first plan is already the optimal one here (the next test).
 TEST(Cli, AnytimeWritesEachCheaperPlan) {
   const std::string plan = temp_file("anytime.plan", "");
   for (int k = 1; k < 50; ++k) fs::remove(plan + "." + std::to_string(k));
   const std::string domain = kBench + "/blocks/domain.pddl";
   const std::string problem = kBench + "/blocks/probBLOCKS-8-0.pddl";
-  Outcome res = run("plan " + domain + " " + problem + " --anytime --plan-file " + plan);
+  Outcome res = run("plan " + domain + " " + problem +
+                    " --anytime --neighbourhood-states 0 --plan-file " + plan);
   ASSERT_EQ(res.code, 0) << res.output;
   EXPECT_NE(res.output.find("cheapest proved optimal: yes"), std::string::npos) << res.output;
   EXPECT_NE(res.output.find("plan cost: 18\n"), std::string::npos) << res.output;
@@ -446,6 +448,26 @@ TEST(Cli, AnytimeWritesEachCheaperPlan) {
   EXPECT_NE(res.output.find("--anytime is for tasks without semantic attachments"),
             std::string::npos)
       << res.output;
+}
+
+// The plan neighbourhood search, on by default: the summary says what it took off (here down to
+// the optimum, 18, which the anytime test above proves); --neighbourhood-states 0 turns it off,
+// and a negative count is a usage error.
+TEST(Cli, PlanNeighbourhoodSearchIsOnByDefault) {
+  const std::string plan = temp_file("neighbourhood.plan", "");
+  const std::string domain = kBench + "/blocks/domain.pddl";
+  const std::string problem = kBench + "/blocks/probBLOCKS-8-0.pddl";
+  Outcome res = run("plan " + domain + " " + problem + " --plan-file " + plan);
+  ASSERT_EQ(res.code, 0) << res.output;
+  EXPECT_NE(res.output.find("plan cost: 18\n"), std::string::npos) << res.output;
+  EXPECT_NE(res.output.find("plan neighbourhood search: cost 4 less"), std::string::npos)
+      << res.output;
+  res = run("plan " + domain + " " + problem + " --neighbourhood-states 0 --plan-file " + plan);
+  ASSERT_EQ(res.code, 0) << res.output;
+  EXPECT_NE(res.output.find("plan cost: 22\n"), std::string::npos) << res.output;
+  EXPECT_EQ(res.output.find("plan neighbourhood search"), std::string::npos) << res.output;
+  res = run("plan " + domain + " " + problem + " --neighbourhood-states -5 --plan-file " + plan);
+  EXPECT_EQ(res.code, 36) << res.output;
 }
 
 TEST(CliAttachments, PlansWithThePluginFromTheDefaultPath) {

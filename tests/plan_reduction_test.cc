@@ -1,6 +1,8 @@
-// Plan reduction (planner/search/plan_reduction.h): the steps a plan does not need are left out,
-// the ones it needs (for a later step, through a conditional effect, a derived fact or a delete)
-// stay, and the reduced plan is valid.
+// What happens to a plan after its search. Plan reduction (planner/search/plan_reduction.h): the
+// steps a plan does not need are left out, the ones it needs (for a later step, through a
+// conditional effect, a derived fact or a delete) stay, and the reduced plan is valid. The plan
+// neighbourhood search (planner/search/plan_neighbourhood.h): a cheaper plan near the plan is
+// found, within the budget and the deadline, and is valid.
 #include "planner/search/plan_reduction.h"
 
 #include <gtest/gtest.h>
@@ -9,6 +11,7 @@
 #include <vector>
 
 #include "planner/search/defaults.h"
+#include "planner/search/plan_neighbourhood.h"
 #include "tests/search_util.h"
 #include "tests/test_util.h"
 
@@ -140,6 +143,7 @@ TEST(PlanReduction, SearchReportsTheReducedPlan) {
   SearchResult full = solve(*l, o);
   ASSERT_EQ(full.status, SearchStatus::kSolved);
   o.reduce_plan = true;
+  o.neighbourhood_states = 0;
   SearchResult reduced = solve(*l, o);
   ASSERT_EQ(reduced.status, SearchStatus::kSolved);
   EXPECT_GT(reduced.stats.reduced_steps, 0u);
@@ -148,6 +152,128 @@ TEST(PlanReduction, SearchReportsTheReducedPlan) {
   std::vector<uint32_t> again = full.plan;
   reduce_plan(l->t, again);
   EXPECT_EQ(again, reduced.plan);
+}
+
+// A ring of six rooms: the plan goes the long way round, every step of it needed.
+std::unique_ptr<Loaded> ring() {
+  return load_strings(
+      "(define (domain ring) (:requirements :strips) (:predicates (at ?r) (link ?a ?b))"
+      "  (:action move :parameters (?a ?b) :precondition (and (at ?a) (link ?a ?b))"
+      "    :effect (and (not (at ?a)) (at ?b))))",
+      "(define (problem p) (:domain ring) (:objects r1 r2 r3 r4 r5 r6)"
+      " (:init (at r1) (link r1 r2) (link r2 r3) (link r3 r4) (link r4 r5) (link r5 r6)"
+      "  (link r6 r1) (link r2 r1) (link r3 r2) (link r4 r3) (link r5 r4) (link r6 r5)"
+      "  (link r1 r6))"
+      " (:goal (at r5)))");
+}
+
+TEST(PlanNeighbourhood, FindsTheShortWayRoundThatNoStepLeftOutGives) {
+  auto l = ring();
+  std::vector<uint32_t> plan =
+      ops(*l, {"(move r1 r2)", "(move r2 r3)", "(move r3 r4)", "(move r4 r5)"});
+  std::vector<uint32_t> kept = plan;
+  EXPECT_EQ(reduce_plan(l->t, kept).removed_steps, 0u);
+  NeighbourhoodOptions o;
+  o.first_limit = 1;  // round 1 expands only the plan's own states; round 2 all six
+  PlanNeighbourhood n = improve_plan(l->t, plan, o);
+  EXPECT_EQ(names(*l, plan), (std::vector<std::string>{"(move r1 r6)", "(move r6 r5)"}));
+  EXPECT_EQ(n.saved_cost, 2);
+  EXPECT_EQ(n.rounds, 2u);
+  EXPECT_EQ(n.improvements, 1u);
+  EXPECT_TRUE(n.optimal);
+  EXPECT_EQ(n.graph_states, 6u);
+  expect_valid_plan(*l, plan);
+}
+
+// The rooms, with conditional effects, derived facts and negative conditions: the graph holds the
+// whole space, and the plan comes out optimal and valid.
+TEST(PlanNeighbourhood, FollowsConditionalEffectsAndDerivedFacts) {
+  auto l = rooms("(and (seen) (bright) (not (open)))");
+  std::vector<uint32_t> plan = ops(*l, {"(move r1 r2)", "(flip r2)", "(move r2 r3)", "(flip r3)",
+                                        "(move r3 r2)", "(unlock)", "(flip r2)", "(lock)"});
+  expect_valid_plan(*l, plan);
+  PlanNeighbourhood n = improve_plan(l->t, plan);
+  EXPECT_TRUE(n.optimal);
+  // 11 down to 8: unlock, to r2, flip, lock, to r3, flip (1 + 2 + 1 + 1 + 2 + 1), or the lock
+  // later. The way back to r2 and the first flip there are saved.
+  EXPECT_EQ(n.saved_cost, 2 + 1);
+  EXPECT_EQ(plan.size(), 6u);
+  expect_valid_plan(*l, plan);
+}
+
+// A task whose space is larger than the budget: the graph stops near it, the plan stays valid and
+// no dearer; with the space in the budget, the plan is the optimal one.
+TEST(PlanNeighbourhood, HonoursTheBudgetAndFindsTheOptimumWithinIt) {
+  const std::string bench = BETTY_BENCHMARKS_DIR;
+  auto l =
+      testing::load_files(bench + "/blocks/domain.pddl", bench + "/blocks/probBLOCKS-6-0.pddl");
+  SearchOptions o;
+  set_heuristics(o, default_heuristics(o.algorithm, false));
+  o.heuristic_cost_type = default_heuristic_costs(o.algorithm);
+  o.reduce_plan = false;
+  const SearchResult found = solve(*l, o);
+  ASSERT_EQ(found.status, SearchStatus::kSolved);
+
+  std::vector<uint32_t> plan = found.plan;
+  NeighbourhoodOptions small;
+  small.max_generated = 50;
+  PlanNeighbourhood n = improve_plan(l->t, plan, small);
+  EXPECT_FALSE(n.optimal);
+  EXPECT_GE(n.generated, 50u);
+  EXPECT_LT(n.generated, 50u + l->t.operators.size());  // one expansion past the budget at most
+  EXPECT_GE(n.saved_cost, 0);
+  expect_valid_plan(*l, plan);
+
+  plan = found.plan;
+  n = improve_plan(l->t, plan);
+  EXPECT_TRUE(n.optimal);
+  SearchOptions astar;
+  astar.algorithm = SearchAlgorithm::kAStar;
+  astar.heuristic = "lmcut";
+  const SearchResult best = solve(*l, astar);
+  ASSERT_EQ(best.status, SearchStatus::kSolved);
+  EXPECT_EQ(static_cast<int64_t>(found.cost) - n.saved_cost, best.cost);
+  expect_valid_plan(*l, plan);
+}
+
+TEST(PlanNeighbourhood, AStopAtTheDeadlineKeepsThePlan) {
+  auto l = ring();
+  std::vector<uint32_t> plan =
+      ops(*l, {"(move r1 r2)", "(move r2 r3)", "(move r3 r4)", "(move r4 r5)"});
+  const std::vector<uint32_t> before = plan;
+  NeighbourhoodOptions o;
+  o.deadline = std::chrono::steady_clock::now();
+  PlanNeighbourhood n = improve_plan(l->t, plan, o);
+  EXPECT_TRUE(n.stopped_at_deadline);
+  EXPECT_EQ(n.expanded, 0u);
+  EXPECT_EQ(plan, before);
+}
+
+// The search's report: the reduction's and the neighbourhood's savings add up to the plan the
+// search found; A* plans are left to the reduction alone.
+TEST(PlanNeighbourhood, SearchReportsWhatItSaved) {
+  const std::string bench = BETTY_BENCHMARKS_DIR;
+  auto l =
+      testing::load_files(bench + "/blocks/domain.pddl", bench + "/blocks/probBLOCKS-6-0.pddl");
+  SearchOptions o;
+  set_heuristics(o, default_heuristics(o.algorithm, false));
+  o.heuristic_cost_type = default_heuristic_costs(o.algorithm);
+  o.reduce_plan = false;
+  const SearchResult full = solve(*l, o);
+  o.reduce_plan = true;
+  const SearchResult improved = solve(*l, o);
+  ASSERT_EQ(improved.status, SearchStatus::kSolved);
+  EXPECT_GT(improved.stats.neighbourhood_rounds, 0u);
+  EXPECT_GT(improved.stats.neighbourhood_cost, 0);
+  EXPECT_EQ(improved.cost + improved.stats.reduced_cost + improved.stats.neighbourhood_cost,
+            full.cost);
+
+  SearchOptions astar;
+  astar.algorithm = SearchAlgorithm::kAStar;
+  astar.heuristic = "lmcut";
+  const SearchResult optimal = solve(*l, astar);
+  EXPECT_EQ(optimal.stats.neighbourhood_rounds, 0u);
+  EXPECT_EQ(optimal.cost, improved.cost);  // the space is within the default budget
 }
 
 }  // namespace

@@ -126,6 +126,13 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
   plan->add_flag("--no-plan-reduction", o.no_plan_reduction,
                  "Keep the steps the rest of the plan does not need (by default each plan found "
                  "loses them, without semantic attachments)");
+  plan->add_option("--neighbourhood-states", o.neighbourhood_states,
+                   "After the plan reduction, search the states around the plan for a cheaper "
+                   "one, generating at most this many states (default 1000000; 0: no such search; "
+                   "not for astar, whose plans are optimal)")
+      ->check([](const std::string& v) -> std::string {
+        return v.find('-') == std::string::npos ? "" : "a count, 0 or more";
+      });
   plan->add_option("--plan-file", o.plan_file, "Where the plan goes (default sas_plan)");
   plan->add_option("--world-plan", o.world_plan,
                    "With attachments: write the geometric plan (the world before every step and "
@@ -165,6 +172,7 @@ std::string configure(const PlanOptions& o, planner::SearchOptions& so) {
   so.weight = o.weight;
   so.preferred_operators = !o.no_preferred;
   so.reduce_plan = !o.no_plan_reduction;
+  so.neighbourhood_states = o.neighbourhood_states;
   if (o.heuristic_costs.empty()) {
     so.heuristic_cost_type = planner::default_heuristic_costs(so.algorithm);
   } else if (auto costs = planner::cost_type_named(o.heuristic_costs)) {
@@ -462,11 +470,16 @@ int run_anytime(const PlanOptions& o, const pddl::Domain& d, const pddl::Problem
   if (best.status != planner::SearchStatus::kSolved) return report_no_plan(best, task);
   std::printf("anytime searches: %zu\nplans: %zu\ncheapest proved optimal: %s\n", a.searches,
               a.plans, a.proved_optimal ? "yes" : "no");
-  std::printf(
-      "plan length: %zu\nplan cost: %lld\nresult: solved, %zu plan(s) validated and written to "
-      "%s.1 to %s (the last is the cheapest)\n",
-      best.plan.size(), static_cast<long long>(best.cost), written.size(), o.plan_file.c_str(),
-      written.back().c_str());
+  std::printf("plan length: %zu\nplan cost: %lld\n", best.plan.size(),
+              static_cast<long long>(best.cost));
+  if (written.size() == 1) {
+    std::printf("result: solved, 1 plan validated and written to %s\n", written.back().c_str());
+  } else {
+    std::printf(
+        "result: solved, %zu plans validated and written to %s.1 to %s (the last is the "
+        "cheapest)\n",
+        written.size(), o.plan_file.c_str(), written.back().c_str());
+  }
   return exit_code::kSuccess;
 }
 

@@ -24,7 +24,8 @@ struct PlanOptions {
   std::string time_limit, memory_limit;
   std::string heuristic_costs;  // empty: the algorithm's default
   bool no_preferred = false;
-  bool no_plan_reduction = false;  // keep the steps the plan does not need
+  bool no_plan_reduction = false;             // keep the steps the plan does not need
+  uint64_t neighbourhood_states = 1'000'000;  // the plan neighbourhood search's budget
   bool quiet = false;
   PluginOptions plugins;
 };

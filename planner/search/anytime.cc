@@ -8,6 +8,15 @@
 
 namespace betty::planner {
 
+namespace {
+
+// The cost of `r`'s plan as its search found it, before the reduction and the neighbourhood search.
+int64_t found_cost(const SearchResult& r) {
+  return r.cost + r.stats.reduced_cost + r.stats.neighbourhood_cost;
+}
+
+}  // namespace
+
 AnytimeResult anytime_search(const Task& task, const SearchOptions& first_options,
                              const AnytimeOptions& anytime,
                              const std::function<bool(const SearchResult&, size_t)>& on_plan) {
@@ -28,7 +37,7 @@ AnytimeResult anytime_search(const Task& task, const SearchOptions& first_option
   // weighted searches, the first ones above all, through the whole space under it (blocks-15: the
   // first plan of 170 steps reduced to 56, and no plan cheaper in 60 s, where the bound of 170 led
   // to 44). A plan is passed on when its reduced cost beats the best one.
-  int64_t bound = out.best.cost + out.best.stats.reduced_cost;
+  int64_t bound = found_cost(out.best);
   SearchOptions next = first_options;
   next.algorithm = anytime.algorithm;
   next.heuristic = anytime.heuristic;
@@ -59,16 +68,21 @@ AnytimeResult anytime_search(const Task& task, const SearchOptions& first_option
       break;
     }
     if (r.status != SearchStatus::kSolved) break;  // out of time or memory
-    bound = r.cost + r.stats.reduced_cost;         // below the last bound: the bound prunes
+    bound = found_cost(r);                         // below the last bound: the bound prunes
     if (r.cost >= out.best.cost) continue;         // reduced, still not cheaper than the best
     out.best = std::move(r);
     ++out.plans;
     if (!on_plan(out.best, out.plans)) break;
   }
   out.total.searches = out.searches;
-  // What the reduction took out of the plan reported, not the sum over the searches.
+  // What the reduction and the neighbourhood search did for the plan reported, not the sums over
+  // the searches.
   out.total.reduced_steps = out.best.stats.reduced_steps;
   out.total.reduced_cost = out.best.stats.reduced_cost;
+  out.total.neighbourhood_cost = out.best.stats.neighbourhood_cost;
+  out.total.neighbourhood_rounds = out.best.stats.neighbourhood_rounds;
+  out.total.neighbourhood_generated = out.best.stats.neighbourhood_generated;
+  out.total.neighbourhood_optimal = out.best.stats.neighbourhood_optimal;
   return out;
 }
 

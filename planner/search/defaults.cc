@@ -94,6 +94,12 @@ void print_search_statistics(std::FILE* out, const SearchStatistics& st,
     std::fprintf(out, "plan reduction: %llu step(s), cost %lld, left out\n", ull(st.reduced_steps),
                  static_cast<long long>(st.reduced_cost));
   }
+  if (st.neighbourhood_rounds > 0) {
+    std::fprintf(out, "plan neighbourhood search: cost %lld less (%llu round(s), %llu states%s)\n",
+                 static_cast<long long>(st.neighbourhood_cost), ull(st.neighbourhood_rounds),
+                 ull(st.neighbourhood_generated),
+                 st.neighbourhood_optimal ? "; it held every state: the plan is optimal" : "");
+  }
 }
 
 void print_refinement_statistics(std::FILE* out, const SearchResult& result, size_t worlds) {

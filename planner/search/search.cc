@@ -2,13 +2,16 @@
 // the options' check.
 #include "planner/search/search.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <new>
 #include <ostream>
 #include <stdexcept>
 
 #include "planner/search/algorithms.h"
 #include "planner/search/engine.h"
+#include "planner/search/plan_neighbourhood.h"
 #include "planner/search/plan_reduction.h"
 
 namespace betty::planner {
@@ -193,9 +196,10 @@ class Refiner {
   uint64_t raised_now_ = 0;
 };
 
-// The plan of `r` without the steps it does not need, within the time left.
-void reduce(const Task& task, const SearchOptions& options, SearchClock::time_point start,
-            SearchResult& r) {
+// The plan of `r` without the steps it does not need, then (not for an optimal search) the
+// cheapest plan in its neighbourhood, within the time left.
+void improve(const Task& task, const SearchOptions& options, SearchClock::time_point start,
+             SearchResult& r) {
   auto deadline = SearchClock::time_point::max();
   if (options.time_limit_seconds < 1e9) {
     deadline = start + std::chrono::duration_cast<SearchClock::duration>(
@@ -211,6 +215,37 @@ void reduce(const Task& task, const SearchOptions& options, SearchClock::time_po
                       << (red.stopped_at_deadline ? " (stopped at the time limit)" : "") << "\n"
                       << std::flush;
   }
+  if (options.neighbourhood_states == 0 || algorithm_info(options.algorithm).optimal) return;
+  NeighbourhoodOptions no;
+  no.max_generated = options.neighbourhood_states;
+  // Half the time left at most, so that the plan found is still validated and written in time.
+  const SearchClock::time_point now = SearchClock::now();
+  no.deadline = deadline == SearchClock::time_point::max() ? deadline
+                : deadline > now                           ? now + (deadline - now) / 2
+                                                           : now;
+  if (options.memory_limit_bytes > 0)
+    no.max_bytes = std::min(no.max_bytes, options.memory_limit_bytes / 4);
+  std::vector<uint32_t> plan = r.plan;
+  PlanNeighbourhood n;
+  try {
+    n = improve_plan(task, plan, no);
+  } catch (const std::bad_alloc&) {
+    return;  // the graph did not fit: the plan stays as it was
+  }
+  r.plan = std::move(plan);
+  r.cost -= n.saved_cost;
+  r.stats.neighbourhood_cost = n.saved_cost;
+  r.stats.neighbourhood_rounds = n.rounds;
+  r.stats.neighbourhood_generated = n.generated;
+  r.stats.neighbourhood_optimal = n.optimal;
+  if (options.progress && n.rounds > 0) {
+    *options.progress << timestamp(start) << "plan neighbourhood search: cost " << n.saved_cost
+                      << " less, " << r.plan.size() << " step(s) now (" << n.rounds << " round(s), "
+                      << n.generated << " states generated"
+                      << (n.optimal ? ", the plan is optimal" : "")
+                      << (n.stopped_at_deadline ? ", stopped at the time limit" : "") << ")\n"
+                      << std::flush;
+  }
 }
 
 }  // namespace
@@ -222,7 +257,7 @@ SearchResult search(const Task& task, const SearchOptions& options) {
     Refinement refinement;
     const SearchSetup setup{task, task, kNone, options, refinement, start};
     SearchResult r = algorithm_info(options.algorithm).make(setup)->run();
-    if (r.status == SearchStatus::kSolved && options.reduce_plan) reduce(task, options, start, r);
+    if (r.status == SearchStatus::kSolved && options.reduce_plan) improve(task, options, start, r);
     return r;
   }
   if (!options.world) {

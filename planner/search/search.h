@@ -106,6 +106,10 @@ struct SearchOptions {
   // A plan found (task without attachments) loses the steps the rest of it does not need
   // (planner/search/plan_reduction.h), within the time limit; `cost` is then the reduced plan's.
   bool reduce_plan = true;
+  // Then (reduce_plan, and not for A*, whose plans are optimal) the plan neighbourhood graph
+  // search (planner/search/plan_neighbourhood.h) looks for a cheaper plan among the states around
+  // it, generating at most this many states; 0: none.
+  uint64_t neighbourhood_states = 1'000'000;
 };
 
 enum class SearchStatus { kSolved, kUnsolvable, kUnsolvedIncomplete, kOutOfTime, kOutOfMemory };
@@ -140,6 +144,11 @@ struct SearchStatistics {
   // out of the plan it reports)
   uint64_t reduced_steps = 0;
   int64_t reduced_cost = 0;
+  // neighbourhood_states: the cost the neighbourhood search took off the reduced plan, its rounds,
+  // the states they generated, and whether its graph held the whole space (the plan is optimal)
+  int64_t neighbourhood_cost = 0;
+  uint64_t neighbourhood_rounds = 0, neighbourhood_generated = 0;
+  bool neighbourhood_optimal = false;
 
   // Adds the counts of one more search round (attachments: a refinement after rejected
   // transitions). The initial h is the first round's; the last round's expansions before its last
