@@ -20,7 +20,8 @@ std::unique_ptr<testing::Loaded> load_benchmark(const std::string& instance) {
 
 // Every plan is cheaper than the one before and valid; the last search exhausts the space under
 // the best cost, which is then A*'s optimal cost. The first search is betty's default (lazy
-// greedy search, h_FF and landmarks, costs counted as 1), which finds a dearer plan first here.
+// greedy search, h_FF and landmarks, costs counted as 1), which finds a dearer plan first here,
+// without the plan neighbourhood search (which finds the optimum itself on these: the next test).
 TEST(Anytime, CostsFallToTheOptimumWhichIsProved) {
   for (const char* p : {"blocks/probBLOCKS-8-0.pddl", "gripper/prob03.pddl", "depot/p02.pddl"}) {
     auto l = load_benchmark(p);
@@ -29,6 +30,7 @@ TEST(Anytime, CostsFallToTheOptimumWhichIsProved) {
     first.heuristic = "ff";
     first.secondary_heuristics = {"lmcount"};
     first.heuristic_cost_type = CostType::kOne;
+    first.neighbourhood_states = 0;
     std::vector<int64_t> costs;
     AnytimeResult a =
         anytime_search(l->t, first, AnytimeOptions{}, [&](const SearchResult& r, size_t k) {
@@ -48,6 +50,27 @@ TEST(Anytime, CostsFallToTheOptimumWhichIsProved) {
     // reduced, were no cheaper than the best (the bounds follow the plans as found).
     EXPECT_GE(a.searches, a.plans + 1) << p;
   }
+}
+
+// A first plan whose neighbourhood graph held every state is optimal: no improvement search runs.
+TEST(Anytime, StopsWhenTheNeighbourhoodHeldEveryState) {
+  auto l = load_benchmark("blocks/probBLOCKS-6-0.pddl");
+  const int64_t optimum = solve(*l, astar("lmcut")).cost;
+  SearchOptions first;
+  first.heuristic = "ff";
+  first.secondary_heuristics = {"lmcount"};
+  first.heuristic_cost_type = CostType::kOne;
+  AnytimeResult a =
+      anytime_search(l->t, first, AnytimeOptions{}, [&](const SearchResult& r, size_t) {
+        expect_valid(*l, r);
+        return true;
+      });
+  ASSERT_EQ(a.best.status, SearchStatus::kSolved);
+  EXPECT_TRUE(a.best.stats.neighbourhood_optimal);
+  EXPECT_TRUE(a.proved_optimal);
+  EXPECT_EQ(a.searches, 1u);
+  EXPECT_EQ(a.plans, 1u);
+  EXPECT_EQ(a.best.cost, optimum);
 }
 
 // Returning false from on_plan stops the improvement after that plan.

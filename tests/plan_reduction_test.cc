@@ -249,6 +249,49 @@ TEST(PlanNeighbourhood, AStopAtTheDeadlineKeepsThePlan) {
   EXPECT_EQ(plan, before);
 }
 
+// Free steps: the walk costs nothing, the flight 1. Dijkstra takes the three free steps, and a plan
+// of cost 0 ends the search (nothing is cheaper).
+TEST(PlanNeighbourhood, TakesFreeStepsAndStopsAtCostZero) {
+  auto l = load_strings(
+      "(define (domain trip) (:requirements :strips :action-costs)"
+      "  (:predicates (at ?r) (road ?a ?b) (air ?a ?b)) (:functions (total-cost))"
+      "  (:action walk :parameters (?a ?b) :precondition (and (at ?a) (road ?a ?b))"
+      "    :effect (and (not (at ?a)) (at ?b)))"
+      "  (:action fly :parameters (?a ?b) :precondition (and (at ?a) (air ?a ?b))"
+      "    :effect (and (not (at ?a)) (at ?b) (increase (total-cost) 1))))",
+      "(define (problem p) (:domain trip) (:objects r1 r2 r3 r4)"
+      " (:init (at r1) (road r1 r2) (road r2 r3) (road r3 r4) (air r1 r4) (= (total-cost) 0))"
+      " (:goal (at r4)) (:metric minimize (total-cost)))");
+  std::vector<uint32_t> plan = ops(*l, {"(fly r1 r4)"});
+  PlanNeighbourhood n = improve_plan(l->t, plan);
+  EXPECT_EQ(names(*l, plan),
+            (std::vector<std::string>{"(walk r1 r2)", "(walk r2 r3)", "(walk r3 r4)"}));
+  EXPECT_EQ(n.saved_cost, 1);
+  EXPECT_TRUE(n.optimal);
+  expect_valid_plan(*l, plan);
+
+  // A plan that is already free is left alone.
+  n = improve_plan(l->t, plan);
+  EXPECT_TRUE(n.optimal);
+  EXPECT_EQ(n.rounds, 0u);
+  EXPECT_EQ(plan.size(), 3u);
+}
+
+// A graph that may not grow (its memory bound is below what an empty one takes) leaves the plan as
+// it was.
+TEST(PlanNeighbourhood, AMemoryBoundTooSmallKeepsThePlan) {
+  auto l = ring();
+  std::vector<uint32_t> plan =
+      ops(*l, {"(move r1 r2)", "(move r2 r3)", "(move r3 r4)", "(move r4 r5)"});
+  const std::vector<uint32_t> before = plan;
+  NeighbourhoodOptions o;
+  o.max_bytes = 1;
+  PlanNeighbourhood n = improve_plan(l->t, plan, o);
+  EXPECT_EQ(n.expanded, 0u);
+  EXPECT_FALSE(n.optimal);
+  EXPECT_EQ(plan, before);
+}
+
 // The search's report: the reduction's and the neighbourhood's savings add up to the plan the
 // search found; A* plans are left to the reduction alone.
 TEST(PlanNeighbourhood, SearchReportsWhatItSaved) {

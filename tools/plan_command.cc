@@ -129,7 +129,7 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
   plan->add_option("--neighbourhood-states", o.neighbourhood_states,
                    "After the plan reduction, search the states around the plan for a cheaper "
                    "one, generating at most this many states (default 1000000; 0: no such search; "
-                   "not for astar, whose plans are optimal)")
+                   "not for astar, whose plans are optimal; off with --no-plan-reduction)")
       ->check([](const std::string& v) -> std::string {
         return v.find('-') == std::string::npos ? "" : "a count, 0 or more";
       });

@@ -31,6 +31,9 @@ AnytimeResult anytime_search(const Task& task, const SearchOptions& first_option
   if (out.best.status != SearchStatus::kSolved) return out;
   out.plans = 1;
   if (!on_plan(out.best, 1)) return out;
+  // The neighbourhood search's graph held every state (SearchOptions::neighbourhood_states): no
+  // plan is cheaper.
+  out.proved_optimal = out.best.stats.neighbourhood_optimal;
 
   // The improvement searches are pruned at the cheapest plan as the search found it, before plan
   // reduction (SearchOptions::reduce_plan): a bound that the reduction tightened would send the
@@ -44,7 +47,7 @@ AnytimeResult anytime_search(const Task& task, const SearchOptions& first_option
   next.secondary_heuristics = anytime.secondary_heuristics;
   next.recheck_heuristic.clear();
   next.heuristic_cost_type = anytime.heuristic_cost_type;
-  for (size_t round = 0; !anytime.weights.empty(); ++round) {
+  for (size_t round = 0; !anytime.weights.empty() && !out.proved_optimal; ++round) {
     const double left = first_options.time_limit_seconds - elapsed();
     if (!(left > 0)) break;
     next.time_limit_seconds = left;
@@ -69,7 +72,9 @@ AnytimeResult anytime_search(const Task& task, const SearchOptions& first_option
     }
     if (r.status != SearchStatus::kSolved) break;  // out of time or memory
     bound = found_cost(r);                         // below the last bound: the bound prunes
-    if (r.cost >= out.best.cost) continue;         // reduced, still not cheaper than the best
+    // r's plan is optimal: the best is too, once r's replaces it when cheaper.
+    out.proved_optimal = r.stats.neighbourhood_optimal;
+    if (r.cost >= out.best.cost) continue;  // reduced, still not cheaper than the best
     out.best = std::move(r);
     ++out.plans;
     if (!on_plan(out.best, out.plans)) break;

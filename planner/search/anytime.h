@@ -2,9 +2,10 @@
 // with decreasing weights, the task's own costs and every path pruned at the best cost found (the
 // cost the search found it at, before plan reduction: planner/search/anytime.cc says why), each
 // from scratch, until the time is up or a search exhausts its space, which proves the best plan
-// optimal. By default the searches are lazy weighted A* (lazy_wastar) with h_FF and its
-// preferred operators; LAMA's alternation with landmark counting did no better here
-// (docs/measurements.md).
+// optimal (as does a plan neighbourhood search whose graph held every state:
+// planner/search/plan_neighbourhood.h). By default the searches are lazy weighted A* (lazy_wastar)
+// with h_FF and its preferred operators; LAMA's alternation with landmark counting did no better
+// here (docs/measurements.md).
 //
 //   planner::AnytimeOptions a;                       // weights 5, 3, 2, 1, then 1 again
 //   planner::AnytimeResult r = planner::anytime_search(task, first_options, a,
@@ -39,11 +40,12 @@ struct AnytimeOptions {
 };
 
 struct AnytimeResult {
-  SearchResult best;            // the cheapest plan found (or the first search's failure)
-  size_t plans = 0;             // plans passed to on_plan
-  size_t searches = 0;          // the first one included
-  bool proved_optimal = false;  // a search under the best cost exhausted its space
-  SearchStatistics total;       // the counts of all searches (add_round)
+  SearchResult best;    // the cheapest plan found (or the first search's failure)
+  size_t plans = 0;     // plans passed to on_plan
+  size_t searches = 0;  // the first one included
+  // a search under the best cost exhausted its space, or a plan's neighbourhood held every state
+  bool proved_optimal = false;
+  SearchStatistics total;  // the counts of all searches (add_round)
 };
 
 // `on_plan(result, k)` gets the k-th plan (k from 1) as soon as it is found; returning false stops

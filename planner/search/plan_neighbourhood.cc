@@ -59,6 +59,7 @@ class Graph {
       size_t fresh = 0, head = 0;
       for (; head < queue_.size() && fresh < limit; ++head) {
         const StateId s = queue_[head];
+        if (past_deadline()) return false;
         if (begin_[s] == kNotExpanded && !goal_[s]) {
           if (!expand(s)) return false;
           ++fresh;
@@ -77,19 +78,24 @@ class Graph {
 
   // The cheapest path in the graph from the initial state (state 0) to a goal state that costs
   // less than `bound`, into `plan` with its cost. False when the graph holds none.
-  bool cheapest(int64_t bound, std::vector<uint32_t>& plan, int64_t& cost) const {
+  // Cut short (false) at the deadline.
+  bool cheapest(int64_t bound, std::vector<uint32_t>& plan, int64_t& cost) {
     if (bound <= 0) return false;
     constexpr int64_t kInf = std::numeric_limits<int64_t>::max();
-    std::vector<int64_t> dist(reg_.size(), kInf);
-    std::vector<uint32_t> via(reg_.size(), 0);  // the edge a state was reached by
-    using Entry = std::pair<int64_t, StateId>;
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+    std::vector<int64_t>& dist = dist_;
+    std::vector<uint32_t>& via = via_;  // the edge a state was reached by
+    dist.assign(reg_.size(), kInf);
+    via.assign(reg_.size(), 0);
+    open_.clear();
+    auto later = std::greater<>();
     dist[0] = 0;
-    open.push({0, 0});
-    while (!open.empty()) {
-      const auto [g, s] = open.top();
-      open.pop();
+    open_.push_back({0, 0});
+    while (!open_.empty()) {
+      std::pop_heap(open_.begin(), open_.end(), later);
+      const auto [g, s] = open_.back();
+      open_.pop_back();
       if (g > dist[s]) continue;
+      if (past_deadline()) return false;
       if (goal_[s]) {
         plan.clear();
         for (StateId t = s; t != 0; t = edges_[via[t]].from) plan.push_back(edges_[via[t]].op);
@@ -104,7 +110,8 @@ class Graph {
         if (d >= bound || d >= dist[edge.to]) continue;
         dist[edge.to] = d;
         via[edge.to] = e;
-        open.push({d, edge.to});
+        open_.push_back({d, edge.to});
+        std::push_heap(open_.begin(), open_.end(), later);
       }
     }
     return false;
@@ -133,17 +140,28 @@ class Graph {
     return id;
   }
 
+  // The graph's memory and its searches': per state its edges' range, mark and goal flag, and
+  // Dijkstra's distance and edge (the queues are left out).
   size_t bytes() const {
     return reg_.memory_bytes() + edges_.capacity() * sizeof(Edge) +
-           begin_.capacity() * (2 * sizeof(uint32_t) + sizeof(uint32_t) + 1);
+           begin_.capacity() * (3 * sizeof(uint32_t) + sizeof(int64_t) + sizeof(uint32_t) + 1);
+  }
+
+  // Every 1024th call reads the clock: true once the deadline has passed.
+  bool past_deadline() {
+    if (!at_deadline_ && (++ticks_ & 1023) == 0 &&
+        std::chrono::steady_clock::now() >= options_.deadline) {
+      at_deadline_ = true;
+    }
+    return at_deadline_;
   }
 
   bool expand(StateId s) {
     if (generated_ >= options_.max_generated || bytes() >= options_.max_bytes) return false;
     if ((expanded_ & 63) == 0 && std::chrono::steady_clock::now() >= options_.deadline) {
       at_deadline_ = true;
-      return false;
     }
+    if (at_deadline_) return false;
     ++expanded_;
     const uint64_t* stored = reg_.bits(s);
     cur_.assign(stored, stored + reg_.words());
@@ -172,7 +190,10 @@ class Graph {
   std::vector<Edge> edges_;
   std::vector<uint32_t> begin_, end_, stamp_;  // per state
   std::vector<bool> goal_;
-  uint64_t expanded_ = 0, generated_ = 0;
+  std::vector<int64_t> dist_;  // cheapest(), per state
+  std::vector<uint32_t> via_;
+  std::vector<std::pair<int64_t, StateId>> open_;
+  uint64_t expanded_ = 0, generated_ = 0, ticks_ = 0;
   uint32_t marks_ = 0;
   bool complete_ = false, at_deadline_ = false;
 };
@@ -189,11 +210,15 @@ PlanNeighbourhood improve_plan(const Task& task, std::vector<uint32_t>& plan,
   int64_t cost = plan_cost(task, plan);
   std::vector<uint32_t> better;
   for (size_t limit = std::max<size_t>(1, options.first_limit);;) {
+    if (cost == 0) {  // nothing is cheaper
+      out.optimal = true;
+      break;
+    }
     const bool grown = graph.grow(plan, limit);
     ++out.rounds;
     out.last_limit = limit;
     int64_t c = 0;
-    if (graph.cheapest(cost, better, c)) {
+    if (graph.cheapest(cost, better, c)) {  // false once the deadline has passed
       // The same limit around the new plan: its states are in the graph (those its reduction
       // leads to are added), their neighbours mostly not yet.
       plan.swap(better);
@@ -205,11 +230,12 @@ PlanNeighbourhood improve_plan(const Task& task, std::vector<uint32_t>& plan,
     } else {
       limit *= 2;
     }
-    if (graph.complete()) {  // the cheapest plan of the task is in the graph
+    // The cheapest plan is in the graph (and the search for it was not cut short).
+    if (graph.complete() && !graph.at_deadline()) {
       out.optimal = true;
       break;
     }
-    if (!grown) {
+    if (!grown || graph.at_deadline()) {
       out.stopped_at_deadline = graph.at_deadline();
       break;
     }

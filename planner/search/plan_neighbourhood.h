@@ -15,7 +15,7 @@
 // The rounds stop when the states they generated reach `max_generated`, or the graph's memory
 // `max_bytes`, at `deadline`, or when a graph held every state reachable from the initial one
 // (the plan is then optimal). The budget is counted in states, not seconds: the same task and plan
-// give the same result. Tasks with semantic attachments are left alone, as by the plan reduction.
+// give the same result, unless the deadline cuts the rounds short. Tasks with semantic attachments are left alone, as by the plan reduction.
 #pragma once
 
 #include <chrono>
