@@ -466,8 +466,13 @@ TEST(Cli, PlanNeighbourhoodSearchIsOnByDefault) {
   ASSERT_EQ(res.code, 0) << res.output;
   EXPECT_NE(res.output.find("plan cost: 22\n"), std::string::npos) << res.output;
   EXPECT_EQ(res.output.find("plan neighbourhood search"), std::string::npos) << res.output;
-  res = run("plan " + domain + " " + problem + " --neighbourhood-states -5 --plan-file " + plan);
-  EXPECT_EQ(res.code, 36) << res.output;
+  res = run("plan " + domain + " " + problem + " --neighbourhood-states auto --plan-file " + plan);
+  EXPECT_NE(res.output.find("plan cost: 18\n"), std::string::npos) << res.output;
+  for (const char* bad : {"-5", "many", ""}) {
+    res = run("plan " + domain + " " + problem + " --neighbourhood-states '" + bad +
+              "' --plan-file " + plan);
+    EXPECT_EQ(res.code, 36) << bad << "\n" << res.output;
+  }
 }
 
 TEST(CliAttachments, PlansWithThePluginFromTheDefaultPath) {

@@ -277,6 +277,17 @@ TEST(PlanNeighbourhood, TakesFreeStepsAndStopsAtCostZero) {
   EXPECT_EQ(plan.size(), 3u);
 }
 
+// The default budget follows the search's effort, within its bounds; a count given stands.
+TEST(PlanNeighbourhood, TheBudgetFollowsTheSearchsEffort) {
+  EXPECT_EQ(neighbourhood_budget(kNeighbourhoodAuto, 0), 100'000u);
+  EXPECT_EQ(neighbourhood_budget(kNeighbourhoodAuto, 499), 100'000u);
+  EXPECT_EQ(neighbourhood_budget(kNeighbourhoodAuto, 2'000), 400'000u);
+  EXPECT_EQ(neighbourhood_budget(kNeighbourhoodAuto, 5'000), 1'000'000u);
+  EXPECT_EQ(neighbourhood_budget(kNeighbourhoodAuto, uint64_t{1} << 62), 1'000'000u);
+  EXPECT_EQ(neighbourhood_budget(0, 2'000), 0u);
+  EXPECT_EQ(neighbourhood_budget(7, 2'000), 7u);
+}
+
 // A graph that may not grow (its memory bound is below what an empty one takes) leaves the plan as
 // it was.
 TEST(PlanNeighbourhood, AMemoryBoundTooSmallKeepsThePlan) {

@@ -128,10 +128,14 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
                  "loses them, without semantic attachments)");
   plan->add_option("--neighbourhood-states", o.neighbourhood_states,
                    "After the plan reduction, search the states around the plan for a cheaper "
-                   "one, generating at most this many states (default 1000000; 0: no such search; "
-                   "not for astar, whose plans are optimal; off with --no-plan-reduction)")
+                   "one, generating at most N states (auto, the default: 200 per state the search "
+                   "expanded, from 100000 to 1000000; 0: no such search; not for astar, whose "
+                   "plans are optimal; off with --no-plan-reduction)")
       ->check([](const std::string& v) -> std::string {
-        return v.find('-') == std::string::npos ? "" : "a count, 0 or more";
+        if (v == "auto") return "";
+        if (v.empty() || v.size() > 18 || v.find_first_not_of("0123456789") != std::string::npos)
+          return "auto or a count, 0 or more";
+        return "";
       });
   plan->add_option("--plan-file", o.plan_file, "Where the plan goes (default sas_plan)");
   plan->add_option("--world-plan", o.world_plan,
@@ -172,7 +176,8 @@ std::string configure(const PlanOptions& o, planner::SearchOptions& so) {
   so.weight = o.weight;
   so.preferred_operators = !o.no_preferred;
   so.reduce_plan = !o.no_plan_reduction;
-  so.neighbourhood_states = o.neighbourhood_states;
+  so.neighbourhood_states = o.neighbourhood_states == "auto" ? planner::kNeighbourhoodAuto
+                                                             : std::stoull(o.neighbourhood_states);
   if (o.heuristic_costs.empty()) {
     so.heuristic_cost_type = planner::default_heuristic_costs(so.algorithm);
   } else if (auto costs = planner::cost_type_named(o.heuristic_costs)) {

@@ -25,7 +25,7 @@ struct PlanOptions {
   std::string heuristic_costs;  // empty: the algorithm's default
   bool no_preferred = false;
   bool no_plan_reduction = false;             // keep the steps the plan does not need
-  uint64_t neighbourhood_states = 1'000'000;  // the plan neighbourhood search's budget
+  std::string neighbourhood_states = "auto";  // the plan neighbourhood search's budget
   bool quiet = false;
   PluginOptions plugins;
 };

@@ -217,7 +217,7 @@ void improve(const Task& task, const SearchOptions& options, SearchClock::time_p
   }
   if (options.neighbourhood_states == 0 || algorithm_info(options.algorithm).optimal) return;
   NeighbourhoodOptions no;
-  no.max_generated = options.neighbourhood_states;
+  no.max_generated = neighbourhood_budget(options.neighbourhood_states, r.stats.expanded);
   // Half the time left at most, so that the plan found is still validated and written in time.
   const SearchClock::time_point now = SearchClock::now();
   no.deadline = deadline == SearchClock::time_point::max() ? deadline

@@ -34,6 +34,7 @@
 // a plan is accepted or no plan is left.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <iosfwd>
 #include <limits>
@@ -55,6 +56,16 @@ enum class SearchAlgorithm {
 };
 
 inline constexpr int64_t kNoCostBound = std::numeric_limits<int64_t>::max();
+inline constexpr uint64_t kNeighbourhoodAuto = std::numeric_limits<uint64_t>::max();
+
+// The states the plan neighbourhood search may generate after a search that expanded `expanded`
+// states, for SearchOptions::neighbourhood_states = `states`: that many, or for
+// kNeighbourhoodAuto 200 per state expanded, at least 100 000 and at most 1 000 000.
+inline uint64_t neighbourhood_budget(uint64_t states, uint64_t expanded) {
+  if (states != kNeighbourhoodAuto) return states;
+  constexpr uint64_t kPerExpansion = 200, kLeast = 100'000, kMost = 1'000'000;
+  return expanded >= kMost / kPerExpansion ? kMost : std::max(kLeast, kPerExpansion * expanded);
+}
 
 struct SearchOptions {
   SearchAlgorithm algorithm = SearchAlgorithm::kLazyGreedy;
@@ -108,8 +119,9 @@ struct SearchOptions {
   bool reduce_plan = true;
   // Then (reduce_plan, and not for A*, whose plans are optimal) the plan neighbourhood graph
   // search (planner/search/plan_neighbourhood.h) looks for a cheaper plan among the states around
-  // it, generating at most this many states; 0: none.
-  uint64_t neighbourhood_states = 1'000'000;
+  // it, generating at most this many states; 0: none. kNeighbourhoodAuto: in proportion to the
+  // search's effort, neighbourhood_budget() below.
+  uint64_t neighbourhood_states = kNeighbourhoodAuto;
 };
 
 enum class SearchStatus { kSolved, kUnsolvable, kUnsolvedIncomplete, kOutOfTime, kOutOfMemory };
