@@ -41,6 +41,19 @@ std::vector<std::string> names(const Loaded& l, const std::vector<uint32_t>& pla
   return out;
 }
 
+// blocks-6 of the shared set, and the options `betty plan` searches it with by default.
+std::unique_ptr<Loaded> blocks6() {
+  const std::string bench = BETTY_BENCHMARKS_DIR;
+  return testing::load_files(bench + "/blocks/domain.pddl", bench + "/blocks/probBLOCKS-6-0.pddl");
+}
+
+SearchOptions default_options() {
+  SearchOptions o;
+  set_heuristics(o, default_heuristics(o.algorithm, false));
+  o.heuristic_cost_type = default_heuristic_costs(o.algorithm);
+  return o;
+}
+
 // The plan `r` as the lifted validator judges it (valid, and of the cost r says).
 void expect_valid_plan(const Loaded& l, const std::vector<uint32_t>& plan) {
   SearchResult r;
@@ -133,12 +146,8 @@ TEST(PlanReduction, AStopAtTheDeadlineKeepsAValidPlan) {
 // The default search's plan on a shared-set task, with and without the reduction: the reduced plan
 // is valid, no dearer, and says what it left out.
 TEST(PlanReduction, SearchReportsTheReducedPlan) {
-  const std::string bench = BETTY_BENCHMARKS_DIR;
-  auto l =
-      testing::load_files(bench + "/blocks/domain.pddl", bench + "/blocks/probBLOCKS-6-0.pddl");
-  SearchOptions o;  // as `betty plan` has it by default
-  set_heuristics(o, default_heuristics(o.algorithm, false));
-  o.heuristic_cost_type = default_heuristic_costs(o.algorithm);
+  auto l = blocks6();
+  SearchOptions o = default_options();
   o.reduce_plan = false;
   SearchResult full = solve(*l, o);
   ASSERT_EQ(full.status, SearchStatus::kSolved);
@@ -204,12 +213,8 @@ TEST(PlanNeighbourhood, FollowsConditionalEffectsAndDerivedFacts) {
 // A task whose space is larger than the budget: the graph stops near it, the plan stays valid and
 // no dearer; with the space in the budget, the plan is the optimal one.
 TEST(PlanNeighbourhood, HonoursTheBudgetAndFindsTheOptimumWithinIt) {
-  const std::string bench = BETTY_BENCHMARKS_DIR;
-  auto l =
-      testing::load_files(bench + "/blocks/domain.pddl", bench + "/blocks/probBLOCKS-6-0.pddl");
-  SearchOptions o;
-  set_heuristics(o, default_heuristics(o.algorithm, false));
-  o.heuristic_cost_type = default_heuristic_costs(o.algorithm);
+  auto l = blocks6();
+  SearchOptions o = default_options();
   o.reduce_plan = false;
   const SearchResult found = solve(*l, o);
   ASSERT_EQ(found.status, SearchStatus::kSolved);
@@ -227,10 +232,7 @@ TEST(PlanNeighbourhood, HonoursTheBudgetAndFindsTheOptimumWithinIt) {
   plan = found.plan;
   n = improve_plan(l->t, plan);
   EXPECT_TRUE(n.optimal);
-  SearchOptions astar;
-  astar.algorithm = SearchAlgorithm::kAStar;
-  astar.heuristic = "lmcut";
-  const SearchResult best = solve(*l, astar);
+  const SearchResult best = solve(*l, astar("lmcut"));
   ASSERT_EQ(best.status, SearchStatus::kSolved);
   EXPECT_EQ(static_cast<int64_t>(found.cost) - n.saved_cost, best.cost);
   expect_valid_plan(*l, plan);
@@ -306,12 +308,8 @@ TEST(PlanNeighbourhood, AMemoryBoundTooSmallKeepsThePlan) {
 // The search's report: the reduction's and the neighbourhood's savings add up to the plan the
 // search found; A* plans are left to the reduction alone.
 TEST(PlanNeighbourhood, SearchReportsWhatItSaved) {
-  const std::string bench = BETTY_BENCHMARKS_DIR;
-  auto l =
-      testing::load_files(bench + "/blocks/domain.pddl", bench + "/blocks/probBLOCKS-6-0.pddl");
-  SearchOptions o;
-  set_heuristics(o, default_heuristics(o.algorithm, false));
-  o.heuristic_cost_type = default_heuristic_costs(o.algorithm);
+  auto l = blocks6();
+  SearchOptions o = default_options();
   o.reduce_plan = false;
   const SearchResult full = solve(*l, o);
   o.reduce_plan = true;
@@ -322,10 +320,7 @@ TEST(PlanNeighbourhood, SearchReportsWhatItSaved) {
   EXPECT_EQ(improved.cost + improved.stats.reduced_cost + improved.stats.neighbourhood_cost,
             full.cost);
 
-  SearchOptions astar;
-  astar.algorithm = SearchAlgorithm::kAStar;
-  astar.heuristic = "lmcut";
-  const SearchResult optimal = solve(*l, astar);
+  const SearchResult optimal = solve(*l, astar("lmcut"));
   EXPECT_EQ(optimal.stats.neighbourhood_rounds, 0u);
   EXPECT_EQ(optimal.cost, improved.cost);  // the space is within the default budget
 }

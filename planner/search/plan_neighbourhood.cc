@@ -82,23 +82,21 @@ class Graph {
   bool cheapest(int64_t bound, std::vector<uint32_t>& plan, int64_t& cost) {
     if (bound <= 0) return false;
     constexpr int64_t kInf = std::numeric_limits<int64_t>::max();
-    std::vector<int64_t>& dist = dist_;
-    std::vector<uint32_t>& via = via_;  // the edge a state was reached by
-    dist.assign(reg_.size(), kInf);
-    via.assign(reg_.size(), 0);
+    dist_.assign(reg_.size(), kInf);
+    via_.assign(reg_.size(), 0);
     open_.clear();
     auto later = std::greater<>();
-    dist[0] = 0;
+    dist_[0] = 0;
     open_.push_back({0, 0});
     while (!open_.empty()) {
       std::pop_heap(open_.begin(), open_.end(), later);
       const auto [g, s] = open_.back();
       open_.pop_back();
-      if (g > dist[s]) continue;
+      if (g > dist_[s]) continue;
       if (past_deadline()) return false;
       if (goal_[s]) {
         plan.clear();
-        for (StateId t = s; t != 0; t = edges_[via[t]].from) plan.push_back(edges_[via[t]].op);
+        for (StateId t = s; t != 0; t = edges_[via_[t]].from) plan.push_back(edges_[via_[t]].op);
         std::reverse(plan.begin(), plan.end());
         cost = g;
         return true;
@@ -107,9 +105,9 @@ class Graph {
       for (uint32_t e = begin_[s]; e < end_[s]; ++e) {
         const Edge& edge = edges_[e];
         const int64_t d = g + task_.operators[edge.op].cost;
-        if (d >= bound || d >= dist[edge.to]) continue;
-        dist[edge.to] = d;
-        via[edge.to] = e;
+        if (d >= bound || d >= dist_[edge.to]) continue;
+        dist_[edge.to] = d;
+        via_[edge.to] = e;
         open_.push_back({d, edge.to});
         std::push_heap(open_.begin(), open_.end(), later);
       }
@@ -190,8 +188,8 @@ class Graph {
   std::vector<Edge> edges_;
   std::vector<uint32_t> begin_, end_, stamp_;  // per state
   std::vector<bool> goal_;
-  std::vector<int64_t> dist_;  // cheapest(), per state
-  std::vector<uint32_t> via_;
+  std::vector<int64_t> dist_;  // cheapest(), per state: the cost from the initial state
+  std::vector<uint32_t> via_;  // and the edge it was reached by
   std::vector<std::pair<int64_t, StateId>> open_;
   uint64_t expanded_ = 0, generated_ = 0, ticks_ = 0;
   uint32_t marks_ = 0;
@@ -222,8 +220,7 @@ PlanNeighbourhood improve_plan(const Task& task, std::vector<uint32_t>& plan,
       // The same limit around the new plan: its states are in the graph (those its reduction
       // leads to are added), their neighbours mostly not yet.
       plan.swap(better);
-      reduce_plan(task, plan, options.deadline);
-      const int64_t now = plan_cost(task, plan);
+      const int64_t now = c - reduce_plan(task, plan, options.deadline).removed_cost;
       out.saved_cost += cost - now;
       cost = now;
       ++out.improvements;
