@@ -726,27 +726,35 @@ std::vector<Collision> arm_collisions(const Arm& arm, const Collider& collider, 
     return request.stop_at_first;
   };
   const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
+  // The scene's rules, or (a collider built with the arm's shapes for a scene whose actor is no
+  // arm) the same rules for this arm.
+  std::optional<ContactRules> own;
+  if (!scene.arm) own.emplace(arm);
+  const ContactRules& rules = own ? *own : collider.contacts();
   for (size_t k = 0; k < arm.shapes.size(); ++k) {
     const Piece a = Piece::link_shape(static_cast<int>(k));
     const int link = arm.shapes[k].link;
     const Eigen::Isometry3d& X_WL_a = X_WL[link];
     if (!request.gripper && link == arm.gripper.link) continue;
-    if (request.environment && collider.has_environment() && link != 0 &&
-        collides(a, X_WL_a, Piece::environment(), I))
+    const Piece environment = Piece::environment();
+    if (request.environment && collider.has_environment() && !rules.may_touch(a, environment, s) &&
+        collides(a, X_WL_a, environment, I))
       return out;
     if (request.bodies) {
       for (size_t b = 0; b < s.bodies.size(); ++b) {
-        if (link == arm.gripper.link && s.bodies[b].holder == BodyState::kActor) continue;
-        if (collides(a, X_WL_a, Piece::of_body(static_cast<int>(b)), s.bodies[b].X_WB)) return out;
+        const Piece body = Piece::of_body(s, static_cast<int>(b));
+        if (rules.may_touch(a, body, s)) continue;
+        if (collides(a, X_WL_a, body, s.bodies[b].X_WB)) return out;
       }
     }
     if (request.self) {
       for (size_t k2 = k + 1; k2 < arm.shapes.size(); ++k2) {
         const int link2 = arm.shapes[k2].link;
-        if (std::abs(link2 - link) <= 1) continue;
+        const Piece other = Piece::link_shape(static_cast<int>(k2));
+        if (rules.may_touch(a, other, s)) continue;
         // (Without the gripper's shapes: none of them either way.)
         if (!request.gripper && link2 == arm.gripper.link) continue;
-        if (collides(a, X_WL_a, Piece::link_shape(static_cast<int>(k2)), X_WL[link2])) return out;
+        if (collides(a, X_WL_a, other, X_WL[link2])) return out;
       }
     }
   }

@@ -221,10 +221,10 @@ struct ArmCollisionRequest {
 };
 
 // Every overlap of the arm at q deeper than the scene's contact tolerance (Collision::a is a link
-// shape). Exempt: shapes of one link, and of neighbouring links (joined at their joint); a body
-// the actor holds (holder kActor) with the gripper link's shapes (it is in the grip); the base
-// link with the environment (it never moves: what it stands on is no collision). The collider
-// must have been built with arm.shapes (else ArmError).
+// shape), but the pairs that may touch (Collider::contacts(), geometry/contacts.h: shapes of one
+// link or of neighbouring links, a body in the grip with the gripper link's shapes, the base link
+// with the environment it stands on). The collider must have been built with arm.shapes (else
+// ArmError).
 std::vector<Collision> arm_collisions(const Arm& arm, const Collider& collider, const Scene& scene,
                                       const WorldState& s, const Eigen::VectorXd& q,
                                       const ArmCollisionRequest& request = {});

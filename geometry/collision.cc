@@ -265,7 +265,9 @@ struct Collider::Impl {
 };
 
 Collider::Collider(const Scene& scene, const std::vector<LinkShape>& links)
-    : impl_(std::make_unique<Impl>()), padding_(scene.tolerances.contact / 2) {
+    : impl_(std::make_unique<Impl>()),
+      contacts_(scene, links),
+      padding_(scene.tolerances.contact / 2) {
   if (scene.environment && scene.environment->tree) {
     // FCL's OcTree wraps a mutable tree but only reads it. Only moving pieces are padded.
     auto tree = std::const_pointer_cast<octomap::OcTree>(scene.environment->tree);
@@ -513,17 +515,6 @@ Eigen::Isometry3d Collider::frame_of(Piece p, const std::vector<Eigen::Isometry3
   return X_WL.at(impl_->link_shapes.at(p.shape).link);
 }
 
-bool Collider::exempt(Piece a, Piece b, const WorldState& s) {
-  if (a.moves_with_actor() && b.moves_with_actor()) return true;
-  auto holds = [&](Piece h, Piece x) {
-    if (x.kind != Piece::kBody) return false;
-    int holder = s.bodies[x.body].holder;
-    if (h.moves_with_actor()) return holder == BodyState::kActor;
-    return h.kind == Piece::kBody && holder == h.body;
-  };
-  return holds(a, b) || holds(b, a);
-}
-
 std::vector<Piece> Collider::pieces() const {
   std::vector<Piece> out;
   if (impl_->has_environment) out.push_back(Piece::environment());
@@ -575,25 +566,12 @@ std::vector<Collision> Collider::collisions(const Scene& scene, const WorldState
     if (p.kind == Piece::kLink) p = Piece::head();
     return std::find(moved->begin(), moved->end(), p) != moved->end();
   };
-  auto link_of = [&](Piece p) {
-    return p.kind == Piece::kLink ? impl_->link_shapes.at(p.shape).link
-           : p.moves_with_actor() ? impl_->gripper_link
-                                  : -1;
-  };
-  // Links exempt from each other: one link's shapes, neighbours in the chain (joined at their
-  // joint), and the base link with the environment it stands on (it never moves).
-  auto links_exempt = [&](Piece a, Piece b) {
-    const int la = link_of(a), lb = link_of(b);
-    if (la >= 0 && lb >= 0) return std::abs(la - lb) <= 1;
-    return (la == 0 && b.kind == Piece::kEnvironment) || (lb == 0 && a.kind == Piece::kEnvironment);
-  };
   std::vector<Collision> out;
   const double tol = scene.tolerances.contact;
   for (size_t i = 0; i < all.size(); ++i) {
     for (size_t j = i + 1; j < all.size(); ++j) {
       if (!is_moved(all[i]) && !is_moved(all[j])) continue;
-      const bool link = all[i].kind == Piece::kLink || all[j].kind == Piece::kLink;
-      if (link ? links_exempt(all[i], all[j]) : exempt(all[i], all[j], s)) continue;
+      if (contacts_.may_touch(all[i], all[j], s)) continue;
       std::optional<Overlap> o = overlap(all[i], frames[i], all[j], frames[j], false);
       if (o && o->depth > tol) out.push_back({all[i], all[j], -o->depth});
     }

@@ -14,8 +14,8 @@
 // collision".
 //
 // A state is collision-free when no two pieces overlap by more than the scene's contact
-// tolerance, except a holder and what it holds directly (a grip, a hook: joined on purpose) and
-// the head with its own beak.
+// tolerance, except the pairs that may touch (geometry/contacts.h: the actor's own pieces, a
+// holder and what it holds directly, an arm's base and what it stands on).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -26,6 +26,8 @@
 #include <string>
 #include <vector>
 
+#include "geometry/contacts.h"
+#include "geometry/pieces.h"
 #include "geometry/scene.h"
 
 namespace betty::geometry {
@@ -33,51 +35,6 @@ namespace betty::geometry {
 class GeometryError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
-};
-
-struct Piece {
-  enum Kind : uint8_t { kEnvironment, kHead, kBeak, kBody, kLink };
-  Kind kind = kEnvironment;
-  int body = -1;   // kBody: the index of the body in Scene::bodies
-  int form = 0;    // kBody: its form (Body::kStraight or kBent), which says its shape
-  int shape = -1;  // kLink: the index of the link shape among those the Collider was built with
-  static Piece environment() { return {kEnvironment, -1}; }
-  static Piece head() { return {kHead, -1}; }
-  static Piece beak() { return {kBeak, -1}; }
-  static Piece of_body(int b, int form = 0) { return {kBody, b, form}; }
-  // Body b in the form it has in state s.
-  static Piece of_body(const WorldState& s, int b) { return {kBody, b, s.bodies[b].form}; }
-  static Piece link_shape(int k) { return {kLink, -1, 0, k}; }
-  // The form is not compared: a body is one piece whatever its shape.
-  bool operator==(const Piece& o) const {
-    return kind == o.kind && body == o.body && shape == o.shape;
-  }
-  bool moves_with_actor() const { return kind == kHead || kind == kBeak; }
-};
-
-// A piece that moves with the actor, an obstacle that stays, and a pair of them to keep apart
-// (the motion planner's and the steps' solves).
-struct MovingPiece {
-  Piece piece;
-  Eigen::Isometry3d X_AP;  // the piece's frame in the actor's
-};
-struct Obstacle {
-  Piece piece;
-  Eigen::Isometry3d X_WO;
-};
-struct Pair {
-  MovingPiece m;
-  Obstacle o;
-  bool padded = true;  // false for the pair that touches on purpose (beak and what it takes)
-};
-
-// A collision shape fixed to a link of an arm (geometry/arm.h): the link's index in its chain and
-// the shape's pose in the link frame L (cylinders and capsules along the shape frame's x, as
-// everywhere in betty).
-struct LinkShape {
-  int link = 0;
-  Shape shape;
-  Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
 };
 
 struct Proximity {
@@ -132,10 +89,10 @@ class Collider {
   Eigen::Isometry3d frame_of(Piece p, const std::vector<Eigen::Isometry3d>& X_WL) const;
   // The link shapes it was built with (Piece::link_shape(k) is link_shapes()[k]).
   const std::vector<LinkShape>& link_shapes() const;
-  // Whether the pair is exempt in state s (head-beak, holder and directly held).
-  static bool exempt(Piece a, Piece b, const WorldState& s);
-  // Every non-exempt pair overlapping by more than the contact tolerance. With `moved` given,
-  // only pairs with at least one piece from it.
+  // Which pairs may touch (built with the scene's actor and these link shapes).
+  const ContactRules& contacts() const { return contacts_; }
+  // Every pair that may not touch (contacts().may_touch) overlapping by more than the contact
+  // tolerance. With `moved` given, only pairs with at least one piece from it.
   std::vector<Collision> collisions(const Scene& scene, const WorldState& s,
                                     const std::vector<Piece>* moved = nullptr) const;
   // Every piece of the scene (environment first if there is one, head, beak, bodies).
@@ -148,6 +105,7 @@ class Collider {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  ContactRules contacts_;
   double padding_ = 0;
   mutable uint64_t queries_ = 0;
 };

@@ -93,7 +93,6 @@ MotionPlanner::Setup MotionPlanner::setup(const WorldState& from, const WorldSta
   if (!scene_.arm) out.moving.push_back({Piece::beak(), Eigen::Isometry3d::Identity()});
   if (collider_.has_environment())
     out.obstacles.push_back({Piece::environment(), Eigen::Isometry3d::Identity()});
-  std::vector<int> changing;  // taken, hooked or let go in the step
   out.lever = scene_.arm ? kHandLever : scene_.actor.grasp_point_A().norm();
   for (size_t b = 0; b < from.bodies.size(); ++b) {
     const int bi = static_cast<int>(b);
@@ -106,28 +105,16 @@ MotionPlanner::Setup MotionPlanner::setup(const WorldState& from, const WorldSta
                                   bounding_radius(scene_.bodies[b].shape_in(from.bodies[b].form)));
       continue;
     }
-    if (before != after) changing.push_back(bi);
     // Let go: an obstacle where it comes to rest; otherwise where it lies before the step.
     const WorldState& where = before ? to : from;
     out.along.bodies[b] = where.bodies[b];
     out.obstacles.push_back({Piece::of_body(where, bi), where.bodies[b].X_WB});
   }
-  // The pairs that touch on purpose at an end of the step: a body taken or let go and the beak
-  // (the grip), a body hooked or unhooked and its tool (or whatever holds it at either end).
-  auto exempt = [&](Piece m, Piece o) {
-    if (o.kind != Piece::kBody) return false;
-    if (std::find(changing.begin(), changing.end(), o.body) == changing.end()) return false;
-    for (const WorldState* w : {&from, &to}) {
-      int holder = w->bodies[o.body].holder;
-      const Piece::Kind grip = scene_.arm ? Piece::kHead : Piece::kBeak;
-      if (holder == BodyState::kActor && m.kind == grip) return true;
-      if (holder >= 0 && m.kind == Piece::kBody && m.body == holder) return true;
-    }
-    return false;
-  };
+  // The pairs that touch on purpose at an end of the step (a grip, a hook) are exempt.
+  const ContactRules& rules = collider_.contacts();
   for (const MovingPiece& m : out.moving)
     for (const Obstacle& o : out.obstacles)
-      if (!exempt(m.piece, o.piece)) out.pairs.push_back({m, o, true});
+      if (!rules.joined_at_an_end(m.piece, o.piece, from, to)) out.pairs.push_back({m, o, true});
   if (scene_.arm) {
     out.q_from = from.q;
     out.q_to = to.q;

@@ -278,15 +278,14 @@ std::vector<StepOutcome> Steps::solve(const WorldState& s, const Goal& goal,
 
   double lever_now = lever(s);
   const auto [moving, moved, obstacles] = pieces(s, lever_now + tol);
+  const ContactRules& rules = collider_.contacts();
   std::vector<Pair> pairs;
   for (const MovingPiece& m : moving) {
     for (const Obstacle& o : obstacles) {
       // The pair that touches on purpose is joined by the step (a grip, a hook): exempt, as in
       // the world after the step.
-      bool touch = (m.piece == goal.toucher ||
-                    (goal.toucher.moves_with_actor() && m.piece.moves_with_actor())) &&
-                   o.piece == Piece::of_body(goal.touched);
-      if (!touch && !Collider::exempt(m.piece, o.piece, s)) pairs.push_back({m, o, true});
+      const bool touch = ContactRules::joined_by_step(goal.toucher, goal.touched, m.piece, o.piece);
+      if (!touch && !rules.may_touch(m.piece, o.piece, s)) pairs.push_back({m, o, true});
     }
   }
 
@@ -458,7 +457,7 @@ std::vector<StepOutcome> Steps::hook(const WorldState& s, int x, int y) const {
 
 bool Steps::touching(const WorldState& s, Piece a, Piece b) const {
   if (a == b) return false;
-  if (Collider::exempt(a, b, s) && !(a.moves_with_actor() && b.moves_with_actor())) return true;
+  if (collider_.contacts().held_together(a, b, s)) return true;
   auto frame = [&](Piece p) { return collider_.frame_of(p, scene_, s); };
   if (a.moves_with_actor() || b.moves_with_actor()) {
     // The actor touches by its head or its beak (an arm by its hand).
@@ -638,7 +637,7 @@ std::vector<StepOutcome> Steps::bring(const WorldState& s, int x) const {
   std::vector<Pair> pairs, hand_pairs;
   for (const Obstacle& o : obstacles) {
     for (const MovingPiece& m : moving)
-      if (!Collider::exempt(m.piece, o.piece, s)) pairs.push_back({m, o, true});
+      if (!collider_.contacts().may_touch(m.piece, o.piece, s)) pairs.push_back({m, o, true});
     for (const MovingPiece& m : hand) hand_pairs.push_back({m, o, true});
   }
   double lever_now = lever(s);
