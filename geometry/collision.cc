@@ -244,9 +244,9 @@ struct Collider::Impl {
     return out;
   }
   std::optional<Overlap> shape_overlap(const Geom& ga, bool a_is_environment,
-                                      const Eigen::Isometry3d& X_Wa, const Geom& gb,
-                                      bool b_is_environment, const Eigen::Isometry3d& X_Wb,
-                                      bool padded) const;
+                                       const Eigen::Isometry3d& X_Wa, const Geom& gb,
+                                       bool b_is_environment, const Eigen::Isometry3d& X_Wb,
+                                       bool padded) const;
   const Geom& geom(Piece p) const {
     switch (p.kind) {
       case Piece::kEnvironment:
@@ -534,7 +534,9 @@ std::string Collider::name(Piece p, const Scene& scene) const {
     case Piece::kBeak:
       return scene.actor.name + "'s beak";
     case Piece::kLink:
-      if (scene.arm) return scene.actor.name + "'s link " + scene.arm->links.at(impl_->link_shapes.at(p.shape).link);
+      if (scene.arm)
+        return scene.actor.name + "'s link " +
+               scene.arm->links.at(impl_->link_shapes.at(p.shape).link);
       return "link " + std::to_string(impl_->link_shapes.at(p.shape).link) + "'s shape " +
              std::to_string(p.shape);
     case Piece::kBody:

@@ -31,7 +31,8 @@ bool ContactRules::holds(Piece holder, Piece held, const WorldState& s) const {
   if (held.kind != Piece::kBody) return false;
   const int by = s.bodies[held.body].holder;
   if (holder.moves_with_actor()) return by == BodyState::kActor;
-  if (holder.kind == Piece::kLink) return by == BodyState::kActor && link_of(holder) == gripper_link_;
+  if (holder.kind == Piece::kLink)
+    return by == BodyState::kActor && link_of(holder) == gripper_link_;
   return holder.kind == Piece::kBody && by == holder.body;
 }
 

@@ -6,8 +6,11 @@
 //   Motion m = planner.plan(from, to);
 //   if (!m.found) std::cerr << m.reason;   // which pieces block, where along the way
 //
-// The path is first the straight one (positions interpolated linearly, orientations by slerp).
-// Where it is blocked, its inner waypoints are optimised by Ceres (ends fixed): smoothness (the
+// plan() walks a list of tries (geometry/motion_pipeline.h, motion_tries.cc), each from the
+// step's ends to a path, nothing, or a proof that no path exists. The path is first the straight
+// one (positions interpolated linearly, orientations by slerp); an arm's joints turned straight;
+// the proof that the environment parts the head's free space (separated()). Where the straight
+// path is blocked, its inner waypoints are optimised by Ceres (ends fixed): smoothness (the
 // squared steps between waypoints, turns weighted by the lever of what is carried) and clearance
 // (the overlap of every moving piece with every obstacle, as the steps' solves have it); then, if
 // still blocked, the same from paths that hop a few centimetres, rise to the top of the region,
@@ -87,13 +90,15 @@ enum class Likeness {
   kSame,    // the same inputs as a failed motion (MotionInputs): no motion, without planning
 };
 
+class MotionTry;  // geometry/motion_pipeline.h
+
 class MotionPlanner {
  public:
-  MotionPlanner(const Scene& scene, const Collider& collider, MotionOptions options = {})
-      : scene_(scene), collider_(collider), options_(options) {}
+  MotionPlanner(const Scene& scene, const Collider& collider, MotionOptions options = {});
 
   // A motion from `from` to `to`, consecutive worlds of a plan (the second the outcome of a step
-  // from the first).
+  // from the first): the tries of the pipeline in order (geometry/motion_pipeline.h), until one
+  // finds a path or proves that none exists.
   Motion plan(const WorldState& from, const WorldState& to) const;
 
   std::string describe(const MotionBlock& block) const;
@@ -141,9 +146,12 @@ class MotionPlanner {
   struct HeadSpace;
   const HeadSpace& head_space() const;
 
+  friend class MotionAttempt;
+
   const Scene& scene_;
   const Collider& collider_;
   MotionOptions options_;
+  std::vector<std::shared_ptr<const MotionTry>> tries_;
   mutable std::shared_ptr<const HeadSpace> head_space_;  // made by the first separated()
 };
 
