@@ -16,6 +16,7 @@
 
 #include "geometry/arm.h"
 #include "geometry/collision.h"
+#include "geometry/world_schema.h"
 
 namespace betty::geometry {
 
@@ -36,6 +37,8 @@ std::string fmt(const Eigen::Vector3d& v) {
   return "(" + fmt(v.x()) + ", " + fmt(v.y()) + ", " + fmt(v.z()) + ")";
 }
 
+// Reads a world file's YAML against the schema (geometry/world_schema.h): a key's type, range,
+// default and help come from its row there, and every error names the file:line:column.
 class Reader {
  public:
   Reader(std::string path) : path_(std::move(path)) {}
@@ -49,156 +52,265 @@ class Reader {
     throw WorldFileError(where + ": error: " + what);
   }
 
-  // The keys of a map, each checked against `allowed`.
-  void expect_map(const YAML::Node& n, const std::string& what,
-                  std::initializer_list<const char*> allowed) const {
+  // n is a map of the section's keys (`what` names it in messages), with its required ones.
+  void section(const YAML::Node& n, const char* section, const std::string& what) const {
+    const std::vector<const WorldKey*> keys = world_section(section);
     if (!n.IsMap()) fail(n, what + " must be a map");
     for (const auto& kv : n) {
-      std::string key = kv.first.as<std::string>();
-      bool ok =
-          std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; });
-      if (!ok) {
-        std::string list;
-        for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        fail(kv.first, "unknown key '" + key + "' in " + what + " (expected one of: " + list + ")");
-      }
+      const std::string key = kv.first.as<std::string>();
+      if (find_world_key(section, key)) continue;
+      std::string list;
+      for (const WorldKey* k : keys) list += (list.empty() ? "" : ", ") + std::string(k->key);
+      fail(kv.first, "unknown key '" + key + "' in " + what + " (expected one of: " + list + ")");
     }
+    for (const WorldKey* k : keys)
+      if (k->required && !n[k->key]) fail(n, what + " needs '" + k->key + "': " + k->help);
   }
 
-  double number(const YAML::Node& n, const std::string& what) const {
-    if (!n.IsScalar()) fail(n, what + " must be a number");
+  // The key's value in map n, or a null node where it is absent.
+  YAML::Node get(const YAML::Node& n, const char* section, const char* key) const {
+    row(section, key);
+    return n[key];
+  }
+
+  // A number: the key's value in n, checked against its row, or its default.
+  double number(const YAML::Node& n, const char* section, const char* key,
+                const std::string& what) const {
+    const WorldKey& k = row(section, key);
+    const YAML::Node v = n[key];
+    if (!v) return fallback(k);
+    return number_in(v, k, named(what, key));
+  }
+  int integer(const YAML::Node& n, const char* section, const char* key,
+              const std::string& what) const {
+    const WorldKey& k = row(section, key);
+    const YAML::Node v = n[key];
+    const double x = v ? number_in(v, k, named(what, key)) : fallback(k);
+    if (x != std::floor(x)) fail(v, must(k, named(what, key), v));
+    return static_cast<int>(x);
+  }
+  std::string text(const YAML::Node& n, const char* section, const char* key,
+                   const std::string& what) const {
+    const WorldKey& k = row(section, key);
+    const YAML::Node v = n[key];
+    if (!v) return k.fallback;
+    if (!v.IsScalar()) fail(v, must(k, named(what, key), v));
+    if (k.value == WorldValue::kChoice) {
+      const std::string c = "," + std::string(k.choices) + ",";
+      if (c.find("," + v.Scalar() + ",") == std::string::npos)
+        fail(v, must(k, named(what, key), v));
+    }
+    return v.Scalar();
+  }
+  bool boolean(const YAML::Node& n, const char* section, const char* key,
+               const std::string& what) const {
+    const WorldKey& k = row(section, key);
+    const YAML::Node v = n[key];
+    const std::string t = v ? (v.IsScalar() ? v.Scalar() : "") : k.fallback;
+    if (t != "true" && t != "false") fail(v, must(k, named(what, key), v));
+    return t == "true";
+  }
+  // A file named by the key, resolved against the world file's folder; "" where absent.
+  std::string file(const YAML::Node& n, const char* section, const char* key,
+                   const std::string& what) const {
+    const std::string f = text(n, section, key, what);
+    if (f.empty()) return f;
+    std::filesystem::path p(f);
+    if (p.is_absolute()) return f;
+    return (std::filesystem::path(path_).parent_path() / p).string();
+  }
+  Eigen::Vector3d point(const YAML::Node& n, const char* section, const char* key,
+                        const std::string& what) const {
+    const WorldKey& k = row(section, key);
+    const YAML::Node v = n[key];
+    if (!v) return point_in(YAML::Load(k.fallback), k, named(what, key));
+    return point_in(v, k, named(what, key));
+  }
+  // A number within k's range.
+  double number_in(const YAML::Node& v, const WorldKey& k, const std::string& what) const {
+    if (!v.IsScalar()) fail(v, must(k, what, v));
+    double x = 0;
     try {
-      double v = n.as<double>();
-      if (!std::isfinite(v)) fail(n, what + " must be finite");
-      return v;
+      x = v.as<double>();
     } catch (const YAML::BadConversion&) {
-      fail(n, what + " must be a number, not '" + n.Scalar() + "'");
+      fail(v, must(k, what, v));
     }
+    const bool below = k.lo_open ? !(x > k.lo) : !(x >= k.lo);
+    if (!std::isfinite(x) || below || !(x <= k.hi)) fail(v, must(k, what, v));
+    return x;
   }
-  double positive(const YAML::Node& n, const std::string& what) const {
-    double v = number(n, what);
-    if (!(v > 0)) fail(n, what + " must be positive");
-    return v;
-  }
-  Eigen::Vector3d vec3(const YAML::Node& n, const std::string& what) const {
-    if (!n.IsSequence() || n.size() != 3) fail(n, what + " must be a list of three numbers");
-    return {number(n[0], what), number(n[1], what), number(n[2], what)};
-  }
-  std::string text(const YAML::Node& n, const std::string& what) const {
-    if (!n.IsScalar()) fail(n, what + " must be a string");
-    return n.Scalar();
-  }
-  const YAML::Node need(const YAML::Node& map, const char* key, const std::string& what) const {
-    YAML::Node v = map[key];
-    if (!v) fail(map, what + " needs '" + key + "'");
-    return v;
+  // Three numbers, each within k's range (a frame's point: any three numbers).
+  Eigen::Vector3d point_in(const YAML::Node& v, const WorldKey& k, const std::string& what) const {
+    if (!v.IsSequence() || v.size() != 3) fail(v, must(k, what, v));
+    return {number_in(v[0], k, what), number_in(v[1], k, what), number_in(v[2], k, what)};
   }
 
-  // {xyz: [x, y, z], rpy: [roll, pitch, yaw]}: rotation Rz(yaw) Ry(pitch) Rx(roll).
+  // A pose (section pose): rotation Rz(yaw) Ry(pitch) Rx(roll).
   Eigen::Isometry3d pose(const YAML::Node& n, const std::string& what) const {
-    expect_map(n, what, {"xyz", "rpy"});
+    section(n, "pose", what);
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.translation() = vec3(need(n, "xyz", what), what + " xyz");
-    if (n["rpy"]) {
-      Eigen::Vector3d r = vec3(n["rpy"], what + " rpy");
-      X.linear() = (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) *
-                    Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
-                    Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()))
-                       .toRotationMatrix();
-    }
+    X.translation() = point(n, "pose", "xyz", what);
+    if (!n["rpy"]) return X;  // (the default, no rotation)
+    const Eigen::Vector3d r = point(n, "pose", "rpy", what);
+    X.linear() = (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) *
+                  Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
+                  Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()))
+                     .toRotationMatrix();
     return X;
   }
-
+  // An axis-aligned box (section box).
   Eigen::AlignedBox3d box(const YAML::Node& n, const std::string& what) const {
-    expect_map(n, what, {"name", "min", "max"});
-    Eigen::Vector3d lo = vec3(need(n, "min", what), what + " min");
-    Eigen::Vector3d hi = vec3(need(n, "max", what), what + " max");
+    section(n, "box", what);
+    const Eigen::Vector3d lo = point(n, "box", "min", what);
+    const Eigen::Vector3d hi = point(n, "box", "max", what);
     if ((hi.array() < lo.array()).any()) fail(n, what + ": max must not be below min");
     return {lo, hi};
   }
-
-  std::string resolve(const std::string& file) const {
-    std::filesystem::path p(file);
-    if (p.is_absolute()) return file;
-    return (std::filesystem::path(path_).parent_path() / p).string();
+  // A list of boxes, the key's value.
+  std::vector<Eigen::AlignedBox3d> boxes(const YAML::Node& list, const std::string& what) const {
+    if (!list.IsSequence() || list.size() == 0) fail(list, what + " must be a list of boxes");
+    std::vector<Eigen::AlignedBox3d> out;
+    for (const YAML::Node& b : list)
+      out.push_back(box(b, what + " box " + std::to_string(out.size() + 1)));
+    return out;
   }
 
-  Mesh mesh(const YAML::Node& n, const std::string& what) const {
-    expect_map(n, what, {"file", "scale"});
-    YAML::Node f = need(n, "file", what);
-    Mesh m;
-    m.file = text(f, what + " file");
-    double scale = n["scale"] ? positive(n["scale"], what + " scale") : 1.0;
-    std::string full = resolve(m.file);
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(full, ec))
-      fail(f, "mesh file " + full + " does not exist");
-    Assimp::Importer importer;
-    const aiScene* sc =
-        importer.ReadFile(full, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
-    if (!sc || !sc->HasMeshes())
-      fail(f, "cannot read the mesh " + full + ": " + importer.GetErrorString());
-    for (unsigned i = 0; i < sc->mNumMeshes; ++i) {
-      const aiMesh* am = sc->mMeshes[i];
-      int base = static_cast<int>(m.vertices.size());
-      for (unsigned v = 0; v < am->mNumVertices; ++v)
-        m.vertices.emplace_back(scale * am->mVertices[v].x, scale * am->mVertices[v].y,
-                                scale * am->mVertices[v].z);
-      for (unsigned t = 0; t < am->mNumFaces; ++t) {
-        if (am->mFaces[t].mNumIndices != 3) continue;
-        const unsigned* ix = am->mFaces[t].mIndices;
-        m.triangles.emplace_back(base + ix[0], base + ix[1], base + ix[2]);
-      }
-    }
-    if (m.triangles.empty()) fail(f, "the mesh " + full + " has no triangles");
-    return m;
-  }
+  const std::string& path() const { return path_; }
 
-  Shape shape(const YAML::Node& body, const std::string& what) const {
-    int count = 0;
-    Shape s = Sphere{0};
-    for (const char* kind : {"box", "sphere", "cylinder", "capsule", "mesh"}) {
-      YAML::Node n = body[kind];
-      if (!n) continue;
-      ++count;
-      std::string w = what + " " + kind;
-      if (std::string(kind) == "box") {
-        expect_map(n, w, {"size"});
-        Eigen::Vector3d size = vec3(need(n, "size", w), w + " size");
-        if ((size.array() <= 0).any()) fail(n["size"], w + " size must be positive");
-        s = Box{size};
-      } else if (std::string(kind) == "sphere") {
-        expect_map(n, w, {"radius"});
-        s = Sphere{positive(need(n, "radius", w), w + " radius")};
-      } else if (std::string(kind) == "mesh") {
-        s = mesh(n, w);
-      } else {
-        expect_map(n, w, {"radius", "length"});
-        double r = positive(need(n, "radius", w), w + " radius");
-        double l = positive(need(n, "length", w), w + " length");
-        if (std::string(kind) == "cylinder") {
-          s = Cylinder{r, l};
-        } else {
-          s = Capsule{r, l};
-        }
-      }
-    }
-    if (count != 1)
-      fail(body, what + " needs exactly one shape: box, sphere, cylinder, capsule or mesh");
-    return s;
+ private:
+  // "<what> <key>", or the key alone at the top level (what "").
+  static std::string named(const std::string& what, const char* key) {
+    return what.empty() ? std::string(key) : what + " " + key;
   }
-
+  static const WorldKey& row(const char* section, const char* key) {
+    const WorldKey* k = find_world_key(section, key);
+    if (!k) throw std::logic_error(std::string("no key ") + key + " in section " + section);
+    return *k;
+  }
+  // "<what> must be <the value's description>[, not '<given>']; <key>: <help>"
+  static std::string must(const WorldKey& k, const std::string& what, const YAML::Node& given) {
+    std::string out = what + " must be " + world_value_text(k);
+    if (given && given.IsScalar()) out += ", not '" + given.Scalar() + "'";
+    return out + "; " + k.key + ": " + k.help;
+  }
+  double fallback(const WorldKey& k) const {
+    if (!*k.fallback) throw std::logic_error(std::string("no default for ") + k.key);
+    return std::stod(k.fallback);
+  }
   std::string path_;
 };
 
-void voxelise(Reader& r, const YAML::Node& boxes, double resolution, octomap::OcTree& tree,
+Mesh read_mesh(const Reader& r, const YAML::Node& n, const std::string& what) {
+  r.section(n, "shape mesh", what);
+  Mesh m;
+  m.file = r.text(n, "shape mesh", "file", what);
+  const double scale = r.number(n, "shape mesh", "scale", what);
+  const std::string full = r.file(n, "shape mesh", "file", what);
+  const YAML::Node f = n["file"];
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(full, ec))
+    r.fail(f, "mesh file " + full + " does not exist");
+  Assimp::Importer importer;
+  const aiScene* sc =
+      importer.ReadFile(full, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+  if (!sc || !sc->HasMeshes())
+    r.fail(f, "cannot read the mesh " + full + ": " + importer.GetErrorString());
+  for (unsigned i = 0; i < sc->mNumMeshes; ++i) {
+    const aiMesh* am = sc->mMeshes[i];
+    int base = static_cast<int>(m.vertices.size());
+    for (unsigned v = 0; v < am->mNumVertices; ++v)
+      m.vertices.emplace_back(scale * am->mVertices[v].x, scale * am->mVertices[v].y,
+                              scale * am->mVertices[v].z);
+    for (unsigned t = 0; t < am->mNumFaces; ++t) {
+      if (am->mFaces[t].mNumIndices != 3) continue;
+      const unsigned* ix = am->mFaces[t].mIndices;
+      m.triangles.emplace_back(base + ix[0], base + ix[1], base + ix[2]);
+    }
+  }
+  if (m.triangles.empty()) r.fail(f, "the mesh " + full + " has no triangles");
+  return m;
+}
+
+// The one shape of a body or of its bent form (`section`: body or bent).
+Shape read_shape(const Reader& r, const YAML::Node& body, const char* section,
+                 const std::string& what) {
+  int count = 0;
+  Shape s = Sphere{0};
+  for (const char* kind : {"box", "sphere", "cylinder", "capsule", "mesh"}) {
+    const YAML::Node n = r.get(body, section, kind);
+    if (!n) continue;
+    ++count;
+    const std::string w = what + " " + kind;
+    const std::string shape = std::string("shape ") + kind;
+    const char* sec = shape.c_str();
+    if (std::string(kind) == "mesh") {
+      s = read_mesh(r, n, w);
+      continue;
+    }
+    r.section(n, sec, w);
+    if (std::string(kind) == "box") {
+      s = Box{r.point(n, sec, "size", w)};
+    } else if (std::string(kind) == "sphere") {
+      s = Sphere{r.number(n, sec, "radius", w)};
+    } else if (std::string(kind) == "cylinder") {
+      s = Cylinder{r.number(n, sec, "radius", w), r.number(n, sec, "length", w)};
+    } else {
+      s = Capsule{r.number(n, sec, "radius", w), r.number(n, sec, "length", w)};
+    }
+  }
+  if (count != 1)
+    r.fail(body, what + " needs exactly one shape: box, sphere, cylinder, capsule or mesh");
+  return s;
+}
+
+// A shape and its frames: a body's own, or those of its bent form (`section`: body or bent).
+void read_form(const Reader& r, const YAML::Node& node, const char* section,
+               const std::string& what, Shape& shape,
+               std::map<std::string, Eigen::Vector3d>& frames) {
+  shape = read_shape(r, node, section, what);
+  const double h = half_length_x(shape);
+  frames["handle"] = Eigen::Vector3d(-h, 0, 0);
+  frames["tip"] = Eigen::Vector3d(h, 0, 0);
+  const YAML::Node f = r.get(node, section, "frames");
+  if (f) {
+    if (!f.IsMap()) r.fail(f, what + " frames must be a map from names to points");
+    const WorldKey any_point{.section = section,
+                             .key = "frames",
+                             .value = WorldValue::kPoint,
+                             .help = find_world_key(section, "frames")->help};
+    for (const auto& fr : f) {
+      const std::string fname = lower(fr.first.as<std::string>());
+      frames[fname] = r.point_in(fr.second, any_point, what + " frame '" + fname + "'");
+    }
+  }
+  if (!frames.count("hook")) frames["hook"] = Eigen::Vector3d(0, 0, half_height_z(shape));
+  for (const auto& [fname, p] : frames) {
+    if (p.norm() > bounding_radius(shape) * 1.5 + 0.01)
+      r.fail(f ? f : node,
+             what + " frame '" + fname + "' at " + fmt(p) + " lies far outside the body");
+  }
+}
+
+void read_tolerances(const Reader& r, const YAML::Node& root, Scene& scene) {
+  const YAML::Node t = r.get(root, "world", "tolerances");
+  if (!t) return;
+  r.section(t, "tolerances", "tolerances");
+  Tolerances& tol = scene.tolerances;
+  tol.contact = r.number(t, "tolerances", "contact", "tolerances");
+  tol.position_quantum = r.number(t, "tolerances", "position-quantum", "tolerances");
+  tol.angle_quantum = r.number(t, "tolerances", "angle-quantum", "tolerances");
+  if (tol.position_quantum * 4 > tol.contact)
+    r.fail(t, "position-quantum must be at most a quarter of the contact tolerance");
+}
+
+void voxelise(const Reader& r, const YAML::Node& boxes, double resolution, octomap::OcTree& tree,
               std::vector<Environment::Label>& labels) {
   if (!boxes.IsSequence()) r.fail(boxes, "environment boxes must be a list");
   int index = 0;
   for (const YAML::Node& b : boxes) {
     std::string what = "environment box " + std::to_string(++index);
     Eigen::AlignedBox3d box = r.box(b, what);
-    if (b["name"]) labels.push_back({r.text(b["name"], what + " name"), box});
+    if (b["name"]) labels.push_back({r.text(b, "box", "name", what), box});
     // The voxels whose centres lie in the box (centres sit at (k + 1/2) * resolution).
     Eigen::Vector3d lo = ((box.min().array() / resolution) - 0.5).ceil();
     Eigen::Vector3d hi = ((box.max().array() / resolution) - 0.5).floor();
@@ -219,214 +331,179 @@ void voxelise(Reader& r, const YAML::Node& boxes, double resolution, octomap::Oc
   }
 }
 
-Scene read(const YAML::Node& root, const std::string& path,
-           const std::vector<std::string>& objects) {
-  Reader r(path);
-  Scene scene;
-  scene.file = path;
-  r.expect_map(root, "the world",
-               {"environment", "actor", "bodies", "tolerances", "outcomes", "motion", "notes"});
-
-  if (YAML::Node t = root["tolerances"]) {
-    r.expect_map(t, "tolerances", {"contact", "position-quantum", "angle-quantum"});
-    if (t["contact"]) scene.tolerances.contact = r.positive(t["contact"], "tolerances contact");
-    if (t["position-quantum"])
-      scene.tolerances.position_quantum = r.positive(t["position-quantum"], "position-quantum");
-    if (t["angle-quantum"])
-      scene.tolerances.angle_quantum = r.positive(t["angle-quantum"], "angle-quantum");
-    if (scene.tolerances.position_quantum * 4 > scene.tolerances.contact)
-      r.fail(t, "position-quantum must be at most a quarter of the contact tolerance");
-    if (scene.tolerances.angle_quantum > 0.01) r.fail(t, "angle-quantum must be at most 0.01");
-  }
-  if (YAML::Node k = root["outcomes"]) {
-    double v = r.number(k, "outcomes");
-    if (v < 1 || v > 32 || v != std::floor(v))
-      r.fail(k, "outcomes must be a whole number from 1 to 32");
-    scene.refine.max_outcomes = static_cast<int>(v);
-  }
-  if (YAML::Node m = root["motion"]) {
-    scene.refine.motion = r.text(m, "motion");
-    if (scene.refine.motion != "plan" && scene.refine.motion != "require" &&
-        scene.refine.motion != "off")
-      r.fail(m, "motion must be plan, require or off");
-  }
-
-  auto env = std::make_shared<Environment>();
-  if (YAML::Node e = root["environment"]) {
-    r.expect_map(e, "environment", {"resolution", "octomap", "boxes"});
-    if (e["octomap"] && e["boxes"]) r.fail(e, "environment takes an octomap or boxes, not both");
-    if (YAML::Node f = e["octomap"]) {
-      std::string file = r.resolve(r.text(f, "environment octomap"));
-      std::error_code ec;
-      if (!std::filesystem::is_regular_file(file, ec))
-        r.fail(f, "octomap file " + file + " does not exist");
-      std::shared_ptr<octomap::OcTree> tree;
-      if (file.size() > 3 && file.substr(file.size() - 3) == ".bt") {
-        tree = std::make_shared<octomap::OcTree>(0.1);
-        if (!tree->readBinary(file)) r.fail(f, "cannot read the octomap " + file);
-      } else {
-        std::unique_ptr<octomap::AbstractOcTree> any(octomap::AbstractOcTree::read(file));
-        auto* t = dynamic_cast<octomap::OcTree*>(any.get());
-        if (!t) r.fail(f, "cannot read the octomap " + file + " (a .bt or an .ot OcTree file)");
-        any.release();
-        tree.reset(t);
-      }
-      if (e["resolution"]) r.fail(e["resolution"], "an octomap file has its own resolution");
-      env->resolution = tree->getResolution();
-      env->source = file;
-      env->tree = tree;
-    } else if (YAML::Node b = e["boxes"]) {
-      double res =
-          r.positive(r.need(e, "resolution", "environment with boxes"), "environment resolution");
-      auto tree = std::make_shared<octomap::OcTree>(res);
-      voxelise(r, b, res, *tree, env->labels);
-      tree->updateInnerOccupancy();
-      tree->prune();
-      env->resolution = res;
-      env->source = "voxelised from " + std::to_string(b.size()) + " box(es)";
-      env->tree = tree;
-    }
-    if (env->tree) {
-      for (auto it = env->tree->begin_leafs(), end = env->tree->end_leafs(); it != end; ++it)
-        if (env->tree->isNodeOccupied(*it)) ++env->occupied_leaves;
-    }
-  }
-  scene.environment = env;
-
-  std::set<std::string> known;
-  for (const std::string& o : objects) known.insert(lower(o));
-  auto check_name = [&](const YAML::Node& at, const std::string& name, const char* what) {
-    if (!known.empty() && !known.count(name))
-      r.fail(at, std::string(what) + " '" + name + "' is not an object of the problem");
-  };
-
-  YAML::Node a = r.need(root, "actor", "the world");
-  Crow& crow = scene.actor;
-  const std::string kind = a.IsMap() && a["kind"] ? r.text(a["kind"], "actor kind") : "crow";
-  if (kind != "crow" && kind != "arm")
-    r.fail(a["kind"], "actor kind '" + kind + "' is not known (known: crow, arm)");
-  YAML::Node pose;  // where a collision of the actor in the initial world points
-  if (kind == "crow") {
-    r.expect_map(a, "actor",
-                 {"name", "kind", "head-radius", "beak-length", "beak-radius", "pose", "region"});
+std::shared_ptr<octomap::OcTree> read_octomap(const Reader& r, const YAML::Node& e) {
+  const YAML::Node f = e["octomap"];
+  const std::string file = r.file(e, "environment", "octomap", "environment");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec))
+    r.fail(f, "octomap file " + file + " does not exist");
+  std::shared_ptr<octomap::OcTree> tree;
+  if (file.size() > 3 && file.substr(file.size() - 3) == ".bt") {
+    tree = std::make_shared<octomap::OcTree>(0.1);
+    if (!tree->readBinary(file)) r.fail(f, "cannot read the octomap " + file);
   } else {
-    r.expect_map(a, "actor",
-                 {"name", "kind", "urdf", "base", "gripper-link", "joints", "region"});
-    crow.kind = Crow::Kind::kArm;
-    crow.name = "arm";
+    std::unique_ptr<octomap::AbstractOcTree> any(octomap::AbstractOcTree::read(file));
+    auto* t = dynamic_cast<octomap::OcTree*>(any.get());
+    if (!t) r.fail(f, "cannot read the octomap " + file + " (a .bt or an .ot OcTree file)");
+    any.release();
+    tree.reset(t);
   }
-  if (a["name"]) {
-    crow.name = lower(r.text(a["name"], "actor name"));
-    check_name(a["name"], crow.name, "actor");
+  return tree;
+}
+
+std::shared_ptr<const Environment> read_environment(const Reader& r, const YAML::Node& root) {
+  auto env = std::make_shared<Environment>();
+  const YAML::Node e = r.get(root, "world", "environment");
+  if (!e) return env;
+  r.section(e, "environment", "environment");
+  if (e["octomap"] && e["boxes"]) r.fail(e, "environment takes an octomap or boxes, not both");
+  if (e["octomap"]) {
+    if (e["resolution"]) r.fail(e["resolution"], "an octomap file has its own resolution");
+    env->tree = read_octomap(r, e);
+    env->resolution = env->tree->getResolution();
+    env->source = r.file(e, "environment", "octomap", "environment");
+  } else if (const YAML::Node b = e["boxes"]) {
+    if (!e["resolution"]) r.fail(e, "environment with boxes needs 'resolution'");
+    const double res = r.number(e, "environment", "resolution", "environment");
+    auto tree = std::make_shared<octomap::OcTree>(res);
+    voxelise(r, b, res, *tree, env->labels);
+    tree->updateInnerOccupancy();
+    tree->prune();
+    env->resolution = res;
+    env->source = "voxelised from " + std::to_string(b.size()) + " box(es)";
+    env->tree = tree;
   }
-  if (a["head-radius"]) crow.head_radius = r.positive(a["head-radius"], "actor head-radius");
-  if (a["beak-length"]) crow.beak_length = r.positive(a["beak-length"], "actor beak-length");
-  if (a["beak-radius"]) crow.beak_radius = r.positive(a["beak-radius"], "actor beak-radius");
+  if (env->tree) {
+    for (auto it = env->tree->begin_leafs(), end = env->tree->end_leafs(); it != end; ++it)
+      if (env->tree->isNodeOccupied(*it)) ++env->occupied_leaves;
+  }
+  return env;
+}
+
+// The names the bodies and the actor must be among (empty: any).
+class ObjectNames {
+ public:
+  ObjectNames(const Reader& r, const std::vector<std::string>& objects) : r_(r) {
+    for (const std::string& o : objects) known_.insert(lower(o));
+  }
+  void check(const YAML::Node& at, const std::string& name, const char* what) const {
+    if (!known_.empty() && !known_.count(name))
+      r_.fail(at, std::string(what) + " '" + name + "' is not an object of the problem");
+  }
+
+ private:
+  const Reader& r_;
+  std::set<std::string> known_;
+};
+
+// A crow: its sizes and rest pose. Returns the node a collision of the actor points at.
+YAML::Node read_crow(const Reader& r, const YAML::Node& a, Scene& scene) {
+  Crow& crow = scene.actor;
+  crow.head_radius = r.number(a, "actor", "head-radius", "actor");
+  crow.beak_length = r.number(a, "actor", "beak-length", "actor");
+  crow.beak_radius = r.number(a, "actor", "beak-radius", "actor");
   if (crow.beak_radius * 2 > crow.head_radius + crow.beak_length)
     r.fail(a, "the actor's beak is thicker than it is long");
-  YAML::Node region = r.need(a, "region", "actor");
-  if (!region.IsSequence() || region.size() == 0)
-    r.fail(region, "actor region must be a list of boxes");
-  int k = 0;
-  for (const YAML::Node& b : region)
-    crow.region.push_back(r.box(b, "actor region box " + std::to_string(++k)));
-  if (crow.is_arm()) {
-    // The arm: its URDF, its base, its initial joints; the hand's pose is where they put it.
-    YAML::Node urdf = r.need(a, "urdf", "arm actor");
-    ArmOptions options;
-    options.X_WB = r.pose(r.need(a, "base", "arm actor"), "arm base");
-    if (a["gripper-link"]) options.gripper_link = r.text(a["gripper-link"], "arm gripper-link");
-    std::string file = r.resolve(r.text(urdf, "arm urdf"));
-    std::shared_ptr<Arm> arm;
-    try {
-      arm = std::make_shared<Arm>(read_urdf(file, options));
-    } catch (const ArmError& e) {
-      r.fail(urdf, e.what());
-    }
-    pose = r.need(a, "joints", "arm actor");
-    if (!pose.IsSequence() || static_cast<int>(pose.size()) != arm->dof())
-      r.fail(pose, "arm joints must be a list of " + std::to_string(arm->dof()) +
-                       " joint positions (rad or m), in the chain's order");
-    Eigen::VectorXd q(arm->dof());
-    for (int i = 0; i < arm->dof(); ++i) {
-      const ArmJoint& j = arm->joints[i];
-      q[i] = r.number(pose[i], "arm joint " + j.name);
-      if (q[i] < j.lower || q[i] > j.upper)
-        r.fail(pose[i], "arm joint " + j.name + " at " + fmt(q[i]) + " is outside its limits [" +
-                            fmt(j.lower) + ", " + fmt(j.upper) + "]");
-    }
-    scene.initial.q = q;
-    scene.initial.X_WA = gripper_pose(*arm, q);
-    scene.arm = std::move(arm);
-  } else {
-    pose = r.need(a, "pose", "actor");
-    scene.initial.X_WA = r.pose(pose, "actor pose");
-  }
-  Eigen::Vector3d head = scene.initial.X_WA.translation();
-  bool inside = std::any_of(crow.region.begin(), crow.region.end(),
-                            [&](const Eigen::AlignedBox3d& b) { return b.contains(head); });
-  if (!inside)
-    r.fail(pose, std::string("the actor's ") + (crow.is_arm() ? "grasp frame" : "head") + " at " +
-                     fmt(head) + " is outside its region");
+  scene.initial.X_WA = r.pose(a["pose"], "actor pose");
+  return a["pose"];
+}
 
-  std::map<std::string, YAML::Node> body_nodes;
-  if (YAML::Node bodies = root["bodies"]) {
-    if (!bodies.IsMap()) r.fail(bodies, "bodies must be a map from names to bodies");
-    for (const auto& kv : bodies) {
-      std::string name = lower(kv.first.as<std::string>());
-      std::string what = "body '" + name + "'";
-      if (body_nodes.count(name)) r.fail(kv.first, what + " is declared twice");
-      if (name == crow.name) r.fail(kv.first, what + " has the actor's name");
-      check_name(kv.first, name, "body");
-      const YAML::Node& n = kv.second;
-      r.expect_map(
-          n, what,
-          {"box", "sphere", "cylinder", "capsule", "mesh", "pose", "frames", "bent", "needs-hook"});
-      Body body;
-      body.name = name;
-      // A shape and its frames: the body's own, or those of its bent form.
-      auto form = [&](const YAML::Node& node, const std::string& w, Shape& shape,
-                      std::map<std::string, Eigen::Vector3d>& frames) {
-        shape = r.shape(node, w);
-        double h = half_length_x(shape);
-        frames["handle"] = Eigen::Vector3d(-h, 0, 0);
-        frames["tip"] = Eigen::Vector3d(h, 0, 0);
-        if (YAML::Node f = node["frames"]) {
-          if (!f.IsMap()) r.fail(f, w + " frames must be a map from names to points");
-          for (const auto& fr : f) {
-            std::string fname = lower(fr.first.as<std::string>());
-            frames[fname] = r.vec3(fr.second, w + " frame '" + fname + "'");
-          }
-        }
-        if (!frames.count("hook")) frames["hook"] = Eigen::Vector3d(0, 0, half_height_z(shape));
-        for (const auto& [fname, p] : frames) {
-          if (p.norm() > bounding_radius(shape) * 1.5 + 0.01)
-            r.fail(node["frames"] ? node["frames"] : node,
-                   w + " frame '" + fname + "' at " + fmt(p) + " lies far outside the body");
-        }
-      };
-      form(n, what, body.shape, body.frames);
-      if (YAML::Node b = n["bent"]) {
-        // The form `bend` gives it: a shape and frames of their own.
-        std::string w = what + " bent form";
-        if (!b.IsMap()) r.fail(b, w + " must be a map: a shape and frames");
-        r.expect_map(b, w, {"box", "sphere", "cylinder", "capsule", "mesh", "frames"});
-        body.bent.emplace();
-        form(b, w, body.bent->shape, body.bent->frames);
-      }
-      if (YAML::Node h = n["needs-hook"]) {
-        if (!h.IsScalar() || (h.Scalar() != "true" && h.Scalar() != "false"))
-          r.fail(h, what + " needs-hook must be true or false");
-        body.needs_hook = h.Scalar() == "true";
-      }
-      BodyState st;
-      st.X_WB = r.pose(r.need(n, "pose", what), what + " pose");
-      body_nodes[name] = n;
-      scene.bodies.push_back(std::move(body));
-      scene.initial.bodies.push_back(st);
-    }
+// An arm: its URDF, its base, its initial joints; the hand's pose is where they put it. Returns
+// the node a collision of the actor points at.
+YAML::Node read_arm(const Reader& r, const YAML::Node& a, Scene& scene) {
+  const char* sec = "arm actor";
+  ArmOptions options;
+  options.X_WB = r.pose(a["base"], "arm base");
+  options.gripper_link = r.text(a, sec, "gripper-link", "arm");
+  std::shared_ptr<Arm> arm;
+  try {
+    arm = std::make_shared<Arm>(read_urdf(r.file(a, sec, "urdf", "arm"), options));
+  } catch (const ArmError& e) {
+    r.fail(a["urdf"], e.what());
   }
-  // Bodies in name order, so that the world bytes do not depend on the file's order.
+  const YAML::Node joints = a["joints"];
+  if (!joints.IsSequence() || static_cast<int>(joints.size()) != arm->dof())
+    r.fail(joints, "arm joints must be a list of " + std::to_string(arm->dof()) +
+                       " joint positions (rad or m), in the chain's order");
+  Eigen::VectorXd q(arm->dof());
+  const WorldKey any{.section = sec,
+                     .key = "joints",
+                     .value = WorldValue::kNumber,
+                     .help = find_world_key(sec, "joints")->help};
+  for (int i = 0; i < arm->dof(); ++i) {
+    const ArmJoint& j = arm->joints[i];
+    const YAML::Node v = joints[i];
+    q[i] = r.number_in(v, any, "arm joint " + j.name);
+    if (q[i] < j.lower || q[i] > j.upper)
+      r.fail(v, "arm joint " + j.name + " at " + fmt(q[i]) + " is outside its limits [" +
+                    fmt(j.lower) + ", " + fmt(j.upper) + "]");
+  }
+  scene.initial.q = q;
+  scene.initial.X_WA = gripper_pose(*arm, q);
+  scene.arm = std::move(arm);
+  return joints;
+}
+
+// The actor: a crow or an arm, its name and its region; the head (grasp frame) in the region.
+// Returns the node a collision of the actor in the initial world points at.
+YAML::Node read_actor(const Reader& r, const YAML::Node& root, const ObjectNames& names,
+                      Scene& scene) {
+  const YAML::Node a = r.get(root, "world", "actor");
+  if (!a.IsMap()) r.fail(a, "actor must be a map");
+  const std::string kind = r.text(a, "actor", "kind", "actor");
+  const bool arm = kind == "arm";
+  const char* sec = arm ? "arm actor" : "actor";
+  r.section(a, sec, "actor");
+  Crow& crow = scene.actor;
+  if (arm) crow.kind = Crow::Kind::kArm;
+  crow.name = lower(r.text(a, sec, "name", "actor"));
+  if (a["name"]) names.check(a["name"], crow.name, "actor");
+  crow.region = r.boxes(a["region"], "actor region");
+  const YAML::Node pose = arm ? read_arm(r, a, scene) : read_crow(r, a, scene);
+  const Eigen::Vector3d head = scene.initial.X_WA.translation();
+  const bool inside = std::any_of(crow.region.begin(), crow.region.end(),
+                                  [&](const Eigen::AlignedBox3d& b) { return b.contains(head); });
+  if (!inside)
+    r.fail(pose, std::string("the actor's ") + (arm ? "grasp frame" : "head") + " at " + fmt(head) +
+                     " is outside its region");
+  return pose;
+}
+
+// The bodies, in the file's order; `nodes` gets each body's node by name.
+void read_bodies(const Reader& r, const YAML::Node& root, const ObjectNames& names, Scene& scene,
+                 std::map<std::string, YAML::Node>& nodes) {
+  const YAML::Node bodies = r.get(root, "world", "bodies");
+  if (!bodies) return;
+  if (!bodies.IsMap()) r.fail(bodies, "bodies must be a map from names to bodies");
+  for (const auto& kv : bodies) {
+    const std::string name = lower(kv.first.as<std::string>());
+    const std::string what = "body '" + name + "'";
+    if (nodes.count(name)) r.fail(kv.first, what + " is declared twice");
+    if (name == scene.actor.name) r.fail(kv.first, what + " has the actor's name");
+    names.check(kv.first, name, "body");
+    const YAML::Node& n = kv.second;
+    r.section(n, "body", what);
+    Body body;
+    body.name = name;
+    read_form(r, n, "body", what, body.shape, body.frames);
+    if (const YAML::Node b = n["bent"]) {
+      const std::string w = what + " bent form";
+      if (!b.IsMap()) r.fail(b, w + " must be a map: a shape and frames");
+      r.section(b, "bent", w);
+      body.bent.emplace();
+      read_form(r, b, "bent", w, body.bent->shape, body.bent->frames);
+    }
+    body.needs_hook = r.boolean(n, "body", "needs-hook", what);
+    BodyState st;
+    st.X_WB = r.pose(n["pose"], what + " pose");
+    nodes[name] = n;
+    scene.bodies.push_back(std::move(body));
+    scene.initial.bodies.push_back(st);
+  }
+}
+
+// Bodies in name order, so that the world bytes do not depend on the file's order.
+void sort_bodies(Scene& scene) {
   std::vector<size_t> order(scene.bodies.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(),
@@ -439,17 +516,41 @@ Scene read(const YAML::Node& root, const std::string& path,
   }
   scene.bodies = std::move(bodies);
   scene.initial.bodies = std::move(states);
-  scene.initial = quantised(scene, scene.initial);
+}
 
+// No two things in collision in the initial world; the error points at the body that collides
+// (the later one in the file if both are bodies) or at the actor's pose.
+void check_initial_world(const Reader& r, const Scene& scene,
+                         const std::map<std::string, YAML::Node>& body_nodes,
+                         const YAML::Node& actor_pose) {
   Collider collider(scene);
   for (const Collision& c : collider.collisions(scene, scene.initial)) {
-    // Point at the body that collides (the later one in the file if both are bodies).
-    Piece p = c.b.kind == Piece::kBody ? c.b : c.a;
-    YAML::Node at = p.kind == Piece::kBody ? body_nodes[scene.bodies[p.body].name]["pose"] : pose;
+    const Piece p = c.b.kind == Piece::kBody ? c.b : c.a;
+    const YAML::Node at =
+        p.kind == Piece::kBody ? body_nodes.at(scene.bodies[p.body].name)["pose"] : actor_pose;
     r.fail(at, collider.name(c.a, scene) + " and " + collider.name(c.b, scene) +
                    " are in collision in the initial world (overlap " + fmt(-c.distance * 1000) +
                    " mm, tolerance " + fmt(scene.tolerances.contact * 1000) + " mm)");
   }
+}
+
+Scene read(const YAML::Node& root, const std::string& path,
+           const std::vector<std::string>& objects) {
+  const Reader r(path);
+  Scene scene;
+  scene.file = path;
+  r.section(root, "world", "the world");
+  read_tolerances(r, root, scene);
+  scene.refine.max_outcomes = r.integer(root, "world", "outcomes", "");
+  scene.refine.motion = r.text(root, "world", "motion", "");
+  scene.environment = read_environment(r, root);
+  const ObjectNames names(r, objects);
+  const YAML::Node actor_pose = read_actor(r, root, names, scene);
+  std::map<std::string, YAML::Node> body_nodes;
+  read_bodies(r, root, names, scene, body_nodes);
+  sort_bodies(scene);
+  scene.initial = quantised(scene, scene.initial);
+  check_initial_world(r, scene, body_nodes, actor_pose);
   return scene;
 }
 

@@ -728,7 +728,7 @@ TEST(ArmActor, ABadArmIsRefusedWithItsPlace) {
   e = arm_world_error("  kind: arm\n", "  kind: arm\n  head-radius: 0.02\n");
   EXPECT_NE(e.find("head-radius"), std::string::npos) << e;
   e = arm_world_error("  kind: arm\n", "  kind: robot\n");
-  EXPECT_NE(e.find("actor kind 'robot' is not known (known: crow, arm)"), std::string::npos) << e;
+  EXPECT_NE(e.find("actor kind must be crow or arm, not 'robot'"), std::string::npos) << e;
   // The hand turned a quarter about its approach axis over T1: a finger through the stick, a
   // collision in the initial world, named.
   const Scene scene = read_world_file(kArmWorld);

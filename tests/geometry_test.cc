@@ -17,6 +17,7 @@
 #include "geometry/scene.h"
 #include "geometry/steps.h"
 #include "geometry/world_file.h"
+#include "geometry/world_schema.h"
 #include "tests/fcl_check.h"
 
 namespace {
@@ -76,11 +77,14 @@ TEST(WorldFile, ErrorsNameTheLineColumnAndWhatWasExpected) {
             "w.yaml:7:5: error: unknown key 'capsul' in body 'stick' (expected one of: box, "
             "sphere, cylinder, capsule, mesh, pose, frames, bent, needs-hook)");
   EXPECT_EQ(world_error(with("radius: 0.004", "radius: thin")),
-            "w.yaml:7:23: error: body 'stick' capsule radius must be a number, not 'thin'");
+            "w.yaml:7:23: error: body 'stick' capsule radius must be a number > 0, not 'thin'; "
+            "radius: the capsule's radius (m)");
   EXPECT_EQ(world_error(with("radius: 0.004", "radius: -1")),
-            "w.yaml:7:23: error: body 'stick' capsule radius must be positive");
+            "w.yaml:7:23: error: body 'stick' capsule radius must be a number > 0, not '-1'; "
+            "radius: the capsule's radius (m)");
   EXPECT_EQ(world_error(with("xyz: [0.2, 0, 0.1]", "xyz: [0.2, 0]")),
-            "w.yaml:8:17: error: body 'stick' pose xyz must be a list of three numbers");
+            "w.yaml:8:17: error: body 'stick' pose xyz must be a list of three numbers; xyz: the "
+            "position (m)");
   EXPECT_EQ(world_error(with("xyz: [0, 0, 0.1]", "xyz: [0, 0, 0.3]")),
             "w.yaml:2:9: error: the actor's head at (0, 0, 0.3) is outside its region");
   // The stick overlaps the head.
@@ -105,6 +109,87 @@ TEST(WorldFile, ErrorsNameTheLineColumnAndWhatWasExpected) {
     EXPECT_STREQ(e.what(), "w.yaml:6:3: error: body 'stick' is not an object of the problem");
   }
   EXPECT_NE(world_error("").find("the world file is empty"), std::string::npos);
+}
+
+// The table of keys in docs/geometry.md is the reader's schema.
+TEST(WorldSchema, TheDocsTableIsTheSchema) {
+  const std::string docs = read_file(kSource + "/docs/geometry.md");
+  const std::string begin = "<!-- world-keys begin -->\n", end = "<!-- world-keys end -->";
+  const size_t a = docs.find(begin), b = docs.find(end);
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  EXPECT_EQ(docs.substr(a + begin.size(), b - a - begin.size()), world_schema_markdown())
+      << "docs/geometry.md's table of keys differs from geometry/world_schema.cc; the schema's "
+         "table is:\n"
+      << world_schema_markdown();
+}
+
+// Every section a key names exists, every default is a value its key accepts, and the reader
+// applies the defaults (those of the structs it fills, too).
+TEST(WorldSchema, SectionsExistAndDefaultsAreValuesTheReaderApplies) {
+  for (const WorldKey& k : world_schema()) {
+    const std::string of = k.of;
+    if ((k.value == WorldValue::kMap || k.value == WorldValue::kList ||
+         k.value == WorldValue::kNames) &&
+        of != "number" && of != "point")
+      EXPECT_FALSE(world_section(of).empty()) << k.section << " " << k.key << " names " << of;
+    EXPECT_FALSE(k.required && *k.fallback) << k.key << ": required and a default";
+    EXPECT_NE(std::string(k.help), "") << k.key;
+    if ((k.value == WorldValue::kNumber || k.value == WorldValue::kInteger) && *k.fallback) {
+      const double v = std::stod(k.fallback);
+      EXPECT_TRUE(k.lo_open ? v > k.lo : v >= k.lo) << k.key;
+      EXPECT_LE(v, k.hi) << k.key;
+    }
+  }
+  EXPECT_EQ(find_world_key("tolerances", "nope"), nullptr);
+  const Scene s = read_world_text(kMinimal, "w.yaml");
+  auto fallback = [](const char* section, const char* key) {
+    return std::stod(find_world_key(section, key)->fallback);
+  };
+  EXPECT_EQ(s.tolerances.contact, fallback("tolerances", "contact"));
+  EXPECT_EQ(s.tolerances.position_quantum, fallback("tolerances", "position-quantum"));
+  EXPECT_EQ(s.tolerances.angle_quantum, fallback("tolerances", "angle-quantum"));
+  EXPECT_EQ(s.refine.max_outcomes, fallback("world", "outcomes"));
+  EXPECT_EQ(s.refine.motion, find_world_key("world", "motion")->fallback);
+  EXPECT_EQ(s.actor.name, find_world_key("actor", "name")->fallback);
+  EXPECT_EQ(s.actor.head_radius, fallback("actor", "head-radius"));
+  EXPECT_EQ(s.actor.beak_length, fallback("actor", "beak-length"));
+  EXPECT_EQ(s.actor.beak_radius, fallback("actor", "beak-radius"));
+  EXPECT_FALSE(s.bodies[0].needs_hook);
+  // The structs' own defaults are the schema's (code that builds a Scene without a file).
+  const Tolerances t;
+  EXPECT_EQ(t.contact, s.tolerances.contact);
+  EXPECT_EQ(t.position_quantum, s.tolerances.position_quantum);
+  EXPECT_EQ(t.angle_quantum, s.tolerances.angle_quantum);
+  const Crow c;
+  EXPECT_EQ(c.head_radius, s.actor.head_radius);
+  EXPECT_EQ(c.beak_length, s.actor.beak_length);
+  EXPECT_EQ(c.beak_radius, s.actor.beak_radius);
+  EXPECT_EQ(RefineOptions().max_outcomes, s.refine.max_outcomes);
+}
+
+// A range and a required key come from the table, with the key's help in the message.
+TEST(WorldSchema, ErrorsQuoteTheKeysHelp) {
+  auto with = [](const std::string& from, const std::string& to) {
+    std::string t = kMinimal;
+    return t.replace(t.find(from), from.size(), to);
+  };
+  EXPECT_EQ(world_error("outcomes: 33\n" + std::string(kMinimal)),
+            "w.yaml:1:11: error: outcomes must be a whole number from 1 to 32, not '33'; outcomes: "
+            "the distinct outcomes kept per step (geometric backtracking)");
+  EXPECT_EQ(world_error("outcomes: 2.5\n" + std::string(kMinimal)).substr(0, 60),
+            "w.yaml:1:11: error: outcomes must be a whole number from 1 t");
+  EXPECT_EQ(world_error("tolerances: {angle-quantum: 0.02}\n" + std::string(kMinimal)),
+            "w.yaml:1:29: error: tolerances angle-quantum must be a number > 0, <= 0.01, not "
+            "'0.02'; angle-quantum: the step of quaternion components in the world bytes");
+  EXPECT_EQ(world_error(with("    pose: {xyz: [0.2, 0, 0.1]}\n", "")),
+            "w.yaml:7:5: error: body 'stick' needs 'pose': its initial pose");
+  EXPECT_EQ(world_error("motion: fast\n" + std::string(kMinimal)),
+            "w.yaml:1:9: error: motion must be plan, require or off, not 'fast'; motion: the "
+            "geometry plugin's motion option where the command line gives none");
+  EXPECT_NE(world_error(with("capsule: {radius: 0.004, length: 0.1}", "box: {size: [0.1, 0, 0.01]}"))
+                .find("body 'stick' box size must be a list of three numbers, each > 0, not '0'"),
+            std::string::npos);
 }
 
 TEST(WorldBytes, EqualWorldsAreEqualBytesWhateverTheFileOrder) {
