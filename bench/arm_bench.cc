@@ -21,6 +21,7 @@
 #include <string>
 
 #include "geometry/arm.h"
+#include "geometry/urdf.h"
 #include "geometry/motion.h"
 #include "geometry/steps.h"
 #include "geometry/world_file.h"

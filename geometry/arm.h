@@ -1,9 +1,9 @@
 // A serial manipulator: a base pose in W, a chain of moving joints from a base link to a gripper
 // link, collision shapes on the links, and a gripper frame (the grasp point with an approach
-// axis). Read from URDF (read_urdf: Debian's urdfdom, whose types stay in arm.cc) or filled in by
-// hand (Arm is a plain struct; validate() checks one).
+// axis). Read from URDF (geometry/urdf.h: read_urdf) or filled in by hand (Arm is a plain struct;
+// validate() checks one). Kinematics and link collisions in arm.cc, inverse kinematics in ik.cc.
 //
-//   ArmOptions options;
+//   ArmOptions options;                                               // geometry/urdf.h
 //   options.X_WB = X_WB;                                              // the base in W
 //   Arm arm = read_urdf("robots/betty-arm.urdf", options);
 //   Eigen::VectorXd q = middle_configuration(arm);
@@ -91,31 +91,15 @@ struct Arm {
   int dof() const { return static_cast<int>(joints.size()); }
 };
 
+// A continuous joint has no limits; a revolute or prismatic one has both.
+inline bool has_limits(const ArmJoint& j) {
+  return j.type != JointType::kContinuous;
+}
+
 // Throws ArmError naming what is inconsistent: links and joints that do not match, an axis that
 // is not a unit vector, limits that are not lower < upper (continuous: none), a shape or the
 // gripper on a link that does not exist, a non-positive size.
 void validate(const Arm& arm);
-
-struct ArmOptions {
-  std::string base_link;     // "": the URDF's root link
-  std::string gripper_link;  // "": the single leaf link below the base
-  Eigen::Isometry3d X_LG = Eigen::Isometry3d::Identity();  // G in the gripper link's frame
-  Eigen::Vector3d approach_G = Eigen::Vector3d::UnitZ();
-  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // the base link's pose in W
-};
-
-// Reads a URDF file. The links from the base to the gripper link must form a serial chain of
-// revolute, continuous, prismatic and fixed joints; links hanging off it (or below the gripper)
-// must be joined by fixed joints only and are folded into the link they hang on. Revolute and
-// prismatic joints need limits. Collision geometry: boxes, spheres and cylinders (URDF's
-// cylinders lie along z, betty's along x: turned by a fixed rotation about y). Visual elements
-// are ignored. Errors throw ArmError naming the file (missing or unreadable, malformed XML with
-// its line:column, no such link, not a serial chain, a joint without limits, an unsupported joint
-// or geometry); urdfdom's own console messages are captured into it, never printed.
-Arm read_urdf(const std::string& file, const ArmOptions& options = {});
-// The same from text in memory (`file` only names it in messages).
-Arm read_urdf_text(const std::string& text, const std::string& file,
-                   const ArmOptions& options = {});
 
 // Forward kinematics, on any scalar (double, or ceres::Jet for automatic derivatives).
 template <typename T>

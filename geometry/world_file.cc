@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "geometry/arm.h"
+#include "geometry/urdf.h"
 #include "geometry/collision.h"
 #include "geometry/world_schema.h"
 

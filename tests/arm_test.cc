@@ -2,6 +2,7 @@
 // and its errors, forward kinematics against poses computed by hand, inverse kinematics on random
 // reachable targets, and link collisions checked again by FCL directly (tests/fcl_check.h).
 #include "geometry/arm.h"
+#include "geometry/urdf.h"
 
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
