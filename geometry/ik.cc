@@ -148,8 +148,11 @@ std::vector<Eigen::VectorXd> ik_starts(const Arm& arm, const Eigen::VectorXd& se
 
 }  // namespace
 
-IkResult solve_ik(const Arm& arm, const IkTarget& target, const Eigen::VectorXd& seed,
-                  const IkOptions& options) {
+namespace {
+
+// Throws ArmError for what solve_ik refuses (arm.h).
+void check_request(const Arm& arm, const IkTarget& target, const Eigen::VectorXd& seed,
+                   const IkOptions& options) {
   std::string why;
   if (!options.valid(&why)) throw ArmError("solve_ik: invalid options: " + why);
   if (seed.size() != arm.dof())
@@ -163,7 +166,54 @@ IkResult solve_ik(const Arm& arm, const IkTarget& target, const Eigen::VectorXd&
     throw ArmError("solve_ik: R_WG is not a rotation");
   if (target.R_WG && !(target.R_WG->determinant() > 0))
     throw ArmError("solve_ik: R_WG is not a rotation");
+}
 
+// One solve from q (changed in place): the position residual, the direction residuals the target
+// asks for, the joint limits as bounds. Returns Ceres' iterations.
+int solve_from(const Arm& arm, const IkTarget& target, double w, const ceres::Solver::Options& so,
+               Eigen::VectorXd& q) {
+  const int n = arm.dof();
+  ceres::Problem problem;
+  problem.AddResidualBlock(cost(new PositionResidual{arm, target.p_WG}, n, 3), nullptr, q.data());
+  if (target.approach_W) {
+    auto* f = new DirectionResidual{arm, {{arm.gripper.approach_G, *target.approach_W}}, w};
+    problem.AddResidualBlock(cost(f, n, 3), nullptr, q.data());
+  }
+  if (target.R_WG) {
+    auto* f = new DirectionResidual{arm, {}, w / std::sqrt(2.0)};
+    for (int k = 0; k < 3; ++k) f->axes.emplace_back(Eigen::Vector3d::Unit(k), target.R_WG->col(k));
+    problem.AddResidualBlock(cost(f, n, 9), nullptr, q.data());
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!has_limits(arm.joints[i])) continue;
+    problem.SetParameterLowerBound(q.data(), i, arm.joints[i].lower);
+    problem.SetParameterUpperBound(q.data(), i, arm.joints[i].upper);
+  }
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  return summary.num_successful_steps + summary.num_unsuccessful_steps;
+}
+
+// The position and angle errors forward kinematics gives at q.
+std::pair<double, double> ik_errors(const Arm& arm, const IkTarget& target,
+                                    const Eigen::VectorXd& q) {
+  const Eigen::Isometry3d X_WG = gripper_pose(arm, q);
+  const double position = (X_WG.translation() - target.p_WG).norm();
+  double angle = 0;
+  if (target.approach_W) {
+    const Eigen::Vector3d a = X_WG.linear() * arm.gripper.approach_G;
+    angle = std::acos(std::clamp(a.dot(*target.approach_W), -1.0, 1.0));
+  } else if (target.R_WG) {
+    angle = Eigen::AngleAxisd(target.R_WG->transpose() * X_WG.linear()).angle();
+  }
+  return {position, angle};
+}
+
+}  // namespace
+
+IkResult solve_ik(const Arm& arm, const IkTarget& target, const Eigen::VectorXd& seed,
+                  const IkOptions& options) {
+  check_request(arm, target, seed, options);
   const int n = arm.dof();
   const double w = options.orientation_weight;
   const bool oriented = target.approach_W || target.R_WG;
@@ -171,7 +221,6 @@ IkResult solve_ik(const Arm& arm, const IkTarget& target, const Eigen::VectorXd&
   const double good =
       0.01 * std::min(options.position_tolerance, oriented ? w * options.angle_tolerance : 1e9);
   ReachedCallback reached(0.5 * good * good);
-
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = options.max_iterations;
@@ -182,49 +231,15 @@ IkResult solve_ik(const Arm& arm, const IkTarget& target, const Eigen::VectorXd&
   so.num_threads = 1;
   so.callbacks.push_back(&reached);
 
-  // The errors FK gives at q.
-  auto errors = [&](const Eigen::VectorXd& q) {
-    const Eigen::Isometry3d X_WG = gripper_pose(arm, q);
-    const double position = (X_WG.translation() - target.p_WG).norm();
-    double angle = 0;
-    if (target.approach_W) {
-      const Eigen::Vector3d a = X_WG.linear() * arm.gripper.approach_G;
-      angle = std::acos(std::clamp(a.dot(*target.approach_W), -1.0, 1.0));
-    } else if (target.R_WG) {
-      angle = Eigen::AngleAxisd(target.R_WG->transpose() * X_WG.linear()).angle();
-    }
-    return std::pair{position, angle};
-  };
-
   IkResult result;
   for (const Eigen::VectorXd& start : ik_starts(arm, seed, options)) {
     Eigen::VectorXd q = start;
-    ceres::Problem problem;
-    problem.AddResidualBlock(cost(new PositionResidual{arm, target.p_WG}, n, 3), nullptr, q.data());
-    if (target.approach_W) {
-      auto* f = new DirectionResidual{arm, {{arm.gripper.approach_G, *target.approach_W}}, w};
-      problem.AddResidualBlock(cost(f, n, 3), nullptr, q.data());
-    }
-    if (target.R_WG) {
-      auto* f = new DirectionResidual{arm, {}, w / std::sqrt(2.0)};
-      for (int k = 0; k < 3; ++k)
-        f->axes.emplace_back(Eigen::Vector3d::Unit(k), target.R_WG->col(k));
-      problem.AddResidualBlock(cost(f, n, 9), nullptr, q.data());
-    }
-    for (int i = 0; i < n; ++i) {
-      if (!has_limits(arm.joints[i])) continue;
-      problem.SetParameterLowerBound(q.data(), i, arm.joints[i].lower);
-      problem.SetParameterUpperBound(q.data(), i, arm.joints[i].upper);
-    }
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
+    const int iterations = solve_from(arm, target, w, so, q);
     ++result.solves;
-    const int iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
     result.iterations += iterations;
-
     for (int i = 0; i < n; ++i)
       if (!has_limits(arm.joints[i])) q[i] = seed[i] + std::remainder(q[i] - seed[i], 2 * M_PI);
-    const auto [position, angle] = errors(q);
+    const auto [position, angle] = ik_errors(arm, target, q);
     if (!(position <= options.position_tolerance) || !(angle <= options.angle_tolerance) ||
         !within_limits(arm, q))
       continue;
@@ -253,8 +268,5 @@ IkResult solve_ik(const Arm& arm, const IkTarget& target, const Eigen::VectorXd&
                    });
   return result;
 }
-
-// ---------------------------------------------------------------------------------------------
-// Collision
 
 }  // namespace betty::geometry

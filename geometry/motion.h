@@ -138,6 +138,12 @@ class MotionPlanner {
                                     const Eigen::Isometry3d& X, const Eigen::VectorXd* q,
                                     double fraction, int segment, double allowed) const;
   double outside(const Eigen::Vector3d& p) const;  // how far p is outside the region
+  // How far outside the region a path between these ends may take the head.
+  double allowance(const Eigen::Vector3d& start, const Eigen::Vector3d& end) const;
+  std::optional<Eigen::VectorXd> follow(const Eigen::Isometry3d& X, const Eigen::VectorXd& q) const;
+  std::optional<MotionBlock> links_between(const Setup& s, const Eigen::VectorXd& a,
+                                           const Eigen::VectorXd& b, const Eigen::Isometry3d& X,
+                                           double fraction, int segment, int& samples) const;
   std::vector<PairRef> near(const Setup& s, const std::vector<Eigen::Isometry3d>& path) const;
   // The pairs of `s` near some of `paths` (MotionInputs::near), in s's order.
   std::vector<Pair> near_pairs(const Setup& s,

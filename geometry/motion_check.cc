@@ -86,6 +86,42 @@ std::vector<Pair> MotionPlanner::near_pairs(
   return out;
 }
 
+// The head stays in its region; where a step left it a little outside (letting go draws the head
+// back along a contact normal), no farther out than at the farther end.
+double MotionPlanner::allowance(const Eigen::Vector3d& start, const Eigen::Vector3d& end) const {
+  return std::min(kOutsideAllowance, std::max(outside(start), outside(end))) + 1e-6;
+}
+
+// The arm's joints with the hand at X, by inverse kinematics from q (one start, so that it stays
+// on its branch), or none.
+std::optional<Eigen::VectorXd> MotionPlanner::follow(const Eigen::Isometry3d& X,
+                                                     const Eigen::VectorXd& q) const {
+  IkTarget target;
+  target.p_WG = X.translation();
+  target.R_WG = X.rotation();
+  IkOptions options;
+  options.starts = 1;
+  options.max_solutions = 1;
+  const IkResult ik = solve_ik(*scene_.arm, target, q, options);
+  if (ik.solutions.empty()) return std::nullopt;
+  return ik.solutions[0].q;
+}
+
+// The links (not the hand) on joint-space samples strictly between a and b, with the hand at X.
+std::optional<MotionBlock> MotionPlanner::links_between(const Setup& s, const Eigen::VectorXd& a,
+                                                        const Eigen::VectorXd& b,
+                                                        const Eigen::Isometry3d& X, double fraction,
+                                                        int segment, int& samples) const {
+  const double span = (b - a).cwiseAbs().maxCoeff() * s.reach;
+  const int m = static_cast<int>(std::ceil(span / options_.check_step));
+  for (int k = 1; k < m; ++k) {
+    const Eigen::VectorXd qk = a + (b - a) * (static_cast<double>(k) / m);
+    ++samples;
+    if (auto block = sample(s, {}, X, &qk, fraction, segment, 1e9)) return block;
+  }
+  return std::nullopt;
+}
+
 std::optional<MotionBlock> MotionPlanner::check(const Setup& s,
                                                 const std::vector<Eigen::Isometry3d>& path,
                                                 int& samples,
@@ -98,11 +134,7 @@ std::optional<MotionBlock> MotionPlanner::check(const Setup& s,
                       s.lever * turn_between(path[i], path[i + 1]));
     total += lengths.back();
   }
-  // The head stays in its region; where a step left it a little outside (letting go draws the
-  // head back along a contact normal), no farther out than at the farther end.
-  const double allowed = std::min(kOutsideAllowance, std::max(outside(path.front().translation()),
-                                                              outside(path.back().translation()))) +
-                         1e-6;
+  const double allowed = allowance(path.front().translation(), path.back().translation());
   // An arm follows the hand by inverse kinematics from the joints of the sample before; where a
   // joint turns much between two samples (a posture near a singularity), the links are checked
   // on joint-space samples between them too.
@@ -112,18 +144,6 @@ std::optional<MotionBlock> MotionPlanner::check(const Setup& s,
     joints->clear();
     if (arm) joints->push_back(q);
   }
-  auto links_between = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b,
-                           const Eigen::Isometry3d& X, double fraction,
-                           int segment) -> std::optional<MotionBlock> {
-    const double span = (b - a).cwiseAbs().maxCoeff() * s.reach;
-    const int m = static_cast<int>(std::ceil(span / options_.check_step));
-    for (int k = 1; k < m; ++k) {
-      const Eigen::VectorXd qk = a + (b - a) * (static_cast<double>(k) / m);
-      ++samples;
-      if (auto block = sample(s, {}, X, &qk, fraction, segment, 1e9)) return block;
-    }
-    return std::nullopt;
-  };
   double done = 0;
   for (size_t i = 0; i + 1 < path.size(); ++i) {
     const int n = std::max(1, static_cast<int>(std::ceil(lengths[i] / options_.check_step)));
@@ -134,14 +154,8 @@ std::optional<MotionBlock> MotionPlanner::check(const Setup& s,
       const double fraction = total > 0 ? (done + t * lengths[i]) / total : 1.0;
       const int segment = static_cast<int>(i);
       if (arm) {
-        IkTarget target;
-        target.p_WG = X.translation();
-        target.R_WG = X.rotation();
-        IkOptions options;
-        options.starts = 1;
-        options.max_solutions = 1;
-        const IkResult ik = solve_ik(*scene_.arm, target, q, options);
-        if (ik.solutions.empty())
+        const std::optional<Eigen::VectorXd> next = follow(X, q);
+        if (!next)
           return MotionBlock{Piece::head(),
                              Piece::head(),
                              0,
@@ -149,9 +163,8 @@ std::optional<MotionBlock> MotionPlanner::check(const Setup& s,
                              segment,
                              X.translation(),
                              "the arm cannot follow its hand"};
-        const Eigen::VectorXd next = ik.solutions[0].q;
-        if (auto block = links_between(q, next, X, fraction, segment)) return block;
-        q = next;
+        if (auto block = links_between(s, q, *next, X, fraction, segment, samples)) return block;
+        q = *next;
       }
       if (auto block = sample(s, pairs, X, arm ? &q : nullptr, fraction, segment, allowed))
         return block;
@@ -170,7 +183,8 @@ std::optional<MotionBlock> MotionPlanner::check(const Setup& s,
                          static_cast<int>(path.size()) - 2,
                          path.back().translation(),
                          "the arm reaches the end in another posture"};
-    if (auto block = links_between(q, s.q_to, path.back(), 1.0, static_cast<int>(path.size()) - 2))
+    if (auto block = links_between(s, q, s.q_to, path.back(), 1.0,
+                                   static_cast<int>(path.size()) - 2, samples))
       return block;
     if (joints) joints->back() = s.q_to;
   }
@@ -183,10 +197,7 @@ std::optional<MotionBlock> MotionPlanner::check_joints(const Setup& s,
   std::vector<Eigen::Isometry3d> hands;
   for (const Eigen::VectorXd& q : qs) hands.push_back(gripper_pose(*scene_.arm, q));
   const std::vector<PairRef> pairs = near(s, hands);
-  const double allowed =
-      std::min(kOutsideAllowance, std::max(outside(hands.front().translation()),
-                                           outside(hands.back().translation()))) +
-      1e-6;
+  const double allowed = allowance(hands.front().translation(), hands.back().translation());
   for (size_t i = 0; i + 1 < qs.size(); ++i) {
     const double span = (qs[i + 1] - qs[i]).cwiseAbs().maxCoeff() * s.reach;
     const int n = std::max(1, static_cast<int>(std::ceil(span / options_.check_step)));

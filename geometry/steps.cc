@@ -622,6 +622,40 @@ std::optional<StepOutcome> Steps::unhook(const WorldState& s, int x, int y) cons
   return StepOutcome{*next, motion(s, next->X_WA)};
 }
 
+// Starts independent of where the actor is now (see starts()): at the box's centre, turned about
+// the vertical so that the chain points ahead, half or fully to either side. (An arm's hand turned
+// likewise from the initial hand's orientation.)
+std::vector<Eigen::Isometry3d> Steps::bring_starts(const Eigen::AlignedBox3d& box) const {
+  std::vector<Eigen::Isometry3d> out;
+  const Eigen::Matrix3d R0 =
+      scene_.arm ? Eigen::Matrix3d(scene_.initial.X_WA.rotation()) : Eigen::Matrix3d::Identity();
+  for (double yaw : {0.0, 0.8, -0.8, 1.57, -1.57}) {
+    Eigen::Isometry3d a = Eigen::Isometry3d::Identity();
+    a.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * R0;
+    a.translation() = box.center();
+    out.push_back(a);
+  }
+  return out;
+}
+
+// Whether x, brought to where it lies in `next`, can be taken then: x unhooked and the tool in
+// the beak let go, as the plan's next steps would (x comes to rest, the tool comes to rest too,
+// on x perhaps, the head draws back), and then exactly the predicate (no hint from the bring's
+// pose of the empty beak): a bring must not promise a grasp that the grasp step cannot find.
+bool Steps::takeable_after_bring(const WorldState& next, int x) const {
+  WorldState let_go = next;
+  std::optional<StepOutcome> step = unhook(let_go, x, let_go.bodies[x].holder);
+  if (!step) return false;
+  let_go = step->state;
+  for (size_t b = 0; b < let_go.bodies.size(); ++b) {
+    if (let_go.bodies[b].holder != BodyState::kActor) continue;
+    step = release(let_go, static_cast<int>(b));
+    if (!step) return false;
+    let_go = step->state;
+  }
+  return reachable(let_go, x);
+}
+
 std::vector<StepOutcome> Steps::bring(const WorldState& s, int x) const {
   // x must be carried through a chain, not held in the beak itself.
   if (!held_by_actor(s, x) || s.bodies[x].holder == BodyState::kActor) return {};
@@ -643,24 +677,13 @@ std::vector<StepOutcome> Steps::bring(const WorldState& s, int x) const {
   double lever_now = lever(s);
   std::vector<StepOutcome> found;
   Eigen::Vector3d handle_W = s.X_WA * handle_A;
-  for (size_t i = 0; i < crow.region.size(); ++i) {
-    const Eigen::AlignedBox3d& box_a = crow.region[i];
-    // Starts independent of where the actor is now (see starts()): at the box's centre, turned
-    // about the vertical so that the chain points ahead, half or fully to either side.
-    // (An arm's hand turned likewise from the initial hand's orientation.)
-    std::vector<Eigen::Isometry3d> a_starts;
-    const Eigen::Matrix3d R0 =
-        scene_.arm ? Eigen::Matrix3d(scene_.initial.X_WA.rotation()) : Eigen::Matrix3d::Identity();
-    for (double yaw : {0.0, 0.8, -0.8, 1.57, -1.57}) {
-      Eigen::Isometry3d a = Eigen::Isometry3d::Identity();
-      a.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * R0;
-      a.translation() = box_a.center();
-      a_starts.push_back(a);
-    }
-    for (const Eigen::Isometry3d& a0 : a_starts) {
+  // The actor's pose A (the chain dragged along) in one region box and the empty beak's pose B,
+  // taking x's handle where A leaves it, in another; B aimed at where the handle is now.
+  const Eigen::Isometry3d aimed = starts(s, crow.grasp_point_A(), handle_W).back();
+  for (const Eigen::AlignedBox3d& box_a : crow.region) {
+    for (const Eigen::Isometry3d& a0 : bring_starts(box_a)) {
       for (const Eigen::AlignedBox3d& box_b : crow.region) {
-        // The empty beak's pose: aimed at where the handle is now, inside box_b.
-        Eigen::Isometry3d b0 = starts(s, crow.grasp_point_A(), handle_W).back();
+        Eigen::Isometry3d b0 = aimed;
         b0.translation() = box_b.center();
         double p[3], q[4], pb[3], qb[4];
         to_params(a0, p, q);
@@ -687,24 +710,7 @@ std::vector<StepOutcome> Steps::bring(const WorldState& s, int x) const {
         bool ok = usable && place(next, pose_of(p, q));
         next = quantised(scene_, next);
         ok = ok && collider_.collisions(scene_, next, &moved).empty();
-        // Unhook x and let go of the tool in the beak, as the plan's next steps would (x comes to
-        // rest, the tool comes to rest too, on x perhaps, the head draws back): can the empty
-        // beak take x then?
-        WorldState let_go = next;
-        if (ok) {
-          std::optional<StepOutcome> step = unhook(let_go, x, let_go.bodies[x].holder);
-          ok = step.has_value();
-          if (ok) let_go = step->state;
-          for (size_t b = 0; ok && b < let_go.bodies.size(); ++b) {
-            if (let_go.bodies[b].holder != BodyState::kActor) continue;
-            step = release(let_go, static_cast<int>(b));
-            ok = step.has_value();
-            if (ok) let_go = step->state;
-          }
-        }
-        // Exactly the predicate (no hint from pose B): a bring must not promise a grasp that
-        // the grasp step cannot find.
-        ok = ok && reachable(let_go, x);
+        ok = ok && takeable_after_bring(next, x);
         if (!ok) {
           ++stats_.rejected;
           continue;

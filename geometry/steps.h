@@ -142,6 +142,9 @@ class Steps {
   // that lets it go has no outcome). No rolling, no toppling.
   bool settle(WorldState& s, int x) const;
   double motion(const WorldState& from, const Eigen::Isometry3d& X_WA) const;
+  // bring's starts in a region box, and whether what it brings can be taken after it.
+  std::vector<Eigen::Isometry3d> bring_starts(const Eigen::AlignedBox3d& box) const;
+  bool takeable_after_bring(const WorldState& next, int x) const;
   // The actor's own pieces: a crow's head and beak, an arm's hand.
   std::vector<Piece> actor_pieces() const;
 
