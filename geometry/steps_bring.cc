@@ -1,0 +1,114 @@
+// Bringing a thing within reach by dragging it with the chain (geometry/steps.h: bring).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "geometry/arm.h"
+#include "geometry/steps_internal.h"
+
+namespace betty::geometry {
+
+using namespace steps_detail;
+
+// Starts independent of where the actor is now (see starts()): at the box's centre, turned about
+// the vertical so that the chain points ahead, half or fully to either side. (An arm's hand turned
+// likewise from the initial hand's orientation.)
+std::vector<Eigen::Isometry3d> Steps::bring_starts(const Eigen::AlignedBox3d& box) const {
+  std::vector<Eigen::Isometry3d> out;
+  const Eigen::Matrix3d R0 =
+      scene_.arm ? Eigen::Matrix3d(scene_.initial.X_WA.rotation()) : Eigen::Matrix3d::Identity();
+  for (double yaw : {0.0, 0.8, -0.8, 1.57, -1.57}) {
+    Eigen::Isometry3d a = Eigen::Isometry3d::Identity();
+    a.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * R0;
+    a.translation() = box.center();
+    out.push_back(a);
+  }
+  return out;
+}
+
+// Whether x, brought to where it lies in `next`, can be taken then: x unhooked and the tool in
+// the beak let go, as the plan's next steps would (x comes to rest, the tool comes to rest too,
+// on x perhaps, the head draws back), and then exactly the predicate (no hint from the bring's
+// pose of the empty beak): a bring must not promise a grasp that the grasp step cannot find.
+bool Steps::takeable_after_bring(const WorldState& next, int x) const {
+  WorldState let_go = next;
+  std::optional<StepOutcome> step = unhook(let_go, x, let_go.bodies[x].holder);
+  if (!step) return false;
+  let_go = step->state;
+  for (size_t b = 0; b < let_go.bodies.size(); ++b) {
+    if (let_go.bodies[b].holder != BodyState::kActor) continue;
+    step = release(let_go, static_cast<int>(b));
+    if (!step) return false;
+    let_go = step->state;
+  }
+  return reachable(let_go, x);
+}
+
+std::vector<StepOutcome> Steps::bring(const WorldState& s, int x) const {
+  // x must be carried through a chain, not held in the beak itself.
+  if (!held_by_actor(s, x) || s.bodies[x].holder == BodyState::kActor) return {};
+  const Crow& crow = scene_.actor;
+  Eigen::Vector3d handle_A =
+      s.X_WA.inverse() *
+      (world_pose(scene_, s, x) * scene_.bodies[x].frame("handle", s.bodies[x].form));
+
+  // Every body not carried is an obstacle, near or far: the actor may go anywhere in its region.
+  const auto [moving, moved, obstacles] = pieces(s, std::numeric_limits<double>::infinity());
+  const std::vector<MovingPiece> hand(moving.begin(),
+                                      moving.begin() + actor_pieces().size());  // head and beak
+  std::vector<Pair> pairs, hand_pairs;
+  for (const Obstacle& o : obstacles) {
+    for (const MovingPiece& m : moving)
+      if (!collider_.contacts().may_touch(m.piece, o.piece, s)) pairs.push_back({m, o, true});
+    for (const MovingPiece& m : hand) hand_pairs.push_back({m, o, true});
+  }
+  double lever_now = lever(s);
+  std::vector<StepOutcome> found;
+  Eigen::Vector3d handle_W = s.X_WA * handle_A;
+  // The actor's pose A (the chain dragged along) in one region box and the empty beak's pose B,
+  // taking x's handle where A leaves it, in another; B aimed at where the handle is now.
+  const Eigen::Isometry3d aimed = starts(s, crow.grasp_point_A(), handle_W).back();
+  for (const Eigen::AlignedBox3d& box_a : crow.region) {
+    for (const Eigen::Isometry3d& a0 : bring_starts(box_a)) {
+      for (const Eigen::AlignedBox3d& box_b : crow.region) {
+        Eigen::Isometry3d b0 = aimed;
+        b0.translation() = box_b.center();
+        double p[3], q[4], pb[3], qb[4];
+        to_params(a0, p, q);
+        to_params(b0, pb, qb);
+        ceres::Problem problem;
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<HandOverCost, 3, 3, 4, 3, 4>(
+                                     new HandOverCost{crow.grasp_point_A(), handle_A}),
+                                 nullptr, p, q, pb, qb);
+        if (!pairs.empty())
+          problem.AddResidualBlock(new ClearanceCost(collider_, pairs), nullptr, p, q);
+        if (!hand_pairs.empty())
+          problem.AddResidualBlock(new ClearanceCost(collider_, hand_pairs), nullptr, pb, qb);
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<StayCost, 7, 3, 4>(
+                                     new StayCost(stay_toward(a0, q, lever_now))),
+                                 nullptr, p, q);
+        problem.SetManifold(q, new ceres::EigenQuaternionManifold);
+        problem.SetManifold(qb, new ceres::EigenQuaternionManifold);
+        bound_to(problem, p, box_a);
+        bound_to(problem, pb, box_b);
+        bool usable = solve_bounded(problem, {{p, &box_a}, {pb, &box_b}}, 80, stats_.iterations);
+        ++stats_.solves;
+
+        WorldState next = s;
+        bool ok = usable && place(next, pose_of(p, q));
+        next = quantised(scene_, next);
+        ok = ok && collider_.collisions(scene_, next, &moved).empty();
+        ok = ok && takeable_after_bring(next, x);
+        if (!ok) {
+          ++stats_.rejected;
+          continue;
+        }
+        add_distinct(found, next, motion(s, next.X_WA));
+      }
+    }
+  }
+  keep_cheapest(found, scene_.refine.max_outcomes);
+  return found;
+}
+
+}  // namespace betty::geometry

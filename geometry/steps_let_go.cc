@@ -1,0 +1,145 @@
+// Letting go and coming to rest (geometry/steps.h: release, unhook, settle).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "geometry/arm.h"
+#include "geometry/steps_internal.h"
+
+namespace betty::geometry {
+
+using namespace steps_detail;
+
+std::optional<WorldState> Steps::let_go(const WorldState& s, Piece holder, int x) const {
+  WorldState next = s;
+  next.bodies[x].holder = BodyState::kFree;
+  // A grip or a hook may overlap what it holds: once let go, the actor draws back along the
+  // normal of the overlap until they only touch.
+  std::vector<Piece> moved = actor_pieces();
+  for (size_t b = 0; b < next.bodies.size(); ++b)
+    if (held_by_actor(next, static_cast<int>(b)))
+      moved.push_back(Piece::of_body(next, static_cast<int>(b)));
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    std::optional<Overlap> o;
+    for (Piece p : holder.moves_with_actor() ? actor_pieces() : std::vector<Piece>{holder}) {
+      auto d = collider_.overlap(p, collider_.frame_of(p, scene_, next), Piece::of_body(next, x),
+                                 next.bodies[x].X_WB, false);
+      if (d && (!o || d->depth > o->depth)) o = d;
+    }
+    if (!o || o->depth <= 0.5 * scene_.tolerances.contact) break;
+    if (!std::isfinite(o->depth)) return std::nullopt;
+    Eigen::Isometry3d back = next.X_WA;
+    back.translation() += o->normal * (o->depth + 0.5 * collider_.padding());
+    if (!place(next, back)) return std::nullopt;
+  }
+  if (!settle(next, x)) return std::nullopt;
+  next = quantised(scene_, next);
+  for (size_t b = 0; b < next.bodies.size(); ++b) {
+    if (static_cast<int>(b) == x || root_holder(next, static_cast<int>(b)) == x)
+      moved.push_back(Piece::of_body(next, static_cast<int>(b)));
+  }
+  if (!collider_.collisions(scene_, next, &moved).empty()) return std::nullopt;
+  return next;
+}
+
+bool Steps::settle(WorldState& s, int x) const {
+  std::vector<int> group{x};
+  for (size_t b = 0; b < s.bodies.size(); ++b) {
+    if (static_cast<int>(b) != x && root_holder(s, static_cast<int>(b)) == x)
+      group.push_back(static_cast<int>(b));
+  }
+  std::vector<Piece> moved;
+  for (int b : group) moved.push_back(Piece::of_body(s, b));
+  // What x may rest on: the environment and the bodies that stay (not the actor and its chain,
+  // which draw back next).
+  auto clear = [&](const WorldState& w) {
+    for (const Collision& c : collider_.collisions(scene_, w, &moved)) {
+      Piece other = std::find(moved.begin(), moved.end(), c.a) != moved.end() ? c.b : c.a;
+      if (other.moves_with_actor() || other.kind == Piece::kLink) continue;
+      if (other.kind == Piece::kBody && held_by_actor(w, other.body)) continue;
+      return false;
+    }
+    return true;
+  };
+  auto moved_by = [&](const WorldState& w, const Eigen::Isometry3d& delta) {
+    WorldState out = w;
+    for (int b : group) out.bodies[b].X_WB = delta * w.bodies[b].X_WB;
+    return out;
+  };
+  if (!clear(s)) return true;  // in collision where it is: the caller's check refuses it
+  // Lie as in the initial world, turned about the vertical to keep the heading.
+  const Body& body = scene_.bodies[x];
+  const int form = s.bodies[x].form;
+  const Eigen::Vector3d along_B = body.frame("tip", form) - body.frame("handle", form);
+  const Eigen::Isometry3d& X_now = s.bodies[x].X_WB;
+  const Eigen::Matrix3d& R_init = scene_.initial.bodies[x].X_WB.rotation();
+  Eigen::Vector3d a0 = R_init * along_B, a1 = X_now.rotation() * along_B;
+  a0.z() = 0;
+  a1.z() = 0;
+  if (a0.norm() > 1e-9 && a1.norm() > 1e-9) {
+    double turn = std::atan2(a0.x() * a1.y() - a0.y() * a1.x(), a0.dot(a1));
+    Eigen::Matrix3d R_rest = Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()) * R_init;
+    Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
+    delta.linear() = R_rest * X_now.rotation().transpose();
+    delta.translation() = X_now.translation() - delta.linear() * X_now.translation();
+    WorldState level = moved_by(s, delta);
+    if (clear(level)) s = level;
+  }
+  // Straight down until it rests on something: coarse steps, then bisection.
+  constexpr double kStep = 0.005, kMaxDrop = 1.0;
+  auto dropped = [&](double d) {
+    Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
+    delta.translation() = Eigen::Vector3d(0, 0, -d);
+    return moved_by(s, delta);
+  };
+  double free_at = 0, blocked_at = -1;
+  for (double d = kStep; d <= kMaxDrop + 1e-12; d += kStep) {
+    if (!clear(dropped(d))) {
+      blocked_at = d;
+      break;
+    }
+    free_at = d;
+  }
+  if (blocked_at < 0) return false;  // nothing below: it would fall out of the world
+  while (blocked_at - free_at > 0.25 * scene_.tolerances.contact) {
+    double mid = 0.5 * (free_at + blocked_at);
+    (clear(dropped(mid)) ? free_at : blocked_at) = mid;
+  }
+  s = dropped(free_at);
+  return true;
+}
+
+std::optional<StepOutcome> Steps::release(const WorldState& s, int x) const {
+  if (s.bodies[x].holder != BodyState::kActor) return std::nullopt;
+  std::optional<WorldState> next = let_go(s, Piece::head(), x);
+  // With the beak empty the crow draws back to its rest pose (the world file's), so that worlds
+  // differ only where things are, not where the head last stopped; where the rest pose is
+  // blocked it stays.
+  WorldState rest = s;
+  rest.bodies[x].holder = BodyState::kFree;
+  if (next) {
+    rest = *next;
+  } else if (!settle(rest, x)) {
+    return std::nullopt;
+  }
+  move_actor(rest, scene_.initial.X_WA);
+  rest.q = scene_.initial.q;
+  rest = quantised(scene_, rest);
+  bool empty = std::none_of(rest.bodies.begin(), rest.bodies.end(),
+                            [](const BodyState& b) { return b.holder == BodyState::kActor; });
+  std::vector<Piece> moved = actor_pieces();
+  moved.push_back(Piece::of_body(x));
+  if (empty && collider_.collisions(scene_, rest, &moved).empty())
+    return StepOutcome{rest, motion(s, rest.X_WA)};
+  if (!next) return std::nullopt;
+  return StepOutcome{*next, motion(s, next->X_WA)};
+}
+
+std::optional<StepOutcome> Steps::unhook(const WorldState& s, int x, int y) const {
+  if (s.bodies[x].holder != y) return std::nullopt;
+  std::optional<WorldState> next = let_go(s, Piece::of_body(s, y), x);
+  if (!next) return std::nullopt;
+  return StepOutcome{*next, motion(s, next->X_WA)};
+}
+
+}  // namespace betty::geometry
