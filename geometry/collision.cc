@@ -265,9 +265,7 @@ struct Collider::Impl {
 };
 
 Collider::Collider(const Scene& scene, const std::vector<LinkShape>& links)
-    : impl_(std::make_unique<Impl>()),
-      contacts_(scene, links),
-      padding_(scene.tolerances.contact / 2) {
+    : impl_(std::make_unique<Impl>()), padding_(scene.tolerances.contact / 2) {
   if (scene.environment && scene.environment->tree) {
     // FCL's OcTree wraps a mutable tree but only reads it. Only moving pieces are padded.
     auto tree = std::const_pointer_cast<octomap::OcTree>(scene.environment->tree);
@@ -304,6 +302,7 @@ Collider::Collider(const Scene& scene, const std::vector<LinkShape>& links)
     impl_->bent_bodies.push_back(b.bent ? make_geom(b.bent->shape, padding_) : Geom{});
   }
   impl_->link_shapes = scene.arm ? scene.arm->shapes : links;
+  contacts_ = ContactRules(scene, &impl_->link_shapes);
   for (const LinkShape& l : impl_->link_shapes) {
     Geom g = make_geom(l.shape, padding_);
     g.X_FG = l.X_LS * g.X_FG;

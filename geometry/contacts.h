@@ -18,6 +18,7 @@
 // those of its world.
 #pragma once
 
+#include <cstdlib>
 #include <vector>
 
 #include "geometry/pieces.h"
@@ -27,9 +28,11 @@ namespace betty::geometry {
 
 class ContactRules {
  public:
-  // The scene's actor (an arm's gripper link, and the links of its shapes: Arm::shapes) and, for
-  // a scene without an arm, the link shapes a Collider was built with (LinkShape::link).
-  explicit ContactRules(const Scene& scene, const std::vector<LinkShape>& links = {});
+  // The scene's actor (an arm's gripper link) and the link shapes (LinkShape::link) of the pieces
+  // of kind kLink: an arm's (Arm::shapes), or those a Collider was built with. `links` must
+  // outlive the rules (it is not copied); null: none.
+  ContactRules() = default;
+  ContactRules(const Scene& scene, const std::vector<LinkShape>* links);
   // An arm's (its gripper link and shapes), whatever the scene's actor.
   explicit ContactRules(const Arm& arm);
 
@@ -64,7 +67,37 @@ class ContactRules {
  private:
   bool arm_ = false;
   int gripper_link_ = -1;
-  std::vector<int> link_of_shape_;  // per link shape: its link
+  const std::vector<LinkShape>* links_ = nullptr;
 };
+
+// Asked for every pair of every check: inline.
+inline int ContactRules::link_of(Piece p) const {
+  if (p.kind == Piece::kLink) return (*links_)[p.shape].link;
+  return p.moves_with_actor() ? gripper_link_ : -1;
+}
+
+inline bool ContactRules::same_actor(Piece a, Piece b) const {
+  const int la = link_of(a), lb = link_of(b);
+  if (la >= 0 && lb >= 0) return std::abs(la - lb) <= 1;
+  return a.moves_with_actor() && b.moves_with_actor();
+}
+
+inline bool ContactRules::holds(Piece holder, Piece held, const WorldState& s) const {
+  if (held.kind != Piece::kBody) return false;
+  const int by = s.bodies[held.body].holder;
+  if (holder.moves_with_actor()) return by == BodyState::kActor;
+  if (holder.kind == Piece::kLink)
+    return by == BodyState::kActor && link_of(holder) == gripper_link_;
+  return holder.kind == Piece::kBody && by == holder.body;
+}
+
+inline bool ContactRules::stands_on(Piece a, Piece b) const {
+  return (b.kind == Piece::kEnvironment && link_of(a) == 0) ||
+         (a.kind == Piece::kEnvironment && link_of(b) == 0);
+}
+
+inline bool ContactRules::may_touch(Piece a, Piece b, const WorldState& s) const {
+  return same_actor(a, b) || held_together(a, b, s) || stands_on(a, b);
+}
 
 }  // namespace betty::geometry
