@@ -13,3 +13,12 @@ add_library(betty_chain STATIC chain_layout.cc)
 betty_include_root(betty_chain tools)
 add_executable(chain_world chain_world.cc)
 target_link_libraries(chain_world PRIVATE betty_chain CLI11::CLI11)
+
+# Generated tool-use worlds (tools/tool_worlds.h): the families as a library, for the generator and
+# the bench.
+add_library(betty_tool_worlds STATIC tool_worlds.cc)
+betty_include_root(betty_tool_worlds tools)
+add_executable(tool_world tool_world.cc)
+target_link_libraries(tool_world PRIVATE betty_tool_worlds CLI11::CLI11)
+target_compile_definitions(tool_world PRIVATE
+  BETTY_ARM_URDF="${PROJECT_SOURCE_DIR}/robots/betty-arm.urdf")
