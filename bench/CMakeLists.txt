@@ -46,3 +46,12 @@ add_executable(arm_bench arm_bench.cc)
 target_link_libraries(arm_bench PRIVATE betty_geometry Ceres::ceres)
 target_include_directories(arm_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(arm_bench PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# domains/betty on generated tool-use worlds (tools/tool_worlds.h), one betty process per world.
+add_executable(tool_world_bench tool_world_bench.cc)
+target_link_libraries(tool_world_bench PRIVATE betty_tool_worlds)
+target_include_directories(tool_world_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(tool_world_bench PRIVATE BETTY_BINARY="$<TARGET_FILE:betty>"
+  BETTY_DOMAIN="${PROJECT_SOURCE_DIR}/domains/betty/domain.pddl"
+  BETTY_ARM_URDF="${PROJECT_SOURCE_DIR}/robots/betty-arm.urdf")
+add_dependencies(tool_world_bench betty geometry)

@@ -115,6 +115,16 @@ class SearchEngine {
   StateId initial_state();
   // Operators applicable in state `id` (ascending): symbolic tests first, then attached ones.
   void applicable(StateId id, std::vector<uint32_t>& ops);
+  // The symbolic tests alone (every operator, with attachments: the attached conditions are
+  // asked later, by attached_hold), and those attached conditions of `op` in `id`'s world.
+  void symbolically_applicable(StateId id, std::vector<uint32_t>& ops) {
+    successors_.applicable(registry_.bits(id), ops);
+  }
+  bool attached_hold(StateId id, uint32_t op) {
+    if (!world_) return true;
+    attached_->set_world(world_of(id));
+    return successors_.attached_hold(op, *attached_);
+  }
   // Reorders `ops` (ascending) cheapest first by the task's costs, by index on equal cost: the
   // order in which the greedy searches queue successors, so that ties between equal heuristic
   // values go to the cheaper step. Nothing to do when every operator costs the same.

@@ -136,7 +136,13 @@ bool LazySearch::evaluate_and_queue(StateId s) {
   if (progress && use_preferred_) {
     for (size_t k = nh_; k < lists_.size(); ++k) priority_[k] -= opt_.boost;
   }
-  applicable(s, ops_);
+  // With attachments, the attached preconditions (a plugin's solve each) are asked when a pair is
+  // taken, not for every pair queued: most pairs of a greedy search are never taken.
+  if (world_) {
+    symbolically_applicable(s, ops_);
+  } else {
+    applicable(s, ops_);
+  }
   if (use_preferred_) {
     std::vector<uint32_t>& preferred = evaluation_.preferred;
     std::sort(preferred.begin(), preferred.end());
@@ -167,6 +173,10 @@ bool LazySearch::take_next(StateId& current) {
     if (pick < 0) return false;
     int64_t key = 0;
     const Pair e = lists_[pick].pop(key);
+    // The operator's attached preconditions are asked when its pair is first taken. A pair whose
+    // do not hold was never there: it does not count for the lists' alternation, so that the
+    // search takes the pairs it took when they were asked before queueing.
+    if (world_ && e.outcome == 0 && !attached_hold(e.parent, e.op)) continue;
     ++priority_[pick];
     const int64_t parent_g = node(e.parent).g;  // weighted: perhaps lower than when queued
     int64_t cost = task_.operators[e.op].cost;
