@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
@@ -15,8 +16,8 @@
 #include <sstream>
 
 #include "geometry/arm.h"
-#include "geometry/urdf.h"
 #include "geometry/collision.h"
+#include "geometry/urdf.h"
 #include "geometry/world_schema.h"
 
 namespace betty::geometry {
@@ -304,7 +305,63 @@ void read_tolerances(const Reader& r, const YAML::Node& root, Scene& scene) {
     r.fail(t, "position-quantum must be at most a quarter of the contact tolerance");
 }
 
-void voxelise(const Reader& r, const YAML::Node& boxes, double resolution, octomap::OcTree& tree,
+// An OcTree filled box by box: every voxel whose centre lies in a box gets one occupied hit per
+// box that holds it, as OcTree::updateNode(point, true) voxel by voxel gives it, so that the tree
+// after updateInnerOccupancy() and prune() is the same; but where a node's whole cube lies in
+// the box it takes the hit as one (pruned) leaf, so that time and memory go with the boxes'
+// surfaces, not their volumes (a 3 m x 2 m table 5 cm thick at 5 mm: 2.4 million voxels).
+class BoxTree : public octomap::OcTree {
+ public:
+  explicit BoxTree(double resolution) : OcTree(resolution) {}
+
+  // The voxels with keys in [lo, hi] (inclusive, per axis).
+  void add(const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi) {
+    bool created = false;
+    if (!root) {
+      root = new octomap::OcTreeNode();
+      ++tree_size;
+      created = true;
+    }
+    add(root, created, 0, {0, 0, 0}, lo, hi);
+  }
+
+ private:
+  using Base = std::array<unsigned, 3>;
+  static bool meets(const Base& base, unsigned size, const octomap::OcTreeKey& lo,
+                    const octomap::OcTreeKey& hi) {
+    for (int i = 0; i < 3; ++i)
+      if (base[i] + size - 1 < lo[i] || base[i] > hi[i]) return false;
+    return true;
+  }
+  static bool inside(const Base& base, unsigned size, const octomap::OcTreeKey& lo,
+                     const octomap::OcTreeKey& hi) {
+    for (int i = 0; i < 3; ++i)
+      if (base[i] < lo[i] || base[i] + size - 1 > hi[i]) return false;
+    return true;
+  }
+  // `node` covers the keys base .. base + size - 1 (size = 2^(16 - depth)) and meets the box;
+  // `created`: it did not exist before this box (a node without children then is no leaf yet).
+  void add(octomap::OcTreeNode* node, bool created, unsigned depth, const Base& base,
+           const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi) {
+    const unsigned size = 1u << (tree_depth - depth);
+    if (!nodeHasChildren(node) && inside(base, size, lo, hi)) {
+      updateNodeLogOdds(node, prob_hit_log);
+      return;
+    }
+    if (!nodeHasChildren(node) && !created) expandNode(node);  // a uniform leaf, split
+    const unsigned half = size / 2;
+    for (unsigned c = 0; c < 8; ++c) {
+      const Base b = {base[0] + (c & 1 ? half : 0), base[1] + (c & 2 ? half : 0),
+                      base[2] + (c & 4 ? half : 0)};
+      if (!meets(b, half, lo, hi)) continue;
+      const bool fresh = !nodeChildExists(node, c);
+      if (fresh) createNodeChild(node, c);
+      add(getNodeChild(node, c), fresh, depth + 1, b, lo, hi);
+    }
+  }
+};
+
+void voxelise(const Reader& r, const YAML::Node& boxes, double resolution, BoxTree& tree,
               std::vector<Environment::Label>& labels) {
   if (!boxes.IsSequence()) r.fail(boxes, "environment boxes must be a list");
   int index = 0;
@@ -315,20 +372,25 @@ void voxelise(const Reader& r, const YAML::Node& boxes, double resolution, octom
     // The voxels whose centres lie in the box (centres sit at (k + 1/2) * resolution).
     Eigen::Vector3d lo = ((box.min().array() / resolution) - 0.5).ceil();
     Eigen::Vector3d hi = ((box.max().array() / resolution) - 0.5).floor();
-    double count = 1;
-    for (int i = 0; i < 3; ++i) count *= std::max(0.0, hi[i] - lo[i] + 1);
-    if (count == 0)
+    Eigen::Vector3d n = (hi - lo).array() + 1;
+    if ((n.array() <= 0).any())
       r.fail(b,
              what + " is thinner than the resolution " + fmt(resolution) + " m and holds no voxel");
-    if (count > 2e7)
-      r.fail(b,
-             what + " would be " + fmt(count) + " voxels; use a coarser resolution or an octomap");
-    for (double x = lo.x(); x <= hi.x(); ++x)
-      for (double y = lo.y(); y <= hi.y(); ++y)
-        for (double z = lo.z(); z <= hi.z(); ++z)
-          tree.updateNode(octomap::point3d((x + 0.5) * resolution, (y + 0.5) * resolution,
-                                           (z + 0.5) * resolution),
-                          true, true);
+    // The nodes a box takes go with its surface.
+    const double surface = 2 * (n.x() * n.y() + n.y() * n.z() + n.x() * n.z());
+    if (surface > 2e7)
+      r.fail(b, what + " would have " + fmt(surface) +
+                    " voxels on its surface; use a coarser resolution or an octomap");
+    octomap::OcTreeKey key_lo, key_hi;
+    auto centre = [&](const Eigen::Vector3d& k) {
+      return octomap::point3d((k.x() + 0.5) * resolution, (k.y() + 0.5) * resolution,
+                              (k.z() + 0.5) * resolution);
+    };
+    if (!tree.coordToKeyChecked(centre(lo), key_lo) || !tree.coordToKeyChecked(centre(hi), key_hi))
+      r.fail(b, what + " reaches beyond what the octree can hold at " + fmt(resolution) +
+                    " m voxels (" + fmt(tree.getResolution() * 32768) +
+                    " m either way of the origin)");
+    tree.add(key_lo, key_hi);
   }
 }
 
@@ -366,7 +428,7 @@ std::shared_ptr<const Environment> read_environment(const Reader& r, const YAML:
   } else if (const YAML::Node b = e["boxes"]) {
     if (!e["resolution"]) r.fail(e, "environment with boxes needs 'resolution'");
     const double res = r.number(e, "environment", "resolution", "environment");
-    auto tree = std::make_shared<octomap::OcTree>(res);
+    auto tree = std::make_shared<BoxTree>(res);
     voxelise(r, b, res, *tree, env->labels);
     tree->updateInnerOccupancy();
     tree->prune();

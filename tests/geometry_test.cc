@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include "geometry/collision.h"
@@ -111,6 +112,59 @@ TEST(WorldFile, ErrorsNameTheLineColumnAndWhatWasExpected) {
   EXPECT_NE(world_error("").find("the world file is empty"), std::string::npos);
 }
 
+// Voxelised boxes give the tree that inserting their voxels one by one gives (octomap's
+// updateNode per voxel centre, overlaps counted twice), pruned: the same bytes.
+TEST(WorldFile, VoxelisedBoxesAreTheTreeOfTheirVoxels) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> at(-0.3, 0.3), size(0.004, 0.2);
+  for (int round = 0; round < 6; ++round) {
+    std::string world = "environment:\n  resolution: 0.01\n  boxes:\n";
+    octomap::OcTree expected(0.01);
+    for (int b = 0; b < 5; ++b) {
+      double lo[3], hi[3];
+      for (int i = 0; i < 3; ++i) {
+        lo[i] = at(rng);
+        hi[i] = lo[i] + std::max(0.012, size(rng));
+      }
+      char line[200];
+      std::snprintf(line, sizeof line, "    - {min: [%.4f, %.4f, %.4f], max: [%.4f, %.4f, %.4f]}\n",
+                    lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+      world += line;
+      // Read back as written, then every voxel centre inside, one update each.
+      double l[3], h[3];
+      std::sscanf(line, "    - {min: [%lf, %lf, %lf], max: [%lf, %lf, %lf]}", &l[0], &l[1], &l[2],
+                  &h[0], &h[1], &h[2]);
+      int k0[3], k1[3];
+      for (int i = 0; i < 3; ++i) {
+        k0[i] = static_cast<int>(std::ceil(l[i] / 0.01 - 0.5));
+        k1[i] = static_cast<int>(std::floor(h[i] / 0.01 - 0.5));
+      }
+      for (int x = k0[0]; x <= k1[0]; ++x)
+        for (int y = k0[1]; y <= k1[1]; ++y)
+          for (int z = k0[2]; z <= k1[2]; ++z)
+            expected.updateNode(
+                octomap::point3d((x + 0.5) * 0.01, (y + 0.5) * 0.01, (z + 0.5) * 0.01), true, true);
+    }
+    expected.updateInnerOccupancy();
+    expected.prune();
+    world +=
+        "actor:\n  pose: {xyz: [0, 0, 2]}\n  region:\n    - {min: [-0.1, -0.1, 1.9], max: [0.1, "
+        "0.1, 2.1]}\n";
+    const Scene s = read_world_text(world, "w.yaml");
+    std::ostringstream a, b;
+    s.environment->tree->writeBinaryConst(a);
+    expected.writeBinaryConst(b);
+    EXPECT_EQ(a.str(), b.str()) << world;
+    EXPECT_EQ(s.environment->tree->size(), expected.size());
+  }
+  // A box beyond the octree's keys is an error, never dropped.
+  EXPECT_NE(world_error("environment:\n  resolution: 0.005\n  boxes:\n    - {min: [200, 0, 0], "
+                        "max: [201, 1, 1]}\n" +
+                        std::string(kMinimal))
+                .find("reaches beyond what the octree can hold"),
+            std::string::npos);
+}
+
 // The table of keys in docs/geometry.md is the reader's schema.
 TEST(WorldSchema, TheDocsTableIsTheSchema) {
   const std::string docs = read_file(kSource + "/docs/geometry.md");
@@ -187,9 +241,10 @@ TEST(WorldSchema, ErrorsQuoteTheKeysHelp) {
   EXPECT_EQ(world_error("motion: fast\n" + std::string(kMinimal)),
             "w.yaml:1:9: error: motion must be plan, require or off, not 'fast'; motion: the "
             "geometry plugin's motion option where the command line gives none");
-  EXPECT_NE(world_error(with("capsule: {radius: 0.004, length: 0.1}", "box: {size: [0.1, 0, 0.01]}"))
-                .find("body 'stick' box size must be a list of three numbers, each > 0, not '0'"),
-            std::string::npos);
+  EXPECT_NE(
+      world_error(with("capsule: {radius: 0.004, length: 0.1}", "box: {size: [0.1, 0, 0.01]}"))
+          .find("body 'stick' box size must be a list of three numbers, each > 0, not '0'"),
+      std::string::npos);
 }
 
 TEST(WorldBytes, EqualWorldsAreEqualBytesWhateverTheFileOrder) {
