@@ -137,6 +137,114 @@ double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
   return (a - b).norm();
 }
 
+// The least distance of the segment a + t (b - a), t in [0, 1], from the axis-aligned box
+// [lo, hi], exactly, and the t where it is least: the squared distance is a convex function of t,
+// quadratic between the t where a coordinate crosses a face of the box.
+double segment_box_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                            const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double& t_best) {
+  const Eigen::Vector3d d = b - a;
+  auto excess = [&](double t) {
+    const Eigen::Vector3d p = a + t * d;
+    return Eigen::Vector3d((lo - p).cwiseMax(p - hi).cwiseMax(0.0));
+  };
+  std::array<double, 8> ts;
+  int n = 0;
+  ts[n++] = 0;
+  ts[n++] = 1;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(d[i]) < 1e-15) continue;
+    for (double bound : {lo[i], hi[i]}) {
+      const double t = (bound - a[i]) / d[i];
+      if (t > 0 && t < 1) ts[n++] = t;
+    }
+  }
+  std::sort(ts.begin(), ts.begin() + n);
+  double best = std::numeric_limits<double>::infinity();
+  t_best = 0;
+  auto consider = [&](double t) {
+    const double f = excess(t).squaredNorm();
+    if (f < best) {
+      best = f;
+      t_best = t;
+    }
+  };
+  for (int k = 0; k < n; ++k) consider(ts[k]);
+  for (int k = 0; k + 1 < n; ++k) {
+    // Within the interval the same coordinates lie beyond the same faces: a quadratic.
+    const double t0 = ts[k], t1 = ts[k + 1];
+    const Eigen::Vector3d p = a + 0.5 * (t0 + t1) * d;
+    double num = 0, den = 0;
+    for (int i = 0; i < 3; ++i) {
+      const double off = p[i] < lo[i] ? a[i] - lo[i] : p[i] > hi[i] ? a[i] - hi[i] : 0.0;
+      if (p[i] < lo[i] || p[i] > hi[i]) {
+        num += off * d[i];
+        den += d[i] * d[i];
+      }
+    }
+    if (den > 0) consider(std::clamp(-num / den, t0, t1));
+  }
+  return std::sqrt(best);
+}
+
+// The overlap of the points within `r` of segment ab (a sphere or a capsule) with the
+// axis-aligned box [lo, hi], or none: its depth, the unit normal along which moving the segment's
+// piece separates it from the box, and a contact point. Exact where the segment stays outside
+// the box (r less the distance); where it enters it, the least move along an axis that clears
+// the box grown by r (at least the exact depth, exact for a point; such a piece is r deep or
+// more).
+std::optional<fcl::Contactd> segment_box_contact(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                                 double r, const Eigen::Vector3d& lo,
+                                                 const Eigen::Vector3d& hi) {
+  double t = 0;
+  const double dist = segment_box_distance(a, b, lo, hi, t);
+  if (dist >= r) return std::nullopt;
+  if (dist > 1e-12) {
+    const Eigen::Vector3d p = a + t * (b - a), q = p.cwiseMax(lo).cwiseMin(hi);
+    const Eigen::Vector3d n = (p - q) / dist;
+    const double depth = r - dist;
+    return fcl::Contactd(nullptr, nullptr, 0, 0, Eigen::Vector3d(q - n * (depth / 2)), n, depth);
+  }
+  // The segment enters the box: per axis and side, the least move along it that takes every
+  // point of the segment that could still touch the box (within r of it in the other two
+  // coordinates) r beyond that face; the least of the six.
+  double depth = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d n = Eigen::Vector3d::UnitZ(), point = a;
+  const Eigen::Vector3d d = b - a;
+  for (int i = 0; i < 3; ++i) {
+    double t0 = 0, t1 = 1;
+    for (int j = 0; j < 3 && t0 <= t1; ++j) {
+      if (j == i) continue;
+      const double l = lo[j] - r, h = hi[j] + r;
+      if (std::abs(d[j]) < 1e-15) {
+        if (a[j] < l || a[j] > h) t1 = -1;
+        continue;
+      }
+      double u0 = (l - a[j]) / d[j], u1 = (h - a[j]) / d[j];
+      if (u0 > u1) std::swap(u0, u1);
+      t0 = std::max(t0, u0);
+      t1 = std::min(t1, u1);
+    }
+    if (t0 > t1) continue;
+    const Eigen::Vector3d p0 = a + t0 * d, p1 = a + t1 * d;
+    const Eigen::Vector3d& low = p0[i] < p1[i] ? p0 : p1;
+    const Eigen::Vector3d& high = p0[i] < p1[i] ? p1 : p0;
+    const double up = hi[i] + r - low[i], down = high[i] - (lo[i] - r);
+    if (up < depth) {
+      depth = up;
+      n = Eigen::Vector3d::Unit(i);
+      point = low;
+      point[i] = hi[i];
+    }
+    if (down < depth) {
+      depth = down;
+      n = -Eigen::Vector3d::Unit(i);
+      point = high;
+      point[i] = lo[i];
+    }
+  }
+  return fcl::Contactd(nullptr, nullptr, 0, 0, point, n, depth);
+}
+
 struct Collider::Impl {
   Geom environment;
   // The actor's pieces, each one or more shapes in the actor's frame: a crow's head sphere and
@@ -149,13 +257,24 @@ struct Collider::Impl {
 
   // The deepest contact of geometry g at X_WG with an occupied leaf of the tree, if any.
   std::optional<fcl::Contactd> deepest_leaf_contact(const fcl::CollisionGeometryd& g,
-                                                    const Eigen::Isometry3d& X_WG) const {
+                                                    const Eigen::Isometry3d& X_WG,
+                                                    bool exact) const {
     const Hull hull = hull_of(g, X_WG);
     const double radius = hull.radius;
     auto distance_to_core = [&](const Eigen::Vector3d& p) { return hull.distance(p); };
     std::optional<fcl::Contactd> best;
     std::vector<fcl::ContactPoint<double>> contacts;  // reused for every leaf
     auto leaf = [&](const octomap::point3d& c, double size) {
+      if (exact && hull.exact) {
+        // A sphere or a capsule against a cube: exactly, without libccd's penetration search
+        // (which took most of the time of a motion's dense check along the table).
+        const Eigen::Vector3d centre(c.x(), c.y(), c.z()),
+            half = Eigen::Vector3d::Constant(size / 2);
+        const std::optional<fcl::Contactd> k =
+            segment_box_contact(hull.a, hull.b, hull.radius, centre - half, centre + half);
+        if (k && (!best || k->penetration_depth > best->penetration_depth)) best = k;
+        return;
+      }
       fcl::Boxd box(size, size, size);
       Eigen::Isometry3d X_WL = Eigen::Isometry3d::Identity();
       X_WL.translation() = Eigen::Vector3d(c.x(), c.y(), c.z());
@@ -449,7 +568,7 @@ std::optional<Overlap> Collider::Impl::shape_overlap(const Geom& ga, bool a_is_e
     // octree query takes them (the same narrow-phase call on the same boxes); the leaves are found
     // by a descent that tests each node's cube against the piece's hull, where FCL tests oriented
     // boxes (most of the time of a solve, before).
-    leaf_contact = deepest_leaf_contact(*geometry2, T2);
+    leaf_contact = deepest_leaf_contact(*geometry2, T2, !padded);
     if (!leaf_contact) return std::nullopt;
     deepest = &*leaf_contact;
   } else {

@@ -64,30 +64,30 @@ uint64_t pack(const octomap::OcTreeKey& k) {
 struct Enclosure::Impl {
   const octomap::OcTree* tree = nullptr;
   double resolution = 0;
-  double beak_jump = 0;
-  std::vector<double> tool_jump;           // per body
-  std::array<int, 3> lo{}, hi{};           // keys of the occupied voxels' bounding box
-  std::vector<std::array<int, 6>> region;  // key ranges of the region's boxes, one voxel wider
-  // Per k: whether a voxel lies within k voxels of a free one, and the answer for the voxels of
-  // every fill so far (a fill that meets one of them has the same answer).
-  mutable std::unordered_map<int, std::unordered_map<uint64_t, bool>> passable;
-  mutable std::unordered_map<int, std::unordered_map<uint64_t, bool>> answers;
+  double beak_seed = 0;                     // the beak tip's target from the beak's axis
+  std::vector<double> tool_seed, tool_hop;  // per body: its tip's target, the grip's hop
+  std::array<int, 3> lo{}, hi{};            // keys of the occupied voxels' bounding box
+  std::vector<std::array<int, 6>> region;   // key ranges of the region's boxes, one voxel wider
+  // Per hop (in micrometres): the answer for the voxels of every fill so far (a fill that meets
+  // one of them has the same answer).
+  mutable std::unordered_map<int64_t, std::unordered_map<uint64_t, bool>> answers;
 
   bool occupied(int x, int y, int z) const {
     const octomap::OcTreeNode* n = tree->search(octomap::OcTreeKey(x, y, z));
     return n && tree->isNodeOccupied(n);
   }
-  bool is_passable(const octomap::OcTreeKey& key, int k) const {
-    auto& memo = passable[k];
-    auto [it, inserted] = memo.try_emplace(pack(key), false);
-    if (!inserted) return it->second;
-    bool out = false;
-    for (int dx = -k; dx <= k && !out; ++dx)
-      for (int dy = -k; dy <= k && !out; ++dy)
-        for (int dz = -k; dz <= k && !out; ++dz)
-          out = !occupied(key[0] + dx, key[1] + dy, key[2] + dz);
-    it->second = out;
-    return out;
+  bool free(const octomap::OcTreeKey& k) const { return !occupied(k[0], k[1], k[2]); }
+  // The least distance between the boxes of two voxels `d` keys apart.
+  double gap(int dx, int dy, int dz) const {
+    auto g = [](int d) { return std::max(0, std::abs(d) - 1); };
+    return resolution * std::sqrt(double(g(dx) * g(dx) + g(dy) * g(dy) + g(dz) * g(dz)));
+  }
+  // The box of a voxel.
+  Eigen::AlignedBox3d box(const octomap::OcTreeKey& k) const {
+    const octomap::point3d c = tree->keyToCoord(k);
+    const Eigen::Vector3d centre(c.x(), c.y(), c.z()),
+        half = Eigen::Vector3d::Constant(resolution / 2);
+    return {centre - half, centre + half};
   }
 };
 
@@ -97,13 +97,20 @@ Enclosure::Enclosure(const Scene& scene) : impl_(std::make_unique<Impl>()) {
   if (!scene.environment || !scene.environment->tree) return;
   const Crow& crow = scene.actor;
   if (crow.beak_radius <= margin || crow.head_radius - crow.beak_radius <= margin) return;
-  impl_->beak_jump = crow.beak_radius + tol;
+  impl_->beak_seed = crow.beak_radius + tol;
   for (const Body& b : scene.bodies) {
-    std::optional<Core> c = core_of(b.shape, tol);
-    if (!c || c->depth <= margin) return;
-    impl_->tool_jump.push_back(
-        std::max(impl_->beak_jump + distance_to_segment(b.frame("handle"), *c),
-                 distance_to_segment(b.frame("tip"), *c) + tol));
+    // Either form the body may take: the larger seed and hop.
+    double seed = 0, hop = 0;
+    for (int form : {Body::kStraight, Body::kBent}) {
+      if (form == Body::kBent && !b.bent) continue;
+      std::optional<Core> c = core_of(b.shape_in(form), tol);
+      if (!c || c->depth <= margin) return;
+      seed = std::max(seed, distance_to_segment(b.frame("tip", form), *c) + tol);
+      const double grip = crow.beak_radius + tol + distance_to_segment(b.frame("handle", form), *c);
+      hop = std::max(hop, grip - (crow.beak_radius - tol) - (c->depth - tol));
+    }
+    impl_->tool_seed.push_back(seed);
+    impl_->tool_hop.push_back(hop);
   }
   const octomap::OcTree& tree = *scene.environment->tree;
   impl_->tree = &tree;
@@ -140,23 +147,29 @@ Enclosure::Enclosure(const Scene& scene) : impl_(std::make_unique<Impl>()) {
 Enclosure::~Enclosure() = default;
 
 bool Enclosure::shut_from_beak(const Eigen::Vector3d& p_W) const {
-  return active_ && shut(p_W, impl_->beak_jump);
+  return active_ && shut(p_W, impl_->beak_seed, 0);
 }
 
 bool Enclosure::shut_from_tool(const Eigen::Vector3d& p_W, int y) const {
-  return active_ && shut(p_W, impl_->tool_jump.at(y));
+  return active_ && shut(p_W, impl_->tool_seed.at(y), impl_->tool_hop.at(y));
 }
 
-bool Enclosure::shut(const Eigen::Vector3d& p_W, double jump) const {
+bool Enclosure::shut(const Eigen::Vector3d& p_W, double seed, double hop) const {
   const Impl& m = *impl_;
-  octomap::OcTreeKey start;
-  if (!m.tree->coordToKeyChecked(p_W.x(), p_W.y(), p_W.z(), start)) return false;
-  const int k = static_cast<int>(std::floor(jump / m.resolution)) + 1;
-  auto& known = m.answers[k];
-  if (auto it = known.find(pack(start)); it != known.end()) return it->second;
+  octomap::OcTreeKey centre;
+  if (!m.tree->coordToKeyChecked(p_W.x(), p_W.y(), p_W.z(), centre)) return false;
+  // The steps of the fill: the 26 neighbours, and the voxels whose boxes lie at most `hop` apart.
+  const int reach = 1 + static_cast<int>(std::ceil(hop / m.resolution));
+  std::vector<std::array<int, 3>> steps;
+  for (int dx = -reach; dx <= reach; ++dx)
+    for (int dy = -reach; dy <= reach; ++dy)
+      for (int dz = -reach; dz <= reach; ++dz)
+        if ((dx || dy || dz) && m.gap(dx, dy, dz) <= hop + 1e-12) steps.push_back({dx, dy, dz});
+  auto& known = m.answers[static_cast<int64_t>(std::llround(hop * 1e6))];
+  const int margin = reach + 1;
   auto outside = [&](const octomap::OcTreeKey& key) {
     for (int i = 0; i < 3; ++i)
-      if (key[i] < m.lo[i] - k - 1 || key[i] > m.hi[i] + k + 1) return true;
+      if (key[i] < m.lo[i] - margin || key[i] > m.hi[i] + margin) return true;
     return false;
   };
   auto in_region = [&](const octomap::OcTreeKey& key) {
@@ -171,40 +184,45 @@ bool Enclosure::shut(const Eigen::Vector3d& p_W, double jump) const {
       if (m.occupied(key[0], key[1], z)) return false;
     return true;
   };
-  bool shut = true;
+  // The seeds: the free voxels whose boxes lie within `seed` of the target.
+  std::deque<octomap::OcTreeKey> queue;
+  std::unordered_set<uint64_t> seen;
   std::vector<uint64_t> seen_list;
-  if (m.is_passable(start, k)) {
-    std::deque<octomap::OcTreeKey> queue{start};
-    std::unordered_set<uint64_t> seen{pack(start)};
-    seen_list.push_back(pack(start));
-    while (!queue.empty() && shut) {
-      octomap::OcTreeKey key = queue.front();
-      queue.pop_front();
-      ++visited_;
-      auto it = known.find(pack(key));
-      if (it != known.end()) {  // a voxel of an earlier fill (an open one: shut ones are closed)
-        shut = it->second;
-        break;
+  const int around = 1 + static_cast<int>(std::ceil(seed / m.resolution));
+  for (int dx = -around; dx <= around; ++dx)
+    for (int dy = -around; dy <= around; ++dy)
+      for (int dz = -around; dz <= around; ++dz) {
+        const octomap::OcTreeKey k(centre[0] + dx, centre[1] + dy, centre[2] + dz);
+        if (m.box(k).exteriorDistance(p_W) > seed || !m.free(k)) continue;
+        if (seen.insert(pack(k)).second) {
+          seen_list.push_back(pack(k));
+          queue.push_back(k);
+        }
       }
-      if (outside(key) || in_region(key) || open_sky(key) || seen.size() > kMaxVoxels) {
-        shut = false;
-        break;
-      }
-      for (int dx = -1; dx <= 1; ++dx)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dz = -1; dz <= 1; ++dz) {
-            octomap::OcTreeKey n(key[0] + dx, key[1] + dy, key[2] + dz);
-            if (seen.count(pack(n)) || !m.is_passable(n, k)) continue;
-            seen.insert(pack(n));
-            seen_list.push_back(pack(n));
-            queue.push_back(n);
-          }
+  bool shut = true;
+  while (!queue.empty() && shut) {
+    const octomap::OcTreeKey key = queue.front();
+    queue.pop_front();
+    ++visited_;
+    if (auto it = known.find(pack(key)); it != known.end()) {
+      shut = it->second;  // a voxel of an earlier fill (an open one: shut ones are closed)
+      break;
+    }
+    if (outside(key) || in_region(key) || open_sky(key) || seen.size() > kMaxVoxels) {
+      shut = false;
+      break;
+    }
+    for (const std::array<int, 3>& d : steps) {
+      const octomap::OcTreeKey n(key[0] + d[0], key[1] + d[1], key[2] + d[2]);
+      if (seen.count(pack(n)) || !m.free(n)) continue;
+      seen.insert(pack(n));
+      seen_list.push_back(pack(n));
+      queue.push_back(n);
     }
   }
-  // Every voxel the fill reached is connected to the start: the same answer there. (A fill cut
+  // Every voxel the fill reached is connected to the seeds: the same answer there. (A fill cut
   // short by the cap says "open" for its voxels too, which errs the safe way.)
   for (uint64_t v : seen_list) known.emplace(v, shut);
-  known[pack(start)] = shut;
   return shut;
 }
 

@@ -9,17 +9,23 @@
 //
 // Why it is sound. Every piece that reaches out from the region has a core that the collision
 // check keeps out of the environment: the head's centre, the beak's axis, the axis of a capsule
-// (the shortened axis of a cylinder, the centre of a sphere or a box), each deeper inside its
-// piece than the contact tolerance, so a core point inside an occupied voxel is an overlap the
-// check refuses. From the head's centre (in the region) to the target the cores form a path
-// through free space, broken only by short jumps: beak axis to beak tip to the tool's handle frame
-// to the tool's core, and the tool's core to its tip frame to the target, each jump at most
-// `jump` long. So the path never leaves the voxels within k = floor(jump / resolution) + 1 voxels
-// (Chebyshev) of a free voxel, and those are 26-connected along it. A flood fill of such voxels
-// from the target that meets neither the region nor the world beyond the occupied voxels' bounding
-// box proves the target shut. A fill that grows past a cap (kMaxVoxels) says "not shut", as does
-// every world with a piece too thin for the argument (a core no deeper than the tolerance, or a
-// mesh), or without an environment: the answer may only err toward reachable.
+// (the shortened axis of a cylinder, the centre of a sphere or a box), each `depth` deep inside
+// its piece, deeper than 1.5 x the contact tolerance. A pose the check accepts overlaps nothing
+// by more than the tolerance, so every core point lies at least depth - tol outside every occupied
+// voxel: in a free voxel. From the head's centre (in the region) to the target the cores form a
+// path through free space but for two short jumps: from the beak's axis to the tool's (the beak
+// tip grips the tool's handle), at most beak radius + tol + the handle's distance from the
+// tool's core long, of which at most hop = that - (beak radius - tol) - (tool depth - tol) can
+// lie in occupied voxels (3 x tol for a capsule held at its end); and from the last core to the
+// target, at most `seed` = the target's distance from it (the tip's from the tool's core, or the
+// beak's radius) + tol. So the path's voxels, from one whose box lies within `seed` of the target
+// to one in the region, are free and each follows the one before by a neighbour (26 around it)
+// or a hop over boxes at most `hop` apart. A flood fill of such voxels that meets neither the
+// region nor the world beyond the occupied voxels' bounding box (nor a column open to the sky)
+// proves the target shut: walls and lid of one voxel (5 mm) shut a stick in, whatever the
+// distances. A fill that grows past a cap (kMaxVoxels) says "not shut", as does every world with
+// a piece too thin for the argument (a core no deeper than 1.5 x tol, or a mesh), or without an
+// environment: the answer may only err toward reachable.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -49,7 +55,7 @@ class Enclosure {
   static constexpr size_t kMaxVoxels = 200000;
 
  private:
-  bool shut(const Eigen::Vector3d& p_W, double jump) const;
+  bool shut(const Eigen::Vector3d& p_W, double seed, double hop) const;
 
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -59,6 +59,54 @@ inline bool as_swept_ball(const fcl::CollisionGeometryd& g, const Eigen::Isometr
   return false;
 }
 
+// A sphere or a capsule (segment p-q, radius r) against the occupied leaves of an octree: per
+// leaf box near it, r less the distance of the segment from the box (a ternary search along the
+// segment: the distance to a box is convex), or, where the segment enters the box, r plus the
+// depth of its deepest sampled point inside the box (the least it must move to get out). Not
+// through FCL: libccd's penetration depth of a capsule lying on a voxel can come out several
+// times too deep (6.2 mm along the table for a stick 0.9 mm in it).
+inline double swept_ball_into_tree(const octomap::OcTree& tree, const Eigen::Vector3d& p,
+                                   const Eigen::Vector3d& q, double r) {
+  const Eigen::Vector3d lo = p.cwiseMin(q).array() - r, hi = p.cwiseMax(q).array() + r;
+  double worst = 0;
+  for (auto it = tree.begin_leafs_bbx(octomap::point3d(lo.x(), lo.y(), lo.z()),
+                                      octomap::point3d(hi.x(), hi.y(), hi.z())),
+            end = tree.end_leafs_bbx();
+       it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const octomap::point3d c = it.getCoordinate();
+    const Eigen::Vector3d centre(c.x(), c.y(), c.z());
+    const Eigen::Vector3d half = Eigen::Vector3d::Constant(it.getSize() / 2);
+    const Eigen::Vector3d b0 = centre - half, b1 = centre + half;
+    auto to_box = [&](double t) {
+      const Eigen::Vector3d x = p + t * (q - p);
+      return (b0 - x).cwiseMax(x - b1).cwiseMax(0.0).norm();
+    };
+    double l = 0, h = 1;
+    for (int i = 0; i < 100; ++i) {
+      const double m1 = l + (h - l) / 3, m2 = h - (h - l) / 3;
+      if (to_box(m1) < to_box(m2)) {
+        h = m2;
+      } else {
+        l = m1;
+      }
+    }
+    const double gap = std::min({to_box(0), to_box(1), to_box((l + h) / 2)});
+    if (gap > 0) {
+      worst = std::max(worst, r - gap);
+      continue;
+    }
+    double inside = 0;
+    for (int i = 0; i <= 400; ++i) {
+      const Eigen::Vector3d x = p + (i / 400.0) * (q - p);
+      if ((x.array() < b0.array()).any() || (x.array() > b1.array()).any()) continue;
+      inside = std::max(inside, (x - b0).cwiseMin(b1 - x).minCoeff());
+    }
+    worst = std::max(worst, r + inside);
+  }
+  return worst;
+}
+
 inline double fcl_penetration(std::shared_ptr<fcl::CollisionGeometryd> a,
                               const Eigen::Isometry3d& X_Wa,
                               std::shared_ptr<fcl::CollisionGeometryd> b,
@@ -161,6 +209,12 @@ inline double deepest_overlap(const Scene& scene, const WorldState& s,
       if (skip && (skip(sa, sb) || skip(sb, sa))) continue;
       auto [ga, Ta] = geometry(a);
       auto [gb, Tb] = geometry(b);
+      Eigen::Vector3d p, q;
+      double r = 0;
+      if (a.kind == Piece::kEnvironment && as_swept_ball(*gb, Tb, p, q, r)) {
+        worst = std::max(worst, swept_ball_into_tree(*scene.environment->tree, p, q, r));
+        continue;
+      }
       worst = std::max(worst, fcl_penetration(ga, Ta, gb, Tb));
     }
   }

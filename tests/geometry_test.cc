@@ -112,6 +112,70 @@ TEST(WorldFile, ErrorsNameTheLineColumnAndWhatWasExpected) {
   EXPECT_NE(world_error("").find("the world file is empty"), std::string::npos);
 }
 
+// A capsule's or a sphere's overlap with the environment is exact where its axis stays outside
+// the voxels (the independent check: a ternary search per leaf), and never less where it enters
+// one (an axis move that clears the voxel grown by the radius).
+TEST(Collider, CapsuleAndSphereDepthsInTheEnvironmentAreExact) {
+  const std::string text = R"(environment:
+  resolution: 0.005
+  boxes:
+    - {min: [0, 0, 0], max: [0.1, 0.1, 0.02]}
+    - {min: [0.04, 0.04, 0.02], max: [0.06, 0.06, 0.04]}
+actor:
+  pose: {xyz: [0.05, 0.05, 0.2]}
+  region:
+    - {min: [0, 0, 0.15], max: [0.1, 0.1, 0.25]}
+bodies:
+  stick:
+    capsule: {radius: 0.004, length: 0.03}
+    pose: {xyz: [0.05, 0.05, 0.1]}
+  ball:
+    sphere: {radius: 0.006}
+    pose: {xyz: [0.02, 0.02, 0.1]}
+)";
+  const Scene s = read_world_text(text, "w.yaml");
+  const Collider c(s);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> at(0.0, 0.1), height(0.012, 0.05), angle(-3.2, 3.2);
+  int outside = 0, inside = 0;
+  for (int i = 0; i < 400; ++i) {
+    for (int b = 0; b < 2; ++b) {
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.translation() = Eigen::Vector3d(at(rng), at(rng), height(rng));
+      X.linear() = (Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitZ()) *
+                    Eigen::AngleAxisd(angle(rng) / 3, Eigen::Vector3d::UnitY()))
+                       .toRotationMatrix();
+      const Shape& shape = s.bodies[b].shape;
+      Eigen::Vector3d p = X.translation(), q = p;
+      double r = 0;
+      if (auto* cap = std::get_if<Capsule>(&shape)) {
+        p = X * Eigen::Vector3d(-cap->length / 2, 0, 0);
+        q = X * Eigen::Vector3d(cap->length / 2, 0, 0);
+        r = cap->radius;
+      } else {
+        r = std::get<Sphere>(shape).radius;
+      }
+      const double expected = swept_ball_into_tree(*s.environment->tree, p, q, r);
+      const std::optional<Overlap> o = c.overlap(Piece::of_body(b), X, Piece::environment(),
+                                                 Eigen::Isometry3d::Identity(), false);
+      const double depth = o ? o->depth : 0;
+      if (expected < r - 1e-9) {
+        // The axis outside every voxel: r less its distance, exactly.
+        EXPECT_NEAR(depth, expected, 1e-6) << i;
+        if (expected > 0) {
+          ++outside;
+          EXPECT_NEAR(o->normal.norm(), 1, 1e-9) << i;
+        }
+      } else {
+        EXPECT_GE(depth, expected - 1e-6) << i;
+        ++inside;
+      }
+    }
+  }
+  EXPECT_GT(outside, 50);
+  EXPECT_GT(inside, 50);
+}
+
 // Voxelised boxes give the tree that inserting their voxels one by one gives (octomap's
 // updateNode per voxel centre, overlaps counted twice), pruned: the same bytes.
 TEST(WorldFile, VoxelisedBoxesAreTheTreeOfTheirVoxels) {

@@ -282,11 +282,7 @@ std::string world_yaml(const Layout& L) {
     case Variant::kWall:
       out += "# Unsolvable: stick " + std::to_string(L.blocked ? L.blocked : L.sticks) +
              " lies in a closed cage, walls and lid " + fmt("%g", L.cage_wall * 1000) +
-             " mm thick, so the chain breaks there" +
-             (L.cage_wall >= Layout{}.cage_wall
-                  ? ".\n"
-                  : ";\n# too thin for the plugin's reach bounds to see it shut: only a search "
-                    "proves it.\n");
+             " mm thick, so the chain breaks there.\n";
       break;
   }
   out += "notes: " + problem_name(L) + " (tools/chain_world " + std::to_string(L.sticks) +

@@ -41,9 +41,8 @@ struct Layout {
   int sticks = 3;  // k, 1..kMaxSticks
   Variant variant = Variant::kChain;
   int blocked = 0;  // kWall: the caged stick, 2..k (0: stick k)
-  // Walls and lid of a cage, metres. The default is thick enough for the plugin's reach bounds to
-  // see the stick shut in (geometry/enclosure.h), so the heuristics do too; a thin cage (one
-  // voxel, 0.005) keeps the stick out as well but only a search can find that out.
+  // Walls and lid of a cage, metres. The plugin's reach bounds see the stick shut in
+  // (geometry/enclosure.h), so the heuristics do too, down to one voxel (0.005).
   double cage_wall = 0.045;
   std::string name;  // the problem's name; empty: made from the others (chain-3, ...)
 };

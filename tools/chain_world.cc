@@ -30,8 +30,8 @@ int main(int argc, char** argv) {
                  "(unsolvable: the meat beyond stick k), wall (unsolvable: a stick in a cage)");
   app.add_option("--blocked", layout.blocked, "wall: the caged stick, 2 to k (default k)");
   app.add_option("--cage-wall", layout.cage_wall,
-                 "Thickness of a cage's walls and lid, m (default 0.045: the plugin's reach "
-                 "bounds see the stick shut in; 0.005: only a search finds out)");
+                 "Thickness of a cage's walls and lid, m (default 0.045; the plugin's reach "
+                 "bounds see the stick shut in down to one voxel, 0.005)");
   app.add_option("--name", layout.name, "The problem's name (default from k and the variant)");
   app.add_option("--out", out, "Write PREFIX.yaml and PREFIX.pddl (default: the problem's name)");
   app.add_flag("--quiet", quiet, "Print nothing but errors");

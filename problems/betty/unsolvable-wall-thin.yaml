@@ -3,8 +3,7 @@
 # docs/tool-use.md). A crow at the near edge of a table, its head anywhere in a strip along the
 # edge; stick i, held, reaches stick i+1's hook and not stick i+2's, stick 3 the meat.
 # Units: metres and radians; sizes are assumed; gravity is ignored, as in the seed.
-# Unsolvable: stick 2 lies in a closed cage, walls and lid 5 mm thick, so the chain breaks there;
-# too thin for the plugin's reach bounds to see it shut: only a search proves it.
+# Unsolvable: stick 2 lies in a closed cage, walls and lid 5 mm thick, so the chain breaks there.
 notes: unsolvable-wall-thin (tools/chain_world 3 --variant wall --blocked 2 --cage-wall 0.005)
 tolerances: {contact: 0.001}
 environment:
