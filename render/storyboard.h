@@ -14,6 +14,10 @@
 // centre, or, where the plan has the step's trajectory, the swept poses along it.
 //
 // The output depends only on the plan and the options: the same plan gives the same bytes.
+//
+// storyboard.cc composes each picture of small drawing functions (the caption, a view, its frame,
+// the environment's raster, the region, the motion, a body, the actor, the labels, the legend);
+// the shapes' outlines are render/silhouette.h's, the labels' placement render/labels.h's.
 #pragma once
 
 #include <string>

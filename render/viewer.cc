@@ -131,6 +131,67 @@ json environment(const Environment& env) {
           {"boxes", encode_base64(bytes)}};
 }
 
+// The bodies as the page draws them: shape, frames, colour, and sizes for labels and marks.
+json bodies_data(const std::vector<BodyView>& all) {
+  json bodies = json::array();
+  for (size_t b = 0; b < all.size(); ++b) {
+    const BodyView& v = all[b];
+    json frames = json::object();
+    for (const auto& [name, p] : v.frames) frames[name] = {p.x(), p.y(), p.z()};
+    bodies.push_back({{"name", v.name},
+                      {"shape", shape(v.shape)},
+                      {"frames", frames},
+                      {"colour", kPalette[b % 8]},
+                      {"radius", v.shape.bounding_radius()},
+                      {"lift", r6(lift(v.shape))},
+                      {"thickness", r6(thickness(v.shape))}});
+  }
+  return bodies;
+}
+
+// The actor: a crow's head and beak sizes, an arm's link shapes (their poses are in every world).
+json actor_data(const ActorView& a, double beak_length) {
+  json actor = {{"name", a.name},
+                {"head_radius", a.head_radius},
+                {"beak_radius", a.beak_radius},
+                {"beak_reach", a.head_radius + beak_length}};
+  json links = json::array();
+  for (const BodyView& l : a.links) links.push_back({{"name", l.name}, {"shape", shape(l.shape)}});
+  actor["links"] = links;
+  return actor;
+}
+
+// The plan's data for the page script (<script id="plan-data">): the steps, every world's poses,
+// the bodies' shapes once, the actor, the region, the extent and the environment.
+json plan_data(const WorldPlan& plan) {
+  json data;
+  data["domain"] = plan.domain;
+  data["problem"] = plan.problem;
+  data["cost"] = plan.cost;
+  json steps = json::array(), worlds = json::array(), trajectories = json::array();
+  for (const Step& s : plan.steps) {
+    steps.push_back(s.action);
+    worlds.push_back(world(s.before));
+    json t = json::array();
+    for (const WorldView& w : s.trajectory) t.push_back(world(w));
+    trajectories.push_back(t);
+  }
+  worlds.push_back(world(plan.final));
+  data["steps"] = steps;
+  data["worlds"] = worlds;
+  data["trajectories"] = trajectories;
+  data["bodies"] = bodies_data(plan.final.bodies);
+  data["actor"] = actor_data(plan.final.actor, plan.beak_length);
+  json region = json::array();
+  for (const Eigen::AlignedBox3d& b : plan.region) region.push_back(box6(b));
+  data["region"] = region;
+  Eigen::AlignedBox3d ext = plan.extent();
+  if (ext.isEmpty()) ext = Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones());
+  data["extent"] = box6(ext);
+  data["environment"] = environment(plan.environment);
+  return data;
+}
+
 // JSON inside <script>: "</" written as "<\/" (the same string to JSON), so that no text in the
 // data ends the element.
 std::string script_safe(std::string text) {
@@ -216,56 +277,10 @@ std::string three_js_revision() {
 }
 
 std::string viewer_html(const WorldPlan& plan) {
-  json data;
-  data["domain"] = plan.domain;
-  data["problem"] = plan.problem;
-  data["cost"] = plan.cost;
-  json steps = json::array(), worlds = json::array(), trajectories = json::array();
-  for (const Step& s : plan.steps) {
-    steps.push_back(s.action);
-    worlds.push_back(world(s.before));
-    json t = json::array();
-    for (const WorldView& w : s.trajectory) t.push_back(world(w));
-    trajectories.push_back(t);
-  }
-  worlds.push_back(world(plan.final));
-  data["steps"] = steps;
-  data["worlds"] = worlds;
-  data["trajectories"] = trajectories;
-  json bodies = json::array();
-  for (size_t b = 0; b < plan.final.bodies.size(); ++b) {
-    const BodyView& v = plan.final.bodies[b];
-    json frames = json::object();
-    for (const auto& [name, p] : v.frames) frames[name] = {p.x(), p.y(), p.z()};
-    bodies.push_back({{"name", v.name},
-                      {"shape", shape(v.shape)},
-                      {"frames", frames},
-                      {"colour", kPalette[b % 8]},
-                      {"radius", v.shape.bounding_radius()},
-                      {"lift", r6(lift(v.shape))},
-                      {"thickness", r6(thickness(v.shape))}});
-  }
-  data["bodies"] = bodies;
-  const ActorView& a = plan.final.actor;
-  data["actor"] = {{"name", a.name},
-                   {"head_radius", a.head_radius},
-                   {"beak_radius", a.beak_radius},
-                   {"beak_reach", a.head_radius + plan.beak_length}};
-  json links = json::array();  // an arm's link shapes (their poses are in every world)
-  for (const BodyView& l : a.links) links.push_back({{"name", l.name}, {"shape", shape(l.shape)}});
-  data["actor"]["links"] = links;
-  json region = json::array();
-  for (const Eigen::AlignedBox3d& b : plan.region) region.push_back(box6(b));
-  data["region"] = region;
-  Eigen::AlignedBox3d ext = plan.extent();
-  if (ext.isEmpty()) ext = Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones());
-  data["extent"] = box6(ext);
-  data["environment"] = environment(plan.environment);
-
   std::string title = "betty: " + (plan.problem.empty() ? plan.file : plan.problem);
   std::string html = kHead + xml_escape(title) + "</title>\n" + kErrorHooks;
-  html += "<script type=\"application/json\" id=\"plan-data\">" + script_safe(data.dump()) +
-          "</script>\n";
+  html += "<script type=\"application/json\" id=\"plan-data\">" +
+          script_safe(plan_data(plan).dump()) + "</script>\n";
   html += "<script>\n";
   html += assets::three_js();
   html += "\n</script>\n<script>\n";

@@ -157,6 +157,42 @@ void check_same_bodies(const Reader& r, const WorldView& first, const WorldView&
   if (!same) r.fail(at, "names other bodies than the first world");
 }
 
+// The scene, written once: the actor's region and the environment (its octree and named boxes).
+// A world plan of an older betty has none: no environment is drawn.
+void read_scene(const Reader& r, const json& j, WorldPlan& plan) {
+  auto sc = j.find("scene");
+  if (sc == j.end() || !sc->is_object() || !sc->contains("geometry")) return;
+  const json& g = (*sc)["geometry"];
+  if (auto a = g.find("actor"); a != g.end() && a->contains("region")) {
+    const json& region = (*a)["region"];
+    if (!region.is_array()) r.fail("scene.geometry.actor.region", "expected a list of boxes");
+    for (size_t i = 0; i < region.size(); ++i)
+      plan.region.push_back(
+          r.box(region[i], "scene.geometry.actor.region[" + std::to_string(i) + "]"));
+  }
+  if (auto e = g.find("environment"); e != g.end()) {
+    std::string at = "scene.geometry.environment";
+    const json& tree = r.member(*e, at, "octree");
+    std::string format = r.text(r.member(tree, at + ".octree", "format"), at + ".octree");
+    if (format != "octomap-bt")
+      r.fail(at + ".octree.format", "'" + format + "' is not known (known: octomap-bt)");
+    try {
+      plan.environment = decode_octree(
+          decode_base64(r.text(r.member(tree, at + ".octree", "base64"), at + ".octree")));
+    } catch (const RenderInputError& x) {
+      r.fail(at + ".octree", x.what());
+    }
+    if (auto s = e->find("source"); s != e->end() && s->is_string()) plan.environment.source = *s;
+    if (auto l = e->find("labels"); l != e->end() && l->is_array()) {
+      for (size_t i = 0; i < l->size(); ++i) {
+        std::string li = at + ".labels[" + std::to_string(i) + "]";
+        plan.environment.labels.push_back(
+            {r.text(r.member((*l)[i], li, "name"), li + ".name"), r.box((*l)[i], li)});
+      }
+    }
+  }
+}
+
 }  // namespace
 
 double Shape::bounding_radius() const {
@@ -339,38 +375,7 @@ WorldPlan parse_world_plan(std::string_view text, const std::string& file) {
   plan.beak_length = (plan.final.actor.beak_tip - plan.final.actor.X_WA.translation()).norm() -
                      plan.final.actor.head_radius;
 
-  // The scene (written once; a world plan of an older betty has none: no environment drawn).
-  if (auto sc = j.find("scene"); sc != j.end() && sc->is_object() && sc->contains("geometry")) {
-    const json& g = (*sc)["geometry"];
-    if (auto a = g.find("actor"); a != g.end() && a->contains("region")) {
-      const json& region = (*a)["region"];
-      if (!region.is_array()) r.fail("scene.geometry.actor.region", "expected a list of boxes");
-      for (size_t i = 0; i < region.size(); ++i)
-        plan.region.push_back(
-            r.box(region[i], "scene.geometry.actor.region[" + std::to_string(i) + "]"));
-    }
-    if (auto e = g.find("environment"); e != g.end()) {
-      std::string at = "scene.geometry.environment";
-      const json& tree = r.member(*e, at, "octree");
-      std::string format = r.text(r.member(tree, at + ".octree", "format"), at + ".octree");
-      if (format != "octomap-bt")
-        r.fail(at + ".octree.format", "'" + format + "' is not known (known: octomap-bt)");
-      try {
-        plan.environment = decode_octree(
-            decode_base64(r.text(r.member(tree, at + ".octree", "base64"), at + ".octree")));
-      } catch (const RenderInputError& x) {
-        r.fail(at + ".octree", x.what());
-      }
-      if (auto s = e->find("source"); s != e->end() && s->is_string()) plan.environment.source = *s;
-      if (auto l = e->find("labels"); l != e->end() && l->is_array()) {
-        for (size_t i = 0; i < l->size(); ++i) {
-          std::string li = at + ".labels[" + std::to_string(i) + "]";
-          plan.environment.labels.push_back(
-              {r.text(r.member((*l)[i], li, "name"), li + ".name"), r.box((*l)[i], li)});
-        }
-      }
-    }
-  }
+  read_scene(r, j, plan);
   return plan;
 }
 

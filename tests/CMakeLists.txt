@@ -134,7 +134,8 @@ target_compile_definitions(betty_tool_use_tests PRIVATE BETTY_SOURCE_DIR="${PROJ
 add_dependencies(betty_tool_use_tests betty geometry)
 gtest_discover_tests(betty_tool_use_tests PROPERTIES TIMEOUT 600)
 
-# Pictures of plans (render/): the library, and `betty render` / `betty plan --render` end to end.
+# Pictures of plans (render/): the library, and `betty render` / `betty plan --render` end to end
+# (ctest -R render; the browser tests below: ctest -R browser).
 add_executable(betty_render_tests render_test.cc)
 target_include_directories(betty_render_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(betty_render_tests PRIVATE betty_render octomap octomath
@@ -142,7 +143,7 @@ target_link_libraries(betty_render_tests PRIVATE betty_render octomap octomath
 target_compile_definitions(betty_render_tests PRIVATE BETTY_BINARY="$<TARGET_FILE:betty>"
   BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(betty_render_tests betty geometry)
-gtest_discover_tests(betty_render_tests PROPERTIES TIMEOUT 300)
+gtest_discover_tests(betty_render_tests TEST_PREFIX "render." PROPERTIES TIMEOUT 300)
 
 # The viewer page in headless Chromium (skipped where none is installed: ctest shows it skipped).
 find_package(PNG REQUIRED)
@@ -153,7 +154,7 @@ target_compile_definitions(betty_browser_tests PRIVATE BETTY_BINARY="$<TARGET_FI
   BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(betty_browser_tests betty geometry)
 # Only the test's own message makes it skipped, so that no failure passes for a skip.
-gtest_discover_tests(betty_browser_tests PROPERTIES TIMEOUT 300
+gtest_discover_tests(betty_browser_tests TEST_PREFIX "browser." PROPERTIES TIMEOUT 300
   SKIP_REGULAR_EXPRESSION "Chromium is not installed")
 
 # k-tool chains: the generator (tools/chain_world), the layout's promises against the geometry
