@@ -17,7 +17,7 @@ endif()
 set(BETTY_VIEWER_JS ${CMAKE_CURRENT_SOURCE_DIR}/viewer.js)
 
 add_library(betty_render STATIC world_plan.cc base64.cc voxel_views.cc storyboard.cc silhouette.cc
-  labels.cc svg.cc viewer.cc assets.cc output.cc)
+  mesh_outline.cc labels.cc svg.cc viewer.cc assets.cc output.cc)
 betty_include_root(betty_render render)
 target_link_libraries(betty_render PUBLIC Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json)

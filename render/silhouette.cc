@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "render/mesh_outline.h"
 #include "render/svg.h"
 
 namespace betty::render {
@@ -43,6 +44,24 @@ std::string polygon_path(const std::vector<Eigen::Vector2d>& corners, Bounds2& b
     d += (i ? "L" : "") + pt(corners[i]);
   }
   return d + "Z";
+}
+
+// The outline of a mesh (render/mesh_outline.h) as path data; "" where no triangle has an area
+// in the view.
+std::string mesh_outline(const Panel& v, const Shape& s, const Eigen::Isometry3d& X_WB,
+                         Bounds2& box) {
+  std::vector<Eigen::Vector2d> points;
+  points.reserve(s.vertices.size());
+  for (const Eigen::Vector3d& p : s.vertices) points.push_back(v.px(X_WB * p));
+  std::string d;
+  for (const std::vector<Eigen::Vector2d>& loop : union_outline(points, s.triangles)) {
+    for (size_t i = 0; i < loop.size(); ++i) {
+      box.add(loop[i]);
+      d += (i ? "L" : "M") + pt(loop[i]);
+    }
+    d += "Z";
+  }
+  return d;
 }
 
 }  // namespace
@@ -93,9 +112,13 @@ std::string silhouette(const Panel& v, const Shape& s, const Eigen::Isometry3d& 
     case Shape::Kind::kCapsule:
       return stadium(v.px(X_WB * Eigen::Vector3d(-s.length / 2, 0, 0)),
                      v.px(X_WB * Eigen::Vector3d(s.length / 2, 0, 0)), s.radius * v.scale, box);
+    case Shape::Kind::kMesh:
+      if (std::string d = mesh_outline(v, s, X_WB, box); !d.empty()) return d;
+      break;  // no triangle with an area (a flat mesh seen edge on): its hull, a line
     default:
-      return polygon_path(convex_hull(hull_points(v, s, X_WB)), box);
+      break;
   }
+  return polygon_path(convex_hull(hull_points(v, s, X_WB)), box);
 }
 
 }  // namespace betty::render

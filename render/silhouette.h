@@ -4,8 +4,10 @@
 //   std::string d = silhouette(panel, body.shape, body.X_WB, box);   // "M.. L.. Z", px
 //
 // Spheres are drawn as circles, capsules as rounded bars (the hull of the discs about their
-// ends), boxes, cylinders and meshes as the convex hull of their projected corners, rims or
-// vertices. `box` grows by the px bounds of what the path draws.
+// ends), boxes and cylinders as the convex hull of their projected corners or rims, meshes by
+// their own outline, the union of their projected triangles (render/mesh_outline.h; a path of
+// one or more loops, filled by the nonzero rule). `box` grows by the px bounds of what the path
+// draws.
 #pragma once
 
 #include <Eigen/Geometry>

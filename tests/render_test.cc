@@ -14,6 +14,8 @@
 #include <sstream>
 
 #include "render/base64.h"
+#include "render/mesh_outline.h"
+#include "render/silhouette.h"
 #include "render/storyboard.h"
 #include "render/viewer.h"
 #include "render/voxel_views.h"
@@ -295,6 +297,101 @@ TEST(Storyboard, AStepWithoutAMotionSaysWhatBlocksIt) {
   EXPECT_THROW(parse_world_plan(plan.dump(), "plan.json"), std::exception);
 }
 
+// --- meshes by their own outline -----------------------------------------------------------------
+
+using Loops = std::vector<std::vector<Eigen::Vector2d>>;
+
+// Twice the signed area of a loop (px^2).
+double twice_area(const std::vector<Eigen::Vector2d>& loop) {
+  double a = 0;
+  for (size_t i = 0; i < loop.size(); ++i) {
+    const Eigen::Vector2d &p = loop[i], &q = loop[(i + 1) % loop.size()];
+    a += p.x() * q.y() - p.y() * q.x();
+  }
+  return a;
+}
+
+// Corners where a loop turns the other way than it turns overall: a convex outline has none.
+int reflex_corners(const std::vector<Eigen::Vector2d>& loop) {
+  const double turn = twice_area(loop) > 0 ? 1 : -1;
+  int n = 0;
+  for (size_t i = 0; i < loop.size(); ++i) {
+    const Eigen::Vector2d& a = loop[(i + loop.size() - 1) % loop.size()];
+    const Eigen::Vector2d &b = loop[i], &c = loop[(i + 1) % loop.size()];
+    const double z = (b - a).x() * (c - b).y() - (b - a).y() * (c - b).x();
+    n += turn * z < 0;
+  }
+  return n;
+}
+
+// The L of tests/data/l-stick.obj seen from above at 1 px a mm: a shaft of 120 x 8 and a leg of
+// 8 x 32 at its right end, as cells of `cell` px, each two triangles, the top face and (turned
+// over) the bottom face, as a closed mesh seen from above has them.
+void l_cells(double cell, std::vector<Eigen::Vector2d>& points,
+             std::vector<std::array<int, 3>>& triangles) {
+  auto in_l = [](double x, double y) { return (y < 8) || (x >= 112 && y < 40); };
+  for (int face = 0; face < 2; ++face)
+    for (double x = 0; x < 120; x += cell)
+      for (double y = 0; y < 40; y += cell) {
+        if (!in_l(x + cell / 2, y + cell / 2)) continue;
+        int i = static_cast<int>(points.size());
+        for (auto [dx, dy] : {std::pair{0.0, 0.0}, {cell, 0.0}, {cell, cell}, {0.0, cell}})
+          points.emplace_back(x + dx, y + dy);
+        if (face == 0) {
+          triangles.push_back({i, i + 1, i + 2});
+          triangles.push_back({i, i + 2, i + 3});
+        } else {
+          triangles.push_back({i, i + 2, i + 1});
+          triangles.push_back({i, i + 3, i + 2});
+        }
+      }
+}
+
+TEST(MeshOutline, AnLOfThousandsOfTrianglesIsItsSixCorners) {
+  std::vector<Eigen::Vector2d> points;
+  std::vector<std::array<int, 3>> triangles;
+  l_cells(0.5, points, triangles);
+  ASSERT_GT(triangles.size(), 9000u);
+  Loops loops = union_outline(points, triangles);
+  ASSERT_EQ(loops.size(), 1u);
+  EXPECT_EQ(loops[0].size(), 6u);
+  EXPECT_EQ(reflex_corners(loops[0]), 1);
+  EXPECT_NEAR(std::abs(twice_area(loops[0])) / 2, 120 * 8 + 8 * 32, 1e-6);
+  // The coarse mesh, the same outline.
+  std::vector<Eigen::Vector2d> coarse_points;
+  std::vector<std::array<int, 3>> coarse;
+  l_cells(8, coarse_points, coarse);
+  EXPECT_EQ(union_outline(coarse_points, coarse), loops);
+}
+
+TEST(MeshOutline, OverlapsAndHiddenPartsLeaveOnlyTheUnionsBoundary) {
+  // Two squares overlapping at a corner, one of them twice (both faces of a plate) and one turned
+  // over: one outline of 8 corners, two of them where the squares' edges cross.
+  std::vector<Eigen::Vector2d> p = {{0, 0}, {10, 0}, {10, 10}, {0, 10},
+                                    {5, 5}, {15, 5}, {15, 15}, {5, 15}};
+  std::vector<std::array<int, 3>> t = {{0, 1, 2}, {0, 2, 3}, {0, 2, 1},
+                                       {0, 3, 2}, {4, 6, 5}, {4, 7, 6}};
+  Loops loops = union_outline(p, t);
+  ASSERT_EQ(loops.size(), 1u);
+  EXPECT_EQ(loops[0].size(), 8u);
+  EXPECT_NEAR(std::abs(twice_area(loops[0])) / 2, 100 + 100 - 25, 1e-6);
+  // A small square wholly behind a large one: nothing of it is drawn.
+  p = {{0, 0}, {10, 0}, {10, 10}, {0, 10}, {2, 2}, {4, 2}, {4, 4}, {2, 4}};
+  t = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 7}};
+  loops = union_outline(p, t);
+  ASSERT_EQ(loops.size(), 1u);
+  EXPECT_EQ(loops[0].size(), 4u);
+  // Faces seen edge on add nothing; a ring (a square with a square hole) is two loops, turning
+  // opposite ways.
+  p = {{0, 0}, {9, 0}, {9, 9}, {0, 9}, {3, 3}, {6, 3}, {6, 6}, {3, 6}, {20, 0}, {20, 9}};
+  t = {{0, 1, 5}, {0, 5, 4}, {1, 2, 6}, {1, 6, 5}, {2, 3, 7},
+       {2, 7, 6}, {3, 0, 4}, {3, 4, 7}, {8, 9, 8}, {1, 8, 1}};
+  loops = union_outline(p, t);
+  ASSERT_EQ(loops.size(), 2u);
+  EXPECT_LT(twice_area(loops[0]) * twice_area(loops[1]), 0);
+  EXPECT_NEAR(std::abs(twice_area(loops[0]) + twice_area(loops[1])) / 2, 81 - 9, 1e-6);
+}
+
 TEST(Viewer, IsOneSelfContainedPage) {
   WorldPlan p = parse_world_plan(small_plan(true).dump(), "plan.json");
   std::string html = viewer_html(p);
@@ -432,6 +529,66 @@ TEST(RenderCli, RenderIsDeterministicAndDrawsAPlanFileStepByStep) {
   }
   EXPECT_NE(read(c.back()).find("meat (held by base)"), std::string::npos);
   EXPECT_EQ(read(dir / "a" / "viewer.html"), read(dir / "b" / "viewer.html"));
+}
+
+// The geometric plan of a test world (tests/data/NAME.pddl and NAME.yaml), planned by betty.
+WorldPlan plan_test_world(const std::string& name) {
+  fs::path dir = temp_dir(name);
+  const std::string data = kSource + "/tests/data/" + name;
+  Outcome r = run("plan " + kSource + "/domains/betty/domain.pddl " + data + ".pddl --world " +
+                  data + ".yaml --quiet --plan-file " + (dir / "plan").string() + " --world-plan " +
+                  (dir / "plan.json").string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  return read_world_plan((dir / "plan.json").string());
+}
+
+// The SVG of one view ("top", "side") of a picture.
+std::string view_svg(const std::string& svg, const std::string& id) {
+  size_t a = svg.find("<g id=\"" + id + "\" class=\"view\">");
+  if (a == std::string::npos) return "";
+  return svg.substr(a, svg.find("\n", a) - a);
+}
+
+// The loops of an SVG path of straight lines ("M x y L x y ... Z ...").
+Loops path_loops(const std::string& d) {
+  Loops out;
+  std::regex command("([MLZ])([^MLZ]*)");
+  for (auto it = std::sregex_iterator(d.begin(), d.end(), command); it != std::sregex_iterator();
+       ++it) {
+    std::string c = (*it)[1], args = (*it)[2];
+    if (c == "M") out.emplace_back();
+    if (c == "Z" || out.empty()) continue;
+    std::istringstream in(args);
+    double x, y;
+    if (in >> x >> y) out.back().emplace_back(x, y);
+  }
+  return out;
+}
+
+// A mesh body (an L-shaped hook stick from an OBJ file) is drawn as its own outline, in every
+// picture and both views: one loop, not convex, of the L's area, not its hull's.
+TEST(RenderCli, AMeshIsDrawnByItsOwnOutline) {
+  WorldPlan plan = plan_test_world("l-stick");
+  ASSERT_EQ(plan.final.bodies[0].name, "l-stick");
+  ASSERT_EQ(plan.final.bodies[0].shape.kind, Shape::Kind::kMesh);
+  std::vector<Picture> pics = storyboard(plan);
+  ASSERT_GE(pics.size(), 2u);
+  std::regex body("data-name=\"l-stick\"><path [^>]* d=\"([^\"]*)\"");
+  for (const Picture& pic : pics) {
+    std::smatch m;
+    std::string top = view_svg(pic.svg, "top"), side = view_svg(pic.svg, "side");
+    ASSERT_TRUE(std::regex_search(top, m, body)) << pic.file;
+    Loops loops = path_loops(m[1]);
+    ASSERT_EQ(loops.size(), 1u) << pic.file << ": " << m[1];
+    EXPECT_EQ(loops[0].size(), 6u) << m[1];
+    EXPECT_EQ(reflex_corners(loops[0]), 1) << m[1];
+    // Its area against its hull's: the L's 1216 mm^2 in a hull of 3008.
+    double hull = std::abs(twice_area(convex_hull(loops[0]))) / 2;
+    EXPECT_NEAR(std::abs(twice_area(loops[0])) / 2 / hull, 1216.0 / 3008.0, 0.02) << m[1];
+    // From the side, the L lying flat is one bar.
+    ASSERT_TRUE(std::regex_search(side, m, body)) << pic.file;
+    EXPECT_EQ(path_loops(m[1]).size(), 1u) << m[1];
+  }
 }
 
 TEST(RenderCli, BadInputAndBadUseHaveTheirExitCodes) {

@@ -1,0 +1,11 @@
+; The crow takes an L-shaped hook stick (a mesh); world: l-stick.yaml (tests/render_test.cc).
+(define (problem l-stick)
+  (:domain betty)
+  (:objects base l-stick meat)
+  (:init (isBase base) (isTool l-stick)
+         (freeToBind base) (freeToBind l-stick) (freeToBind meat)
+         (freeToBeBound l-stick) (freeToBeBound meat)
+         (freeToBeUnbound base) (freeToBeUnbound l-stick) (freeToBeUnbound meat)
+         (= (total-cost) 0))
+  (:goal (grabbed l-stick base))
+  (:metric minimize (total-cost)))
