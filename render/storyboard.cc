@@ -15,8 +15,8 @@ namespace betty::render {
 namespace {
 
 // The layout in px: the margins left and right of the views, a view's title above it, its tick
-// labels below it, and the legend at the foot.
-constexpr double kLeft = 56, kRight = 24, kTitle = 20, kTicks = 30, kFooter = 44;
+// labels below it, the legend at the foot, and a line of the legend's key (names with no room).
+constexpr double kLeft = 56, kRight = 24, kTitle = 20, kTicks = 30, kFooter = 44, kKeyLine = 15;
 
 // Colours of the bodies, in name order (red is kept for "held").
 const char* const kPalette[] = {"#1f77b4", "#2ca02c", "#9467bd", "#8c564b",
@@ -298,9 +298,10 @@ Bounds2 environment_label_spot(const Panel& v, const Environment::Label& l) {
   return spot;
 }
 
-// Labels: the environment's, the actor, then the bodies in the world's order.
+// Labels: the environment's, the actor, then the bodies in the world's order (the actor and the
+// bodies placed first). The names with no room go into `unplaced`, for the legend.
 std::string labels_svg(const Panel& v, const WorldPlan& plan, const WorldView& w,
-                       const Drawn& drawn) {
+                       const Drawn& drawn, std::vector<std::string>& unplaced) {
   std::vector<Bounds2> things = drawn.bodies;
   things.push_back(drawn.actor);
   Bounds2 area;
@@ -309,15 +310,16 @@ std::string labels_svg(const Panel& v, const WorldPlan& plan, const WorldView& w
   area.y0 = v.y0 - kTitle;
   area.y1 = v.y0 + v.height + kTicks;
   Labels labels(area, things);
-  std::string out;
   for (const Environment::Label& l : plan.environment.labels)
-    out += labels.place(l.name, environment_label_spot(v, l), "#6b5a45", true);
-  out += labels.place(w.actor.name, drawn.actor, "#222");
+    labels.add(l.name, environment_label_spot(v, l), "#6b5a45", {.italic = true});
+  labels.add(w.actor.name, drawn.actor, "#222", {.first = true});
   for (size_t b = 0; b < w.bodies.size(); ++b) {
     const BodyView& body = w.bodies[b];
     std::string text = body.name + (body.held_by.empty() ? "" : " (held by " + body.held_by + ")");
-    out += labels.place(text, drawn.bodies[b], body.held_by.empty() ? "#222" : kHeld);
+    labels.add(text, drawn.bodies[b], body.held_by.empty() ? "#222" : kHeld, {.first = true});
   }
+  std::string out = labels.svg();
+  unplaced = labels.unplaced();
   return "<g class=\"labels\" font-size=\"12\" stroke=\"#fff\" stroke-width=\"3\" "
          "paint-order=\"stroke\" stroke-linejoin=\"round\">" +
          out + "</g>";
@@ -335,15 +337,16 @@ std::string view_title(const Panel& v, const WorldView& w) {
 }
 
 // One panel of one picture, bottom up: title, frame, environment, region, the motion, the bodies
-// and the actor, the labels.
+// and the actor, the labels (the names with no room into `unplaced`).
 std::string panel_svg(const Panel& v, const WorldPlan& plan, const WorldView& w,
-                      const Motion& motion, const std::string& environment) {
+                      const Motion& motion, const std::string& environment,
+                      std::vector<std::string>& unplaced) {
   std::string out = std::string("<g id=\"") + v.id() + "\" class=\"view\">";
   out += view_title(v, w) + frame(v) + environment + region_svg(v, plan.region);
   out += motion_svg(v, w, motion);
   Drawn drawn;
   out += bodies_svg(v, w, drawn);
-  out += labels_svg(v, plan, w, drawn);
+  out += labels_svg(v, plan, w, drawn, unplaced);
   return out + "</g>";
 }
 
@@ -555,11 +558,18 @@ std::string svg_head(const StoryboardOptions& o, double height, const std::strin
          "height=\"100%\" fill=\"#fff\"/>\n";
 }
 
-std::string legend_svg(const WorldView& w, double height, const std::string& environment) {
-  return "<g id=\"legend\" font-size=\"11\" fill=\"#555\"><text x=\"" + num(kLeft) + "\" y=\"" +
-         num(height - 24) + "\">" + xml_escape(environment) + "</text><text x=\"" + num(kLeft) +
-         "\" y=\"" + num(height - 9) + "\">Dashed blue: where the " +
-         (w.actor.links.empty() ? "head" : "hand") +
+// The legend at the foot: the names no view had room for (lines of the key, `key_lines` for
+// every picture of the plan, so that all share one frame), the environment, what the marks mean.
+std::string legend_svg(const WorldView& w, double height, const std::string& environment,
+                       const std::vector<std::string>& key, size_t key_lines) {
+  std::string out = "<g id=\"legend\" font-size=\"11\" fill=\"#555\">";
+  for (size_t i = 0; i < key.size(); ++i)
+    out += "<text class=\"key\" x=\"" + num(kLeft) + "\" y=\"" +
+           num(height - 24 - kKeyLine * static_cast<double>(key_lines - i)) +
+           "\" fill=\"#6b5a45\">" + xml_escape(key[i]) + "</text>";
+  return out + "<text x=\"" + num(kLeft) + "\" y=\"" + num(height - 24) + "\">" +
+         xml_escape(environment) + "</text><text x=\"" + num(kLeft) + "\" y=\"" + num(height - 9) +
+         "\">Dashed blue: where the " + (w.actor.links.empty() ? "head" : "hand") +
          " may be. Red outline and dot: held, and where. "
          "Dashed: the pose after the step; arrow: the move of its centre.</text></g>\n";
 }
@@ -575,14 +585,35 @@ Motion motion_of(const WorldPlan& plan, size_t k) {
   return motion;
 }
 
-std::string picture_svg(const WorldPlan& plan, size_t k, const Picture& pic, const Caption& c,
-                        const Layout& l, const EnvironmentViews& env, const StoryboardOptions& o) {
+// The two views of picture k, and the legend's key: the names they had no room for, wrapped.
+struct Views {
+  std::string top, side;
+  std::vector<std::string> key;
+};
+
+Views views_of(const WorldPlan& plan, size_t k, const Layout& l, const EnvironmentViews& env,
+               const StoryboardOptions& o) {
   const WorldView& w = plan.world(k);
   const Motion motion = motion_of(plan, k);
-  return svg_head(o, l.height, pic.caption) + caption_svg(c) +
-         panel_svg(l.top, plan, w, motion, env.top) + "\n" +
-         panel_svg(l.side, plan, w, motion, env.side) + "\n" + legend_svg(w, l.height, env.text) +
-         "</svg>\n";
+  Views out;
+  std::vector<std::string> top, side;
+  out.top = panel_svg(l.top, plan, w, motion, env.top, top);
+  out.side = panel_svg(l.side, plan, w, motion, env.side, side);
+  const size_t chars = static_cast<size_t>((o.width - kLeft - kRight) / (11 * 7.0 / 12));
+  for (auto [view, names] : {std::pair{"Top view", &top}, {"Side view", &side}}) {
+    if (names->empty()) continue;
+    std::string text = std::string(view) + ", no room for the labels of ";
+    for (size_t i = 0; i < names->size(); ++i) text += (i ? ", " : "") + (*names)[i];
+    for (const std::string& line : wrap(text + ".", chars)) out.key.push_back(line);
+  }
+  return out;
+}
+
+std::string picture_svg(const WorldPlan& plan, size_t k, const Picture& pic, const Caption& c,
+                        const Views& views, double height, size_t key_lines,
+                        const EnvironmentViews& env, const StoryboardOptions& o) {
+  return svg_head(o, height, pic.caption) + caption_svg(c) + views.top + "\n" + views.side + "\n" +
+         legend_svg(plan.world(k), height, env.text, views.key, key_lines) + "</svg>\n";
 }
 
 }  // namespace
@@ -600,7 +631,16 @@ std::vector<Picture> storyboard(const WorldPlan& plan, const StoryboardOptions& 
   }
   const Layout l = layout(plan, o, 14 + 22.0 * title_lines + 18.0 * small_lines);
   const EnvironmentViews env = environment_views(plan.environment, l, o);
-  for (size_t k = 0; k <= n; ++k) out[k].svg = picture_svg(plan, k, out[k], captions[k], l, env, o);
+  // The views next: the longest key below them sets the height, one for all pictures.
+  std::vector<Views> views(n + 1);
+  size_t key_lines = 0;
+  for (size_t k = 0; k <= n; ++k) {
+    views[k] = views_of(plan, k, l, env, o);
+    key_lines = std::max(key_lines, views[k].key.size());
+  }
+  const double height = l.height + kKeyLine * static_cast<double>(key_lines);
+  for (size_t k = 0; k <= n; ++k)
+    out[k].svg = picture_svg(plan, k, out[k], captions[k], views[k], height, key_lines, env, o);
   return out;
 }
 

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "render/base64.h"
+#include "render/labels.h"
 #include "render/mesh_outline.h"
 #include "render/silhouette.h"
 #include "render/storyboard.h"
@@ -232,6 +233,65 @@ TEST(WorldPlan, ErrorsNameTheFileAndThePlace) {
   EXPECT_NE(message(p.dump()).find("names other bodies than the first world"), std::string::npos);
 }
 
+// The SVG of one view ("top", "side") of a picture.
+std::string view_svg(const std::string& svg, const std::string& id) {
+  size_t a = svg.find("<g id=\"" + id + "\" class=\"view\">");
+  if (a == std::string::npos) return "";
+  return svg.substr(a, svg.find("\n", a) - a);
+}
+
+// A label as drawn: its text and its box in px, measured as render/labels.h places them (7/12
+// of the font size a character and 4 px, 3 px taller than the font).
+struct DrawnLabel {
+  std::string cls, text;
+  double x0, y0, x1, y1;
+};
+
+std::vector<DrawnLabel> drawn_labels(const std::string& view) {
+  std::vector<DrawnLabel> out;
+  size_t at = view.find("<g class=\"labels\"");
+  if (at == std::string::npos) return out;
+  std::string labels = view.substr(at);
+  std::regex text("<text(?: class=\"(\\w+)\")? x=\"([-\\d.]+)\" y=\"([-\\d.]+)\"([^>]*)>([^<]*)<");
+  for (auto it = std::sregex_iterator(labels.begin(), labels.end(), text);
+       it != std::sregex_iterator(); ++it) {
+    const std::smatch& m = *it;
+    DrawnLabel l{m[1], m[5], 0, 0, 0, 0};
+    std::smatch size;
+    std::string attributes = m[4];
+    double font = std::regex_search(attributes, size, std::regex("font-size=\"([\\d.]+)\""))
+                      ? std::stod(size[1])
+                      : 12;
+    double below = font == 12 ? 3.5 : l.cls == "key" ? 4 : 2.5;  // the baseline above the bottom
+    l.x0 = std::stod(m[2]) - 2;
+    l.y1 = std::stod(m[3]) + below;
+    l.x1 = l.x0 + font * 7 / 12 * static_cast<double>(l.text.size()) + 4;
+    l.y0 = l.y1 - font - 3;
+    out.push_back(l);
+  }
+  return out;
+}
+
+// The names a picture's legend says a view had no room for ("Top view, no room for the labels
+// of 1 tube-3-right, tube-3-top, ...", wrapped over lines of class "key").
+std::set<std::string> keyed_names(const std::string& svg, const std::string& view) {
+  std::string key;
+  std::regex line("<text class=\"key\"[^>]*>([^<]*)</text>");
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), line); it != std::sregex_iterator();
+       ++it)
+    key += " " + (*it)[1].str();
+  std::set<std::string> out;
+  size_t at = key.find(view + " view, no room for the labels of ");
+  if (at == std::string::npos) return out;
+  std::string rest = key.substr(at + view.size() + 33);
+  rest = rest.substr(0, rest.find('.'));
+  std::regex name("[^ ,]+");
+  for (auto it = std::sregex_iterator(rest.begin(), rest.end(), name); it != std::sregex_iterator();
+       ++it)
+    out.insert((*it)[0]);
+  return out;
+}
+
 TEST(Storyboard, OnePicturePerStepAndTheFinalWorldEachWithBothViews) {
   WorldPlan p = parse_world_plan(small_plan(false).dump(), "plan.json");
   std::vector<Picture> pics = storyboard(p);
@@ -275,6 +335,41 @@ TEST(Storyboard, ATrajectoryIsDrawnAsASweptTrace) {
   EXPECT_EQ(std::count(points.begin(), points.end(), ' ') + 1, 10);  // 5 "x y" pairs
   EXPECT_NE(svg.find("Swept along its trajectory of 3 waypoint(s)."), std::string::npos);
   EXPECT_EQ(count(pics[0].svg, "class=\"trace\""), 0u);
+}
+
+// 150 named boxes in one place: those with no room in a view are given in the legend's key, in
+// their order, and every picture of the plan grows by the key's lines alike.
+TEST(Storyboard, NamesWithNoRoomAreGivenInTheLegend) {
+  json plan = small_plan(false);
+  json& labels = plan["scene"]["geometry"]["environment"]["labels"];
+  for (int i = 0; i < 150; ++i)
+    labels.push_back({{"name", "box-" + std::to_string(i)},
+                      {"min", {0.2, -0.01, 0.09}},
+                      {"max", {0.22, 0.01, 0.1}}});
+  std::vector<Picture> pics = storyboard(parse_world_plan(plan.dump(), "plan.json"));
+  std::vector<Picture> plain = storyboard(parse_world_plan(small_plan(false).dump(), "plan.json"));
+  std::regex height("height=\"([\\d.]+)\"");
+  std::smatch a, b;
+  ASSERT_TRUE(std::regex_search(pics[0].svg, a, height));
+  ASSERT_TRUE(std::regex_search(plain[0].svg, b, height));
+  const double grown = std::stod(a[1]) - std::stod(b[1]);
+  EXPECT_GT(grown, 0);
+  EXPECT_EQ(std::fmod(grown, 15), 0);  // whole lines of the key
+  for (const Picture& pic : pics) {
+    ASSERT_TRUE(std::regex_search(pic.svg, a, height));
+    EXPECT_EQ(std::stod(a[1]) - std::stod(b[1]), grown) << pic.file;
+    std::string legend = pic.svg.substr(pic.svg.find("<g id=\"legend\""));
+    EXPECT_NE(legend.find(">Top view, no room for the labels of "), std::string::npos);
+    EXPECT_NE(legend.find("Side view, no room for the labels of "), std::string::npos);
+    for (const char* view : {"top", "side"}) {
+      std::set<std::string> named, keyed = keyed_names(pic.svg, view[0] == 't' ? "Top" : "Side");
+      for (const DrawnLabel& l : drawn_labels(view_svg(pic.svg, view))) named.insert(l.text);
+      for (int i = 0; i < 150; ++i) {
+        const std::string name = "box-" + std::to_string(i);
+        EXPECT_TRUE(named.count(name) || keyed.count(name)) << view << " " << name;
+      }
+    }
+  }
 }
 
 TEST(Storyboard, AStepWithoutAMotionSaysWhatBlocksIt) {
@@ -414,6 +509,36 @@ TEST(Viewer, IsOneSelfContainedPage) {
   EXPECT_EQ(viewer_html(p), html);
 }
 
+// Labels at one spot in a small area: full size while there is room, then smaller, then numbers,
+// then none; never two over one another; the numbers and names left over listed in order.
+TEST(Labels, ShrinkThenNumberThenGoWithoutButNeverOverlap) {
+  Bounds2 area;
+  area.x0 = 0;
+  area.y0 = 0;
+  area.x1 = 240;
+  area.y1 = 130;
+  Bounds2 spot;
+  spot.add({120, 65});
+  Labels labels(area, {});
+  for (int i = 0; i < 60; ++i) labels.add("label-" + std::to_string(100 + i), spot, "#222");
+  std::string svg = "<g class=\"labels\">" + labels.svg() + "</g>";
+  std::vector<DrawnLabel> drawn = drawn_labels(svg);
+  std::map<std::string, int> kinds;
+  for (const DrawnLabel& l : drawn) ++kinds[l.cls];
+  EXPECT_GT(kinds[""], 0);
+  EXPECT_GT(kinds["small"], 0);
+  EXPECT_GT(kinds["number"], 0);
+  const std::vector<std::string>& left = labels.unplaced();
+  EXPECT_EQ(drawn.size() + left.size() - kinds["number"], 60u);
+  EXPECT_GT(left.size(), static_cast<size_t>(kinds["number"]));  // some without even a number
+  EXPECT_EQ(left.front().rfind("1 label-", 0), 0u) << left.front();
+  for (size_t i = 0; i < drawn.size(); ++i)
+    for (size_t j = i + 1; j < drawn.size(); ++j)
+      EXPECT_FALSE(drawn[i].x0 < drawn[j].x1 - 0.1 && drawn[j].x0 < drawn[i].x1 - 0.1 &&
+                   drawn[i].y0 < drawn[j].y1 - 0.1 && drawn[j].y0 < drawn[i].y1 - 0.1)
+          << drawn[i].text << " and " << drawn[j].text;
+}
+
 // --- end to end --------------------------------------------------------------------------------
 
 using betty::testing::Outcome;
@@ -542,13 +667,6 @@ WorldPlan plan_test_world(const std::string& name) {
   return read_world_plan((dir / "plan.json").string());
 }
 
-// The SVG of one view ("top", "side") of a picture.
-std::string view_svg(const std::string& svg, const std::string& id) {
-  size_t a = svg.find("<g id=\"" + id + "\" class=\"view\">");
-  if (a == std::string::npos) return "";
-  return svg.substr(a, svg.find("\n", a) - a);
-}
-
 // The loops of an SVG path of straight lines ("M x y L x y ... Z ...").
 Loops path_loops(const std::string& d) {
   Loops out;
@@ -588,6 +706,34 @@ TEST(RenderCli, AMeshIsDrawnByItsOwnOutline) {
     // From the side, the L lying flat is one bar.
     ASSERT_TRUE(std::regex_search(side, m, body)) << pic.file;
     EXPECT_EQ(path_loops(m[1]).size(), 1u) << m[1];
+  }
+}
+
+// Many named boxes over one another (a rack of tubes, four boxes each): no label covers another
+// (by more than the SVG's rounding), every body and the actor is named, and every box is named,
+// numbered or given in the legend's key.
+TEST(RenderCli, LabelsOfManyBoxesDoNotOverlap) {
+  WorldPlan plan = plan_test_world("tube-rack");
+  ASSERT_GE(plan.environment.labels.size(), 24u);
+  for (const Picture& pic : storyboard(plan)) {
+    for (const std::string id : {"top", "side"}) {
+      std::vector<DrawnLabel> labels = drawn_labels(view_svg(pic.svg, id));
+      ASSERT_FALSE(labels.empty()) << pic.file << " " << id;
+      for (size_t i = 0; i < labels.size(); ++i)
+        for (size_t j = i + 1; j < labels.size(); ++j) {
+          const DrawnLabel &a = labels[i], &b = labels[j];
+          const double e = 0.1;
+          EXPECT_FALSE(a.x0 < b.x1 - e && b.x0 < a.x1 - e && a.y0 < b.y1 - e && b.y0 < a.y1 - e)
+              << pic.file << " " << id << ": '" << a.text << "' and '" << b.text << "' overlap";
+        }
+      std::set<std::string> named, keyed = keyed_names(pic.svg, id == "top" ? "Top" : "Side");
+      for (const DrawnLabel& l : labels) named.insert(l.text.substr(0, l.text.find(" (held by")));
+      EXPECT_TRUE(named.count(plan.final.actor.name)) << id;
+      for (const BodyView& b : plan.world(0).bodies) EXPECT_TRUE(named.count(b.name)) << id;
+      for (const Environment::Label& l : plan.environment.labels)
+        EXPECT_TRUE(named.count(l.name) || keyed.count(l.name))
+            << pic.file << " " << id << ": " << l.name << " is neither labelled nor keyed";
+    }
   }
 }
 
