@@ -238,6 +238,7 @@ aside h1 { font-size: 15px; margin: 12px 14px 2px 14px; }
 aside .sub { font-size: 12px; color: #666; margin: 0 14px 8px 14px; }
 #controls { padding: 8px 14px; border-top: 1px solid #eee; border-bottom: 1px solid #eee; }
 #controls button { font-size: 13px; min-width: 34px; margin-right: 4px; }
+#xray-label { display: block; font-size: 12px; color: #444; margin: 2px 0 6px 0; }
 #slider { width: 100%; margin: 8px 0 4px 0; }
 #status { font-size: 12px; color: #444; min-height: 32px; }
 #plan { list-style: none; margin: 0; padding: 8px 0; overflow-y: auto; flex: 1 1 auto; font-family: "DejaVu Sans Mono", monospace; font-size: 12.5px; }
@@ -257,10 +258,11 @@ aside .sub { font-size: 12px; color: #666; margin: 0 14px 8px 14px; }
     <div id="controls">
       <button id="first" title="the first world">|&#x25C0;</button><button id="prev" title="the step before">&#x25C0;</button><button id="play" title="play the plan">&#x25B6; play</button><button id="next" title="the next step">&#x25B6;</button><button id="last" title="the final world">&#x25B6;|</button>
       <input id="slider" type="range" min="0" max="0" step="0.001" value="0">
+      <label id="xray-label" title="bodies hidden behind something show through, paler"><input id="xray" type="checkbox" checked> x-ray: show hidden bodies</label>
       <div id="status"></div>
     </div>
     <ol id="plan"></ol>
-    <div id="help">Drag to orbit, right-drag to pan, scroll to zoom. Keys: &larr; &rarr; step, space play. Red: held (the dot: where). Blue box: where the head (an arm: its hand) may be.</div>
+    <div id="help">Drag to orbit, right-drag to pan, scroll to zoom. Keys: &larr; &rarr; step, space play. Red: held (the dot: where). Blue box: where the head (an arm: its hand) may be. Pale, with x-ray: a body seen through what hides it.</div>
   </aside>
 </div>
 <pre id="report" hidden></pre>

@@ -11,12 +11,17 @@
 // blend of the poses before and after, said so on the page).
 //
 // The URL's hash selects a step: viewer.html#step=0, #step=3, #step=last; #play (or
-// #step=2&play) starts the animation.
+// #step=2&play) starts the animation; #noxray (or #step=2&noxray) starts with the x-ray off.
+// With the x-ray on (the default), a body that something hides (a stick shut in a tube) is
+// drawn again over it, flat and paler; labels that would cover one another move up, and are
+// hidden where eight lines do not do.
 // After its first picture the page reports on itself, for tests and for people: the element
 // <pre id="report"> holds JSON {"status": "ok" | "error: ...", "errors": [...], "step",
 // "nonblank" (the fraction of canvas pixels not of the background), "hash" (of the pixels),
 // "canvas": [x, y, w, h] (CSS px in the page), "bodies": {name: [x0, y0, x1, y1]} (each body's
-// bounds on the canvas, CSS px)}, and <body data-status> holds the status too. Every console
+// bounds on the canvas, CSS px), "labels": [[text, left, top, right, bottom], ...] (the labels
+// shown, CSS px in the page), "hiddenLabels" (how many were hidden for want of room), "xray"},
+// and <body data-status> holds the status too. Every console
 // error, uncaught exception or WebGL error makes the status an error.
 #pragma once
 

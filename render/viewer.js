@@ -2,6 +2,11 @@
 // and what it reports). It reads the plan from <script id="plan-data">, builds the scene with
 // three.js (Z up, metres), and animates the plan's worlds. No network, no modules: it runs from
 // a file opened offline.
+//
+// The script is one function only as its scope (a page opened from file:// has no modules): it
+// runs once, section by section (renderer and camera, the environment, the region, the bodies
+// and the actor, worlds and motion, labels, the page, the report, the animation), and each
+// section's functions are short.
 (function () {
   'use strict';
 
@@ -185,11 +190,26 @@
     return div;
   }
 
+  // Seen through: where something is in front of a body (a stick shut in a tube), it is drawn
+  // again there, flat and paler, over what hides it. The ghost is drawn after everything opaque
+  // and only where its depth is greater than what was drawn (pulled a little towards the camera,
+  // so that it never shows on the body's own visible surface); the x-ray box turns it off.
+  function ghostMaterial(colour) {
+    return new THREE.MeshBasicMaterial({ color: new THREE.Color(colour), transparent: true,
+      opacity: 0.6, depthWrite: false, depthFunc: THREE.GreaterDepth, polygonOffset: true,
+      polygonOffsetFactor: -1, polygonOffsetUnits: -4 });
+  }
+  const ghosts = [];
   const bodies = data.bodies.map((b) => {
     const group = new THREE.Group();
     const material = new THREE.MeshLambertMaterial({ color: new THREE.Color(b.colour),
       side: THREE.DoubleSide });
-    group.add(new THREE.Mesh(geometry(b.shape, 0), material));
+    const shape = geometry(b.shape, 0);
+    group.add(new THREE.Mesh(shape, material));
+    const ghost = new THREE.Mesh(shape, ghostMaterial(b.colour));
+    ghost.renderOrder = 2;
+    ghosts.push(ghost);
+    group.add(ghost);
     // Held: a red halo around it (its back faces, grown), and a red dot where it is held.
     const halo = new THREE.Mesh(geometry(b.shape, Math.max(0.0015, 0.35 * b.thickness)),
       new THREE.MeshBasicMaterial({ color: 0xd62728, side: THREE.BackSide, transparent: true, opacity: 0.55 }));
@@ -311,17 +331,25 @@
     const a = actor.group.position;
     place(actor.div, a.x, a.y, a.z + actor.radius * 1.2);
     envLabels.forEach((l) => place(l.div, l.at.x, l.at.y, l.at.z));
-    // Labels that would cover one another move up, a line at a time.
+    // Labels that would cover one another move up, a line at a time; one that still would after
+    // eight lines is hidden (the actor's and the bodies' are placed first).
     const taken = [];
+    let hidden = 0;
     for (const div of [actor.div].concat(bodies.map((b) => b.div), envLabels.map((l) => l.div))) {
       if (div.style.display === 'none') continue;
       const w = div.offsetWidth, h = div.offsetHeight, x = parseFloat(div.style.left);
       let y = parseFloat(div.style.top);
       const hits = (r) => Math.abs(r.x - x) * 2 < r.w + w && Math.abs(r.y - y) < (r.h + h) / 2;
       for (let k = 0; k < 8 && taken.some(hits); ++k) y -= h;
+      if (taken.some(hits)) {
+        div.style.display = 'none';
+        ++hidden;
+        continue;
+      }
       div.style.top = y.toFixed(1) + 'px';
       taken.push({ x, y, w, h });
     }
+    report.hiddenLabels = hidden;
   }
 
   // --- the page around it ---------------------------------------------------------------------
@@ -376,6 +404,16 @@
   window.addEventListener('resize', resize);
   resize();
 
+  const xray = document.getElementById('xray');
+  function setXray(on) {
+    xray.checked = on;
+    ghosts.forEach((g) => { g.visible = on; });
+    report.xray = on;
+    dirty = true;
+  }
+  xray.addEventListener('change', () => setXray(xray.checked));
+  setXray(!/(^#|&)noxray\b/.test(window.location.hash));
+
   // The step the URL asks for (#step=3, #step=last), else the first world.
   const asked = /step=(last|\d+)/.exec(window.location.hash);
   show(asked ? (asked[1] === 'last' ? N : parseInt(asked[1], 10)) : 0);
@@ -404,6 +442,13 @@
     report.hash = hash.toString(16);
     report.canvas = [rect.left, rect.top, rect.width, rect.height];
     report.three = THREE.REVISION;
+    // The labels shown, as boxes on the page (CSS px).
+    report.labels = Array.from(labelLayer.children).filter((d) => d.style.display !== 'none')
+      .map((d) => {
+        const r = d.getBoundingClientRect();
+        return [d.textContent].concat([r.left, r.top, r.right, r.bottom]
+          .map((v) => Math.round(v * 10) / 10));
+      });
     report.bodies = {};
     bodies.forEach((b) => {
       let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;

@@ -286,6 +286,82 @@ TEST_F(ViewerInBrowser, AnArmsLinksAreDrawn) {
   EXPECT_GT(changed(with.image, without.image, 0, 0, 860, 800), 0.02);
 }
 
+// Plans tests/data/NAME.pddl in NAME.yaml with --render into dir_/NAME (the pictures) and
+// dir_/NAME.json (the world plan).
+void plan_test_world(const std::string& name, const fs::path& dir) {
+  const std::string data = kSource + "/tests/data/" + name;
+  std::string cmd = kBetty + " plan " + kSource + "/domains/betty/domain.pddl " + data +
+                    ".pddl --world " + data + ".yaml --quiet --plan-file " +
+                    (dir / (name + ".plan")).string() + " --world-plan " +
+                    (dir / (name + ".json")).string() + " --render " + (dir / name).string() +
+                    " > " + (dir / (name + ".out")).string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << read(dir / (name + ".out"));
+}
+
+// Pixels within a box of the screenshot that are clearly green (the stick's colour, #2ca02c, as
+// lit or as its paler x-ray; nothing else in the scene is green).
+size_t green_pixels(const Image& img, const std::vector<double>& box) {
+  size_t n = 0;
+  for (int y = std::max(0, int(box[1])); y < std::min(img.height, int(box[3])); ++y)
+    for (int x = std::max(0, int(box[0])); x < std::min(img.width, int(box[2])); ++x) {
+      const uint8_t* p = img.at(x, y);
+      n += p[1] > p[0] + 40 && p[1] > p[2] + 40;
+    }
+  return n;
+}
+
+// A stick shut in a closed case (four walls and a lid): with the x-ray off it cannot be seen
+// at all; with it on (the default) it shows through the lid.
+TEST_F(ViewerInBrowser, ABodyShutInACaseShowsThrough) {
+  ASSERT_NO_FATAL_FAILURE(plan_test_world("closed-case", dir_));
+  const fs::path page = dir_ / "closed-case" / "viewer.html";
+  std::future<Shot> plain = std::async(std::launch::async, [&] { return load("0&noxray", page); });
+  Shot xray = load("0", page), off = plain.get();
+  for (const Shot* s : {&xray, &off}) {
+    EXPECT_EQ(s->report.value("status", std::string("none")), "ok") << s->report.dump();
+    ASSERT_GT(s->image.width, 0);
+  }
+  EXPECT_EQ(xray.report["xray"], true);
+  EXPECT_EQ(off.report["xray"], false);
+  const std::vector<double> stick = xray.report["bodies"]["stick"];
+  ASSERT_EQ(stick.size(), 4u);
+  EXPECT_LT(green_pixels(off.image, stick), 20u) << "the stick is to be hidden by its case";
+  EXPECT_GT(green_pixels(xray.image, stick), 400u) << "the stick does not show through its case";
+}
+
+// Thirty named boxes in one place: the labels shown do not overlap; those with no room are
+// hidden.
+TEST_F(ViewerInBrowser, LabelsThatWouldOverlapAreHidden) {
+  ASSERT_NO_FATAL_FAILURE(plan_test_world("closed-case", dir_));
+  json plan = json::parse(read(dir_ / "closed-case.json"));
+  json& labels = plan["scene"]["geometry"]["environment"]["labels"];
+  for (int i = 0; i < 30; ++i)
+    labels.push_back({{"name", "crate-" + std::to_string(i)},
+                      {"min", {0.5, 0.1, 0.105}},
+                      {"max", {0.52, 0.12, 0.12}}});
+  std::ofstream(dir_ / "crates.json") << plan.dump();
+  std::string cmd = kBetty + " render --world-plan " + (dir_ / "crates.json").string() +
+                    " --no-png --out " + (dir_ / "crates").string() + " > " +
+                    (dir_ / "crates.out").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << read(dir_ / "crates.out");
+  Shot s = load("0", dir_ / "crates" / "viewer.html");
+  EXPECT_EQ(s.report.value("status", std::string("none")), "ok") << s.report.dump();
+  ASSERT_TRUE(s.report.contains("labels")) << s.report.dump();
+  const json& shown = s.report["labels"];
+  EXPECT_GT(s.report.value("hiddenLabels", 0), 0);
+  EXPECT_EQ(shown.size() + s.report.value("hiddenLabels", 0), 30u + 6 + 2 + 1);
+  for (size_t i = 0; i < shown.size(); ++i)
+    for (size_t j = i + 1; j < shown.size(); ++j) {
+      const json &a = shown[i], &b = shown[j];
+      const double e = 0.5;  // CSS px rounding
+      EXPECT_FALSE(a[1].get<double>() < b[3].get<double>() - e &&
+                   b[1].get<double>() < a[3].get<double>() - e &&
+                   a[2].get<double>() < b[4].get<double>() - e &&
+                   b[2].get<double>() < a[4].get<double>() - e)
+          << a.dump() << " and " << b.dump() << " overlap";
+    }
+}
+
 TEST_F(ViewerInBrowser, EveryHeightBandOfATerrainIsDrawn) {
   octomap::OcTree tree(0.01);
   for (int x = 0; x < 80; ++x)
