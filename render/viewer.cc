@@ -131,6 +131,67 @@ json environment(const Environment& env) {
           {"boxes", encode_base64(bytes)}};
 }
 
+// The bodies as the page draws them: shape, frames, colour, and sizes for labels and marks.
+json bodies_data(const std::vector<BodyView>& all) {
+  json bodies = json::array();
+  for (size_t b = 0; b < all.size(); ++b) {
+    const BodyView& v = all[b];
+    json frames = json::object();
+    for (const auto& [name, p] : v.frames) frames[name] = {p.x(), p.y(), p.z()};
+    bodies.push_back({{"name", v.name},
+                      {"shape", shape(v.shape)},
+                      {"frames", frames},
+                      {"colour", kPalette[b % 8]},
+                      {"radius", v.shape.bounding_radius()},
+                      {"lift", r6(lift(v.shape))},
+                      {"thickness", r6(thickness(v.shape))}});
+  }
+  return bodies;
+}
+
+// The actor: a crow's head and beak sizes, an arm's link shapes (their poses are in every world).
+json actor_data(const ActorView& a, double beak_length) {
+  json actor = {{"name", a.name},
+                {"head_radius", a.head_radius},
+                {"beak_radius", a.beak_radius},
+                {"beak_reach", a.head_radius + beak_length}};
+  json links = json::array();
+  for (const BodyView& l : a.links) links.push_back({{"name", l.name}, {"shape", shape(l.shape)}});
+  actor["links"] = links;
+  return actor;
+}
+
+// The plan's data for the page script (<script id="plan-data">): the steps, every world's poses,
+// the bodies' shapes once, the actor, the region, the extent and the environment.
+json plan_data(const WorldPlan& plan) {
+  json data;
+  data["domain"] = plan.domain;
+  data["problem"] = plan.problem;
+  data["cost"] = plan.cost;
+  json steps = json::array(), worlds = json::array(), trajectories = json::array();
+  for (const Step& s : plan.steps) {
+    steps.push_back(s.action);
+    worlds.push_back(world(s.before));
+    json t = json::array();
+    for (const WorldView& w : s.trajectory) t.push_back(world(w));
+    trajectories.push_back(t);
+  }
+  worlds.push_back(world(plan.final));
+  data["steps"] = steps;
+  data["worlds"] = worlds;
+  data["trajectories"] = trajectories;
+  data["bodies"] = bodies_data(plan.final.bodies);
+  data["actor"] = actor_data(plan.final.actor, plan.beak_length);
+  json region = json::array();
+  for (const Eigen::AlignedBox3d& b : plan.region) region.push_back(box6(b));
+  data["region"] = region;
+  Eigen::AlignedBox3d ext = plan.extent();
+  if (ext.isEmpty()) ext = Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones());
+  data["extent"] = box6(ext);
+  data["environment"] = environment(plan.environment);
+  return data;
+}
+
 // JSON inside <script>: "</" written as "<\/" (the same string to JSON), so that no text in the
 // data ends the element.
 std::string script_safe(std::string text) {
@@ -177,6 +238,7 @@ aside h1 { font-size: 15px; margin: 12px 14px 2px 14px; }
 aside .sub { font-size: 12px; color: #666; margin: 0 14px 8px 14px; }
 #controls { padding: 8px 14px; border-top: 1px solid #eee; border-bottom: 1px solid #eee; }
 #controls button { font-size: 13px; min-width: 34px; margin-right: 4px; }
+#xray-label { display: block; font-size: 12px; color: #444; margin: 2px 0 6px 0; }
 #slider { width: 100%; margin: 8px 0 4px 0; }
 #status { font-size: 12px; color: #444; min-height: 32px; }
 #plan { list-style: none; margin: 0; padding: 8px 0; overflow-y: auto; flex: 1 1 auto; font-family: "DejaVu Sans Mono", monospace; font-size: 12.5px; }
@@ -196,10 +258,11 @@ aside .sub { font-size: 12px; color: #666; margin: 0 14px 8px 14px; }
     <div id="controls">
       <button id="first" title="the first world">|&#x25C0;</button><button id="prev" title="the step before">&#x25C0;</button><button id="play" title="play the plan">&#x25B6; play</button><button id="next" title="the next step">&#x25B6;</button><button id="last" title="the final world">&#x25B6;|</button>
       <input id="slider" type="range" min="0" max="0" step="0.001" value="0">
+      <label id="xray-label" title="bodies hidden behind something show through, paler"><input id="xray" type="checkbox" checked> x-ray: show hidden bodies</label>
       <div id="status"></div>
     </div>
     <ol id="plan"></ol>
-    <div id="help">Drag to orbit, right-drag to pan, scroll to zoom. Keys: &larr; &rarr; step, space play. Red: held (the dot: where). Blue box: where the head (an arm: its hand) may be.</div>
+    <div id="help">Drag to orbit, right-drag to pan, scroll to zoom. Keys: &larr; &rarr; step, space play. Red: held (the dot: where). Blue box: where the head (an arm: its hand) may be. Pale, with x-ray: a body seen through what hides it.</div>
   </aside>
 </div>
 <pre id="report" hidden></pre>
@@ -216,56 +279,10 @@ std::string three_js_revision() {
 }
 
 std::string viewer_html(const WorldPlan& plan) {
-  json data;
-  data["domain"] = plan.domain;
-  data["problem"] = plan.problem;
-  data["cost"] = plan.cost;
-  json steps = json::array(), worlds = json::array(), trajectories = json::array();
-  for (const Step& s : plan.steps) {
-    steps.push_back(s.action);
-    worlds.push_back(world(s.before));
-    json t = json::array();
-    for (const WorldView& w : s.trajectory) t.push_back(world(w));
-    trajectories.push_back(t);
-  }
-  worlds.push_back(world(plan.final));
-  data["steps"] = steps;
-  data["worlds"] = worlds;
-  data["trajectories"] = trajectories;
-  json bodies = json::array();
-  for (size_t b = 0; b < plan.final.bodies.size(); ++b) {
-    const BodyView& v = plan.final.bodies[b];
-    json frames = json::object();
-    for (const auto& [name, p] : v.frames) frames[name] = {p.x(), p.y(), p.z()};
-    bodies.push_back({{"name", v.name},
-                      {"shape", shape(v.shape)},
-                      {"frames", frames},
-                      {"colour", kPalette[b % 8]},
-                      {"radius", v.shape.bounding_radius()},
-                      {"lift", r6(lift(v.shape))},
-                      {"thickness", r6(thickness(v.shape))}});
-  }
-  data["bodies"] = bodies;
-  const ActorView& a = plan.final.actor;
-  data["actor"] = {{"name", a.name},
-                   {"head_radius", a.head_radius},
-                   {"beak_radius", a.beak_radius},
-                   {"beak_reach", a.head_radius + plan.beak_length}};
-  json links = json::array();  // an arm's link shapes (their poses are in every world)
-  for (const BodyView& l : a.links) links.push_back({{"name", l.name}, {"shape", shape(l.shape)}});
-  data["actor"]["links"] = links;
-  json region = json::array();
-  for (const Eigen::AlignedBox3d& b : plan.region) region.push_back(box6(b));
-  data["region"] = region;
-  Eigen::AlignedBox3d ext = plan.extent();
-  if (ext.isEmpty()) ext = Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones());
-  data["extent"] = box6(ext);
-  data["environment"] = environment(plan.environment);
-
   std::string title = "betty: " + (plan.problem.empty() ? plan.file : plan.problem);
   std::string html = kHead + xml_escape(title) + "</title>\n" + kErrorHooks;
-  html += "<script type=\"application/json\" id=\"plan-data\">" + script_safe(data.dump()) +
-          "</script>\n";
+  html += "<script type=\"application/json\" id=\"plan-data\">" +
+          script_safe(plan_data(plan).dump()) + "</script>\n";
   html += "<script>\n";
   html += assets::three_js();
   html += "\n</script>\n<script>\n";
