@@ -146,8 +146,8 @@ Enclosure::Enclosure(const Scene& scene) : impl_(std::make_unique<Impl>()) {
 
 Enclosure::~Enclosure() = default;
 
-bool Enclosure::shut_from_beak(const Eigen::Vector3d& p_W) const {
-  return active_ && shut(p_W, impl_->beak_seed, 0);
+bool Enclosure::shut_from_beak(const Eigen::Vector3d& p_W, double radius) const {
+  return active_ && shut(p_W, impl_->beak_seed + radius, 0);
 }
 
 bool Enclosure::shut_from_tool(const Eigen::Vector3d& p_W, int y) const {

@@ -42,8 +42,8 @@ class Enclosure {
   ~Enclosure();
 
   // No beak tip, in any pose of the actor and whatever it carries, comes within the contact
-  // tolerance of p_W without an overlap beyond it.
-  bool shut_from_beak(const Eigen::Vector3d& p_W) const;
+  // tolerance of p_W (of any point within `radius` of it) without an overlap beyond it.
+  bool shut_from_beak(const Eigen::Vector3d& p_W, double radius = 0) const;
   // The same for the tip of body y gripped at its handle by the beak.
   bool shut_from_tool(const Eigen::Vector3d& p_W, int y) const;
 

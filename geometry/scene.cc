@@ -328,10 +328,11 @@ std::string describe_scene_json(const Scene& scene) {
   if (scene.arm) {
     nlohmann::json joints = nlohmann::json::array();
     for (const ArmJoint& j : scene.arm->joints)
-      joints.push_back({{"name", j.name},
-                        {"type", joint_type_name(j.type)},
-                        {"lower", std::isfinite(j.lower) ? nlohmann::json(j.lower) : nlohmann::json()},
-                        {"upper", std::isfinite(j.upper) ? nlohmann::json(j.upper) : nlohmann::json()}});
+      joints.push_back(
+          {{"name", j.name},
+           {"type", joint_type_name(j.type)},
+           {"lower", std::isfinite(j.lower) ? nlohmann::json(j.lower) : nlohmann::json()},
+           {"upper", std::isfinite(j.upper) ? nlohmann::json(j.upper) : nlohmann::json()}});
     out["actor"]["arm"] = {{"robot", scene.arm->name},
                            {"urdf", scene.arm->source},
                            {"base", pose_json(scene.arm->X_WB)},

@@ -87,6 +87,10 @@ struct Body {
   std::optional<BodyForm> bent;
   // Only a hook (a tool in its bent form) can hook it: a bucket lifted by its handle.
   bool needs_hook = false;
+  // A sphere whose handle the world file does not give: it looks the same from every side, so
+  // the beak takes it on the side the actor stands on (geometry/steps.h: handle_point), not at
+  // the default handle (its -x side, which may face away).
+  bool round = false;
   static constexpr int kStraight = 0, kBent = 1;
   Eigen::Vector3d frame(const std::string& name, int form = kStraight) const;  // out_of_range
   const Shape& shape_in(int form) const { return form == kBent && bent ? bent->shape : shape; }

@@ -57,6 +57,26 @@ struct ContactCost {
   }
 };
 
+// point_A of the actor on the sphere of `radius` about centre_W, anywhere (a ball taken from any
+// side): one residual, (|d|^2 - radius^2) / (2 radius) for d = point - centre, which is |d| -
+// radius near the surface and smooth at the centre, where the starts aim.
+struct SurfaceCost {
+  Eigen::Vector3d point_A, centre_W;
+  double radius;
+  template <typename T>
+  bool operator()(const T* p, const T* q, T* r) const {
+    Eigen::Map<const Eigen::Quaternion<T>> rot(q);
+    Eigen::Matrix<T, 3, 1> w = rot * point_A.cast<T>();
+    T d2 = T(0);
+    for (int i = 0; i < 3; ++i) {
+      const T d = p[i] + w[i] - T(centre_W[i]);
+      d2 += d * d;
+    }
+    r[0] = T(kContactWeight) * (d2 - T(radius * radius)) / T(2 * radius);
+    return true;
+  }
+};
+
 // The grasp point of actor pose B at point h_A of actor pose A (bring: where the empty beak
 // would take the dragged body).
 struct HandOverCost {

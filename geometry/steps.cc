@@ -52,8 +52,16 @@ Steps::Pieces Steps::pieces(const WorldState& s, double reach) const {
 }
 
 Eigen::Isometry3d gripped_pose(const Scene& scene, const Eigen::Isometry3d& X_WA,
-                               const Eigen::Isometry3d& X_WB, int x, int form) {
+                               const Eigen::Isometry3d& X_WB, int x, int form,
+                               const Eigen::Vector3d* handle_W) {
   const Body& body = scene.bodies[x];
+  if (body.round && handle_W) {
+    // As it lies, the point taken at the beak tip (a ball has no "ahead").
+    Eigen::Isometry3d out = X_WB;
+    out.translation() =
+        X_WA * scene.actor.grasp_point_A() - X_WB.rotation() * (X_WB.inverse() * *handle_W);
+    return out;
+  }
   const Eigen::Vector3d handle_B = body.frame("handle", form);
   // The turn about the vertical that points the body's handle-to-tip direction along the
   // heading (both projected on the horizontal plane).
@@ -72,12 +80,35 @@ Eigen::Isometry3d gripped_pose(const Scene& scene, const Eigen::Isometry3d& X_WA
   return out;
 }
 
+Eigen::Vector3d handle_point(const Scene& scene, const WorldState& s, int x) {
+  const Body& body = scene.bodies[x];
+  const Eigen::Isometry3d& X_WB = world_pose(scene, s, x);
+  if (!body.round || scene.actor.region.empty())
+    return X_WB * body.frame("handle", s.bodies[x].form);
+  const Eigen::Vector3d c = X_WB.translation();
+  Eigen::Vector3d nearest = c;
+  double best = std::numeric_limits<double>::infinity();
+  for (const Eigen::AlignedBox3d& box : scene.actor.region) {
+    const Eigen::Vector3d p = c.cwiseMax(box.min()).cwiseMin(box.max());
+    if ((p - c).norm() < best) {
+      best = (p - c).norm();
+      nearest = p;
+    }
+  }
+  // Inside the region: from above.
+  const Eigen::Vector3d u =
+      best > 1e-9 ? Eigen::Vector3d((nearest - c) / best) : Eigen::Vector3d::UnitZ();
+  return c + std::get<Sphere>(body.shape).radius * u;
+}
+
 // What one contact step asks: point_A (in the actor's frame) at target_W, and how the world
 // changes once the actor stands at the solved pose.
 struct Steps::Goal {
   Goal(Eigen::Vector3d point, Eigen::Vector3d target, std::function<void(WorldState&)> change)
       : point_A(std::move(point)), target_W(std::move(target)), apply(std::move(change)) {}
   Eigen::Vector3d point_A, target_W;
+  // > 0: point_A anywhere on the sphere of this radius about target_W (a round body's surface).
+  double surface = 0;
   std::function<void(WorldState&)> apply;  // after X_WA is set (e.g. x now held)
   std::vector<Eigen::Isometry3d> hints;    // starts to try first
   // The piece that carries point_A and the body it touches: they may touch, so their clearance
@@ -188,7 +219,7 @@ std::vector<StepOutcome> Steps::solve(const WorldState& s, const Goal& goal,
   const double tol = scene_.tolerances.contact;
   const Crow& crow = scene_.actor;
   // Out of any reach: no head position in the region brings the point within its length.
-  double reach = goal.point_A.norm() + tol;
+  double reach = goal.point_A.norm() + tol + goal.surface;
   if (!head_within(goal.target_W, reach)) {
     ++stats_.quick_rejects;
     return found;
@@ -219,9 +250,15 @@ std::vector<StepOutcome> Steps::solve(const WorldState& s, const Goal& goal,
       double p[3], q[4];
       to_params(start, p, q);
       ceres::Problem problem;
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ContactCost, 3, 3, 4>(
-                                   new ContactCost{goal.point_A, goal.target_W}),
-                               nullptr, p, q);
+      if (goal.surface > 0) {
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SurfaceCost, 1, 3, 4>(
+                                     new SurfaceCost{goal.point_A, goal.target_W, goal.surface}),
+                                 nullptr, p, q);
+      } else {
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ContactCost, 3, 3, 4>(
+                                     new ContactCost{goal.point_A, goal.target_W}),
+                                 nullptr, p, q);
+      }
       if (!pairs.empty())
         problem.AddResidualBlock(new ClearanceCost(collider_, pairs), nullptr, p, q);
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<StayCost, 7, 3, 4>(
@@ -244,8 +281,9 @@ std::vector<StepOutcome> Steps::solve(const WorldState& s, const Goal& goal,
       Eigen::AlignedBox3d loose = box;
       loose.extend(box.min() - Eigen::Vector3d::Constant(2 * scene_.tolerances.position_quantum));
       loose.extend(box.max() + Eigen::Vector3d::Constant(2 * scene_.tolerances.position_quantum));
-      bool ok = usable && loose.contains(head) &&
-                (next.X_WA * goal.point_A - goal.target_W).norm() <= tol &&
+      const double miss =
+          std::abs((next.X_WA * goal.point_A - goal.target_W).norm() - goal.surface);
+      bool ok = usable && loose.contains(head) && miss <= tol &&
                 collider_.collisions(scene_, next, &checked).empty();
       if (!ok) {
         ++stats_.rejected;
@@ -284,9 +322,14 @@ bool bound(const WorldState& s, int x) {
 bool Steps::reachable_bound(const WorldState& s, int x) const {
   if (s.bodies[x].holder != BodyState::kFree) return false;  // so is reachable
   const double reach = scene_.actor.grasp_point_A().norm() + 2 * scene_.tolerances.contact + 1e-3;
-  const Eigen::Vector3d handle =
-      world_pose(scene_, s, x) * scene_.bodies[x].frame("handle", s.bodies[x].form);
-  return head_within(handle, reach) && !enclosure_.shut_from_beak(handle);
+  const Eigen::Vector3d handle = handle_point(scene_, s, x);
+  if (!head_within(handle, reach)) return false;
+  // A round body is taken anywhere on its surface: shut only if all of it is.
+  const Body& body = scene_.bodies[x];
+  if (body.round)
+    return !enclosure_.shut_from_beak(world_pose(scene_, s, x).translation(),
+                                      std::get<Sphere>(body.shape).radius);
+  return !enclosure_.shut_from_beak(handle);
 }
 
 bool Steps::head_within(const Eigen::Vector3d& p, double reach) const {
@@ -320,11 +363,29 @@ bool Steps::connectable_bound(const WorldState& s, int x, int y) const {
   return head_within(hook, reach) && !enclosure_.shut_from_tool(hook, y);
 }
 
-Steps::Goal Steps::grasp_goal(const WorldState& s, int x) const {
+Steps::Goal Steps::grasp_goal(const WorldState& s, int x, bool anywhere) const {
   const Scene& scene = scene_;
   const int form = s.bodies[x].form;
-  Goal g{scene.actor.grasp_point_A(),
-         world_pose(scene, s, x) * scene.bodies[x].frame("handle", form),
+  const Body& body = scene.bodies[x];
+  if (anywhere) {
+    // Anywhere on its surface: the solve chooses the side; held by the point the beak touches.
+    const Eigen::Vector3d c = world_pose(scene, s, x).translation();
+    const double r = std::get<Sphere>(body.shape).radius;
+    Goal g{scene.actor.grasp_point_A(), c, [&scene, x, form, c, r](WorldState& next) {
+             const Eigen::Vector3d tip = next.X_WA * scene.actor.grasp_point_A();
+             const Eigen::Vector3d d = tip - c;
+             const Eigen::Vector3d handle_W =
+                 d.norm() > 1e-12 ? Eigen::Vector3d(c + r * d.normalized()) : tip;
+             next.bodies[x].holder = BodyState::kActor;
+             next.bodies[x].X_WB =
+                 gripped_pose(scene, next.X_WA, next.bodies[x].X_WB, x, form, &handle_W);
+           }};
+    g.surface = r;
+    g.touched = x;
+    g.picks_up = true;
+    return g;
+  }
+  Goal g{scene.actor.grasp_point_A(), world_pose(scene, s, x) * body.frame("handle", form),
          [&scene, x, form](WorldState& next) {
            next.bodies[x].holder = BodyState::kActor;
            next.bodies[x].X_WB = gripped_pose(scene, next.X_WA, next.bodies[x].X_WB, x, form);
@@ -338,7 +399,8 @@ Steps::Goal Steps::grasp_goal(const WorldState& s, int x) const {
 // and false only where no solve could succeed (a target out of reach or shut in).
 bool Steps::reachable(const WorldState& s, int x) const {
   if (!reachable_bound(s, x)) return false;
-  return !solve(s, grasp_goal(s, x), true).empty();
+  if (!solve(s, grasp_goal(s, x, false), true).empty()) return true;
+  return scene_.bodies[x].round && !solve(s, grasp_goal(s, x, true), true).empty();
 }
 
 std::vector<StepOutcome> Steps::grasp(const WorldState& s, int x) const {
@@ -346,7 +408,10 @@ std::vector<StepOutcome> Steps::grasp(const WorldState& s, int x) const {
   for (const BodyState& b : s.bodies)
     if (b.holder == BodyState::kActor) return {};  // the beak is not empty
   if (!reachable_bound(s, x)) return {};
-  return solve(s, grasp_goal(s, x), false);
+  // By its handle; a round body, where that fails, from whichever side the solve finds.
+  std::vector<StepOutcome> found = solve(s, grasp_goal(s, x, false), false);
+  if (found.empty() && scene_.bodies[x].round) found = solve(s, grasp_goal(s, x, true), false);
+  return found;
 }
 
 bool Steps::connectable(const WorldState& s, int x, int y) const {

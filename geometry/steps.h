@@ -37,9 +37,16 @@ namespace betty::geometry {
 // its handle-to-tip direction, projected on the horizontal plane, lies along the heading
 // projected likewise (it keeps how it lies: a stick flat on the table stays flat), and moved so
 // that its handle is at the beak tip.
-// `form`: the body's form (its handle and tip).
+// `form`: the body's form (its handle and tip). A round body (Body::round) is held by the point
+// `handle_W` (handle_point), its antipode ahead.
 Eigen::Isometry3d gripped_pose(const Scene& scene, const Eigen::Isometry3d& X_WA,
-                               const Eigen::Isometry3d& X_WB, int x, int form = Body::kStraight);
+                               const Eigen::Isometry3d& X_WB, int x, int form = Body::kStraight,
+                               const Eigen::Vector3d* handle_W = nullptr);
+
+// Where the beak takes body x in state s, in W: its handle frame; for a round body the point of
+// its surface facing the actor's region (nearest to it), so that a ball behind the crow is taken
+// from the crow's side.
+Eigen::Vector3d handle_point(const Scene& scene, const WorldState& s, int x);
 
 struct StepOutcome {
   WorldState state;   // quantised
@@ -129,7 +136,8 @@ class Steps {
   // The moving pieces and the obstacles of state s; a free body farther than `reach` plus its
   // size from every region box is left out.
   Pieces pieces(const WorldState& s, double reach) const;
-  Goal grasp_goal(const WorldState& s, int x) const;
+  // Taking x by its handle, or (anywhere: a round body) at any point of its surface.
+  Goal grasp_goal(const WorldState& s, int x, bool anywhere) const;
   std::vector<StepOutcome> solve(const WorldState& s, const Goal& goal, bool first_only) const;
   std::vector<Eigen::Isometry3d> starts(const WorldState& s, const Eigen::Vector3d& point_A,
                                         const Eigen::Vector3d& target_W) const;

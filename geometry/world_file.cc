@@ -549,6 +549,9 @@ void read_bodies(const Reader& r, const YAML::Node& root, const ObjectNames& nam
     Body body;
     body.name = name;
     read_form(r, n, "body", what, body.shape, body.frames);
+    const YAML::Node frames = n["frames"];
+    body.round = std::holds_alternative<Sphere>(body.shape) && !n["bent"] &&
+                 !(frames && frames.IsMap() && frames["handle"]);
     if (const YAML::Node b = n["bent"]) {
       const std::string w = what + " bent form";
       if (!b.IsMap()) r.fail(b, w + " must be a map: a shape and frames");

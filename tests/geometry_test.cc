@@ -176,6 +176,50 @@ bodies:
   EXPECT_GT(inside, 50);
 }
 
+// A ball whose handle the file does not give is taken from the side the crow can reach: behind
+// the crow, its default handle (the -x side) is out of beak reach, its near side is not.
+TEST(Steps, ARoundBodyBehindTheCrowIsTakenFromTheNearSide) {
+  const std::string text = R"(environment:
+  resolution: 0.005
+  boxes:
+    - {name: table, min: [-0.3, -0.3, 0.055], max: [0.5, 0.3, 0.105]}
+actor:
+  pose: {xyz: [0.07, 0, 0.15]}
+  region:
+    - {min: [0, -0.15, 0.13], max: [0.14, 0.15, 0.17]}
+bodies:
+  food:
+    sphere: {radius: 0.01}
+    pose: {xyz: [-0.055, 0, 0.116]}
+  marked:
+    sphere: {radius: 0.01}
+    pose: {xyz: [-0.055, 0.1, 0.116]}
+    frames: {handle: [-0.01, 0, 0]}
+)";
+  const Scene scene = read_world_text(text, "w.yaml");
+  const Collider collider(scene);
+  const Steps steps(scene, collider);
+  const int food = scene.body_index("food"), marked = scene.body_index("marked");
+  EXPECT_TRUE(scene.bodies[food].round);
+  EXPECT_FALSE(scene.bodies[marked].round);  // its handle is given: taken there only
+  // The default handle lies 6.5 cm behind the region, beyond the beak's 6 cm.
+  EXPECT_GT(-(scene.initial.bodies[food].X_WB * scene.bodies[food].frame("handle")).x(), 0.062);
+  const auto taken = steps.grasp(scene.initial, food);
+  ASSERT_FALSE(taken.empty());
+  for (const StepOutcome& o : taken) {
+    const WorldState& w = o.state;
+    // The beak tip on the ball's surface, on its near (+x) half, and the ball held there.
+    const Eigen::Vector3d tip = w.X_WA * scene.actor.grasp_point_A();
+    const Eigen::Vector3d c = w.bodies[food].X_WB.translation();
+    EXPECT_NEAR((tip - c).norm(), 0.01, scene.tolerances.contact);
+    EXPECT_EQ(w.bodies[food].holder, BodyState::kActor);
+    EXPECT_LE(deepest_overlap(scene, w), scene.tolerances.contact);
+    EXPECT_TRUE(steps.reachable(scene.initial, food));
+  }
+  EXPECT_TRUE(steps.grasp(scene.initial, marked).empty());
+  EXPECT_FALSE(steps.reachable(scene.initial, marked));
+}
+
 // Voxelised boxes give the tree that inserting their voxels one by one gives (octomap's
 // updateNode per voxel centre, overlaps counted twice), pruned: the same bytes.
 TEST(WorldFile, VoxelisedBoxesAreTheTreeOfTheirVoxels) {
