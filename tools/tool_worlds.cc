@@ -28,7 +28,7 @@ constexpr double kFoodHookZ = kFoodZ + kFoodRadius;  // a sphere's default hook:
 constexpr double kSlack = 0.003;   // the plugin's reach bounds: 2 x contact tolerance + 1 mm
 constexpr double kInside = 0.010;  // how far inside a tool's reach its target lies
 constexpr double kLongest = 1.6;   // m: no stick longer (the ratio is drawn below that)
-constexpr double kWall = 0.006;    // a tube's walls: more than a voxel, so always one
+constexpr double kWall = 0.005;    // a tube's walls: one voxel (every box is put on the grid)
 
 std::string fmt(const char* f, ...) {
   char buf[1024];
@@ -489,8 +489,10 @@ World hole_family(const Spec&, Draw& d) {
   World w;
   const bool bends = d.coin();
   // A vertical tube, the bucket at its bottom (after Weir et al. 2002; problems/betty/weir-2002).
-  const double tube_x = d.uniform(0.17, 0.21), tube_y = d.uniform(-0.05, 0.05);
-  const double bore = 0.03, height = d.uniform(0.08, 0.10), wire = d.uniform(0.08, 0.10);
+  // On the voxel grid, so that the bore is 3 cm wide as voxelised.
+  auto grid = [](double v) { return std::round(v / kResolution) * kResolution; };
+  const double tube_x = grid(d.uniform(0.17, 0.21)), tube_y = grid(d.uniform(-0.05, 0.05));
+  const double bore = 0.03, height = grid(d.uniform(0.08, 0.10)), wire = d.uniform(0.08, 0.10);
   const double x0 = tube_x - bore / 2, x1 = tube_x + bore / 2, y0 = tube_y - bore / 2,
                y1 = tube_y + bore / 2, top = kTop + height;
   w.boxes.push_back({"table", {-0.1, -0.3, kBottom - 0.03}, {0.45, 0.3, kTop}});
@@ -657,6 +659,16 @@ World generate(const Spec& spec) {
     case Family::kArm:
       w = arm_family(spec, d);
       break;
+  }
+  // Every box of the environment on the voxel grid (to the nearest voxel face; at least a voxel
+  // thick), so that walls and bores are as voxelised as written: a box between grid lines would
+  // take the voxels whose centres it holds, and a wall could grow into a bore by half a voxel.
+  for (Box& b : w.boxes) {
+    for (int i = 0; i < 3; ++i) {
+      b.min[i] = std::round(b.min[i] / kResolution) * kResolution;
+      b.max[i] = std::round(b.max[i] / kResolution) * kResolution;
+      if (b.max[i] < b.min[i] + kResolution / 2) b.max[i] = b.min[i] + kResolution;
+    }
   }
   w.spec = spec;
   w.name = std::string(family_name(spec.family)) + "-" + std::to_string(spec.seed);
