@@ -178,3 +178,13 @@ set_tests_properties(Build.LayersKeepPlannerOutOfPddl PROPERTIES
 add_test(NAME Build.LayersLetPlannerSeePddl
   COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${CMAKE_BINARY_DIR}/include/betty_pddl
     -I${CMAKE_BINARY_DIR}/include/betty_planner ${CMAKE_CURRENT_SOURCE_DIR}/data/layers/includes_planner.cc)
+
+# Generated tool-use worlds (tools/tool_world): valid, deterministic, labelled as their families
+# say, and a few planned end to end.
+add_executable(betty_tool_worlds_tests tool_worlds_test.cc)
+target_include_directories(betty_tool_worlds_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(betty_tool_worlds_tests PRIVATE betty_tool_worlds betty_geometry GTest::gtest_main)
+target_compile_definitions(betty_tool_worlds_tests PRIVATE BETTY_BINARY="$<TARGET_FILE:betty>"
+  BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(betty_tool_worlds_tests betty geometry)
+gtest_discover_tests(betty_tool_worlds_tests PROPERTIES TIMEOUT 600)
