@@ -213,6 +213,33 @@ std::vector<Eigen::Isometry3d> Steps::starts(const WorldState& /*s*/,
   return out;
 }
 
+// One solve of a contact step from `start`, its position bounded to `box`: the contact (a point,
+// or a round body's surface), the clearance of `pairs`, a weak pull toward the start. p and q
+// hold the result; true where Ceres calls it usable.
+bool Steps::solve_contact(const Goal& goal, const std::vector<Pair>& pairs,
+                          const Eigen::Isometry3d& start, const Eigen::AlignedBox3d& box,
+                          double lever, double* p, double* q) const {
+  ceres::Problem problem;
+  if (goal.surface > 0) {
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SurfaceCost, 1, 3, 4>(
+                                 new SurfaceCost{goal.point_A, goal.target_W, goal.surface}),
+                             nullptr, p, q);
+  } else {
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ContactCost, 3, 3, 4>(
+                                 new ContactCost{goal.point_A, goal.target_W}),
+                             nullptr, p, q);
+  }
+  if (!pairs.empty()) problem.AddResidualBlock(new ClearanceCost(collider_, pairs), nullptr, p, q);
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<StayCost, 7, 3, 4>(
+                               new StayCost(stay_toward(start, q, lever))),
+                           nullptr, p, q);
+  problem.SetManifold(q, new ceres::EigenQuaternionManifold);
+  bound_to(problem, p, box);
+  const bool usable = solve_bounded(problem, {{p, &box}}, 60, stats_.iterations);
+  ++stats_.solves;
+  return usable;
+}
+
 std::vector<StepOutcome> Steps::solve(const WorldState& s, const Goal& goal,
                                       bool first_only) const {
   std::vector<StepOutcome> found;
@@ -249,26 +276,7 @@ std::vector<StepOutcome> Steps::solve(const WorldState& s, const Goal& goal,
       if (!box.contains(start.translation())) continue;
       double p[3], q[4];
       to_params(start, p, q);
-      ceres::Problem problem;
-      if (goal.surface > 0) {
-        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SurfaceCost, 1, 3, 4>(
-                                     new SurfaceCost{goal.point_A, goal.target_W, goal.surface}),
-                                 nullptr, p, q);
-      } else {
-        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ContactCost, 3, 3, 4>(
-                                     new ContactCost{goal.point_A, goal.target_W}),
-                                 nullptr, p, q);
-      }
-      if (!pairs.empty())
-        problem.AddResidualBlock(new ClearanceCost(collider_, pairs), nullptr, p, q);
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<StayCost, 7, 3, 4>(
-                                   new StayCost(stay_toward(start, q, lever_now))),
-                               nullptr, p, q);
-      problem.SetManifold(q, new ceres::EigenQuaternionManifold);
-      bound_to(problem, p, box);
-      bool usable = solve_bounded(problem, {{p, &box}}, 60, stats_.iterations);
-      ++stats_.solves;
-
+      const bool usable = solve_contact(goal, pairs, start, box, lever_now, p, q);
       WorldState next = s;
       if (!place(next, pose_of(p, q))) {
         ++stats_.rejected;

@@ -139,6 +139,9 @@ class Steps {
   // Taking x by its handle, or (anywhere: a round body) at any point of its surface.
   Goal grasp_goal(const WorldState& s, int x, bool anywhere) const;
   std::vector<StepOutcome> solve(const WorldState& s, const Goal& goal, bool first_only) const;
+  bool solve_contact(const Goal& goal, const std::vector<Pair>& pairs,
+                     const Eigen::Isometry3d& start, const Eigen::AlignedBox3d& box, double lever,
+                     double* p, double* q) const;
   std::vector<Eigen::Isometry3d> starts(const WorldState& s, const Eigen::Vector3d& point_A,
                                         const Eigen::Vector3d& target_W) const;
   double lever(const WorldState& s) const;
