@@ -18,6 +18,7 @@ add_library(betty_planner
   heuristics/lmcut.cc
   heuristics/landmarks.cc
   search/search.cc
+  search/dead_end.cc
   search/engine.cc
   search/eager_search.cc
   search/lazy_search.cc

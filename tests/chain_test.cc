@@ -275,14 +275,24 @@ TEST(CliChain, AThreeStickChainPlansStickByStickDistractorsOrNot) {
 }
 
 TEST(CliChain, UnsolvableWorldsAreProvedUnsolvable) {
-  // A chain too short, a stick in a cage the reach bounds see, and one in a cage only a search
-  // can rule out: proved (exit 11), not out of time (23).
-  for (const char* name : {"unsolvable-too-short", "unsolvable-wall", "unsolvable-wall-thin"}) {
+  // A chain too short, a stick in a thick cage and one in a one-voxel cage: proved (exit 11),
+  // not out of time (23), before any search, and the verdict names what no step can reach: the
+  // meat, and the caged stick (stick 3, or stick 2 in the thin cage).
+  const std::vector<std::pair<const char*, const char*>> cases = {
+      {"unsolvable-too-short", nullptr},
+      {"unsolvable-wall", "(grabbable stick-3), (connectable stick-3 ?) for stick-1, stick-2"},
+      {"unsolvable-wall-thin", "(connectable stick-2 ?) for stick-1, stick-3"}};
+  for (const auto& [name, caged] : cases) {
     SCOPED_TRACE(name);
     Outcome r;
     std::vector<std::string> steps = plan(name, r);
     EXPECT_EQ(r.code, 11) << r.output;
-    EXPECT_NE(r.output.find("result: unsolvable"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("result: unsolvable (the initial state is a dead end: no relaxed plan "
+                            "reaches (grabbed meat base); behind it, no step can make true "
+                            "(grabbable meat), (connectable meat ?) for stick-1"),
+              std::string::npos)
+        << r.output;
+    if (caged) EXPECT_NE(r.output.find(caged), std::string::npos) << r.output;
     EXPECT_TRUE(steps.empty());
   }
 }

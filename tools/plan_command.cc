@@ -331,12 +331,14 @@ int report_no_plan(const planner::SearchResult& r, const planner::Task& task) {
             static_cast<unsigned long long>(st.rejected_transitions),
             static_cast<unsigned long long>(st.known_rejections));
       } else {
-        std::printf("result: unsolvable (%s)\n",
-                    task.goal_unreachable ? "the goal can never hold: proved while grounding"
-                    : st.goal_pairs_unreachable
-                        ? "two goal facts can never hold together: proved by pairwise "
-                          "reachability from the initial state"
-                        : "the search space was exhausted");
+        const std::string why =
+            task.goal_unreachable ? "the goal can never hold: proved while grounding"
+            : st.goal_pairs_unreachable
+                ? "two goal facts can never hold together: proved by pairwise reachability from "
+                  "the initial state"
+            : !r.dead_end.empty() ? "the initial state is a dead end: " + r.dead_end
+                                  : "the search space was exhausted";
+        std::printf("result: unsolvable (%s)\n", why.c_str());
       }
       return exit_code::kUnsolvable;
     case planner::SearchStatus::kUnsolvedIncomplete:

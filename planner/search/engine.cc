@@ -8,6 +8,7 @@
 #include <ostream>
 
 #include "planner/pair_reachability.h"
+#include "planner/search/dead_end.h"
 
 namespace betty::planner {
 
@@ -28,6 +29,7 @@ SearchEngine::SearchEngine(const SearchSetup& setup)
       world_(task_.has_attachments() || opt_.force_world_path ? opt_.world : nullptr),
       heuristic_(make_heuristic(opt_.heuristic, setup.heuristic_task, opt_.heuristic_cost_type)),
       relaxed_facts_(setup.relaxed_facts),
+      heuristic_task_(setup.heuristic_task),
       attached_(world_ ? std::make_unique<AttachedFacts>(task_, *world_) : nullptr),
       refinement_(setup.refinement),
       axioms_(task_),
@@ -94,6 +96,9 @@ SearchResult SearchEngine::run() {
     }
     for (int64_t c : r.step_costs) r.cost += c;
   }
+  if (r.status == SearchStatus::kUnsolvable && stats_.expanded == 0 && initial_ != kNoState &&
+      node(initial_).dead)
+    r.dead_end = explain_dead_end(heuristic_task_, heuristic_bits(initial_), relaxed_facts_);
   r.stats = stats_;
   if (opt_.progress) report(true);
   return r;
@@ -109,7 +114,8 @@ StateId SearchEngine::initial_state() {
   } else {
     b = registry_.initial_bits(axioms_);
   }
-  return registry_.insert(b.data()).first;
+  initial_ = registry_.insert(b.data()).first;
+  return initial_;
 }
 
 void SearchEngine::compute_outcomes(StateId parent, uint32_t op) {

@@ -215,6 +215,8 @@ class SearchEngine {
   void report(bool final);
 
   const std::vector<FactId>& relaxed_facts_;  // of the heuristics' task (planner/world.h)
+  const Task& heuristic_task_;
+  StateId initial_ = kNoState;  // initial_state()'s
   std::unique_ptr<AttachedFacts> attached_;
   Refinement& refinement_;
   AxiomEvaluator axioms_;

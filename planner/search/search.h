@@ -177,6 +177,10 @@ struct SearchResult {
   std::vector<WorldId> worlds;
   std::vector<int64_t> step_costs;
   std::vector<std::string> rejections;  // why each forbidden transition was rejected
+  // kUnsolvable because the initial state is a dead end for the heuristic (nothing expanded):
+  // which goal facts no relaxed plan reaches, and the facts behind them (planner/search/
+  // dead_end.h); "" otherwise.
+  std::string dead_end;
   SearchStatistics stats;
 };
 
