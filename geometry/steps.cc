@@ -481,4 +481,77 @@ std::optional<StepOutcome> Steps::bend(const WorldState& s, int x) const {
   return StepOutcome{next, 0.0};
 }
 
+std::vector<StepOutcome> Steps::turn(const WorldState& s, int x) const {
+  const Body& body = scene_.bodies[x];
+  if (s.bodies[x].holder != BodyState::kActor || body.round) return {};
+  for (const BodyState& b : s.bodies)
+    if (b.holder == x) return {};  // a chain would swing with it
+  const int form = s.bodies[x].form;
+  // The tool in the head's frame: where its handle is, which way it points.
+  const Eigen::Isometry3d X_AB = s.X_WA.inverse() * s.bodies[x].X_WB;
+  const Eigen::Vector3d handle_A = X_AB * body.frame("handle", form);
+  const Eigen::Vector3d along_A =
+      (X_AB.rotation() * (body.frame("tip", form) - body.frame("handle", form))).normalized();
+  // Where the head may stand for it: where it is, lifted (a tool taken from the table points into
+  // it once turned along the bill), and the region boxes' centres; its orientation kept.
+  std::vector<Eigen::Vector3d> stands = {s.X_WA.translation()};
+  for (double up : {0.03, 0.06, 0.1})
+    stands.push_back(s.X_WA.translation() + Eigen::Vector3d(0, 0, up));
+  for (const Eigen::AlignedBox3d& box : scene_.actor.region) stands.push_back(box.center());
+  std::vector<StepOutcome> found;
+  for (double pitch : {0.0, 0.5, -0.5}) {
+    // Along the bill, turned about the head's y axis (down for a positive pitch).
+    const Eigen::Vector3d want_A =
+        Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) * Eigen::Vector3d::UnitX();
+    const double angle = std::acos(std::clamp(along_A.dot(want_A), -1.0, 1.0));
+    if (angle <= 0.05) continue;
+    const Eigen::Matrix3d R =
+        Eigen::Quaterniond::FromTwoVectors(along_A, want_A).toRotationMatrix();
+    // The tool in A turned by t of the way (t = 1: all of it), about its handle.
+    const Eigen::Quaterniond q_full(R);
+    auto turned_by = [&](double t) {
+      const Eigen::Matrix3d R_t =
+          Eigen::Quaterniond::Identity().slerp(t, q_full).toRotationMatrix();
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.linear() = R_t * X_AB.rotation();
+      X.translation() = handle_A + R_t * (X_AB.translation() - handle_A);
+      return X;
+    };
+    const Eigen::Isometry3d turned = turned_by(1.0);
+    // The sweep between, at the stand: the tip moves at most a centimetre from one check to the
+    // next (the motion to the stand, with the tool as it was, is the motion planner's).
+    const double reach_A =
+        (X_AB * body.frame("tip", form) - handle_A).norm() + bounding_radius(body.shape_in(form));
+    const int sweeps = std::max(1, static_cast<int>(std::ceil(angle * reach_A / 0.01)));
+    for (const Eigen::Vector3d& stand : stands) {
+      if (std::none_of(scene_.actor.region.begin(), scene_.actor.region.end(),
+                       [&](const Eigen::AlignedBox3d& b) { return b.contains(stand); }))
+        continue;
+      WorldState next = s;
+      Eigen::Isometry3d X_WA = s.X_WA;
+      X_WA.translation() = stand;
+      if (!place(next, X_WA)) continue;
+      std::vector<Piece> tool = {Piece::of_body(next, x)};
+      bool swept = true;
+      for (int k = 1; k < sweeps && swept; ++k) {
+        WorldState between = next;
+        between.bodies[x].X_WB = next.X_WA * turned_by(static_cast<double>(k) / sweeps);
+        swept = collider_.collisions(scene_, between, &tool).empty();
+      }
+      next.bodies[x].X_WB = next.X_WA * turned;
+      next = quantised(scene_, next);
+      std::vector<Piece> moved = actor_pieces();
+      moved.push_back(tool.front());
+      if (!swept || !collider_.collisions(scene_, next, &moved).empty()) {
+        ++stats_.rejected;
+        continue;
+      }
+      found.push_back({next, motion(s, next.X_WA) + lever(s) * angle});
+      break;  // the nearest place that fits, per direction (0.5 rad apart: distinct)
+    }
+  }
+  keep_cheapest(found, scene_.refine.max_outcomes);
+  return found;
+}
+
 }  // namespace betty::geometry

@@ -119,6 +119,14 @@ class Steps {
   // beak; none where x does not bend, is bent already, or the bent form would collide. The
   // crow's pressing of the wire against something is not modelled: only that there is room.
   std::optional<StepOutcome> bend(const WorldState& s, int x) const;
+  // The tool x in the beak is turned in it about its handle, as a crow re-grips a stick: its
+  // handle-to-tip direction along the bill, or half a radian below or above it in the bill's
+  // vertical plane. The head stays where it is, or, where the turned tool would not fit there,
+  // rises by 3, 6 or 10 cm or moves to a region box's centre (its orientation kept) and turns the
+  // tool there; the sweep of the turn is checked. One outcome per direction that differs from x's
+  // now by more than 0.05 rad and leaves everything clear; none for a body something hangs on or
+  // a round one.
+  std::vector<StepOutcome> turn(const WorldState& s, int x) const;
   // y lets go of x, which comes to rest (settle below); the actor draws y back until the two
   // only touch.
   std::optional<StepOutcome> unhook(const WorldState& s, int x, int y) const;

@@ -622,6 +622,56 @@ TEST_F(TwoSticks, TakingAStickTurnsItAlongTheBeakAndLettingGoLaysItDown) {
   EXPECT_LE(Eigen::AngleAxisd(a.rotation().transpose() * b.rotation()).angle(), 1e-3);
 }
 
+TEST_F(TwoSticks, TurnTurnsTheToolInTheBeakAboutItsHandle) {
+  // Here the short stick, taken from the table, points 0.46 rad above the bill; turned along it
+  // or below, it would go into the table from every place of the region: no outcome.
+  auto grasped = steps.grasp(scene.initial, short_stick);
+  ASSERT_FALSE(grasped.empty());
+  EXPECT_TRUE(steps.turn(grasped[0].state, short_stick).empty());
+  EXPECT_TRUE(steps.turn(scene.initial, short_stick).empty());  // not in the beak
+  // With room above the table (the region 13 cm higher), the head rises and turns it.
+  std::string text = read_file(kTwoSticks);
+  const std::string region = "max: [0.14, 0.15, 0.17]";
+  ASSERT_NE(text.find(region), std::string::npos);
+  text.replace(text.find(region), region.size(), "max: [0.14, 0.15, 0.30]");
+  const Scene tall = read_world_text(text, kTwoSticks);
+  const Collider tall_collider{tall};
+  const Steps tall_steps{tall, tall_collider};
+  grasped = tall_steps.grasp(tall.initial, short_stick);
+  ASSERT_FALSE(grasped.empty());
+  const WorldState& held = grasped[0].state;
+  const Body& body = tall.bodies[short_stick];
+  auto direction_A = [&](const WorldState& w) {
+    const Eigen::Isometry3d X_AB = w.X_WA.inverse() * w.bodies[short_stick].X_WB;
+    return Eigen::Vector3d(
+        (X_AB.rotation() * (body.frame("tip", 0) - body.frame("handle", 0))).normalized());
+  };
+  auto turned = tall_steps.turn(held, short_stick);
+  ASSERT_FALSE(turned.empty());
+  const Eigen::Vector3d before = direction_A(held);
+  bool along_the_bill = false;
+  for (const StepOutcome& t : turned) {
+    const WorldState& w = t.state;
+    EXPECT_EQ(w.bodies[short_stick].holder, BodyState::kActor);
+    EXPECT_LE(deepest_overlap(tall, w), tall.tolerances.contact);
+    // Still held by its handle, at the beak's tip; pointing along the bill or 0.5 rad off it in
+    // the bill's vertical plane, and not where it pointed before.
+    const Eigen::Vector3d handle = w.bodies[short_stick].X_WB * body.frame("handle", 0);
+    EXPECT_LE((handle - w.X_WA * tall.actor.grasp_point_A()).norm(), 1e-3);
+    const Eigen::Vector3d d = direction_A(w);
+    EXPECT_NEAR(d.y(), 0.0, 1e-3);
+    const double pitch = std::atan2(-d.z(), d.x());
+    EXPECT_TRUE(std::abs(pitch) < 1e-3 || std::abs(std::abs(pitch) - 0.5) < 1e-3) << pitch;
+    EXPECT_GT(std::acos(std::clamp(d.dot(before), -1.0, 1.0)), 0.05);
+    EXPECT_GT(t.motion, 0.0);
+    along_the_bill = along_the_bill || std::abs(pitch) < 1e-3;
+    // Turned once more, never back to where it points now.
+    for (const StepOutcome& again : tall_steps.turn(w, short_stick))
+      EXPECT_GT(std::acos(std::clamp(direction_A(again.state).dot(d), -1.0, 1.0)), 0.05);
+  }
+  EXPECT_TRUE(along_the_bill);
+}
+
 TEST_F(TwoSticks, StepsThatCannotBeDoneHaveNoOutcome) {
   EXPECT_TRUE(steps.grasp(scene.initial, meat).empty());                    // out of reach
   EXPECT_TRUE(steps.hook(scene.initial, long_stick, short_stick).empty());  // nothing held

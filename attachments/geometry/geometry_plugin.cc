@@ -13,6 +13,7 @@
 //   effect    (unhook ?x ?y)        y lets go of x; x comes to rest
 //   effect    (bring ?x)            drag x (carried through a chain) to where the beak can take it
 //   effect    (bend ?x)             x, in the beak, takes its bent form (a hook)
+//   effect    (turn ?x)             x, in the beak, turns in it: along the bill, or 0.5 rad off
 //
 // Relaxed forms (for the planner's heuristics; betty/plugin.h): reachable, grabbable and
 // connectable have reach bounds (geometry::Steps::reachable_bound, connectable_bound), which only
@@ -46,16 +47,16 @@ namespace geo = betty::geometry;
 
 const betty_symbol kPredicates[] = {
     {"reachable", 1}, {"grabbable", 1}, {"connectable", 2}, {"touching", 2}};
-const betty_symbol kEffects[] = {{"grasp", 1},  {"release", 1}, {"hook", 2},
-                                 {"unhook", 2}, {"bring", 1},   {"bend", 1}};
+const betty_symbol kEffects[] = {{"grasp", 1}, {"release", 1}, {"hook", 2}, {"unhook", 2},
+                                 {"bring", 1}, {"bend", 1},    {"turn", 1}};
 enum Predicate : uint32_t { kReachable, kGrabbable, kConnectable, kTouching };
-enum Effect : uint32_t { kGrasp, kRelease, kHook, kUnhook, kBring, kBend };
+enum Effect : uint32_t { kGrasp, kRelease, kHook, kUnhook, kBring, kBend, kTurn };
 
 // The contract of relaxed forms: a bound may turn on only where a step sets x free (release or
 // unhook x: it lies where it was let go), or, for connectable, where x is taken or hung on a tool
 // (grasp, hook or bring x). A tool is one only in the beak, and its reach bound does not depend on
 // where it is, so no step on y turns connectable (x, y) on; nor does bend y (the bound of a tool
-// that bends holds for either of its forms).
+// that bends holds for either of its forms) or turn y (the bound is the same for any grip).
 const uint32_t kRelaxed[] = {kReachable, kGrabbable, kConnectable};
 const int32_t kFirst[] = {0};
 const int32_t kFirstAny[] = {0, -1};
@@ -193,7 +194,7 @@ class GeometryPlugin : public betty::Plugin {
       if (o) outcomes.push_back(std::move(*o));
     };
     bool bodies = is_body(args[0]) && (id == kGrasp || id == kRelease || id == kBring ||
-                                       id == kBend || is_body(args[1]));
+                                       id == kBend || id == kTurn || is_body(args[1]));
     if (bodies) {
       switch (id) {
         case kGrasp:
@@ -213,6 +214,9 @@ class GeometryPlugin : public betty::Plugin {
           break;
         case kBend:
           one(steps_->bend(s, body(args[0])));
+          break;
+        case kTurn:
+          outcomes = steps_->turn(s, body(args[0]));
           break;
       }
     }

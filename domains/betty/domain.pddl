@@ -18,7 +18,8 @@
 ;     hook and connectable agree). Besides, the heuristics then see that every tool of a chain
 ;     must be taken in turn (docs/tool-use.md, k-tool chains);
 ;   - bendTool X Y (Weir et al. 2002, at the end) is new: a tool held in the beak takes its bent
-;     form, a hook; a body that needs a hook (a bucket's handle) can only be hooked by one.
+;     form, a hook; a body that needs a hook (a bucket's handle) can only be hooked by one;
+;   - turnTool X Y (at the end) is new: a tool held in the beak is turned in it.
 ; Costs: 100 per step plus the motion in millimetres (the plugin's outcome cost), so plans are
 ; shortest first, then least motion.
 (define (domain betty)
@@ -37,7 +38,7 @@
     (grabbable ?x)
     (connectable ?x ?y))
   (:attached-effects geometry
-    (grasp ?x) (release ?x) (hook ?x ?y) (unhook ?x ?y) (bring ?x) (bend ?x))
+    (grasp ?x) (release ?x) (hook ?x ?y) (unhook ?x ?y) (bring ?x) (bend ?x) (turn ?x))
 
   (:action grab
     :parameters (?x ?y)
@@ -80,4 +81,13 @@
   (:action bendTool
     :parameters (?x ?y)
     :precondition (and (isTool ?x) (isBase ?y) (grabbed ?x ?y) (freeToBind ?x))
-    :effect (and (bend ?x) (increase (total-cost) 100))))
+    :effect (and (bend ?x) (increase (total-cost) 100)))
+
+  ; Not in the seed's rule set either: a tool held in the beak is turned in it, as a crow re-grips
+  ; a stick: along the bill, or half a radian below or above it (a tool taken from the table lies
+  ; as it lay, at the beak's pitch against the bill; pointing it down a tube needs it along the
+  ; bill). Nothing may hang on it.
+  (:action turnTool
+    :parameters (?x ?y)
+    :precondition (and (isTool ?x) (isBase ?y) (grabbed ?x ?y) (freeToBind ?x))
+    :effect (and (turn ?x) (increase (total-cost) 100))))
