@@ -3,7 +3,7 @@
 # in its sources. Position independent, so that the geometry plugin (a shared module) can link it statically.
 find_package(assimp REQUIRED)
 find_package(urdfdom REQUIRED)
-add_library(betty_geometry STATIC scene.cc contacts.cc collision.cc world_file.cc world_schema.cc enclosure.cc steps.cc steps_let_go.cc steps_bring.cc motion.cc motion_check.cc motion_tries.cc head_space.cc arm.cc urdf.cc ik.cc)
+add_library(betty_geometry STATIC scene.cc contacts.cc collision.cc world_file.cc world_schema.cc octomap_file.cc enclosure.cc steps.cc steps_let_go.cc steps_bring.cc motion.cc motion_check.cc motion_tries.cc head_space.cc arm.cc urdf.cc ik.cc)
 set_target_properties(betty_geometry PROPERTIES POSITION_INDEPENDENT_CODE ON)
 betty_include_root(betty_geometry geometry)
 target_link_libraries(betty_geometry PUBLIC Eigen3::Eigen

@@ -270,6 +270,14 @@ class UrdfReader {
                     std::to_string(j.limits->upper) +
                     "] that leave it no motion: give lower < upper (a joint that does not "
                     "move is a fixed one)");
+      // The world bytes hold joint positions in steps of kJointQuantum as 32-bit integers.
+      const double held = kJointQuantum * 1e9;
+      if (!(std::abs(j.limits->lower) <= held && std::abs(j.limits->upper) <= held)) {
+        std::ostringstream o;
+        o << "joint " << j.name << " has limits [" << j.limits->lower << ", " << j.limits->upper
+          << "] beyond what the world bytes hold (+-" << held << " rad or m)";
+        fail_at("joint", j.name, o.str());
+      }
       out.lower = j.limits->lower;
       out.upper = j.limits->upper;
     }

@@ -17,6 +17,7 @@
 
 #include "geometry/arm.h"
 #include "geometry/collision.h"
+#include "geometry/octomap_file.h"
 #include "geometry/urdf.h"
 #include "geometry/world_schema.h"
 
@@ -147,11 +148,25 @@ class Reader {
     return {number_in(v[0], k, what), number_in(v[1], k, what), number_in(v[2], k, what)};
   }
 
+  // The world bytes hold positions as 32-bit multiples of the position quantum: a place in the
+  // world (a pose's xyz, a box's corner) must lie within +-extent() of the origin, half of that.
+  void set_position_quantum(double quantum) { extent_ = 1e9 * quantum; }
+  double extent() const { return extent_; }
+  Eigen::Vector3d place(const YAML::Node& n, const char* section, const char* key,
+                        const std::string& what) const {
+    const Eigen::Vector3d p = point(n, section, key, what);
+    if (!(p.cwiseAbs().maxCoeff() <= extent_))
+      fail(n[key], named(what, key) + " " + fmt(p) + " lies beyond +-" + fmt(extent_) +
+                       " m of the origin, farther than the world bytes hold at a position quantum of " +
+                       fmt(extent_ / 1e9) + " m (tolerances: position-quantum)");
+    return p;
+  }
+
   // A pose (section pose): rotation Rz(yaw) Ry(pitch) Rx(roll).
   Eigen::Isometry3d pose(const YAML::Node& n, const std::string& what) const {
     section(n, "pose", what);
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.translation() = point(n, "pose", "xyz", what);
+    X.translation() = place(n, "pose", "xyz", what);
     if (!n["rpy"]) return X;  // (the default, no rotation)
     const Eigen::Vector3d r = point(n, "pose", "rpy", what);
     X.linear() = (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) *
@@ -163,8 +178,8 @@ class Reader {
   // An axis-aligned box (section box).
   Eigen::AlignedBox3d box(const YAML::Node& n, const std::string& what) const {
     section(n, "box", what);
-    const Eigen::Vector3d lo = point(n, "box", "min", what);
-    const Eigen::Vector3d hi = point(n, "box", "max", what);
+    const Eigen::Vector3d lo = place(n, "box", "min", what);
+    const Eigen::Vector3d hi = place(n, "box", "max", what);
     if ((hi.array() < lo.array()).any()) fail(n, what + ": max must not be below min");
     return {lo, hi};
   }
@@ -180,6 +195,7 @@ class Reader {
   const std::string& path() const { return path_; }
 
  private:
+  double extent_ = 1e9 * Tolerances{}.position_quantum;
   // "<what> <key>", or the key alone at the top level (what "").
   static std::string named(const std::string& what, const char* key) {
     return what.empty() ? std::string(key) : what + " " + key;
@@ -397,20 +413,9 @@ void voxelise(const Reader& r, const YAML::Node& boxes, double resolution, BoxTr
 std::shared_ptr<octomap::OcTree> read_octomap(const Reader& r, const YAML::Node& e) {
   const YAML::Node f = e["octomap"];
   const std::string file = r.file(e, "environment", "octomap", "environment");
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec))
-    r.fail(f, "octomap file " + file + " does not exist");
-  std::shared_ptr<octomap::OcTree> tree;
-  if (file.size() > 3 && file.substr(file.size() - 3) == ".bt") {
-    tree = std::make_shared<octomap::OcTree>(0.1);
-    if (!tree->readBinary(file)) r.fail(f, "cannot read the octomap " + file);
-  } else {
-    std::unique_ptr<octomap::AbstractOcTree> any(octomap::AbstractOcTree::read(file));
-    auto* t = dynamic_cast<octomap::OcTree*>(any.get());
-    if (!t) r.fail(f, "cannot read the octomap " + file + " (a .bt or an .ot OcTree file)");
-    any.release();
-    tree.reset(t);
-  }
+  std::string why;
+  std::shared_ptr<octomap::OcTree> tree = read_octomap_file(file, OctomapLimits{}, &why);
+  if (!tree) r.fail(f, "octomap file " + file + " " + why);
   return tree;
 }
 
@@ -497,6 +502,10 @@ YAML::Node read_arm(const Reader& r, const YAML::Node& a, Scene& scene) {
     const ArmJoint& j = arm->joints[i];
     const YAML::Node v = joints[i];
     q[i] = r.number_in(v, any, "arm joint " + j.name);
+    if (!(std::abs(q[i]) <= kJointQuantum * 1e9))
+      r.fail(v, "arm joint " + j.name + " at " + fmt(q[i]) +
+                    " is beyond what the world bytes hold (+-" + fmt(kJointQuantum * 1e9) +
+                    " rad or m)");
     if (q[i] < j.lower || q[i] > j.upper)
       r.fail(v, "arm joint " + j.name + " at " + fmt(q[i]) + " is outside its limits [" +
                     fmt(j.lower) + ", " + fmt(j.upper) + "]");
@@ -600,13 +609,34 @@ void check_initial_world(const Reader& r, const Scene& scene,
   }
 }
 
+// Where a plan can take things: the region's farthest corner, the beak beyond it, every body
+// carried in a chain from there, and a metre's fall below; the world bytes must hold it all.
+void check_extent(const Reader& r, const Scene& scene, const YAML::Node& actor) {
+  double far = 0;
+  for (const Eigen::AlignedBox3d& b : scene.actor.region)
+    far = std::max({far, b.min().cwiseAbs().maxCoeff(), b.max().cwiseAbs().maxCoeff()});
+  far += scene.actor.head_radius + scene.actor.beak_length + 1.0;
+  for (const Body& b : scene.bodies) {
+    double size = bounding_radius(b.shape);
+    if (b.bent) size = std::max(size, bounding_radius(b.bent->shape));
+    far += 2 * size;
+  }
+  if (!(far <= r.extent()))
+    r.fail(actor, "the actor's region with the bodies it may carry in a chain spans " + fmt(far) +
+                      " m from the origin, farther than the world bytes hold at a position "
+                      "quantum of " +
+                      fmt(r.extent() / 1e9) + " m (+-" + fmt(r.extent()) +
+                      " m; tolerances: position-quantum)");
+}
+
 Scene read(const YAML::Node& root, const std::string& path,
            const std::vector<std::string>& objects) {
-  const Reader r(path);
+  Reader r(path);
   Scene scene;
   scene.file = path;
   r.section(root, "world", "the world");
   read_tolerances(r, root, scene);
+  r.set_position_quantum(scene.tolerances.position_quantum);
   scene.refine.max_outcomes = r.integer(root, "world", "outcomes", "");
   scene.refine.motion = r.text(root, "world", "motion", "");
   scene.environment = read_environment(r, root);
@@ -616,6 +646,7 @@ Scene read(const YAML::Node& root, const std::string& path,
   read_bodies(r, root, names, scene, body_nodes);
   sort_bodies(scene);
   scene.initial = quantised(scene, scene.initial);
+  check_extent(r, scene, root["actor"]);
   check_initial_world(r, scene, body_nodes, actor_pose);
   return scene;
 }

@@ -10,6 +10,8 @@ using V = WorldValue;
 
 // A positive number (lo = 0, open).
 constexpr double kPos = 0;
+// The largest size of a shape (m): a body is a thing a crow or an arm moves.
+constexpr double kSize = 100;
 
 // clang-format off
 const WorldKey kKeys[] = {
@@ -31,11 +33,11 @@ const WorldKey kKeys[] = {
   {.section = "tolerances", .key = "contact", .value = V::kNumber, .lo = kPos, .lo_open = true,
    .fallback = "0.001",
    .help = "how far apart two things may be and still touch, and how deep they may overlap (m)"},
-  {.section = "tolerances", .key = "position-quantum", .value = V::kNumber, .lo = kPos,
-   .lo_open = true, .fallback = "0.0001",
+  {.section = "tolerances", .key = "position-quantum", .value = V::kNumber, .lo = 1e-7,
+   .fallback = "0.0001",
    .help = "the step of positions in the world bytes (m), at most a quarter of contact"},
-  {.section = "tolerances", .key = "angle-quantum", .value = V::kNumber, .lo = kPos,
-   .lo_open = true, .hi = 0.01, .fallback = "0.0001",
+  {.section = "tolerances", .key = "angle-quantum", .value = V::kNumber, .lo = 1e-8,
+   .hi = 0.01, .fallback = "0.0001",
    .help = "the step of quaternion components in the world bytes"},
 
   {.section = "environment", .key = "resolution", .value = V::kNumber, .lo = kPos,
@@ -56,11 +58,11 @@ const WorldKey kKeys[] = {
   {.section = "actor", .key = "kind", .value = V::kChoice, .choices = "crow,arm",
    .fallback = "crow", .help = "a crow, or an arm read from URDF (section arm actor)"},
   {.section = "actor", .key = "head-radius", .value = V::kNumber, .lo = kPos, .lo_open = true,
-   .fallback = "0.02", .help = "the head is a sphere (m)"},
+   .hi = kSize, .fallback = "0.02", .help = "the head is a sphere (m)"},
   {.section = "actor", .key = "beak-length", .value = V::kNumber, .lo = kPos, .lo_open = true,
-   .fallback = "0.04", .help = "from the head's surface to the beak tip, the grasp point (m)"},
+   .hi = kSize, .fallback = "0.04", .help = "from the head's surface to the beak tip, the grasp point (m)"},
   {.section = "actor", .key = "beak-radius", .value = V::kNumber, .lo = kPos, .lo_open = true,
-   .fallback = "0.003", .help = "the beak is a capsule (m), thinner than it is long"},
+   .hi = kSize, .fallback = "0.003", .help = "the beak is a capsule (m), thinner than it is long"},
   {.section = "actor", .key = "pose", .value = V::kMap, .of = "pose", .required = true,
    .help = "the head's rest pose, in the region"},
   {.section = "actor", .key = "region", .value = V::kList, .of = "box", .required = true,
@@ -119,22 +121,22 @@ const WorldKey kKeys[] = {
    .help = "the bent form's named points (m)"},
 
   {.section = "shape box", .key = "size", .value = V::kPoint, .lo = kPos, .lo_open = true,
-   .required = true, .help = "the edge lengths (m)"},
+   .hi = kSize, .required = true, .help = "the edge lengths (m)"},
   {.section = "shape sphere", .key = "radius", .value = V::kNumber, .lo = kPos,
-   .lo_open = true, .required = true, .help = "the sphere's radius (m)"},
+   .lo_open = true, .hi = kSize, .required = true, .help = "the sphere's radius (m)"},
   {.section = "shape cylinder", .key = "radius", .value = V::kNumber, .lo = kPos,
-   .lo_open = true, .required = true, .help = "the cylinder's radius (m)"},
+   .lo_open = true, .hi = kSize, .required = true, .help = "the cylinder's radius (m)"},
   {.section = "shape cylinder", .key = "length", .value = V::kNumber, .lo = kPos,
-   .lo_open = true, .required = true, .help = "along x, centred (m)"},
+   .lo_open = true, .hi = kSize, .required = true, .help = "along x, centred (m)"},
   {.section = "shape capsule", .key = "radius", .value = V::kNumber, .lo = kPos,
-   .lo_open = true, .required = true, .help = "the capsule's radius (m)"},
+   .lo_open = true, .hi = kSize, .required = true, .help = "the capsule's radius (m)"},
   {.section = "shape capsule", .key = "length", .value = V::kNumber, .lo = kPos,
-   .lo_open = true, .required = true,
+   .lo_open = true, .hi = kSize, .required = true,
    .help = "of the cylindrical part, along x, centred (m): it spans length + 2 radius"},
   {.section = "shape mesh", .key = "file", .value = V::kFile, .required = true,
    .help = "OBJ, STL, ... in the body frame (m before scale)"},
   {.section = "shape mesh", .key = "scale", .value = V::kNumber, .lo = kPos, .lo_open = true,
-   .fallback = "1", .help = "the factor of every vertex"},
+   .hi = 1000, .fallback = "1", .help = "the factor of every vertex"},
 };
 // clang-format on
 

@@ -188,3 +188,13 @@ target_compile_definitions(betty_tool_worlds_tests PRIVATE BETTY_BINARY="$<TARGE
   BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(betty_tool_worlds_tests betty geometry)
 gtest_discover_tests(betty_tool_worlds_tests PROPERTIES TIMEOUT 600)
+
+# Hostile world inputs (OctoMap files, values the world bytes cannot hold, budgets), through the
+# reader and through the program.
+add_executable(betty_world_input_tests world_input_test.cc)
+target_include_directories(betty_world_input_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(betty_world_input_tests PRIVATE betty_geometry octomap octomath GTest::gtest_main)
+target_compile_definitions(betty_world_input_tests PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  BETTY_BINARY="$<TARGET_FILE:betty>")
+add_dependencies(betty_world_input_tests betty geometry)
+gtest_discover_tests(betty_world_input_tests PROPERTIES TIMEOUT 300)

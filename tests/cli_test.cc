@@ -937,7 +937,7 @@ TEST(CliGeometry, ABadWorldFileIsAnInputErrorWithItsPlace) {
                   "/problems/betty/one-stick.pddl --world " + world + " --quiet");
   EXPECT_EQ(r.code, 31) << r.output;
   EXPECT_NE(r.output.find("bad.yaml:6:"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("body 'meat' sphere radius must be a number > 0, not 'big'"),
+  EXPECT_NE(r.output.find("body 'meat' sphere radius must be a number > 0, <= 100, not 'big'"),
             std::string::npos)
       << r.output;
 }

@@ -78,10 +78,10 @@ TEST(WorldFile, ErrorsNameTheLineColumnAndWhatWasExpected) {
             "w.yaml:7:5: error: unknown key 'capsul' in body 'stick' (expected one of: box, "
             "sphere, cylinder, capsule, mesh, pose, frames, bent, needs-hook)");
   EXPECT_EQ(world_error(with("radius: 0.004", "radius: thin")),
-            "w.yaml:7:23: error: body 'stick' capsule radius must be a number > 0, not 'thin'; "
+            "w.yaml:7:23: error: body 'stick' capsule radius must be a number > 0, <= 100, not 'thin'; "
             "radius: the capsule's radius (m)");
   EXPECT_EQ(world_error(with("radius: 0.004", "radius: -1")),
-            "w.yaml:7:23: error: body 'stick' capsule radius must be a number > 0, not '-1'; "
+            "w.yaml:7:23: error: body 'stick' capsule radius must be a number > 0, <= 100, not '-1'; "
             "radius: the capsule's radius (m)");
   EXPECT_EQ(world_error(with("xyz: [0.2, 0, 0.1]", "xyz: [0.2, 0]")),
             "w.yaml:8:17: error: body 'stick' pose xyz must be a list of three numbers; xyz: the "
@@ -342,7 +342,7 @@ TEST(WorldSchema, ErrorsQuoteTheKeysHelp) {
   EXPECT_EQ(world_error("outcomes: 2.5\n" + std::string(kMinimal)).substr(0, 60),
             "w.yaml:1:11: error: outcomes must be a whole number from 1 t");
   EXPECT_EQ(world_error("tolerances: {angle-quantum: 0.02}\n" + std::string(kMinimal)),
-            "w.yaml:1:29: error: tolerances angle-quantum must be a number > 0, <= 0.01, not "
+            "w.yaml:1:29: error: tolerances angle-quantum must be a number >= 1e-08, <= 0.01, not "
             "'0.02'; angle-quantum: the step of quaternion components in the world bytes");
   EXPECT_EQ(world_error(with("    pose: {xyz: [0.2, 0, 0.1]}\n", "")),
             "w.yaml:7:5: error: body 'stick' needs 'pose': its initial pose");
@@ -351,7 +351,7 @@ TEST(WorldSchema, ErrorsQuoteTheKeysHelp) {
             "geometry plugin's motion option where the command line gives none");
   EXPECT_NE(
       world_error(with("capsule: {radius: 0.004, length: 0.1}", "box: {size: [0.1, 0, 0.01]}"))
-          .find("body 'stick' box size must be a list of three numbers, each > 0, not '0'"),
+          .find("body 'stick' box size must be a list of three numbers, each > 0, <= 100, not '0'"),
       std::string::npos);
 }
 

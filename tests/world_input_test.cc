@@ -1,0 +1,266 @@
+// Hostile world inputs: OctoMap files that would crash OctoMap's readers or read as garbage,
+// values the world bytes cannot hold, worlds beyond the budget; each refused with its place and
+// (through the betty binary) exit 31, never a crash or a silent change of the world.
+#include <gtest/gtest.h>
+#include <octomap/ColorOcTree.h>
+#include <octomap/octomap.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "geometry/octomap_file.h"
+#include "geometry/scene.h"
+#include "geometry/world_file.h"
+#include "tests/run_command.h"
+
+namespace {
+
+using namespace betty::geometry;
+namespace fs = std::filesystem;
+
+const std::string kSource = BETTY_SOURCE_DIR;
+
+const char* kMinimal = R"(actor:
+  pose: {xyz: [0, 0, 0.1]}
+  region:
+    - {min: [-0.1, -0.1, 0.05], max: [0.1, 0.1, 0.15]}
+bodies:
+  stick:
+    capsule: {radius: 0.004, length: 0.1}
+    pose: {xyz: [0.2, 0, 0.1]}
+)";
+
+// A folder of its own for the files a test writes.
+struct Files : ::testing::Test {
+  fs::path dir;
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir = fs::temp_directory_path() /
+          ("betty-world-input-" + std::to_string(getpid()) + "-" + info->name());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  std::string write(const std::string& name, const std::string& bytes) const {
+    const fs::path p = dir / name;
+    std::ofstream(p, std::ios::binary) << bytes;
+    return p.string();
+  }
+  // The reason read_octomap_file gives for the file, "" where it reads.
+  std::string octomap_error(const std::string& name, const std::string& bytes) const {
+    std::string why;
+    auto tree = read_octomap_file(write(name, bytes), OctomapLimits{}, &why);
+    EXPECT_EQ(tree == nullptr, !why.empty()) << why;
+    return why;
+  }
+};
+
+// A small tree with occupied and free voxels, as OctoMap writes it (.bt or .ot).
+octomap::OcTree small_tree() {
+  octomap::OcTree tree(0.01);
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 5; ++j) tree.updateNode(octomap::point3d(0.01f * i, 0.01f * j, 0.05f), true);
+  for (int i = 0; i < 10; ++i) tree.updateNode(octomap::point3d(0.01f * i, 0.3f, 0.3f), false);
+  tree.updateInnerOccupancy();
+  return tree;
+}
+std::string bt_bytes(const octomap::OcTree& tree) {
+  std::ostringstream o;
+  tree.writeBinaryConst(o);
+  return o.str();
+}
+std::string ot_bytes(const octomap::AbstractOcTree& tree) {
+  std::ostringstream o;
+  tree.write(o);
+  return o.str();
+}
+
+TEST_F(Files, OctomapFilesAsOctomapWritesThemRead) {
+  const octomap::OcTree tree = small_tree();
+  for (bool binary : {true, false}) {
+    const std::string bytes = binary ? bt_bytes(tree) : ot_bytes(tree);
+    uint64_t nodes = 0;
+    EXPECT_EQ(check_octomap_bytes(bytes, binary, OctomapLimits{}, &nodes), "");
+    EXPECT_EQ(nodes, tree.size());
+    std::string why;
+    auto read = read_octomap_file(write(binary ? "t.bt" : "t.ot", bytes), OctomapLimits{}, &why);
+    ASSERT_TRUE(read) << why;
+    EXPECT_EQ(read->size(), tree.size());
+    EXPECT_EQ(bt_bytes(*read), bt_bytes(tree));
+  }
+  // An empty tree too.
+  octomap::OcTree empty(0.05);
+  EXPECT_EQ(octomap_error("e.bt", bt_bytes(empty)), "");
+}
+
+TEST_F(Files, OctomapFilesThatWouldCrashOrReadAsGarbageAreRefused) {
+  const std::string header = "# Octomap OcTree binary file\nid OcTree\nsize 1000\nres 0.01\ndata\n";
+  // Every child has children: OctoMap's reader recursed until the stack overflowed.
+  EXPECT_EQ(octomap_error("ff.bt", header + std::string(300000, '\xff')),
+            "has a tree deeper than OctoMap's 16 levels");
+  const std::string good = bt_bytes(small_tree());
+  EXPECT_NE(octomap_error("cut.bt", good.substr(0, good.size() - 7)).find("ends inside its tree"),
+            std::string::npos);
+  EXPECT_EQ(octomap_error("long.bt", good + "xyz"), "goes on for 3 bytes after its tree");
+  std::string miscounted = good;
+  miscounted.replace(miscounted.find("size "), 5, "size 1");
+  EXPECT_NE(octomap_error("count.bt", miscounted).find("nodes"), std::string::npos);
+  EXPECT_EQ(octomap_error("text.bt", "hello\n"),
+            "is not an OctoMap .bt file (it does not start with '# Octomap OcTree binary file')");
+  EXPECT_EQ(octomap_error("nodata.bt", "# Octomap OcTree binary file\nid OcTree\nsize 1\n"),
+            "ends in its header (no 'data' line)");
+  EXPECT_EQ(octomap_error("res.bt",
+                          "# Octomap OcTree binary file\nid OcTree\nsize 0\nres 1e-300\ndata\n"),
+            "has a resolution of 1e-300 m (it must lie between 0.0001 and 10 m)");
+  EXPECT_EQ(octomap_error("nan.bt",
+                          "# Octomap OcTree binary file\nid OcTree\nsize 0\nres nan\ndata\n"),
+            "has a resolution of nan m (it must lie between 0.0001 and 10 m)");
+  EXPECT_EQ(octomap_error("huge.bt",
+                          "# Octomap OcTree binary file\nid OcTree\nsize 99999999999\nres 0.01\ndata\n"),
+            "claims 99999999999 nodes, more than the 20000000 an OctoMap may have here");
+  // Garbage after a valid .ot header: no longer read as an octree of garbage.
+  std::string garbage;
+  for (int i = 0; i < 3000; ++i) garbage.push_back(static_cast<char>((i * 7919) % 251));
+  EXPECT_NE(octomap_error("g.ot", "# Octomap OcTree file\nid OcTree\nsize 50\nres 0.01\ndata\n" +
+                                      garbage),
+            "");
+  // A log-odds value that is no number.
+  std::string nan_node = "# Octomap OcTree file\nid OcTree\nsize 1\nres 0.01\ndata\n";
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  nan_node.append(reinterpret_cast<const char*>(&nan), sizeof nan);
+  nan_node.push_back('\0');
+  EXPECT_EQ(octomap_error("nan.ot", nan_node),
+            "has a node whose occupancy is not a finite number (node 1)");
+  // Another kind of tree: its nodes are laid out otherwise.
+  octomap::ColorOcTree color(0.01);
+  color.updateNode(octomap::point3d(0, 0, 0), true);
+  EXPECT_EQ(octomap_error("c.ot", ot_bytes(color)), "holds a ColorOcTree, not an OcTree");
+  // Not a file.
+  fs::create_directories(dir / "d.bt");
+  std::string why;
+  EXPECT_FALSE(read_octomap_file((dir / "d.bt").string(), OctomapLimits{}, &why));
+  EXPECT_EQ(why, "is a directory, not an OctoMap file");
+  EXPECT_FALSE(read_octomap_file((dir / "none.bt").string(), OctomapLimits{}, &why));
+  EXPECT_EQ(why, "does not exist");
+}
+
+// The message of the WorldFileError reading `text` (as dir/w.yaml) throws, or "".
+std::string world_error(const std::string& text, const std::string& path = "w.yaml") {
+  try {
+    read_world_text(text, path);
+  } catch (const WorldFileError& e) {
+    return e.what();
+  }
+  return "";
+}
+std::string with(const std::string& from, const std::string& to) {
+  std::string t = kMinimal;
+  const size_t at = t.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) t.replace(at, from.size(), to);
+  return t;
+}
+
+TEST(WorldFile, ValuesTheWorldBytesCannotHoldAreRefusedWithTheirPlace) {
+  EXPECT_EQ(world_error(kMinimal), "");
+  EXPECT_EQ(world_error(with("xyz: [0.2, 0, 0.1]", "xyz: [200000.2, 0, 0.1]")),
+            "w.yaml:8:17: error: body 'stick' pose xyz (200000, 0, 0.1) lies beyond +-100000 m of "
+            "the origin, farther than the world bytes hold at a position quantum of 0.0001 m "
+            "(tolerances: position-quantum)");
+  // The same at a finer quantum: 1e-6 m holds +-1000 m.
+  EXPECT_NE(world_error("tolerances: {contact: 0.001, position-quantum: 0.000001}\n" +
+                        with("xyz: [0.2, 0, 0.1]", "xyz: [2000, 0, 0.1]"))
+                .find("lies beyond +-1000 m"),
+            std::string::npos);
+  EXPECT_NE(world_error("tolerances: {position-quantum: 1e-300}\n" + std::string(kMinimal))
+                .find("w.yaml:1:32: error: tolerances position-quantum must be a number >= 1e-07"),
+            std::string::npos);
+  EXPECT_NE(world_error("tolerances: {angle-quantum: 1e-300}\n" + std::string(kMinimal))
+                .find("w.yaml:1:29: error: tolerances angle-quantum must be a number >= 1e-08"),
+            std::string::npos);
+  EXPECT_NE(world_error(with("length: 0.1", "length: 1e300"))
+                .find("w.yaml:7:38: error: body 'stick' capsule length must be a number > 0, <= 100"),
+            std::string::npos);
+  EXPECT_NE(world_error(with("max: [0.1, 0.1, 0.15]", "max: [0.1, 0.1, 1e300]"))
+                .find("w.yaml:4:38: error: actor region box 1 max (0.1, 0.1, 1e+300) lies beyond"),
+            std::string::npos);
+  // Near the edge: the region holds, but not with the bodies carried beyond it.
+  EXPECT_NE(world_error("tolerances: {contact: 0.001, position-quantum: 0.0000001}\n" +
+                        with("max: [0.1, 0.1, 0.15]", "max: [99.9, 0.1, 0.15]"))
+                .find("the actor's region with the bodies it may carry in a chain spans"),
+            std::string::npos);
+}
+
+TEST_F(Files, ArmJointsTheWorldBytesCannotHoldAreRefused) {
+  std::string urdf;
+  {
+    std::ifstream in(kSource + "/robots/betty-arm.urdf");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    urdf = ss.str();
+  }
+  std::string world;
+  {
+    std::ifstream in(kSource + "/problems/betty/seed-s1-arm.yaml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    world = ss.str();
+  }
+  const std::string from = "../../robots/betty-arm.urdf";
+  ASSERT_NE(world.find(from), std::string::npos);
+  world.replace(world.find(from), from.size(), "arm.urdf");
+  write("arm.urdf", urdf);
+  const std::string path = write("w.yaml", world);
+  EXPECT_EQ(world_error(world, path), "");
+  // A continuous joint at 1e300 rad: its steps of 1e-5 rad do not fit 32 bits.
+  const std::string joints = "joints: [0, 0.4607, 1.9760, 0, 0.7049, 3.14159]";
+  ASSERT_NE(world.find(joints), std::string::npos);
+  std::string far = world;
+  far.replace(far.find(joints), joints.size(), "joints: [0, 0.4607, 1.9760, 0, 0.7049, 1e300]");
+  EXPECT_NE(world_error(far, path).find(
+                ":22:42: error: arm joint wrist_roll at 1e+300 is beyond what the world bytes "
+                "hold (+-10000 rad or m)"),
+            std::string::npos)
+      << world_error(far, path);
+  // Limits beyond it in the URDF.
+  const std::string limit = "<limit lower=\"-2.9\" upper=\"2.9\"";
+  ASSERT_NE(urdf.find(limit), std::string::npos);
+  urdf.replace(urdf.find(limit), limit.size(), "<limit lower=\"-1e300\" upper=\"1e300\"");
+  write("arm.urdf", urdf);
+  EXPECT_NE(world_error(world, path).find(
+                "arm.urdf:31:3: error: joint shoulder_pan has limits [-1e+300, 1e+300] beyond "
+                "what the world bytes hold (+-10000 rad or m)"),
+            std::string::npos)
+      << world_error(world, path);
+}
+
+// Through the program: exit 31 and the place, never a signal.
+TEST_F(Files, TheProgramAnswersABrokenOctomapWithExit31) {
+  std::string world;
+  {
+    std::ifstream in(kSource + "/problems/betty/two-sticks.yaml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    world = ss.str();
+  }
+  const std::string boxes =
+      "  resolution: 0.005\n  boxes:\n    - {name: table, min: [0.12, -0.20, 0.085], max: [0.60, "
+      "0.20, 0.105]}\n";
+  ASSERT_NE(world.find(boxes), std::string::npos);
+  world.replace(world.find(boxes), boxes.size(), "  octomap: ff.bt\n");
+  write("ff.bt", "# Octomap OcTree binary file\nid OcTree\nsize 1000\nres 0.01\ndata\n" +
+                     std::string(300000, '\xff'));
+  const std::string w = write("w.yaml", world);
+  const auto out = betty::testing::run_command(
+      std::string(BETTY_BINARY) + " plan " + kSource + "/domains/betty/domain.pddl " + kSource +
+      "/problems/betty/two-sticks.pddl --world " + w);
+  EXPECT_EQ(out.code, 31) << out.output;
+  EXPECT_NE(out.output.find("w.yaml:10:12: error: octomap file " + (dir / "ff.bt").string() +
+                            " has a tree deeper than OctoMap's 16 levels"),
+            std::string::npos)
+      << out.output;
+}
+
+}  // namespace
