@@ -17,6 +17,9 @@ namespace {
 
 using detail::Overloaded;
 
+// Above this many pieces, collisions() takes its pairs from FCL's broadphase.
+constexpr size_t kBroadphasePieces = 32;
+
 // FCL's cylinders and capsules lie along z; ours along x.
 Eigen::Isometry3d z_to_x() {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -688,14 +691,48 @@ std::vector<Collision> Collider::collisions(const Scene& scene, const WorldState
   };
   std::vector<Collision> out;
   const double tol = scene.tolerances.contact;
+  auto check = [&](size_t i, size_t j) {
+    if (!is_moved(all[i]) && !is_moved(all[j])) return;
+    if (contacts_.may_touch(all[i], all[j], s)) return;
+    std::optional<Overlap> o = overlap(all[i], frames[i], all[j], frames[j], false);
+    if (o && o->depth > tol) out.push_back({all[i], all[j], -o->depth});
+  };
+  if (all.size() <= kBroadphasePieces) {
+    for (size_t i = 0; i < all.size(); ++i)
+      for (size_t j = i + 1; j < all.size(); ++j) check(i, j);
+    return out;
+  }
+  // Many pieces (a world of many bodies): the pairs whose bounding boxes meet, from FCL's
+  // broadphase (a dynamic AABB tree over every part of every piece but the environment, which
+  // meets each piece its own way), in the order of the pairs above.
+  std::vector<std::pair<size_t, size_t>> pairs;
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
+  fcl::DynamicAABBTreeCollisionManagerd manager;
   for (size_t i = 0; i < all.size(); ++i) {
-    for (size_t j = i + 1; j < all.size(); ++j) {
-      if (!is_moved(all[i]) && !is_moved(all[j])) continue;
-      if (contacts_.may_touch(all[i], all[j], s)) continue;
-      std::optional<Overlap> o = overlap(all[i], frames[i], all[j], frames[j], false);
-      if (o && o->depth > tol) out.push_back({all[i], all[j], -o->depth});
+    if (all[i].kind == Piece::kEnvironment) {
+      for (size_t j = 0; j < all.size(); ++j)
+        if (j != i) pairs.emplace_back(std::min(i, j), std::max(i, j));
+      continue;
+    }
+    for (const Geom* g : impl_->parts(all[i])) {
+      objects.push_back(std::make_unique<fcl::CollisionObjectd>(
+          g->geometry, fcl::Transform3d(frames[i] * g->X_FG)));
+      objects.back()->setUserData(reinterpret_cast<void*>(i));
+      manager.registerObject(objects.back().get());
     }
   }
+  manager.setup();
+  manager.collide(&pairs, [](fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data) {
+    const auto i = reinterpret_cast<size_t>(a->getUserData());
+    const auto j = reinterpret_cast<size_t>(b->getUserData());
+    if (i != j)
+      static_cast<std::vector<std::pair<size_t, size_t>>*>(data)->emplace_back(std::min(i, j),
+                                                                               std::max(i, j));
+    return false;  // every pair
+  });
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  for (const auto& [i, j] : pairs) check(i, j);
   return out;
 }
 

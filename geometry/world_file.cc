@@ -194,6 +194,11 @@ class Reader {
 
   const std::string& path() const { return path_; }
 
+  const WorldBudget budget;
+  // What the world has taken of its budget so far.
+  mutable double voxels = 0;
+  mutable uint64_t triangles = 0;
+
  private:
   double extent_ = 1e9 * Tolerances{}.position_quantum;
   // "<what> <key>", or the key alone at the top level (what "").
@@ -226,13 +231,36 @@ Mesh read_mesh(const Reader& r, const YAML::Node& n, const std::string& what) {
   const std::string full = r.file(n, "shape mesh", "file", what);
   const YAML::Node f = n["file"];
   std::error_code ec;
+  if (std::filesystem::is_directory(full, ec)) r.fail(f, "mesh file " + full + " is a directory");
   if (!std::filesystem::is_regular_file(full, ec))
     r.fail(f, "mesh file " + full + " does not exist");
+  const uintmax_t bytes = std::filesystem::file_size(full, ec);
+  if (!ec && bytes > r.budget.mesh_file_bytes)
+    r.fail(f, "mesh file " + full + " is " + std::to_string(bytes) + " bytes, more than the " +
+                  std::to_string(r.budget.mesh_file_bytes) +
+                  " a mesh file may have; simplify the mesh (a collision shape needs few "
+                  "triangles)");
   Assimp::Importer importer;
   const aiScene* sc =
       importer.ReadFile(full, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
-  if (!sc || !sc->HasMeshes())
-    r.fail(f, "cannot read the mesh " + full + ": " + importer.GetErrorString());
+  if (!sc || !sc->HasMeshes()) {
+    const std::string why = importer.GetErrorString();
+    // Assimp catches what its reader throws, betty's memory limit too.
+    if (why.find("bad_alloc") != std::string::npos) throw std::bad_alloc();
+    r.fail(f, "cannot read the mesh " + full + ": " +
+                  (why.empty() ? std::string(sc ? "it holds no mesh"
+                                                : "assimp reads no mesh from it (OBJ, STL, PLY, "
+                                                  "DAE, ... by its extension and content)")
+                               : why));
+  }
+  uint64_t faces = 0;
+  for (unsigned i = 0; i < sc->mNumMeshes; ++i) faces += sc->mMeshes[i]->mNumFaces;
+  r.triangles += faces;
+  if (r.triangles > r.budget.triangles)
+    r.fail(f, "the mesh " + full + " has " + std::to_string(faces) +
+                  " triangles, which bring the world's meshes to " + std::to_string(r.triangles) +
+                  ", more than a world's " + std::to_string(r.budget.triangles) +
+                  "; simplify the mesh (a collision shape needs few triangles)");
   for (unsigned i = 0; i < sc->mNumMeshes; ++i) {
     const aiMesh* am = sc->mMeshes[i];
     int base = static_cast<int>(m.vertices.size());
@@ -394,9 +422,11 @@ void voxelise(const Reader& r, const YAML::Node& boxes, double resolution, BoxTr
              what + " is thinner than the resolution " + fmt(resolution) + " m and holds no voxel");
     // The nodes a box takes go with its surface.
     const double surface = 2 * (n.x() * n.y() + n.y() * n.z() + n.x() * n.z());
-    if (surface > 2e7)
-      r.fail(b, what + " would have " + fmt(surface) +
-                    " voxels on its surface; use a coarser resolution or an octomap");
+    r.voxels += surface;
+    if (r.voxels > r.budget.voxels)
+      r.fail(b, what + " would bring the environment boxes to " + fmt(r.voxels) +
+                    " voxels on their surfaces, more than a world's " + fmt(r.budget.voxels) +
+                    "; use a coarser resolution or an octomap");
     octomap::OcTreeKey key_lo, key_hi;
     auto centre = [&](const Eigen::Vector3d& k) {
       return octomap::point3d((k.x() + 0.5) * resolution, (k.y() + 0.5) * resolution,
@@ -414,7 +444,10 @@ std::shared_ptr<octomap::OcTree> read_octomap(const Reader& r, const YAML::Node&
   const YAML::Node f = e["octomap"];
   const std::string file = r.file(e, "environment", "octomap", "environment");
   std::string why;
-  std::shared_ptr<octomap::OcTree> tree = read_octomap_file(file, OctomapLimits{}, &why);
+  OctomapLimits limits;
+  limits.max_bytes = r.budget.octomap_file_bytes;
+  limits.max_nodes = r.budget.octomap_nodes;
+  std::shared_ptr<octomap::OcTree> tree = read_octomap_file(file, limits, &why);
   if (!tree) r.fail(f, "octomap file " + file + " " + why);
   return tree;
 }
@@ -547,6 +580,9 @@ void read_bodies(const Reader& r, const YAML::Node& root, const ObjectNames& nam
   const YAML::Node bodies = r.get(root, "world", "bodies");
   if (!bodies) return;
   if (!bodies.IsMap()) r.fail(bodies, "bodies must be a map from names to bodies");
+  if (bodies.size() > static_cast<size_t>(r.budget.bodies))
+    r.fail(bodies, "the world has " + std::to_string(bodies.size()) + " bodies, more than a world's " +
+                       std::to_string(r.budget.bodies));
   for (const auto& kv : bodies) {
     const std::string name = lower(kv.first.as<std::string>());
     const std::string what = "body '" + name + "'";
@@ -655,6 +691,11 @@ Scene read(const YAML::Node& root, const std::string& path,
 
 Scene read_world_text(const std::string& text, const std::string& path,
                       const std::vector<std::string>& objects) {
+  const WorldBudget budget;
+  if (text.size() > budget.file_bytes)
+    throw WorldFileError(path + ": error: the world file is " + std::to_string(text.size()) +
+                         " bytes, more than the " + std::to_string(budget.file_bytes) +
+                         " a world file may have (meshes and octomaps go in files of their own)");
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -673,6 +714,11 @@ Scene read_world_file(const std::string& path, const std::vector<std::string>& o
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw WorldFileError(path + ": error: the world file is a directory");
+  const uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > WorldBudget{}.file_bytes)
+    throw WorldFileError(path + ": error: the world file is " + std::to_string(size) +
+                         " bytes, more than the " + std::to_string(WorldBudget{}.file_bytes) +
+                         " a world file may have (meshes and octomaps go in files of their own)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw WorldFileError(path + ": error: cannot read the world file");
   std::stringstream ss;

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "geometry/collision.h"
 #include "geometry/octomap_file.h"
 #include "geometry/scene.h"
 #include "geometry/world_file.h"
@@ -31,6 +32,20 @@ bodies:
     capsule: {radius: 0.004, length: 0.1}
     pose: {xyz: [0.2, 0, 0.1]}
 )";
+
+// A binary STL of n small triangles near the origin: 80 bytes of header, the count, 50 bytes a
+// triangle.
+std::string binary_stl(uint32_t n) {
+  std::string stl(80, '\0');
+  stl.append(reinterpret_cast<const char*>(&n), 4);
+  for (uint32_t t = 0; t < n; ++t) {
+    const float x = 0.02f * static_cast<float>(t % 1000) / 1000, y = 0.001f * (t / 1000 % 10);
+    const float v[12] = {0, 0, 1, x, y, 0, x + 0.001f, y, 0.001f, x, y + 0.001f, 0.002f};
+    stl.append(reinterpret_cast<const char*>(v), sizeof v);
+    stl.append(2, '\0');
+  }
+  return stl;
+}
 
 // A folder of its own for the files a test writes.
 struct Files : ::testing::Test {
@@ -261,6 +276,113 @@ TEST_F(Files, TheProgramAnswersABrokenOctomapWithExit31) {
                             " has a tree deeper than OctoMap's 16 levels"),
             std::string::npos)
       << out.output;
+}
+
+// The memory limit passed while a mesh is read is betty's out of memory (exit 22), not a broken
+// world file.
+TEST_F(Files, TheMemoryLimitWhileAMeshIsReadIsExit22) {
+  std::string world;
+  {
+    std::ifstream in(kSource + "/problems/betty/two-sticks.yaml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    world = ss.str();
+  }
+  const std::string stick = "capsule: {radius: 0.004, length: 0.10}";
+  ASSERT_NE(world.find(stick), std::string::npos);
+  world.replace(world.find(stick), stick.size(), "mesh: {file: m.stl}");
+  write("m.stl", binary_stl(200000));
+  const auto out = betty::testing::run_command(
+      std::string(BETTY_BINARY) + " plan " + kSource + "/domains/betty/domain.pddl " + kSource +
+      "/problems/betty/two-sticks.pddl --memory-limit 120 --world " + write("w.yaml", world));
+  EXPECT_EQ(out.code, 22) << out.output;
+  EXPECT_NE(out.output.find("out of memory"), std::string::npos) << out.output;
+}
+
+// Sticks in rows on a table, n of them, none touching.
+std::string many_sticks(int n) {
+  std::string w =
+      "environment:\n  resolution: 0.005\n  boxes:\n    - {min: [-2, -2, -0.02], max: [2, 2, "
+      "0.0]}\nactor:\n  pose: {xyz: [0, 0, 0.3]}\n  region:\n    - {min: [-0.1, -0.1, 0.25], max: "
+      "[0.1, 0.1, 0.35]}\nbodies:\n";
+  for (int k = 0; k < n; ++k)
+    w += "  b" + std::to_string(k) + ":\n    capsule: {radius: 0.004, length: 0.05}\n    pose: {xyz: [" +
+         std::to_string(-1.5 + 0.075 * (k / 25)) + ", " + std::to_string(-1.5 + 0.1 * (k % 25)) +
+         ", 0.0045]}\n";
+  return w;
+}
+
+TEST_F(Files, AWorldBeyondItsBudgetIsRefusedWhereItIsPassed) {
+  const WorldBudget budget;
+  EXPECT_EQ(world_error(many_sticks(budget.bodies)), "");
+  EXPECT_EQ(world_error(many_sticks(budget.bodies + 1)),
+            "w.yaml:10:3: error: the world has 1001 bodies, more than a world's 1000");
+  std::string big = std::string(kMinimal) + "notes: " + std::string(budget.file_bytes, 'x') + "\n";
+  EXPECT_EQ(world_error(big), "w.yaml: error: the world file is " + std::to_string(big.size()) +
+                                  " bytes, more than the 4194304 a world file may have (meshes "
+                                  "and octomaps go in files of their own)");
+  EXPECT_EQ(read_world_file(write("w.yaml", kMinimal)).bodies.size(), 1u);
+  try {
+    read_world_file(write("big.yaml", big));
+    ADD_FAILURE() << "a world file over its budget was read";
+  } catch (const WorldFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("more than the 4194304 a world file may have"),
+              std::string::npos);
+  }
+  // Four boxes, each under the voxels of a world, together over them.
+  std::string boxes = "environment:\n  resolution: 0.005\n  boxes:\n";
+  for (int k = 0; k < 4; ++k)
+    boxes += "    - {min: [-4.45, -4.45, " + std::to_string(-9.0 - k) + "], max: [4.45, 4.45, " +
+             std::to_string(-0.1 - k) + "]}\n";
+  EXPECT_NE(world_error(boxes + kMinimal)
+                .find("w.yaml:5:7: error: environment box 2 would bring the environment boxes to "),
+            std::string::npos)
+      << world_error(boxes + kMinimal);
+  // A mesh file too large to read, and one with too many triangles.
+  const std::string stick = "capsule: {radius: 0.004, length: 0.1}";
+  std::string mesh_world = kMinimal;
+  mesh_world.replace(mesh_world.find(stick), stick.size(), "mesh: {file: m.stl}");
+  write("m.stl", std::string(budget.mesh_file_bytes + 1, ' '));
+  const std::string mesh_path = (dir / "w.yaml").string();
+  EXPECT_NE(world_error(mesh_world, mesh_path)
+                .find(":7:18: error: mesh file " + (dir / "m.stl").string() + " is 33554433 bytes, "
+                      "more than the 33554432 a mesh file may have"),
+            std::string::npos)
+      << world_error(mesh_world, mesh_path);
+  write("m.stl", binary_stl(static_cast<uint32_t>(budget.triangles) + 1));
+  EXPECT_NE(world_error(mesh_world, mesh_path)
+                .find("has 250001 triangles, which bring the world's meshes to 250001, more than "
+                      "a world's 250000"),
+            std::string::npos)
+      << world_error(mesh_world, mesh_path);
+  write("m.stl", "solid nothing\nendsolid nothing\n");
+  EXPECT_NE(world_error(mesh_world, mesh_path).find("m.stl has no triangles"), std::string::npos);
+  fs::remove(dir / "m.stl");
+  fs::create_directories(dir / "m.stl");
+  EXPECT_NE(world_error(mesh_world, mesh_path).find("m.stl is a directory"), std::string::npos);
+}
+
+// Many bodies: the pairs come from FCL's broadphase; the same collisions as pair by pair.
+TEST(Collider, ManyBodiesFindTheSameCollisions) {
+  const Scene scene = read_world_text(many_sticks(200), "w.yaml");
+  const Collider collider(scene);
+  EXPECT_TRUE(collider.collisions(scene, scene.initial).empty());
+  WorldState s = scene.initial;
+  const int a = scene.body_index("b7"), b = scene.body_index("b8"), c = scene.body_index("b150");
+  s.bodies[b].X_WB.translation() = s.bodies[a].X_WB.translation() + Eigen::Vector3d(0.01, 0.004, 0);
+  s.bodies[c].X_WB.translation().z() = -0.005;  // into the table
+  std::vector<std::pair<std::string, std::string>> found;
+  for (const Collision& k : collider.collisions(scene, s))
+    found.emplace_back(collider.name(k.a, scene), collider.name(k.b, scene));
+  std::sort(found.begin(), found.end());
+  const std::vector<std::pair<std::string, std::string>> expected = {{"b7", "b8"},
+                                                                      {"the environment", "b150"}};
+  EXPECT_EQ(found, expected);
+  // Only those with a moved piece.
+  const std::vector<Piece> moved = {Piece::of_body(s, c)};
+  const auto some = collider.collisions(scene, s, &moved);
+  ASSERT_EQ(some.size(), 1u);
+  EXPECT_EQ(collider.name(some[0].b, scene), "b150");
 }
 
 }  // namespace
