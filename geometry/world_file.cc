@@ -639,6 +639,22 @@ void check_initial_world(const Reader& r, const Scene& scene,
     const Piece p = c.b.kind == Piece::kBody ? c.b : c.a;
     const YAML::Node at =
         p.kind == Piece::kBody ? body_nodes.at(scene.bodies[p.body].name)["pose"] : actor_pose;
+    const double res = scene.environment ? scene.environment->resolution : 0;
+    if (c.a.kind == Piece::kEnvironment || c.b.kind == Piece::kEnvironment) {
+      // Measured against the voxels, which are not the boxes given: say so, and by how much
+      // they may differ.
+      const Piece other = c.a.kind == Piece::kEnvironment ? c.b : c.a;
+      const bool boxes = scene.environment->source.rfind("voxelised", 0) == 0;
+      r.fail(at, collider.name(other, scene) + " is in collision with the environment in the "
+                     "initial world: it overlaps an occupied voxel (a cube of " +
+                     fmt(res * 1000) + " mm, or a pruned cube of them) by " +
+                     fmt(-c.distance * 1000) + " mm (the least move that clears that cube), beyond the " +
+                     fmt(scene.tolerances.contact * 1000) + " mm tolerance" +
+                     (boxes ? "; a box's voxels are those whose centres lie in it, so their "
+                              "faces lie up to half a voxel (" +
+                                  fmt(res * 500) + " mm) beyond the box's"
+                            : std::string()));
+    }
     r.fail(at, collider.name(c.a, scene) + " and " + collider.name(c.b, scene) +
                    " are in collision in the initial world (overlap " + fmt(-c.distance * 1000) +
                    " mm, tolerance " + fmt(scene.tolerances.contact * 1000) + " mm)");
@@ -687,6 +703,27 @@ Scene read(const YAML::Node& root, const std::string& path,
   return scene;
 }
 
+// yaml-cpp keeps every pair of a map and answers a lookup with the first: a key given twice
+// would be read once and the other silently dropped.
+void refuse_duplicate_keys(const Reader& r, const YAML::Node& n) {
+  if (n.IsSequence()) {
+    for (const YAML::Node& x : n) refuse_duplicate_keys(r, x);
+    return;
+  }
+  if (!n.IsMap()) return;
+  std::map<std::string, YAML::Mark> seen;
+  for (const auto& kv : n) {
+    if (kv.first.IsScalar()) {
+      const auto [at, fresh] = seen.emplace(kv.first.Scalar(), kv.first.Mark());
+      if (!fresh)
+        r.fail(kv.first, "key '" + kv.first.Scalar() + "' is given twice in this map (first at " +
+                             std::to_string(at->second.line + 1) + ":" +
+                             std::to_string(at->second.column + 1) + ")");
+    }
+    refuse_duplicate_keys(r, kv.second);
+  }
+}
+
 }  // namespace
 
 Scene read_world_text(const std::string& text, const std::string& path,
@@ -697,12 +734,18 @@ Scene read_world_text(const std::string& text, const std::string& path,
                          " bytes, more than the " + std::to_string(budget.file_bytes) +
                          " a world file may have (meshes and octomaps go in files of their own)");
   YAML::Node root;
+  std::vector<YAML::Node> documents;
   try {
-    root = YAML::Load(text);
+    documents = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     Reader(path).fail(e.mark, "malformed YAML: " + e.msg);
   }
+  if (!documents.empty()) root = documents[0];
   if (!root || root.IsNull()) throw WorldFileError(path + ":1:1: error: the world file is empty");
+  for (size_t d = 1; d < documents.size(); ++d)
+    if (documents[d] && !documents[d].IsNull())
+      Reader(path).fail(documents[d], "a second YAML document: a world file is one document");
+  refuse_duplicate_keys(Reader(path), root);
   try {
     return read(root, path, objects);
   } catch (const YAML::Exception& e) {

@@ -178,6 +178,30 @@ std::string with(const std::string& from, const std::string& to) {
   return t;
 }
 
+TEST(WorldFile, AKeyGivenTwiceOrASecondDocumentIsRefusedWithBothPlaces) {
+  EXPECT_EQ(world_error(std::string(kMinimal) + "actor: {name: x}\n"),
+            "w.yaml:9:1: error: key 'actor' is given twice in this map (first at 1:1)");
+  EXPECT_EQ(world_error(with("length: 0.1}", "length: 0.1, radius: 0.01}")),
+            "w.yaml:7:43: error: key 'radius' is given twice in this map (first at 7:15)");
+  EXPECT_EQ(world_error(std::string(kMinimal) + "---\nactor: {name: x}\n"),
+            "w.yaml:10:1: error: a second YAML document: a world file is one document");
+  EXPECT_EQ(world_error(std::string(kMinimal) + "---\n"), "");  // an empty one is nothing
+}
+
+TEST(WorldFile, AnOverlapWithTheEnvironmentSaysItWasMeasuredAgainstVoxels) {
+  const std::string e = world_error(
+      "environment:\n  resolution: 0.01\n  boxes:\n    - {min: [0.1, -0.1, 0], max: [0.3, 0.1, "
+      "0.095]}\n" +
+      std::string(kMinimal));
+  EXPECT_NE(e.find("w.yaml:12:11: error: stick is in collision with the environment in the "
+                   "initial world: it overlaps an occupied voxel (a cube of 10 mm, or a pruned "
+                   "cube of them) by "),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("their faces lie up to half a voxel (5 mm) beyond the box's"), std::string::npos)
+      << e;
+}
+
 TEST(WorldFile, ValuesTheWorldBytesCannotHoldAreRefusedWithTheirPlace) {
   EXPECT_EQ(world_error(kMinimal), "");
   EXPECT_EQ(world_error(with("xyz: [0.2, 0, 0.1]", "xyz: [200000.2, 0, 0.1]")),
