@@ -9,6 +9,8 @@
 #include <sstream>
 #include <vector>
 
+#include "geometry/quiet_stderr.h"
+
 namespace betty::geometry {
 
 namespace {
@@ -207,6 +209,7 @@ std::shared_ptr<octomap::OcTree> read_octomap_file(const std::string& path,
   // Checked: OctoMap reads what it wrote, from these bytes (not the file again).
   std::istringstream stream(bytes);
   std::shared_ptr<octomap::OcTree> tree;
+  const QuietStderr quiet;  // OctoMap's progress lines
   if (binary) {
     tree = std::make_shared<octomap::OcTree>(0.1);
     if (!tree->readBinary(stream)) tree.reset();

@@ -11,6 +11,7 @@
 
 #include "geometry/arm.h"
 #include "geometry/overloaded.h"
+#include "geometry/quiet_stderr.h"
 
 namespace betty::geometry {
 
@@ -343,7 +344,10 @@ std::string describe_scene_json(const Scene& scene) {
     // The binary OctoMap stream (max-likelihood occupancy, two bits a node): compact and exact,
     // written once however many steps the plan has.
     std::ostringstream bt;
-    env->tree->writeBinaryConst(bt);
+    {
+      const QuietStderr quiet;  // OctoMap's "Writing ... nodes" line
+      env->tree->writeBinaryConst(bt);
+    }
     nlohmann::json labels = nlohmann::json::array();
     for (const Environment::Label& l : env->labels) {
       nlohmann::json label = box_json(l.box);

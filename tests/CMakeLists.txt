@@ -19,9 +19,10 @@ target_compile_definitions(betty_cli_tests PRIVATE
   BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   COUNTER_PLUGIN="$<TARGET_FILE:counter_plugin>" BROKEN_ABI_PLUGIN="$<TARGET_FILE:broken_plugin_1>"
   GARBAGE_PLUGIN="$<TARGET_FILE:broken_plugin_3>" SLOW_PLUGIN="$<TARGET_FILE:slow_plugin>"
+  EXIT_PLUGIN="$<TARGET_FILE:broken_plugin_8>" CRASH_PLUGIN="$<TARGET_FILE:broken_plugin_9>"
   BATTERY_PLUGIN="$<TARGET_FILE:battery_plugin>")
 add_dependencies(betty_cli_tests betty gridworld geometry counter_plugin broken_plugin_1 broken_plugin_3
-  slow_plugin battery_plugin)
+  broken_plugin_8 broken_plugin_9 slow_plugin battery_plugin)
 gtest_discover_tests(betty_cli_tests PROPERTIES TIMEOUT 600)
 
 # The geometric tool chain (Eigen, FCL, libccd, OctoMap, Ceres) in a file of its own: FCL's headers
@@ -47,7 +48,7 @@ add_library(battery_plugin MODULE plugins/battery_plugin.cc)
 target_link_libraries(battery_plugin PRIVATE betty_plugin_api)
 set_target_properties(battery_plugin PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden)
 set(broken_plugin_defs "")
-foreach(kind RANGE 0 7)
+foreach(kind RANGE 0 9)
   add_library(broken_plugin_${kind} MODULE plugins/broken_plugins.cc)
   target_compile_definitions(broken_plugin_${kind} PRIVATE BROKEN_KIND=${kind})
   target_link_libraries(broken_plugin_${kind} PRIVATE betty_plugin_api)

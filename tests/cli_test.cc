@@ -690,6 +690,21 @@ TEST(CliAttachments, PluginProblemsExitWith33AndSayWhat) {
   EXPECT_EQ(r.code, 33) << r.output;
   EXPECT_NE(r.output.find("plugin 'broken'"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("gave 0 initial worlds"), std::string::npos) << r.output;
+  // A plugin that ends the process with exit(0) inside a call: never success, never silence.
+  r = run("plan " + garbage + " " + problem + " --plugin " + EXIT_PLUGIN);
+  EXPECT_EQ(r.code, 33) << r.output;
+  EXPECT_NE(r.output.find("plugin error: the process was ended by a call of exit() before betty "
+                          "had a result"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("result:"), std::string::npos) << r.output;
+  // A plugin that crashes: the crash is said, and the status is the signal's (128 + 11).
+  r = run("plan " + garbage + " " + problem + " --plugin " + CRASH_PLUGIN);
+  EXPECT_EQ(r.code, 139) << r.output;
+  EXPECT_NE(r.output.find("critical error: betty crashed (SIGSEGV), in its own code or in a "
+                          "plugin it loaded"),
+            std::string::npos)
+      << r.output;
   // A plugin that refuses its options.
   std::string ok = domain(
       "(:attached-predicates counter (explode))\n(:action go :parameters () :effect (done))");

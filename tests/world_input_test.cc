@@ -302,6 +302,42 @@ TEST_F(Files, TheProgramAnswersABrokenOctomapWithExit31) {
       << out.output;
 }
 
+// With --quiet, nothing on stderr: not OctoMap's progress lines either (a world on an octomap,
+// .bt and .ot, planned and drawn into a world plan, which writes the tree again).
+TEST_F(Files, QuietMeansNothingOnStderrWithAnOctomap) {
+  octomap::OcTree tree(0.005);
+  for (double x = 0.1225; x < 0.6; x += 0.005)
+    for (double y = -0.1975; y < 0.2; y += 0.005)
+      for (double z = 0.0875; z < 0.105; z += 0.005) tree.updateNode(octomap::point3d(x, y, z), true);
+  tree.updateInnerOccupancy();
+  std::string world;
+  {
+    std::ifstream in(kSource + "/problems/betty/two-sticks.yaml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    world = ss.str();
+  }
+  const std::string boxes =
+      "  resolution: 0.005\n  boxes:\n    - {name: table, min: [0.12, -0.20, 0.085], max: [0.60, "
+      "0.20, 0.105]}\n";
+  ASSERT_NE(world.find(boxes), std::string::npos);
+  for (const std::string name : {"table.bt", "table.ot"}) {
+    write(name, name == "table.bt" ? bt_bytes(tree) : ot_bytes(tree));
+    std::string w = world;
+    w.replace(w.find(boxes), boxes.size(), "  octomap: " + name + "\n");
+    const std::string err = (dir / "stderr.txt").string();
+    const auto out = betty::testing::run_command(
+        "(" + std::string(BETTY_BINARY) + " plan " + kSource + "/domains/betty/domain.pddl " +
+        kSource + "/problems/betty/two-sticks.pddl --quiet --plan-file " + (dir / "plan").string() +
+        " --world-plan " + (dir / "plan.json").string() + " --world " + write("w.yaml", w) +
+        " 2>" + err + ")");
+    EXPECT_EQ(out.code, 0) << name << out.output;
+    std::ifstream in(err);
+    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    EXPECT_EQ(text, "") << name;
+  }
+}
+
 // The memory limit passed while a mesh is read is betty's out of memory (exit 22), not a broken
 // world file.
 TEST_F(Files, TheMemoryLimitWhileAMeshIsReadIsExit22) {

@@ -1,6 +1,12 @@
 // The `betty` command line program. See README.md, docs/cli.md and docs/exit-codes.md.
 #include <CLI/CLI.hpp>
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <chrono>
+#include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -286,6 +292,44 @@ int run_plugin_info(const std::string& plugin, const PluginOptions& o,
 
 }  // namespace betty::cli
 
+namespace {
+// Set once the command has its result (main returns): see the handler in main.
+std::atomic<bool> finished{false};
+
+// A crash (in betty or in a plugin it loaded) says so on stderr, then ends the process by the
+// same signal, so that the exit status is the shell's 128 + signal (docs/exit-codes.md).
+void on_crash(int sig) {
+  const char* name = sig == SIGSEGV   ? "SIGSEGV"
+                     : sig == SIGBUS  ? "SIGBUS"
+                     : sig == SIGFPE  ? "SIGFPE"
+                     : sig == SIGILL  ? "SIGILL"
+                                      : "SIGABRT";
+  char message[256];
+  const int n = std::snprintf(message, sizeof message,
+                              "critical error: betty crashed (%s), in its own code or in a plugin "
+                              "it loaded; please report it with the input\n",
+                              name);
+  if (n > 0 && ::write(2, message, static_cast<size_t>(n)) < 0) {
+  }
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+void report_crashes() {
+  // On a stack of its own: a stack overflow is a SIGSEGV with no stack left.
+  static char stack[64 * 1024];
+  stack_t alt{};
+  alt.ss_sp = stack;
+  alt.ss_size = sizeof stack;
+  sigaltstack(&alt, nullptr);
+  struct sigaction action {};
+  action.sa_handler = &on_crash;
+  action.sa_flags = SA_ONSTACK | SA_RESETHAND;
+  sigemptyset(&action.sa_mask);
+  for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) sigaction(sig, &action, nullptr);
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace betty;
   CLI::App app{"betty: a task-and-motion planner for sequential tool use"};
@@ -353,34 +397,51 @@ int main(int argc, char** argv) {
     int rc = app.exit(e);
     return rc == 0 ? exit_code::kSuccess : exit_code::kUsageError;
   }
-  try {
-    if (*ground) return cli::run_ground(domain, problem, list);
-    if (*validate) return cli::run_validate(domain, problem, plan_file, validate_plugins);
-    if (*plan) return cli::run_plan(plan_opts);
-    if (*exporter) {
-      return cli::run_export(domain, problem, plain, domain_out, problem_out, export_plugins);
+  auto run_command = [&]() -> int {
+    try {
+      if (*ground) return cli::run_ground(domain, problem, list);
+      if (*validate) return cli::run_validate(domain, problem, plan_file, validate_plugins);
+      if (*plan) return cli::run_plan(plan_opts);
+      if (*exporter) {
+        return cli::run_export(domain, problem, plain, domain_out, problem_out, export_plugins);
+      }
+      if (*plugin_info) return cli::run_plugin_info(plugin_name, info_plugins, legacy_options);
+      if (*render) return cli::run_render(render_opts);
+    } catch (const render::RenderInputError& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return exit_code::kInputError;
+    } catch (const pddl::InputError& e) {
+      std::cerr << e.what() << "\n";
+      return e.category() == pddl::ErrorCategory::kUnsupported ? exit_code::kUnsupported
+                                                               : exit_code::kInputError;
+    } catch (const attachments::PluginInputError& e) {
+      std::cerr << e.what() << "\n";
+      return exit_code::kInputError;
+    } catch (const attachments::PluginError& e) {
+      std::cerr << "plugin error: " << e.what() << "\n";
+      return exit_code::kPluginError;
+    } catch (const std::bad_alloc&) {
+      std::cerr << "error: out of memory\n";
+      return exit_code::kOutOfMemory;
+    } catch (const std::exception& e) {
+      std::cerr << "critical error: " << e.what() << "\n";
+      return exit_code::kCriticalError;
     }
-    if (*plugin_info) return cli::run_plugin_info(plugin_name, info_plugins, legacy_options);
-    if (*render) return cli::run_render(render_opts);
-  } catch (const render::RenderInputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return exit_code::kInputError;
-  } catch (const pddl::InputError& e) {
-    std::cerr << e.what() << "\n";
-    return e.category() == pddl::ErrorCategory::kUnsupported ? exit_code::kUnsupported
-                                                             : exit_code::kInputError;
-  } catch (const attachments::PluginInputError& e) {
-    std::cerr << e.what() << "\n";
-    return exit_code::kInputError;
-  } catch (const attachments::PluginError& e) {
-    std::cerr << "plugin error: " << e.what() << "\n";
-    return exit_code::kPluginError;
-  } catch (const std::bad_alloc&) {
-    std::cerr << "error: out of memory\n";
-    return exit_code::kOutOfMemory;
-  } catch (const std::exception& e) {
-    std::cerr << "critical error: " << e.what() << "\n";
-    return exit_code::kCriticalError;
-  }
-  return exit_code::kUsageError;
+    return exit_code::kUsageError;
+  };
+  // A plugin that ends the process (exit(), from its own code) ends it before betty has a
+  // result: never success, never silence.
+  std::atexit([] {
+    if (finished) return;
+    static const char message[] =
+        "plugin error: the process was ended by a call of exit() before betty had a result (a "
+        "plugin's code called it)\n";
+    if (::write(2, message, sizeof message - 1) < 0) {
+    }
+    ::_exit(exit_code::kPluginError);
+  });
+  report_crashes();
+  const int rc = run_command();
+  finished = true;
+  return rc;
 }

@@ -17,7 +17,8 @@
 // Memory: the address space is capped (RLIMIT_AS) at the limit plus what the program has mapped
 // but not in memory when the cap is set (unread pages of the executable and its libraries, thread
 // stacks not yet used: the allowance, a few MiB), so that resident memory stays at or below the
-// limit; allocations beyond it throw std::bad_alloc, which every command turns into exit 22.
+// limit plus the allowance; allocations beyond it throw std::bad_alloc, which every command turns
+// into exit 22.
 #pragma once
 
 #include <chrono>

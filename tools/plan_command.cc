@@ -295,24 +295,28 @@ bool write_plan(const PlanFile& file, const std::string& text) {
   return ok;
 }
 
-// The search's report on stdout: its counts, times and memory, and the refinement's.
+// The search's report on stdout: its counts and times, and the refinement's.
 void print_report(const planner::SearchResult& r, const planner::SearchOptions& so,
-                  double total_seconds, size_t memory_allowance,
                   const attachments::PluginWorld* world, bool plugin_stats) {
-  rusage ru;
-  getrusage(RUSAGE_SELF, &ru);
   planner::print_search_statistics(stdout, r.stats, so);
   std::printf("states: %zu\nstate size: %zu bytes (%zu unpacked)\n", r.stats.states,
               r.stats.state_bytes, r.stats.unpacked_state_bytes);
-  std::printf("search time: %.3f s\ntotal time: %.3f s\npeak memory: %ld KB\n",
-              r.stats.search_seconds, total_seconds, ru.ru_maxrss);
-  if (so.memory_limit_bytes) {
-    std::printf("peak address space: %zu KB (capped at %zu KB)\n", peak_address_space_kb(),
-                (so.memory_limit_bytes + memory_allowance) >> 10);
-  }
+  std::printf("search time: %.3f s\n", r.stats.search_seconds);
   if (world) {
     planner::print_refinement_statistics(stdout, r, world->num_worlds());
     if (plugin_stats) world->print_stats(std::cout);
+  }
+}
+
+// The whole run's time and memory, taken last (after validation, motions and pictures).
+void print_totals(const planner::SearchOptions& so, double total_seconds,
+                  size_t memory_allowance) {
+  rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  std::printf("total time: %.3f s\npeak memory: %ld KB\n", total_seconds, ru.ru_maxrss);
+  if (so.memory_limit_bytes) {
+    std::printf("peak address space: %zu KB (capped at %zu KB)\n", peak_address_space_kb(),
+                (so.memory_limit_bytes + memory_allowance) >> 10);
   }
 }
 
@@ -472,7 +476,8 @@ int run_anytime(const PlanOptions& o, const pddl::Domain& d, const pddl::Problem
   limits::Watchdog::phase("the report of the search");
   planner::SearchResult& best = a.best;
   best.stats = a.total;
-  print_report(best, so, since_start(), memory_allowance, nullptr, o.plugins.stats);
+  print_report(best, so, nullptr, o.plugins.stats);
+  print_totals(so, since_start(), memory_allowance);
   if (failed) return exit_code::kCriticalError;
   if (best.status != planner::SearchStatus::kSolved) return report_no_plan(best, task);
   std::printf("anytime searches: %zu\nplans: %zu\ncheapest proved optimal: %s\n", a.searches,
@@ -545,8 +550,11 @@ int run_plan(const PlanOptions& o) {
   limits::Watchdog::phase("search (with its heuristics and plugin calls)");
   planner::SearchResult r = planner::search(task, so);
   limits::Watchdog::phase("the report of the search");
-  print_report(r, so, since_start(), memory_allowance, world.get(), o.plugins.stats);
-  if (r.status != planner::SearchStatus::kSolved) return report_no_plan(r, task);
+  print_report(r, so, world.get(), o.plugins.stats);
+  if (r.status != planner::SearchStatus::kSolved) {
+    print_totals(so, since_start(), memory_allowance);
+    return report_no_plan(r, task);
+  }
 
   // Validate against the lifted task before anything is written.
   limits::Watchdog::phase("validating the plan");
@@ -565,6 +573,7 @@ int run_plan(const PlanOptions& o) {
   }
   if (int rc = write_world_outputs(o, r, task, world.get(), trajectories, blocked); rc != 0)
     return rc;
+  print_totals(so, since_start(), memory_allowance);
   std::printf(
       "plan length: %zu\nplan cost: %lld\nresult: solved, plan validated and written to %s\n",
       r.plan.size(), static_cast<long long>(r.cost), o.plan_file.c_str());

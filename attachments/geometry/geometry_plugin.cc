@@ -27,6 +27,7 @@
 // step of a found plan costs its estimate, the default, or the length of its motion where that is
 // longer: transition_cost).
 #include <betty/plugin.hpp>
+#include <glog/logging.h>
 #include <cctype>
 #include <cmath>
 #include <map>
@@ -87,6 +88,9 @@ class GeometryPlugin : public betty::Plugin {
  public:
   void configure(const std::map<std::string, std::string>& options,
                  const std::vector<std::string>& objects) override {
+    // Ceres reports through glog, which writes warnings to stderr before it is initialised
+    // (a solve that fails is betty's to report, as a step without an outcome); errors stay.
+    if (FLAGS_minloglevel < google::GLOG_ERROR) FLAGS_minloglevel = google::GLOG_ERROR;
     for (const auto& [key, value] : options) {
       if (key != "world" && key != "outcomes" && key != "cost-per-metre" && key != "motion" &&
           key != "head-space" && key != "cost")

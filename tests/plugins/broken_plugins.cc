@@ -1,6 +1,8 @@
 // Deliberately broken plugins, one per BROKEN_KIND, written against the raw C ABI.
 #include <betty/plugin.h>
 
+#include <csignal>
+#include <cstdlib>
 #include <cstring>
 
 namespace {
@@ -29,6 +31,16 @@ int negative_cost(void*, uint32_t, const int32_t*, betty_bytes world, betty_outc
                               betty_error* error) {
   std::strcpy(error->message, "no world file given");
   return nullptr;
+}
+
+// Kinds 8 and 9: the process ends inside a call, by exit(0) or by a crash.
+[[maybe_unused]] int ends_the_process(void*, betty_outcomes*, betty_add_outcome_fn, betty_error*) {
+#if BROKEN_KIND == 8
+  std::exit(0);
+#else
+  std::raise(SIGSEGV);
+  return BETTY_OK;
+#endif
 }
 
 [[maybe_unused]] betty_plugin_info make() {
@@ -68,6 +80,8 @@ extern "C" __attribute__((visibility("default"))) const betty_plugin_info* betty
   info.predicates = twice;
 #elif BROKEN_KIND == 6  // relaxed forms declared, no relaxed function
   info.capabilities = BETTY_CAP_RELAXED;
+#elif BROKEN_KIND == 8 || BROKEN_KIND == 9  // exit(0) or SIGSEGV in a call
+  info.initial_world = &ends_the_process;
 #elif BROKEN_KIND == 7  // an influence mapped to an argument effect e does not have
   static const betty_symbol unary[] = {{"p", 1}};
   static const uint32_t relaxed_predicates[] = {0};
