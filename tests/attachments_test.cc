@@ -341,6 +341,39 @@ TEST(Attachments, ValidatorAppliesTheTransitionChecks) {
       << v.message;
 }
 
+// Depth first (Follow::kFirst, what `betty validate` and `betty render` do): each step's
+// cheapest outcome first, backtracking; the same verdicts as following every combination, the
+// cost that of the first combination found, and only the outcomes followed put to the check.
+TEST(Attachments, ValidatorDepthFirstFindsAValidCombinationAndProvesInvalidity) {
+  auto l = testing::load_strings(kCounterDomain, R"(
+(define (problem three) (:domain counting)
+  (:objects l0 l1 l2 l3 - level)
+  (:goal (at-least l3)))
+)");
+  const auto first = validator::Follow::kFirst;
+  PluginWorld world(l->d, l->p, counter_config());
+  validator::Plan plan = validator::parse_plan("(inc)\n(inc)\n");
+  validator::Result v = validator::validate(l->d, l->p, plan, &world, nullptr, first);
+  EXPECT_TRUE(v.valid) << v.message;
+  EXPECT_EQ(v.cost, 2 + 1 + 3);  // +1 (the cheaper), then +1 fails the goal, +2 reaches it
+  EXPECT_FALSE(v.followed_all);  // the first step's other outcome was not tried
+  ASSERT_EQ(v.worlds.size(), 3u);
+  validator::Plan one = validator::parse_plan("(inc)\n");
+  validator::Result u = validator::validate(l->d, l->p, one, &world, nullptr, first);
+  EXPECT_FALSE(u.valid);
+  EXPECT_FALSE(u.undecided);  // every combination tried: invalid, proved
+  EXPECT_NE(u.message.find("after 1 step(s)"), std::string::npos) << u.message;
+  // The transition check: the outcome it rejects is passed over, as planning does.
+  PluginWorld forbid3(l->d, l->p, counter_config("3"));
+  v = validator::validate(l->d, l->p, plan, &forbid3, nullptr, first);
+  EXPECT_TRUE(v.valid) << v.message;
+  EXPECT_EQ(v.cost, 2 + 3 + 3);  // 0 -> 2 -> 4
+  // A classical plan: the same message as following all (there is one combination).
+  validator::Plan bad = validator::parse_plan("(mark l2)\n");
+  EXPECT_EQ(validator::validate(l->d, l->p, bad, &world, nullptr, first).message,
+            validator::validate(l->d, l->p, bad, &world).message);
+}
+
 TEST(Attachments, BindingErrorsNameThePluginAndThePredicate) {
   auto fails = [](const std::string& domain, PluginWorld::Config c) -> std::string {
     auto l = testing::load_strings(

@@ -835,8 +835,9 @@ TEST(CliGeometry, PlansTheOneStickScenarioAndWritesTheWorldPlan) {
 }
 
 // A plan whose outcomes branch into more combinations than the validator follows (chain-3's 16
-// steps, up to 3 outcomes each): valid along the cheapest it follows on, said so; its first 15
-// steps (the goal not reached) are undecided, not invalid: a combination set aside might reach it.
+// steps, up to 3 outcomes each): valid along the first combination found depth first, said so;
+// with --cheapest along the cheapest of those it follows, said so; its first 15 steps (the goal
+// not reached) are undecided, not invalid: a combination not tried might reach it.
 TEST(CliGeometry, AValidatorBeamValidatesALongGeometricPlan) {
   std::string dir = kSource + "/problems/betty/";
   std::string plan = temp_file("chain-3.plan", ""), prefix = temp_file("chain-3-prefix.plan", "");
@@ -845,6 +846,12 @@ TEST(CliGeometry, AValidatorBeamValidatesALongGeometricPlan) {
       run("plan " + task + "--world " + dir + "chain-3.yaml --plan-file " + plan + " --quiet");
   ASSERT_EQ(r.code, 0) << r.output;
   Outcome v = run("validate " + task + plan + " --world " + dir + "chain-3.yaml");
+  EXPECT_EQ(v.code, 0) << v.output;
+  EXPECT_NE(v.output.find("plan valid: 16 step(s)"), std::string::npos) << v.output;
+  EXPECT_NE(v.output.find("along the first combination of outcomes that makes it valid"),
+            std::string::npos)
+      << v.output;
+  v = run("validate " + task + plan + " --world " + dir + "chain-3.yaml --cheapest");
   EXPECT_EQ(v.code, 0) << v.output;
   EXPECT_NE(v.output.find("plan valid: 16 step(s)"), std::string::npos) << v.output;
   EXPECT_NE(v.output.find("the cheapest among those it followed"), std::string::npos) << v.output;
@@ -860,8 +867,11 @@ TEST(CliGeometry, AValidatorBeamValidatesALongGeometricPlan) {
   }
   Outcome u = run("validate " + task + prefix + " --world " + dir + "chain-3.yaml");
   EXPECT_EQ(u.code, 34) << u.output;
-  EXPECT_NE(u.output.find("cannot validate: after step"), std::string::npos) << u.output;
-  EXPECT_NE(u.output.find("none of them reaches the goal"), std::string::npos) << u.output;
+  EXPECT_NE(u.output.find("cannot validate: after 2000 transition checks of outcomes the "
+                          "validator stops; none of the combinations of outcomes followed made "
+                          "the plan valid, the furthest failing at the goal"),
+            std::string::npos)
+      << u.output;
 }
 
 // Seed Scenario 3 with a pane between the crow and the target (problems/betty/seed-s3-pane):

@@ -618,8 +618,8 @@ TEST(RenderCli, PlanWithRenderDrawsEveryStepAndTheViewer) {
 }
 
 // The same world plan, the same bytes. A plan file names the steps, not their outcomes: drawn from
-// it, the worlds are those of the cheapest outcomes that make it valid (they may differ from the
-// search's), with the same steps and the same ending.
+// it, the worlds are those of the first combination of outcomes that makes it valid (they may
+// differ from the search's), with the same steps and the same ending.
 TEST(RenderCli, RenderIsDeterministicAndDrawsAPlanFileStepByStep) {
   fs::path dir = temp_dir("determinism");
   Outcome r = run("plan " + kTask + " --quiet --plan-file " + (dir / "plan").string() +

@@ -114,7 +114,7 @@ int run_ground(const std::string& domain_file, const std::string& problem_file, 
 }
 
 int run_validate(const std::string& domain_file, const std::string& problem_file,
-                 const std::string& plan_file, const PluginOptions& plugins) {
+                 const std::string& plan_file, const PluginOptions& plugins, bool cheapest) {
   pddl::Domain d = pddl::parse_domain_file(domain_file);
   pddl::Problem p = pddl::parse_problem_file(problem_file, d);
   print_warnings(d, &p);
@@ -125,14 +125,19 @@ int run_validate(const std::string& domain_file, const std::string& problem_file
     std::cerr << "error: " << usage_error << "\n";
     return exit_code::kUsageError;
   }
-  validator::Result r = validator::validate(d, p, plan, world.get());
+  validator::Result r =
+      validator::validate(d, p, plan, world.get(), nullptr,
+                          cheapest ? validator::Follow::kCheapest : validator::Follow::kFirst);
   if (world && plugins.stats) world->print_stats(std::cout);
   if (r.valid) {
+    const char* along =
+        r.followed_all ? ""
+        : cheapest     ? "; more combinations of outcomes were possible than the validator "
+                         "follows: the cheapest among those it followed"
+                       : "; along the first combination of outcomes that makes it valid (each "
+                         "step's cheapest outcome tried first; --cheapest looks for the cheapest)";
     std::printf("plan valid: %zu step(s), cost %lld (%s)%s\n", plan.steps.size(),
-                static_cast<long long>(r.cost), r.unit_cost ? "unit cost" : "general cost",
-                r.followed_all ? ""
-                               : "; more combinations of outcomes were possible than the validator "
-                                 "follows: the cheapest among those it followed");
+                static_cast<long long>(r.cost), r.unit_cost ? "unit cost" : "general cost", along);
     return exit_code::kSuccess;
   }
   if (r.undecided) {
@@ -349,6 +354,12 @@ int main(int argc, char** argv) {
   validate->add_option("plan", plan_file, "Plan file (IPC format)")->required();
   cli::PluginOptions validate_plugins;
   cli::add_plugin_options(validate, validate_plugins);
+  bool cheapest = false;
+  validate->add_flag("--cheapest", cheapest,
+                     "With attachments: follow every combination of the steps' outcomes at once "
+                     "(up to 2000, then the 256 cheapest) for the cheapest that makes the plan "
+                     "valid, each put to the transition check; by default the first combination "
+                     "found depth first, cheapest outcome first (docs/cli.md)");
 
   bool plain = false;
   std::string domain_out, problem_out;
@@ -400,7 +411,8 @@ int main(int argc, char** argv) {
   auto run_command = [&]() -> int {
     try {
       if (*ground) return cli::run_ground(domain, problem, list);
-      if (*validate) return cli::run_validate(domain, problem, plan_file, validate_plugins);
+      if (*validate)
+        return cli::run_validate(domain, problem, plan_file, validate_plugins, cheapest);
       if (*plan) return cli::run_plan(plan_opts);
       if (*exporter) {
         return cli::run_export(domain, problem, plain, domain_out, problem_out, export_plugins);

@@ -117,7 +117,8 @@ int run_render(const RenderCommandOptions& o) {
               << " has no semantic attachments: there is no geometry to draw\n";
     return exit_code::kInputError;
   }
-  validator::Result r = validator::validate(d, p, plan, world.get());
+  validator::Result r =
+      validator::validate(d, p, plan, world.get(), nullptr, validator::Follow::kFirst);
   if (!r.valid) {
     std::printf("%s: %s\n", r.undecided ? "cannot validate" : "plan invalid", r.message.c_str());
     return r.undecided ? exit_code::kUnsupported : exit_code::kPlanInvalid;

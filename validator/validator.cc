@@ -4,6 +4,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <set>
 #include <unordered_set>
 
 #include "pddl/lexer.h"
@@ -622,6 +623,147 @@ class PlanRun {
     return finish(frontier, r);
   }
 
+  // Follow::kFirst (validator.h): depth first over the steps' outcomes.
+  Result run_first(const pddl::Domain& domain, const pddl::Problem& problem) {
+    Result r;
+    r.unit_cost = !problem.minimize_total_cost;
+    if (domain.has_attachments() && !world_) {
+      r.message = "the domain has semantic attachments: validating needs its plugins";
+      return r;
+    }
+    struct Frame {
+      Branch b;
+      std::vector<int32_t> key;                 // b's state and world before the step
+      std::vector<planner::WorldOutcome> next;  // the step's outcomes, in the order to try
+      size_t tried = 0;
+    };
+    std::vector<Frame> stack;
+    stack.push_back({{Executor(domain, problem, world_), 0, 0, {}}, {}, {}, 0});
+    stack[0].b.path.push_back(stack[0].b.ex.world());
+    stack[0].key = stack[0].b.ex.fingerprint();
+    std::set<std::pair<size_t, std::vector<int32_t>>> failed;  // (step, fingerprint)
+    size_t checks = 0, deepest = 0;
+    bool untried = false;
+    std::string why;  // the reason at the deepest step that failed
+    auto fail_at = [&](size_t i, const std::string& w) {
+      if (i >= deepest || why.empty()) {
+        deepest = i;
+        why = w;
+      }
+    };
+    // The step's outcomes from branch b (before it is taken), into f.next; "" or why not.
+    auto expand = [&](Frame& f, size_t i) -> std::string {
+      const PlanStep& s = plan_.steps[i];
+      calls_.clear();
+      int64_t cost = f.b.cost;
+      std::string w = f.b.ex.apply(s, cost, calls_);
+      if (w.empty() && f.b.ex.undefined_cost()) w = "its cost is not defined in :init";
+      if (!w.empty()) return w;
+      f.b.cost = cost;  // the step's own cost; the outcomes' come with them
+      if (calls_.empty()) {
+        f.next.assign(1, {f.b.ex.world(), 0});
+        return "";
+      }
+      outcomes_of_calls(f.b.ex.world());
+      if (outcomes_.empty())
+        return "its attached effects have no outcome in this world (the step is impossible "
+               "there)";
+      f.next = outcomes_;
+      std::stable_sort(f.next.begin(), f.next.end(),
+                       [](const planner::WorldOutcome& a, const planner::WorldOutcome& b) {
+                         return a.cost < b.cost;
+                       });
+      if (worlds_ && i + 1 < worlds_->size()) {
+        auto named = std::find_if(f.next.begin(), f.next.end(), [&](const auto& o) {
+          return o.world == (*worlds_)[i + 1];
+        });
+        if (named != f.next.end()) std::rotate(f.next.begin(), named, named + 1);
+      }
+      return "";
+    };
+    if (!plan_.steps.empty()) {
+      if (std::string w = expand(stack[0], 0); !w.empty()) {
+        fail_at(0, w);
+        stack.clear();
+      }
+    }
+    while (!stack.empty()) {
+      Frame& f = stack.back();
+      const size_t i = stack.size() - 1;  // the step this frame takes
+      if (i == plan_.steps.size()) {
+        std::string w = f.b.ex.check_goal();
+        if (w.empty()) break;  // valid
+        fail_at(i, w);
+        failed.insert({i, f.key});
+        stack.pop_back();
+        continue;
+      }
+      if (f.tried == f.next.size()) {
+        failed.insert({i, f.key});
+        stack.pop_back();
+        continue;
+      }
+      const planner::WorldOutcome o = f.next[f.tried++];
+      if (checks >= kMaxBranches) {
+        r.undecided = true;
+        r.failed_step = static_cast<int>(deepest);
+        r.message = "after " + std::to_string(checks) +
+                    " transition checks of outcomes the validator stops; none of the "
+                    "combinations of outcomes followed made the plan valid, the furthest failing "
+                    "at " +
+                    (deepest < plan_.steps.size() ? "step " + std::to_string(deepest + 1) + " " +
+                                                        step_text(plan_.steps[deepest])
+                                                  : std::string("the goal")) +
+                    ": " + why;
+        return r;
+      }
+      std::string rejected;
+      ++checks;
+      if (world_ && !world_->accepts(f.b.ex.last_action(), f.b.ex.last_args(), f.b.ex.world(),
+                                     o.world, rejected)) {
+        fail_at(i, "the transition check rejects it: " + rejected);
+        continue;
+      }
+      const int64_t e = world_ && world_->has_extra_costs()
+                            ? world_->extra_cost(f.b.ex.last_action(), f.b.ex.last_args(),
+                                                 f.b.ex.world(), o.world)
+                            : 0;
+      Frame child{
+          {f.b.ex, f.b.cost + o.cost + e, f.b.outcome_cost + o.cost + e, f.b.path}, {}, {}, 0};
+      child.b.ex.set_world(o.world);
+      child.b.ex.compute_derived();
+      child.b.path.push_back(o.world);
+      child.key = child.b.ex.fingerprint();
+      if (failed.count({i + 1, child.key})) continue;
+      if (i + 1 < plan_.steps.size()) {
+        if (std::string w = expand(child, i + 1); !w.empty()) {
+          fail_at(i + 1, w);
+          failed.insert({i + 1, child.key});
+          continue;
+        }
+      }
+      stack.push_back(std::move(child));
+    }
+    if (stack.empty()) {
+      r.failed_step = deepest < plan_.steps.size() ? static_cast<int>(deepest) : -1;
+      r.message = deepest < plan_.steps.size()
+                      ? pddl::format_position(plan_.file, plan_.steps[deepest].loc) + "step " +
+                            std::to_string(deepest + 1) + " " + step_text(plan_.steps[deepest]) +
+                            ": " + why
+                      : "after " + std::to_string(plan_.steps.size()) + " step(s): " + why;
+      return r;
+    }
+    for (const Frame& f : stack)
+      if (f.tried < f.next.size()) untried = true;
+    const Branch& best = stack.back().b;
+    r.cost = best.cost;
+    r.followed_all = !untried;
+    if (best.outcome_cost > 0) r.unit_cost = false;
+    if (world_) r.worlds = best.path;
+    r.valid = true;
+    return r;
+  }
+
  private:
   // Applies step `s` (number i) to branch `b`: its successors, one per outcome the plugins
   // accept (and the plan's worlds allow), go to `next`; `why` gets the first reason a branch
@@ -775,8 +917,10 @@ class PlanRun {
 }  // namespace
 
 Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const Plan& plan,
-                planner::WorldModel* world, const std::vector<planner::WorldId>* worlds) {
-  return PlanRun(plan, world, worlds).run(domain, problem);
+                planner::WorldModel* world, const std::vector<planner::WorldId>* worlds,
+                Follow follow) {
+  PlanRun run(plan, world, worlds);
+  return follow == Follow::kFirst ? run.run_first(domain, problem) : run.run(domain, problem);
 }
 
 }  // namespace betty::validator

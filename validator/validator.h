@@ -69,8 +69,26 @@ struct Result {
 // set aside: a plan they alone would make valid is undecided, never invalid).
 constexpr size_t kMaxBranches = 2000, kBeam = 256;
 
+// How the combinations of outcomes are followed.
+enum class Follow {
+  // Every combination at once, step by step (up to kMaxBranches, then the kBeam cheapest): the
+  // cost is the cheapest (of those followed). Every outcome of every branch is put to the
+  // transition check, which with geometric plugins plans a motion: slow on long plans.
+  kCheapest,
+  // Depth first: each step's outcomes in order of cost (the one `worlds` names first, where it
+  // names one), backtracking where a step or the goal fails, a (step, state, world) that failed
+  // once never followed again; only the outcome followed is put to the transition check. The
+  // plan is valid along the first combination that reaches the goal (`cost` is its cost; where
+  // an outcome was left untried, followed_all is false). Complete: with the combinations all
+  // tried and none valid, the plan is invalid; undecided only after kMaxBranches transition
+  // checks. With `worlds` that a step does not reach, it goes on from the outcomes there.
+  kFirst,
+};
+
+// `worlds` with kCheapest: every step must reach the world it names (the search's worlds).
 Result validate(const pddl::Domain& domain, const pddl::Problem& problem, const Plan& plan,
                 planner::WorldModel* world = nullptr,
-                const std::vector<planner::WorldId>* worlds = nullptr);
+                const std::vector<planner::WorldId>* worlds = nullptr,
+                Follow follow = Follow::kCheapest);
 
 }  // namespace betty::validator
