@@ -101,9 +101,31 @@ bool Steps::settle(WorldState& s, int x) const {
     free_at = d;
   }
   if (blocked_at < 0) return false;  // nothing below: it would fall out of the world
-  while (blocked_at - free_at > 0.25 * scene_.tolerances.contact) {
+  // It comes to rest on the surface, not in it: at most a quarter of the contact tolerance deep
+  // in what it rests on (measured exactly for spheres and capsules on voxels), where the
+  // tolerance alone would let it sink to almost all of it, and every later move from there, in
+  // the chain or the beak, would start in contact and deepen it.
+  const double rest_depth = 0.25 * scene_.tolerances.contact;
+  auto shallow = [&](const WorldState& w) {
+    for (Piece m : moved) {
+      const Eigen::Isometry3d X_m = collider_.frame_of(m, scene_, w);
+      for (Piece o : collider_.pieces()) {
+        if (std::find(moved.begin(), moved.end(), o) != moved.end()) continue;
+        if (o.moves_with_actor()) continue;
+        if (o.kind == Piece::kBody && held_by_actor(w, o.body)) continue;
+        if (o.kind == Piece::kBody) o.form = w.bodies[o.body].form;
+        if (collider_.contacts().may_touch(m, o, w)) continue;
+        const std::optional<Overlap> k =
+            collider_.overlap(m, X_m, o, collider_.frame_of(o, scene_, w), false);
+        if (k && k->depth > rest_depth) return false;
+      }
+    }
+    return true;
+  };
+  while (blocked_at - free_at > rest_depth) {
     double mid = 0.5 * (free_at + blocked_at);
-    (clear(dropped(mid)) ? free_at : blocked_at) = mid;
+    const WorldState w = dropped(mid);
+    (clear(w) && shallow(w) ? free_at : blocked_at) = mid;
   }
   s = dropped(free_at);
   return true;

@@ -867,7 +867,7 @@ TEST(CliGeometry, AValidatorBeamValidatesALongGeometricPlan) {
   }
   Outcome u = run("validate " + task + prefix + " --world " + dir + "chain-3.yaml");
   EXPECT_EQ(u.code, 34) << u.output;
-  EXPECT_NE(u.output.find("cannot validate: after 2000 transition checks of outcomes the "
+  EXPECT_NE(u.output.find("cannot validate: after 2015 transition checks of outcomes the "
                           "validator stops; none of the combinations of outcomes followed made "
                           "the plan valid, the furthest failing at the goal"),
             std::string::npos)

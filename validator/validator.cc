@@ -704,7 +704,8 @@ class PlanRun {
         continue;
       }
       const planner::WorldOutcome o = f.next[f.tried++];
-      if (checks >= kMaxBranches) {
+      // One pass along the plan, and kMaxBranches checks besides for the ways back.
+      if (checks >= kMaxBranches + plan_.steps.size()) {
         r.undecided = true;
         r.failed_step = static_cast<int>(deepest);
         r.message = "after " + std::to_string(checks) +
