@@ -14,6 +14,7 @@
 #include "geometry/octomap_file.h"
 #include "geometry/scene.h"
 #include "geometry/world_file.h"
+#include "geometry/world_schema.h"
 #include "tests/run_command.h"
 
 namespace {
@@ -443,6 +444,15 @@ TEST(Collider, ManyBodiesFindTheSameCollisions) {
   const auto some = collider.collisions(scene, s, &moved);
   ASSERT_EQ(some.size(), 1u);
   EXPECT_EQ(collider.name(some[0].b, scene), "b150");
+}
+
+// The world fuzzer's dictionary holds every key of the schema, so that a new key is fuzzed too.
+TEST(WorldFuzz, TheDictionaryHoldsEveryKeyOfTheSchema) {
+  std::ifstream in(kSource + "/tests/fuzz/world.dict");
+  const std::string dict{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  ASSERT_FALSE(dict.empty());
+  for (const WorldKey& k : world_schema())
+    EXPECT_NE(dict.find("\"" + std::string(k.key) + ":\""), std::string::npos) << k.key;
 }
 
 }  // namespace

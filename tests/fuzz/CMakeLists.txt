@@ -7,3 +7,11 @@ add_executable(world_fuzz world_fuzz.cc)
 target_compile_options(world_fuzz PRIVATE -fsanitize=fuzzer)
 target_link_options(world_fuzz PRIVATE -fsanitize=fuzzer)
 target_link_libraries(world_fuzz PRIVATE betty_geometry)
+# Inputs are read as a file of problems/betty, where the shipped worlds' relative paths resolve.
+target_compile_definitions(world_fuzz PRIVATE
+  WORLD_FUZZ_PATH="${PROJECT_SOURCE_DIR}/problems/betty/fuzz-input.yaml")
+
+add_executable(octomap_fuzz octomap_fuzz.cc)
+target_compile_options(octomap_fuzz PRIVATE -fsanitize=fuzzer)
+target_link_options(octomap_fuzz PRIVATE -fsanitize=fuzzer)
+target_link_libraries(octomap_fuzz PRIVATE betty_geometry octomap octomath)
