@@ -69,12 +69,14 @@ std::string read_header(std::string_view bytes, bool binary, Header& h) {
       errno = 0;
       if (key == "size") {
         const unsigned long long n = std::strtoull(v.c_str(), &end, 10);
-        if (v.empty() || *end || errno || v[0] == '-') return "has a header size that is not a count: '" + v + "'";
+        if (v.empty() || end != v.c_str() + v.size() || errno || v[0] == '-')
+          return "has a header size that is not a count: '" + v.substr(0, 40) + "'";
         h.size = n;
         have_size = true;
       } else {
         const double r = std::strtod(v.c_str(), &end);
-        if (v.empty() || *end) return "has a header res that is not a number: '" + v + "'";
+        if (v.empty() || end != v.c_str() + v.size())
+          return "has a header res that is not a number: '" + v.substr(0, 40) + "'";
         h.resolution = r;
         have_res = true;
       }

@@ -3,6 +3,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <octomap/octomap.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -703,6 +704,42 @@ Scene read(const YAML::Node& root, const std::string& path,
   return scene;
 }
 
+// Where a second document of `text` holds something, or a mark with line -1. (Not YAML::LoadAll:
+// on some malformed input it loops without end, allocating; the parser is asked for two
+// documents at most.)
+YAML::Mark second_document(const std::string& text) {
+  struct Events : YAML::EventHandler {
+    YAML::Mark first = YAML::Mark::null_mark();
+    void seen(const YAML::Mark& m) {
+      if (first.line < 0) first = m;
+    }
+    void OnDocumentStart(const YAML::Mark&) override {}
+    void OnDocumentEnd() override {}
+    void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { seen(m); }
+    void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                  const std::string&) override {
+      seen(m);
+    }
+    void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                         YAML::EmitterStyle::value) override {
+      seen(m);
+    }
+    void OnSequenceEnd() override {}
+    void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                    YAML::EmitterStyle::value) override {
+      seen(m);
+    }
+    void OnMapEnd() override {}
+  };
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  Events skip, next;
+  if (!parser.HandleNextDocument(skip)) return YAML::Mark::null_mark();
+  parser.HandleNextDocument(next);
+  return next.first;
+}
+
 // yaml-cpp keeps every pair of a map and answers a lookup with the first: a key given twice
 // would be read once and the other silently dropped.
 void refuse_duplicate_keys(const Reader& r, const YAML::Node& n) {
@@ -734,17 +771,27 @@ Scene read_world_text(const std::string& text, const std::string& path,
                          " bytes, more than the " + std::to_string(budget.file_bytes) +
                          " a world file may have (meshes and octomaps go in files of their own)");
   YAML::Node root;
-  std::vector<YAML::Node> documents;
+  YAML::Mark second;
   try {
-    documents = YAML::LoadAll(text);
+    root = YAML::Load(text);
+    second = second_document(text);
   } catch (const YAML::Exception& e) {
     Reader(path).fail(e.mark, "malformed YAML: " + e.msg);
   }
-  if (!documents.empty()) root = documents[0];
-  if (!root || root.IsNull()) throw WorldFileError(path + ":1:1: error: the world file is empty");
-  for (size_t d = 1; d < documents.size(); ++d)
-    if (documents[d] && !documents[d].IsNull())
-      Reader(path).fail(documents[d], "a second YAML document: a world file is one document");
+  if (!root || root.IsNull()) {
+    // Nothing but comments and blanks, or text yaml-cpp reads as no document at all.
+    bool blank = true;
+    std::istringstream lines(text);
+    for (std::string line; blank && std::getline(lines, line);) {
+      const size_t at = line.find_first_not_of(" \t\r");
+      blank = at == std::string::npos || line[at] == '#';
+    }
+    throw WorldFileError(path + ":1:1: error: " +
+                         (blank ? "the world file is empty"
+                                : "malformed YAML: no document can be read from the world file"));
+  }
+  if (second.line >= 0)
+    Reader(path).fail(second, "a second YAML document: a world file is one document");
   refuse_duplicate_keys(Reader(path), root);
   try {
     return read(root, path, objects);

@@ -130,6 +130,13 @@ TEST_F(Files, OctomapFilesThatWouldCrashOrReadAsGarbageAreRefused) {
   EXPECT_EQ(octomap_error("res.bt",
                           "# Octomap OcTree binary file\nid OcTree\nsize 0\nres 1e-300\ndata\n"),
             "has a resolution of 1e-300 m (it must lie between 0.0001 and 10 m)");
+  // A number followed by a NUL and garbage (found by the OctoMap fuzzer: passed, and OctoMap
+  // refused it).
+  EXPECT_NE(octomap_error("nul.bt", std::string("# Octomap OcTree binary file\nid OcTree\nsize 0\n"
+                                                "res 0.") +
+                                        '\0' + "x\ndata\n")
+                .find("has a header res that is not a number"),
+            std::string::npos);
   EXPECT_EQ(octomap_error("nan.bt",
                           "# Octomap OcTree binary file\nid OcTree\nsize 0\nres nan\ndata\n"),
             "has a resolution of nan m (it must lie between 0.0001 and 10 m)");
@@ -187,6 +194,14 @@ TEST(WorldFile, AKeyGivenTwiceOrASecondDocumentIsRefusedWithBothPlaces) {
   EXPECT_EQ(world_error(std::string(kMinimal) + "---\nactor: {name: x}\n"),
             "w.yaml:10:1: error: a second YAML document: a world file is one document");
   EXPECT_EQ(world_error(std::string(kMinimal) + "---\n"), "");  // an empty one is nothing
+  // Input on which yaml-cpp's LoadAll loops without end (found by the world fuzzer): an error,
+  // at once.
+  std::ifstream in(kSource + "/tests/fuzz/world-seeds/regress-loadall-loop.yaml");
+  const std::string loop{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  ASSERT_FALSE(loop.empty());
+  EXPECT_EQ(world_error(loop),
+            "w.yaml:1:1: error: malformed YAML: no document can be read from the world file");
+  EXPECT_EQ(world_error("# nothing\n\n"), "w.yaml:1:1: error: the world file is empty");
 }
 
 TEST(WorldFile, AnOverlapWithTheEnvironmentSaysItWasMeasuredAgainstVoxels) {
