@@ -3,6 +3,7 @@
 #include <octomap/octomap.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -28,11 +29,10 @@ struct Header {
 // The header as OctoMap's readers take it: a first line, then whitespace-separated keywords
 // (`id`, `size`, `res`), comment lines, and `data` ending it at its line's end.
 std::string read_header(std::string_view bytes, bool binary, Header& h) {
-  const std::string_view first =
-      binary ? "# Octomap OcTree binary file" : "# Octomap OcTree file";
+  const std::string_view first = binary ? "# Octomap OcTree binary file" : "# Octomap OcTree file";
   if (bytes.substr(0, first.size()) != first)
-    return "is not an OctoMap " + std::string(binary ? ".bt" : ".ot") + " file (it does not start with '" +
-           std::string(first) + "')";
+    return "is not an OctoMap " + std::string(binary ? ".bt" : ".ot") +
+           " file (it does not start with '" + std::string(first) + "')";
   size_t at = bytes.find('\n');
   if (at == std::string_view::npos) return "ends in its header";
   ++at;
@@ -69,13 +69,14 @@ std::string read_header(std::string_view bytes, bool binary, Header& h) {
       errno = 0;
       if (key == "size") {
         const unsigned long long n = std::strtoull(v.c_str(), &end, 10);
-        if (v.empty() || end != v.c_str() + v.size() || errno || v[0] == '-')
+        // OctoMap reads it into an unsigned int, and stops at one that does not fit.
+        if (v.empty() || end != v.c_str() + v.size() || errno || v[0] == '-' || n > UINT32_MAX)
           return "has a header size that is not a count: '" + v.substr(0, 40) + "'";
         h.size = n;
         have_size = true;
       } else {
         const double r = std::strtod(v.c_str(), &end);
-        if (v.empty() || end != v.c_str() + v.size())
+        if (v.empty() || end != v.c_str() + v.size() || errno)
           return "has a header res that is not a number: '" + v.substr(0, 40) + "'";
         h.resolution = r;
         have_res = true;
@@ -141,8 +142,11 @@ std::string check_octomap_bytes(std::string_view bytes, bool binary, const Octom
         ++nodes;
         for (int i = 0; i < 8; ++i) {
           const unsigned b = (bits >> (2 * i)) & 3u;
-          if (b == 3u) ++children;          // read next, as a node of its own
-          else if (b != 0u) ++nodes;        // a leaf, here and now
+          if (b == 3u) {
+            ++children;  // read next, as a node of its own
+          } else if (b != 0u) {
+            ++nodes;  // a leaf, here and now
+          }
         }
         if (children > 0 && depth + 1 >= kTreeDepth)
           return "has a tree deeper than OctoMap's " + std::to_string(kTreeDepth) + " levels";
@@ -161,8 +165,7 @@ std::string check_octomap_bytes(std::string_view bytes, bool binary, const Octom
         if (children > 0 && depth >= kTreeDepth)
           return "has a tree deeper than OctoMap's " + std::to_string(kTreeDepth) + " levels";
       }
-      if (nodes > h.size)
-        return "holds more nodes than its header's " + std::to_string(h.size);
+      if (nodes > h.size) return "holds more nodes than its header's " + std::to_string(h.size);
       if (children > 0) left.push_back(children);
     }
     if (nodes != h.size)

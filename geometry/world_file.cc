@@ -157,9 +157,10 @@ class Reader {
                         const std::string& what) const {
     const Eigen::Vector3d p = point(n, section, key, what);
     if (!(p.cwiseAbs().maxCoeff() <= extent_))
-      fail(n[key], named(what, key) + " " + fmt(p) + " lies beyond +-" + fmt(extent_) +
-                       " m of the origin, farther than the world bytes hold at a position quantum of " +
-                       fmt(extent_ / 1e9) + " m (tolerances: position-quantum)");
+      fail(n[key],
+           named(what, key) + " " + fmt(p) + " lies beyond +-" + fmt(extent_) +
+               " m of the origin, farther than the world bytes hold at a position quantum of " +
+               fmt(extent_ / 1e9) + " m (tolerances: position-quantum)");
     return p;
   }
 
@@ -582,8 +583,8 @@ void read_bodies(const Reader& r, const YAML::Node& root, const ObjectNames& nam
   if (!bodies) return;
   if (!bodies.IsMap()) r.fail(bodies, "bodies must be a map from names to bodies");
   if (bodies.size() > static_cast<size_t>(r.budget.bodies))
-    r.fail(bodies, "the world has " + std::to_string(bodies.size()) + " bodies, more than a world's " +
-                       std::to_string(r.budget.bodies));
+    r.fail(bodies, "the world has " + std::to_string(bodies.size()) +
+                       " bodies, more than a world's " + std::to_string(r.budget.bodies));
   for (const auto& kv : bodies) {
     const std::string name = lower(kv.first.as<std::string>());
     const std::string what = "body '" + name + "'";
@@ -646,10 +647,12 @@ void check_initial_world(const Reader& r, const Scene& scene,
       // they may differ.
       const Piece other = c.a.kind == Piece::kEnvironment ? c.b : c.a;
       const bool boxes = scene.environment->source.rfind("voxelised", 0) == 0;
-      r.fail(at, collider.name(other, scene) + " is in collision with the environment in the "
+      r.fail(at, collider.name(other, scene) +
+                     " is in collision with the environment in the "
                      "initial world: it overlaps an occupied voxel (a cube of " +
                      fmt(res * 1000) + " mm, or a pruned cube of them) by " +
-                     fmt(-c.distance * 1000) + " mm (the least move that clears that cube), beyond the " +
+                     fmt(-c.distance * 1000) +
+                     " mm (the least move that clears that cube), beyond the " +
                      fmt(scene.tolerances.contact * 1000) + " mm tolerance" +
                      (boxes ? "; a box's voxels are those whose centres lie in it, so their "
                               "faces lie up to half a voxel (" +

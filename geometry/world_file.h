@@ -29,11 +29,11 @@ class WorldFileError : public std::runtime_error {
 // What one world may hold, so that reading it takes memory and time in proportion to what it
 // says (docs/geometry.md, "Budgets"). Passing one is a WorldFileError at the place it is passed.
 struct WorldBudget {
-  uint64_t file_bytes = 4ull << 20;         // the world file itself
+  uint64_t file_bytes = 4ull << 20;  // the world file itself
   int bodies = 1000;
-  double voxels = 2e7;                      // voxels on the surfaces of all environment boxes
-  uint64_t mesh_file_bytes = 32ull << 20;   // each mesh file, before it is read
-  uint64_t triangles = 250'000;             // of all meshes together
+  double voxels = 2e7;                     // voxels on the surfaces of all environment boxes
+  uint64_t mesh_file_bytes = 32ull << 20;  // each mesh file, before it is read
+  uint64_t triangles = 250'000;            // of all meshes together
   uint64_t octomap_file_bytes = 512ull << 20;
   uint64_t octomap_nodes = 20'000'000;
 };

@@ -77,12 +77,14 @@ TEST(WorldFile, ErrorsNameTheLineColumnAndWhatWasExpected) {
   EXPECT_EQ(world_error(with("capsule:", "capsul:")),
             "w.yaml:7:5: error: unknown key 'capsul' in body 'stick' (expected one of: box, "
             "sphere, cylinder, capsule, mesh, pose, frames, bent, needs-hook)");
-  EXPECT_EQ(world_error(with("radius: 0.004", "radius: thin")),
-            "w.yaml:7:23: error: body 'stick' capsule radius must be a number > 0, <= 100, not 'thin'; "
-            "radius: the capsule's radius (m)");
-  EXPECT_EQ(world_error(with("radius: 0.004", "radius: -1")),
-            "w.yaml:7:23: error: body 'stick' capsule radius must be a number > 0, <= 100, not '-1'; "
-            "radius: the capsule's radius (m)");
+  EXPECT_EQ(
+      world_error(with("radius: 0.004", "radius: thin")),
+      "w.yaml:7:23: error: body 'stick' capsule radius must be a number > 0, <= 100, not 'thin'; "
+      "radius: the capsule's radius (m)");
+  EXPECT_EQ(
+      world_error(with("radius: 0.004", "radius: -1")),
+      "w.yaml:7:23: error: body 'stick' capsule radius must be a number > 0, <= 100, not '-1'; "
+      "radius: the capsule's radius (m)");
   EXPECT_EQ(world_error(with("xyz: [0.2, 0, 0.1]", "xyz: [0.2, 0]")),
             "w.yaml:8:17: error: body 'stick' pose xyz must be a list of three numbers; xyz: the "
             "position (m)");

@@ -77,7 +77,8 @@ struct Files : ::testing::Test {
 octomap::OcTree small_tree() {
   octomap::OcTree tree(0.01);
   for (int i = 0; i < 20; ++i)
-    for (int j = 0; j < 5; ++j) tree.updateNode(octomap::point3d(0.01f * i, 0.01f * j, 0.05f), true);
+    for (int j = 0; j < 5; ++j)
+      tree.updateNode(octomap::point3d(0.01f * i, 0.01f * j, 0.05f), true);
   for (int i = 0; i < 10; ++i) tree.updateNode(octomap::point3d(0.01f * i, 0.3f, 0.3f), false);
   tree.updateInnerOccupancy();
   return tree;
@@ -137,17 +138,24 @@ TEST_F(Files, OctomapFilesThatWouldCrashOrReadAsGarbageAreRefused) {
                                         '\0' + "x\ndata\n")
                 .find("has a header res that is not a number"),
             std::string::npos);
-  EXPECT_EQ(octomap_error("nan.bt",
-                          "# Octomap OcTree binary file\nid OcTree\nsize 0\nres nan\ndata\n"),
-            "has a resolution of nan m (it must lie between 0.0001 and 10 m)");
-  EXPECT_EQ(octomap_error("huge.bt",
-                          "# Octomap OcTree binary file\nid OcTree\nsize 99999999999\nres 0.01\ndata\n"),
-            "claims 99999999999 nodes, more than the 20000000 an OctoMap may have here");
+  EXPECT_EQ(
+      octomap_error("nan.bt", "# Octomap OcTree binary file\nid OcTree\nsize 0\nres nan\ndata\n"),
+      "has a resolution of nan m (it must lie between 0.0001 and 10 m)");
+  EXPECT_EQ(
+      octomap_error("huge.bt",
+                    "# Octomap OcTree binary file\nid OcTree\nsize 99999999\nres 0.01\ndata\n"),
+      "claims 99999999 nodes, more than the 20000000 an OctoMap may have here");
+  // A node count OctoMap's unsigned int cannot hold, given before another (found by the fuzzer:
+  // OctoMap stops reading at it).
+  EXPECT_EQ(octomap_error("over.bt",
+                          "# Octomap OcTree binary file\nid OcTree\nsize 66666666666666666\nsize "
+                          "0\nres 0.1\ndata\n"),
+            "has a header size that is not a count: '66666666666666666'");
   // Garbage after a valid .ot header: no longer read as an octree of garbage.
   std::string garbage;
   for (int i = 0; i < 3000; ++i) garbage.push_back(static_cast<char>((i * 7919) % 251));
-  EXPECT_NE(octomap_error("g.ot", "# Octomap OcTree file\nid OcTree\nsize 50\nres 0.01\ndata\n" +
-                                      garbage),
+  EXPECT_NE(octomap_error("g.ot",
+                          "# Octomap OcTree file\nid OcTree\nsize 50\nres 0.01\ndata\n" + garbage),
             "");
   // A log-odds value that is no number.
   std::string nan_node = "# Octomap OcTree file\nid OcTree\nsize 1\nres 0.01\ndata\n";
@@ -235,9 +243,10 @@ TEST(WorldFile, ValuesTheWorldBytesCannotHoldAreRefusedWithTheirPlace) {
   EXPECT_NE(world_error("tolerances: {angle-quantum: 1e-300}\n" + std::string(kMinimal))
                 .find("w.yaml:1:29: error: tolerances angle-quantum must be a number >= 1e-08"),
             std::string::npos);
-  EXPECT_NE(world_error(with("length: 0.1", "length: 1e300"))
-                .find("w.yaml:7:38: error: body 'stick' capsule length must be a number > 0, <= 100"),
-            std::string::npos);
+  EXPECT_NE(
+      world_error(with("length: 0.1", "length: 1e300"))
+          .find("w.yaml:7:38: error: body 'stick' capsule length must be a number > 0, <= 100"),
+      std::string::npos);
   EXPECT_NE(world_error(with("max: [0.1, 0.1, 0.15]", "max: [0.1, 0.1, 1e300]"))
                 .find("w.yaml:4:38: error: actor region box 1 max (0.1, 0.1, 1e+300) lies beyond"),
             std::string::npos);
@@ -284,10 +293,11 @@ TEST_F(Files, ArmJointsTheWorldBytesCannotHoldAreRefused) {
   ASSERT_NE(urdf.find(limit), std::string::npos);
   urdf.replace(urdf.find(limit), limit.size(), "<limit lower=\"-1e300\" upper=\"1e300\"");
   write("arm.urdf", urdf);
-  EXPECT_NE(world_error(world, path).find(
-                "arm.urdf:31:3: error: joint shoulder_pan has limits [-1e+300, 1e+300] beyond "
+  EXPECT_NE(
+      world_error(world, path)
+          .find("arm.urdf:31:3: error: joint shoulder_pan has limits [-1e+300, 1e+300] beyond "
                 "what the world bytes hold (+-10000 rad or m)"),
-            std::string::npos)
+      std::string::npos)
       << world_error(world, path);
 }
 
@@ -308,9 +318,9 @@ TEST_F(Files, TheProgramAnswersABrokenOctomapWithExit31) {
   write("ff.bt", "# Octomap OcTree binary file\nid OcTree\nsize 1000\nres 0.01\ndata\n" +
                      std::string(300000, '\xff'));
   const std::string w = write("w.yaml", world);
-  const auto out = betty::testing::run_command(
-      std::string(BETTY_BINARY) + " plan " + kSource + "/domains/betty/domain.pddl " + kSource +
-      "/problems/betty/two-sticks.pddl --world " + w);
+  const auto out = betty::testing::run_command(std::string(BETTY_BINARY) + " plan " + kSource +
+                                               "/domains/betty/domain.pddl " + kSource +
+                                               "/problems/betty/two-sticks.pddl --world " + w);
   EXPECT_EQ(out.code, 31) << out.output;
   EXPECT_NE(out.output.find("w.yaml:10:12: error: octomap file " + (dir / "ff.bt").string() +
                             " has a tree deeper than OctoMap's 16 levels"),
@@ -324,7 +334,8 @@ TEST_F(Files, QuietMeansNothingOnStderrWithAnOctomap) {
   octomap::OcTree tree(0.005);
   for (double x = 0.1225; x < 0.6; x += 0.005)
     for (double y = -0.1975; y < 0.2; y += 0.005)
-      for (double z = 0.0875; z < 0.105; z += 0.005) tree.updateNode(octomap::point3d(x, y, z), true);
+      for (double z = 0.0875; z < 0.105; z += 0.005)
+        tree.updateNode(octomap::point3d(x, y, z), true);
   tree.updateInnerOccupancy();
   std::string world;
   {
@@ -345,8 +356,8 @@ TEST_F(Files, QuietMeansNothingOnStderrWithAnOctomap) {
     const auto out = betty::testing::run_command(
         "(" + std::string(BETTY_BINARY) + " plan " + kSource + "/domains/betty/domain.pddl " +
         kSource + "/problems/betty/two-sticks.pddl --quiet --plan-file " + (dir / "plan").string() +
-        " --world-plan " + (dir / "plan.json").string() + " --world " + write("w.yaml", w) +
-        " 2>" + err + ")");
+        " --world-plan " + (dir / "plan.json").string() + " --world " + write("w.yaml", w) + " 2>" +
+        err + ")");
     EXPECT_EQ(out.code, 0) << name << out.output;
     std::ifstream in(err);
     const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -382,7 +393,8 @@ std::string many_sticks(int n) {
       "0.0]}\nactor:\n  pose: {xyz: [0, 0, 0.3]}\n  region:\n    - {min: [-0.1, -0.1, 0.25], max: "
       "[0.1, 0.1, 0.35]}\nbodies:\n";
   for (int k = 0; k < n; ++k)
-    w += "  b" + std::to_string(k) + ":\n    capsule: {radius: 0.004, length: 0.05}\n    pose: {xyz: [" +
+    w += "  b" + std::to_string(k) +
+         ":\n    capsule: {radius: 0.004, length: 0.05}\n    pose: {xyz: [" +
          std::to_string(-1.5 + 0.075 * (k / 25)) + ", " + std::to_string(-1.5 + 0.1 * (k % 25)) +
          ", 0.0045]}\n";
   return w;
@@ -421,7 +433,8 @@ TEST_F(Files, AWorldBeyondItsBudgetIsRefusedWhereItIsPassed) {
   write("m.stl", std::string(budget.mesh_file_bytes + 1, ' '));
   const std::string mesh_path = (dir / "w.yaml").string();
   EXPECT_NE(world_error(mesh_world, mesh_path)
-                .find(":7:18: error: mesh file " + (dir / "m.stl").string() + " is 33554433 bytes, "
+                .find(":7:18: error: mesh file " + (dir / "m.stl").string() +
+                      " is 33554433 bytes, "
                       "more than the 33554432 a mesh file may have"),
             std::string::npos)
       << world_error(mesh_world, mesh_path);
@@ -452,7 +465,7 @@ TEST(Collider, ManyBodiesFindTheSameCollisions) {
     found.emplace_back(collider.name(k.a, scene), collider.name(k.b, scene));
   std::sort(found.begin(), found.end());
   const std::vector<std::pair<std::string, std::string>> expected = {{"b7", "b8"},
-                                                                      {"the environment", "b150"}};
+                                                                     {"the environment", "b150"}};
   EXPECT_EQ(found, expected);
   // Only those with a moved piece.
   const std::vector<Piece> moved = {Piece::of_body(s, c)};

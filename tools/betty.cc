@@ -1,13 +1,13 @@
 // The `betty` command line program. See README.md, docs/cli.md and docs/exit-codes.md.
-#include <CLI/CLI.hpp>
 #include <signal.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <csignal>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <new>
@@ -304,11 +304,11 @@ std::atomic<bool> finished{false};
 // A crash (in betty or in a plugin it loaded) says so on stderr, then ends the process by the
 // same signal, so that the exit status is the shell's 128 + signal (docs/exit-codes.md).
 void on_crash(int sig) {
-  const char* name = sig == SIGSEGV   ? "SIGSEGV"
-                     : sig == SIGBUS  ? "SIGBUS"
-                     : sig == SIGFPE  ? "SIGFPE"
-                     : sig == SIGILL  ? "SIGILL"
-                                      : "SIGABRT";
+  const char* name = sig == SIGSEGV  ? "SIGSEGV"
+                     : sig == SIGBUS ? "SIGBUS"
+                     : sig == SIGFPE ? "SIGFPE"
+                     : sig == SIGILL ? "SIGILL"
+                                     : "SIGABRT";
   char message[256];
   const int n = std::snprintf(message, sizeof message,
                               "critical error: betty crashed (%s), in its own code or in a plugin "

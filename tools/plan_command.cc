@@ -309,8 +309,7 @@ void print_report(const planner::SearchResult& r, const planner::SearchOptions& 
 }
 
 // The whole run's time and memory, taken last (after validation, motions and pictures).
-void print_totals(const planner::SearchOptions& so, double total_seconds,
-                  size_t memory_allowance) {
+void print_totals(const planner::SearchOptions& so, double total_seconds, size_t memory_allowance) {
   rusage ru;
   getrusage(RUSAGE_SELF, &ru);
   std::printf("total time: %.3f s\npeak memory: %ld KB\n", total_seconds, ru.ru_maxrss);

@@ -674,9 +674,8 @@ class PlanRun {
                          return a.cost < b.cost;
                        });
       if (worlds_ && i + 1 < worlds_->size()) {
-        auto named = std::find_if(f.next.begin(), f.next.end(), [&](const auto& o) {
-          return o.world == (*worlds_)[i + 1];
-        });
+        auto named = std::find_if(f.next.begin(), f.next.end(),
+                                  [&](const auto& o) { return o.world == (*worlds_)[i + 1]; });
         if (named != f.next.end()) std::rotate(f.next.begin(), named, named + 1);
       }
       return "";

@@ -81,7 +81,8 @@ enum class Follow {
   // plan is valid along the first combination that reaches the goal (`cost` is its cost; where
   // an outcome was left untried, followed_all is false). Complete: with the combinations all
   // tried and none valid, the plan is invalid; undecided only after kMaxBranches transition
-  // checks more than the plan has steps. With `worlds` that a step does not reach, it goes on from the outcomes there.
+  // checks more than the plan has steps. With `worlds` that a step does not reach, it goes on from
+  // the outcomes there.
   kFirst,
 };
 

@@ -26,8 +26,9 @@
 // can get to from where it starts, the default, or the whole region), cost=step|motion (whether a
 // step of a found plan costs its estimate, the default, or the length of its motion where that is
 // longer: transition_cost).
-#include <betty/plugin.hpp>
 #include <glog/logging.h>
+
+#include <betty/plugin.hpp>
 #include <cctype>
 #include <cmath>
 #include <map>
