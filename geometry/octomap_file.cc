@@ -64,19 +64,21 @@ std::string read_header(std::string_view bytes, bool binary, Header& h) {
     } else if (key == "id") {
       h.id = token();
     } else if (key == "size" || key == "res") {
+      // Read as OctoMap reads them (a stream into an unsigned int, a double), and only where
+      // that takes the whole token: strtod would take hex ("0X01") where the stream stops at 0.
       const std::string v = token();
-      char* end = nullptr;
-      errno = 0;
+      std::istringstream in(v);
       if (key == "size") {
-        const unsigned long long n = std::strtoull(v.c_str(), &end, 10);
-        // OctoMap reads it into an unsigned int, and stops at one that does not fit.
-        if (v.empty() || end != v.c_str() + v.size() || errno || v[0] == '-' || n > UINT32_MAX)
+        unsigned n = 0;
+        in >> n;
+        if (v.empty() || v[0] == '-' || in.fail() || !in.eof())
           return "has a header size that is not a count: '" + v.substr(0, 40) + "'";
         h.size = n;
         have_size = true;
       } else {
-        const double r = std::strtod(v.c_str(), &end);
-        if (v.empty() || end != v.c_str() + v.size() || errno)
+        double r = 0;
+        in >> r;
+        if (v.empty() || in.fail() || !in.eof())
           return "has a header res that is not a number: '" + v.substr(0, 40) + "'";
         h.resolution = r;
         have_res = true;

@@ -140,7 +140,14 @@ TEST_F(Files, OctomapFilesThatWouldCrashOrReadAsGarbageAreRefused) {
             std::string::npos);
   EXPECT_EQ(
       octomap_error("nan.bt", "# Octomap OcTree binary file\nid OcTree\nsize 0\nres nan\ndata\n"),
-      "has a resolution of nan m (it must lie between 0.0001 and 10 m)");
+      "has a header res that is not a number: 'nan'");
+  // Hexadecimal, which strtod takes and OctoMap's stream does not (found by the fuzzer).
+  EXPECT_EQ(
+      octomap_error("hex.bt", "# Octomap OcTree binary file\nid OcTree\nsize 0\nres 0X01\ndata\n"),
+      "has a header res that is not a number: '0X01'");
+  EXPECT_EQ(
+      octomap_error("tiny.bt", "# Octomap OcTree binary file\nid OcTree\nsize 0\nres 1e-9\ndata\n"),
+      "has a resolution of 1e-09 m (it must lie between 0.0001 and 10 m)");
   EXPECT_EQ(
       octomap_error("huge.bt",
                     "# Octomap OcTree binary file\nid OcTree\nsize 99999999\nres 0.01\ndata\n"),
