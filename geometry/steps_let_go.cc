@@ -106,10 +106,11 @@ bool Steps::settle(WorldState& s, int x) const {
   // tolerance alone would let it sink to almost all of it, and every later move from there, in
   // the chain or the beak, would start in contact and deepen it.
   const double rest_depth = 0.25 * scene_.tolerances.contact;
+  const std::vector<Piece> pieces = collider_.pieces();
   auto shallow = [&](const WorldState& w) {
     for (Piece m : moved) {
       const Eigen::Isometry3d X_m = collider_.frame_of(m, scene_, w);
-      for (Piece o : collider_.pieces()) {
+      for (Piece o : pieces) {
         if (std::find(moved.begin(), moved.end(), o) != moved.end()) continue;
         if (o.moves_with_actor()) continue;
         if (o.kind == Piece::kBody && held_by_actor(w, o.body)) continue;

@@ -34,6 +34,22 @@ bodies:
     pose: {xyz: [0.2, 0, 0.1]}
 )";
 
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The table of problems/betty/two-sticks.yaml, as its environment section writes it.
+const char* kTwoSticksTable =
+    "  resolution: 0.005\n  boxes:\n    - {name: table, min: [0.12, -0.20, 0.085], max: [0.60, "
+    "0.20, 0.105]}\n";
+
+// `betty plan` of the two-sticks task (a --world to follow).
+std::string plan_two_sticks() {
+  return std::string(BETTY_BINARY) + " plan " + kSource + "/domains/betty/domain.pddl " + kSource +
+         "/problems/betty/two-sticks.pddl";
+}
+
 // A binary STL of n small triangles near the origin: 80 bytes of header, the count, 50 bytes a
 // triangle.
 std::string binary_stl(uint32_t n) {
@@ -211,8 +227,7 @@ TEST(WorldFile, AKeyGivenTwiceOrASecondDocumentIsRefusedWithBothPlaces) {
   EXPECT_EQ(world_error(std::string(kMinimal) + "---\n"), "");  // an empty one is nothing
   // Input on which yaml-cpp's LoadAll loops without end (found by the world fuzzer): an error,
   // at once.
-  std::ifstream in(kSource + "/tests/fuzz/world-seeds/regress-loadall-loop.yaml");
-  const std::string loop{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const std::string loop = read_text(kSource + "/tests/fuzz/world-seeds/regress-loadall-loop.yaml");
   ASSERT_FALSE(loop.empty());
   EXPECT_EQ(world_error(loop),
             "w.yaml:1:1: error: malformed YAML: no document can be read from the world file");
@@ -265,20 +280,8 @@ TEST(WorldFile, ValuesTheWorldBytesCannotHoldAreRefusedWithTheirPlace) {
 }
 
 TEST_F(Files, ArmJointsTheWorldBytesCannotHoldAreRefused) {
-  std::string urdf;
-  {
-    std::ifstream in(kSource + "/robots/betty-arm.urdf");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    urdf = ss.str();
-  }
-  std::string world;
-  {
-    std::ifstream in(kSource + "/problems/betty/seed-s1-arm.yaml");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    world = ss.str();
-  }
+  std::string urdf = read_text(kSource + "/robots/betty-arm.urdf");
+  std::string world = read_text(kSource + "/problems/betty/seed-s1-arm.yaml");
   const std::string from = "../../robots/betty-arm.urdf";
   ASSERT_NE(world.find(from), std::string::npos);
   world.replace(world.find(from), from.size(), "arm.urdf");
@@ -310,24 +313,14 @@ TEST_F(Files, ArmJointsTheWorldBytesCannotHoldAreRefused) {
 
 // Through the program: exit 31 and the place, never a signal.
 TEST_F(Files, TheProgramAnswersABrokenOctomapWithExit31) {
-  std::string world;
-  {
-    std::ifstream in(kSource + "/problems/betty/two-sticks.yaml");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    world = ss.str();
-  }
-  const std::string boxes =
-      "  resolution: 0.005\n  boxes:\n    - {name: table, min: [0.12, -0.20, 0.085], max: [0.60, "
-      "0.20, 0.105]}\n";
+  std::string world = read_text(kSource + "/problems/betty/two-sticks.yaml");
+  const std::string boxes = kTwoSticksTable;
   ASSERT_NE(world.find(boxes), std::string::npos);
   world.replace(world.find(boxes), boxes.size(), "  octomap: ff.bt\n");
   write("ff.bt", "# Octomap OcTree binary file\nid OcTree\nsize 1000\nres 0.01\ndata\n" +
                      std::string(300000, '\xff'));
   const std::string w = write("w.yaml", world);
-  const auto out = betty::testing::run_command(std::string(BETTY_BINARY) + " plan " + kSource +
-                                               "/domains/betty/domain.pddl " + kSource +
-                                               "/problems/betty/two-sticks.pddl --world " + w);
+  const auto out = betty::testing::run_command(plan_two_sticks() + " --world " + w);
   EXPECT_EQ(out.code, 31) << out.output;
   EXPECT_NE(out.output.find("w.yaml:10:12: error: octomap file " + (dir / "ff.bt").string() +
                             " has a tree deeper than OctoMap's 16 levels"),
@@ -344,51 +337,33 @@ TEST_F(Files, QuietMeansNothingOnStderrWithAnOctomap) {
       for (double z = 0.0875; z < 0.105; z += 0.005)
         tree.updateNode(octomap::point3d(x, y, z), true);
   tree.updateInnerOccupancy();
-  std::string world;
-  {
-    std::ifstream in(kSource + "/problems/betty/two-sticks.yaml");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    world = ss.str();
-  }
-  const std::string boxes =
-      "  resolution: 0.005\n  boxes:\n    - {name: table, min: [0.12, -0.20, 0.085], max: [0.60, "
-      "0.20, 0.105]}\n";
+  std::string world = read_text(kSource + "/problems/betty/two-sticks.yaml");
+  const std::string boxes = kTwoSticksTable;
   ASSERT_NE(world.find(boxes), std::string::npos);
   for (const std::string name : {"table.bt", "table.ot"}) {
     write(name, name == "table.bt" ? bt_bytes(tree) : ot_bytes(tree));
     std::string w = world;
     w.replace(w.find(boxes), boxes.size(), "  octomap: " + name + "\n");
     const std::string err = (dir / "stderr.txt").string();
-    const auto out = betty::testing::run_command(
-        "(" + std::string(BETTY_BINARY) + " plan " + kSource + "/domains/betty/domain.pddl " +
-        kSource + "/problems/betty/two-sticks.pddl --quiet --plan-file " + (dir / "plan").string() +
-        " --world-plan " + (dir / "plan.json").string() + " --world " + write("w.yaml", w) + " 2>" +
-        err + ")");
+    const auto out = betty::testing::run_command("(" + plan_two_sticks() + " --quiet --plan-file " +
+                                                 (dir / "plan").string() + " --world-plan " +
+                                                 (dir / "plan.json").string() + " --world " +
+                                                 write("w.yaml", w) + " 2>" + err + ")");
     EXPECT_EQ(out.code, 0) << name << out.output;
-    std::ifstream in(err);
-    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-    EXPECT_EQ(text, "") << name;
+    EXPECT_EQ(read_text(err), "") << name;
   }
 }
 
 // The memory limit passed while a mesh is read is betty's out of memory (exit 22), not a broken
 // world file.
 TEST_F(Files, TheMemoryLimitWhileAMeshIsReadIsExit22) {
-  std::string world;
-  {
-    std::ifstream in(kSource + "/problems/betty/two-sticks.yaml");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    world = ss.str();
-  }
+  std::string world = read_text(kSource + "/problems/betty/two-sticks.yaml");
   const std::string stick = "capsule: {radius: 0.004, length: 0.10}";
   ASSERT_NE(world.find(stick), std::string::npos);
   world.replace(world.find(stick), stick.size(), "mesh: {file: m.stl}");
   write("m.stl", binary_stl(200000));
-  const auto out = betty::testing::run_command(
-      std::string(BETTY_BINARY) + " plan " + kSource + "/domains/betty/domain.pddl " + kSource +
-      "/problems/betty/two-sticks.pddl --memory-limit 120 --world " + write("w.yaml", world));
+  const auto out = betty::testing::run_command(plan_two_sticks() + " --memory-limit 120 --world " +
+                                               write("w.yaml", world));
   EXPECT_EQ(out.code, 22) << out.output;
   EXPECT_NE(out.output.find("out of memory"), std::string::npos) << out.output;
 }
@@ -483,8 +458,7 @@ TEST(Collider, ManyBodiesFindTheSameCollisions) {
 
 // The world fuzzer's dictionary holds every key of the schema, so that a new key is fuzzed too.
 TEST(WorldFuzz, TheDictionaryHoldsEveryKeyOfTheSchema) {
-  std::ifstream in(kSource + "/tests/fuzz/world.dict");
-  const std::string dict{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const std::string dict = read_text(kSource + "/tests/fuzz/world.dict");
   ASSERT_FALSE(dict.empty());
   for (const WorldKey& k : world_schema())
     EXPECT_NE(dict.find("\"" + std::string(k.key) + ":\""), std::string::npos) << k.key;

@@ -590,11 +590,7 @@ class PlanRun {
 
   Result run(const pddl::Domain& domain, const pddl::Problem& problem) {
     Result r;
-    r.unit_cost = !problem.minimize_total_cost;
-    if (domain.has_attachments() && !world_) {
-      r.message = "the domain has semantic attachments: validating needs its plugins";
-      return r;
-    }
+    if (!can_start(domain, problem, r)) return r;
     std::vector<Branch> frontier;
     frontier.push_back({Executor(domain, problem, world_), 0, 0, {}});
     frontier[0].path.push_back(frontier[0].ex.world());
@@ -626,11 +622,7 @@ class PlanRun {
   // Follow::kFirst (validator.h): depth first over the steps' outcomes.
   Result run_first(const pddl::Domain& domain, const pddl::Problem& problem) {
     Result r;
-    r.unit_cost = !problem.minimize_total_cost;
-    if (domain.has_attachments() && !world_) {
-      r.message = "the domain has semantic attachments: validating needs its plugins";
-      return r;
-    }
+    if (!can_start(domain, problem, r)) return r;
     struct Frame {
       Branch b;
       std::vector<int32_t> key;                 // b's state and world before the step
@@ -719,15 +711,11 @@ class PlanRun {
       }
       std::string rejected;
       ++checks;
-      if (world_ && !world_->accepts(f.b.ex.last_action(), f.b.ex.last_args(), f.b.ex.world(),
-                                     o.world, rejected)) {
+      if (!accepts(f.b.ex, o.world, rejected)) {
         fail_at(i, "the transition check rejects it: " + rejected);
         continue;
       }
-      const int64_t e = world_ && world_->has_extra_costs()
-                            ? world_->extra_cost(f.b.ex.last_action(), f.b.ex.last_args(),
-                                                 f.b.ex.world(), o.world)
-                            : 0;
+      const int64_t e = extra_cost(f.b.ex, o.world);
       Frame child{
           {f.b.ex, f.b.cost + o.cost + e, f.b.outcome_cost + o.cost + e, f.b.path}, {}, {}, 0};
       child.b.ex.set_world(o.world);
@@ -765,6 +753,28 @@ class PlanRun {
   }
 
  private:
+  // The result's start: unit cost unless the problem has a metric; false (with the message) for
+  // a domain with attachments and no plugins.
+  bool can_start(const pddl::Domain& domain, const pddl::Problem& problem, Result& r) const {
+    r.unit_cost = !problem.minimize_total_cost;
+    if (domain.has_attachments() && !world_) {
+      r.message = "the domain has semantic attachments: validating needs its plugins";
+      return false;
+    }
+    return true;
+  }
+  // The plugins' transition check of the step `ex` last applied, into world `to` (as planning
+  // does: docs/plugins.md, "Refinement"), and what it costs beyond its outcome's cost (plugins'
+  // transition_cost, as the search adds it).
+  bool accepts(const Executor& ex, planner::WorldId to, std::string& rejected) const {
+    return !world_ || world_->accepts(ex.last_action(), ex.last_args(), ex.world(), to, rejected);
+  }
+  int64_t extra_cost(const Executor& ex, planner::WorldId to) const {
+    return world_ && world_->has_extra_costs()
+               ? world_->extra_cost(ex.last_action(), ex.last_args(), ex.world(), to)
+               : 0;
+  }
+
   // Applies step `s` (number i) to branch `b`: its successors, one per outcome the plugins
   // accept (and the plan's worlds allow), go to `next`; `why` gets the first reason a branch
   // fails.
@@ -780,17 +790,8 @@ class PlanRun {
     // The plugins' transition checks, as in planning (docs/plugins.md, "Refinement"): every
     // step, also one that leaves the world unchanged.
     std::string rejected;
-    auto accepted = [&](planner::WorldId to) {
-      return !world_ ||
-             world_->accepts(b.ex.last_action(), b.ex.last_args(), b.ex.world(), to, rejected);
-    };
-    // What an accepted step costs beyond its outcome's cost (plugins' transition_cost), as the
-    // search adds it.
-    auto extra = [&](planner::WorldId to) -> int64_t {
-      return world_ && world_->has_extra_costs()
-                 ? world_->extra_cost(b.ex.last_action(), b.ex.last_args(), b.ex.world(), to)
-                 : 0;
-    };
+    auto accepted = [&](planner::WorldId to) { return accepts(b.ex, to, rejected); };
+    auto extra = [&](planner::WorldId to) { return extra_cost(b.ex, to); };
     if (calls_.empty()) {
       if (!accepted(b.ex.world())) {
         if (why.empty()) why = "the transition check rejects it: " + rejected;
