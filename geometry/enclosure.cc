@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <deque>
+#include <map>
 #include <optional>
 #include <unordered_map>
 #include <unordered_set>
@@ -64,6 +65,7 @@ uint64_t pack(const octomap::OcTreeKey& k) {
 struct Enclosure::Impl {
   const octomap::OcTree* tree = nullptr;
   double resolution = 0;
+  double quantum = 1e-4;                    // the world's position quantum
   double beak_seed = 0;                     // the beak tip's target from the beak's axis
   std::vector<double> tool_seed, tool_hop;  // per body: its tip's target, the grip's hop
   std::array<int, 3> lo{}, hi{};            // keys of the occupied voxels' bounding box
@@ -71,6 +73,11 @@ struct Enclosure::Impl {
   // Per hop (in micrometres): the answer for the voxels of every fill so far (a fill that meets
   // one of them has the same answer).
   mutable std::unordered_map<int64_t, std::unordered_map<uint64_t, bool>> answers;
+  // The beak's path (far_from_beak): its length from the head's centre to the end of the beak's
+  // axis, and how far the head's centre lies from every occupied voxel where the head fits.
+  bool head_and_beak = false;
+  double beak_path = 0, head_clear = 0;
+  mutable std::map<std::array<int64_t, 4>, bool> far_answers;  // per target (quantised), seed
 
   bool occupied(int x, int y, int z) const {
     const octomap::OcTreeNode* n = tree->search(octomap::OcTreeKey(x, y, z));
@@ -98,13 +105,22 @@ Enclosure::Enclosure(const Scene& scene) : impl_(std::make_unique<Impl>()) {
   const Crow& crow = scene.actor;
   if (crow.beak_radius <= margin || crow.head_radius - crow.beak_radius <= margin) return;
   impl_->beak_seed = crow.beak_radius + tol;
+  // The beak is a capsule from the head's centre whose rounded end is the grasp point: its axis
+  // ends a beak radius short of it.
+  impl_->beak_path = crow.grasp_point_A().norm() - crow.beak_radius;
+  impl_->head_and_beak = !crow.is_arm();  // an arm's hand is no head with a beak
+  impl_->head_clear = crow.head_radius - tol;
+  bool tools_ok = true;
   for (const Body& b : scene.bodies) {
     // Either form the body may take: the larger seed and hop.
     double seed = 0, hop = 0;
     for (int form : {Body::kStraight, Body::kBent}) {
       if (form == Body::kBent && !b.bent) continue;
       std::optional<Core> c = core_of(b.shape_in(form), tol);
-      if (!c || c->depth <= margin) return;
+      if (!c || c->depth <= margin) {
+        tools_ok = false;  // too thin for the argument: no answer for tools
+        break;
+      }
       seed = std::max(seed, distance_to_segment(b.frame("tip", form), *c) + tol);
       const double grip = crow.beak_radius + tol + distance_to_segment(b.frame("handle", form), *c);
       hop = std::max(hop, grip - (crow.beak_radius - tol) - (c->depth - tol));
@@ -112,8 +128,10 @@ Enclosure::Enclosure(const Scene& scene) : impl_(std::make_unique<Impl>()) {
     impl_->tool_seed.push_back(seed);
     impl_->tool_hop.push_back(hop);
   }
+  tools_active_ = tools_ok;
   const octomap::OcTree& tree = *scene.environment->tree;
   impl_->tree = &tree;
+  impl_->quantum = scene.tolerances.position_quantum;
   impl_->resolution = tree.getResolution();
   bool any = false;
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e30), hi = Eigen::Vector3d::Constant(-1e30);
@@ -147,11 +165,116 @@ Enclosure::Enclosure(const Scene& scene) : impl_(std::make_unique<Impl>()) {
 Enclosure::~Enclosure() = default;
 
 bool Enclosure::shut_from_beak(const Eigen::Vector3d& p_W, double radius) const {
-  return active_ && shut(p_W, impl_->beak_seed + radius, 0);
+  return active_ &&
+         (shut(p_W, impl_->beak_seed + radius, 0) || far_from_beak(p_W, impl_->beak_seed + radius));
 }
 
 bool Enclosure::shut_from_tool(const Eigen::Vector3d& p_W, int y) const {
-  return active_ && shut(p_W, impl_->tool_seed.at(y), impl_->tool_hop.at(y));
+  return active_ && tools_active_ && shut(p_W, impl_->tool_seed.at(y), impl_->tool_hop.at(y));
+}
+
+bool Enclosure::far_from_beak(const Eigen::Vector3d& p_W, double seed) const {
+  const Impl& m = *impl_;
+  if (!m.head_and_beak) return false;
+  const double r = m.resolution;
+  octomap::OcTreeKey centre;
+  if (!m.tree->coordToKeyChecked(p_W.x(), p_W.y(), p_W.z(), centre)) return false;
+  // Cached per target rounded to the position quantum (and seed): the seeds are taken a quantum
+  // wider, so that the answer holds for every target that rounds so.
+  const std::array<int64_t, 4> id{std::llround(p_W.x() / m.quantum),
+                                  std::llround(p_W.y() / m.quantum),
+                                  std::llround(p_W.z() / m.quantum), std::llround(seed * 1e7)};
+  seed += m.quantum;
+  if (auto it = m.far_answers.find(id); it != m.far_answers.end()) return it->second;
+  const int hops = static_cast<int>(std::ceil(m.beak_path / r - 1e-9));
+  const int around = 1 + static_cast<int>(std::ceil(seed / r));
+  const int clear = 1 + static_cast<int>(std::ceil(m.head_clear / r));
+  const int half = hops + around + clear;
+  const int n = 2 * half + 1;
+  if (n > 128) return false;  // a grid too fine for the beak's length: no answer
+  // The occupied voxels of the cube of side n about the target's voxel, from the tree's leaves.
+  std::vector<char> occ(static_cast<size_t>(n) * n * n, 0);
+  auto index = [n](int x, int y, int z) { return (static_cast<size_t>(z) * n + y) * n + x; };
+  const int base[3] = {centre[0] - half, centre[1] - half, centre[2] - half};
+  for (int i = 0; i < 3; ++i)
+    if (base[i] < 1 || base[i] + n >= 65535) return false;
+  const octomap::OcTreeKey kmin(base[0], base[1], base[2]),
+      kmax(base[0] + n - 1, base[1] + n - 1, base[2] + n - 1);
+  for (auto it = m.tree->begin_leafs_bbx(kmin, kmax), end = m.tree->end_leafs_bbx(); it != end;
+       ++it) {
+    if (!m.tree->isNodeOccupied(*it)) continue;
+    const double h = it.getSize() / 2 - r / 2;  // centre to the centre of its outermost voxels
+    const octomap::OcTreeKey a = m.tree->coordToKey(it.getX() - h, it.getY() - h, it.getZ() - h),
+                             b = m.tree->coordToKey(it.getX() + h, it.getY() + h, it.getZ() + h);
+    int lo[3], hi[3];
+    for (int i = 0; i < 3; ++i) {
+      lo[i] = std::max(0, int(a[i]) - base[i]);
+      hi[i] = std::min(n - 1, int(b[i]) - base[i]);
+    }
+    for (int z = lo[2]; z <= hi[2]; ++z)
+      for (int y = lo[1]; y <= hi[1]; ++y)
+        for (int x = lo[0]; x <= hi[0]; ++x) occ[index(x, y, z)] = 1;
+  }
+  // Where the head's centre may be in a voxel: within the region (one voxel wider), and no
+  // occupied voxel's box nearer its centre than the head's clearance less half the voxel's
+  // diagonal (a centre in the voxel with that clearance lies at most so far from it).
+  const double near = m.head_clear - r * std::sqrt(3.0) / 2;
+  std::vector<std::array<int, 3>> crowd;
+  for (int dz = -clear; dz <= clear; ++dz)
+    for (int dy = -clear; dy <= clear; ++dy)
+      for (int dx = -clear; dx <= clear; ++dx) {
+        auto g = [r](int d) { return std::max(0.0, (std::abs(d) - 0.5) * r); };
+        if (std::sqrt(g(dx) * g(dx) + g(dy) * g(dy) + g(dz) * g(dz)) < near)
+          crowd.push_back({dx, dy, dz});
+      }
+  auto head_fits = [&](int x, int y, int z) {
+    const int k[3] = {x + base[0], y + base[1], z + base[2]};
+    const bool in_region =
+        std::any_of(m.region.begin(), m.region.end(), [&](const std::array<int, 6>& b) {
+          return k[0] >= b[0] && k[0] <= b[1] && k[1] >= b[2] && k[1] <= b[3] && k[2] >= b[4] &&
+                 k[2] <= b[5];
+        });
+    if (!in_region) return false;
+    for (const std::array<int, 3>& d : crowd)
+      if (occ[index(x + d[0], y + d[1], z + d[2])]) return false;
+    return true;
+  };
+  // Breadth first from the seeds (free voxels whose boxes lie within `seed` of the target), at
+  // most `hops` steps to the 26 neighbours through free voxels.
+  std::vector<int> depth(occ.size(), -1);
+  std::vector<std::array<int, 3>> frontier, next;
+  for (int dz = -around; dz <= around; ++dz)
+    for (int dy = -around; dy <= around; ++dy)
+      for (int dx = -around; dx <= around; ++dx) {
+        const int x = half + dx, y = half + dy, z = half + dz;
+        const octomap::OcTreeKey k(base[0] + x, base[1] + y, base[2] + z);
+        if (occ[index(x, y, z)] || m.box(k).exteriorDistance(p_W) > seed) continue;
+        depth[index(x, y, z)] = 0;
+        frontier.push_back({x, y, z});
+      }
+  bool far = true;
+  for (int level = 0; far && !frontier.empty(); ++level) {
+    for (const std::array<int, 3>& c : frontier) {
+      ++visited_;
+      if (head_fits(c[0], c[1], c[2])) {
+        far = false;
+        break;
+      }
+      if (level == hops) continue;
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const size_t i = index(c[0] + dx, c[1] + dy, c[2] + dz);
+            if (occ[i] || depth[i] >= 0) continue;
+            depth[i] = level + 1;
+            next.push_back({c[0] + dx, c[1] + dy, c[2] + dz});
+          }
+    }
+    frontier.swap(next);
+    next.clear();
+  }
+  m.far_answers.emplace(id, far);
+  return far;
 }
 
 bool Enclosure::shut(const Eigen::Vector3d& p_W, double seed, double hop) const {

@@ -26,6 +26,18 @@
 // distances. A fill that grows past a cap (kMaxVoxels) says "not shut", as does every world with
 // a piece too thin for the argument (a core no deeper than 1.5 x tol, or a mesh), or without an
 // environment: the answer may only err toward reachable.
+//
+// The beak has a second argument, of length: a target is also shut from it where no path through
+// free voxels of at most n = ceil(l / resolution) steps to the 26 neighbours leads from a voxel
+// where the head's centre can be to a seed, l being the beak's axis from the head's centre (the
+// grasp point's distance less the beak's radius). Points taken every resolution along the
+// head's centre and the beak's axis lie in free voxels, each a neighbour of the one before (no
+// coordinate changes by more than a voxel). The head's centre lies in the region, at least
+// head radius - tol from every occupied voxel, so its voxel is in the region's keys and has no
+// occupied voxel's box within that clearance less half a voxel's diagonal of its centre. This is
+// what rules out a bucket at the bottom of a tube whose wall alone stands between it and the
+// region: within the beak's length in a straight line, out of it along the bore. It is a crow's
+// (an arm's hand is no head with a beak) and holds whether the tools are thin or not.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -56,10 +68,12 @@ class Enclosure {
 
  private:
   bool shut(const Eigen::Vector3d& p_W, double seed, double hop) const;
+  bool far_from_beak(const Eigen::Vector3d& p_W, double seed) const;
 
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  bool active_ = false;
+  bool active_ = false;        // the beak's argument applies
+  bool tools_active_ = false;  // and every tool's (none too thin)
   mutable uint64_t visited_ = 0;
 };
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -93,8 +94,41 @@ TEST(ToolWorlds, UnsolvableLabelsHoldForTheReachBounds) {
   }
 }
 
-// End to end: a small fan and the food behind the crow plan; a caged world and a too-short one
-// are proved unsolvable (exit 11) before any search.
+// A bucket down a vertical tube: within the beak's length of the head's region in a straight line
+// (through the tube's wall), but not along any path through free space from where the head fits,
+// so the beak's reach bound rules it out whether the wire bends or not; only a bent wire reaches
+// its hook, and a wire that does not bend leaves nothing.
+TEST(ToolWorlds, TheBeakDoesNotReachDownATubeThroughItsWall) {
+  int bending = 0, straight = 0;
+  for (uint32_t seed = 1; seed <= 8; ++seed) {
+    const worlds::World w = worlds::generate({worlds::Family::kHole, seed});
+    SCOPED_TRACE(w.name);
+    const geometry::Scene scene = geometry::read_world_text(
+        worlds::world_yaml(w, kUrdf), (temp_dir() / "w.yaml").string(), objects_of(w));
+    const geometry::Collider collider(scene);
+    const geometry::Steps steps(scene, collider);
+    const int bucket = scene.body_index(w.target.name);
+    const int wire = scene.body_index(w.sticks[0].name);
+    // The straight-line distance alone would allow it: some region box lies within reach.
+    const Eigen::Vector3d handle =
+        scene.initial.bodies[bucket].X_WB * scene.bodies[bucket].frame("handle");
+    double nearest = 1e9;
+    for (const Eigen::AlignedBox3d& box : scene.actor.region)
+      nearest = std::min(nearest, box.exteriorDistance(handle));
+    EXPECT_LT(nearest, scene.actor.grasp_point_A().norm());
+    EXPECT_FALSE(steps.reachable_bound(scene.initial, bucket));
+    EXPECT_EQ(steps.connectable_bound(scene.initial, bucket, wire), w.sticks[0].bends);
+    // The wire on the table is within the beak's reach, bound and solve.
+    EXPECT_TRUE(steps.reachable(scene.initial, wire));
+    (w.sticks[0].bends ? bending : straight)++;
+  }
+  EXPECT_GT(bending, 0);
+  EXPECT_GT(straight, 0);
+}
+
+// End to end: a small fan, the food behind the crow and a bucket down a tube with a wire that
+// bends plan; a caged world, a too-short one and the tube with a wire that does not bend are
+// proved unsolvable (exit 11) before any search.
 TEST(ToolWorlds, BettyPlansAndProvesAsTheLabelsSay) {
   const fs::path dir = temp_dir();
   auto plan = [&](const worlds::Spec& spec) {
@@ -113,6 +147,8 @@ TEST(ToolWorlds, BettyPlansAndProvesAsTheLabelsSay) {
   EXPECT_EQ(plan({worlds::Family::kBehind, 2}).code, 0);  // within beak reach, behind the crow
   EXPECT_EQ(plan({worlds::Family::kCaged, 8}).code, 11);
   EXPECT_EQ(plan({worlds::Family::kTooShort, 3}).code, 11);
+  EXPECT_EQ(plan({worlds::Family::kHole, 1}).code, 0);   // the wire bends: bend, turn, hook
+  EXPECT_EQ(plan({worlds::Family::kHole, 2}).code, 11);  // it does not: no step reaches the bucket
   std::error_code ec;
   fs::remove_all(dir, ec);
 }
