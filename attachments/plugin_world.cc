@@ -288,7 +288,8 @@ void PluginWorld::apply(int effect, const std::vector<int>& args, planner::World
       static_cast<uint32_t>(index), std::vector<int32_t>(args.begin(), args.end()), b.worlds[pw]);
   st.seconds += seconds_since(t0);
   uint32_t first = static_cast<uint32_t>(b.effect_outcomes.size());
-  for (PluginOutcome& o : next) b.effect_outcomes.emplace_back(b.intern(std::move(o.world)), o.cost);
+  for (PluginOutcome& o : next)
+    b.effect_outcomes.emplace_back(b.intern(std::move(o.world)), o.cost);
   uint32_t last = static_cast<uint32_t>(b.effect_outcomes.size());
   if (b.cached) {
     b.effect_keys.insert(key_.data(), static_cast<uint32_t>(key_.size()));
@@ -391,6 +392,13 @@ std::string PluginWorld::describe(planner::WorldId w) {
     out += "\"" + b.library->name() + "\":" + text;
   }
   return out + "}";
+}
+
+std::string PluginWorld::world_bytes(planner::WorldId w, const std::string& name) const {
+  const int32_t* tuple = worlds_.get(w);
+  for (size_t i = 0; i < plugins_.size(); ++i)
+    if (plugins_[i]->library->name() == name) return plugins_[i]->worlds[tuple[i]];
+  return "";
 }
 
 bool PluginWorld::has_extra_costs() const {

@@ -86,6 +86,9 @@ class PluginWorld : public planner::WorldModel {
   Explanation explain(int action, const std::vector<int>& args, planner::WorldId from,
                       planner::WorldId to);
   size_t num_worlds() const { return worlds_.size(); }
+  // The world bytes plugin `name` gave for world w ("" where no plugin has that name): for tools
+  // and benchmarks that decode a plugin's worlds themselves.
+  std::string world_bytes(planner::WorldId w, const std::string& name) const;
   // Plugins that were given as files but that the domain does not use.
   const std::vector<std::string>& unused_plugins() const { return unused_; }
 

@@ -55,3 +55,12 @@ target_compile_definitions(tool_world_bench PRIVATE BETTY_BINARY="$<TARGET_FILE:
   BETTY_DOMAIN="${PROJECT_SOURCE_DIR}/domains/betty/domain.pddl"
   BETTY_ARM_URDF="${PROJECT_SOURCE_DIR}/robots/betty-arm.urdf")
 add_dependencies(tool_world_bench betty geometry)
+
+# The motion pipeline (geometry/motion_pipeline.h) on the plans of the shipped scenarios and the
+# chains: coverage with and without the sampled try, and each try's share.
+add_executable(motion_bench motion_bench.cc)
+target_link_libraries(motion_bench PRIVATE betty_attachments betty_planner betty_geometry betty_chain)
+target_include_directories(motion_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(motion_bench PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GEOMETRY_PLUGIN="$<TARGET_FILE:geometry>")
+add_dependencies(motion_bench geometry)

@@ -1,6 +1,7 @@
 #include "geometry/motion.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 
@@ -58,7 +59,7 @@ MotionPlanner::MotionPlanner(const Scene& scene, const Collider& collider, Motio
     : scene_(scene),
       collider_(collider),
       options_(options),
-      tries_(default_motion_tries(scene.arm != nullptr)) {}
+      tries_(default_motion_tries(scene.arm != nullptr, options.sampled)) {}
 
 MotionPlanner::Setup MotionPlanner::setup(const WorldState& from, const WorldState& to) const {
   Setup out;
@@ -116,6 +117,14 @@ MotionAttempt::MotionAttempt(const MotionPlanner& planner, const MotionPlanner::
   waypoints_ = std::clamp(static_cast<int>(std::ceil(span / 0.01)) + 1,
                           std::max(3, planner.options_.waypoints), 40);
   for (const Eigen::AlignedBox3d& b : planner.scene_.actor.region) bounds_.extend(b);
+  allowed_ = planner.allowance(from.X_WA.translation(), to.X_WA.translation());
+}
+
+bool MotionAttempt::clear(const Eigen::Isometry3d& X, const Eigen::VectorXd* q) {
+  if (all_pairs_.size() != setup_.pairs.size())
+    for (size_t k = 0; k < setup_.pairs.size(); ++k) all_pairs_.push_back(k);
+  ++clear_checks_;
+  return !planner_.sample(setup_, all_pairs_, X, q, 0, 0, allowed_);
 }
 
 double MotionAttempt::lever() const {
@@ -155,6 +164,12 @@ bool MotionAttempt::judge_joints(const std::string& label, const std::vector<Eig
   return true;
 }
 
+void MotionAttempt::gave_up(const std::string& label, const std::string& why) {
+  labels_.push_back(label);
+  MotionBlock b{Piece::head(), Piece::head(), 0, -1, 0, Eigen::Vector3d::Zero(), why};
+  out_.blocks.push_back(b);
+}
+
 void MotionAttempt::found(const HeadPath& path) {
   out_.found = true;
   out_.path = path;
@@ -178,7 +193,8 @@ void MotionAttempt::found(const HeadPath& path) {
 }
 
 void MotionAttempt::not_found() {
-  out_.inputs.near = planner_.near_pairs(setup_, out_.inputs.tried);
+  out_.inputs.all_pairs = clear_checks_ > 0;
+  out_.inputs.near = clear_checks_ ? setup_.pairs : planner_.near_pairs(setup_, out_.inputs.tried);
   out_.reason = "no collision-free motion found:";
   for (size_t i = 0; i < out_.blocks.size() && i < labels_.size(); ++i)
     out_.reason +=
@@ -186,7 +202,8 @@ void MotionAttempt::not_found() {
 }
 
 void MotionAttempt::impossible(const std::string& proof) {
-  out_.inputs.near = planner_.near_pairs(setup_, out_.inputs.tried);
+  out_.inputs.all_pairs = clear_checks_ > 0;
+  out_.inputs.near = clear_checks_ ? setup_.pairs : planner_.near_pairs(setup_, out_.inputs.tried);
   out_.reason = proof;
   if (!out_.blocks.empty() && !labels_.empty())
     out_.reason += "; " + labels_.back() + ", " + planner_.describe(out_.blocks.back());
@@ -197,7 +214,12 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
   const Setup s = setup(from, to);
   MotionAttempt attempt(*this, s, from, to, out);
   for (const std::shared_ptr<const MotionTry>& t : tries_) {
+    const auto t0 = std::chrono::steady_clock::now();
     const TryResult r = t->run(attempt);
+    out.tries.push_back(
+        {t->name(), r.verdict == TryResult::kFound,
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+         r.first_length});
     if (r.verdict == TryResult::kFound) {
       attempt.found(r.path);
       return out;
@@ -223,7 +245,7 @@ Likeness MotionPlanner::recognise(const std::vector<const Motion*>& failed, cons
     // Every path tried is the same, and so is every pair any of them comes near: the same
     // computation, the same outcome.
     // (An arm's links meet other things than the chain does: alike at most.)
-    if (same_start && same_end && same(near_pairs(s, in.tried), in.near)) {
+    if (same_start && same_end && same(in.all_pairs ? s.pairs : near_pairs(s, in.tried), in.near)) {
       if (!scene_.arm) return Likeness::kSame;
       best = Likeness::kAlike;
       continue;
@@ -237,6 +259,7 @@ Likeness MotionPlanner::recognise(const std::vector<const Motion*>& failed, cons
     // still there.
     const Eigen::Vector3d a = from.X_WA.translation(), b = to.X_WA.translation();
     for (const MotionBlock& block : f->blocks) {
+      if (block.fraction < 0) continue;  // no place (MotionAttempt::gave_up)
       bool there = block.obstacle.kind != Piece::kBody;
       for (const Pair& was : in.near) {
         if (there) break;
@@ -257,6 +280,7 @@ std::string MotionPlanner::describe(const MotionBlock& b) const {
   char where[96];
   std::snprintf(where, sizeof where, " at %.0f%% of the way, near (%.3f, %.3f, %.3f)",
                 100 * b.fraction, b.point.x(), b.point.y(), b.point.z());
+  if (b.fraction < 0) return b.note;  // no path judged (MotionAttempt::gave_up)
   if (!b.note.empty()) return b.note + where;
   if (b.obstacle.kind == Piece::kHead)
     return scene_.actor.name + "'s " + scene_.actor.head_word() + " leaves its region" + where;

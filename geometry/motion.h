@@ -41,10 +41,13 @@
 namespace betty::geometry {
 
 struct MotionOptions {
-  int waypoints = 8;          // at least, both ends included (long motions get about one per
-                              // centimetre of the chain's motion, up to 40)
-  double check_step = 0.002;  // m: the most any carried point moves between two checked samples
-  int max_iterations = 30;    // per optimisation
+  int waypoints = 8;            // at least, both ends included (long motions get about one per
+                                // centimetre of the chain's motion, up to 40)
+  double check_step = 0.002;    // m: the most any carried point moves between two checked samples
+  int max_iterations = 30;      // per optimisation
+  bool sampled = true;          // the sampling-based try (OMPL) after the others,
+  int sampled_samples = 30000;  // with at most so many samples per motion
+  double sampled_seconds = 5;   // and so long (a safety on a loaded machine; the samples decide)
 };
 
 // Where a path is blocked: the first sample of the dense check that collides.
@@ -64,7 +67,9 @@ struct MotionBlock {
 struct MotionInputs {
   Eigen::Isometry3d start = Eigen::Isometry3d::Identity(), end = Eigen::Isometry3d::Identity();
   std::vector<MovingPiece> moving;
-  std::vector<Pair> near;  // the step's pairs whose obstacle is near some path tried
+  std::vector<Pair> near;  // the step's pairs whose obstacle is near some path tried (all of
+                           // them where a try judged poses anywhere: all_pairs)
+  bool all_pairs = false;
   std::vector<std::vector<Eigen::Isometry3d>> tried;  // head poses of every path judged
 };
 
@@ -78,6 +83,14 @@ struct Motion {
   int attempts = 0;                     // paths judged (straight, optimised, via the top)
   std::vector<MotionBlock> blocks;      // per path tried that failed, where it was blocked
   std::string reason;                   // for a user: why no motion was found ("" if found)
+  struct Try {
+    std::string name;  // MotionTry::name()
+    bool found = false;
+    double seconds = 0;
+    double first_length = 0;  // the path's length as the try first made it (the sampled try's,
+                              // before shortening and smoothing), 0 where it gives none
+  };
+  std::vector<Try> tries;  // the tries run, in order (for benchmarks)
   MotionInputs inputs;
 };
 

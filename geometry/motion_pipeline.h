@@ -71,6 +71,12 @@ class MotionAttempt {
   std::vector<Pair> pairs_near(const HeadPath& path) const;
   // MotionPlanner::separated for the step's ends.
   bool separated() const;
+  // One pose as the dense check judges each of its samples (the head within the allowance of its
+  // region, every pair of the step, not only those near a path; an arm's links at q): clear or
+  // not. A failed motion that asked this depends on every pair (MotionInputs::near).
+  bool clear(const Eigen::Isometry3d& X, const Eigen::VectorXd* q = nullptr);
+  // How many poses clear() judged.
+  int cleared_checks() const { return clear_checks_; }
 
   // The dense check of a head path; true: it passed. `label` names it in the reason.
   bool judge(const std::string& label, const HeadPath& path);
@@ -82,6 +88,8 @@ class MotionAttempt {
   // The motion as the pipeline ends: along a path that passed; with none (the reason: every
   // label with its block); or one that cannot exist (the proof, then the last path judged with
   // its block).
+  // A try that judged no path and proves nothing says why, under its label (in the reason).
+  void gave_up(const std::string& label, const std::string& why);
   void found(const HeadPath& path);
   void not_found();
   void impossible(const std::string& proof);
@@ -96,25 +104,40 @@ class MotionAttempt {
   Eigen::AlignedBox3d bounds_;
   std::vector<std::string> labels_;      // per path judged
   std::vector<Eigen::VectorXd> joints_;  // an arm's, at the waypoints of the path judged last
+  std::vector<size_t> all_pairs_;        // for clear()
+  double allowed_ = 0;                   // how far outside the region the head may be
+  int clear_checks_ = 0;
 };
 
 struct TryResult {
   enum Verdict { kBlocked, kFound, kImpossible };
   Verdict verdict = kBlocked;
-  HeadPath path;      // kFound
-  std::string proof;  // kImpossible
+  HeadPath path;            // kFound
+  std::string proof;        // kImpossible
+  double first_length = 0;  // Motion::Try::first_length
 };
 
 class MotionTry {
  public:
   virtual ~MotionTry() = default;
   virtual TryResult run(MotionAttempt& attempt) const = 0;
+  virtual std::string name() const = 0;  // for benchmarks
 };
 
 // betty's tries, in order (geometry/motion.h): the straight path; an arm's joints turned
 // straight; the separation proof of the head's free space; the straight path optimised; paths
 // with a hop, via the region's top, and drawn back and pushed in along the heading, each as made
-// and then optimised.
-std::vector<std::shared_ptr<const MotionTry>> default_motion_tries(bool arm);
+// and then optimised; last, a sampling-based planner (OMPL's RRT-Connect, motion_sampled.cc).
+std::vector<std::shared_ptr<const MotionTry>> default_motion_tries(bool arm, bool sampled = true);
+
+// `start` with its inner waypoints optimised by Ceres (its ends fixed): smoothness and clearance.
+HeadPath optimise(const MotionAttempt& a, const HeadPath& start);
+
+// OMPL's RRT-Connect over the head's poses within the region's bounding box (an arm's joints
+// within their limits), valid where MotionAttempt::clear says so; its path shortened, judged,
+// and optimised where the judge finds it blocked (smoothed where it is not). At most
+// MotionOptions::sampled_samples samples and sampled_seconds per motion, drawn from a generator
+// seeded by the step's ends, so that the same step gets the same path.
+std::shared_ptr<const MotionTry> sampled_motion_try();
 
 }  // namespace betty::geometry

@@ -47,6 +47,8 @@ HeadPath straight_path(const MotionAttempt& a) {
   return path;
 }
 
+}  // namespace
+
 // `start` with its inner waypoints optimised by Ceres (its ends fixed, the inner ones within the
 // region's bounding box): smoothness and the clearance of every moving piece from the obstacles
 // near the start path, as the steps' solves have it.
@@ -103,10 +105,13 @@ HeadPath optimise(const MotionAttempt& a, const HeadPath& start) {
   return path;
 }
 
+namespace {
+
 // The straight path: positions interpolated linearly, orientations by slerp.
 class Straight : public MotionTry {
  public:
   TryResult run(MotionAttempt& a) const override { return judged(a, "straight", straight_path(a)); }
+  std::string name() const override { return "straight"; }
 };
 
 // An arm's joints turned straight from the start's to the end's, the hand where they put it.
@@ -126,6 +131,7 @@ class JointsStraight : public MotionTry {
     if (!a.judge_joints("the joints turned straight", qs, path)) return {};
     return found(path);
   }
+  std::string name() const override { return "joints straight"; }
 };
 
 // A proof, no path: the environment parts the head's free space between the step's ends
@@ -146,6 +152,7 @@ class Separation : public MotionTry {
         std::string(where);
     return r;
   }
+  std::string name() const override { return "separation"; }
 };
 
 // The straight path, optimised.
@@ -154,6 +161,7 @@ class Optimised : public MotionTry {
   TryResult run(MotionAttempt& a) const override {
     return judged(a, "optimised", optimise(a, straight_path(a)));
   }
+  std::string name() const override { return "optimised"; }
 };
 
 // A path through two points: the first segment in the start's orientation, the middle one
@@ -170,6 +178,7 @@ class Through : public MotionTry {
     if (a.judge(label_, path)) return found(path);
     return judged(a, label_ + ", optimised", optimise(a, path));
   }
+  std::string name() const override { return label_; }
 
  private:
   static HeadPath through(const MotionAttempt& a, Points points) {
@@ -226,7 +235,7 @@ Through::Points drawn_back(const MotionAttempt& a) {
 
 }  // namespace
 
-std::vector<std::shared_ptr<const MotionTry>> default_motion_tries(bool arm) {
+std::vector<std::shared_ptr<const MotionTry>> default_motion_tries(bool arm, bool sampled) {
   std::vector<std::shared_ptr<const MotionTry>> tries;
   tries.push_back(std::make_shared<Straight>());
   if (arm) tries.push_back(std::make_shared<JointsStraight>());
@@ -236,6 +245,7 @@ std::vector<std::shared_ptr<const MotionTry>> default_motion_tries(bool arm) {
   tries.push_back(std::make_shared<Through>("via the top", top));
   tries.push_back(
       std::make_shared<Through>("drawn back and pushed in along the heading", drawn_back));
+  if (sampled) tries.push_back(sampled_motion_try());
   return tries;
 }
 

@@ -2,7 +2,6 @@
 // and its errors, forward kinematics against poses computed by hand, inverse kinematics on random
 // reachable targets, and link collisions checked again by FCL directly (tests/fcl_check.h).
 #include "geometry/arm.h"
-#include "geometry/urdf.h"
 
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
@@ -15,6 +14,7 @@
 
 #include "geometry/motion.h"
 #include "geometry/steps.h"
+#include "geometry/urdf.h"
 #include "geometry/world_file.h"
 #include "tests/fcl_check.h"
 
@@ -825,7 +825,7 @@ TEST_F(ArmActorSteps, MotionsAreCollisionFreeByAnIndependentDenseCheck) {
   }
 }
 
-TEST(ArmActor, AMotionBlockedByTheArmsLinksIsRejectedWithItsReason) {
+TEST(ArmActor, AMotionBlockedByTheArmsLinksIsRejectedWithItsReasonAndTheSampledTryGoesRound) {
   // A post in front of the forearm where the hand's own way (below it) is clear: a turn of the
   // shoulder to the left sweeps the forearm through it.
   Scene scene = read_world_text(
@@ -840,7 +840,10 @@ TEST(ArmActor, AMotionBlockedByTheArmsLinksIsRejectedWithItsReason) {
   X.translation() += Eigen::Vector3d(0, 0.2, 0);
   ASSERT_TRUE(steps.place(to, X));
   to = quantised(scene, to);
-  MotionPlanner planner(scene, collider);
+  // The pipeline's cheap tries (the sampled one below).
+  MotionOptions cheap;
+  cheap.sampled = false;
+  MotionPlanner planner(scene, collider, cheap);
   const Motion m = planner.plan(scene.initial, to);
   EXPECT_FALSE(m.found);
   EXPECT_NE(m.reason.find("base's link"), std::string::npos) << m.reason;
@@ -854,6 +857,30 @@ TEST(ArmActor, AMotionBlockedByTheArmsLinksIsRejectedWithItsReason) {
     worst = std::max(worst, deepest_overlap(scene, w));
   }
   EXPECT_GT(worst, 2 * scene.tolerances.contact);
+
+  // The whole pipeline: the sampled try finds a way round the post in the joints' space, and
+  // FCL directly finds it clear on joints 0.5 mrad apart; the same step, the same path.
+  const MotionPlanner whole(scene, collider);
+  const Motion d = whole.plan(scene.initial, to);
+  ASSERT_TRUE(d.found) << d.reason;
+  EXPECT_EQ(d.tries.back().name, "sampled");
+  double deepest = 0;
+  for (size_t k = 0; k + 1 < d.worlds.size(); ++k) {
+    const WorldState &a = d.worlds[k], &b = d.worlds[k + 1];
+    EXPECT_TRUE(within_limits(*scene.arm, a.q, 1e-9));
+    const int n = std::max(1, static_cast<int>((b.q - a.q).cwiseAbs().maxCoeff() / 5e-4));
+    for (int j = 0; j <= n; ++j) {
+      WorldState w = a;
+      w.q = a.q + (b.q - a.q) * (static_cast<double>(j) / n);
+      move_actor(w, gripper_pose(*scene.arm, w.q));
+      deepest = std::max(deepest, deepest_overlap(scene, w));
+    }
+  }
+  EXPECT_LE(deepest, 2 * scene.tolerances.contact + 1e-4);
+  const Motion again = MotionPlanner(scene, collider).plan(scene.initial, to);
+  ASSERT_EQ(again.worlds.size(), d.worlds.size());
+  for (size_t k = 0; k < d.worlds.size(); ++k)
+    EXPECT_TRUE(again.worlds[k].q.isApprox(d.worlds[k].q));
 }
 
 }  // namespace

@@ -1003,5 +1003,107 @@ TEST(Motion, AStepWithTheSameInputsIsRecognisedAndOneWithABodyInTheWayIsNot) {
   EXPECT_EQ(planner.recognise(known, e, f), Likeness::kUnlike);
 }
 
+// A wall across the whole region but for a window near one side: the head can pass only
+// through it, far off the straight line, and only the sampled try finds the way. With a ball in
+// the window (the environment alone leaves the way open, so no proof), nothing passes: the
+// sampled try spends its budget and says so, without calling it impossible.
+std::string window_world(bool ball_in_window) {
+  char text[1024];
+  std::snprintf(text, sizeof text, R"(environment:
+  resolution: 0.01
+  boxes:
+    - {name: wall-low, min: [0.09, -0.3, 0.0], max: [0.11, 0.3, 0.20]}
+    - {name: wall-high, min: [0.09, -0.3, 0.28], max: [0.11, 0.3, 0.5]}
+    - {name: wall-left, min: [0.09, -0.3, 0.20], max: [0.11, -0.12, 0.28]}
+    - {name: wall-right, min: [0.09, -0.04, 0.20], max: [0.11, 0.3, 0.28]}
+actor:
+  pose: {xyz: [0.0, 0.1, 0.15]}
+  region:
+    - {min: [-0.1, -0.2, 0.1], max: [0.3, 0.2, 0.45]}
+bodies:
+  ball:
+    sphere: {radius: 0.03}
+    pose: {xyz: [%s]}
+)",
+                ball_in_window ? "0.10, -0.08, 0.24" : "0.0, -0.15, 0.5");
+  return text;
+}
+
+// The deepest overlap (FCL directly) on samples at most 1 mm and 0.005 rad apart along a path.
+double deepest_densely(const Scene& scene, const WorldState& along,
+                       const std::vector<Eigen::Isometry3d>& path) {
+  double worst = 0;
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    const Eigen::Quaterniond a(path[i].rotation()), b(path[i + 1].rotation());
+    const double span = std::max((path[i + 1].translation() - path[i].translation()).norm() / 1e-3,
+                                 a.angularDistance(b) / 0.005);
+    const int n = std::max(1, static_cast<int>(std::ceil(span)));
+    for (int j = 0; j <= n; ++j) {
+      const double t = static_cast<double>(j) / n;
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.linear() = a.slerp(t, b).toRotationMatrix();
+      X.translation() = (1 - t) * path[i].translation() + t * path[i + 1].translation();
+      WorldState w = along;
+      move_actor(w, X);
+      worst = std::max(worst, deepest_overlap(scene, w));
+    }
+  }
+  return worst;
+}
+
+TEST(Motion, ADetourThroughAWindowIsFoundByTheSampledTryAlone) {
+  const Scene scene = read_world_text(window_world(false), "window.yaml");
+  const Collider collider(scene);
+  const MotionPlanner planner(scene, collider);
+  const WorldState to = head_at(scene.initial, {0.2, 0.1, 0.15});
+  const Motion m = planner.plan(scene.initial, to);
+  ASSERT_TRUE(m.found) << m.reason;
+  ASSERT_FALSE(m.tries.empty());
+  // Every try before it was run and blocked; the sampled one found it.
+  for (size_t i = 0; i + 1 < m.tries.size(); ++i) EXPECT_FALSE(m.tries[i].found) << m.tries[i].name;
+  EXPECT_EQ(m.tries.back().name, "sampled");
+  EXPECT_TRUE(m.tries.back().found);
+  EXPECT_GT(m.tries.back().first_length, 0);
+  // Through the window: some pose of the path within it.
+  bool through = false;
+  for (const Eigen::Isometry3d& X : m.path) {
+    const Eigen::Vector3d p = X.translation();
+    through |= p.x() > 0.05 && p.x() < 0.15 && p.y() > -0.12 && p.y() < -0.04;
+  }
+  EXPECT_TRUE(through);
+  // Clear by an independent check, sampled every millimetre.
+  EXPECT_LE(deepest_densely(scene, scene.initial, m.path), 2 * scene.tolerances.contact + 1e-4);
+  // The same step, the same path: in another planner too.
+  const MotionPlanner again(scene, collider);
+  const Motion n = again.plan(scene.initial, to);
+  ASSERT_TRUE(n.found);
+  ASSERT_EQ(n.path.size(), m.path.size());
+  for (size_t i = 0; i < m.path.size(); ++i) EXPECT_TRUE(n.path[i].isApprox(m.path[i], 1e-12)) << i;
+  // Without the sampled try, no motion.
+  MotionOptions without;
+  without.sampled = false;
+  EXPECT_FALSE(MotionPlanner(scene, collider, without).plan(scene.initial, to).found);
+}
+
+TEST(Motion, AWayNoSamplerFindsEndsAtItsBudgetAsNotFoundNotAsImpossible) {
+  const Scene scene = read_world_text(window_world(true), "window.yaml");
+  const Collider collider(scene);
+  MotionOptions options;
+  options.sampled_samples = 1500;
+  const MotionPlanner planner(scene, collider, options);
+  const WorldState to = head_at(scene.initial, {0.2, 0.1, 0.15});
+  EXPECT_FALSE(planner.separated(scene.initial, to));  // the environment leaves the window open
+  const Motion m = planner.plan(scene.initial, to);
+  EXPECT_FALSE(m.found);
+  EXPECT_EQ(m.tries.back().name, "sampled");
+  EXPECT_NE(m.reason.find("sampled (RRT-Connect), no path within its budget (1500 samples"),
+            std::string::npos)
+      << m.reason;
+  EXPECT_NE(m.reason.find("which proves nothing"), std::string::npos);
+  EXPECT_EQ(m.reason.find("can exist"), std::string::npos) << m.reason;
+  // Its inputs are every pair of the step: a ball moved anywhere makes it another step.
+  EXPECT_TRUE(m.inputs.all_pairs);
+  EXPECT_EQ(planner.recognise({&m}, scene.initial, to), Likeness::kSame);
+}
 }  // namespace
 }  // namespace betty::geometry
