@@ -2,16 +2,18 @@
 // domain (domains/betty): the shipped scenarios and the chains of tools/chain_layout.h.
 //
 //   build/bench/motion_bench [--limit S] [--kmax K] [--only TEXT] [--verbose]
+//                            [--scenario PROBLEM WORLD]...
 //
 // Each scenario is planned in this process as `betty plan` plans it (lazy greedy best-first with
 // LM-cut, the geometry plugin's defaults), then the motion of every step of the plan is planned
 // twice, in one run: by the whole pipeline (the default, the sampled try last) and by the tries
 // before the sampled one (the pipeline without OMPL). Table 1, per scenario: steps, steps with a
-// motion and seconds for both. Table 2, per try in the pipeline's order over every motion the
-// whole pipeline planned: how often it ran, how often it found the path, its seconds and share
-// of the time; and for the sampled try, the length of its paths as RRT-Connect found them
-// against after shortening and smoothing. --verbose: why a step has no motion. Times are the
-// machine's; the rest is deterministic.
+// motion and seconds for both, and over the steps both give a motion, the motions' total length
+// (Motion::length: the head's travel and its turns times the lever) for both. Table 2, per try in
+// the pipeline's order over every motion the whole pipeline planned: how often it ran, how often it
+// found the path, its seconds and share of the time; and for the sampled try, the length of its
+// paths as RRT-Connect found them against after shortening and smoothing. --verbose: why a step has
+// no motion. Times are the machine's; the rest is deterministic.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -84,6 +86,7 @@ int main(int argc, char** argv) {
   int kmax = 12;
   std::string only;
   bool verbose = false;
+  std::vector<Scenario> given;  // --scenario: these instead of the shipped ones and the chains
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
@@ -95,9 +98,13 @@ int main(int argc, char** argv) {
       only = value();
     } else if (a == "--verbose") {
       verbose = true;
+    } else if (a == "--scenario" && i + 2 < argc) {
+      given.push_back({fs::path(argv[i + 1]).stem().string(), argv[i + 1], argv[i + 2]});
+      i += 2;
     } else {
       std::fprintf(stderr,
-                   "usage: motion_bench [--limit S] [--kmax K] [--only TEXT] [--verbose]\n");
+                   "usage: motion_bench [--limit S] [--kmax K] [--only TEXT] [--verbose]\n"
+                   "                    [--scenario PROBLEM WORLD]...\n");
       return 36;
     }
   }
@@ -106,10 +113,11 @@ int main(int argc, char** argv) {
     return 36;
   }
   const std::string src = BETTY_SOURCE_DIR, domain = src + "/domains/betty/domain.pddl";
-  std::vector<Scenario> scenarios;
+  std::vector<Scenario> scenarios = given;
   std::vector<fs::path> shipped;
+  if (!given.empty()) kmax = 0;
   for (const auto& f : fs::directory_iterator(src + "/problems/betty"))
-    if (f.path().extension() == ".pddl") shipped.push_back(f.path());
+    if (f.path().extension() == ".pddl" && given.empty()) shipped.push_back(f.path());
   std::sort(shipped.begin(), shipped.end());
   for (const fs::path& p : shipped) {
     fs::path w = p;
@@ -131,11 +139,12 @@ int main(int argc, char** argv) {
 
   std::printf(
       "1. Motions of each plan's steps: the whole pipeline, and without the sampled try\n\n");
-  std::printf("%-28s %6s | %8s %10s | %8s %10s\n", "scenario", "steps", "moving", "seconds",
-              "w/o OMPL", "seconds");
+  std::printf("%-28s %6s | %8s %10s | %8s %10s | %6s %10s %10s\n", "scenario", "steps", "moving",
+              "seconds", "w/o OMPL", "seconds", "both", "len [m]", "w/o [m]");
   std::vector<std::string> order;
   std::map<std::string, TryTotal> totals;
-  int all_steps = 0, all_moving = 0, all_moving_without = 0;
+  int all_steps = 0, all_moving = 0, all_moving_without = 0, all_both = 0;
+  double all_length[2] = {0, 0};
   double all_seconds = 0, all_seconds_without = 0;
   for (const Scenario& s : scenarios) {
     if (!only.empty() && s.name.find(only) == std::string::npos) continue;
@@ -146,8 +155,9 @@ int main(int argc, char** argv) {
       continue;
     }
     const geometry::Collider collider(scene);
-    int moving[2] = {0, 0};
-    double seconds[2] = {0, 0};
+    std::vector<double> found_first;  // per step, the whole pipeline's motion length (-1: none)
+    int moving[2] = {0, 0}, both = 0;
+    double seconds[2] = {0, 0}, length[2] = {0, 0};  // length: over the steps both move
     for (int pass = 0; pass < 2; ++pass) {
       geometry::MotionOptions options;
       options.sampled = pass == 0;
@@ -156,6 +166,12 @@ int main(int argc, char** argv) {
       for (size_t i = 0; i + 1 < worlds.size(); ++i) {
         const geometry::Motion m = planner.plan(worlds[i], worlds[i + 1]);
         moving[pass] += m.found;
+        if (pass == 0) found_first.push_back(m.found ? m.length : -1);
+        if (pass == 1 && m.found && found_first[i] >= 0) {
+          ++both;
+          length[0] += found_first[i];
+          length[1] += m.length;
+        }
         if (pass) continue;
         if (verbose && !m.found)
           std::printf("  step %zu: %s\n", i + 1, m.reason.substr(0, 600).c_str());
@@ -175,16 +191,20 @@ int main(int argc, char** argv) {
       seconds[pass] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
     const int steps = static_cast<int>(worlds.size()) - 1;
-    std::printf("%-28s %6d | %8d %10.2f | %8d %10.2f\n", s.name.c_str(), steps, moving[0],
-                seconds[0], moving[1], seconds[1]);
+    std::printf("%-28s %6d | %8d %10.2f | %8d %10.2f | %6d %10.3f %10.3f\n", s.name.c_str(), steps,
+                moving[0], seconds[0], moving[1], seconds[1], both, length[0], length[1]);
+    all_both += both;
+    all_length[0] += length[0];
+    all_length[1] += length[1];
     all_steps += steps;
     all_moving += moving[0];
     all_moving_without += moving[1];
     all_seconds += seconds[0];
     all_seconds_without += seconds[1];
   }
-  std::printf("%-28s %6d | %8d %10.2f | %8d %10.2f\n\n", "all", all_steps, all_moving, all_seconds,
-              all_moving_without, all_seconds_without);
+  std::printf("%-28s %6d | %8d %10.2f | %8d %10.2f | %6d %10.3f %10.3f\n\n", "all", all_steps,
+              all_moving, all_seconds, all_moving_without, all_seconds_without, all_both,
+              all_length[0], all_length[1]);
   if (all_seconds_without > 0)
     std::printf("time with the sampled try: %.2f x the time without\n\n",
                 all_seconds / all_seconds_without);

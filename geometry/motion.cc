@@ -85,11 +85,23 @@ MotionPlanner::Setup MotionPlanner::setup(const WorldState& from, const WorldSta
     out.along.bodies[b] = where.bodies[b];
     out.obstacles.push_back({Piece::of_body(where, bi), where.bodies[b].X_WB});
   }
-  // The pairs that touch on purpose at an end of the step (a grip, a hook) are exempt.
+  // A pair that touches on purpose at an end of the step (the beak and what it takes or lets
+  // go, a tool and what it hooks) comes no deeper on the way than it is at that end, and the
+  // tolerance (at least twice the tolerance, as every other pair).
   const ContactRules& rules = collider_.contacts();
+  const double tol = scene_.tolerances.contact;
   for (const MovingPiece& m : out.moving)
-    for (const Obstacle& o : out.obstacles)
-      if (!rules.joined_at_an_end(m.piece, o.piece, from, to)) out.pairs.push_back({m, o, true});
+    for (const Obstacle& o : out.obstacles) {
+      Pair pair{m, o, true};
+      if (rules.joined_at_an_end(m.piece, o.piece, from, to)) {
+        double end = 0;
+        for (const WorldState* w : {&from, &to})
+          if (auto d = collider_.overlap(m.piece, w->X_WA * m.X_AP, o.piece, o.X_WO, false))
+            end = std::max(end, d->depth);
+        pair.allowed = std::max(2 * tol, end + tol);
+      }
+      out.pairs.push_back(pair);
+    }
   if (scene_.arm) {
     out.q_from = from.q;
     out.q_to = to.q;

@@ -14,7 +14,9 @@
 // squared steps between waypoints, turns weighted by the lever of what is carried) and clearance
 // (the overlap of every moving piece with every obstacle, as the steps' solves have it); then, if
 // still blocked, the same from paths that hop a few centimetres, rise to the top of the region,
-// or draw back along the heading and push in along the end's. Every path is
+// or draw back along the heading and push in along the end's; last, OMPL's RRT-Connect samples
+// the head's poses (an arm's joints) with the dense check's own judgement of a pose, within a
+// budget of samples (MotionOptions), and its path is shortened and smoothed. Every path is
 // judged by a dense check: samples so close that no point of the carried chain moves more than
 // `check_step` between two, each a collision query of every moving piece against every obstacle
 // (deeper than twice the contact tolerance is a collision: the ends may rest within it on what

@@ -25,7 +25,7 @@ std::optional<MotionBlock> MotionPlanner::sample(const Setup& s, const std::vect
     const Pair& pr = s.pairs[k];
     std::optional<Overlap> o =
         collider_.overlap(pr.m.piece, X * pr.m.X_AP, pr.o.piece, pr.o.X_WO, false);
-    if (o && o->depth > tol)
+    if (o && o->depth > (pr.allowed > 0 ? pr.allowed : tol))
       return MotionBlock{pr.m.piece, pr.o.piece, o->depth, fraction, segment, o->point, {}};
   }
   if (q) {

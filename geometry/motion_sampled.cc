@@ -222,24 +222,39 @@ class Sampled : public MotionTry {
       return {};
     }
     auto* found = pdef->getSolutionPath()->as<og::PathGeometric>();
-    std::vector<ob::State*>& states = found->getStates();
-    // Shortened: from each state, straight on to the farthest later one the motion check passes.
-    std::vector<ob::State*> kept = {states.front()};
-    for (size_t i = 0; i + 1 < states.size();) {
-      size_t j = states.size() - 1;
-      while (j > i + 1 && !si->checkMotion(states[i], states[j])) --j;
-      kept.push_back(states[j]);
-      i = j;
-    }
     // The length of the path as RRT-Connect found it, measured as Motion::length is.
     auto pose_at = [&](const ob::State* st) {
       return arm ? gripper_pose(*arm, joints_of(st, dof)) : pose_of(st);
     };
     double first_length = 0;
-    for (size_t i = 0; i + 1 < states.size(); ++i) {
-      const Eigen::Isometry3d A = pose_at(states[i]), B = pose_at(states[i + 1]);
+    for (size_t i = 0; i + 1 < found->getStateCount(); ++i) {
+      const Eigen::Isometry3d A = pose_at(found->getState(i)), B = pose_at(found->getState(i + 1));
       first_length += (B.translation() - A.translation()).norm() + a.lever() * turn_between(A, B);
     }
+    // Shortened: from each state straight on to the farthest later one the motion check passes;
+    // then twice more with states every 5 cm (of the space's distance) put between, at most 60,
+    // so that corners are cut where the first pass could not reach past them.
+    og::PathGeometric path_found(*found);
+    auto shorten = [&](og::PathGeometric& p) {
+      const std::vector<ob::State*>& states = p.getStates();
+      og::PathGeometric out(si, states.front());
+      for (size_t i = 0; i + 1 < states.size();) {
+        size_t j = states.size() - 1;
+        while (j > i + 1 && !si->checkMotion(states[i], states[j])) --j;
+        out.append(states[j]);
+        i = j;
+      }
+      p = out;
+    };
+    shorten(path_found);
+    for (int round = 0; round < 2; ++round) {
+      const size_t n =
+          std::min<size_t>(60, static_cast<size_t>(std::ceil(path_found.length() / 0.05)) + 1);
+      if (n <= path_found.getStateCount()) break;
+      path_found.interpolate(static_cast<unsigned>(n));
+      shorten(path_found);
+    }
+    const std::vector<ob::State*>& kept = path_found.getStates();
     HeadPath path;
     std::vector<Eigen::VectorXd> qs;
     for (size_t i = 0; i < kept.size(); ++i) {
@@ -266,13 +281,11 @@ class Sampled : public MotionTry {
     }
     // Denser for the judge and the optimiser: the waypoints a straight path of this length has.
     HeadPath dense = densify(path, a.waypoints());
+    // Not smoothed by the optimiser where it passes: that shortened the paths by 2% for 40% more
+    // time (bench/motion_bench); it repairs a path the judge finds blocked.
     if (!a.judge("sampled (RRT-Connect)", dense)) {
       dense = optimise(a, dense);
       if (!a.judge("sampled (RRT-Connect), optimised", dense)) return {};
-    } else {
-      // Smoothed where it can be: the optimised path, if it passes too.
-      HeadPath smooth = optimise(a, dense);
-      if (a.judge("sampled (RRT-Connect), smoothed", smooth)) dense = smooth;
     }
     r.verdict = TryResult::kFound;
     r.path = dense;

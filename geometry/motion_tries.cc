@@ -170,15 +170,16 @@ class Optimised : public MotionTry {
 class Through : public MotionTry {
  public:
   using Points = std::pair<Eigen::Vector3d, Eigen::Vector3d>;
-  Through(std::string label, Points (*points)(const MotionAttempt&))
-      : label_(std::move(label)), points_(points) {}
+  // optimised: the path optimised (judged as made by the try before it), else as made.
+  Through(std::string label, Points (*points)(const MotionAttempt&), bool optimised)
+      : label_(std::move(label)), points_(points), optimised_(optimised) {}
 
   TryResult run(MotionAttempt& a) const override {
     const HeadPath path = through(a, points_(a));
-    if (a.judge(label_, path)) return found(path);
+    if (!optimised_) return judged(a, label_, path);
     return judged(a, label_ + ", optimised", optimise(a, path));
   }
-  std::string name() const override { return label_; }
+  std::string name() const override { return label_ + (optimised_ ? ", optimised" : ""); }
 
  private:
   static HeadPath through(const MotionAttempt& a, Points points) {
@@ -211,6 +212,7 @@ class Through : public MotionTry {
 
   std::string label_;
   Points (*points_)(const MotionAttempt&);
+  bool optimised_;
 };
 
 // A hop of a few centimetres (off the table), the region's top, and a retreat and approach along
@@ -240,12 +242,19 @@ std::vector<std::shared_ptr<const MotionTry>> default_motion_tries(bool arm, boo
   tries.push_back(std::make_shared<Straight>());
   if (arm) tries.push_back(std::make_shared<JointsStraight>());
   tries.push_back(std::make_shared<Separation>());
-  tries.push_back(std::make_shared<Optimised>());
-  tries.push_back(std::make_shared<Through>("with a hop", hop));
-  tries.push_back(std::make_shared<Through>("via the top", top));
-  tries.push_back(
-      std::make_shared<Through>("drawn back and pushed in along the heading", drawn_back));
+  // The paths as made first (a judgement each), then the sampled try, then the optimisations
+  // (the costliest tries): 3.3 times faster over the shipped plans and the chains than the
+  // optimisations first, with every step moving, for motions 27% longer (bench/motion_bench).
+  const std::pair<const char*, Through::Points (*)(const MotionAttempt&)> detours[] = {
+      {"with a hop", hop},
+      {"via the top", top},
+      {"drawn back and pushed in along the heading", drawn_back}};
+  for (const auto& [label, points] : detours)
+    tries.push_back(std::make_shared<Through>(label, points, false));
   if (sampled) tries.push_back(sampled_motion_try());
+  tries.push_back(std::make_shared<Optimised>());
+  for (const auto& [label, points] : detours)
+    tries.push_back(std::make_shared<Through>(label, points, true));
   return tries;
 }
 

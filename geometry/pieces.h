@@ -46,6 +46,9 @@ struct Pair {
   MovingPiece m;
   Obstacle o;
   bool padded = true;  // false for the pair that touches on purpose (beak and what it takes)
+  // The motion check's bound on the pair's depth; 0: twice the contact tolerance (a pair that
+  // touches on purpose at an end of a step: how deep it is there, and the tolerance).
+  double allowed = 0;
 };
 
 // A collision shape fixed to a link of an arm (geometry/arm.h): the link's index in its chain and

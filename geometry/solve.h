@@ -124,7 +124,9 @@ class ClearanceCost : public ceres::CostFunction {
     using J4 = ceres::Jet<double, 4>;
     Eigen::Quaternion<J4> qj(J4(q[3], 3), J4(q[0], 0), J4(q[1], 1), J4(q[2], 2));
     for (size_t k = 0; k < pairs_.size(); ++k) {
-      const auto& [m, o, padded] = pairs_[k];
+      const MovingPiece& m = pairs_[k].m;
+      const Obstacle& o = pairs_[k].o;
+      const bool padded = pairs_[k].padded;
       // max(0, padding - distance) is the overlap of the padded pieces.
       std::optional<Overlap> d = collider_.overlap(m.piece, X_WA * m.X_AP, o.piece, o.X_WO, padded);
       if (!d) {

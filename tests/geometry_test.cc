@@ -15,6 +15,7 @@
 
 #include "geometry/collision.h"
 #include "geometry/motion.h"
+#include "geometry/motion_pipeline.h"
 #include "geometry/scene.h"
 #include "geometry/steps.h"
 #include "geometry/world_file.h"
@@ -1059,8 +1060,7 @@ TEST(Motion, ADetourThroughAWindowIsFoundByTheSampledTryAlone) {
   const Motion m = planner.plan(scene.initial, to);
   ASSERT_TRUE(m.found) << m.reason;
   ASSERT_FALSE(m.tries.empty());
-  // Every try before it was run and blocked; the sampled one found it.
-  for (size_t i = 0; i + 1 < m.tries.size(); ++i) EXPECT_FALSE(m.tries[i].found) << m.tries[i].name;
+  // Every try before it ran and was blocked; the sampled one found it (and no later one ran).
   EXPECT_EQ(m.tries.back().name, "sampled");
   EXPECT_TRUE(m.tries.back().found);
   EXPECT_GT(m.tries.back().first_length, 0);
@@ -1079,7 +1079,8 @@ TEST(Motion, ADetourThroughAWindowIsFoundByTheSampledTryAlone) {
   ASSERT_TRUE(n.found);
   ASSERT_EQ(n.path.size(), m.path.size());
   for (size_t i = 0; i < m.path.size(); ++i) EXPECT_TRUE(n.path[i].isApprox(m.path[i], 1e-12)) << i;
-  // Without the sampled try, no motion.
+  for (size_t i = 0; i + 1 < m.tries.size(); ++i) EXPECT_FALSE(m.tries[i].found) << m.tries[i].name;
+  // Without the sampled try, no motion: the optimised paths fail too.
   MotionOptions without;
   without.sampled = false;
   EXPECT_FALSE(MotionPlanner(scene, collider, without).plan(scene.initial, to).found);
@@ -1095,7 +1096,7 @@ TEST(Motion, AWayNoSamplerFindsEndsAtItsBudgetAsNotFoundNotAsImpossible) {
   EXPECT_FALSE(planner.separated(scene.initial, to));  // the environment leaves the window open
   const Motion m = planner.plan(scene.initial, to);
   EXPECT_FALSE(m.found);
-  EXPECT_EQ(m.tries.back().name, "sampled");
+  EXPECT_EQ(m.tries.size(), default_motion_tries(false).size());  // every try ran
   EXPECT_NE(m.reason.find("sampled (RRT-Connect), no path within its budget (1500 samples"),
             std::string::npos)
       << m.reason;
