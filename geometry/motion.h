@@ -9,14 +9,14 @@
 // plan() walks a list of tries (geometry/motion_pipeline.h, motion_tries.cc), each from the
 // step's ends to a path, nothing, or a proof that no path exists. The path is first the straight
 // one (positions interpolated linearly, orientations by slerp); an arm's joints turned straight;
-// the proof that the environment parts the head's free space (separated()). Where the straight
-// path is blocked, its inner waypoints are optimised by Ceres (ends fixed): smoothness (the
-// squared steps between waypoints, turns weighted by the lever of what is carried) and clearance
-// (the overlap of every moving piece with every obstacle, as the steps' solves have it); then, if
-// still blocked, the same from paths that hop a few centimetres, rise to the top of the region,
-// or draw back along the heading and push in along the end's; last, OMPL's RRT-Connect samples
-// the head's poses (an arm's joints) with the dense check's own judgement of a pose, within a
-// budget of samples (MotionOptions), and its path is shortened and smoothed. Every path is
+// the proof that the environment parts the head's free space (separated()); paths that hop a few
+// centimetres, rise to the top of the region, or draw back along the heading and push in along
+// the end's, as made; OMPL's RRT-Connect, which samples the head's poses (an arm's joints) with
+// the dense check's own judgement of a pose, within a budget of samples (MotionOptions), its path
+// shortened; last, the costliest: the straight path and the detours with their inner waypoints
+// optimised by Ceres (ends fixed): smoothness (the squared steps between waypoints, turns weighted
+// by the lever of what is carried) and clearance (the overlap of every moving piece with every
+// obstacle, as the steps' solves have it). Every path is
 // judged by a dense check: samples so close that no point of the carried chain moves more than
 // `check_step` between two, each a collision query of every moving piece against every obstacle
 // (deeper than twice the contact tolerance is a collision: the ends may rest within it on what
@@ -25,10 +25,10 @@
 //
 // What moves: the head, the beak and every body the actor carries in both worlds, rigidly. A
 // body taken or hooked in the step (carried only at its end) is an obstacle where it lay; one let
-// go (carried only at its start) is an obstacle where it comes to rest. The pairs that touch on
-// purpose at an end are exempt: such a body and the beak, or the tool that hooks it or lets it
-// go. A body turns in the bill at the moment it is taken (geometry/steps.h: gripped_pose); that
-// turn is not part of the motion.
+// go (carried only at its start) is an obstacle where it comes to rest. A pair that touches on
+// purpose at an end (such a body and the beak, or the tool that hooks it or lets it go) is held
+// to how deep it is at that end, and the tolerance. A body turns in the bill at the moment it is
+// taken (geometry/steps.h: gripped_pose); that turn is not part of the motion.
 #pragma once
 
 #include <Eigen/Geometry>

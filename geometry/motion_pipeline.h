@@ -41,7 +41,7 @@ struct MotionPlanner::Setup {
   WorldState along;  // the world on the way: carried bodies as in `from`, the rest where they lie
   std::vector<MovingPiece> moving;
   std::vector<Obstacle> obstacles;
-  std::vector<Pair> pairs;  // moving x obstacle, but the pairs that touch on purpose
+  std::vector<Pair> pairs;  // moving x obstacle (those that touch on purpose: Pair::allowed)
   double lever = 0;
   // An arm's joints at the two ends, and how far a point of its links or of what it carries
   // can be from a joint's axis (a joint's turn by a moves no point farther than reach * a).

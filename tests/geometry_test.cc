@@ -813,6 +813,16 @@ TEST_F(TwoSticks, TheMotionOfAGraspIsFreeOfCollisionAllTheWay) {
   EXPECT_TRUE(m.reason.empty());
   EXPECT_LE(deepest_along(scene, scene.initial, m.path, short_stick),
             2 * scene.tolerances.contact + 1e-4);
+  // The beak against the stick it takes, on the way too: no deeper than where it takes it (and
+  // the tolerance), only that final contact exempt from the bound of every other pair.
+  {
+    WorldState end = scene.initial;
+    move_actor(end, m.path.back());
+    const double at_end = deepest_overlap(scene, end);
+    EXPECT_LE(at_end, scene.tolerances.contact + 1e-4);
+    EXPECT_LE(deepest_along(scene, scene.initial, m.path, -1),
+              std::max(2 * scene.tolerances.contact, at_end + scene.tolerances.contact) + 1e-4);
+  }
   // Carrying the stick to where it hooks the long one: the stick moves with the head.
   auto hooked = steps.hook(grasped[0].state, long_stick, short_stick);
   ASSERT_FALSE(hooked.empty());
