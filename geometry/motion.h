@@ -13,15 +13,15 @@
 // centimetres, rise to the top of the region, or draw back along the heading and push in along
 // the end's, as made; OMPL's RRT-Connect, which samples the head's poses (an arm's joints) with
 // the dense check's own judgement of a pose, within a budget of samples (MotionOptions), its path
-// shortened; last, the costliest: the straight path and the detours with their inner waypoints
-// optimised by Ceres (ends fixed): smoothness (the squared steps between waypoints, turns weighted
-// by the lever of what is carried) and clearance (the overlap of every moving piece with every
-// obstacle, as the steps' solves have it). Every path is
-// judged by a dense check: samples so close that no point of the carried chain moves more than
-// `check_step` between two, each a collision query of every moving piece against every obstacle
-// (deeper than twice the contact tolerance is a collision: the ends may rest within it on what
-// they touch, as a stick dragged along the table does), and the head within its region (or, where
-// an end of the step lies outside it, no farther out than that end, and at most 2 cm).
+// shortened (optimised where the check finds it blocked); without it (MotionOptions::sampled),
+// the straight path and the detours with their inner waypoints optimised by Ceres (ends fixed):
+// smoothness (the squared steps between waypoints, turns weighted by the lever of what is carried)
+// and clearance (the overlap of every moving piece with every obstacle, as the steps' solves have
+// it). Every path is judged by a dense check: samples so close that no point of the carried chain
+// moves more than `check_step` between two, each a collision query of every moving piece against
+// every obstacle (deeper than twice the contact tolerance is a collision: the ends may rest within
+// it on what they touch, as a stick dragged along the table does), and the head within its region
+// (or, where an end of the step lies outside it, no farther out than that end, and at most 2 cm).
 //
 // What moves: the head, the beak and every body the actor carries in both worlds, rigidly. A
 // body taken or hooked in the step (carried only at its end) is an obstacle where it lay; one let
@@ -43,13 +43,14 @@
 namespace betty::geometry {
 
 struct MotionOptions {
-  int waypoints = 8;            // at least, both ends included (long motions get about one per
-                                // centimetre of the chain's motion, up to 40)
-  double check_step = 0.002;    // m: the most any carried point moves between two checked samples
-  int max_iterations = 30;      // per optimisation
-  bool sampled = true;          // the sampling-based try (OMPL) after the others,
-  int sampled_samples = 30000;  // with at most so many samples per motion
-  double sampled_seconds = 5;   // and so long (a safety on a loaded machine; the samples decide)
+  int waypoints = 8;           // at least, both ends included (long motions get about one per
+                               // centimetre of the chain's motion, up to 40)
+  double check_step = 0.002;   // m: the most any carried point moves between two checked samples
+  int max_iterations = 30;     // per optimisation
+  bool sampled = true;         // the sampling-based try (OMPL) after the others,
+  int sampled_samples = 0;     // with at most so many samples per motion (0: 10,000 for a crow's
+                               // head, 30,000 for an arm's joints)
+  double sampled_seconds = 5;  // and so long (a safety on a loaded machine; the samples decide)
 };
 
 // Where a path is blocked: the first sample of the dense check that collides.

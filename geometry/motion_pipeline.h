@@ -125,9 +125,10 @@ class MotionTry {
 };
 
 // betty's tries, in order (geometry/motion.h): the straight path; an arm's joints turned
-// straight; the separation proof of the head's free space; the straight path optimised; paths
-// with a hop, via the region's top, and drawn back and pushed in along the heading, each as made
-// and then optimised; last, a sampling-based planner (OMPL's RRT-Connect, motion_sampled.cc).
+// straight; the separation proof of the head's free space; paths with a hop, via the region's
+// top, and drawn back and pushed in along the heading, as made; then the sampling-based planner
+// (OMPL's RRT-Connect, motion_sampled.cc), or without it (sampled false) the straight path and
+// those three optimised.
 std::vector<std::shared_ptr<const MotionTry>> default_motion_tries(bool arm, bool sampled = true);
 
 // `start` with its inner waypoints optimised by Ceres (its ends fixed): smoothness and clearance.

@@ -209,9 +209,11 @@ class Sampled : public MotionTry {
     const auto t0 = std::chrono::steady_clock::now();
     const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                    std::chrono::duration<double>(a.options().sampled_seconds));
-    const ob::PlannerTerminationCondition stop([&] {
-      return drawn >= a.options().sampled_samples || std::chrono::steady_clock::now() > deadline;
-    });
+    const int budget = a.options().sampled_samples > 0 ? a.options().sampled_samples
+                       : arm                           ? 30000
+                                                       : 10000;
+    const ob::PlannerTerminationCondition stop(
+        [&] { return drawn >= budget || std::chrono::steady_clock::now() > deadline; });
     const ob::PlannerStatus status = planner->solve(stop);
     if (status != ob::PlannerStatus::EXACT_SOLUTION) {
       char why[160];

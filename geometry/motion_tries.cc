@@ -242,16 +242,21 @@ std::vector<std::shared_ptr<const MotionTry>> default_motion_tries(bool arm, boo
   tries.push_back(std::make_shared<Straight>());
   if (arm) tries.push_back(std::make_shared<JointsStraight>());
   tries.push_back(std::make_shared<Separation>());
-  // The paths as made first (a judgement each), then the sampled try, then the optimisations
-  // (the costliest tries): 3.3 times faster over the shipped plans and the chains than the
-  // optimisations first, with every step moving, for motions 27% longer (bench/motion_bench).
+  // The paths as made first (a judgement each), then the sampled try (which optimises its own
+  // path where the judge finds it blocked); without it, the optimisations. Over the shipped
+  // plans and the chains, every step moves, 7.5 times faster than with the optimisations
+  // second, for motions 7% longer; the optimisations after a failed sampled try found nothing
+  // there and took 3 s a motion (bench/motion_bench).
   const std::pair<const char*, Through::Points (*)(const MotionAttempt&)> detours[] = {
       {"with a hop", hop},
       {"via the top", top},
       {"drawn back and pushed in along the heading", drawn_back}};
   for (const auto& [label, points] : detours)
     tries.push_back(std::make_shared<Through>(label, points, false));
-  if (sampled) tries.push_back(sampled_motion_try());
+  if (sampled) {
+    tries.push_back(sampled_motion_try());
+    return tries;
+  }
   tries.push_back(std::make_shared<Optimised>());
   for (const auto& [label, points] : detours)
     tries.push_back(std::make_shared<Through>(label, points, true));
