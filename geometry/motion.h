@@ -150,9 +150,18 @@ class MotionPlanner {
   // An arm's path in joint space (waypoints, interpolated linearly), the hand where they put it.
   std::optional<MotionBlock> check_joints(const Setup& s, const std::vector<Eigen::VectorXd>& qs,
                                           int& samples) const;
+  // One sample; `slack`, where given: the least of each overlapping pair's bound less its depth.
   std::optional<MotionBlock> sample(const Setup& s, const std::vector<PairRef>& pairs,
                                     const Eigen::Isometry3d& X, const Eigen::VectorXd* q,
-                                    double fraction, int segment, double allowed) const;
+                                    double fraction, int segment, double allowed,
+                                    double* slack = nullptr) const;
+  // The poses between two samples of a crow's path whose carried points move at most `step`,
+  // where their slacks do not rule out a deeper overlap between them: halved until they do.
+  std::optional<MotionBlock> between(const Setup& s, const std::vector<PairRef>& pairs,
+                                     const Eigen::Isometry3d& A, double slack_a,
+                                     const Eigen::Isometry3d& B, double slack_b, double step,
+                                     double fraction, int segment, double allowed,
+                                     int& samples) const;
   double outside(const Eigen::Vector3d& p) const;  // how far p is outside the region
   // How far outside the region a path between these ends may take the head.
   double allowance(const Eigen::Vector3d& start, const Eigen::Vector3d& end) const;

@@ -14,8 +14,9 @@ namespace betty::geometry {
 std::optional<MotionBlock> MotionPlanner::sample(const Setup& s, const std::vector<PairRef>& pairs,
                                                  const Eigen::Isometry3d& X,
                                                  const Eigen::VectorXd* q, double fraction,
-                                                 int segment, double allowed) const {
+                                                 int segment, double allowed, double* slack) const {
   const double tol = 2 * scene_.tolerances.contact;
+  if (slack) *slack = std::numeric_limits<double>::infinity();
   const Eigen::Vector3d head = X.translation();
   if (outside(head) > allowed) {
     MotionBlock b{Piece::head(), Piece::head(), 0, fraction, segment, head, {}};
@@ -25,8 +26,10 @@ std::optional<MotionBlock> MotionPlanner::sample(const Setup& s, const std::vect
     const Pair& pr = s.pairs[k];
     std::optional<Overlap> o =
         collider_.overlap(pr.m.piece, X * pr.m.X_AP, pr.o.piece, pr.o.X_WO, false);
-    if (o && o->depth > (pr.allowed > 0 ? pr.allowed : tol))
+    const double bound = pr.allowed > 0 ? pr.allowed : tol;
+    if (o && o->depth > bound)
       return MotionBlock{pr.m.piece, pr.o.piece, o->depth, fraction, segment, o->point, {}};
+    if (o && slack) *slack = std::min(*slack, bound - o->depth);
   }
   if (q) {
     // The links but the hand (checked above with the chain): the environment, every body where
@@ -46,6 +49,23 @@ std::optional<MotionBlock> MotionPlanner::sample(const Setup& s, const std::vect
     }
   }
   return std::nullopt;
+}
+
+std::optional<MotionBlock> MotionPlanner::between(const Setup& s, const std::vector<PairRef>& pairs,
+                                                  const Eigen::Isometry3d& A, double slack_a,
+                                                  const Eigen::Isometry3d& B, double slack_b,
+                                                  double step, double fraction, int segment,
+                                                  double allowed, int& samples) const {
+  constexpr double kFinest = 5e-5;  // m: below this, half a step is within the check's noise
+  if (std::min(slack_a, slack_b) >= step / 2 || step < kFinest) return std::nullopt;
+  const Eigen::Isometry3d M = interpolate(A, B, 0.5);
+  double slack_m = 0;
+  ++samples;
+  if (auto block = sample(s, pairs, M, nullptr, fraction, segment, allowed, &slack_m)) return block;
+  if (auto block =
+          between(s, pairs, A, slack_a, M, slack_m, step / 2, fraction, segment, allowed, samples))
+    return block;
+  return between(s, pairs, M, slack_m, B, slack_b, step / 2, fraction, segment, allowed, samples);
 }
 
 double MotionPlanner::outside(const Eigen::Vector3d& p) const {
@@ -145,6 +165,10 @@ std::optional<MotionBlock> MotionPlanner::check(const Setup& s,
     if (arm) joints->push_back(q);
   }
   double done = 0;
+  // The start's own slack (its depths against the bounds); it is the step's start world.
+  double previous_slack = std::numeric_limits<double>::infinity();
+  if (!arm && !path.empty())
+    sample(s, pairs, path.front(), nullptr, 0, 0, allowed, &previous_slack);
   for (size_t i = 0; i + 1 < path.size(); ++i) {
     const int n = std::max(1, static_cast<int>(std::ceil(lengths[i] / options_.check_step)));
     for (int j = 1; j <= n; ++j) {
@@ -166,8 +190,21 @@ std::optional<MotionBlock> MotionPlanner::check(const Setup& s,
         if (auto block = links_between(s, q, *next, X, fraction, segment, samples)) return block;
         q = *next;
       }
-      if (auto block = sample(s, pairs, X, arm ? &q : nullptr, fraction, segment, allowed))
+      double slack = 0;
+      if (auto block = sample(s, pairs, X, arm ? &q : nullptr, fraction, segment, allowed, &slack))
         return block;
+      // Between two samples a piece comes no deeper than at the deeper of them and half the
+      // step (no point moves farther than the step): where that could pass a bound, the samples
+      // between are checked, halving the step (a crow's head; an arm's links are sampled in
+      // their joints' space).
+      if (!arm) {
+        const double step = lengths[i] / n;
+        if (auto block =
+                between(s, pairs, interpolate(path[i], path[i + 1], t - 1.0 / n), previous_slack, X,
+                        slack, step, fraction, segment, allowed, samples))
+          return block;
+      }
+      previous_slack = slack;
     }
     done += lengths[i];
     if (arm && joints) joints->push_back(q);

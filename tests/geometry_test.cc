@@ -1096,6 +1096,49 @@ TEST(Motion, ADetourThroughAWindowIsFoundByTheSampledTryAlone) {
   EXPECT_FALSE(MotionPlanner(scene, collider, without).plan(scene.initial, to).found);
 }
 
+// The head's straight way past a box's edge comes deepest between two samples of the dense check
+// (2.02 mm at the closest approach, 1.91 mm at the nearest sample): the check looks between the
+// samples where their depths leave less than half the step to the bound, and finds it.
+TEST(Motion, TheDenseCheckFindsTheDeepestPointBetweenItsSamples) {
+  const Scene scene = read_world_text(R"(environment:
+  resolution: 0.01
+  boxes:
+    - {name: block, min: [-0.1, -0.1, -0.1], max: [0.0, 0.1, 0.0]}
+actor:
+  pose: {xyz: [0.0, 0, 0.15], rpy: [0, -1.5707963, 0]}
+  region:
+    - {min: [-0.05, -0.1, -0.05], max: [0.1, 0.1, 0.2]}
+bodies:
+  ball:
+    sphere: {radius: 0.01}
+    pose: {xyz: [0.05, 0.09, 0.19]}
+)",
+                                      "edge.yaml");
+  const Collider collider(scene);
+  MotionOptions options;
+  options.waypoints = 3;
+  options.check_step = 0.01;
+  options.sampled = false;
+  const MotionPlanner planner(scene, collider, options);
+  const double rho = scene.actor.head_radius - 0.00202;  // the closest approach to the edge
+  const Eigen::Vector3d c = rho * Eigen::Vector3d(1, 0, 1).normalized(),
+                        u = Eigen::Vector3d(1, 0, -1).normalized();
+  const WorldState from = head_at(scene.initial, c - 0.009 * u),
+                   to = head_at(scene.initial, c + 0.005 * u);
+  // By FCL directly: deeper than the bound at the closest approach, not at the path's middle
+  // waypoint (2 mm before it), where the check samples.
+  WorldState mid = from;
+  move_actor(mid, interpolate(from.X_WA, to.X_WA, 0.5));
+  EXPECT_LT(deepest_overlap(scene, mid), 2 * scene.tolerances.contact);
+  EXPECT_GT(deepest_densely(scene, from, {from.X_WA, to.X_WA}), 2 * scene.tolerances.contact);
+  const Motion m = planner.plan(from, to);
+  ASSERT_FALSE(m.blocks.empty());
+  EXPECT_EQ(m.blocks[0].obstacle.kind, Piece::kEnvironment);  // the straight path, blocked
+  EXPECT_GT(m.blocks[0].depth, 2 * scene.tolerances.contact);
+  if (m.found)
+    EXPECT_LE(deepest_densely(scene, from, m.path), 2 * scene.tolerances.contact + 1e-4);
+}
+
 TEST(Motion, AWayNoSamplerFindsEndsAtItsBudgetAsNotFoundNotAsImpossible) {
   const Scene scene = read_world_text(window_world(true), "window.yaml");
   const Collider collider(scene);

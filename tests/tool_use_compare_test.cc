@@ -210,11 +210,13 @@ TEST(ToolUse, EveryGeometricPlanIsAPlanOfTheRuleSet) {
         EXPECT_LE(depth, scene.tolerances.contact + 2e-4) << "world " << i << " of the plan";
       }
       // The waypoints of the motions found (docs/geometry.md, "Motion between the worlds"):
-      // within twice the tolerance, the motion's own limit; a step without one says why.
+      // within twice the tolerance, the motion's own limit. Every step of every shipped plan has
+      // one (the sampled try finds those the cheap tries miss); a step without one would say why.
       int moving = 0;
       for (size_t i = 0; i < wp["steps"].size(); ++i) {
         const nlohmann::json& step = wp["steps"][i];
         if (step.contains("blocked")) {
+          ADD_FAILURE() << "step " << i + 1 << " has no motion: " << step["blocked"];
           EXPECT_FALSE(step.contains("trajectory")) << "step " << i + 1;
           EXPECT_NE(step["blocked"].get<std::string>().find("no collision-free motion"),
                     std::string::npos);
