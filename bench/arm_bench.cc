@@ -21,9 +21,9 @@
 #include <string>
 
 #include "geometry/arm.h"
-#include "geometry/urdf.h"
 #include "geometry/motion.h"
 #include "geometry/steps.h"
+#include "geometry/urdf.h"
 #include "geometry/world_file.h"
 
 using namespace betty::geometry;
@@ -210,9 +210,13 @@ int main(int argc, char** argv) {
     const char* target;
   };
   const Scenario scenarios[] = {
-      {"seed-s1-arm", "t1", "t3"}, {"seed-s2-arm", "t1", "ball"}, {"seed-s4-arm", "t2", "target"},
+      {"seed-s1-arm", "t1", "t3"},
+      {"seed-s2-arm", "t1", "ball"},
+      {"seed-s4-arm", "t2", "target"},
       // The crow's worlds of the same scenarios, as the baseline of this run.
-      {"seed-s1", "t1", "t3"},     {"seed-s2", "t1", "ball"},     {"seed-s4", "t3", "target"}};
+      {"seed-s1", "t1", "t3"},
+      {"seed-s2", "t1", "ball"},
+      {"seed-s4", "t3", "target"}};
   std::printf("\n%-12s %-8s %8s %10s %8s %10s %8s %8s  %s\n", "scenario", "step", "outcomes",
               "step ms", "IK starts", "motion ms", "samples", "paths", "motion");
   for (const Scenario& sc : scenarios) {
@@ -236,8 +240,8 @@ int main(int argc, char** argv) {
       Motion m;
       const double tm = seconds([&] { m = planner.plan(s, out[0].state); });
       std::printf("%-12s %-8s %8zu %10.1f %8llu %10.1f %8d %8d  %s\n", sc.name, what, out.size(),
-                  1e3 * ts, static_cast<unsigned long long>(steps.stats().ik_solves - ik),
-                  1e3 * tm, m.checked, m.attempts, m.found ? "found" : m.reason.c_str());
+                  1e3 * ts, static_cast<unsigned long long>(steps.stats().ik_solves - ik), 1e3 * tm,
+                  m.checked, m.attempts, m.found ? "found" : m.reason.c_str());
       s = out[0].state;
       return true;
     };

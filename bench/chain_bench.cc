@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "attachments/plugin_world.h"
+#include "bench/bench_util.h"
 #include "pddl/parser.h"
 #include "planner/grounder.h"
 #include "planner/search/defaults.h"
@@ -296,15 +297,8 @@ int main(int argc, char** argv) {
   const std::string src = BETTY_SOURCE_DIR, domain = src + "/domains/betty/domain.pddl";
   if (rejections) return rejections_table(src, domain, limit);
   std::vector<Scenario> scenarios;
-  std::vector<fs::path> shipped;
-  for (const auto& f : fs::directory_iterator(src + "/problems/betty"))
-    if (f.path().extension() == ".pddl") shipped.push_back(f.path());
-  std::sort(shipped.begin(), shipped.end());
-  for (const fs::path& p : shipped) {
-    fs::path w = p;
-    w.replace_extension(".yaml");
-    if (fs::exists(w)) scenarios.push_back({p.stem().string(), p.string(), w.string()});
-  }
+  for (const bench::Shipped& s : bench::shipped_scenarios(src))
+    scenarios.push_back({s.name, s.problem, s.world});
   const fs::path tmp = scratch_folder();
   auto generate = [&](const chain::Layout& l, int k) {
     scenarios.push_back(write_generated(tmp, l, k));

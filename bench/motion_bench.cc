@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "attachments/plugin_world.h"
+#include "bench/bench_util.h"
 #include "geometry/collision.h"
 #include "geometry/motion.h"
 #include "geometry/world_file.h"
@@ -114,16 +115,10 @@ int main(int argc, char** argv) {
   }
   const std::string src = BETTY_SOURCE_DIR, domain = src + "/domains/betty/domain.pddl";
   std::vector<Scenario> scenarios = given;
-  std::vector<fs::path> shipped;
   if (!given.empty()) kmax = 0;
-  for (const auto& f : fs::directory_iterator(src + "/problems/betty"))
-    if (f.path().extension() == ".pddl" && given.empty()) shipped.push_back(f.path());
-  std::sort(shipped.begin(), shipped.end());
-  for (const fs::path& p : shipped) {
-    fs::path w = p;
-    w.replace_extension(".yaml");
-    if (fs::exists(w)) scenarios.push_back({p.stem().string(), p.string(), w.string()});
-  }
+  if (given.empty())
+    for (const bench::Shipped& s : bench::shipped_scenarios(src))
+      scenarios.push_back({s.name, s.problem, s.world});
   const fs::path tmp =
       fs::temp_directory_path() / ("betty-motion-bench-" + std::to_string(::getpid()));
   fs::create_directories(tmp);

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -788,6 +789,23 @@ TEST_F(ArmActorSteps, EveryOutcomeIsAPoseTheArmTakesWithItsLinksClear) {
   EXPECT_GT(steps.stats().ik_solves, 0u);
 }
 
+// The worlds of an arm's motion on joints turned linearly between its waypoints, 0.5 mrad apart,
+// each given to `at` (within the limits checked on the way).
+void along_joints(const Scene& scene, const Motion& m, const std::function<void(WorldState&)>& at) {
+  for (size_t k = 0; k + 1 < m.worlds.size(); ++k) {
+    const WorldState &a = m.worlds[k], &b = m.worlds[k + 1];
+    ASSERT_EQ(a.q.size(), scene.arm->dof());
+    EXPECT_TRUE(within_limits(*scene.arm, a.q, 1e-9));
+    const int n = std::max(1, static_cast<int>((b.q - a.q).cwiseAbs().maxCoeff() / 5e-4));
+    for (int j = 0; j <= n; ++j) {
+      WorldState w = a;
+      w.q = a.q + (b.q - a.q) * (static_cast<double>(j) / n);
+      move_actor(w, gripper_pose(*scene.arm, w.q));
+      at(w);
+    }
+  }
+}
+
 TEST_F(ArmActorSteps, MotionsAreCollisionFreeByAnIndependentDenseCheck) {
   const int t1 = scene.body_index("t1"), t3 = scene.body_index("t3");
   MotionPlanner planner(scene, collider);
@@ -803,24 +821,16 @@ TEST_F(ArmActorSteps, MotionsAreCollisionFreeByAnIndependentDenseCheck) {
     // joints turned linearly between the waypoints, 0.5 mrad apart.
     const int taken = i == 0 ? t1 : t3;
     int samples = 0;
-    for (size_t k = 0; k + 1 < m.worlds.size(); ++k) {
-      const WorldState &a = m.worlds[k], &b = m.worlds[k + 1];
-      ASSERT_EQ(a.q.size(), 6);
-      EXPECT_TRUE(within_limits(*scene.arm, a.q, 1e-9));
-      const int n = std::max(1, static_cast<int>((b.q - a.q).cwiseAbs().maxCoeff() / 5e-4));
-      for (int j = 0; j <= n; ++j) {
-        WorldState w = a;
-        w.q = a.q + (b.q - a.q) * (static_cast<double>(j) / n);
-        move_actor(w, gripper_pose(*scene.arm, w.q));
-        w.bodies[taken] = from.bodies[taken];
-        ++samples;
-        const double depth = deepest_overlap(scene, w, [&](Piece p, Piece o) {
-          return o.kind == Piece::kBody && o.body == taken &&
-                 (p.kind == Piece::kBeak || (p.kind == Piece::kBody && p.body == t1));
-        });
-        EXPECT_LE(depth, 2 * scene.tolerances.contact + 1e-4) << "step " << i << " sample " << j;
-      }
-    }
+    along_joints(scene, m, [&](WorldState& w) {
+      w.bodies[taken] = from.bodies[taken];
+      ++samples;
+      const double depth = deepest_overlap(scene, w, [&](Piece p, Piece o) {
+        return o.kind == Piece::kBody && o.body == taken &&
+               (p.kind == Piece::kBeak || (p.kind == Piece::kBody && p.body == t1));
+      });
+      EXPECT_LE(depth, 2 * scene.tolerances.contact + 1e-4)
+          << "step " << i << " sample " << samples;
+    });
     EXPECT_GT(samples, 20);
   }
 }
@@ -865,17 +875,8 @@ TEST(ArmActor, AMotionBlockedByTheArmsLinksIsRejectedWithItsReasonAndTheSampledT
   ASSERT_TRUE(d.found) << d.reason;
   EXPECT_EQ(d.tries.back().name, "sampled");
   double deepest = 0;
-  for (size_t k = 0; k + 1 < d.worlds.size(); ++k) {
-    const WorldState &a = d.worlds[k], &b = d.worlds[k + 1];
-    EXPECT_TRUE(within_limits(*scene.arm, a.q, 1e-9));
-    const int n = std::max(1, static_cast<int>((b.q - a.q).cwiseAbs().maxCoeff() / 5e-4));
-    for (int j = 0; j <= n; ++j) {
-      WorldState w = a;
-      w.q = a.q + (b.q - a.q) * (static_cast<double>(j) / n);
-      move_actor(w, gripper_pose(*scene.arm, w.q));
-      deepest = std::max(deepest, deepest_overlap(scene, w));
-    }
-  }
+  along_joints(scene, d,
+               [&](WorldState& w) { deepest = std::max(deepest, deepest_overlap(scene, w)); });
   EXPECT_LE(deepest, 2 * scene.tolerances.contact + 1e-4);
   const Motion again = MotionPlanner(scene, collider).plan(scene.initial, to);
   ASSERT_EQ(again.worlds.size(), d.worlds.size());
