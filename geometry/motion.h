@@ -50,7 +50,7 @@ struct MotionOptions {
   bool sampled = true;         // the sampling-based try (OMPL) after the others,
   int sampled_samples = 0;     // with at most so many samples per motion (0: 10,000 for a crow's
                                // head, 30,000 for an arm's joints)
-  double sampled_seconds = 5;  // and so long (a safety on a loaded machine; the samples decide)
+  double sampled_seconds = 2;  // and so long (a safety on a loaded machine; the samples decide)
 };
 
 // Where a path is blocked: the first sample of the dense check that collides.

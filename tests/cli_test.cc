@@ -878,6 +878,25 @@ TEST(CliGeometry, AValidatorBeamValidatesALongGeometricPlan) {
 // the direct grasp is a pose the beak can take but no motion reaches it. Motions required (the
 // world file's default), the part of the region the head can get to counts, and the plan takes
 // the target with the stick through the slot; motions only planned, the one-step grasp is warned.
+// The motions after the search stop where less than 3 s of the time limit is left (2.9 s leaves
+// less from the start, whatever the machine): the plan is still written, its steps warned.
+TEST(CliGeometry, MotionsAreNotPlannedWhereTheTimeLimitIsNearAndThePlanIsStillWritten) {
+  std::string dir = kSource + "/problems/betty/";
+  std::string plan = temp_file("near-limit.plan", "");
+  Outcome r =
+      run("plan " + kSource + "/domains/betty/domain.pddl " + dir + "one-stick.pddl --world " +
+          dir + "one-stick.yaml --plan-file " + plan + " --time-limit 2.9");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("warning: the motions of steps 1 to 6 are not planned: less than 3 s of "
+                          "the time limit is left"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("result: solved, plan validated and written to"), std::string::npos);
+  std::ifstream in(plan);
+  std::string first;
+  EXPECT_TRUE(std::getline(in, first) && first.rfind("(", 0) == 0) << first;
+}
+
 TEST(CliGeometry, ThePaneScenarioNeedsTheStickWhenMotionsAreRequired) {
   std::string dir = kSource + "/problems/betty/";
   std::string plan = temp_file("pane.plan", "");

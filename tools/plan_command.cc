@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -359,11 +360,28 @@ int report_no_plan(const planner::SearchResult& r, const planner::Task& task) {
 
 // The plugins' word on each step (ABI version 5): the motion that realises it, or why there is
 // none (the geometry plugin's motion=plan, its default, accepts such steps and says so here).
+// A step's motion may take this long (the geometry plugin's sampled try gives up after 2 s, the
+// tries before it take less): with less of the time limit left, the motions of the remaining
+// steps are not planned, so that the plan found is still written.
+constexpr double kMotionReserveSeconds = 3.0;
+
 void explain_steps(const planner::SearchResult& r, const planner::Task& task,
-                   attachments::PluginWorld& world, bool quiet,
-                   std::vector<std::string>& trajectories, std::vector<std::string>& blocked) {
+                   attachments::PluginWorld& world, bool quiet, double seconds_left_at_start,
+                   const std::function<double()>& elapsed, std::vector<std::string>& trajectories,
+                   std::vector<std::string>& blocked) {
   size_t explained = 0;
   for (size_t i = 0; i < r.plan.size(); ++i) {
+    if (seconds_left_at_start - elapsed() < kMotionReserveSeconds) {
+      std::fprintf(stderr,
+                   "warning: the motions of steps %zu to %zu are not planned: less than %.0f s of "
+                   "the time limit is left\n",
+                   i + 1, r.plan.size(), kMotionReserveSeconds);
+      for (; i < r.plan.size(); ++i) {
+        trajectories.emplace_back();
+        blocked.push_back("not planned: the time limit was near");
+      }
+      break;
+    }
     const planner::Operator& op = task.operators[r.plan[i]];
     attachments::PluginWorld::Explanation e =
         world.explain(op.action, op.args, r.worlds[i], r.worlds[i + 1]);
@@ -563,7 +581,15 @@ int run_plan(const PlanOptions& o) {
   std::vector<std::string> trajectories, blocked;
   if (world) {
     limits::Watchdog::phase("planning the motions between the worlds");
-    explain_steps(r, task, *world, o.quiet, trajectories, blocked);
+    const double left = time_limit - since_start();
+    const auto t_motions = std::chrono::steady_clock::now();
+    explain_steps(
+        r, task, *world, o.quiet, left,
+        [&] {
+          return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_motions)
+              .count();
+        },
+        trajectories, blocked);
   }
   limits::Watchdog::phase("writing the plan");
   if (!write_plan(plan_file, text)) {
