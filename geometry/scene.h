@@ -22,6 +22,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <optional>
@@ -91,6 +92,10 @@ struct Body {
   // the beak takes it on the side the actor stands on (geometry/steps.h: handle_point), not at
   // the default handle (its -x side, which may face away).
   bool round = false;
+  // For the physics (geometry/physics.h): kg/m^3, and the friction coefficient against anything
+  // (the larger of the two touching things' coefficients counts, MuJoCo's rule).
+  double density = 700;  // dry wood; a crow's meat is about 1000
+  double friction = 0.6;
   static constexpr int kStraight = 0, kBent = 1;
   Eigen::Vector3d frame(const std::string& name, int form = kStraight) const;  // out_of_range
   const Shape& shape_in(int form) const { return form == kBent && bent ? bent->shape : shape; }
@@ -135,6 +140,19 @@ struct RefineOptions {
   std::string motion = "plan";
 };
 
+// What the physics does (world-file section physics, docs/physics.md).
+struct PhysicsOptions {
+  // A body let go comes to rest where a simulation puts it; false (for now the default: the
+  // shipped plans rely on tools balanced on a table's edge, docs/physics.md): it is lowered
+  // straight down and nothing else (no tipping, rolling, sliding).
+  bool settle = false;
+  // An initial world in which a body is not at rest: settle it first (a warning per body moved),
+  // refuse it (an error at the body's pose), or keep it as written.
+  enum class Initial : uint8_t { kSettle, kRefuse, kKeep };
+  Initial initial = Initial::kSettle;
+  double friction = 0.6;  // the environment's
+};
+
 struct BodyState {
   static constexpr int kFree = -1;
   static constexpr int kActor = -2;
@@ -176,7 +194,10 @@ struct Scene {
   std::shared_ptr<const Arm> arm;  // the actor's arm (actor.kind kArm), else null
   Tolerances tolerances;
   RefineOptions refine;
+  PhysicsOptions physics;
   WorldState initial;
+  // What reading the world changed and its user should know (an initial body settled).
+  std::vector<std::string> warnings;
 
   int body_index(std::string_view name) const;  // -1 if none
 };

@@ -29,6 +29,7 @@
 
 #include "geometry/collision.h"
 #include "geometry/enclosure.h"
+#include "geometry/physics.h"
 #include "geometry/scene.h"
 
 namespace betty::geometry {
@@ -60,12 +61,14 @@ struct StepStats {
   uint64_t quick_rejects = 0;  // answered without a solve (the target is out of any reach)
   uint64_t ik_solves = 0;      // an arm's inverse kinematics: starts tried
   uint64_t ik_failures = 0;    // hand poses the arm cannot take with its links clear
+  uint64_t settles = 0;        // bodies let go and simulated until at rest
+  double simulated_seconds = 0;
 };
 
 class Steps {
  public:
   Steps(const Scene& scene, const Collider& collider)
-      : scene_(scene), collider_(collider), enclosure_(scene) {}
+      : scene_(scene), collider_(collider), enclosure_(scene), physics_(scene) {}
 
   // x is free and the beak tip can touch its handle, carrying what the actor holds, without
   // collision.
@@ -156,10 +159,13 @@ class Steps {
   std::optional<WorldState> let_go(const WorldState& s, Piece holder, int x) const;
   // x, just let go, comes to rest with what hangs on it: turned back to lie as it lay in the
   // initial world (about the vertical it keeps its heading), where that is clear, then lowered
-  // straight down until it rests on the environment or a body that stays (within the contact
-  // tolerance). With nothing below within 1 m it would fall out of the world: false (the step
-  // that lets it go has no outcome). No rolling, no toppling.
-  bool settle(WorldState& s, int x) const;
+  // straight down until it rests on the environment or a body that stays (lower_onto_support).
+  // From there (Scene::physics.settle) it is simulated until at rest (geometry/physics.h): it
+  // tips over an edge, rolls or slides off what does not hold it; the resting pose is lowered
+  // onto its support again, as the contact tolerance counts it. False where it falls out of the
+  // world (nothing below within 1 m, or the simulation says so) or does not come to rest (the
+  // step that lets it go has no outcome; `why` says which).
+  bool settle(WorldState& s, int x, std::string* why = nullptr) const;
   double motion(const WorldState& from, const Eigen::Isometry3d& X_WA) const;
   // bring's starts in a region box, and whether what it brings can be taken after it.
   std::vector<Eigen::Isometry3d> bring_starts(const Eigen::AlignedBox3d& box) const;
@@ -174,6 +180,7 @@ class Steps {
   const Scene& scene_;
   const Collider& collider_;
   Enclosure enclosure_;
+  Physics physics_;
   mutable StepStats stats_;
   bool confined_ = false;
   std::vector<Eigen::Vector3d> head_cells_;

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "geometry/arm.h"
+#include "geometry/physics.h"
 #include "geometry/steps_internal.h"
 
 namespace betty::geometry {
@@ -42,31 +43,89 @@ std::optional<WorldState> Steps::let_go(const WorldState& s, Piece holder, int x
   return next;
 }
 
-bool Steps::settle(WorldState& s, int x) const {
-  std::vector<int> group{x};
-  for (size_t b = 0; b < s.bodies.size(); ++b) {
-    if (static_cast<int>(b) != x && root_holder(s, static_cast<int>(b)) == x)
-      group.push_back(static_cast<int>(b));
+namespace {
+
+// Whether the group (its pieces `moved`) is clear of what it may rest on: the environment and
+// the bodies that stay (not the actor and its chain, which draw back next).
+bool clear_of_support(const Scene& scene, const Collider& collider, const WorldState& w,
+                      const std::vector<Piece>& moved) {
+  for (const Collision& c : collider.collisions(scene, w, &moved)) {
+    Piece other = std::find(moved.begin(), moved.end(), c.a) != moved.end() ? c.b : c.a;
+    if (other.moves_with_actor() || other.kind == Piece::kLink) continue;
+    if (other.kind == Piece::kBody && held_by_actor(w, other.body)) continue;
+    return false;
   }
+  return true;
+}
+
+WorldState moved_by(const WorldState& w, const std::vector<int>& group,
+                    const Eigen::Isometry3d& delta) {
+  WorldState out = w;
+  for (int b : group) out.bodies[b].X_WB = delta * w.bodies[b].X_WB;
+  return out;
+}
+
+}  // namespace
+
+bool lower_onto_support(const Scene& scene, const Collider& collider, WorldState& s, int x,
+                        double max_drop) {
+  const std::vector<int> group = body_group(s, x);
   std::vector<Piece> moved;
   for (int b : group) moved.push_back(Piece::of_body(s, b));
-  // What x may rest on: the environment and the bodies that stay (not the actor and its chain,
-  // which draw back next).
-  auto clear = [&](const WorldState& w) {
-    for (const Collision& c : collider_.collisions(scene_, w, &moved)) {
-      Piece other = std::find(moved.begin(), moved.end(), c.a) != moved.end() ? c.b : c.a;
-      if (other.moves_with_actor() || other.kind == Piece::kLink) continue;
-      if (other.kind == Piece::kBody && held_by_actor(w, other.body)) continue;
-      return false;
+  if (!clear_of_support(scene, collider, s, moved)) return true;
+  // Straight down until it rests on something: coarse steps, then bisection.
+  constexpr double kStep = 0.005;
+  auto dropped = [&](double d) {
+    Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
+    delta.translation() = Eigen::Vector3d(0, 0, -d);
+    return moved_by(s, group, delta);
+  };
+  double free_at = 0, blocked_at = -1;
+  for (double d = kStep; d <= max_drop + 1e-12; d += kStep) {
+    if (!clear_of_support(scene, collider, dropped(d), moved)) {
+      blocked_at = d;
+      break;
+    }
+    free_at = d;
+  }
+  if (blocked_at < 0) return false;  // nothing below: it would fall out of the world
+  // It comes to rest on the surface, not in it: at most a quarter of the contact tolerance deep
+  // in what it rests on (measured exactly for spheres and capsules on voxels), where the
+  // tolerance alone would let it sink to almost all of it, and every later move from there, in
+  // the chain or the beak, would start in contact and deepen it.
+  const double rest_depth = 0.25 * scene.tolerances.contact;
+  const std::vector<Piece> pieces = collider.pieces();
+  auto shallow = [&](const WorldState& w) {
+    for (Piece m : moved) {
+      const Eigen::Isometry3d X_m = collider.frame_of(m, scene, w);
+      for (Piece o : pieces) {
+        if (std::find(moved.begin(), moved.end(), o) != moved.end()) continue;
+        if (o.moves_with_actor()) continue;
+        if (o.kind == Piece::kBody && held_by_actor(w, o.body)) continue;
+        if (o.kind == Piece::kBody) o.form = w.bodies[o.body].form;
+        if (collider.contacts().may_touch(m, o, w)) continue;
+        const std::optional<Overlap> k =
+            collider.overlap(m, X_m, o, collider.frame_of(o, scene, w), false);
+        if (k && k->depth > rest_depth) return false;
+      }
     }
     return true;
   };
-  auto moved_by = [&](const WorldState& w, const Eigen::Isometry3d& delta) {
-    WorldState out = w;
-    for (int b : group) out.bodies[b].X_WB = delta * w.bodies[b].X_WB;
-    return out;
-  };
-  if (!clear(s)) return true;  // in collision where it is: the caller's check refuses it
+  while (blocked_at - free_at > rest_depth) {
+    double mid = 0.5 * (free_at + blocked_at);
+    const WorldState w = dropped(mid);
+    (clear_of_support(scene, collider, w, moved) && shallow(w) ? free_at : blocked_at) = mid;
+  }
+  s = dropped(free_at);
+  return true;
+}
+
+bool Steps::settle(WorldState& s, int x, std::string* why) const {
+  const std::vector<int> group = body_group(s, x);
+  std::vector<Piece> moved;
+  for (int b : group) moved.push_back(Piece::of_body(s, b));
+  // in collision where it is: the caller's check refuses it
+  if (!clear_of_support(scene_, collider_, s, moved)) return true;
   // Lie as in the initial world, turned about the vertical to keep the heading.
   const Body& body = scene_.bodies[x];
   const int form = s.bodies[x].form;
@@ -82,53 +141,89 @@ bool Steps::settle(WorldState& s, int x) const {
     Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
     delta.linear() = R_rest * X_now.rotation().transpose();
     delta.translation() = X_now.translation() - delta.linear() * X_now.translation();
-    WorldState level = moved_by(s, delta);
-    if (clear(level)) s = level;
+    WorldState level = moved_by(s, group, delta);
+    if (clear_of_support(scene_, collider_, level, moved)) s = level;
   }
-  // Straight down until it rests on something: coarse steps, then bisection.
-  constexpr double kStep = 0.005, kMaxDrop = 1.0;
-  auto dropped = [&](double d) {
-    Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
-    delta.translation() = Eigen::Vector3d(0, 0, -d);
-    return moved_by(s, delta);
-  };
-  double free_at = 0, blocked_at = -1;
-  for (double d = kStep; d <= kMaxDrop + 1e-12; d += kStep) {
-    if (!clear(dropped(d))) {
-      blocked_at = d;
-      break;
-    }
-    free_at = d;
+  if (!lower_onto_support(scene_, collider_, s, x)) {
+    if (why) *why = "'" + body.name + "' would fall out of the world: nothing below it";
+    return false;
   }
-  if (blocked_at < 0) return false;  // nothing below: it would fall out of the world
-  // It comes to rest on the surface, not in it: at most a quarter of the contact tolerance deep
-  // in what it rests on (measured exactly for spheres and capsules on voxels), where the
-  // tolerance alone would let it sink to almost all of it, and every later move from there, in
-  // the chain or the beak, would start in contact and deepen it.
-  const double rest_depth = 0.25 * scene_.tolerances.contact;
-  const std::vector<Piece> pieces = collider_.pieces();
-  auto shallow = [&](const WorldState& w) {
-    for (Piece m : moved) {
-      const Eigen::Isometry3d X_m = collider_.frame_of(m, scene_, w);
-      for (Piece o : pieces) {
-        if (std::find(moved.begin(), moved.end(), o) != moved.end()) continue;
-        if (o.moves_with_actor()) continue;
-        if (o.kind == Piece::kBody && held_by_actor(w, o.body)) continue;
-        if (o.kind == Piece::kBody) o.form = w.bodies[o.body].form;
-        if (collider_.contacts().may_touch(m, o, w)) continue;
-        const std::optional<Overlap> k =
-            collider_.overlap(m, X_m, o, collider_.frame_of(o, scene_, w), false);
-        if (k && k->depth > rest_depth) return false;
+  if (!scene_.physics.settle) return true;
+  // From there, physics: it tips, rolls or slides where nothing holds it. What it lies on among
+  // the free bodies moves too (a ball under a stick rolls away from under it); the rest of the
+  // world stays.
+  std::vector<int> roots{x};
+  for (size_t b = 0; b < s.bodies.size(); ++b) {
+    const int o = static_cast<int>(b);
+    if (s.bodies[b].holder != BodyState::kFree || o == x) continue;
+    const double r_o = bounding_radius(scene_.bodies[b].shape_in(s.bodies[b].form));
+    bool touches = false;
+    for (int g : group) {
+      const double r_g = bounding_radius(scene_.bodies[g].shape_in(s.bodies[g].form));
+      if ((s.bodies[g].X_WB.translation() - s.bodies[b].X_WB.translation()).norm() >
+          r_o + r_g + 2 * scene_.tolerances.contact)
+        continue;
+      for (int m : body_group(s, o)) {
+        const Proximity d = collider_.proximity(Piece::of_body(s, g), s.bodies[g].X_WB,
+                                                Piece::of_body(s, m), s.bodies[m].X_WB);
+        // It lies on it (the way out of the contact is upward for the falling body): the
+        // support moves too.
+        if (d.distance < 2 * scene_.tolerances.contact && d.normal.z() > 0.5) touches = true;
       }
     }
-    return true;
-  };
-  while (blocked_at - free_at > rest_depth) {
-    double mid = 0.5 * (free_at + blocked_at);
-    const WorldState w = dropped(mid);
-    (clear(w) && shallow(w) ? free_at : blocked_at) = mid;
+    if (touches) roots.push_back(o);
   }
-  s = dropped(free_at);
+  SettleReport report;
+  std::optional<WorldState> rest = physics_.settle(s, roots, &report);
+  ++stats_.settles;
+  stats_.simulated_seconds += report.seconds;
+  if (!rest) {
+    if (why) *why = report.why;
+    return false;
+  }
+  // Every group that stayed (within the contact tolerance at every point) lies where it was:
+  // physics confirms that it rests there, and letting a thing go where it was taken gives back
+  // the same world bytes. Every other one takes the engine's pose, lowered onto its support
+  // again: the engine's contacts are soft, so the pose may lie a few micrometres in what it
+  // rests on or above it; lifted by the contact tolerance and lowered again, it rests as the
+  // geometry's contacts say (no deeper than a quarter of the tolerance). Lowest first, so that
+  // what rests on another is lowered onto it where it now lies.
+  std::vector<std::pair<double, int>> moved_roots;
+  for (int root : roots) {
+    double most = 0;
+    for (int b : body_group(s, root)) {
+      const Eigen::Isometry3d d = s.bodies[b].X_WB.inverse() * rest->bodies[b].X_WB;
+      const double r = bounding_radius(scene_.bodies[b].shape_in(s.bodies[b].form));
+      most = std::max(most, d.translation().norm() + Eigen::AngleAxisd(d.rotation()).angle() * r);
+    }
+    if (most > scene_.tolerances.contact)
+      moved_roots.emplace_back(rest->bodies[root].X_WB.translation().z(), root);
+  }
+  std::sort(moved_roots.begin(), moved_roots.end());
+  WorldState out = s;
+  for (const auto& [z, root] : moved_roots) {
+    const std::vector<int> g = body_group(s, root);
+    std::vector<Piece> pieces_g;
+    for (int b : g) {
+      out.bodies[b].X_WB = rest->bodies[b].X_WB;
+      pieces_g.push_back(Piece::of_body(out, b));
+    }
+    bool placed = false;
+    for (double lift : {1.0, 2.0, 4.0}) {
+      WorldState up = moved_by(out, g, Eigen::Isometry3d(Eigen::Translation3d(
+                                          0, 0, lift * scene_.tolerances.contact)));
+      if (!clear_of_support(scene_, collider_, up, pieces_g)) continue;
+      if (!lower_onto_support(scene_, collider_, up, root)) break;
+      out = up;
+      placed = true;
+      break;
+    }
+    if (!placed) {
+      if (why) *why = "'" + scene_.bodies[root].name + "' comes to rest wedged in what it rests on";
+      return false;
+    }
+  }
+  s = out;
   return true;
 }
 

@@ -19,6 +19,7 @@
 #include "geometry/arm.h"
 #include "geometry/collision.h"
 #include "geometry/octomap_file.h"
+#include "geometry/physics.h"
 #include "geometry/urdf.h"
 #include "geometry/world_schema.h"
 
@@ -49,6 +50,13 @@ class Reader {
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& what) const {
     fail(at.Mark(), what);
+  }
+  // file:line:column of a node, for a warning.
+  std::string where(const YAML::Node& at) const {
+    const YAML::Mark m = at.Mark();
+    std::string w = path_;
+    if (m.line >= 0) w += ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+    return w;
   }
   [[noreturn]] void fail(const YAML::Mark& m, const std::string& what) const {
     std::string where = path_;
@@ -339,6 +347,19 @@ void read_form(const Reader& r, const YAML::Node& node, const char* section,
   }
 }
 
+void read_physics(const Reader& r, const YAML::Node& root, Scene& scene) {
+  const YAML::Node p = r.get(root, "world", "physics");
+  if (!p) return;
+  r.section(p, "physics", "physics");
+  PhysicsOptions& o = scene.physics;
+  o.settle = r.boolean(p, "physics", "settle", "physics");
+  const std::string initial = r.text(p, "physics", "initial", "physics");
+  o.initial = initial == "refuse" ? PhysicsOptions::Initial::kRefuse
+              : initial == "keep" ? PhysicsOptions::Initial::kKeep
+                                  : PhysicsOptions::Initial::kSettle;
+  o.friction = r.number(p, "physics", "friction", "physics");
+}
+
 void read_tolerances(const Reader& r, const YAML::Node& root, Scene& scene) {
   const YAML::Node t = r.get(root, "world", "tolerances");
   if (!t) return;
@@ -607,6 +628,8 @@ void read_bodies(const Reader& r, const YAML::Node& root, const ObjectNames& nam
       read_form(r, b, "bent", w, body.bent->shape, body.bent->frames);
     }
     body.needs_hook = r.boolean(n, "body", "needs-hook", what);
+    body.density = r.number(n, "body", "density", what);
+    body.friction = r.number(n, "body", "friction", what);
     BodyState st;
     st.X_WB = r.pose(n["pose"], what + " pose");
     nodes[name] = n;
@@ -665,6 +688,110 @@ void check_initial_world(const Reader& r, const Scene& scene,
   }
 }
 
+// A body not at rest in the initial world (Scene::physics.initial): every free body is simulated
+// until all are at rest (geometry/physics.h). One that moves by more than twice the contact
+// tolerance at some point is settled where the simulation puts it (lowered onto its support as
+// a let-go body is), with a warning, or refused; the others keep their poses as written.
+void settle_initial_world(const Reader& r, Scene& scene,
+                          const std::map<std::string, YAML::Node>& body_nodes) {
+  // Without an environment there is no ground: nothing to rest on, nothing to judge.
+  const bool ground = scene.environment && scene.environment->occupied_leaves > 0;
+  if (scene.physics.initial == PhysicsOptions::Initial::kKeep || scene.bodies.empty() || !ground)
+    return;
+  std::vector<int> roots;
+  for (size_t b = 0; b < scene.bodies.size(); ++b)
+    if (scene.initial.bodies[b].holder == BodyState::kFree) roots.push_back(static_cast<int>(b));
+  const Physics physics(scene);
+  const Collider collider(scene);
+  // Bodies that touch fall together, each such cluster in a simulation of its own (the rest of
+  // the world fixed), so that a simulation holds a few bodies, not a thousand.
+  std::vector<int> cluster(scene.bodies.size());
+  for (size_t b = 0; b < cluster.size(); ++b) cluster[b] = static_cast<int>(b);
+  auto find = [&](int b) {
+    while (cluster[b] != b) b = cluster[b] = cluster[cluster[b]];
+    return b;
+  };
+  const WorldState& s0 = scene.initial;
+  for (size_t i = 0; i < roots.size(); ++i) {
+    for (size_t j = i + 1; j < roots.size(); ++j) {
+      const int a = roots[i], b = roots[j];
+      const double reach = bounding_radius(scene.bodies[a].shape) +
+                           bounding_radius(scene.bodies[b].shape) + 2 * scene.tolerances.contact;
+      if ((s0.bodies[a].X_WB.translation() - s0.bodies[b].X_WB.translation()).norm() > reach)
+        continue;
+      const Proximity d = collider.proximity(Piece::of_body(s0, a), s0.bodies[a].X_WB,
+                                             Piece::of_body(s0, b), s0.bodies[b].X_WB);
+      if (d.distance < 2 * scene.tolerances.contact) cluster[find(a)] = find(b);
+    }
+  }
+  std::map<int, std::vector<int>> clusters;
+  for (int b : roots) clusters[find(b)].push_back(b);
+  const std::string hint =
+      " (world key physics: {initial: keep} plans from the world as written)";
+  WorldState settled = s0;
+  for (const auto& [key, members] : clusters) {
+    SettleReport report;
+    std::optional<WorldState> rest;
+    try {
+      rest = physics.settle(s0, members, &report);
+    } catch (const std::runtime_error& e) {
+      r.fail(body_nodes.at(scene.bodies[members[0]].name)["pose"], e.what());
+    }
+    if (!rest) {
+      const std::string name = report.why.substr(1, report.why.find('\'', 1) - 1);
+      r.fail(body_nodes.at(name)["pose"], "the initial world is not at rest: " + report.why + hint);
+    }
+    for (int b : members) settled.bodies[b].X_WB = rest->bodies[b].X_WB;
+  }
+  const std::optional<WorldState> rest = settled;
+  struct Moved {
+    double z;
+    int body;
+    double metres, degrees;
+  };
+  std::vector<Moved> moved;
+  for (int b : roots) {
+    const Eigen::Isometry3d d = scene.initial.bodies[b].X_WB.inverse() * rest->bodies[b].X_WB;
+    const double turn = Eigen::AngleAxisd(d.rotation()).angle();
+    const double most = d.translation().norm() + turn * bounding_radius(scene.bodies[b].shape);
+    if (most > 2 * scene.tolerances.contact)
+      moved.push_back({rest->bodies[b].X_WB.translation().z(), b,
+                       (rest->bodies[b].X_WB.translation() -
+                        scene.initial.bodies[b].X_WB.translation())
+                           .norm(),
+                       turn * 180 / M_PI});
+  }
+  if (moved.empty()) return;
+  std::sort(moved.begin(), moved.end(), [](const Moved& a, const Moved& b) { return a.z < b.z; });
+  const Moved& first = moved.front();
+  const std::string& first_name = scene.bodies[first.body].name;
+  auto says = [&](const Moved& m) {
+    return "body '" + scene.bodies[m.body].name + "' is not at rest in the initial world: it " +
+           "moves " + fmt(m.metres * 1000) + " mm and turns " + fmt(m.degrees) +
+           " degrees before it comes to rest";
+  };
+  if (scene.physics.initial == PhysicsOptions::Initial::kRefuse)
+    r.fail(body_nodes.at(first_name)["pose"],
+           says(first) + " (world key physics: {initial: settle} settles it first)");
+  WorldState out = scene.initial;
+  for (const Moved& m : moved) {
+    for (int b : body_group(out, m.body)) out.bodies[b].X_WB = rest->bodies[b].X_WB;
+    WorldState up = out;
+    for (int b : body_group(out, m.body))
+      up.bodies[b].X_WB.translation().z() += 2 * scene.tolerances.contact;
+    if (lower_onto_support(scene, collider, up, m.body)) out = up;
+    scene.warnings.push_back(r.where(body_nodes.at(scene.bodies[m.body].name)["pose"]) +
+                             ": warning: " + says(m) + "; planning from where it rests" + hint);
+  }
+  out = quantised(scene, out);
+  for (const Collision& c : collider.collisions(scene, out)) {
+    r.fail(body_nodes.at(first_name)["pose"],
+           "the initial world settled by the physics is not collision-free (" +
+               collider.name(c.a, scene) + " and " + collider.name(c.b, scene) + ")" + hint);
+  }
+  scene.initial = out;
+}
+
 // Where a plan can take things: the region's farthest corner, the beak beyond it, every body
 // carried in a chain from there, and a metre's fall below; the world bytes must hold it all.
 void check_extent(const Reader& r, const Scene& scene, const YAML::Node& actor) {
@@ -704,6 +831,8 @@ Scene read(const YAML::Node& root, const std::string& path,
   scene.initial = quantised(scene, scene.initial);
   check_extent(r, scene, root["actor"]);
   check_initial_world(r, scene, body_nodes, actor_pose);
+  read_physics(r, root, scene);
+  settle_initial_world(r, scene, body_nodes);
   return scene;
 }
 

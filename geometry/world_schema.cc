@@ -28,7 +28,17 @@ const WorldKey kKeys[] = {
   {.section = "world", .key = "motion", .value = V::kChoice, .choices = "plan,require,off",
    .fallback = "plan",
    .help = "the geometry plugin's motion option where the command line gives none"},
+  {.section = "world", .key = "physics", .value = V::kMap, .of = "physics",
+   .help = "what the physics does (docs/physics.md)"},
   {.section = "world", .key = "notes", .value = V::kText, .help = "free text, not read"},
+
+  {.section = "physics", .key = "settle", .value = V::kBool, .fallback = "false",
+   .help = "a body let go comes to rest where a simulation puts it (false: lowered straight down)"},
+  {.section = "physics", .key = "initial", .value = V::kChoice, .choices = "settle,refuse,keep",
+   .fallback = "settle",
+   .help = "an initial body not at rest: settled first (with a warning), refused, or kept"},
+  {.section = "physics", .key = "friction", .value = V::kNumber, .lo = 0, .hi = 10,
+   .fallback = "0.6", .help = "the environment's friction coefficient"},
 
   {.section = "tolerances", .key = "contact", .value = V::kNumber, .lo = kPos, .lo_open = true,
    .fallback = "0.001",
@@ -106,6 +116,10 @@ const WorldKey kKeys[] = {
    .help = "the form the step bend gives it (a hook)"},
   {.section = "body", .key = "needs-hook", .value = V::kBool, .fallback = "false",
    .help = "only a hook (a bent tool) can hook it"},
+  {.section = "body", .key = "density", .value = V::kNumber, .lo = kPos, .lo_open = true,
+   .hi = 100000, .fallback = "700", .help = "its density for the physics (kg/m^3; meat about 1000)"},
+  {.section = "body", .key = "friction", .value = V::kNumber, .lo = 0, .hi = 10,
+   .fallback = "0.6", .help = "its friction coefficient (the larger of two counts)"},
 
   {.section = "bent", .key = "box", .value = V::kMap, .of = "shape box",
    .help = "its bent shape (exactly one)"},

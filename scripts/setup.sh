@@ -7,11 +7,13 @@ cd "$(dirname "$0")/.."
 # liburdfdom-dev: URDF robot descriptions (geometry/arm.h, with console_bridge and TinyXML);
 # libjs-three: three.js, inlined into the 3-D viewer page; librsvg2-bin: the storyboard's PNGs;
 # libompl-dev: OMPL, the motion pipeline's sampling-based planner;
+# libmujoco-dev: MuJoCo, the physics (bodies let go settle, plans replayed), with libqhull-dev
+#   (its CMake target names qhull's headers);
 # libpng-dev: the browser test reads its screenshots; a headless Chromium (below) runs that test.
 packages=(cmake ninja-build g++ pkg-config
   libeigen3-dev libfcl-dev libccd-dev libceres-dev liboctomap-dev
   nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libassimp-dev libtinyobjloader-dev
-  liburdfdom-dev libompl-dev libgtest-dev libgmock-dev libjs-three librsvg2-bin libpng-dev)
+  liburdfdom-dev libompl-dev libmujoco-dev libqhull-dev libgtest-dev libgmock-dev libjs-three librsvg2-bin libpng-dev)
 installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
 missing=()
 for p in "${packages[@]}"; do

@@ -77,7 +77,7 @@ TEST(WorldFile, ErrorsNameTheLineColumnAndWhatWasExpected) {
   };
   EXPECT_EQ(world_error(with("capsule:", "capsul:")),
             "w.yaml:7:5: error: unknown key 'capsul' in body 'stick' (expected one of: box, "
-            "sphere, cylinder, capsule, mesh, pose, frames, bent, needs-hook)");
+            "sphere, cylinder, capsule, mesh, pose, frames, bent, needs-hook, density, friction)");
   EXPECT_EQ(
       world_error(with("radius: 0.004", "radius: thin")),
       "w.yaml:7:23: error: body 'stick' capsule radius must be a number > 0, <= 100, not 'thin'; "
@@ -527,9 +527,9 @@ TEST_F(TwoSticks, AGraspedBodyMovesWithTheActorAndAReleasedOneStays) {
   EXPECT_GT(
       (b.bodies[long_stick].X_WB.translation() - h.bodies[long_stick].X_WB.translation()).norm(),
       0.01);
-  // Unhook and release: each comes to rest straight below where it was let go (it lies as it
-  // lay at the start, turned about the vertical), no higher than it was, and the beak can take
-  // the long stick then.
+  // Unhook and release: each comes to rest below where it was let go (it lies as it lay at the
+  // start, turned about the vertical, then the physics lets it tip where it lands across
+  // another stick), no higher than it was, and the beak can take the long stick then.
   auto unhooked = steps.unhook(b, long_stick, short_stick);
   ASSERT_TRUE(unhooked);
   expect_clean(unhooked->state, "unhook");
@@ -537,8 +537,7 @@ TEST_F(TwoSticks, AGraspedBodyMovesWithTheActorAndAReleasedOneStays) {
     SCOPED_TRACE(scene.bodies[x].name);
     Eigen::Vector3d p0 = before.bodies[x].X_WB.translation(),
                     p1 = after.bodies[x].X_WB.translation();
-    EXPECT_NEAR(p1.x(), p0.x(), 2e-4);
-    EXPECT_NEAR(p1.y(), p0.y(), 2e-4);
+    EXPECT_LE((p1 - p0).head<2>().norm(), 0.01);
     EXPECT_LE(p1.z(), p0.z() + 2e-4);
     // Resting: on the table or on another body (within the contact tolerance and the
     // quantum), not in the air.
@@ -555,10 +554,11 @@ TEST_F(TwoSticks, AGraspedBodyMovesWithTheActorAndAReleasedOneStays) {
                               .distance);
     }
     EXPECT_LE(gap, scene.tolerances.contact + 1e-3);
-    // Lying as at the start: its own z axis still upright.
+    // Lying about as at the start (leaning on another stick at most): its own z axis within
+    // 15 degrees of where it was.
     Eigen::Vector3d up0 = scene.initial.bodies[x].X_WB.rotation().col(2);
     Eigen::Vector3d up1 = after.bodies[x].X_WB.rotation().col(2);
-    EXPECT_GT(up0.dot(up1), 0.999);
+    EXPECT_GT(up0.dot(up1), std::cos(15 * M_PI / 180));
   };
   came_to_rest(b, unhooked->state, long_stick);
   auto released = steps.release(unhooked->state, short_stick);
@@ -841,7 +841,8 @@ TEST_F(TwoSticks, TheMotionOfAGraspIsFreeOfCollisionAllTheWay) {
 // head rise above the wall, else no motion, and the reason names the wall.
 std::string wall_world(double wall_top) {
   char text[1024];
-  std::snprintf(text, sizeof text, R"(environment:
+  std::snprintf(text, sizeof text, R"(physics: {initial: keep}
+environment:
   resolution: 0.01
   boxes:
     - {name: wall, min: [0.09, -0.3, 0.0], max: [0.11, 0.3, %.3f]}
@@ -1020,7 +1021,8 @@ TEST(Motion, AStepWithTheSameInputsIsRecognisedAndOneWithABodyInTheWayIsNot) {
 // sampled try spends its budget and says so, without calling it impossible.
 std::string window_world(bool ball_in_window) {
   char text[1024];
-  std::snprintf(text, sizeof text, R"(environment:
+  std::snprintf(text, sizeof text, R"(physics: {initial: keep}
+environment:
   resolution: 0.01
   boxes:
     - {name: wall-low, min: [0.09, -0.3, 0.0], max: [0.11, 0.3, 0.20]}
@@ -1100,7 +1102,8 @@ TEST(Motion, ADetourThroughAWindowIsFoundByTheSampledTryAlone) {
 // (2.02 mm at the closest approach, 1.91 mm at the nearest sample): the check looks between the
 // samples where their depths leave less than half the step to the bound, and finds it.
 TEST(Motion, TheDenseCheckFindsTheDeepestPointBetweenItsSamples) {
-  const Scene scene = read_world_text(R"(environment:
+  const Scene scene = read_world_text(R"(physics: {initial: keep}
+environment:
   resolution: 0.01
   boxes:
     - {name: block, min: [-0.1, -0.1, -0.1], max: [0.0, 0.1, 0.0]}

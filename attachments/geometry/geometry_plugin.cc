@@ -28,6 +28,8 @@
 // longer: transition_cost).
 #include <glog/logging.h>
 
+#include <cstdio>
+
 #include <betty/plugin.hpp>
 #include <cctype>
 #include <cmath>
@@ -119,6 +121,7 @@ class GeometryPlugin : public betty::Plugin {
     } catch (const geo::WorldFileError& e) {
       throw betty::InputError(e.what());
     }
+    for (const std::string& w : scene_.warnings) std::fprintf(stderr, "%s\n", w.c_str());
     // The world file's motion (default plan), unless the option says otherwise.
     const auto given = options.find("motion");
     const std::string motion = given != options.end() ? given->second : scene_.refine.motion;

@@ -1,0 +1,450 @@
+#include "geometry/physics.h"
+
+#include <mujoco/mujoco.h>
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <mutex>
+#include <new>
+#include <stdexcept>
+#include <tuple>
+
+namespace betty::geometry {
+
+namespace {
+
+// MuJoCo calls its error callback where it cannot go on (out of memory, a bad model at run
+// time); the default one ends the process. Set once, before the first model: it throws.
+[[noreturn]] void throw_mujoco_error(const char* message) {
+  throw std::runtime_error(std::string("MuJoCo: ") + message);
+}
+void ignore_mujoco_warning(const char*) {}
+void install_mujoco_handlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mju_user_error = throw_mujoco_error;
+    mju_user_warning = ignore_mujoco_warning;
+  });
+}
+
+void num(std::string& out, double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  out += buf;
+}
+void vec(std::string& out, const Eigen::Vector3d& v) {
+  num(out, v.x());
+  out += ' ';
+  num(out, v.y());
+  out += ' ';
+  num(out, v.z());
+}
+// pos="..." quat="w x y z"
+void placement(std::string& out, const Eigen::Isometry3d& X) {
+  out += " pos=\"";
+  vec(out, X.translation());
+  Eigen::Quaterniond q(X.rotation());
+  q.normalize();
+  out += "\" quat=\"";
+  num(out, q.w());
+  out += ' ';
+  num(out, q.x());
+  out += ' ';
+  num(out, q.y());
+  out += ' ';
+  num(out, q.z());
+  out += '"';
+}
+
+// MuJoCo's cylinders and capsules lie along z, the scene's along x: turned about y.
+Eigen::Isometry3d along_x() {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  return X;
+}
+
+Eigen::AlignedBox3d mesh_box(const Mesh& m) {
+  Eigen::AlignedBox3d b;
+  for (const Eigen::Vector3d& v : m.vertices) b.extend(v);
+  return b;
+}
+
+// The shape's box in its own frame.
+Eigen::AlignedBox3d shape_box(const Shape& shape) {
+  if (const Mesh* m = std::get_if<Mesh>(&shape)) return mesh_box(*m);
+  const Eigen::Vector3d h(half_length_x(shape), bounding_radius(shape), half_height_z(shape));
+  return {-h, h};
+}
+
+struct Writer {
+  std::string assets, world;
+  int meshes = 0;
+
+  // A geom of `shape` at X (relative to its body, or to W for a fixed one).
+  void geom(std::string& out, const Shape& shape, const Eigen::Isometry3d& X, double friction,
+            double density) {
+    out += "<geom";
+    std::visit(
+        [&](const auto& sh) {
+          using T = std::decay_t<decltype(sh)>;
+          if constexpr (std::is_same_v<T, Box>) {
+            out += " type=\"box\" size=\"";
+            vec(out, sh.size / 2);
+            out += '"';
+            placement(out, X);
+          } else if constexpr (std::is_same_v<T, Sphere>) {
+            out += " type=\"sphere\" size=\"";
+            num(out, sh.radius);
+            out += '"';
+            placement(out, X);
+          } else if constexpr (std::is_same_v<T, Cylinder> || std::is_same_v<T, Capsule>) {
+            out += std::is_same_v<T, Cylinder> ? " type=\"cylinder\" size=\"" : " type=\"capsule\" size=\"";
+            num(out, sh.radius);
+            out += ' ';
+            num(out, sh.length / 2);
+            out += '"';
+            placement(out, X * along_x());
+          } else {
+            const std::string name = "mesh" + std::to_string(meshes++);
+            assets += "<mesh name=\"" + name + "\" vertex=\"";
+            for (const Eigen::Vector3d& v : sh.vertices) {
+              vec(assets, v);
+              assets += ' ';
+            }
+            assets += "\"/>\n";
+            out += " type=\"mesh\" mesh=\"" + name + "\"";
+            placement(out, X);
+          }
+        },
+        shape);
+    out += " friction=\"";
+    num(out, friction);
+    out += " 0.01 0.0003\"";
+    if (density > 0) {
+      out += " density=\"";
+      num(out, density);
+      out += '"';
+    }
+    out += "/>\n";
+  }
+};
+
+}  // namespace
+
+std::vector<int> body_group(const WorldState& s, int x) {
+  std::vector<int> group{x};
+  for (size_t b = 0; b < s.bodies.size(); ++b) {
+    if (static_cast<int>(b) != x && root_holder(s, static_cast<int>(b)) == x)
+      group.push_back(static_cast<int>(b));
+  }
+  return group;
+}
+
+struct Physics::Impl {
+  const Scene& scene;
+  mutable std::once_flag merged_once;
+  mutable std::vector<Eigen::AlignedBox3d> boxes;
+
+  explicit Impl(const Scene& sc) : scene(sc) {}
+
+  // The occupied leaves, per size: runs along x merged, the runs into rectangles along y.
+  void merge() const {
+    const Environment* env = scene.environment.get();
+    if (!env || !env->tree) return;
+    const octomap::OcTree& tree = *env->tree;
+    const unsigned depth = tree.getTreeDepth();
+    // (depth, z, y, x), x y z in units of the leaf's size.
+    std::vector<std::array<int, 4>> leaves;
+    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+      if (!tree.isNodeOccupied(*it)) continue;
+      const unsigned d = it.getDepth();
+      const octomap::OcTreeKey k = it.getKey();
+      const int shift = static_cast<int>(depth - d);
+      leaves.push_back({static_cast<int>(d), k[2] >> shift, k[1] >> shift, k[0] >> shift});
+    }
+    std::sort(leaves.begin(), leaves.end());
+    struct Run {
+      int d, z, y, x, n, rows;
+    };
+    std::vector<Run> runs;
+    for (size_t i = 0; i < leaves.size();) {
+      size_t j = i + 1;
+      while (j < leaves.size() && leaves[j][0] == leaves[i][0] && leaves[j][1] == leaves[i][1] &&
+             leaves[j][2] == leaves[i][2] && leaves[j][3] == leaves[j - 1][3] + 1)
+        ++j;
+      runs.push_back({leaves[i][0], leaves[i][1], leaves[i][2], leaves[i][3],
+                      static_cast<int>(j - i), 1});
+      i = j;
+    }
+    std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) {
+      return std::tie(a.d, a.z, a.x, a.n, a.y) < std::tie(b.d, b.z, b.x, b.n, b.y);
+    });
+    // The lower corner of leaf (x, y, z) of depth d: keys count voxels from -2^(depth-1).
+    const double res = tree.getResolution();
+    const int half = 1 << (depth - 1);
+    for (size_t i = 0; i < runs.size();) {
+      Run r = runs[i];
+      size_t j = i + 1;
+      while (j < runs.size() && runs[j].d == r.d && runs[j].z == r.z && runs[j].x == r.x &&
+             runs[j].n == r.n && runs[j].y == r.y + r.rows) {
+        ++r.rows;
+        ++j;
+      }
+      const double size = res * (1 << (depth - r.d));
+      const Eigen::Vector3d lo = Eigen::Vector3d(r.x, r.y, r.z) * size -
+                                 Eigen::Vector3d::Constant(half * res);
+      boxes.emplace_back(lo, lo + Eigen::Vector3d(r.n * size, r.rows * size, size));
+      i = j;
+    }
+  }
+
+  const std::vector<Eigen::AlignedBox3d>& environment() const {
+    std::call_once(merged_once, [this] { merge(); });
+    return boxes;
+  }
+};
+
+Physics::Physics(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
+Physics::~Physics() = default;
+
+const std::vector<Eigen::AlignedBox3d>& Physics::environment_boxes() const {
+  return impl_->environment();
+}
+
+namespace {
+
+// Where the falling groups may go: around them by Physics::kReach, down to below everything.
+Eigen::AlignedBox3d reach_of(const Scene& scene, const WorldState& s,
+                             const std::vector<std::vector<int>>& groups) {
+  Eigen::AlignedBox3d reach;
+  for (const auto& g : groups) {
+    for (int b : g) {
+      const double r = bounding_radius(scene.bodies[b].shape_in(s.bodies[b].form));
+      const Eigen::Vector3d c = s.bodies[b].X_WB.translation();
+      reach.extend(c - Eigen::Vector3d::Constant(r));
+      reach.extend(c + Eigen::Vector3d::Constant(r));
+    }
+  }
+  reach.min() -= Eigen::Vector3d(Physics::kReach, Physics::kReach, Physics::kReach);
+  reach.max() += Eigen::Vector3d(Physics::kReach, Physics::kReach, 0.05);
+  return reach;
+}
+
+}  // namespace
+
+std::string Physics::model_text(const WorldState& s, const std::vector<int>& roots) const {
+  const Scene& scene = impl_->scene;
+  std::vector<std::vector<int>> groups;
+  std::vector<char> falling(s.bodies.size(), 0);
+  for (int r : roots) {
+    groups.push_back(body_group(s, r));
+    for (int b : groups.back()) falling[b] = 1;
+  }
+  const Eigen::AlignedBox3d reach = reach_of(scene, s, groups);
+  Writer w;
+  for (const Eigen::AlignedBox3d& box : environment_boxes()) {
+    if (!reach.intersects(box)) continue;
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = box.center();
+    w.geom(w.world, Box{box.sizes()}, X, scene.physics.friction, 0);
+  }
+  for (size_t b = 0; b < s.bodies.size(); ++b) {
+    if (falling[b] || held_by_actor(s, static_cast<int>(b))) continue;
+    const Shape& shape = scene.bodies[b].shape_in(s.bodies[b].form);
+    const double r = bounding_radius(shape);
+    Eigen::AlignedBox3d ball(s.bodies[b].X_WB.translation() - Eigen::Vector3d::Constant(r),
+                             s.bodies[b].X_WB.translation() + Eigen::Vector3d::Constant(r));
+    if (!reach.intersects(ball)) continue;
+    w.geom(w.world, shape, s.bodies[b].X_WB, scene.bodies[b].friction, 0);
+  }
+  for (size_t g = 0; g < groups.size(); ++g) {
+    const int root = groups[g][0];
+    const Eigen::Isometry3d& X_WR = s.bodies[root].X_WB;
+    w.world += "<body name=\"fall" + std::to_string(g) + "\"";
+    placement(w.world, X_WR);
+    w.world += ">\n<freejoint/>\n";
+    // A group with a mesh weighs as its box, half full (a mesh's volume needs a closed mesh).
+    bool mesh = false;
+    Eigen::AlignedBox3d box_R;
+    double mass = 0;
+    for (int b : groups[g]) {
+      const Shape& shape = scene.bodies[b].shape_in(s.bodies[b].form);
+      mesh = mesh || std::holds_alternative<Mesh>(shape);
+      const Eigen::Isometry3d X_RB = X_WR.inverse() * s.bodies[b].X_WB;
+      const Eigen::AlignedBox3d sb = shape_box(shape);
+      for (int c = 0; c < 8; ++c)
+        box_R.extend(X_RB * sb.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
+      mass += 0.5 * scene.bodies[b].density * sb.volume();
+    }
+    if (mesh) {
+      const Eigen::Vector3d e = box_R.sizes();
+      mass = std::max(mass, 1e-6);
+      w.world += "<inertial pos=\"";
+      vec(w.world, box_R.center());
+      w.world += "\" mass=\"";
+      num(w.world, mass);
+      w.world += "\" diaginertia=\"";
+      vec(w.world, mass / 12 *
+                       Eigen::Vector3d(e.y() * e.y() + e.z() * e.z(), e.x() * e.x() + e.z() * e.z(),
+                                       e.x() * e.x() + e.y() * e.y()));
+      w.world += "\"/>\n";
+    }
+    for (int b : groups[g]) {
+      const Shape& shape = scene.bodies[b].shape_in(s.bodies[b].form);
+      w.geom(w.world, shape, X_WR.inverse() * s.bodies[b].X_WB, scene.bodies[b].friction,
+             mesh ? 0 : scene.bodies[b].density);
+    }
+    w.world += "</body>\n";
+  }
+  std::string xml;
+  xml += "<mujoco model=\"betty\">\n<compiler angle=\"radian\" boundmass=\"1e-7\" "
+         "boundinertia=\"1e-12\"/>\n<option timestep=\"";
+  num(xml, kTimestep);
+  xml += "\" gravity=\"0 0 -9.81\" cone=\"elliptic\"><flag multiccd=\"enable\"/></option>\n"
+         "<default><geom condim=\"6\" solref=\"0.004 1\" solimp=\"0.95 0.99 0.001\"/></default>\n";
+  // Room for every contact: MuJoCo 2.2's buffers have a fixed size (100 contacts by default),
+  // and where they are full, contacts are dropped and bodies fall through what holds them.
+  int falling_geoms = 0;
+  for (const auto& g : groups) falling_geoms += static_cast<int>(g.size());
+  // Its constraint matrix is dense (njmax squared): a few hundred contacts at most, so that
+  // what falls together is a few bodies (Physics::clusters).
+  const int ncon = std::min(kMaxContacts, 60 + 30 * falling_geoms);
+  xml += "<size nconmax=\"" + std::to_string(ncon) + "\" njmax=\"" + std::to_string(6 * ncon) +
+         "\"/>\n";
+  if (!w.assets.empty()) xml += "<asset>\n" + w.assets + "</asset>\n";
+  xml += "<worldbody>\n" + w.world + "</worldbody>\n</mujoco>\n";
+  return xml;
+}
+
+namespace {
+
+struct Model {
+  mjModel* m = nullptr;
+  mjData* d = nullptr;
+  ~Model() {
+    if (d) mj_deleteData(d);
+    if (m) mj_deleteModel(m);
+  }
+};
+
+// The model compiled from MJCF text in memory.
+void load(Model& out, const std::string& xml) {
+  install_mujoco_handlers();
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  const char* name = "betty.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0)
+    throw std::runtime_error("MuJoCo: cannot make its in-memory file");
+  const int i = mj_findFileVFS(vfs.get(), name);
+  std::memcpy(vfs->filedata[i], xml.data(), xml.size());
+  char error[1000] = "";
+  out.m = mj_loadXML(name, vfs.get(), error, sizeof error);
+  mj_deleteVFS(vfs.get());
+  if (!out.m) throw std::runtime_error(std::string("MuJoCo refuses betty's model: ") + error);
+  out.d = mj_makeData(out.m);
+  if (!out.d) throw std::bad_alloc();
+}
+
+Eigen::Isometry3d free_pose(const mjData* d, int qadr) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(d->qpos[qadr], d->qpos[qadr + 1], d->qpos[qadr + 2]);
+  X.linear() = Eigen::Quaterniond(d->qpos[qadr + 3], d->qpos[qadr + 4], d->qpos[qadr + 5],
+                                  d->qpos[qadr + 6])
+                   .normalized()
+                   .toRotationMatrix();
+  return X;
+}
+
+}  // namespace
+
+std::optional<WorldState> Physics::settle(const WorldState& s, const std::vector<int>& roots,
+                                          SettleReport* report) const {
+  SettleReport local;
+  SettleReport& r = report ? *report : local;
+  r = SettleReport{};
+  const Scene& scene = impl_->scene;
+  if (roots.empty()) {
+    r.at_rest = true;
+    return s;
+  }
+  std::vector<std::vector<int>> groups;
+  for (int root : roots) groups.push_back(body_group(s, root));
+  const Eigen::AlignedBox3d reach = reach_of(scene, s, groups);
+  Model model;
+  load(model, model_text(s, roots));
+  mjModel* m = model.m;
+  mjData* d = model.d;
+  // Each group's free joint, and the lever of its farthest point (for the rest speed).
+  std::vector<int> qadr, vadr;
+  std::vector<double> lever;
+  for (size_t g = 0; g < groups.size(); ++g) {
+    const int body = mj_name2id(m, mjOBJ_BODY, ("fall" + std::to_string(g)).c_str());
+    const int joint = m->body_jntadr[body];
+    qadr.push_back(m->jnt_qposadr[joint]);
+    vadr.push_back(m->jnt_dofadr[joint]);
+    double reach_r = 0;
+    for (int b : groups[g])
+      reach_r = std::max(reach_r, (s.bodies[b].X_WB.translation() -
+                                   s.bodies[groups[g][0]].X_WB.translation())
+                                          .norm() +
+                                      bounding_radius(scene.bodies[b].shape_in(s.bodies[b].form)));
+    lever.push_back(reach_r);
+    // The nudge, about the horizontal axis across the body (body frame for MuJoCo's free joint
+    // angular velocity).
+    const Eigen::Matrix3d R = s.bodies[groups[g][0]].X_WB.rotation();
+    Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(R.col(0));
+    if (across.norm() < 1e-6) across = Eigen::Vector3d::UnitY();
+    const Eigen::Vector3d w_B = R.transpose() * (kNudge * across.normalized());
+    for (int k = 0; k < 3; ++k) d->qvel[vadr[g] + 3 + k] = w_B[k];
+  }
+  const int max_steps = static_cast<int>(kMaxSeconds / kTimestep);
+  const int rest_steps = static_cast<int>(kRestSeconds / kTimestep);
+  int still = 0;
+  for (r.steps = 0; r.steps < max_steps; ++r.steps) {
+    mj_step(m, d);
+    if (d->warning[mjWARN_CONTACTFULL].number > 0 || d->warning[mjWARN_CNSTRFULL].number > 0 ||
+        d->warning[mjWARN_BADQACC].number > 0) {
+      r.seconds = (r.steps + 1) * kTimestep;
+      r.why = "'" + scene.bodies[groups[0][0]].name +
+              "' is not simulated: the engine ran out of room for contacts or diverged";
+      return std::nullopt;
+    }
+    double speed = 0;
+    for (size_t g = 0; g < groups.size(); ++g) {
+      const Eigen::Vector3d p(d->qpos[qadr[g]], d->qpos[qadr[g] + 1], d->qpos[qadr[g] + 2]);
+      if (!reach.contains(p) || !std::isfinite(p.squaredNorm())) {
+        r.seconds = (r.steps + 1) * kTimestep;
+        r.why = "'" + scene.bodies[groups[g][0]].name + "' falls out of the world";
+        return std::nullopt;
+      }
+      const double v = Eigen::Vector3d(d->qvel[vadr[g]], d->qvel[vadr[g] + 1], d->qvel[vadr[g] + 2]).norm();
+      const double w = Eigen::Vector3d(d->qvel[vadr[g] + 3], d->qvel[vadr[g] + 4], d->qvel[vadr[g] + 5]).norm();
+      speed = std::max(speed, v + w * lever[g]);
+    }
+    still = speed < kRestSpeed ? still + 1 : 0;
+    if (still >= rest_steps && r.steps * kTimestep >= 2 * kRestSeconds) {
+      r.at_rest = true;
+      ++r.steps;
+      break;
+    }
+  }
+  r.seconds = r.steps * kTimestep;
+  if (!r.at_rest) {
+    r.why = "'" + scene.bodies[groups[0][0]].name + "' is still moving after " +
+            std::to_string(static_cast<int>(kMaxSeconds)) + " s of simulation";
+    return std::nullopt;
+  }
+  WorldState out = s;
+  for (size_t g = 0; g < groups.size(); ++g) {
+    const Eigen::Isometry3d X_new = free_pose(d, qadr[g]);
+    const Eigen::Isometry3d delta = X_new * s.bodies[groups[g][0]].X_WB.inverse();
+    for (int b : groups[g]) out.bodies[b].X_WB = delta * s.bodies[b].X_WB;
+  }
+  return out;
+}
+
+}  // namespace betty::geometry

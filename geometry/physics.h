@@ -1,0 +1,89 @@
+// Physics: where things let go come to rest, simulated in MuJoCo (whose types stay in physics.cc).
+//
+//   Physics physics(scene);                       // the environment merged into boxes once
+//   SettleReport why;
+//   std::optional<WorldState> rest = physics.settle(s, {stick}, &why);
+//
+// The model given to the engine: the environment's occupied voxels merged into boxes (runs along
+// x, then rows along y, of the tree's leaves, so that it is the very obstacle FCL answers for);
+// the bodies that fall (each with what hangs on it, one rigid body) as free bodies of their
+// shapes; every other free body as a fixed obstacle of its shape; nothing of the actor and of
+// what it holds (it draws back). Cylinders and capsules lie along x as in the scene; a mesh
+// collides as its convex hull (MuJoCo's rule) and weighs as the box around it, half full.
+// Contacts are soft but stiff (solref 4 ms), with sliding, torsional and rolling friction
+// (condim 6) and several contact points between convex shapes (multiccd), so that a cylinder
+// lies still on a box instead of rocking on one point.
+//
+// A body at rest on a point of unstable balance (a stick across the top of a ball, exactly above
+// its centre) stays there in a simulation without noise. Each falling body therefore starts
+// with a small turn (Physics::kNudge rad/s about the horizontal axis across it): what is
+// supported comes back to rest, what balances by accident tips.
+//
+// docs/physics.md says what is simulated and what is not.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "geometry/scene.h"
+
+namespace betty::geometry {
+
+class Collider;  // geometry/collision.h
+
+struct SettleReport {
+  double seconds = 0;  // simulated time
+  int steps = 0;
+  bool at_rest = false;
+  std::string why;  // where there is no resting pose: why
+};
+
+class Physics {
+ public:
+  static constexpr double kTimestep = 0.001;   // s
+  static constexpr double kMaxSeconds = 4;     // simulated time before "still moving"
+  static constexpr double kRestSpeed = 0.002;  // m/s, every point of every falling body ...
+  static constexpr double kRestSeconds = 0.1;  // ... for this long: at rest
+  static constexpr double kNudge = 0.3;       // rad/s
+  // How far a falling body may travel sideways from where it starts (m): the obstacles within
+  // it are given to the engine; a body that leaves it, or falls below the lowest, has left the
+  // world.
+  static constexpr double kReach = 0.5;
+  static constexpr int kMaxContacts = 300;  // in one simulation
+
+  explicit Physics(const Scene& scene);
+  ~Physics();
+  Physics(const Physics&) = delete;
+  Physics& operator=(const Physics&) = delete;
+
+  // The free bodies `roots` (each with what hangs on it) fall from their poses in s under
+  // gravity until every one is at rest. Their new poses, unquantised; none where one leaves the
+  // world or is still moving after kMaxSeconds (report->why says which).
+  std::optional<WorldState> settle(const WorldState& s, const std::vector<int>& roots,
+                                   SettleReport* report = nullptr) const;
+
+  // The MJCF text settle() gives the engine (for tests and `betty simulate --mjcf`).
+  std::string model_text(const WorldState& s, const std::vector<int>& roots) const;
+
+  // The environment as the engine sees it: merged boxes.
+  const std::vector<Eigen::AlignedBox3d>& environment_boxes() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The group of x: x and every body whose chain of holders ends at x.
+std::vector<int> body_group(const WorldState& s, int x);
+
+// x and its group lowered straight down onto what is below (the environment, the free bodies
+// outside the group not carried by the actor) until they rest on it, within a quarter of the
+// contact tolerance deep (measured exactly for spheres and capsules on voxels). False where
+// nothing is below within max_drop; true and s unchanged where the group already collides.
+bool lower_onto_support(const Scene& scene, const Collider& collider, WorldState& s, int x,
+                        double max_drop = 1.0);
+
+}  // namespace betty::geometry

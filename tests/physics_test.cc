@@ -1,0 +1,155 @@
+// The physics (geometry/physics.h) against the real MuJoCo, no mocks: what is let go falls, tips
+// and comes to rest where a simulation puts it, and the steps that let go use it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "geometry/collision.h"
+#include "geometry/physics.h"
+#include "geometry/scene.h"
+#include "geometry/steps.h"
+#include "geometry/world_file.h"
+
+namespace {
+
+using namespace betty::geometry;
+
+const std::string kSource = BETTY_SOURCE_DIR;
+
+// A table (top at z = 0.1) on a floor (top at z = 0), a crow at its near edge, and `bodies`.
+std::string table_world(const std::string& bodies,
+                        const std::string& physics = "physics: {settle: true}\n") {
+  return R"(environment:
+  resolution: 0.005
+  boxes:
+    - {name: floor, min: [-0.5, -0.5, -0.02], max: [1.0, 0.5, 0.0]}
+    - {name: table, min: [0.1, -0.2, 0.0], max: [0.5, 0.2, 0.1]}
+actor:
+  pose: {xyz: [0.05, 0, 0.15]}
+  region:
+    - {min: [0.0, -0.15, 0.13], max: [0.14, 0.15, 0.17]}
+)" + physics + "bodies:\n" +
+         bodies;
+}
+
+Eigen::Isometry3d at(double x, double y, double z, double yaw = 0) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(x, y, z);
+  X.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return X;
+}
+
+struct World {
+  Scene scene;
+  Collider collider;
+  Steps steps;
+  explicit World(const std::string& text)
+      : scene(read_world_text(text, "w.yaml")), collider(scene), steps(scene, collider) {}
+  // The beak holding body b at X_WB (the head where it is), as if it had been taken.
+  WorldState holding(const std::string& name, const Eigen::Isometry3d& X_WB) const {
+    WorldState s = scene.initial;
+    const int b = scene.body_index(name);
+    s.bodies[b].holder = BodyState::kActor;
+    s.bodies[b].X_WB = X_WB;
+    return s;
+  }
+  const Eigen::Isometry3d& pose(const WorldState& s, const std::string& name) const {
+    return s.bodies[scene.body_index(name)].X_WB;
+  }
+};
+
+TEST(Physics, AStickLetGoOnABallEndsOnTheTable) {
+  // The ball lies on the table; the stick is let go across its top, exactly above its centre
+  // (a balance no stick keeps).
+  World w(table_world(R"(  ball:
+    sphere: {radius: 0.02}
+    pose: {xyz: [0.3, 0, 0.12]}
+  stick:
+    capsule: {radius: 0.004, length: 0.1}
+    pose: {xyz: [0.3, 0.1, 0.1045]}
+)"));
+  const WorldState s = w.holding("stick", at(0.3, 0, 0.1445, 0.3));
+  std::optional<StepOutcome> out = w.steps.release(s, w.scene.body_index("stick"));
+  ASSERT_TRUE(out);
+  const Eigen::Isometry3d& X = w.pose(out->state, "stick");
+  // It lies with one end on the table and leans on the ball, or lies on the table beside it:
+  // not on top of the ball.
+  EXPECT_LT(X.translation().z(), 0.13) << X.translation().transpose();
+  EXPECT_EQ(out->state.bodies[w.scene.body_index("stick")].holder, BodyState::kFree);
+  EXPECT_GT(w.steps.stats().settles, 0u);
+}
+
+
+// A stick let go along x over the table's near edge (x = 0.1), its centre of mass `over` beyond
+// the edge (negative: on the table).
+struct OverTheEdge {
+  std::optional<StepOutcome> out;
+  Eigen::Isometry3d X;
+};
+OverTheEdge let_go_over_the_edge(double over, bool floor = true) {
+  std::string text = table_world(R"(  stick:
+    capsule: {radius: 0.004, length: 0.1}
+    pose: {xyz: [0.3, 0.1, 0.1045]}
+)");
+  if (!floor) text.replace(text.find("    - {name: floor"), text.find("    - {name: table") - text.find("    - {name: floor"), "");
+  World w(text);
+  const WorldState s = w.holding("stick", at(0.1 - over, -0.1, 0.12));
+  OverTheEdge r;
+  r.out = w.steps.release(s, w.scene.body_index("stick"));
+  if (r.out) r.X = w.pose(r.out->state, "stick");
+  return r;
+}
+
+TEST(Physics, AStickLetGoOverTheTablesEdgeStaysWhereItsCentreIsOverTheTable) {
+  for (double over : {-0.03, -0.01, -0.003}) {
+    const OverTheEdge r = let_go_over_the_edge(over);
+    ASSERT_TRUE(r.out) << over;
+    EXPECT_NEAR(r.X.translation().z(), 0.104, 3e-4) << over;
+    EXPECT_NEAR(r.X.translation().x(), 0.1 - over, 1e-3) << over;
+    EXPECT_NEAR(Eigen::AngleAxisd(r.X.rotation()).angle(), 0, 0.01) << over;
+  }
+}
+
+TEST(Physics, AStickLetGoOverTheTablesEdgeTipsOffWhereItsCentreIsBeyondIt) {
+  for (double over : {0.003, 0.01, 0.03}) {
+    const OverTheEdge r = let_go_over_the_edge(over);
+    ASSERT_TRUE(r.out) << over;
+    // On the floor (z = 0), or leaning on the table's side with an end on the floor.
+    EXPECT_LT(r.X.translation().z(), 0.06) << over << ": " << r.X.translation().transpose();
+    EXPECT_LT(r.X.translation().x(), 0.1) << over;
+  }
+}
+
+TEST(Physics, AStickThatTipsOffIntoNothingHasNoOutcome) {
+  EXPECT_TRUE(let_go_over_the_edge(-0.01, false).out);
+  EXPECT_FALSE(let_go_over_the_edge(0.01, false).out);
+}
+
+
+// The engine's environment is the tree's occupied leaves, merged: every leaf inside one box,
+// the same volume, fewer boxes.
+TEST(Physics, TheEnvironmentIsTheTreesLeavesMergedIntoBoxes) {
+  for (const char* floor : {"[-2, -2, -0.02], max: [2, 2, 0.0]", "[0.003, -0.2, 0.0], max: [0.5, 0.2, 0.1]"}) {
+    const Scene scene = read_world_text(std::string("physics: {initial: keep}\nenvironment:\n  resolution: 0.005\n  boxes:\n    - {min: ") + floor + "}\n" + R"(actor:
+  pose: {xyz: [0, 0, 0.3]}
+  region:
+    - {min: [-0.1, -0.1, 0.25], max: [0.1, 0.1, 0.35]}
+)", "w.yaml");
+    const Physics physics(scene);
+    const std::vector<Eigen::AlignedBox3d>& boxes = physics.environment_boxes();
+    const std::vector<Eigen::AlignedBox3d> leaves = scene.environment->occupied_boxes();
+    double merged = 0, total = 0;
+    for (const auto& b : boxes) merged += b.volume();
+    for (const auto& l : leaves) {
+      total += l.volume();
+      bool inside = false;
+      for (const auto& b : boxes) inside = inside || b.contains(l.center());
+      ASSERT_TRUE(inside) << l.center().transpose();
+    }
+    EXPECT_NEAR(merged, total, 1e-9 * total);
+    EXPECT_LT(boxes.size(), leaves.size());
+  }
+}
+
+}  // namespace
