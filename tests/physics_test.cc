@@ -152,4 +152,63 @@ TEST(Physics, TheEnvironmentIsTheTreesLeavesMergedIntoBoxes) {
   }
 }
 
+
+// The initial world: a body written in the air is settled first, with a warning that names its
+// place, or refused, or kept, as the world file says; one written at rest is read as written.
+TEST(Physics, ABodyNotAtRestInTheInitialWorldIsSettledWithAWarningOrRefused) {
+  const std::string floating = R"(  ball:
+    sphere: {radius: 0.02}
+    pose: {xyz: [0.3, 0, 0.62]}
+  stick:
+    capsule: {radius: 0.004, length: 0.1}
+    pose: {xyz: [0.3, 0.1, 0.1045]}
+)";
+  const Scene settled = read_world_text(table_world(floating, ""), "w.yaml");
+  ASSERT_EQ(settled.warnings.size(), 1u);
+  EXPECT_EQ(settled.warnings[0].rfind("w.yaml:13:11: warning: body 'ball' is not at rest in the "
+                                      "initial world: it moves 5",
+                                      0),
+            0u)
+      << settled.warnings[0];
+  const Eigen::Vector3d ball = settled.initial.bodies[settled.body_index("ball")].X_WB.translation();
+  EXPECT_NEAR(ball.z(), 0.12, 3e-4);
+  EXPECT_NEAR(ball.head<2>().norm(), 0.3, 0.01);
+  // The stick lay on the table as written: its pose is the file's.
+  const Eigen::Vector3d stick =
+      settled.initial.bodies[settled.body_index("stick")].X_WB.translation();
+  EXPECT_LT((stick - Eigen::Vector3d(0.3, 0.1, 0.1045)).norm(), 1e-9);
+
+  try {
+    read_world_text(table_world(floating, "physics: {initial: refuse}\n"), "w.yaml");
+    ADD_FAILURE() << "a world not at rest was read with initial: refuse";
+  } catch (const WorldFileError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("w.yaml:14:11: error: body 'ball' is not at rest", 0),
+              0u)
+        << e.what();
+  }
+  const Scene kept = read_world_text(table_world(floating, "physics: {initial: keep}\n"), "w.yaml");
+  EXPECT_TRUE(kept.warnings.empty());
+  EXPECT_NEAR(kept.initial.bodies[kept.body_index("ball")].X_WB.translation().z(), 0.62, 1e-9);
+}
+
+TEST(Physics, AnInitialStickOverTheEdgeTipsOntoTheFloorAndOneOverNothingIsRefused) {
+  const std::string over = R"(  stick:
+    capsule: {radius: 0.004, length: 0.1}
+    pose: {xyz: [0.08, -0.1, 0.1045]}
+)";
+  const Scene tipped = read_world_text(table_world(over, ""), "w.yaml");
+  ASSERT_EQ(tipped.warnings.size(), 1u);
+  EXPECT_LT(tipped.initial.bodies[0].X_WB.translation().z(), 0.06);
+  std::string text = table_world(over, "");
+  text.replace(text.find("    - {name: floor"),
+               text.find("    - {name: table") - text.find("    - {name: floor"), "");
+  try {
+    read_world_text(text, "w.yaml");
+    ADD_FAILURE() << "a stick that falls into nothing was read";
+  } catch (const WorldFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("'stick' falls out of the world"), std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
