@@ -64,3 +64,9 @@ target_include_directories(motion_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(motion_bench PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GEOMETRY_PLUGIN="$<TARGET_FILE:geometry>")
 add_dependencies(motion_bench geometry)
+
+# The physics (geometry/physics.h): the initial-world check and settling against lowering.
+add_executable(physics_bench physics_bench.cc)
+target_link_libraries(physics_bench PRIVATE betty_geometry)
+target_include_directories(physics_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(physics_bench PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -206,3 +206,9 @@ target_link_libraries(betty_physics_tests PRIVATE betty_geometry GTest::gtest_ma
 target_compile_definitions(betty_physics_tests PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(betty_physics_tests PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(betty_physics_tests PROPERTIES TIMEOUT 300)
+# The physics benchmark runs and prints its table (a smoke test: no timing is judged).
+if(TARGET physics_bench)
+  add_test(NAME Bench.PhysicsBenchPrintsATable COMMAND physics_bench --repeat 1)
+  set_tests_properties(Bench.PhysicsBenchPrintsATable PROPERTIES
+    PASS_REGULAR_EXPRESSION "one-stick +[0-9.]+ +[0-9.]+ +[1-9][0-9]* +[0-9.]+ +[0-9.]+")
+endif()
