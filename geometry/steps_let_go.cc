@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "geometry/arm.h"
 #include "geometry/physics.h"
@@ -174,7 +175,12 @@ bool Steps::settle(WorldState& s, int x, std::string* why) const {
     if (touches) roots.push_back(o);
   }
   SettleReport report;
-  std::optional<WorldState> rest = physics_.settle(s, roots, &report);
+  std::optional<WorldState> rest;
+  try {
+    rest = physics_.settle(s, roots, &report);
+  } catch (const std::runtime_error& e) {  // the engine refuses the model or fails in it
+    report.why = e.what();
+  }
   ++stats_.settles;
   stats_.simulated_seconds += report.seconds;
   if (!rest) {
