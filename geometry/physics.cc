@@ -310,8 +310,8 @@ std::string Physics::model_text(const WorldState& s, const std::vector<int>& roo
   // and where they are full, contacts are dropped and bodies fall through what holds them.
   int falling_geoms = 0;
   for (const auto& g : groups) falling_geoms += static_cast<int>(g.size());
-  // Its constraint matrix is dense (njmax squared): a few hundred contacts at most, so that
-  // what falls together is a few bodies (Physics::clusters).
+  // Its constraint matrix is dense (njmax squared): a few hundred contacts at most, so what falls
+  // together must be a few bodies (the initial world is simulated per cluster of touching ones).
   const int ncon = std::min(kMaxContacts, 60 + 30 * falling_geoms);
   xml += "<size nconmax=\"" + std::to_string(ncon) + "\" njmax=\"" + std::to_string(6 * ncon) +
          "\"/>\n";
@@ -409,7 +409,8 @@ std::optional<WorldState> Physics::settle(const WorldState& s, const std::vector
     if (d->warning[mjWARN_CONTACTFULL].number > 0 || d->warning[mjWARN_CNSTRFULL].number > 0 ||
         d->warning[mjWARN_BADQACC].number > 0) {
       r.seconds = (r.steps + 1) * kTimestep;
-      r.why = "'" + scene.bodies[groups[0][0]].name +
+      r.body = groups[0][0];
+      r.why = "'" + scene.bodies[r.body].name +
               "' is not simulated: the engine ran out of room for contacts or diverged";
       return std::nullopt;
     }
@@ -418,7 +419,8 @@ std::optional<WorldState> Physics::settle(const WorldState& s, const std::vector
       const Eigen::Vector3d p(d->qpos[qadr[g]], d->qpos[qadr[g] + 1], d->qpos[qadr[g] + 2]);
       if (!reach.contains(p) || !std::isfinite(p.squaredNorm())) {
         r.seconds = (r.steps + 1) * kTimestep;
-        r.why = "'" + scene.bodies[groups[g][0]].name + "' falls out of the world";
+        r.body = groups[g][0];
+        r.why = "'" + scene.bodies[r.body].name + "' falls out of the world";
         return std::nullopt;
       }
       const double v = Eigen::Vector3d(d->qvel[vadr[g]], d->qvel[vadr[g] + 1], d->qvel[vadr[g] + 2]).norm();
@@ -434,7 +436,8 @@ std::optional<WorldState> Physics::settle(const WorldState& s, const std::vector
   }
   r.seconds = r.steps * kTimestep;
   if (!r.at_rest) {
-    r.why = "'" + scene.bodies[groups[0][0]].name + "' is still moving after " +
+    r.body = groups[0][0];
+    r.why = "'" + scene.bodies[r.body].name + "' is still moving after " +
             std::to_string(static_cast<int>(kMaxSeconds)) + " s of simulation";
     return std::nullopt;
   }

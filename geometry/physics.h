@@ -38,7 +38,8 @@ struct SettleReport {
   double seconds = 0;  // simulated time
   int steps = 0;
   bool at_rest = false;
-  std::string why;  // where there is no resting pose: why
+  std::string why;  // where there is no resting pose: why,
+  int body = -1;    // and about which body
 };
 
 class Physics {
@@ -48,9 +49,8 @@ class Physics {
   static constexpr double kRestSpeed = 0.002;  // m/s, every point of every falling body ...
   static constexpr double kRestSeconds = 0.1;  // ... for this long: at rest
   static constexpr double kNudge = 0.3;       // rad/s
-  // How far a falling body may travel sideways from where it starts (m): the obstacles within
-  // it are given to the engine; a body that leaves it, or falls below the lowest, has left the
-  // world.
+  // How far a falling body may travel from where it starts, sideways and down (m): the obstacles
+  // within it are given to the engine; a body that leaves it has left the world.
   static constexpr double kReach = 0.5;
   static constexpr int kMaxContacts = 300;  // in one simulation
 
@@ -85,5 +85,21 @@ std::vector<int> body_group(const WorldState& s, int x);
 // nothing is below within max_drop; true and s unchanged where the group already collides.
 bool lower_onto_support(const Scene& scene, const Collider& collider, WorldState& s, int x,
                         double max_drop = 1.0);
+
+// The roots (of `roots`) whose groups moved by more than `threshold` at some point from `before`
+// to `after` (the engine's poses), the lowest in `after` first.
+std::vector<int> moved_roots(const Scene& scene, const WorldState& before,
+                             const WorldState& after, const std::vector<int>& roots,
+                             double threshold);
+
+// The groups of `roots` take their poses in `engine`, in that order, each then lifted by 1, 2 or
+// 4 contact tolerances until clear and lowered onto its support again (lower_onto_support): the
+// engine's contacts are soft, so its pose may lie micrometres in what it rests on or above it;
+// lowered, it rests as the geometry counts contacts. Lowest first, so that what rests on another
+// is lowered onto it where it now lies. False, s unchanged and `why` set, where a group comes to
+// rest wedged (no lift clears it) or nothing is below it.
+bool take_engine_poses(const Scene& scene, const Collider& collider, WorldState& s,
+                       const WorldState& engine, const std::vector<int>& roots,
+                       std::string* why = nullptr);
 
 }  // namespace betty::geometry

@@ -121,6 +121,55 @@ bool lower_onto_support(const Scene& scene, const Collider& collider, WorldState
   return true;
 }
 
+std::vector<int> moved_roots(const Scene& scene, const WorldState& before,
+                             const WorldState& after, const std::vector<int>& roots,
+                             double threshold) {
+  std::vector<std::pair<double, int>> moved;
+  for (int root : roots) {
+    double most = 0;
+    for (int b : body_group(before, root)) {
+      const Eigen::Isometry3d d = before.bodies[b].X_WB.inverse() * after.bodies[b].X_WB;
+      const double r = bounding_radius(scene.bodies[b].shape_in(before.bodies[b].form));
+      most = std::max(most, d.translation().norm() + Eigen::AngleAxisd(d.rotation()).angle() * r);
+    }
+    if (most > threshold) moved.emplace_back(after.bodies[root].X_WB.translation().z(), root);
+  }
+  std::sort(moved.begin(), moved.end());
+  std::vector<int> out;
+  for (const auto& [z, root] : moved) out.push_back(root);
+  return out;
+}
+
+bool take_engine_poses(const Scene& scene, const Collider& collider, WorldState& s,
+                       const WorldState& engine, const std::vector<int>& roots,
+                       std::string* why) {
+  WorldState out = s;
+  for (int root : roots) {
+    const std::vector<int> g = body_group(s, root);
+    std::vector<Piece> pieces_g;
+    for (int b : g) {
+      out.bodies[b].X_WB = engine.bodies[b].X_WB;
+      pieces_g.push_back(Piece::of_body(out, b));
+    }
+    bool placed = false;
+    for (double lift : {1.0, 2.0, 4.0}) {
+      WorldState up = moved_by(out, g, Eigen::Isometry3d(Eigen::Translation3d(
+                                          0, 0, lift * scene.tolerances.contact)));
+      if (!clear_of_support(scene, collider, up, pieces_g)) continue;
+      if (!lower_onto_support(scene, collider, up, root)) break;
+      out = up;
+      placed = true;
+      break;
+    }
+    if (!placed) {
+      if (why) *why = "'" + scene.bodies[root].name + "' comes to rest wedged in what it rests on";
+      return false;
+    }
+  }
+  s = out;
+  return true;
+}
+
 bool Steps::settle(WorldState& s, int x, std::string* why) const {
   const std::vector<int> group = body_group(s, x);
   std::vector<Piece> moved;
@@ -189,48 +238,9 @@ bool Steps::settle(WorldState& s, int x, std::string* why) const {
   }
   // Every group that stayed (within the contact tolerance at every point) lies where it was:
   // physics confirms that it rests there, and letting a thing go where it was taken gives back
-  // the same world bytes. Every other one takes the engine's pose, lowered onto its support
-  // again: the engine's contacts are soft, so the pose may lie a few micrometres in what it
-  // rests on or above it; lifted by the contact tolerance and lowered again, it rests as the
-  // geometry's contacts say (no deeper than a quarter of the tolerance). Lowest first, so that
-  // what rests on another is lowered onto it where it now lies.
-  std::vector<std::pair<double, int>> moved_roots;
-  for (int root : roots) {
-    double most = 0;
-    for (int b : body_group(s, root)) {
-      const Eigen::Isometry3d d = s.bodies[b].X_WB.inverse() * rest->bodies[b].X_WB;
-      const double r = bounding_radius(scene_.bodies[b].shape_in(s.bodies[b].form));
-      most = std::max(most, d.translation().norm() + Eigen::AngleAxisd(d.rotation()).angle() * r);
-    }
-    if (most > scene_.tolerances.contact)
-      moved_roots.emplace_back(rest->bodies[root].X_WB.translation().z(), root);
-  }
-  std::sort(moved_roots.begin(), moved_roots.end());
-  WorldState out = s;
-  for (const auto& [z, root] : moved_roots) {
-    const std::vector<int> g = body_group(s, root);
-    std::vector<Piece> pieces_g;
-    for (int b : g) {
-      out.bodies[b].X_WB = rest->bodies[b].X_WB;
-      pieces_g.push_back(Piece::of_body(out, b));
-    }
-    bool placed = false;
-    for (double lift : {1.0, 2.0, 4.0}) {
-      WorldState up = moved_by(out, g, Eigen::Isometry3d(Eigen::Translation3d(
-                                          0, 0, lift * scene_.tolerances.contact)));
-      if (!clear_of_support(scene_, collider_, up, pieces_g)) continue;
-      if (!lower_onto_support(scene_, collider_, up, root)) break;
-      out = up;
-      placed = true;
-      break;
-    }
-    if (!placed) {
-      if (why) *why = "'" + scene_.bodies[root].name + "' comes to rest wedged in what it rests on";
-      return false;
-    }
-  }
-  s = out;
-  return true;
+  // the same world bytes. Every other one takes the engine's pose.
+  return take_engine_poses(scene_, collider_, s, *rest,
+                           moved_roots(scene_, s, *rest, roots, scene_.tolerances.contact), why);
 }
 
 std::optional<StepOutcome> Steps::release(const WorldState& s, int x) const {

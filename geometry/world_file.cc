@@ -738,56 +738,37 @@ void settle_initial_world(const Reader& r, Scene& scene,
       r.fail(body_nodes.at(scene.bodies[members[0]].name)["pose"], e.what());
     }
     if (!rest) {
-      const std::string name = report.why.substr(1, report.why.find('\'', 1) - 1);
-      r.fail(body_nodes.at(name)["pose"], "the initial world is not at rest: " + report.why + hint);
+      r.fail(body_nodes.at(scene.bodies[report.body].name)["pose"],
+             "the initial world is not at rest: " + report.why + hint);
     }
     for (int b : members) settled.bodies[b].X_WB = rest->bodies[b].X_WB;
   }
-  const std::optional<WorldState> rest = settled;
-  struct Moved {
-    double z;
-    int body;
-    double metres, degrees;
-  };
-  std::vector<Moved> moved;
-  for (int b : roots) {
-    const Eigen::Isometry3d d = scene.initial.bodies[b].X_WB.inverse() * rest->bodies[b].X_WB;
-    const double turn = Eigen::AngleAxisd(d.rotation()).angle();
-    const double most = d.translation().norm() + turn * bounding_radius(scene.bodies[b].shape);
-    if (most > 2 * scene.tolerances.contact)
-      moved.push_back({rest->bodies[b].X_WB.translation().z(), b,
-                       (rest->bodies[b].X_WB.translation() -
-                        scene.initial.bodies[b].X_WB.translation())
-                           .norm(),
-                       turn * 180 / M_PI});
-  }
+  const std::vector<int> moved =
+      moved_roots(scene, s0, settled, roots, 2 * scene.tolerances.contact);
   if (moved.empty()) return;
-  std::sort(moved.begin(), moved.end(), [](const Moved& a, const Moved& b) { return a.z < b.z; });
-  const Moved& first = moved.front();
-  const std::string& first_name = scene.bodies[first.body].name;
-  auto says = [&](const Moved& m) {
-    return "body '" + scene.bodies[m.body].name + "' is not at rest in the initial world: it " +
-           "moves " + fmt(m.metres * 1000) + " mm and turns " + fmt(m.degrees) +
+  auto says = [&](int b) {
+    const Eigen::Isometry3d d = s0.bodies[b].X_WB.inverse() * settled.bodies[b].X_WB;
+    return "body '" + scene.bodies[b].name + "' is not at rest in the initial world: it moves " +
+           fmt((settled.bodies[b].X_WB.translation() - s0.bodies[b].X_WB.translation()).norm() *
+               1000) +
+           " mm and turns " + fmt(Eigen::AngleAxisd(d.rotation()).angle() * 180 / M_PI) +
            " degrees before it comes to rest";
   };
+  const YAML::Node first_pose = body_nodes.at(scene.bodies[moved.front()].name)["pose"];
   if (scene.physics.initial == PhysicsOptions::Initial::kRefuse)
-    r.fail(body_nodes.at(first_name)["pose"],
-           says(first) + " (world key physics: {initial: settle} settles it first)");
-  WorldState out = scene.initial;
-  for (const Moved& m : moved) {
-    for (int b : body_group(out, m.body)) out.bodies[b].X_WB = rest->bodies[b].X_WB;
-    WorldState up = out;
-    for (int b : body_group(out, m.body))
-      up.bodies[b].X_WB.translation().z() += 2 * scene.tolerances.contact;
-    if (lower_onto_support(scene, collider, up, m.body)) out = up;
-    scene.warnings.push_back(r.where(body_nodes.at(scene.bodies[m.body].name)["pose"]) +
-                             ": warning: " + says(m) + "; planning from where it rests" + hint);
-  }
+    r.fail(first_pose, says(moved.front()) + " (world key physics: {initial: settle} settles it first)");
+  WorldState out = s0;
+  std::string why;
+  if (!take_engine_poses(scene, collider, out, settled, moved, &why))
+    r.fail(first_pose, "the initial world is not at rest: " + why + hint);
+  for (int b : moved)
+    scene.warnings.push_back(r.where(body_nodes.at(scene.bodies[b].name)["pose"]) +
+                             ": warning: " + says(b) + "; planning from where it rests" + hint);
   out = quantised(scene, out);
   for (const Collision& c : collider.collisions(scene, out)) {
-    r.fail(body_nodes.at(first_name)["pose"],
-           "the initial world settled by the physics is not collision-free (" +
-               collider.name(c.a, scene) + " and " + collider.name(c.b, scene) + ")" + hint);
+    r.fail(first_pose, "the initial world settled by the physics is not collision-free (" +
+                           collider.name(c.a, scene) + " and " + collider.name(c.b, scene) + ")" +
+                           hint);
   }
   scene.initial = out;
 }

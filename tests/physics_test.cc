@@ -2,7 +2,11 @@
 // and comes to rest where a simulation puts it, and the steps that let go use it.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "geometry/collision.h"
@@ -208,6 +212,40 @@ TEST(Physics, AnInitialStickOverTheEdgeTipsOntoTheFloorAndOneOverNothingIsRefuse
   } catch (const WorldFileError& e) {
     EXPECT_NE(std::string(e.what()).find("'stick' falls out of the world"), std::string::npos)
         << e.what();
+  }
+}
+
+
+// A mesh collides as its convex hull and weighs as its box half full: a 2 cm cube given as a mesh
+// and written 5 cm above the table comes to rest on it, level, where it was written; also where
+// the cube lies off its body frame's origin (MuJoCo moves a mesh to its centre of mass: the body
+// must not move with it).
+TEST(Physics, AMeshCubeInTheAirComesToRestOnTheTable) {
+  for (double off : {0.0, 0.02}) {
+    const std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / ("betty-physics-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    {
+      std::ofstream obj(dir / "cube.obj");
+      for (int k = 0; k < 8; ++k)
+        obj << "v " << off + (k & 1 ? 0.01 : -0.01) << " " << (k & 2 ? 0.01 : -0.01) << " "
+            << (k & 4 ? 0.01 : -0.01) << "\n";
+      // Faces of the cube (1-based, outward).
+      obj << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+    }
+    const Scene scene = read_world_text(table_world(R"(  cube:
+    mesh: {file: cube.obj}
+    pose: {xyz: [0.3, 0, 0.16]}
+    frames: {handle: [0, 0, 0], tip: [0.01, 0, 0], hook: [0, 0, 0.01]}
+)", ""),
+                                        (dir / "w.yaml").string());
+    std::filesystem::remove_all(dir);
+    ASSERT_EQ(scene.warnings.size(), 1u) << off;
+    const Eigen::Isometry3d& X = scene.initial.bodies[0].X_WB;
+    EXPECT_NEAR(X.translation().z(), 0.11, 5e-4) << off << ": " << X.translation().transpose();
+    EXPECT_NEAR(X.translation().x(), 0.3, 1e-3) << off;
+    EXPECT_NEAR(X.translation().y(), 0, 1e-3) << off;
+    EXPECT_NEAR(Eigen::AngleAxisd(X.rotation()).angle(), 0, 0.01) << off;
   }
 }
 
