@@ -69,4 +69,6 @@ add_dependencies(motion_bench geometry)
 add_executable(physics_bench physics_bench.cc)
 target_link_libraries(physics_bench PRIVATE betty_geometry)
 target_include_directories(physics_bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(physics_bench PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(physics_bench PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  BETTY_BINARY="$<TARGET_FILE:betty>")
+add_dependencies(physics_bench betty)

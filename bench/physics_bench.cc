@@ -2,14 +2,23 @@
 // world with its initial-world check against reading it as written (physics: {initial: keep}),
 // and, for every body the beak can take at the start, a grasp and a release with settling in
 // simulation against the same release lowered straight down, in one run: time per release,
-// simulated time, and how far the simulated resting pose lies from the lowered one.
+// simulated time, and how far the simulated resting pose lies from the lowered one. With
+// --plans, also `betty plan` (its defaults, --time-limit T, 60 s by default) on every shipped
+// scenario as shipped (settling on) and with physics: {settle: false} added to its world, one
+// after the other in one run: wall time, steps and exit code of each, and their ratio.
 //
-//   physics_bench [--repeat N]
+//   physics_bench [--repeat N] [--plans [--time-limit T]]
+#include <sys/wait.h>
+
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <sstream>
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -32,15 +41,91 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+struct PlanRun {
+  double seconds = 0;
+  int exit = -1, steps = 0;
+};
+
+// `betty plan` on the scenario with the world file `world`; its plan and log beside it in `dir`.
+PlanRun plan(const betty::bench::Shipped& sc, const std::string& world, const std::string& dir,
+             const std::string& tag, double limit) {
+  const std::string prefix = dir + "/" + sc.name + "." + tag;
+  char limit_text[32];
+  std::snprintf(limit_text, sizeof limit_text, "%g", limit);
+  const std::string cmd = std::string(BETTY_BINARY) + " plan '" + BETTY_SOURCE_DIR +
+                          "/domains/betty/domain.pddl' '" + sc.problem + "' --world '" + world +
+                          "' --plan-file '" + prefix + ".plan' --time-limit " + limit_text +
+                          " > '" + prefix + ".log' 2>&1";
+  std::filesystem::remove(prefix + ".plan");
+  PlanRun r;
+  const auto t0 = Clock::now();
+  const int status = std::system(cmd.c_str());
+  r.seconds = seconds_since(t0);
+  r.exit = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  std::ifstream p(prefix + ".plan");
+  for (std::string line; std::getline(p, line);)
+    if (!line.empty() && line[0] == '(') ++r.steps;
+  return r;
+}
+
+// The shipped world with physics: {settle: false}, written to `dir`; a relative robot file
+// (urdf: ...) made absolute, as it was relative to the shipped world's folder.
+std::string lowered_world(const betty::bench::Shipped& sc, const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::istringstream in(file_text(sc.world));
+  std::string out, line;
+  while (std::getline(in, line)) {
+    const size_t k = line.find("urdf: ");
+    if (k != std::string::npos && line.find('/', k) != std::string::npos &&
+        line[k + 6] != '/' && line[k + 6] != '"')
+      line = line.substr(0, k + 6) +
+             (fs::path(sc.world).parent_path() / line.substr(k + 6)).lexically_normal().string();
+    out += line + "\n";
+  }
+  const std::string path = dir + "/" + sc.name + ".lowered.yaml";
+  std::ofstream(path) << out << "physics: {settle: false}\n";
+  return path;
+}
+
+void plans_table(double limit) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "betty_physics_bench";
+  fs::create_directories(dir);
+  std::printf("\nbetty plan, its defaults, --time-limit %g: settling (as shipped) against "
+              "physics: {settle: false}\n",
+              limit);
+  std::printf("%-22s %10s %6s %5s %10s %6s %5s %7s\n", "scenario", "settle[s]", "steps", "exit",
+              "lowered[s]", "steps", "exit", "ratio");
+  std::vector<double> ratios;
+  for (const betty::bench::Shipped& sc : betty::bench::shipped_scenarios(BETTY_SOURCE_DIR)) {
+    const PlanRun on = plan(sc, sc.world, dir.string(), "settle", limit);
+    const PlanRun off = plan(sc, lowered_world(sc, dir.string()), dir.string(), "lowered", limit);
+    const double ratio = off.seconds > 0 ? on.seconds / off.seconds : 0;
+    if (on.exit == 0 && off.exit == 0) ratios.push_back(ratio);
+    std::printf("%-22s %10.2f %6d %5d %10.2f %6d %5d %7.2f\n", sc.name.c_str(), on.seconds,
+                on.steps, on.exit, off.seconds, off.steps, off.exit, ratio);
+  }
+  std::sort(ratios.begin(), ratios.end());
+  if (!ratios.empty())
+    std::printf("planned both ways: %zu; ratio median %.2f, worst %.2f\n", ratios.size(),
+                ratios[ratios.size() / 2], ratios.back());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int repeat = 3;
+  bool plans = false;
+  double limit = 60;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--repeat") == 0 && i + 1 < argc) {
       repeat = std::max(1, std::atoi(argv[++i]));
+    } else if (std::strcmp(argv[i], "--plans") == 0) {
+      plans = true;
+    } else if (std::strcmp(argv[i], "--time-limit") == 0 && i + 1 < argc) {
+      limit = std::atof(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: physics_bench [--repeat N]\n");
+      std::fprintf(stderr, "usage: physics_bench [--repeat N] [--plans [--time-limit T]]\n");
       return 2;
     }
   }
@@ -95,5 +180,6 @@ int main(int argc, char** argv) {
   }
   std::printf("all releases: settled / lowered = %.1f\n",
               sum_lowered > 0 ? sum_settled / sum_lowered : 0.0);
+  if (plans) plans_table(limit);
   return 0;
 }

@@ -245,6 +245,32 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
   return out;
 }
 
+Motion MotionPlanner::plan(const WorldState& from, const WorldState& via,
+                           const WorldState& to) const {
+  Motion out = plan(from, via);
+  if (!out.found) {
+    out.reason = "carrying it to where it is let go: " + out.reason;
+    return out;
+  }
+  Motion second = plan(via, to);
+  out.found = second.found;
+  if (second.found) {
+    out.path.insert(out.path.end(), second.path.begin() + 1, second.path.end());
+    out.worlds.insert(out.worlds.end(), second.worlds.begin() + 1, second.worlds.end());
+  } else {
+    out.path.clear();
+    out.worlds.clear();
+    out.reason = "from where it is let go: " + second.reason;
+    out.inputs = std::move(second.inputs);
+  }
+  out.length += second.length;
+  out.checked += second.checked;
+  out.attempts += second.attempts;
+  out.blocks.insert(out.blocks.end(), second.blocks.begin(), second.blocks.end());
+  out.tries.insert(out.tries.end(), second.tries.begin(), second.tries.end());
+  return out;
+}
+
 Likeness MotionPlanner::recognise(const std::vector<const Motion*>& failed, const WorldState& from,
                                   const WorldState& to) const {
   if (failed.empty()) return Likeness::kUnlike;

@@ -116,6 +116,11 @@ class MotionPlanner {
   // from the first): the tries of the pipeline in order (geometry/motion_pipeline.h), until one
   // finds a path or proves that none exists.
   Motion plan(const WorldState& from, const WorldState& to) const;
+  // A step in two parts (StepOutcome::via: a release that carries what it lets go first): from
+  // `from` to `via`, then from `via` to `to`, joined into one motion (its path passes through
+  // via's pose; its length, checks, attempts, blocks and tries are the two parts' together).
+  // Not found where either part is not; the reason says which, and the inputs are that part's.
+  Motion plan(const WorldState& from, const WorldState& via, const WorldState& to) const;
 
   std::string describe(const MotionBlock& block) const;
 

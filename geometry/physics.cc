@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <cstring>
 #include <mutex>
@@ -76,7 +77,12 @@ Eigen::AlignedBox3d mesh_box(const Mesh& m) {
 // The shape's box in its own frame.
 Eigen::AlignedBox3d shape_box(const Shape& shape) {
   if (const Mesh* m = std::get_if<Mesh>(&shape)) return mesh_box(*m);
-  const Eigen::Vector3d h(half_length_x(shape), bounding_radius(shape), half_height_z(shape));
+  Eigen::Vector3d h;
+  if (const Box* b = std::get_if<Box>(&shape)) {
+    h = b->size / 2;
+  } else {  // a sphere, or a cylinder or capsule along x: as wide and high as it is thick
+    h = Eigen::Vector3d(half_length_x(shape), half_height_z(shape), half_height_z(shape));
+  }
   return {-h, h};
 }
 
@@ -359,6 +365,79 @@ Eigen::Isometry3d free_pose(const mjData* d, int qadr) {
   return X;
 }
 
+
+// The convex hull of points in the plane, counter-clockwise (Andrew's monotone chain).
+std::vector<Eigen::Vector2d> hull_2d(std::vector<Eigen::Vector2d> p) {
+  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  if (p.size() < 3) return p;
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  std::vector<Eigen::Vector2d> h(2 * p.size());
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, lower = k + 1; i-- > 0;) {
+    while (k >= lower && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+// Whether the falling body `body` lies still where it is, so that no simulation is needed: it
+// touches only what is fixed, every contact pushes it up (normals within 15 degrees of the
+// vertical: no slope it could slide down, where friction 0.6 holds 31), and its centre of mass
+// lies over its support, at least Physics::kSupportMargin inside the convex hull of the contact
+// points. A support along a line (a stick lying on the table) counts where the centre is within
+// half a millimetre of it: it can roll there, but nothing pushes it. A support at a point (a
+// stick across a ball) never does, but for a ball (`ball`) on the point below its centre. The engine's contacts of mj_forward are the ones its first
+// step would use.
+bool statically_at_rest(const mjModel* m, const mjData* d, int body, bool ball) {
+  std::vector<Eigen::Vector2d> points;
+  const double cos_limit = std::cos(15.0 * 3.14159265358979323846 / 180.0);
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    const int b1 = m->geom_bodyid[c.geom1], b2 = m->geom_bodyid[c.geom2];
+    if (b1 != body && b2 != body) continue;
+    if ((b1 == body ? b2 : b1) != 0) return false;  // on another falling body
+    if (std::abs(c.frame[2]) < cos_limit) return false;
+    points.emplace_back(c.pos[0], c.pos[1]);
+  }
+  if (points.empty()) return false;
+  const Eigen::Vector2d com(d->xipos[3 * body], d->xipos[3 * body + 1]);
+  // A ball on a level surface rests on the point below its centre.
+  if (ball) return points.size() == 1 && (points[0] - com).norm() <= 5e-4;
+  if (points.size() < 2) return false;
+  const std::vector<Eigen::Vector2d> h = hull_2d(points);
+  // Its extent along its longest side, and across it.
+  size_t a = 0, b = 1;
+  double longest = 0;
+  for (size_t i = 0; i < h.size(); ++i)
+    for (size_t j = i + 1; j < h.size(); ++j)
+      if ((h[j] - h[i]).norm() > longest) longest = (h[j] - h[i]).norm(), a = i, b = j;
+  if (longest < 2 * Physics::kSupportMargin) return false;
+  const Eigen::Vector2d u = (h[b] - h[a]) / longest;
+  const Eigen::Vector2d n(-u.y(), u.x());
+  double across = 0;
+  for (const Eigen::Vector2d& q : h) across = std::max(across, std::abs(n.dot(q - h[a])));
+  if (across < 1e-3) {  // a line
+    const double along = u.dot(com - h[a]);
+    return std::abs(n.dot(com - h[a])) <= 5e-4 && along >= Physics::kSupportMargin &&
+           along <= longest - Physics::kSupportMargin;
+  }
+  for (size_t i = 0; i < h.size(); ++i) {  // counter-clockwise: the inside is to the left
+    const Eigen::Vector2d e = (h[(i + 1) % h.size()] - h[i]).normalized();
+    if (e.x() * (com - h[i]).y() - e.y() * (com - h[i]).x() < Physics::kSupportMargin)
+      return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 std::optional<WorldState> Physics::settle(const WorldState& s, const std::vector<int>& roots,
@@ -374,25 +453,47 @@ std::optional<WorldState> Physics::settle(const WorldState& s, const std::vector
   std::vector<std::vector<int>> groups;
   for (int root : roots) groups.push_back(body_group(s, root));
   const Eigen::AlignedBox3d reach = reach_of(scene, s, groups);
+  // The lowest of what is given to the engine (as model_text chooses it): a body wholly below
+  // it has nothing left to land on.
+  double bottom = std::numeric_limits<double>::infinity();
+  for (const Eigen::AlignedBox3d& box : environment_boxes())
+    if (reach.intersects(box)) bottom = std::min(bottom, box.min().z());
+  {
+    std::vector<char> falling(s.bodies.size(), 0);
+    for (const auto& g : groups)
+      for (int b : g) falling[b] = 1;
+    for (size_t b = 0; b < s.bodies.size(); ++b) {
+      if (falling[b] || held_by_actor(s, static_cast<int>(b))) continue;
+      const double r = bounding_radius(scene.bodies[b].shape_in(s.bodies[b].form));
+      const Eigen::Vector3d c = s.bodies[b].X_WB.translation();
+      if (reach.intersects(Eigen::AlignedBox3d(c - Eigen::Vector3d::Constant(r),
+                                               c + Eigen::Vector3d::Constant(r))))
+        bottom = std::min(bottom, c.z() - r);
+    }
+  }
   Model model;
   load(model, model_text(s, roots));
   mjModel* m = model.m;
   mjData* d = model.d;
-  // Each group's free joint, and the lever of its farthest point (for the rest speed).
+  // Each group's free joint, and the corners of boxes that hold its bodies, in its root's frame
+  // (the fastest point of a turning body is a corner of such a box: the rest speed is the
+  // fastest of them, and a stick spinning slowly about its own axis is not taken for tipping).
   std::vector<int> qadr, vadr;
-  std::vector<double> lever;
+  std::vector<std::vector<Eigen::Vector3d>> corners(groups.size());
+  std::vector<double> radius(groups.size(), 0);  // of a ball about the root that holds the group
   for (size_t g = 0; g < groups.size(); ++g) {
     const int body = mj_name2id(m, mjOBJ_BODY, ("fall" + std::to_string(g)).c_str());
     const int joint = m->body_jntadr[body];
     qadr.push_back(m->jnt_qposadr[joint]);
     vadr.push_back(m->jnt_dofadr[joint]);
-    double reach_r = 0;
-    for (int b : groups[g])
-      reach_r = std::max(reach_r, (s.bodies[b].X_WB.translation() -
-                                   s.bodies[groups[g][0]].X_WB.translation())
-                                          .norm() +
-                                      bounding_radius(scene.bodies[b].shape_in(s.bodies[b].form)));
-    lever.push_back(reach_r);
+    const Eigen::Isometry3d X_RW = s.bodies[groups[g][0]].X_WB.inverse();
+    for (int b : groups[g]) {
+      const Eigen::AlignedBox3d box = shape_box(scene.bodies[b].shape_in(s.bodies[b].form));
+      for (int k = 0; k < 8; ++k)
+        corners[g].push_back(X_RW * s.bodies[b].X_WB *
+                             box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k)));
+    }
+    for (const Eigen::Vector3d& c : corners[g]) radius[g] = std::max(radius[g], c.norm());
     // The nudge, about the horizontal axis across the body (body frame for MuJoCo's free joint
     // angular velocity).
     const Eigen::Matrix3d R = s.bodies[groups[g][0]].X_WB.rotation();
@@ -400,6 +501,19 @@ std::optional<WorldState> Physics::settle(const WorldState& s, const std::vector
     if (across.norm() < 1e-6) across = Eigen::Vector3d::UnitY();
     const Eigen::Vector3d w_B = R.transpose() * (kNudge * across.normalized());
     for (int k = 0; k < 3; ++k) d->qvel[vadr[g] + 3 + k] = w_B[k];
+  }
+  // One body on what is fixed, lying still: the engine would find it at rest where it is.
+  if (groups.size() == 1) {
+    mj_forward(m, d);
+    if (d->ncon < m->nconmax &&
+        statically_at_rest(m, d, mj_name2id(m, mjOBJ_BODY, "fall0"),
+                           groups[0].size() == 1 &&
+                               std::holds_alternative<Sphere>(scene.bodies[groups[0][0]].shape_in(
+                                   s.bodies[groups[0][0]].form)))) {
+      r.at_rest = true;
+      r.statically = true;
+      return s;
+    }
   }
   const int max_steps = static_cast<int>(kMaxSeconds / kTimestep);
   const int rest_steps = static_cast<int>(kRestSeconds / kTimestep);
@@ -417,15 +531,19 @@ std::optional<WorldState> Physics::settle(const WorldState& s, const std::vector
     double speed = 0;
     for (size_t g = 0; g < groups.size(); ++g) {
       const Eigen::Vector3d p(d->qpos[qadr[g]], d->qpos[qadr[g] + 1], d->qpos[qadr[g] + 2]);
-      if (!reach.contains(p) || !std::isfinite(p.squaredNorm())) {
+      if (!reach.contains(p) || !std::isfinite(p.squaredNorm()) ||
+          p.z() + radius[g] < bottom) {
         r.seconds = (r.steps + 1) * kTimestep;
         r.body = groups[g][0];
         r.why = "'" + scene.bodies[r.body].name + "' falls out of the world";
         return std::nullopt;
       }
-      const double v = Eigen::Vector3d(d->qvel[vadr[g]], d->qvel[vadr[g] + 1], d->qvel[vadr[g] + 2]).norm();
-      const double w = Eigen::Vector3d(d->qvel[vadr[g] + 3], d->qvel[vadr[g] + 4], d->qvel[vadr[g] + 5]).norm();
-      speed = std::max(speed, v + w * lever[g]);
+      // MuJoCo's free joint: the origin's velocity in W, the turn in the body's frame.
+      const Eigen::Vector3d v_W(d->qvel[vadr[g]], d->qvel[vadr[g] + 1], d->qvel[vadr[g] + 2]);
+      const Eigen::Vector3d w_R(d->qvel[vadr[g] + 3], d->qvel[vadr[g] + 4], d->qvel[vadr[g] + 5]);
+      const Eigen::Matrix3d R_WR = free_pose(d, qadr[g]).rotation();
+      for (const Eigen::Vector3d& c : corners[g])
+        speed = std::max(speed, (v_W + R_WR * w_R.cross(c)).norm());
     }
     still = speed < kRestSpeed ? still + 1 : 0;
     if (still >= rest_steps && r.steps * kTimestep >= 2 * kRestSeconds) {

@@ -19,6 +19,10 @@
 // with a small turn (Physics::kNudge rad/s about the horizontal axis across it): what is
 // supported comes back to rest, what balances by accident tips.
 //
+// One body that lies on what is fixed only, on level contacts, its centre of mass over the
+// convex hull of the engine's contact points by Physics::kSupportMargin, is at rest where it
+// lies without a simulation (SettleReport::statically): most bodies let go on a table.
+//
 // docs/physics.md says what is simulated and what is not.
 #pragma once
 
@@ -38,6 +42,7 @@ struct SettleReport {
   double seconds = 0;  // simulated time
   int steps = 0;
   bool at_rest = false;
+  bool statically = false;  // at rest on its support as it lies, not simulated
   std::string why;  // where there is no resting pose: why,
   int body = -1;    // and about which body
 };
@@ -46,9 +51,12 @@ class Physics {
  public:
   static constexpr double kTimestep = 0.001;   // s
   static constexpr double kMaxSeconds = 4;     // simulated time before "still moving"
-  static constexpr double kRestSpeed = 0.002;  // m/s, every point of every falling body ...
-  static constexpr double kRestSeconds = 0.1;  // ... for this long: at rest
+  static constexpr double kRestSpeed = 0.005;  // m/s, every point of every falling body ...
+  static constexpr double kRestSeconds = 0.05;  // ... for this long: at rest
   static constexpr double kNudge = 0.3;       // rad/s
+  // A body whose centre of mass lies over its support by so much, on level contacts with what
+  // is fixed, is at rest where it lies without a simulation.
+  static constexpr double kSupportMargin = 0.002;  // m
   // How far a falling body may travel from where it starts, sideways and down (m): the obstacles
   // within it are given to the engine; a body that leaves it has left the world.
   static constexpr double kReach = 0.5;

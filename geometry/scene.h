@@ -142,10 +142,9 @@ struct RefineOptions {
 
 // What the physics does (world-file section physics, docs/physics.md).
 struct PhysicsOptions {
-  // A body let go comes to rest where a simulation puts it; false (for now the default: the
-  // shipped plans rely on tools balanced on a table's edge, docs/physics.md): it is lowered
+  // A body let go comes to rest where a simulation puts it (the default); false: it is lowered
   // straight down and nothing else (no tipping, rolling, sliding).
-  bool settle = false;
+  bool settle = true;
   // An initial world in which a body is not at rest: settle it first (a warning per body moved),
   // refuse it (an error at the body's pose), or keep it as written.
   enum class Initial : uint8_t { kSettle, kRefuse, kKeep };

@@ -25,6 +25,9 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "geometry/collision.h"
@@ -50,8 +53,15 @@ Eigen::Isometry3d gripped_pose(const Scene& scene, const Eigen::Isometry3d& X_WA
 Eigen::Vector3d handle_point(const Scene& scene, const WorldState& s, int x);
 
 struct StepOutcome {
+  StepOutcome() = default;
+  StepOutcome(WorldState s, double m) : state(std::move(s)), motion(m) {}
+
   WorldState state;   // quantised
   double motion = 0;  // metres
+  // Where the actor carried what it lets go before letting go (release, where the body cannot
+  // lie where the beak holds it): the world at that pose, still holding it. The step's motion
+  // is then in two parts, to there and from there (MotionPlanner::plan with a via).
+  std::optional<WorldState> via;
 };
 
 struct StepStats {
@@ -116,7 +126,12 @@ class Steps {
   // The beak lets go of x, which comes to rest (settle below) where it is. With the beak empty
   // the head then draws back to its rest pose (the initial one) unless that
   // is blocked, else just clear of x. A grip may overlap what it holds; letting go never leaves
-  // an overlap.
+  // an overlap. Where x cannot come to rest from where it is held (it would fall out of the
+  // world: a stick held with its centre beyond the table's edge tips off), the actor first
+  // carries it, as a hand places a thing: the head moves horizontally, along x's heading (onto
+  // what it points at) or up to 90 degrees to either side of it, by 2 to 15 cm within its
+  // region, the nearest pose first whose chain is clear there and from which x comes to rest
+  // (StepOutcome::via). None where no such pose is found.
   std::optional<StepOutcome> release(const WorldState& s, int x) const;
   // The tool x in the beak takes its bent form (Body::bent: a hook), its handle kept in the
   // beak; none where x does not bend, is bent already, or the bent form would collide. The
@@ -157,6 +172,10 @@ class Steps {
                                         const Eigen::Vector3d& target_W) const;
   double lever(const WorldState& s) const;
   std::optional<WorldState> let_go(const WorldState& s, Piece holder, int x) const;
+  // release from where the actor holds x now, without carrying it first; and release without
+  // the memo.
+  std::optional<StepOutcome> release_here(const WorldState& s, int x) const;
+  std::optional<StepOutcome> carry_and_release(const WorldState& s, int x) const;
   // x, just let go, comes to rest with what hangs on it: turned back to lie as it lay in the
   // initial world (about the vertical it keeps its heading), where that is clear, then lowered
   // straight down until it rests on the environment or a body that stays (lower_onto_support).
@@ -182,6 +201,9 @@ class Steps {
   Enclosure enclosure_;
   Physics physics_;
   mutable StepStats stats_;
+  // release and unhook by their world's bytes and bodies: bring's check lets go as the plan's
+  // next steps will, and each simulation of what comes to rest is run once.
+  mutable std::unordered_map<std::string, std::optional<StepOutcome>> let_go_memo_;
   bool confined_ = false;
   std::vector<Eigen::Vector3d> head_cells_;
   double head_slack_ = 0;

@@ -63,7 +63,7 @@ std::vector<StepOutcome> Steps::bring(const WorldState& s, int x) const {
     for (const MovingPiece& m : hand) hand_pairs.push_back({m, o, true});
   }
   double lever_now = lever(s);
-  std::vector<StepOutcome> found;
+  std::vector<StepOutcome> found, candidates;
   Eigen::Vector3d handle_W = s.X_WA * handle_A;
   // The actor's pose A (the chain dragged along) in one region box and the empty beak's pose B,
   // taking x's handle where A leaves it, in another; B aimed at where the handle is now.
@@ -98,16 +98,30 @@ std::vector<StepOutcome> Steps::bring(const WorldState& s, int x) const {
         bool ok = usable && place(next, pose_of(p, q));
         next = quantised(scene_, next);
         ok = ok && collider_.collisions(scene_, next, &moved).empty();
-        ok = ok && takeable_after_bring(next, x);
         if (!ok) {
           ++stats_.rejected;
           continue;
         }
-        add_distinct(found, next, motion(s, next.X_WA));
+        candidates.push_back({next, motion(s, next.X_WA)});
       }
     }
   }
-  keep_cheapest(found, scene_.refine.max_outcomes);
+  // The cheapest distinct ones (within 5 mm and 0.05 rad of the head) after which x can be
+  // taken: that check lets all go (it simulates what comes to rest), so it runs cheapest first
+  // and stops at enough.
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const StepOutcome& a, const StepOutcome& b) { return a.motion < b.motion; });
+  std::vector<StepOutcome> refused;
+  for (StepOutcome& c : candidates) {
+    if (found.size() >= static_cast<size_t>(scene_.refine.max_outcomes)) break;
+    if (near_one_of(found, c.state.X_WA) || near_one_of(refused, c.state.X_WA)) continue;
+    if (!takeable_after_bring(c.state, x)) {
+      ++stats_.rejected;
+      refused.push_back(std::move(c));
+      continue;
+    }
+    found.push_back(std::move(c));
+  }
   return found;
 }
 

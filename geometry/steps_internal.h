@@ -86,12 +86,17 @@ inline bool solve_bounded(ceres::Problem& problem, std::initializer_list<Bounded
   return second.IsSolutionUsable();
 }
 
+// Whether an outcome within 5 mm and 0.05 rad of the head at X_WA is in `found`.
+inline bool near_one_of(const std::vector<StepOutcome>& found, const Eigen::Isometry3d& X_WA) {
+  return std::any_of(found.begin(), found.end(), [&](const StepOutcome& o) {
+    return (o.state.X_WA.translation() - X_WA.translation()).norm() < 0.005 &&
+           angle_between(o.state.X_WA, X_WA) < 0.05;
+  });
+}
+
 // Adds `next` to `found` unless an outcome within 5 mm and 0.05 rad of its head is there.
 inline bool add_distinct(std::vector<StepOutcome>& found, const WorldState& next, double motion) {
-  bool duplicate = std::any_of(found.begin(), found.end(), [&](const StepOutcome& o) {
-    return (o.state.X_WA.translation() - next.X_WA.translation()).norm() < 0.005 &&
-           angle_between(o.state.X_WA, next.X_WA) < 0.05;
-  });
+  bool duplicate = near_one_of(found, next.X_WA);
   if (!duplicate) found.push_back({next, motion});
   return !duplicate;
 }

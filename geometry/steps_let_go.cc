@@ -243,8 +243,7 @@ bool Steps::settle(WorldState& s, int x, std::string* why) const {
                            moved_roots(scene_, s, *rest, roots, scene_.tolerances.contact), why);
 }
 
-std::optional<StepOutcome> Steps::release(const WorldState& s, int x) const {
-  if (s.bodies[x].holder != BodyState::kActor) return std::nullopt;
+std::optional<StepOutcome> Steps::release_here(const WorldState& s, int x) const {
   std::optional<WorldState> next = let_go(s, Piece::head(), x);
   // With the beak empty the crow draws back to its rest pose (the world file's), so that worlds
   // differ only where things are, not where the head last stopped; where the rest pose is
@@ -269,11 +268,74 @@ std::optional<StepOutcome> Steps::release(const WorldState& s, int x) const {
   return StepOutcome{*next, motion(s, next->X_WA)};
 }
 
+namespace {
+
+// The memo's key: which step, its bodies, and the world's bytes.
+std::string memo_key(const Scene& scene, const WorldState& s, char step, int x, int y) {
+  std::string key(1, step);
+  key += std::to_string(x) + ',' + std::to_string(y) + ':';
+  key += encode(scene, s);
+  return key;
+}
+
+// At most so many let-go outcomes are kept; then the memo starts again.
+constexpr size_t kMemoSize = 100000;
+
+}  // namespace
+
+std::optional<StepOutcome> Steps::release(const WorldState& s, int x) const {
+  if (s.bodies[x].holder != BodyState::kActor) return std::nullopt;
+  std::string key = memo_key(scene_, s, 'r', x, -1);
+  if (auto it = let_go_memo_.find(key); it != let_go_memo_.end()) return it->second;
+  if (let_go_memo_.size() >= kMemoSize) let_go_memo_.clear();
+  std::optional<StepOutcome> out = carry_and_release(s, x);
+  let_go_memo_.emplace(std::move(key), out);
+  return out;
+}
+
+std::optional<StepOutcome> Steps::carry_and_release(const WorldState& s, int x) const {
+  if (std::optional<StepOutcome> here = release_here(s, x)) return here;
+  // It cannot lie where it is held: carry it first, horizontally, the nearest pose first.
+  const Body& body = scene_.bodies[x];
+  const int form = s.bodies[x].form;
+  Eigen::Vector3d u = s.bodies[x].X_WB.rotation() * (body.frame("tip", form) - body.frame("handle", form));
+  u.z() = 0;
+  if (u.norm() < 1e-9) u = s.X_WA.rotation() * Eigen::Vector3d::UnitX();
+  u.z() = 0;
+  if (u.norm() < 1e-9) return std::nullopt;
+  u.normalize();
+  std::vector<Piece> chain = actor_pieces();
+  for (size_t b = 0; b < s.bodies.size(); ++b)
+    if (held_by_actor(s, static_cast<int>(b))) chain.push_back(Piece::of_body(s, static_cast<int>(b)));
+  constexpr double kPi = 3.14159265358979323846;
+  for (double d : {0.02, 0.04, 0.07, 0.10, 0.15}) {
+    for (double turn : {0.0, kPi / 4, -kPi / 4, kPi / 2, -kPi / 2}) {
+      Eigen::Isometry3d X_WA = s.X_WA;
+      X_WA.translation() += d * (Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()) * u);
+      if (!head_within(X_WA.translation(), 0)) continue;
+      WorldState carried = s;
+      if (!place(carried, X_WA)) continue;
+      if (!collider_.collisions(scene_, carried, &chain).empty()) continue;
+      std::optional<StepOutcome> out = release_here(carried, x);
+      if (!out) continue;
+      out->motion += motion(s, carried.X_WA);
+      out->via = std::move(carried);
+      return out;
+    }
+  }
+  return std::nullopt;
+}
+
 std::optional<StepOutcome> Steps::unhook(const WorldState& s, int x, int y) const {
   if (s.bodies[x].holder != y) return std::nullopt;
-  std::optional<WorldState> next = let_go(s, Piece::of_body(s, y), x);
-  if (!next) return std::nullopt;
-  return StepOutcome{*next, motion(s, next->X_WA)};
+  std::string key = memo_key(scene_, s, 'u', x, y);
+  if (auto it = let_go_memo_.find(key); it != let_go_memo_.end()) return it->second;
+  if (let_go_memo_.size() >= kMemoSize) let_go_memo_.clear();
+  std::optional<StepOutcome> out;
+  if (std::optional<WorldState> next = let_go(s, Piece::of_body(s, y), x))
+    out = StepOutcome{*next, motion(s, next->X_WA)};
+  let_go_memo_.emplace(std::move(key), out);
+  return out;
 }
 
 }  // namespace betty::geometry

@@ -32,7 +32,7 @@ const WorldKey kKeys[] = {
    .help = "what the physics does (docs/physics.md)"},
   {.section = "world", .key = "notes", .value = V::kText, .help = "free text, not read"},
 
-  {.section = "physics", .key = "settle", .value = V::kBool, .fallback = "false",
+  {.section = "physics", .key = "settle", .value = V::kBool, .fallback = "true",
    .help = "a body let go comes to rest where a simulation puts it (false: lowered straight down)"},
   {.section = "physics", .key = "initial", .value = V::kChoice, .choices = "settle,refuse,keep",
    .fallback = "settle",

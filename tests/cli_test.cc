@@ -842,16 +842,24 @@ TEST(CliGeometry, AValidatorBeamValidatesALongGeometricPlan) {
   std::string dir = kSource + "/problems/betty/";
   std::string plan = temp_file("chain-3.plan", ""), prefix = temp_file("chain-3-prefix.plan", "");
   const std::string task = kSource + "/domains/betty/domain.pddl " + dir + "chain-3.pddl ";
-  Outcome r =
-      run("plan " + task + "--world " + dir + "chain-3.yaml --plan-file " + plan + " --quiet");
+  // The validator's beam over outcomes is what is tested, not physics: bodies let go are
+  // lowered straight down (with settling, the thousands of steps it follows take minutes).
+  std::string world;
+  {
+    std::ifstream in(dir + "chain-3.yaml");
+    std::stringstream text;
+    text << in.rdbuf() << "physics: {settle: false}\n";
+    world = temp_file("chain-3-lowered.yaml", text.str());
+  }
+  Outcome r = run("plan " + task + "--world " + world + " --plan-file " + plan + " --quiet");
   ASSERT_EQ(r.code, 0) << r.output;
-  Outcome v = run("validate " + task + plan + " --world " + dir + "chain-3.yaml");
+  Outcome v = run("validate " + task + plan + " --world " + world);
   EXPECT_EQ(v.code, 0) << v.output;
   EXPECT_NE(v.output.find("plan valid: 16 step(s)"), std::string::npos) << v.output;
   EXPECT_NE(v.output.find("along the first combination of outcomes that makes it valid"),
             std::string::npos)
       << v.output;
-  v = run("validate " + task + plan + " --world " + dir + "chain-3.yaml --cheapest");
+  v = run("validate " + task + plan + " --world " + world + " --cheapest");
   EXPECT_EQ(v.code, 0) << v.output;
   EXPECT_NE(v.output.find("plan valid: 16 step(s)"), std::string::npos) << v.output;
   EXPECT_NE(v.output.find("the cheapest among those it followed"), std::string::npos) << v.output;
@@ -865,7 +873,7 @@ TEST(CliGeometry, AValidatorBeamValidatesALongGeometricPlan) {
       ++k;
     }
   }
-  Outcome u = run("validate " + task + prefix + " --world " + dir + "chain-3.yaml");
+  Outcome u = run("validate " + task + prefix + " --world " + world);
   EXPECT_EQ(u.code, 34) << u.output;
   EXPECT_NE(u.output.find("cannot validate: after 2015 transition checks of outcomes the "
                           "validator stops; none of the combinations of outcomes followed made "

@@ -564,7 +564,8 @@ TEST_F(TwoSticks, AGraspedBodyMovesWithTheActorAndAReleasedOneStays) {
   auto released = steps.release(unhooked->state, short_stick);
   ASSERT_TRUE(released);
   expect_clean(released->state, "release");
-  came_to_rest(unhooked->state, released->state, short_stick);
+  // Let go where the beak held it, or where it carried it first (it would not lie where held).
+  came_to_rest(released->via ? *released->via : unhooked->state, released->state, short_stick);
   // reachable exactly when a grasp has an outcome, there too.
   EXPECT_EQ(steps.reachable(released->state, long_stick),
             !steps.grasp(released->state, long_stick).empty());

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "geometry/collision.h"
+#include "geometry/motion.h"
 #include "geometry/physics.h"
 #include "geometry/scene.h"
 #include "geometry/steps.h"
@@ -91,12 +92,24 @@ struct OverTheEdge {
   std::optional<StepOutcome> out;
   Eigen::Isometry3d X;
 };
-OverTheEdge let_go_over_the_edge(double over, bool floor = true) {
+// floor false: no floor; stuck: the head's region is the head's pose alone (it cannot carry the
+// stick anywhere first).
+std::string edge_world(bool floor, bool stuck) {
   std::string text = table_world(R"(  stick:
     capsule: {radius: 0.004, length: 0.1}
     pose: {xyz: [0.3, 0.1, 0.1045]}
 )");
   if (!floor) text.replace(text.find("    - {name: floor"), text.find("    - {name: table") - text.find("    - {name: floor"), "");
+  if (stuck) {
+    const std::string region = "    - {min: [0.0, -0.15, 0.13], max: [0.14, 0.15, 0.17]}";
+    text.replace(text.find(region), region.size(),
+                 "    - {min: [0.05, 0, 0.15], max: [0.05, 0, 0.15]}");
+  }
+  return text;
+}
+
+OverTheEdge let_go_over_the_edge(double over, bool floor = true, bool stuck = false) {
+  const std::string text = edge_world(floor, stuck);
   World w(text);
   const WorldState s = w.holding("stick", at(0.1 - over, -0.1, 0.12));
   OverTheEdge r;
@@ -125,9 +138,56 @@ TEST(Physics, AStickLetGoOverTheTablesEdgeTipsOffWhereItsCentreIsBeyondIt) {
   }
 }
 
-TEST(Physics, AStickThatTipsOffIntoNothingHasNoOutcome) {
-  EXPECT_TRUE(let_go_over_the_edge(-0.01, false).out);
-  EXPECT_FALSE(let_go_over_the_edge(0.01, false).out);
+TEST(Physics, AStickThatWouldTipOffIntoNothingIsCarriedOntoTheTableFirst) {
+  const OverTheEdge on = let_go_over_the_edge(-0.01, false);
+  ASSERT_TRUE(on.out);
+  EXPECT_FALSE(on.out->via);  // let go where it is held
+  for (double over : {0.003, 0.01, 0.03}) {
+    const OverTheEdge r = let_go_over_the_edge(over, false);
+    ASSERT_TRUE(r.out) << over;
+    // Carried along its heading (+x) until its centre is over the table, then let go: it lies
+    // on the table, level.
+    ASSERT_TRUE(r.out->via) << over;
+    const int stick = 0;
+    EXPECT_EQ(r.out->via->bodies[stick].holder, BodyState::kActor);
+    EXPECT_GT(r.out->via->X_WA.translation().x(), 0.05) << over;
+    EXPECT_GT(r.X.translation().x(), 0.1) << over << ": " << r.X.translation().transpose();
+    EXPECT_NEAR(r.X.translation().z(), 0.104, 3e-4) << over;
+    EXPECT_NEAR(Eigen::AngleAxisd(r.X.rotation()).angle(), 0, 0.01) << over;
+  }
+}
+
+// The carry is part of the release's motion: to where it lets go with the stick, then empty.
+TEST(Physics, TheMotionOfACarryingReleasePassesWhereItLetsGo) {
+  World w(edge_world(false, false));
+  const int stick = w.scene.body_index("stick");
+  const WorldState s = w.holding("stick", at(0.09, -0.1, 0.12));
+  const std::optional<StepOutcome> out = w.steps.release(s, stick);
+  ASSERT_TRUE(out);
+  ASSERT_TRUE(out->via);
+  MotionPlanner planner(w.scene, w.collider);
+  const Motion m = planner.plan(s, *out->via, out->state);
+  ASSERT_TRUE(m.found) << m.reason;
+  ASSERT_EQ(m.path.size(), m.worlds.size());
+  size_t at_via = m.path.size();
+  for (size_t i = 0; i < m.path.size(); ++i)
+    if ((m.path[i].translation() - out->via->X_WA.translation()).norm() < 1e-9) at_via = i;
+  ASSERT_LT(at_via, m.path.size() - 1);
+  EXPECT_GT(at_via, 0u);
+  EXPECT_EQ(m.worlds[at_via].bodies[stick].holder, BodyState::kActor);
+  EXPECT_EQ(m.worlds.back().bodies[stick].holder, BodyState::kFree);
+  EXPECT_GE(m.length, (out->via->X_WA.translation() - s.X_WA.translation()).norm());
+  // Either part not found: the joined motion is not either, and says which part.
+  WorldState blocked = *out->via;
+  blocked.X_WA.translation().z() -= 0.2;  // the head inside the table
+  const Motion none = planner.plan(s, blocked, out->state);
+  EXPECT_FALSE(none.found);
+  EXPECT_NE(none.reason.find("carrying it to where it is let go"), std::string::npos) << none.reason;
+}
+
+TEST(Physics, AStickThatTipsOffIntoNothingAndCannotBeCarriedHasNoOutcome) {
+  EXPECT_TRUE(let_go_over_the_edge(-0.01, false, true).out);
+  EXPECT_FALSE(let_go_over_the_edge(0.01, false, true).out);
 }
 
 

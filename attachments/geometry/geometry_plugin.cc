@@ -233,6 +233,7 @@ class GeometryPlugin : public betty::Plugin {
       if (confined_ && motions_->separated(s, o.state)) continue;
       const std::string to = geo::encode(scene_, o.state);
       const int64_t cost = millimetres(o.motion);
+      if (o.via) via_.emplace(key_of(world.bytes(), to), *o.via);
       if (motion_cost_) {
         auto [it, fresh] = outcome_cost_.emplace(key_of(world.bytes(), to), cost);
         if (!fresh) it->second = std::min(it->second, cost);
@@ -259,6 +260,8 @@ class GeometryPlugin : public betty::Plugin {
     if (motion_ != Motion::kRequire || failed_.empty()) return false;
     if (auto it = motion_cache_.find(key_of(from, to)); it != motion_cache_.end())
       return !it->second.found;
+    // A step in two parts: its motion is not the one recognise() compares.
+    if (via_.count(key_of(from, to))) return false;
     const geo::WorldState a = state(from), b = state(to);
     if (motions_->separated(a, b)) return true;
     switch (motions_->recognise(failed_, a, b)) {
@@ -341,7 +344,12 @@ class GeometryPlugin : public betty::Plugin {
     std::string key = key_of(from, to);
     auto it = motion_cache_.find(key);
     if (it == motion_cache_.end()) {
-      it = motion_cache_.emplace(key, motions_->plan(state(from), state(to))).first;
+      auto via = via_.find(key);
+      it = motion_cache_
+               .emplace(key, via == via_.end()
+                                 ? motions_->plan(state(from), state(to))
+                                 : motions_->plan(state(from), via->second, state(to)))
+               .first;
       if (!it->second.found) failed_.push_back(&it->second);
     }
     return it->second;
@@ -352,6 +360,8 @@ class GeometryPlugin : public betty::Plugin {
   std::unique_ptr<geo::Steps> steps_;
   std::unique_ptr<geo::MotionPlanner> motions_;
   std::map<std::string, geo::Motion> motion_cache_;
+  // Per (from, to) of an effect's outcome in two parts (StepOutcome::via): the world between.
+  std::map<std::string, geo::WorldState> via_;
   std::vector<const geo::Motion*> failed_;  // the motions not found, in motion_cache_
   enum class Motion { kOff, kPlan, kRequire } motion_ = Motion::kPlan;
   bool confined_ = false;     // motion=require, head-space=parts
