@@ -80,8 +80,10 @@ MotionPlanner::Setup MotionPlanner::setup(const WorldState& from, const WorldSta
                                   bounding_radius(scene_.bodies[b].shape_in(from.bodies[b].form)));
       continue;
     }
-    // Let go: an obstacle where it comes to rest; otherwise where it lies before the step.
-    const WorldState& where = before ? to : from;
+    // Taken: an obstacle where it lay before the step. Let go: where it comes to rest, and so
+    // everything else free (what a body let go pushes as it comes to rest has moved by the time
+    // the actor draws back).
+    const WorldState& where = after ? from : to;
     out.along.bodies[b] = where.bodies[b];
     out.obstacles.push_back({Piece::of_body(where, bi), where.bodies[b].X_WB});
   }

@@ -25,7 +25,8 @@
 //
 // What moves: the head, the beak and every body the actor carries in both worlds, rigidly. A
 // body taken or hooked in the step (carried only at its end) is an obstacle where it lay; one let
-// go (carried only at its start) is an obstacle where it comes to rest. A pair that touches on
+// go (carried only at its start) is an obstacle where it comes to rest, and so is every other body
+// not carried (what it pushed as it came to rest has moved by then). A pair that touches on
 // purpose at an end (such a body and the beak, or the tool that hooks it or lets it go) is held
 // to how deep it is at that end, and the tolerance. A body turns in the bill at the moment it is
 // taken (geometry/steps.h: gripped_pose); that turn is not part of the motion.

@@ -242,7 +242,8 @@ Eigen::AlignedBox3d reach_of(const Scene& scene, const WorldState& s,
 
 }  // namespace
 
-std::string Physics::model_text(const WorldState& s, const std::vector<int>& roots) const {
+std::string Physics::model_text(const WorldState& s, const std::vector<int>& roots,
+                                bool chain_fixed) const {
   const Scene& scene = impl_->scene;
   std::vector<std::vector<int>> groups;
   std::vector<char> falling(s.bodies.size(), 0);
@@ -259,7 +260,7 @@ std::string Physics::model_text(const WorldState& s, const std::vector<int>& roo
     w.geom(w.world, Box{box.sizes()}, X, scene.physics.friction, 0);
   }
   for (size_t b = 0; b < s.bodies.size(); ++b) {
-    if (falling[b] || held_by_actor(s, static_cast<int>(b))) continue;
+    if (falling[b] || (!chain_fixed && held_by_actor(s, static_cast<int>(b)))) continue;
     const Shape& shape = scene.bodies[b].shape_in(s.bodies[b].form);
     const double r = bounding_radius(shape);
     Eigen::AlignedBox3d ball(s.bodies[b].X_WB.translation() - Eigen::Vector3d::Constant(r),
@@ -441,7 +442,7 @@ bool statically_at_rest(const mjModel* m, const mjData* d, int body, bool ball) 
 }  // namespace
 
 std::optional<WorldState> Physics::settle(const WorldState& s, const std::vector<int>& roots,
-                                          SettleReport* report) const {
+                                          SettleReport* report, bool chain_fixed) const {
   SettleReport local;
   SettleReport& r = report ? *report : local;
   r = SettleReport{};
@@ -463,7 +464,7 @@ std::optional<WorldState> Physics::settle(const WorldState& s, const std::vector
     for (const auto& g : groups)
       for (int b : g) falling[b] = 1;
     for (size_t b = 0; b < s.bodies.size(); ++b) {
-      if (falling[b] || held_by_actor(s, static_cast<int>(b))) continue;
+      if (falling[b] || (!chain_fixed && held_by_actor(s, static_cast<int>(b)))) continue;
       const double r = bounding_radius(scene.bodies[b].shape_in(s.bodies[b].form));
       const Eigen::Vector3d c = s.bodies[b].X_WB.translation();
       if (reach.intersects(Eigen::AlignedBox3d(c - Eigen::Vector3d::Constant(r),
@@ -472,7 +473,7 @@ std::optional<WorldState> Physics::settle(const WorldState& s, const std::vector
     }
   }
   Model model;
-  load(model, model_text(s, roots));
+  load(model, model_text(s, roots, chain_fixed));
   mjModel* m = model.m;
   mjData* d = model.d;
   // Each group's free joint, and the corners of boxes that hold its bodies, in its root's frame

@@ -70,11 +70,14 @@ class Physics {
   // The free bodies `roots` (each with what hangs on it) fall from their poses in s under
   // gravity until every one is at rest. Their new poses, unquantised; none where one leaves the
   // world or is still moving after kMaxSeconds (report->why says which).
+  // `chain_fixed`: what the actor carries (but the roots' groups) is a fixed obstacle where it
+  // is, not left out: a body dragged on a tool's tip rests on the table and on the tip.
   std::optional<WorldState> settle(const WorldState& s, const std::vector<int>& roots,
-                                   SettleReport* report = nullptr) const;
+                                   SettleReport* report = nullptr, bool chain_fixed = false) const;
 
   // The MJCF text settle() gives the engine (for tests and `betty simulate --mjcf`).
-  std::string model_text(const WorldState& s, const std::vector<int>& roots) const;
+  std::string model_text(const WorldState& s, const std::vector<int>& roots,
+                         bool chain_fixed = false) const;
 
   // The environment as the engine sees it: merged boxes.
   const std::vector<Eigen::AlignedBox3d>& environment_boxes() const;

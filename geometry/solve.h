@@ -21,6 +21,7 @@ namespace betty::geometry::solve {
 // about 5 micrometres); the pull toward the current pose is weak so that it only chooses among
 // poses that satisfy the others.
 constexpr double kContactWeight = 10.0;
+constexpr double kPlanarWeight = 100.0;  // PlanarCost: a drag keeps to its plane
 constexpr double kClearanceWeight = 1.0;
 constexpr double kStayWeight = 1e-2;
 
@@ -97,6 +98,21 @@ struct StayCost {
   bool operator()(const T* p, const T* q, T* r) const {
     for (int i = 0; i < 3; ++i) r[i] = T(kStayWeight) * (p[i] - T(p0[i]));
     for (int i = 0; i < 4; ++i) r[3 + i] = T(kStayWeight * lever) * (q[i] - T(q0[i]));
+    return true;
+  }
+};
+
+// A drag along a level support: the chain, rigid, moves only by a horizontal shift and a turn
+// about the vertical, so the head keeps its height z0 and its up axis up0 (in W); the lever
+// weighs the tilt by how far it moves what is carried.
+struct PlanarCost {
+  double z0, up0[3], lever;
+  template <typename T>
+  bool operator()(const T* p, const T* q, T* r) const {
+    Eigen::Map<const Eigen::Quaternion<T>> ra(q);
+    const Eigen::Matrix<T, 3, 1> up = ra * Eigen::Matrix<T, 3, 1>(T(0), T(0), T(1));
+    r[0] = T(kPlanarWeight) * (p[2] - T(z0));
+    for (int i = 0; i < 3; ++i) r[1 + i] = T(kPlanarWeight * lever) * (up[i] - T(up0[i]));
     return true;
   }
 };

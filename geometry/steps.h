@@ -189,6 +189,13 @@ class Steps {
   // bring's starts in a region box, and whether what it brings can be taken after it.
   std::vector<Eigen::Isometry3d> bring_starts(const Eigen::AlignedBox3d& box) const;
   bool takeable_after_bring(const WorldState& next, int x) const;
+  // x, dragged on the tool's tip to where bring's pose leaves it, comes to rest as physics puts
+  // it (Scene::physics.settle): the chain held still where it is, x free with what hangs on it.
+  // Where it stays (within the contact tolerance) or comes to rest still on the tool (within
+  // twice the tolerance of it), true, and x lies where it rests (a body lifted off the table
+  // drops back onto it, hanging on the tip); false where it slips off the tool or out of the
+  // world (the drag loses it; `why` says so).
+  bool drag_settle(WorldState& next, int x, std::string* why = nullptr) const;
   // The actor's own pieces: a crow's head and beak, an arm's hand.
   std::vector<Piece> actor_pieces() const;
 

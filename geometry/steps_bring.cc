@@ -63,64 +63,104 @@ std::vector<StepOutcome> Steps::bring(const WorldState& s, int x) const {
     for (const MovingPiece& m : hand) hand_pairs.push_back({m, o, true});
   }
   double lever_now = lever(s);
-  std::vector<StepOutcome> found, candidates;
+  // A drag along the table first (the chain moves only by a horizontal shift and a turn about the
+  // vertical: what it drags stays on its support); only where none is found, any pose, which
+  // physics then judges (a bucket hanging on a hook may be lifted, a stick on a tip may not).
+  const Eigen::Vector3d up_now = s.X_WA.rotation().col(2);
+  const Eigen::Vector3d heading = s.X_WA.rotation().col(0);
+  const double yaw_now = std::atan2(heading.y(), heading.x());
   Eigen::Vector3d handle_W = s.X_WA * handle_A;
   // The actor's pose A (the chain dragged along) in one region box and the empty beak's pose B,
   // taking x's handle where A leaves it, in another; B aimed at where the handle is now.
   const Eigen::Isometry3d aimed = starts(s, crow.grasp_point_A(), handle_W).back();
-  for (const Eigen::AlignedBox3d& box_a : crow.region) {
-    for (const Eigen::Isometry3d& a0 : bring_starts(box_a)) {
-      for (const Eigen::AlignedBox3d& box_b : crow.region) {
-        Eigen::Isometry3d b0 = aimed;
-        b0.translation() = box_b.center();
-        double p[3], q[4], pb[3], qb[4];
-        to_params(a0, p, q);
-        to_params(b0, pb, qb);
-        ceres::Problem problem;
-        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<HandOverCost, 3, 3, 4, 3, 4>(
-                                     new HandOverCost{crow.grasp_point_A(), handle_A}),
-                                 nullptr, p, q, pb, qb);
-        if (!pairs.empty())
-          problem.AddResidualBlock(new ClearanceCost(collider_, pairs), nullptr, p, q);
-        if (!hand_pairs.empty())
-          problem.AddResidualBlock(new ClearanceCost(collider_, hand_pairs), nullptr, pb, qb);
-        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<StayCost, 7, 3, 4>(
-                                     new StayCost(stay_toward(a0, q, lever_now))),
-                                 nullptr, p, q);
-        problem.SetManifold(q, new ceres::EigenQuaternionManifold);
-        problem.SetManifold(qb, new ceres::EigenQuaternionManifold);
-        bound_to(problem, p, box_a);
-        bound_to(problem, pb, box_b);
-        bool usable = solve_bounded(problem, {{p, &box_a}, {pb, &box_b}}, 80, stats_.iterations);
-        ++stats_.solves;
-
-        WorldState next = s;
-        bool ok = usable && place(next, pose_of(p, q));
-        next = quantised(scene_, next);
-        ok = ok && collider_.collisions(scene_, next, &moved).empty();
-        if (!ok) {
-          ++stats_.rejected;
-          continue;
+  std::vector<StepOutcome> found;
+  for (bool planar : {true, false}) {
+    if (!found.empty()) break;
+    if (planar && !scene_.physics.settle) continue;  // no physics: lifting is not judged
+    std::vector<StepOutcome> candidates;
+    for (const Eigen::AlignedBox3d& box_a : crow.region) {
+      if (planar && (s.X_WA.translation().z() < box_a.min().z() - 1e-9 ||
+                     s.X_WA.translation().z() > box_a.max().z() + 1e-9))
+        continue;
+      for (Eigen::Isometry3d a0 : bring_starts(box_a)) {
+        if (planar) {  // at the head's height and tilt, turned to the start's heading
+          const Eigen::Vector3d h0 = a0.rotation().col(0);
+          const double yaw = std::atan2(h0.y(), h0.x());
+          a0.linear() = Eigen::AngleAxisd(yaw - yaw_now, Eigen::Vector3d::UnitZ()) *
+                        s.X_WA.rotation();
+          a0.translation().z() = s.X_WA.translation().z();
         }
-        candidates.push_back({next, motion(s, next.X_WA)});
+        for (const Eigen::AlignedBox3d& box_b : crow.region) {
+          Eigen::Isometry3d b0 = aimed;
+          b0.translation() = box_b.center();
+          double p[3], q[4], pb[3], qb[4];
+          to_params(a0, p, q);
+          to_params(b0, pb, qb);
+          ceres::Problem problem;
+          problem.AddResidualBlock(new ceres::AutoDiffCostFunction<HandOverCost, 3, 3, 4, 3, 4>(
+                                       new HandOverCost{crow.grasp_point_A(), handle_A}),
+                                   nullptr, p, q, pb, qb);
+          if (!pairs.empty())
+            problem.AddResidualBlock(new ClearanceCost(collider_, pairs), nullptr, p, q);
+          if (!hand_pairs.empty())
+            problem.AddResidualBlock(new ClearanceCost(collider_, hand_pairs), nullptr, pb, qb);
+          problem.AddResidualBlock(new ceres::AutoDiffCostFunction<StayCost, 7, 3, 4>(
+                                       new StayCost(stay_toward(a0, q, lever_now))),
+                                   nullptr, p, q);
+          if (planar)
+            problem.AddResidualBlock(
+                new ceres::AutoDiffCostFunction<PlanarCost, 4, 3, 4>(new PlanarCost{
+                    s.X_WA.translation().z(), {up_now.x(), up_now.y(), up_now.z()}, lever_now}),
+                nullptr, p, q);
+          problem.SetManifold(q, new ceres::EigenQuaternionManifold);
+          problem.SetManifold(qb, new ceres::EigenQuaternionManifold);
+          bound_to(problem, p, box_a);
+          bound_to(problem, pb, box_b);
+          bool usable = solve_bounded(problem, {{p, &box_a}, {pb, &box_b}}, 80, stats_.iterations);
+          ++stats_.solves;
+
+          Eigen::Isometry3d X_WA = pose_of(p, q);
+          if (planar) {  // exactly so: the solve's shift and turn about the vertical, kept
+            const Eigen::Vector3d h = X_WA.rotation().col(0);
+            X_WA.linear() = Eigen::AngleAxisd(std::atan2(h.y(), h.x()) - yaw_now,
+                                              Eigen::Vector3d::UnitZ()) *
+                            s.X_WA.rotation();
+            X_WA.translation().z() = s.X_WA.translation().z();
+          }
+          WorldState next = s;
+          bool ok = usable && place(next, X_WA);
+          next = quantised(scene_, next);
+          ok = ok && collider_.collisions(scene_, next, &moved).empty();
+          if (!ok) {
+                  ++stats_.rejected;
+            continue;
+          }
+          candidates.push_back({next, motion(s, next.X_WA)});
+        }
       }
     }
-  }
-  // The cheapest distinct ones (within 5 mm and 0.05 rad of the head) after which x can be
-  // taken: that check lets all go (it simulates what comes to rest), so it runs cheapest first
-  // and stops at enough.
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const StepOutcome& a, const StepOutcome& b) { return a.motion < b.motion; });
-  std::vector<StepOutcome> refused;
-  for (StepOutcome& c : candidates) {
-    if (found.size() >= static_cast<size_t>(scene_.refine.max_outcomes)) break;
-    if (near_one_of(found, c.state.X_WA) || near_one_of(refused, c.state.X_WA)) continue;
-    if (!takeable_after_bring(c.state, x)) {
-      ++stats_.rejected;
-      refused.push_back(std::move(c));
-      continue;
+    // The cheapest distinct ones (within 5 mm and 0.05 rad of the head) after which x can be
+    // taken: that check lets all go (it simulates what comes to rest), so it runs cheapest
+    // first and stops at enough.
+    std::stable_sort(
+        candidates.begin(), candidates.end(),
+        [](const StepOutcome& a, const StepOutcome& b) { return a.motion < b.motion; });
+    std::vector<StepOutcome> refused;
+    for (StepOutcome& c : candidates) {
+      if (found.size() >= static_cast<size_t>(scene_.refine.max_outcomes)) break;
+      if (near_one_of(found, c.state.X_WA) || near_one_of(refused, c.state.X_WA)) continue;
+      // What is dragged rests where physics puts it: on the table, hanging on the tip.
+      WorldState dragged = c.state;
+      if (!drag_settle(dragged, x) ||
+          !collider_.collisions(scene_, dragged = quantised(scene_, dragged), &moved).empty() ||
+          !takeable_after_bring(dragged, x)) {
+        ++stats_.rejected;
+        refused.push_back(std::move(c));
+        continue;
+      }
+      c.state = std::move(dragged);
+      found.push_back(std::move(c));
     }
-    found.push_back(std::move(c));
   }
   return found;
 }

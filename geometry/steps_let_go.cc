@@ -243,6 +243,54 @@ bool Steps::settle(WorldState& s, int x, std::string* why) const {
                            moved_roots(scene_, s, *rest, roots, scene_.tolerances.contact), why);
 }
 
+bool Steps::drag_settle(WorldState& next, int x, std::string* why) const {
+  if (!scene_.physics.settle) return true;
+  const int tool = next.bodies[x].holder;
+  if (tool < 0) return true;
+  // Resting on its support alone, where the drag leaves it (dragged along the table)? Then it
+  // lies there, whatever the tip does (a hook may overlap what it holds by the tolerance, which
+  // the engine would take for a push).
+  SettleReport report;
+  std::optional<WorldState> rest;
+  try {
+    rest = physics_.settle(next, {x}, &report, false);
+  } catch (const std::runtime_error& e) {
+    rest.reset();
+  }
+  ++stats_.settles;
+  stats_.simulated_seconds += report.seconds;
+  if (rest && moved_roots(scene_, next, *rest, {x}, scene_.tolerances.contact).empty()) return true;
+  // Else it hangs on the tool, or falls onto what is below and leans on the tip.
+  report = SettleReport{};
+  try {
+    rest = physics_.settle(next, {x}, &report, true);
+  } catch (const std::runtime_error& e) {
+    rest.reset();
+    report.why = e.what();
+  }
+  ++stats_.settles;
+  stats_.simulated_seconds += report.seconds;
+  if (!rest) {
+    if (why) *why = report.why;
+    return false;
+  }
+  const std::vector<int> moved = moved_roots(scene_, next, *rest, {x}, scene_.tolerances.contact);
+  if (moved.empty()) return true;
+  // Still on the tool where it came to rest?
+  bool on_tool = false;
+  for (int m : body_group(*rest, x)) {
+    const Proximity d =
+        collider_.proximity(Piece::of_body(*rest, tool), rest->bodies[tool].X_WB,
+                            Piece::of_body(*rest, m), rest->bodies[m].X_WB);
+    if (d.distance < 2 * scene_.tolerances.contact) on_tool = true;
+  }
+  if (!on_tool) {
+    if (why) *why = "'" + scene_.bodies[x].name + "' slips off '" + scene_.bodies[tool].name + "'";
+    return false;
+  }
+  return take_engine_poses(scene_, collider_, next, *rest, moved, why);
+}
+
 std::optional<StepOutcome> Steps::release_here(const WorldState& s, int x) const {
   std::optional<WorldState> next = let_go(s, Piece::head(), x);
   // With the beak empty the crow draws back to its rest pose (the world file's), so that worlds

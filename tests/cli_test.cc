@@ -958,9 +958,19 @@ TEST(CliGeometry, LearnedRejectionsKeepTheOptimalCostInFewerSearches) {
 // same optimal cost as blind A*, and on this world the motions cost more than the estimates.
 TEST(CliGeometry, MotionCostsKeepAStarOptimalAgainstBlindSearch) {
   std::string dir = kSource + "/tests/data/";
-  std::string args =
-      "plan " + kSource + "/domains/betty/domain.pddl " + dir + "pane-small.pddl --world " + dir +
-      "pane-small.yaml --plan-file /dev/null --quiet --search astar --time-limit 300";
+  // Motion costs are what is tested, on a world whose optimal plan has motions dearer than its
+  // steps' estimates; bodies let go are lowered straight down (with settling, drags keep to the
+  // table and the optimal plan's motions are as estimated: nothing to top up).
+  std::string world;
+  {
+    std::ifstream in(dir + "pane-small.yaml");
+    std::stringstream text;
+    text << in.rdbuf() << "physics: {settle: false}\n";
+    world = temp_file("pane-small-lowered.yaml", text.str());
+  }
+  std::string args = "plan " + kSource + "/domains/betty/domain.pddl " + dir +
+                     "pane-small.pddl --world " + world +
+                     " --plan-file /dev/null --quiet --search astar --time-limit 300";
   auto number = [](const std::string& out, const std::string& key) {
     size_t at = out.find("\n" + key + ": ");
     return at == std::string::npos ? -1LL : std::atoll(out.c_str() + at + key.size() + 3);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include "geometry/collision.h"
@@ -310,3 +311,40 @@ TEST(Physics, AMeshCubeInTheAirComesToRestOnTheTable) {
 }
 
 }  // namespace
+
+// A drag keeps what it drags on the table: a box and a ball raked in with a stick end the
+// bring within 1 mm of the height they lay at, level as they lay.
+TEST(Physics, ADraggedBoxAndBallStayOnTheTable) {
+  std::ifstream in(kSource + "/problems/betty/one-stick.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  for (const std::string shape : {"box", "ball"}) {
+    SCOPED_TRACE(shape);
+    std::string world = text.str();
+    if (shape == "box") {
+      const std::string ball = "    sphere: {radius: 0.01}\n    pose: {xyz: [0.25, 0.09, 0.1155]}";
+      ASSERT_NE(world.find(ball), std::string::npos);
+      world.replace(world.find(ball), ball.size(),
+                    "    box: {size: [0.02, 0.02, 0.02]}\n    pose: {xyz: [0.25, 0.09, 0.1155]}");
+    }
+    const Scene scene = read_world_text(world, "one-stick.yaml");
+    ASSERT_TRUE(scene.physics.settle);
+    const Collider collider(scene);
+    const Steps steps(scene, collider);
+    const int stick = scene.body_index("short-stick"), meat = scene.body_index("meat");
+    const std::vector<StepOutcome> held = steps.grasp(scene.initial, stick);
+    ASSERT_FALSE(held.empty());
+    const std::vector<StepOutcome> hooked = steps.hook(held[0].state, meat, stick);
+    ASSERT_FALSE(hooked.empty());
+    const std::vector<StepOutcome> brought = steps.bring(hooked[0].state, meat);
+    ASSERT_FALSE(brought.empty());
+    const Eigen::Isometry3d& X0 = scene.initial.bodies[meat].X_WB;
+    for (const StepOutcome& o : brought) {
+      const Eigen::Isometry3d& X = o.state.bodies[meat].X_WB;
+      EXPECT_GT((X.translation() - X0.translation()).head<2>().norm(), 0.02);  // it was dragged
+      EXPECT_NEAR(X.translation().z(), X0.translation().z(), 1e-3);
+      EXPECT_GT(X.rotation().col(2).dot(X0.rotation().col(2)), std::cos(M_PI / 180));
+      EXPECT_EQ(o.state.bodies[meat].holder, stick);
+    }
+  }
+}
