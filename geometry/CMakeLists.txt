@@ -14,5 +14,6 @@ set_target_properties(betty_geometry PROPERTIES POSITION_INDEPENDENT_CODE ON)
 betty_include_root(betty_geometry geometry)
 target_link_libraries(betty_geometry PUBLIC Eigen3::Eigen
   PRIVATE fcl ccd octomap octomath Ceres::ceres yaml-cpp nlohmann_json::nlohmann_json assimp::assimp
-  urdfdom::urdfdom_model console_bridge::console_bridge ${BETTY_OMPL_LIBRARY} mujoco::mujoco)
+  urdfdom::urdfdom_model console_bridge::console_bridge ${BETTY_OMPL_LIBRARY} mujoco::mujoco
+  betty_common)
 target_include_directories(betty_geometry SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})

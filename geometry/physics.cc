@@ -6,13 +6,15 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <limits>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <mutex>
 #include <new>
 #include <stdexcept>
 #include <tuple>
+
+#include "common/convex_hull.h"
 
 namespace betty::geometry {
 
@@ -367,29 +369,6 @@ Eigen::Isometry3d free_pose(const mjData* d, int qadr) {
 }
 
 
-// The convex hull of points in the plane, counter-clockwise (Andrew's monotone chain).
-std::vector<Eigen::Vector2d> hull_2d(std::vector<Eigen::Vector2d> p) {
-  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  if (p.size() < 3) return p;
-  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-  };
-  std::vector<Eigen::Vector2d> h(2 * p.size());
-  size_t k = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  for (size_t i = p.size() - 1, lower = k + 1; i-- > 0;) {
-    while (k >= lower && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  h.resize(k - 1);
-  return h;
-}
-
 // Whether the falling body `body` lies still where it is, so that no simulation is needed: it
 // touches only what is fixed, every contact pushes it up (normals within 15 degrees of the
 // vertical: no slope it could slide down, where friction 0.6 holds 31), and its centre of mass
@@ -414,7 +393,7 @@ bool statically_at_rest(const mjModel* m, const mjData* d, int body, bool ball) 
   // A ball on a level surface rests on the point below its centre.
   if (ball) return points.size() == 1 && (points[0] - com).norm() <= 5e-4;
   if (points.size() < 2) return false;
-  const std::vector<Eigen::Vector2d> h = hull_2d(points);
+  const std::vector<Eigen::Vector2d> h = convex_hull(points);
   // Its extent along its longest side, and across it.
   size_t a = 0, b = 1;
   double longest = 0;

@@ -196,6 +196,10 @@ class Steps {
   // drops back onto it, hanging on the tip); false where it slips off the tool or out of the
   // world (the drag loses it; `why` says so).
   bool drag_settle(WorldState& next, int x, std::string* why = nullptr) const;
+  // Physics::settle, counted in the stats; where the engine refuses the model or fails in it, no
+  // outcome (`why` says why, as where nothing comes to rest).
+  std::optional<WorldState> simulate(const WorldState& s, const std::vector<int>& roots,
+                                     bool chain_fixed, std::string* why) const;
   // The actor's own pieces: a crow's head and beak, an arm's hand.
   std::vector<Piece> actor_pieces() const;
 

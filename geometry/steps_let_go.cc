@@ -223,24 +223,29 @@ bool Steps::settle(WorldState& s, int x, std::string* why) const {
     }
     if (touches) roots.push_back(o);
   }
-  SettleReport report;
-  std::optional<WorldState> rest;
-  try {
-    rest = physics_.settle(s, roots, &report);
-  } catch (const std::runtime_error& e) {  // the engine refuses the model or fails in it
-    report.why = e.what();
-  }
-  ++stats_.settles;
-  stats_.simulated_seconds += report.seconds;
-  if (!rest) {
-    if (why) *why = report.why;
-    return false;
-  }
+  const std::optional<WorldState> rest = simulate(s, roots, false, why);
+  if (!rest) return false;
   // Every group that stayed (within the contact tolerance at every point) lies where it was:
   // physics confirms that it rests there, and letting a thing go where it was taken gives back
   // the same world bytes. Every other one takes the engine's pose.
   return take_engine_poses(scene_, collider_, s, *rest,
                            moved_roots(scene_, s, *rest, roots, scene_.tolerances.contact), why);
+}
+
+std::optional<WorldState> Steps::simulate(const WorldState& s, const std::vector<int>& roots,
+                                          bool chain_fixed, std::string* why) const {
+  SettleReport report;
+  std::optional<WorldState> rest;
+  try {
+    rest = physics_.settle(s, roots, &report, chain_fixed);
+  } catch (const std::runtime_error& e) {  // the engine refuses the model or fails in it
+    rest.reset();
+    report.why = e.what();
+  }
+  ++stats_.settles;
+  stats_.simulated_seconds += report.seconds;
+  if (!rest && why) *why = report.why;
+  return rest;
 }
 
 bool Steps::drag_settle(WorldState& next, int x, std::string* why) const {
@@ -250,30 +255,11 @@ bool Steps::drag_settle(WorldState& next, int x, std::string* why) const {
   // Resting on its support alone, where the drag leaves it (dragged along the table)? Then it
   // lies there, whatever the tip does (a hook may overlap what it holds by the tolerance, which
   // the engine would take for a push).
-  SettleReport report;
-  std::optional<WorldState> rest;
-  try {
-    rest = physics_.settle(next, {x}, &report, false);
-  } catch (const std::runtime_error& e) {
-    rest.reset();
-  }
-  ++stats_.settles;
-  stats_.simulated_seconds += report.seconds;
+  std::optional<WorldState> rest = simulate(next, {x}, false, nullptr);
   if (rest && moved_roots(scene_, next, *rest, {x}, scene_.tolerances.contact).empty()) return true;
   // Else it hangs on the tool, or falls onto what is below and leans on the tip.
-  report = SettleReport{};
-  try {
-    rest = physics_.settle(next, {x}, &report, true);
-  } catch (const std::runtime_error& e) {
-    rest.reset();
-    report.why = e.what();
-  }
-  ++stats_.settles;
-  stats_.simulated_seconds += report.seconds;
-  if (!rest) {
-    if (why) *why = report.why;
-    return false;
-  }
+  rest = simulate(next, {x}, true, why);
+  if (!rest) return false;
   const std::vector<int> moved = moved_roots(scene_, next, *rest, {x}, scene_.tolerances.contact);
   if (moved.empty()) return true;
   // Still on the tool where it came to rest?

@@ -19,7 +19,7 @@ set(BETTY_VIEWER_JS ${CMAKE_CURRENT_SOURCE_DIR}/viewer.js)
 add_library(betty_render STATIC world_plan.cc base64.cc voxel_views.cc storyboard.cc silhouette.cc
   mesh_outline.cc labels.cc svg.cc viewer.cc assets.cc output.cc)
 betty_include_root(betty_render render)
-target_link_libraries(betty_render PUBLIC Eigen3::Eigen
+target_link_libraries(betty_render PUBLIC Eigen3::Eigen betty_common
   PRIVATE nlohmann_json::nlohmann_json)
 set_source_files_properties(assets.cc PROPERTIES
   COMPILE_DEFINITIONS "BETTY_THREE_JS=\"${BETTY_THREE_JS}\";BETTY_ORBIT_CONTROLS_JS=\"${BETTY_ORBIT_CONTROLS_JS}\";BETTY_VIEWER_JS=\"${BETTY_VIEWER_JS}\""

@@ -14,14 +14,14 @@
 #include <string>
 #include <vector>
 
+#include "common/convex_hull.h"
 #include "render/panel.h"
 #include "render/world_plan.h"
 
 namespace betty::render {
 
-// The convex hull of points (Andrew's monotone chain), counter-clockwise in a y-up frame, without
-// collinear points; fewer than three points come back sorted.
-std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> points);
+// The convex hull of points (common/convex_hull.h).
+using betty::convex_hull;
 
 // The hull of two discs of radius r (px) about a and b: a circle when a and b (nearly) meet.
 std::string stadium(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double r, Bounds2& box);
