@@ -252,25 +252,32 @@ bool Steps::drag_settle(WorldState& next, int x, std::string* why) const {
   if (!scene_.physics.settle) return true;
   const int tool = next.bodies[x].holder;
   if (tool < 0) return true;
-  // Resting on its support alone, where the drag leaves it (dragged along the table)? Then it
+  // Whether x (with what hangs on it), resting at `rest`, still touches the tool.
+  auto on_tool = [&](const WorldState& rest) {
+    for (int m : body_group(rest, x)) {
+      const Proximity d = collider_.proximity(Piece::of_body(rest, tool), rest.bodies[tool].X_WB,
+                                              Piece::of_body(rest, m), rest.bodies[m].X_WB);
+      if (d.distance < 2 * scene_.tolerances.contact) return true;
+    }
+    return false;
+  };
+  // Resting on its support alone where the drag leaves it (dragged along the table), or within
+  // reach of the tip once come to rest (it settles the last millimetre onto the table)? Then it
   // lies there, whatever the tip does (a hook may overlap what it holds by the tolerance, which
   // the engine would take for a push).
   std::optional<WorldState> rest = simulate(next, {x}, false, nullptr);
-  if (rest && moved_roots(scene_, next, *rest, {x}, scene_.tolerances.contact).empty()) return true;
+  if (rest) {
+    const std::vector<int> moved =
+        moved_roots(scene_, next, *rest, {x}, scene_.tolerances.contact);
+    if (moved.empty()) return true;
+    if (on_tool(*rest)) return take_engine_poses(scene_, collider_, next, *rest, moved, why);
+  }
   // Else it hangs on the tool, or falls onto what is below and leans on the tip.
   rest = simulate(next, {x}, true, why);
   if (!rest) return false;
   const std::vector<int> moved = moved_roots(scene_, next, *rest, {x}, scene_.tolerances.contact);
   if (moved.empty()) return true;
-  // Still on the tool where it came to rest?
-  bool on_tool = false;
-  for (int m : body_group(*rest, x)) {
-    const Proximity d =
-        collider_.proximity(Piece::of_body(*rest, tool), rest->bodies[tool].X_WB,
-                            Piece::of_body(*rest, m), rest->bodies[m].X_WB);
-    if (d.distance < 2 * scene_.tolerances.contact) on_tool = true;
-  }
-  if (!on_tool) {
+  if (!on_tool(*rest)) {
     if (why) *why = "'" + scene_.bodies[x].name + "' slips off '" + scene_.bodies[tool].name + "'";
     return false;
   }
