@@ -265,7 +265,11 @@ bool Steps::drag_settle(WorldState& next, int x, std::string* why) const {
   // reach of the tip once come to rest (it settles the last millimetre onto the table)? Then it
   // lies there, whatever the tip does (a hook may overlap what it holds by the tolerance, which
   // the engine would take for a push).
-  std::optional<WorldState> rest = simulate(next, {x}, false, nullptr);
+  // (Lowered onto what is below first, so that a body lying a hair above the table is judged
+  // lying on it, most often without a simulation.)
+  WorldState low = next;
+  if (!lower_onto_support(scene_, collider_, low, x)) low = next;
+  std::optional<WorldState> rest = simulate(low, {x}, false, nullptr);
   if (rest) {
     const std::vector<int> moved =
         moved_roots(scene_, next, *rest, {x}, scene_.tolerances.contact);
