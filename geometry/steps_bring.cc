@@ -69,6 +69,14 @@ std::vector<StepOutcome> Steps::bring(const WorldState& s, int x) const {
   const Eigen::Vector3d up_now = s.X_WA.rotation().col(2);
   const Eigen::Vector3d heading = s.X_WA.rotation().col(0);
   const double yaw_now = std::atan2(heading.y(), heading.x());
+  // X moved onto the drag's plane: at the head's height and tilt now, turned to X's heading.
+  auto on_plane = [&](Eigen::Isometry3d X) {
+    const Eigen::Vector3d h = X.rotation().col(0);
+    X.linear() = Eigen::AngleAxisd(std::atan2(h.y(), h.x()) - yaw_now, Eigen::Vector3d::UnitZ()) *
+                 s.X_WA.rotation();
+    X.translation().z() = s.X_WA.translation().z();
+    return X;
+  };
   Eigen::Vector3d handle_W = s.X_WA * handle_A;
   // The actor's pose A (the chain dragged along) in one region box and the empty beak's pose B,
   // taking x's handle where A leaves it, in another; B aimed at where the handle is now.
@@ -83,13 +91,7 @@ std::vector<StepOutcome> Steps::bring(const WorldState& s, int x) const {
                      s.X_WA.translation().z() > box_a.max().z() + 1e-9))
         continue;
       for (Eigen::Isometry3d a0 : bring_starts(box_a)) {
-        if (planar) {  // at the head's height and tilt, turned to the start's heading
-          const Eigen::Vector3d h0 = a0.rotation().col(0);
-          const double yaw = std::atan2(h0.y(), h0.x());
-          a0.linear() = Eigen::AngleAxisd(yaw - yaw_now, Eigen::Vector3d::UnitZ()) *
-                        s.X_WA.rotation();
-          a0.translation().z() = s.X_WA.translation().z();
-        }
+        if (planar) a0 = on_plane(a0);
         for (const Eigen::AlignedBox3d& box_b : crow.region) {
           Eigen::Isometry3d b0 = aimed;
           b0.translation() = box_b.center();
@@ -119,14 +121,8 @@ std::vector<StepOutcome> Steps::bring(const WorldState& s, int x) const {
           bool usable = solve_bounded(problem, {{p, &box_a}, {pb, &box_b}}, 80, stats_.iterations);
           ++stats_.solves;
 
-          Eigen::Isometry3d X_WA = pose_of(p, q);
-          if (planar) {  // exactly so: the solve's shift and turn about the vertical, kept
-            const Eigen::Vector3d h = X_WA.rotation().col(0);
-            X_WA.linear() = Eigen::AngleAxisd(std::atan2(h.y(), h.x()) - yaw_now,
-                                              Eigen::Vector3d::UnitZ()) *
-                            s.X_WA.rotation();
-            X_WA.translation().z() = s.X_WA.translation().z();
-          }
+          // A level drag exactly so: the solve's shift and turn about the vertical, kept.
+          const Eigen::Isometry3d X_WA = planar ? on_plane(pose_of(p, q)) : pose_of(p, q);
           WorldState next = s;
           bool ok = usable && place(next, X_WA);
           next = quantised(scene_, next);

@@ -267,8 +267,8 @@ bool Steps::drag_settle(WorldState& next, int x, std::string* why) const {
   // the engine would take for a push).
   // (Lowered onto what is below first, so that a body lying a hair above the table is judged
   // lying on it, most often without a simulation.)
-  WorldState low = next;
-  if (!lower_onto_support(scene_, collider_, low, x)) low = next;
+  WorldState low = next;  // as it is where nothing is below
+  lower_onto_support(scene_, collider_, low, x);
   std::optional<WorldState> rest = simulate(low, {x}, false, nullptr);
   if (rest) {
     const std::vector<int> moved =
