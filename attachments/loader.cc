@@ -9,6 +9,7 @@
 #include <cstring>
 #include <new>
 #include <set>
+#include <stdexcept>
 
 namespace betty::attachments {
 
@@ -122,12 +123,13 @@ std::unique_ptr<LoadedPlugin> LoadedPlugin::open(const std::string& path) {
   }
   // Version 1 ended before describe_world, version 2 before the relaxed forms, version 3
   // before describe_scene, version 4 before explain_transition, version 5 before
-  // known_rejection.
+  // known_rejection, version 6 before simulate_plan.
   size_t expected = info->abi_version == 1   ? offsetof(betty_plugin_info, describe_world)
                     : info->abi_version == 2 ? offsetof(betty_plugin_info, num_relaxed_predicates)
                     : info->abi_version == 3 ? offsetof(betty_plugin_info, describe_scene)
                     : info->abi_version == 4 ? offsetof(betty_plugin_info, explain_transition)
                     : info->abi_version == 5 ? offsetof(betty_plugin_info, known_rejection)
+                    : info->abi_version == 6 ? offsetof(betty_plugin_info, simulate_plan)
                                              : sizeof(betty_plugin_info);
   if (info->struct_size < expected) {
     fail("its info struct has " + std::to_string(info->struct_size) + " bytes, expected " +
@@ -403,6 +405,32 @@ std::string PluginInstance::explain_transition(const std::string& action,
     throw PluginError(plugin_.describe() + " failed to explain the step " + call_text(step, args) +
                       ": " + message_of(err));
   }
+  return text;
+}
+
+std::string PluginInstance::simulate_plan(const std::vector<std::string>& actions,
+                                          const std::vector<std::vector<int32_t>>& args,
+                                          const std::vector<std::string_view>& worlds) {
+  std::string text;
+  if (!has_simulate_plan()) return text;
+  if (args.size() != actions.size() || worlds.size() != actions.size() + 1)
+    throw std::invalid_argument("simulate_plan: a plan of n steps has n + 1 worlds");
+  std::vector<const char*> a;
+  std::vector<const int32_t*> g;
+  std::vector<uint32_t> n;
+  std::vector<betty_bytes> w;
+  for (size_t i = 0; i < actions.size(); ++i) {
+    a.push_back(actions[i].c_str());
+    g.push_back(args[i].data());
+    n.push_back(static_cast<uint32_t>(args[i].size()));
+  }
+  for (std::string_view x : worlds) w.push_back({reinterpret_cast<const uint8_t*>(x.data()), x.size()});
+  betty_error err{};
+  int rc = plugin_.info().simulate_plan(instance_, static_cast<uint32_t>(actions.size()), a.data(),
+                                        g.data(), n.data(), w.data(),
+                                        reinterpret_cast<betty_text*>(&text), &collect_text, &err);
+  if (rc != BETTY_OK)
+    throw PluginError(plugin_.describe() + " failed to simulate the plan: " + message_of(err));
   return text;
 }
 

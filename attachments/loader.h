@@ -118,6 +118,14 @@ class PluginInstance {
     return plugin_.info().abi_version >= 6 && plugin_.info().known_rejection != nullptr &&
            plugin_.info().check_transition != nullptr;
   }
+  // The plan replayed in the plugin's simulation (ABI version 7, simulate_plan): a JSON object,
+  // or "" for a plugin that has none or says nothing. worlds: one more than actions.
+  std::string simulate_plan(const std::vector<std::string>& actions,
+                            const std::vector<std::vector<int32_t>>& args,
+                            const std::vector<std::string_view>& worlds);
+  bool has_simulate_plan() const {
+    return plugin_.info().abi_version >= 7 && plugin_.info().simulate_plan != nullptr;
+  }
   // A JSON description of `world` (ABI version 2, describe_world), or "" when there is none.
   std::string describe_world(std::string_view world);
   bool has_describe() const;

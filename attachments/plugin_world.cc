@@ -447,6 +447,38 @@ bool PluginWorld::known_rejected(int action, const std::vector<int>& args, plann
   return false;
 }
 
+bool PluginWorld::can_simulate() const {
+  for (const auto& b : plugins_)
+    if (b->instance->has_simulate_plan()) return true;
+  return false;
+}
+
+std::string PluginWorld::simulate(const std::vector<int>& actions,
+                                  const std::vector<std::vector<int>>& args,
+                                  const std::vector<planner::WorldId>& worlds) {
+  nlohmann::json out = nlohmann::json::object();
+  std::vector<std::string> names;
+  std::vector<std::vector<int32_t>> a;
+  for (size_t i = 0; i < actions.size(); ++i) {
+    names.push_back(domain_.actions[actions[i]].name);
+    a.emplace_back(args[i].begin(), args[i].end());
+  }
+  for (size_t i = 0; i < plugins_.size(); ++i) {
+    Bound& b = *plugins_[i];
+    if (!b.instance->has_simulate_plan()) continue;
+    std::vector<std::string_view> w;
+    for (planner::WorldId id : worlds) w.push_back(b.worlds[worlds_.get(id)[i]]);
+    const std::string text = b.instance->simulate_plan(names, a, w);
+    if (text.empty()) continue;
+    nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+    if (!j.is_object())
+      throw PluginError(b.library->describe() + " simulated the plan with no JSON object: " +
+                        text.substr(0, 80));
+    out[b.library->name()] = std::move(j);
+  }
+  return out.dump();
+}
+
 PluginWorld::Explanation PluginWorld::explain(int action, const std::vector<int>& args,
                                               planner::WorldId from, planner::WorldId to) {
   Explanation out;

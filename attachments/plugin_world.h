@@ -85,6 +85,12 @@ class PluginWorld : public planner::WorldModel {
   };
   Explanation explain(int action, const std::vector<int>& args, planner::WorldId from,
                       planner::WorldId to);
+  // A whole plan replayed in the plugins' own simulations (ABI version 7, simulate_plan):
+  // actions[i] with args[i] from worlds[i] to worlds[i + 1]. A JSON object {"<plugin>": <its
+  // replay>, ...} of the plugins that simulate; "{}" when none does.
+  std::string simulate(const std::vector<int>& actions, const std::vector<std::vector<int>>& args,
+                       const std::vector<planner::WorldId>& worlds);
+  bool can_simulate() const;
   size_t num_worlds() const { return worlds_.size(); }
   // The world bytes plugin `name` gave for world w ("" where no plugin has that name): for tools
   // and benchmarks that decode a plugin's worlds themselves.

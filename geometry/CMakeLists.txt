@@ -9,7 +9,7 @@ find_package(ompl REQUIRED)
 # MuJoCo (the physics: geometry/physics.h): Debian's libmujoco-dev.
 find_package(mujoco REQUIRED)
 list(GET OMPL_LIBRARIES 0 BETTY_OMPL_LIBRARY)
-add_library(betty_geometry STATIC scene.cc contacts.cc collision.cc world_file.cc world_schema.cc octomap_file.cc enclosure.cc steps.cc steps_let_go.cc steps_bring.cc physics.cc motion.cc motion_check.cc motion_tries.cc motion_sampled.cc head_space.cc arm.cc urdf.cc ik.cc)
+add_library(betty_geometry STATIC scene.cc contacts.cc collision.cc world_file.cc world_schema.cc octomap_file.cc enclosure.cc steps.cc steps_let_go.cc steps_bring.cc mjcf.cc physics.cc replay.cc motion.cc motion_check.cc motion_tries.cc motion_sampled.cc head_space.cc arm.cc urdf.cc ik.cc)
 set_target_properties(betty_geometry PROPERTIES POSITION_INDEPENDENT_CODE ON)
 betty_include_root(betty_geometry geometry)
 target_link_libraries(betty_geometry PUBLIC Eigen3::Eigen

@@ -1,6 +1,5 @@
 #include "geometry/physics.h"
 
-#include <mujoco/mujoco.h>
 #include <octomap/OcTree.h>
 
 #include <algorithm>
@@ -15,131 +14,14 @@
 #include <tuple>
 
 #include "common/convex_hull.h"
+#include "geometry/mjcf.h"
 
 namespace betty::geometry {
 
 namespace {
 
-// MuJoCo calls its error callback where it cannot go on (out of memory, a bad model at run
-// time); the default one ends the process. Set once, before the first model: it throws.
-[[noreturn]] void throw_mujoco_error(const char* message) {
-  throw std::runtime_error(std::string("MuJoCo: ") + message);
-}
-void ignore_mujoco_warning(const char*) {}
-void install_mujoco_handlers() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    mju_user_error = throw_mujoco_error;
-    mju_user_warning = ignore_mujoco_warning;
-  });
-}
-
-void num(std::string& out, double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  out += buf;
-}
-void vec(std::string& out, const Eigen::Vector3d& v) {
-  num(out, v.x());
-  out += ' ';
-  num(out, v.y());
-  out += ' ';
-  num(out, v.z());
-}
-// pos="..." quat="w x y z"
-void placement(std::string& out, const Eigen::Isometry3d& X) {
-  out += " pos=\"";
-  vec(out, X.translation());
-  Eigen::Quaterniond q(X.rotation());
-  q.normalize();
-  out += "\" quat=\"";
-  num(out, q.w());
-  out += ' ';
-  num(out, q.x());
-  out += ' ';
-  num(out, q.y());
-  out += ' ';
-  num(out, q.z());
-  out += '"';
-}
-
-// MuJoCo's cylinders and capsules lie along z, the scene's along x: turned about y.
-Eigen::Isometry3d along_x() {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  return X;
-}
-
-Eigen::AlignedBox3d mesh_box(const Mesh& m) {
-  Eigen::AlignedBox3d b;
-  for (const Eigen::Vector3d& v : m.vertices) b.extend(v);
-  return b;
-}
-
-// The shape's box in its own frame.
-Eigen::AlignedBox3d shape_box(const Shape& shape) {
-  if (const Mesh* m = std::get_if<Mesh>(&shape)) return mesh_box(*m);
-  Eigen::Vector3d h;
-  if (const Box* b = std::get_if<Box>(&shape)) {
-    h = b->size / 2;
-  } else {  // a sphere, or a cylinder or capsule along x: as wide and high as it is thick
-    h = Eigen::Vector3d(half_length_x(shape), half_height_z(shape), half_height_z(shape));
-  }
-  return {-h, h};
-}
-
-struct Writer {
-  std::string assets, world;
-  int meshes = 0;
-
-  // A geom of `shape` at X (relative to its body, or to W for a fixed one).
-  void geom(std::string& out, const Shape& shape, const Eigen::Isometry3d& X, double friction,
-            double density) {
-    out += "<geom";
-    std::visit(
-        [&](const auto& sh) {
-          using T = std::decay_t<decltype(sh)>;
-          if constexpr (std::is_same_v<T, Box>) {
-            out += " type=\"box\" size=\"";
-            vec(out, sh.size / 2);
-            out += '"';
-            placement(out, X);
-          } else if constexpr (std::is_same_v<T, Sphere>) {
-            out += " type=\"sphere\" size=\"";
-            num(out, sh.radius);
-            out += '"';
-            placement(out, X);
-          } else if constexpr (std::is_same_v<T, Cylinder> || std::is_same_v<T, Capsule>) {
-            out += std::is_same_v<T, Cylinder> ? " type=\"cylinder\" size=\"" : " type=\"capsule\" size=\"";
-            num(out, sh.radius);
-            out += ' ';
-            num(out, sh.length / 2);
-            out += '"';
-            placement(out, X * along_x());
-          } else {
-            const std::string name = "mesh" + std::to_string(meshes++);
-            assets += "<mesh name=\"" + name + "\" vertex=\"";
-            for (const Eigen::Vector3d& v : sh.vertices) {
-              vec(assets, v);
-              assets += ' ';
-            }
-            assets += "\"/>\n";
-            out += " type=\"mesh\" mesh=\"" + name + "\"";
-            placement(out, X);
-          }
-        },
-        shape);
-    out += " friction=\"";
-    num(out, friction);
-    out += " 0.01 0.0003\"";
-    if (density > 0) {
-      out += " density=\"";
-      num(out, density);
-      out += '"';
-    }
-    out += "/>\n";
-  }
-};
+using mjcf::shape_box;
+using mjcf::Writer;
 
 }  // namespace
 
@@ -270,60 +152,13 @@ std::string Physics::model_text(const WorldState& s, const std::vector<int>& roo
     if (!reach.intersects(ball)) continue;
     w.geom(w.world, shape, s.bodies[b].X_WB, scene.bodies[b].friction, 0);
   }
-  for (size_t g = 0; g < groups.size(); ++g) {
-    const int root = groups[g][0];
-    const Eigen::Isometry3d& X_WR = s.bodies[root].X_WB;
-    w.world += "<body name=\"fall" + std::to_string(g) + "\"";
-    placement(w.world, X_WR);
-    w.world += ">\n<freejoint/>\n";
-    // A group with a mesh weighs as its box, half full (a mesh's volume needs a closed mesh).
-    bool mesh = false;
-    Eigen::AlignedBox3d box_R;
-    double mass = 0;
-    for (int b : groups[g]) {
-      const Shape& shape = scene.bodies[b].shape_in(s.bodies[b].form);
-      mesh = mesh || std::holds_alternative<Mesh>(shape);
-      const Eigen::Isometry3d X_RB = X_WR.inverse() * s.bodies[b].X_WB;
-      const Eigen::AlignedBox3d sb = shape_box(shape);
-      for (int c = 0; c < 8; ++c)
-        box_R.extend(X_RB * sb.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
-      mass += 0.5 * scene.bodies[b].density * sb.volume();
-    }
-    if (mesh) {
-      const Eigen::Vector3d e = box_R.sizes();
-      mass = std::max(mass, 1e-6);
-      w.world += "<inertial pos=\"";
-      vec(w.world, box_R.center());
-      w.world += "\" mass=\"";
-      num(w.world, mass);
-      w.world += "\" diaginertia=\"";
-      vec(w.world, mass / 12 *
-                       Eigen::Vector3d(e.y() * e.y() + e.z() * e.z(), e.x() * e.x() + e.z() * e.z(),
-                                       e.x() * e.x() + e.y() * e.y()));
-      w.world += "\"/>\n";
-    }
-    for (int b : groups[g]) {
-      const Shape& shape = scene.bodies[b].shape_in(s.bodies[b].form);
-      w.geom(w.world, shape, X_WR.inverse() * s.bodies[b].X_WB, scene.bodies[b].friction,
-             mesh ? 0 : scene.bodies[b].density);
-    }
-    w.world += "</body>\n";
-  }
-  std::string xml;
-  xml += "<mujoco model=\"betty\">\n<compiler angle=\"radian\" boundmass=\"1e-7\" "
-         "boundinertia=\"1e-12\"/>\n<option timestep=\"";
-  num(xml, kTimestep);
-  xml += "\" gravity=\"0 0 -9.81\" cone=\"elliptic\"><flag multiccd=\"enable\"/></option>\n"
-         "<default><geom condim=\"6\" solref=\"0.004 1\" solimp=\"0.95 0.99 0.001\"/></default>\n";
-  // Room for every contact: MuJoCo 2.2's buffers have a fixed size (100 contacts by default),
-  // and where they are full, contacts are dropped and bodies fall through what holds them.
+  for (size_t g = 0; g < groups.size(); ++g)
+    w.free_body(scene, s, "fall" + std::to_string(g), groups[g]);
   int falling_geoms = 0;
   for (const auto& g : groups) falling_geoms += static_cast<int>(g.size());
-  // Its constraint matrix is dense (njmax squared): a few hundred contacts at most, so what falls
-  // together must be a few bodies (the initial world is simulated per cluster of touching ones).
-  const int ncon = std::min(kMaxContacts, 60 + 30 * falling_geoms);
-  xml += "<size nconmax=\"" + std::to_string(ncon) + "\" njmax=\"" + std::to_string(6 * ncon) +
-         "\"/>\n";
+  // What falls together must be a few bodies (the initial world is simulated per cluster of
+  // touching ones): the engine's constraint matrix is dense.
+  std::string xml = mjcf::header(kTimestep, std::min(kMaxContacts, 60 + 30 * falling_geoms));
   if (!w.assets.empty()) xml += "<asset>\n" + w.assets + "</asset>\n";
   xml += "<worldbody>\n" + w.world + "</worldbody>\n</mujoco>\n";
   return xml;
@@ -331,43 +166,8 @@ std::string Physics::model_text(const WorldState& s, const std::vector<int>& roo
 
 namespace {
 
-struct Model {
-  mjModel* m = nullptr;
-  mjData* d = nullptr;
-  ~Model() {
-    if (d) mj_deleteData(d);
-    if (m) mj_deleteModel(m);
-  }
-};
-
-// The model compiled from MJCF text in memory.
-void load(Model& out, const std::string& xml) {
-  install_mujoco_handlers();
-  auto vfs = std::make_unique<mjVFS>();
-  mj_defaultVFS(vfs.get());
-  const char* name = "betty.xml";
-  if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0)
-    throw std::runtime_error("MuJoCo: cannot make its in-memory file");
-  const int i = mj_findFileVFS(vfs.get(), name);
-  std::memcpy(vfs->filedata[i], xml.data(), xml.size());
-  char error[1000] = "";
-  out.m = mj_loadXML(name, vfs.get(), error, sizeof error);
-  mj_deleteVFS(vfs.get());
-  if (!out.m) throw std::runtime_error(std::string("MuJoCo refuses betty's model: ") + error);
-  out.d = mj_makeData(out.m);
-  if (!out.d) throw std::bad_alloc();
-}
-
-Eigen::Isometry3d free_pose(const mjData* d, int qadr) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(d->qpos[qadr], d->qpos[qadr + 1], d->qpos[qadr + 2]);
-  X.linear() = Eigen::Quaterniond(d->qpos[qadr + 3], d->qpos[qadr + 4], d->qpos[qadr + 5],
-                                  d->qpos[qadr + 6])
-                   .normalized()
-                   .toRotationMatrix();
-  return X;
-}
-
+using mjcf::free_pose;
+using mjcf::Model;
 
 // Whether the falling body `body` lies still where it is, so that no simulation is needed: it
 // touches only what is fixed, every contact pushes it up (normals within 15 degrees of the
@@ -452,7 +252,7 @@ std::optional<WorldState> Physics::settle(const WorldState& s, const std::vector
     }
   }
   Model model;
-  load(model, model_text(s, roots, chain_fixed));
+  mjcf::load(model, model_text(s, roots, chain_fixed));
   mjModel* m = model.m;
   mjData* d = model.d;
   // Each group's free joint, and the corners of boxes that hold its bodies, in its root's frame
@@ -500,8 +300,7 @@ std::optional<WorldState> Physics::settle(const WorldState& s, const std::vector
   int still = 0;
   for (r.steps = 0; r.steps < max_steps; ++r.steps) {
     mj_step(m, d);
-    if (d->warning[mjWARN_CONTACTFULL].number > 0 || d->warning[mjWARN_CNSTRFULL].number > 0 ||
-        d->warning[mjWARN_BADQACC].number > 0) {
+    if (mjcf::in_trouble(d)) {
       r.seconds = (r.steps + 1) * kTimestep;
       r.body = groups[0][0];
       r.why = "'" + scene.bodies[r.body].name +

@@ -80,6 +80,9 @@ class Steps {
   Steps(const Scene& scene, const Collider& collider)
       : scene_(scene), collider_(collider), enclosure_(scene), physics_(scene) {}
 
+  // The engine the steps settle with (its environment merged once): for a replay too.
+  const Physics& physics() const { return physics_; }
+
   // x is free and the beak tip can touch its handle, carrying what the actor holds, without
   // collision.
   bool reachable(const WorldState& s, int x) const;

@@ -1,4 +1,4 @@
-add_executable(betty betty.cc common.cc limits.cc plan_command.cc render_command.cc world_plan.cc)
+add_executable(betty betty.cc common.cc limits.cc plan_command.cc render_command.cc simulate_command.cc world_plan.cc)
 target_link_libraries(betty PRIVATE betty_planner betty_validator betty_attachments betty_render CLI11::CLI11 nlohmann_json::nlohmann_json)
 betty_include_root(betty tools)
 # Default plugin directories, relative to the betty executable: in the build tree (build/plugins)

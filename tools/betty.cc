@@ -23,6 +23,7 @@
 #include "tools/exit_codes.h"
 #include "tools/plan_command.h"
 #include "tools/render_command.h"
+#include "tools/simulate_command.h"
 #include "validator/validator.h"
 
 namespace betty::cli {
@@ -381,6 +382,9 @@ int main(int argc, char** argv) {
   cli::RenderCommandOptions render_opts;
   auto* render = cli::add_render_command(app, render_opts);
 
+  cli::SimulateOptions simulate_opts;
+  auto* simulate = cli::add_simulate_command(app, simulate_opts);
+
   std::string plugin_name;
   cli::PluginOptions info_plugins;
   std::vector<std::string> legacy_options;
@@ -419,6 +423,7 @@ int main(int argc, char** argv) {
       }
       if (*plugin_info) return cli::run_plugin_info(plugin_name, info_plugins, legacy_options);
       if (*render) return cli::run_render(render_opts);
+      if (*simulate) return cli::run_simulate(simulate_opts);
     } catch (const render::RenderInputError& e) {
       std::cerr << "error: " << e.what() << "\n";
       return exit_code::kInputError;

@@ -711,6 +711,7 @@ class PlanRun {
       }
       std::string rejected;
       ++checks;
+      note_step(i, f.b.ex);
       if (!accepts(f.b.ex, o.world, rejected)) {
         fail_at(i, "the transition check rejects it: " + rejected);
         continue;
@@ -748,6 +749,8 @@ class PlanRun {
     r.followed_all = !untried;
     if (best.outcome_cost > 0) r.unit_cost = false;
     if (world_) r.worlds = best.path;
+    r.actions = actions_;
+    r.args = args_;
     r.valid = true;
     return r;
   }
@@ -766,6 +769,15 @@ class PlanRun {
   // The plugins' transition check of the step `ex` last applied, into world `to` (as planning
   // does: docs/plugins.md, "Refinement"), and what it costs beyond its outcome's cost (plugins'
   // transition_cost, as the search adds it).
+  // Step i's action and objects, as its executor applied them (the same in every branch).
+  void note_step(size_t i, const Executor& ex) {
+    if (actions_.size() <= i) {
+      actions_.resize(i + 1, -1);
+      args_.resize(i + 1);
+    }
+    actions_[i] = ex.last_action();
+    args_[i] = ex.last_args();
+  }
   bool accepts(const Executor& ex, planner::WorldId to, std::string& rejected) const {
     return !world_ || world_->accepts(ex.last_action(), ex.last_args(), ex.world(), to, rejected);
   }
@@ -790,6 +802,7 @@ class PlanRun {
     // The plugins' transition checks, as in planning (docs/plugins.md, "Refinement"): every
     // step, also one that leaves the world unchanged.
     std::string rejected;
+    note_step(i, b.ex);
     auto accepted = [&](planner::WorldId to) { return accepts(b.ex, to, rejected); };
     auto extra = [&](planner::WorldId to) { return extra_cost(b.ex, to); };
     if (calls_.empty()) {
@@ -895,6 +908,8 @@ class PlanRun {
     r.followed_all = pruned_at_ < 0;
     if (best->outcome_cost > 0) r.unit_cost = false;
     if (world_) r.worlds = best->path;
+    r.actions = actions_;
+    r.args = args_;
     r.valid = true;
     return r;
   }
@@ -910,6 +925,8 @@ class PlanRun {
   const Plan& plan_;
   planner::WorldModel* world_;
   const std::vector<planner::WorldId>* worlds_;
+  std::vector<int> actions_;
+  std::vector<std::vector<int>> args_;
   int pruned_at_ = -1;  // the step after which combinations were first set aside (-1: none was)
   std::vector<AttachedCall> calls_;
   std::vector<planner::WorldOutcome> outcomes_, next_outcomes_;

@@ -54,6 +54,10 @@ struct Result {
   // With a world model and a valid plan: the world before each step and after the last, along
   // the cheapest sequence of outcomes that makes the plan valid (what `betty render` draws).
   std::vector<planner::WorldId> worlds;
+  // With a valid plan: each step's action (index into Domain::actions) and objects (indices as
+  // the world model takes them).
+  std::vector<int> actions;
+  std::vector<std::vector<int>> args;
 };
 
 // With semantic attachments the domain's plugins answer through `world`: attached predicates in

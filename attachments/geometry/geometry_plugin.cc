@@ -41,6 +41,7 @@
 
 #include "geometry/collision.h"
 #include "geometry/motion.h"
+#include "geometry/replay.h"
 #include "geometry/scene.h"
 #include "geometry/steps.h"
 #include "geometry/world_file.h"
@@ -296,6 +297,81 @@ class GeometryPlugin : public betty::Plugin {
       out += geo::describe_json(scene_, m.worlds[i]);
     }
     return out + "]}";
+  }
+
+  // `betty simulate`: the plan's motions driven through the physics engine (geometry/replay.h).
+  // A step without a motion (none found, or motion=off) is driven along the straight path
+  // between its ends (through the point where a two-part step lets go).
+  std::string simulate_plan(const std::vector<PlanStep>& steps) override {
+    std::vector<geo::ReplayStep> replayed;
+    std::vector<std::string> straight;  // the steps driven without a planned motion
+    for (const PlanStep& p : steps) {
+      geo::ReplayStep r;
+      r.name = "(" + std::string(p.action);
+      for (size_t i = 0; i < p.num_args; ++i) r.name += " " + objects_.at(p.args[i]);
+      r.name += ")";
+      const geo::Motion* m = motion_ == Motion::kOff ? nullptr : &motion(p.from, p.to);
+      if (m && m->found) {
+        r.worlds = m->worlds;
+      } else {
+        r.worlds.push_back(state(p.from));
+        if (auto via = via_.find(key_of(p.from, p.to)); via != via_.end())
+          r.worlds.push_back(via->second);
+        r.worlds.push_back(state(p.to));
+        straight.push_back(r.name);
+      }
+      replayed.push_back(std::move(r));
+    }
+    const geo::ReplayReport report = geo::replay(scene_, steps_->physics(), replayed);
+    auto error_json = [&](const geo::BodyError& e) {
+      return nlohmann::json{{"body", e.body >= 0 ? scene_.bodies[e.body].name : ""},
+                            {"mm", std::round(e.mm * 100) / 100},
+                            {"deg", std::round(e.deg * 100) / 100}};
+    };
+    nlohmann::json out;
+    out["complete"] = report.complete;
+    out["holds"] = report.holds;
+    if (!report.failure.empty()) out["failure"] = report.failure;
+    out["seconds"] = report.wall_seconds;
+    out["models"] = report.models;
+    out["straight"] = straight;
+    nlohmann::json js = nlohmann::json::array();
+    double worst_mm = 0, worst_deg = 0, simulated = 0;
+    for (const geo::ReplayedStep& r : report.steps) {
+      nlohmann::json j;
+      if (!r.errors.empty()) j["world"] = nlohmann::json::parse(geo::describe_json(scene_, r.end));
+      nlohmann::json along = nlohmann::json::array();
+      for (const geo::WorldState& w : r.along)
+        along.push_back(nlohmann::json::parse(geo::describe_json(scene_, w)));
+      j["trajectory"] = std::move(along);
+      j["error"] = error_json(r.worst);
+      j["error_along"] = error_json(r.worst_along);
+      nlohmann::json bodies = nlohmann::json::object();
+      for (const geo::BodyError& e : r.errors)
+        bodies[scene_.bodies[e.body].name] = {std::round(e.mm * 100) / 100,
+                                              std::round(e.deg * 100) / 100};
+      j["bodies"] = std::move(bodies);
+      j["events"] = r.events;
+      j["simulated_seconds"] = r.seconds;
+      j["engine_steps"] = r.engine_steps;
+      j["at_rest"] = r.at_rest;
+      worst_mm = std::max(worst_mm, r.worst.mm);
+      worst_deg = std::max(worst_deg, r.worst.deg);
+      simulated += r.seconds;
+      js.push_back(std::move(j));
+    }
+    out["steps"] = std::move(js);
+    char buf[300];
+    std::snprintf(buf, sizeof buf,
+                  "%s: %zu of %zu step(s) replayed, %.1f s simulated in %.1f s; largest error "
+                  "after a step %.1f mm, %.1f deg; at the end the %s %s",
+                  report.complete ? "replayed" : "replay stopped", report.steps.size(),
+                  steps.size(), simulated, report.wall_seconds, worst_mm, worst_deg,
+                  scene_.actor.is_arm() ? "hand" : "beak",
+                  report.holds ? "holds what the plan has it hold"
+                               : "does not hold what the plan has it hold");
+    out["summary"] = buf;
+    return out.dump();
   }
 
   std::string describe(betty::World world) override {

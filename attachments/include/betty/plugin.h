@@ -1,4 +1,4 @@
-/* betty plugin API, ABI version 6: the whole contract between betty and a plugin.
+/* betty plugin API, ABI version 7: the whole contract between betty and a plugin.
  *
  * A plugin is a shared library that computes *attached predicates* and *attached effects* of a
  * PDDL domain against a *world state*. betty finds it by file (`--plugin path.so`) or by name in
@@ -7,7 +7,7 @@
  *     const betty_plugin_info* betty_plugin_entry_v1(void);
  *
  * The returned struct (static storage, valid while the library is loaded) starts with the ABI
- * version and the struct size; betty reads versions 1 to 6 and refuses any other, and a struct
+ * version and the struct size; betty reads versions 1 to 7 and refuses any other, and a struct
  * smaller than its version's. Only C types cross the boundary. Version 2 added `describe_world`
  * at the end of the info struct and `kind` at the end of betty_error; a version-1 plugin has
  * neither (betty then has no world descriptions and reads every error as BETTY_ERROR_PLUGIN).
@@ -16,8 +16,9 @@
  * `explain_transition` after that (why a step was rejected, and the motion of one accepted),
  * version 6 `known_rejection` (the steps a plugin already knows it would reject, so that the
  * search leaves them out before it finds a plan with them) and `transition_cost` (what an
- * accepted step costs beyond its outcome's cost: a motion longer than its estimate). An older
- * betty refuses a newer plugin by its version.
+ * accepted step costs beyond its outcome's cost: a motion longer than its estimate), version 7
+ * `simulate_plan` (a whole plan replayed in the plugin's own simulation: `betty simulate`). An
+ * older betty refuses a newer plugin by its version.
  *
  * World states. A world state is a byte string whose meaning only the plugin knows (poses, a grid,
  * who holds what). betty interns it: equal bytes are the same world, so a plugin must encode a
@@ -89,7 +90,7 @@
 extern "C" {
 #endif
 
-#define BETTY_PLUGIN_ABI_VERSION 6u
+#define BETTY_PLUGIN_ABI_VERSION 7u
 #define BETTY_PLUGIN_ENTRY_NAME "betty_plugin_entry_v1"
 
 enum { BETTY_CAP_DETERMINISTIC = 1u, BETTY_CAP_THREAD_SAFE = 2u, BETTY_CAP_RELAXED = 4u };
@@ -220,6 +221,19 @@ typedef struct betty_plugin_info {
    * step's real cost, and the extra the difference. */
   int (*transition_cost)(void* instance, const char* action, const int32_t* args, uint32_t num_args,
                          betty_bytes from, betty_bytes to, int64_t* extra, betty_error* error);
+  /* Since version 7, optional (may be NULL): replays a whole plan in the plugin's own simulation
+   * (the geometry plugin drives its actor along the plan's motions in a physics engine), for
+   * `betty simulate`. `num_steps` steps: step i is actions[i] with the num_args[i] arguments
+   * args[i], from worlds[i] to worlds[i + 1] (num_steps + 1 worlds). Writes one JSON object
+   * through `write`, or nothing where it has nothing to simulate; betty passes its "steps"
+   * array (one object per step, each with "world": the simulated world after the step, as
+   * describe_world describes a world, and "events": texts of what went otherwise than planned)
+   * into the geometric plan and prints its "summary" text. docs/plugins.md has the whole
+   * object. */
+  int (*simulate_plan)(void* instance, uint32_t num_steps, const char* const* actions,
+                       const int32_t* const* args, const uint32_t* num_args,
+                       const betty_bytes* worlds, betty_text* sink, betty_write_fn write,
+                       betty_error* error);
 } betty_plugin_info;
 
 typedef const betty_plugin_info* (*betty_plugin_entry_fn)(void);

@@ -112,6 +112,16 @@ class Plugin {
                                   size_t /*num_args*/, World /*from*/, World /*to*/) {
     return 0;
   }
+  // One step of a plan given to simulate_plan.
+  struct PlanStep {
+    std::string_view action;
+    const int32_t* args;
+    size_t num_args;
+    World from, to;
+  };
+  // The whole plan replayed in the plugin's own simulation, as one JSON object (plugin.h,
+  // simulate_plan); empty: nothing to simulate. Only a class that overrides it is asked.
+  virtual std::string simulate_plan(const std::vector<PlanStep>& /*steps*/) { return {}; }
   // A JSON description of a world (for geometric plans); empty: none.
   virtual std::string describe(World /*world*/) { return {}; }
   // The relaxed form of a predicate listed in BETTY_PLUGIN_RELAXED: true whenever predicate()
@@ -230,6 +240,19 @@ struct Thunks {
       if (!text.empty()) write(sink, text.data(), text.size());
     });
   }
+  static int simulate_plan(void* instance, uint32_t num_steps, const char* const* actions,
+                           const int32_t* const* args, const uint32_t* num_args,
+                           const betty_bytes* worlds, betty_text* sink, betty_write_fn write,
+                           betty_error* error) {
+    return guarded(error, [&] {
+      std::vector<Plugin::PlanStep> steps;
+      for (uint32_t i = 0; i < num_steps; ++i)
+        steps.push_back({actions[i], args[i], num_args[i], World{worlds[i].data, worlds[i].size},
+                         World{worlds[i + 1].data, worlds[i + 1].size}});
+      std::string text = static_cast<T*>(instance)->simulate_plan(steps);
+      if (!text.empty()) write(sink, text.data(), text.size());
+    });
+  }
   static int relaxed(void* instance, uint32_t id, const int32_t* args, betty_bytes world,
                      int* value, betty_error* error) {
     return guarded(error, [&] {
@@ -276,6 +299,13 @@ struct declares_transition_cost<T, std::void_t<decltype(&T::transition_cost)>>
     : std::bool_constant<
           !std::is_same_v<decltype(&T::transition_cost), decltype(&Plugin::transition_cost)>> {};
 
+template <typename T, typename = void>
+struct declares_simulate_plan : std::true_type {};
+template <typename T>
+struct declares_simulate_plan<T, std::void_t<decltype(&T::simulate_plan)>>
+    : std::bool_constant<
+          !std::is_same_v<decltype(&T::simulate_plan), decltype(&Plugin::simulate_plan)>> {};
+
 template <size_t N>
 constexpr uint32_t symbol_count(const betty_symbol (&)[N]) {
   return static_cast<uint32_t>(N);
@@ -317,6 +347,7 @@ betty_plugin_info make_info(const char* name, const char* version, uint32_t caps
   info.explain_transition = &Thunks<T>::explain_transition;
   info.known_rejection = declares_known_rejection<T>::value ? &Thunks<T>::known_rejection : nullptr;
   info.transition_cost = declares_transition_cost<T>::value ? &Thunks<T>::transition_cost : nullptr;
+  info.simulate_plan = declares_simulate_plan<T>::value ? &Thunks<T>::simulate_plan : nullptr;
   return info;
 }
 
