@@ -58,6 +58,7 @@ class Replayer {
       : scene_(scene), physics_(physics), o_(o), report_(r) {
     const size_t n = scene.bodies.size();
     vel_.assign(n, {});
+    lost_.assign(n, 0);
     for (const Eigen::AlignedBox3d& box : physics.environment_boxes())
       bottom_ = std::min(bottom_, box.min().z());
     if (scene.arm)
@@ -111,7 +112,7 @@ class Replayer {
       for (size_t b = 0; b < sim_.bodies.size(); ++b) {
         const int planned = W[k].bodies[b].holder;
         h.holder.push_back(planned != BodyState::kFree && planned == W[k + 1].bodies[b].holder &&
-                                   sim_.bodies[b].holder == planned
+                                   sim_.bodies[b].holder == planned && !lost_[b]
                                ? planned
                                : BodyState::kFree);
         h.form.push_back(W[k].bodies[b].form);
@@ -142,6 +143,7 @@ class Replayer {
                         ? t->second
                         : body_error(scene_, bi, sim_.bodies[b].form, sim_.bodies[b].X_WB,
                                      to.bodies[b].X_WB);
+      e.lost = lost_[b] != 0;
       out.errors.push_back(e);
       if (e.mm > out.worst.mm || (e.mm == out.worst.mm && e.deg > out.worst.deg)) out.worst = e;
     }
@@ -172,6 +174,7 @@ class Replayer {
       const int bi = static_cast<int>(b);
       BodyState& s = sim_.bodies[b];
       s.form = w.bodies[b].form;
+      if (lost_[b]) continue;
       const int planned = w.bodies[b].holder;
       if (planned == BodyState::kFree) {
         s.holder = BodyState::kFree;
@@ -186,7 +189,8 @@ class Replayer {
       BodyError e = body_error(scene_, bi, s.form, s.X_WB, w.bodies[b].X_WB);
       e.mm = 1000 * (s.X_WB * point - w.bodies[b].X_WB * point).norm();
       if (taken) (*taken)[bi] = {bi, e.mm, 0};  // the grip's own turn is the plan's
-      if (e.mm <= 1000 * o_.take_distance && e.deg <= o_.take_angle * 180 / kPi &&
+      const double angle = planned == BodyState::kActor ? o_.take_angle : o_.hook_angle;
+      if (e.mm <= 1000 * o_.take_distance && e.deg <= angle * 180 / kPi &&
           (planned < 0 || sim_.bodies[planned].holder == w.bodies[planned].holder)) {
         s.holder = planned;
         if (planned == BodyState::kActor) s.X_WB = w.bodies[b].X_WB;  // in the grip, as planned
@@ -243,6 +247,7 @@ class Replayer {
     int dynamic = 0;
     for (size_t b = 0; b < w.bodies.size(); ++b) {
       const Body& body = scene_.bodies[b];
+      if (lost_[b]) continue;
       if (h.holder[b] == BodyState::kActor) {
         wr.world += "<body name=\"" + body_name(static_cast<int>(b)) + "\" mocap=\"true\"";
         mjcf::placement(wr.world, w.bodies[b].X_WB);
@@ -260,6 +265,7 @@ class Replayer {
     std::string contact, equality;
     const std::string holder_of_actor = scene_.arm ? link_name(scene_.arm->gripper.link) : "actor";
     for (const auto& [b, holder] : h.excluded) {
+      if (lost_[b] || (holder >= 0 && lost_[holder])) continue;
       const std::string other = holder == BodyState::kActor ? holder_of_actor : body_name(holder);
       if (holder == BodyState::kActor && scene_.arm && !arm_links_.count(scene_.arm->gripper.link))
         continue;
@@ -267,14 +273,21 @@ class Replayer {
     }
     for (size_t b = 0; b < w.bodies.size(); ++b) {
       const int holder = h.holder[b];
-      if (holder < 0) continue;
-      // Pinned at its hook point, where the tool holds it now.
-      const Eigen::Vector3d p_W =
-          w.bodies[b].X_WB * scene_.bodies[b].frame("hook", h.form[b]);
-      equality += "<connect body1=\"" + body_name(holder) + "\" body2=\"" +
-                  body_name(static_cast<int>(b)) + "\" anchor=\"";
-      mjcf::vec(equality, w.bodies[holder].X_WB.inverse() * p_W);
-      equality += "\" solref=\"0.004 1\"/>\n";
+      if (holder < 0 || lost_[b] || lost_[holder]) continue;
+      if (o_.hook == ReplayOptions::Hook::kPin) {
+        // Pinned at its hook point, where the tool holds it now.
+        const Eigen::Vector3d p_W =
+            w.bodies[b].X_WB * scene_.bodies[b].frame("hook", h.form[b]);
+        equality += "<connect body1=\"" + body_name(holder) + "\" body2=\"" +
+                    body_name(static_cast<int>(b)) + "\" anchor=\"";
+        mjcf::vec(equality, w.bodies[holder].X_WB.inverse() * p_W);
+        equality += "\" solref=\"0.004 1\"/>\n";
+      } else {
+        // Welded where the tool holds it now (the relative pose of the model's initial
+        // configuration, which is the simulated world as it is).
+        equality += "<weld body1=\"" + body_name(holder) + "\" body2=\"" +
+                    body_name(static_cast<int>(b)) + "\" solref=\"0.004 1\"/>\n";
+      }
     }
     std::string xml = mjcf::header(Physics::kTimestep,
                                    std::min(Physics::kMaxContacts, 60 + 30 * dynamic));
@@ -292,7 +305,7 @@ class Replayer {
     vadr_.assign(w.bodies.size(), -1);
     corners_.assign(w.bodies.size(), {});
     for (size_t b = 0; b < w.bodies.size(); ++b) {
-      if (body_mocap_[b] >= 0) continue;
+      if (body_mocap_[b] >= 0 || lost_[b]) continue;
       const int id = mj_name2id(m, mjOBJ_BODY, body_name(static_cast<int>(b)).c_str());
       const int joint = m->body_jntadr[id];
       qadr_[b] = m->jnt_qposadr[joint];
@@ -327,8 +340,11 @@ class Replayer {
     }
     for (size_t i = 0; i < body_mocap_.size(); ++i) {
       if (body_mocap_[i] < 0) continue;
-      // Rigid with the head, as the plan carries it.
-      const Eigen::Isometry3d X_WB = X_WA * a.X_WA.inverse() * a.bodies[i].X_WB;
+      // Rigid with the head, as the plan carries it (a step that turns it in the grip turns it
+      // on the way).
+      const Eigen::Isometry3d X_WB =
+          X_WA * interpolate(a.X_WA.inverse() * a.bodies[i].X_WB,
+                             b.X_WA.inverse() * b.bodies[i].X_WB, t);
       set_mocap(d, body_mocap_[i], X_WB);
       sim_.bodies[i].X_WB = X_WB;
     }
@@ -350,10 +366,18 @@ class Replayer {
       if (qadr_[b] < 0) continue;
       const double z = model_->d->qpos[qadr_[b] + 2];
       if (!std::isfinite(z) || z < bottom_ - kBelow) {
-        report_.failure = step.name + ": '" + scene_.bodies[b].name + "' falls out of the world";
-        out.events.push_back(report_.failure);
-        return false;
+        // Lost: left out of the models from now on, the replay goes on without it.
+        out.events.push_back(step.name + ": '" + scene_.bodies[b].name +
+                             "' falls out of the world");
+        lost_[b] = 1;
+        sim_.bodies[b].holder = BodyState::kFree;
+        lost_now_ = true;
       }
+    }
+    if (lost_now_) {
+      lost_now_ = false;
+      read_back();
+      build(holds_);
     }
     return true;
   }
@@ -446,6 +470,8 @@ class Replayer {
   WorldState sim_;  // the simulated world (holders: what holds what in the simulation)
   std::vector<std::array<double, 6>> vel_;  // per body: the free joint's velocity
   double bottom_ = std::numeric_limits<double>::infinity();
+  std::vector<char> lost_;  // per body: fallen out of the world, left out of the models
+  bool lost_now_ = false;
   std::set<int> arm_links_;  // an arm's links with shapes
 
   std::unique_ptr<mjcf::Model> model_;

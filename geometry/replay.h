@@ -9,8 +9,8 @@
 // merged boxes (Physics::environment_boxes) fixed; the actor kinematic (a crow's head and beak,
 // or an arm's links at the joints interpolated between the waypoints), moved at `speed` as a
 // mocap body; what the beak or hand holds in both waypoints kinematic with it, where the plan
-// has it (a firm grip); what a tool hooks, dynamic, pinned at its hook point to the tool (a ball
-// joint: it hangs, turns and is dragged, but cannot slip off); every other body dynamic, free.
+// has it (a firm grip); what a tool hooks, dynamic, welded to the tool where it hangs (or, with
+// ReplayOptions::Hook::kPin, pinned at its hook point); every other body dynamic, free.
 // Contacts between a body and what holds or takes it in the step are left out (the plan has
 // them touch on purpose), every other pair collides: the actor pushes what it runs into.
 //
@@ -24,6 +24,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -43,12 +44,21 @@ struct ReplayOptions {
   double joint_speed = 0.5;     // rad/s (or m/s): an arm's fastest joint
   double settle_seconds = 2;    // after each step's motion, at most
   double take_distance = 0.01;  // m: how far from where the plan takes a body it may lie
-  double take_angle = 0.35;     // rad
+  // rad: a grasp turns what it takes by up to a quarter turn (geometry/steps.h, kMaxGripTurn:
+  // the turn into the grip is not simulated)
+  double take_angle = 1.6;
+  double hook_angle = 0.1;  // rad: what a tool hooks, it hooks as it lies
+  // What a tool holds (a hooked body, a connected tool): welded where it hangs (the plan's own
+  // model: it keeps its pose on the tool; contacts may still push it against the weld's
+  // softness), or pinned at its hook point (a ball joint: it swings and turns as it is dragged).
+  enum class Hook : uint8_t { kWeld, kPin };
+  Hook hook = Hook::kWeld;
 };
 
 struct BodyError {
   int body = -1;
   double mm = 0, deg = 0;
+  bool lost = false;  // it fell out of the world (mm: how far from its planned pose it was last)
 };
 
 struct ReplayedStep {
@@ -66,7 +76,8 @@ struct ReplayedStep {
 
 struct ReplayReport {
   std::vector<ReplayedStep> steps;
-  bool complete = true;  // every step replayed (false: the engine failed, or a body fell out)
+  bool complete = true;  // every step replayed (false: the engine failed; a body that falls out
+                         // of the world is lost, an event, and the replay goes on without it)
   // At the end the actor holds, directly or through its chain, every body the plan's last
   // world has it hold (each taken where it lay within take_distance of where the plan takes it).
   bool holds = false;

@@ -55,11 +55,13 @@ Eigen::Isometry3d gripped_pose(const Scene& scene, const Eigen::Isometry3d& X_WA
                                const Eigen::Isometry3d& X_WB, int x, int form,
                                const Eigen::Vector3d* handle_W) {
   const Body& body = scene.bodies[x];
-  if (body.round && handle_W) {
-    // As it lies, the point taken at the beak tip (a ball has no "ahead").
+  if (body.round) {
+    // As it lies, the point taken (the handle where none is given) at the beak tip: a ball has
+    // no "ahead", and turning it about the point taken would move its centre.
+    const Eigen::Vector3d taken = handle_W ? *handle_W : X_WB * body.frame("handle", form);
     Eigen::Isometry3d out = X_WB;
     out.translation() =
-        X_WA * scene.actor.grasp_point_A() - X_WB.rotation() * (X_WB.inverse() * *handle_W);
+        X_WA * scene.actor.grasp_point_A() - X_WB.rotation() * (X_WB.inverse() * taken);
     return out;
   }
   const Eigen::Vector3d handle_B = body.frame("handle", form);
@@ -283,6 +285,14 @@ std::vector<StepOutcome> Steps::solve(const WorldState& s, const Goal& goal,
         continue;
       }
       if (goal.apply) goal.apply(next);
+      // Taken into the beak, a body turns about its handle to lie along the heading: by
+      // kMaxGripTurn at most (a larger turn would sweep it through what lies around it).
+      if (goal.picks_up &&
+          angle_between(next.bodies[goal.touched].X_WB, s.bodies[goal.touched].X_WB) >
+              kMaxGripTurn) {
+        ++stats_.rejected;
+        continue;
+      }
       next = quantised(scene_, next);
       // The exact check, on the poses the world bytes hold.
       Eigen::Vector3d head = next.X_WA.translation();
@@ -400,6 +410,41 @@ Steps::Goal Steps::grasp_goal(const WorldState& s, int x, bool anywhere) const {
          }};
   g.touched = x;
   g.picks_up = true;
+  // Tried first: the head behind the handle, heading along the body's handle-to-tip direction,
+  // so that the body turns little as it is taken into the beak (gripped_pose turns it about its
+  // handle until it points along the heading: a large turn would sweep it through what lies
+  // around, which no crow can do; betty simulate replays it). Looking down at 30, 50 or 70
+  // degrees; an arm's hand with its initial tilt, turned to that heading.
+  if (!body.round) {
+    const Eigen::Isometry3d& X_WB = world_pose(scene, s, x);
+    Eigen::Vector3d along = X_WB.rotation() * (body.frame("tip", form) - body.frame("handle", form));
+    along.z() = 0;
+    if (along.norm() > 1e-9) {
+      along.normalize();
+      const Eigen::Vector3d handle = g.target_W;
+      const Eigen::Matrix3d& R0 = scene.initial.X_WA.rotation();
+      const double yaw0 = std::atan2(R0(1, 0), R0(0, 0));
+      const double yaw = std::atan2(along.y(), along.x());
+      for (const Eigen::AlignedBox3d& box : scene.actor.region) {
+        for (double down : {0.52, 0.87, 1.22}) {
+          Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+          if (scene.arm) {
+            X.linear() = Eigen::AngleAxisd(yaw - yaw0, Eigen::Vector3d::UnitZ()) * R0;
+            X.translation() = handle.cwiseMax(box.min()).cwiseMin(box.max());
+            g.hints.push_back(X);
+            break;
+          }
+          const Eigen::Vector3d u = std::cos(down) * along - std::sin(down) * Eigen::Vector3d::UnitZ();
+          const Eigen::Vector3d p =
+              (handle - g.point_A.norm() * u).cwiseMax(box.min()).cwiseMin(box.max());
+          if ((handle - p).norm() < 1e-9) continue;
+          X.linear() = Eigen::Quaterniond::FromTwoVectors(g.point_A, handle - p).toRotationMatrix();
+          X.translation() = p;
+          g.hints.push_back(X);
+        }
+      }
+    }
+  }
   return g;
 }
 

@@ -41,8 +41,11 @@ namespace betty::geometry {
 // its handle-to-tip direction, projected on the horizontal plane, lies along the heading
 // projected likewise (it keeps how it lies: a stick flat on the table stays flat), and moved so
 // that its handle is at the beak tip.
-// `form`: the body's form (its handle and tip). A round body (Body::round) is held by the point
-// `handle_W` (handle_point), its antipode ahead.
+// `form`: the body's form (its handle and tip). A round body (Body::round) keeps its pose, the
+// point `handle_W` (handle_point; its handle where none is given) at the beak tip.
+// A grasp turns a body by kMaxGripTurn at most: a larger turn would swing it about its handle
+// through what lies around it (`betty simulate` would see it not taken).
+constexpr double kMaxGripTurn = 1.571;  // rad, 90 degrees
 Eigen::Isometry3d gripped_pose(const Scene& scene, const Eigen::Isometry3d& X_WA,
                                const Eigen::Isometry3d& X_WB, int x, int form = Body::kStraight,
                                const Eigen::Vector3d* handle_W = nullptr);

@@ -324,9 +324,11 @@ class GeometryPlugin : public betty::Plugin {
     }
     const geo::ReplayReport report = geo::replay(scene_, steps_->physics(), replayed);
     auto error_json = [&](const geo::BodyError& e) {
-      return nlohmann::json{{"body", e.body >= 0 ? scene_.bodies[e.body].name : ""},
-                            {"mm", std::round(e.mm * 100) / 100},
-                            {"deg", std::round(e.deg * 100) / 100}};
+      nlohmann::json j{{"body", e.body >= 0 ? scene_.bodies[e.body].name : ""},
+                       {"mm", std::round(e.mm * 100) / 100},
+                       {"deg", std::round(e.deg * 100) / 100}};
+      if (e.lost) j["lost"] = true;
+      return j;
     };
     nlohmann::json out;
     out["complete"] = report.complete;
