@@ -67,7 +67,7 @@ add_dependencies(motion_bench geometry)
 
 # The physics (geometry/physics.h): the initial-world check and settling against lowering.
 add_executable(physics_bench physics_bench.cc)
-target_link_libraries(physics_bench PRIVATE betty_geometry)
+target_link_libraries(physics_bench PRIVATE betty_geometry nlohmann_json::nlohmann_json)
 target_include_directories(physics_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(physics_bench PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BETTY_BINARY="$<TARGET_FILE:betty>")

@@ -5,9 +5,12 @@
 // simulated time, and how far the simulated resting pose lies from the lowered one. With
 // --plans, also `betty plan` (its defaults, --time-limit T, 60 s by default) on every shipped
 // scenario as shipped (settling on) and with physics: {settle: false} added to its world, one
-// after the other in one run: wall time, steps and exit code of each, and their ratio.
+// after the other in one run: wall time, steps and exit code of each, and their ratio. With
+// --replay, `betty plan --simulate` on every shipped scenario: the plan replayed in MuJoCo
+// (docs/physics.md, "Replay"): steps, simulated time, the replay's own time per plan and per
+// step, the largest error after a step, and whether the plan holds up.
 //
-//   physics_bench [--repeat N] [--plans [--time-limit T]]
+//   physics_bench [--repeat N] [--plans] [--replay] [--time-limit T]
 #include <sys/wait.h>
 
 #include <chrono>
@@ -21,6 +24,8 @@
 #include <algorithm>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "bench/bench_util.h"
 #include "geometry/collision.h"
@@ -111,21 +116,75 @@ void plans_table(double limit) {
                 ratios[ratios.size() / 2], ratios.back());
 }
 
+void replay_table(double limit) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "betty_physics_bench";
+  fs::create_directories(dir);
+  std::printf("\nbetty plan --simulate, its defaults, --time-limit %g: the plan replayed in "
+              "MuJoCo\n",
+              limit);
+  std::printf("%-22s %6s %8s %10s %10s %10s %9s %7s %s\n", "scenario", "steps", "sim[s]",
+              "replay[s]", "step[ms]", "error[mm]", "[deg]", "holds", "verdict");
+  int up = 0, all = 0;
+  double replay_total = 0, sim_total = 0;
+  for (const betty::bench::Shipped& sc : betty::bench::shipped_scenarios(BETTY_SOURCE_DIR)) {
+    const std::string prefix = (dir / (sc.name + ".replay")).string();
+    char limit_text[32];
+    std::snprintf(limit_text, sizeof limit_text, "%g", limit);
+    const std::string cmd = std::string(BETTY_BINARY) + " plan '" + BETTY_SOURCE_DIR +
+                            "/domains/betty/domain.pddl' '" + sc.problem + "' --world '" +
+                            sc.world + "' --plan-file '" + prefix + ".plan' --world-plan '" +
+                            prefix + ".json' --simulate --time-limit " + limit_text + " > '" +
+                            prefix + ".log' 2>&1";
+    fs::remove(prefix + ".json");
+    const int status = std::system(cmd.c_str());
+    const int exit = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    const std::string log = file_text(prefix + ".log");
+    nlohmann::json wp = nlohmann::json::parse(file_text(prefix + ".json"), nullptr, false);
+    if (exit != 0 || !wp.is_object() || !wp.contains("replay")) {
+      std::printf("%-22s no replay (exit %d)\n", sc.name.c_str(), exit);
+      continue;
+    }
+    const nlohmann::json& r = wp["replay"]["geometry"];
+    double sim = 0, mm = 0, deg = 0;
+    for (const auto& st : wp["steps"]) {
+      const nlohmann::json& e = st["replay"]["geometry"];
+      sim += e.value("simulated_seconds", 0.0);
+      mm = std::max(mm, e["error"]["mm"].get<double>());
+      deg = std::max(deg, e["error"]["deg"].get<double>());
+    }
+    const size_t steps = wp["steps"].size();
+    const double seconds = r.value("seconds", 0.0);
+    const bool holds_up = log.find("simulation: the plan holds up") != std::string::npos;
+    ++all;
+    up += holds_up;
+    replay_total += seconds;
+    sim_total += sim;
+    std::printf("%-22s %6zu %8.1f %10.2f %10.1f %10.1f %9.1f %7s %s\n", sc.name.c_str(), steps,
+                sim, seconds, steps ? 1000 * seconds / steps : 0.0, mm, deg,
+                r.value("holds", false) ? "yes" : "no", holds_up ? "holds up" : "does not");
+  }
+  std::printf("replayed: %d; holding up within 5 mm and 5 deg: %d; %.1f s simulated in %.2f s\n",
+              all, up, sim_total, replay_total);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int repeat = 3;
-  bool plans = false;
+  bool plans = false, replay = false;
   double limit = 60;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--repeat") == 0 && i + 1 < argc) {
       repeat = std::max(1, std::atoi(argv[++i]));
     } else if (std::strcmp(argv[i], "--plans") == 0) {
       plans = true;
+    } else if (std::strcmp(argv[i], "--replay") == 0) {
+      replay = true;
     } else if (std::strcmp(argv[i], "--time-limit") == 0 && i + 1 < argc) {
       limit = std::atof(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: physics_bench [--repeat N] [--plans [--time-limit T]]\n");
+      std::fprintf(stderr, "usage: physics_bench [--repeat N] [--plans] [--replay] [--time-limit T]\n");
       return 2;
     }
   }
@@ -181,5 +240,6 @@ int main(int argc, char** argv) {
   std::printf("all releases: settled / lowered = %.1f\n",
               sum_lowered > 0 ? sum_settled / sum_lowered : 0.0);
   if (plans) plans_table(limit);
+  if (replay) replay_table(limit);
   return 0;
 }

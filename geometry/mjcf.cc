@@ -81,8 +81,13 @@ Eigen::AlignedBox3d shape_box(const Shape& shape) {
   return {-h, h};
 }
 
+double rolling_of(const Shape& shape) {
+  return std::holds_alternative<Sphere>(shape) ? kRolling : kStickRolling;
+}
+
 void Writer::geom(std::string& out, const Shape& shape, const Eigen::Isometry3d& X,
-                  double friction, double density, const std::string& extra) {
+                  double friction, double density, const std::string& extra,
+                  double rolling) {
   out += "<geom" + extra;
   std::visit(
       [&](const auto& sh) {
@@ -120,7 +125,9 @@ void Writer::geom(std::string& out, const Shape& shape, const Eigen::Isometry3d&
       shape);
   out += " friction=\"";
   num(out, friction);
-  out += " 0.01 0.0003\"";
+  out += " 0.01 ";
+  num(out, rolling < 0 ? rolling_of(shape) : rolling);
+  out += '"';
   if (density > 0) {
     out += " density=\"";
     num(out, density);

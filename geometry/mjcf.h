@@ -22,14 +22,25 @@ void placement(std::string& out, const Eigen::Isometry3d& X);
 // as it is thick).
 Eigen::AlignedBox3d shape_box(const Shape& shape);
 
+// Rolling friction (m: the lever of the resisting torque per newton of normal force; MuJoCo
+// takes the larger of the two geoms'): a ball's, the environment's, and every other shape's (a
+// stick, a box). A ball rolls freely; a stick let go on the table rolls only a little way (wood
+// on wood: real sticks are neither round nor straight), where with a ball's friction it would
+// roll off the table from the least turn it has as it lands.
+constexpr double kRolling = 0.0003;
+constexpr double kStickRolling = 0.001;
+// The rolling friction of a body of this shape: kRolling for a sphere, else kStickRolling.
+double rolling_of(const Shape& shape);
+
 // Geoms of betty's shapes: the assets (meshes) and the world body's text are written apart.
 struct Writer {
   std::string assets, world;
   int meshes = 0;
   // A geom of `shape` at X (relative to its body, or to W for a fixed one); density 0: the
-  // engine's default (a fixed geom has none); `extra`: more attributes (" name=...").
+  // engine's default (a fixed geom has none); `extra`: more attributes (" name=...");
+  // `rolling`: its rolling friction (< 0: rolling_of(shape)).
   void geom(std::string& out, const Shape& shape, const Eigen::Isometry3d& X, double friction,
-            double density, const std::string& extra = "");
+            double density, const std::string& extra = "", double rolling = -1);
   // A body named `name` with a free joint, at the pose of group[0] in s, of the shapes of the
   // bodies `group` (in their forms and poses in s), each with its density and friction. A group
   // with a mesh weighs as its box, half full (a mesh's volume needs a closed mesh). `inside`:

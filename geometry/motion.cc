@@ -69,6 +69,13 @@ MotionPlanner::Setup MotionPlanner::setup(const WorldState& from, const WorldSta
   if (collider_.has_environment())
     out.obstacles.push_back({Piece::environment(), Eigen::Isometry3d::Identity()});
   out.lever = scene_.arm ? kHandLever : scene_.actor.grasp_point_A().norm();
+  // Whether the step lets something go (then what moves besides the actor has moved as the
+  // actor draws back), or only takes (then what moves moves once the actor has taken it: what
+  // rested on the body taken falls after the approach).
+  bool lets_go = false;
+  for (size_t b = 0; b < from.bodies.size(); ++b)
+    if (held_by_actor(from, static_cast<int>(b)) && !held_by_actor(to, static_cast<int>(b)))
+      lets_go = true;
   for (size_t b = 0; b < from.bodies.size(); ++b) {
     const int bi = static_cast<int>(b);
     const bool before = held_by_actor(from, bi), after = held_by_actor(to, bi);
@@ -82,8 +89,8 @@ MotionPlanner::Setup MotionPlanner::setup(const WorldState& from, const WorldSta
     }
     // Taken: an obstacle where it lay before the step. Let go: where it comes to rest, and so
     // everything else free (what a body let go pushes as it comes to rest has moved by the time
-    // the actor draws back).
-    const WorldState& where = after ? from : to;
+    // the actor draws back) in a step that lets go; in one that does not, where it was.
+    const WorldState& where = after || (!before && !lets_go) ? from : to;
     out.along.bodies[b] = where.bodies[b];
     out.obstacles.push_back({Piece::of_body(where, bi), where.bodies[b].X_WB});
   }

@@ -141,7 +141,8 @@ std::string Physics::model_text(const WorldState& s, const std::vector<int>& roo
     if (!reach.intersects(box)) continue;
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.translation() = box.center();
-    w.geom(w.world, Box{box.sizes()}, X, scene.physics.friction, 0);
+    w.geom(w.world, Box{box.sizes()}, X, scene.physics.friction, 0, "",
+           mjcf::kRolling);
   }
   for (size_t b = 0; b < s.bodies.size(); ++b) {
     if (falling[b] || (!chain_fixed && held_by_actor(s, static_cast<int>(b)))) continue;

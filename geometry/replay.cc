@@ -177,6 +177,15 @@ class Replayer {
       if (lost_[b]) continue;
       const int planned = w.bodies[b].holder;
       if (planned == BodyState::kFree) {
+        if (s.holder != BodyState::kFree) {
+          // Let go: it starts with the small turn settling gives it (Physics::kNudge, about the
+          // horizontal axis across it), so that what balances by accident tips here too.
+          const Eigen::Matrix3d R = s.X_WB.rotation();
+          Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(R.col(0));
+          if (across.norm() < 1e-6) across = Eigen::Vector3d::UnitY();
+          const Eigen::Vector3d w_B = R.transpose() * (Physics::kNudge * across.normalized());
+          vel_[b] = {0, 0, 0, w_B.x(), w_B.y(), w_B.z()};
+        }
         s.holder = BodyState::kFree;
         continue;
       }
@@ -214,7 +223,8 @@ class Replayer {
     for (const Eigen::AlignedBox3d& box : physics_.environment_boxes()) {
       Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
       X.translation() = box.center();
-      wr.geom(wr.world, Box{box.sizes()}, X, scene_.physics.friction, 0);
+      wr.geom(wr.world, Box{box.sizes()}, X, scene_.physics.friction, 0, "",
+              mjcf::kRolling);
     }
     int mocap = 0;
     actor_mocap_.clear();

@@ -113,6 +113,7 @@ struct Steps::Goal {
   double surface = 0;
   std::function<void(WorldState&)> apply;  // after X_WA is set (e.g. x now held)
   std::vector<Eigen::Isometry3d> hints;    // starts to try first
+  std::vector<Eigen::Isometry3d> last;     // starts to try after the others
   // The piece that carries point_A and the body it touches: they may touch, so their clearance
   // is not padded.
   Piece toucher = Piece::beak();
@@ -272,6 +273,7 @@ std::vector<StepOutcome> Steps::solve(const WorldState& s, const Goal& goal,
 
   std::vector<Eigen::Isometry3d> all_starts = goal.hints;
   for (const Eigen::Isometry3d& x : starts(s, goal.point_A, goal.target_W)) all_starts.push_back(x);
+  all_starts.insert(all_starts.end(), goal.last.begin(), goal.last.end());
   for (const Eigen::Isometry3d& start : all_starts) {
     for (const Eigen::AlignedBox3d& box : crow.region) {
       // Each start is tried in the box that holds it.
@@ -410,11 +412,11 @@ Steps::Goal Steps::grasp_goal(const WorldState& s, int x, bool anywhere) const {
          }};
   g.touched = x;
   g.picks_up = true;
-  // Tried first: the head behind the handle, heading along the body's handle-to-tip direction,
-  // so that the body turns little as it is taken into the beak (gripped_pose turns it about its
-  // handle until it points along the heading: a large turn would sweep it through what lies
-  // around, which no crow can do; betty simulate replays it). Looking down at 30, 50 or 70
-  // degrees; an arm's hand with its initial tilt, turned to that heading.
+  // Tried after the usual starts (where those find too few grips within kMaxGripTurn): the head
+  // behind the handle, heading along the body's handle-to-tip direction, so that the body turns
+  // little as it is taken into the beak (gripped_pose turns it about its handle until it points
+  // along the heading). Looking down at 30, 50 or 70 degrees; an arm's hand with its initial
+  // tilt, turned to that heading.
   if (!body.round) {
     const Eigen::Isometry3d& X_WB = world_pose(scene, s, x);
     Eigen::Vector3d along = X_WB.rotation() * (body.frame("tip", form) - body.frame("handle", form));
@@ -431,7 +433,7 @@ Steps::Goal Steps::grasp_goal(const WorldState& s, int x, bool anywhere) const {
           if (scene.arm) {
             X.linear() = Eigen::AngleAxisd(yaw - yaw0, Eigen::Vector3d::UnitZ()) * R0;
             X.translation() = handle.cwiseMax(box.min()).cwiseMin(box.max());
-            g.hints.push_back(X);
+            g.last.push_back(X);
             break;
           }
           const Eigen::Vector3d u = std::cos(down) * along - std::sin(down) * Eigen::Vector3d::UnitZ();
@@ -440,7 +442,7 @@ Steps::Goal Steps::grasp_goal(const WorldState& s, int x, bool anywhere) const {
           if ((handle - p).norm() < 1e-9) continue;
           X.linear() = Eigen::Quaterniond::FromTwoVectors(g.point_A, handle - p).toRotationMatrix();
           X.translation() = p;
-          g.hints.push_back(X);
+          g.last.push_back(X);
         }
       }
     }

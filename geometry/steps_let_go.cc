@@ -223,8 +223,36 @@ bool Steps::settle(WorldState& s, int x, std::string* why) const {
     }
     if (touches) roots.push_back(o);
   }
-  const std::optional<WorldState> rest = simulate(s, roots, false, why);
+  std::optional<WorldState> rest = simulate(s, roots, false, why);
   if (!rest) return false;
+  // Where something moved (it tips, rolls, slides), what it may have hit on the way moves too:
+  // every free body near it where it started or where it came to rest (their balls about the
+  // centres within 1 cm of each other) is simulated with it, from the start.
+  if (!moved_roots(scene_, s, *rest, roots, scene_.tolerances.contact).empty()) {
+    std::vector<int> more = roots;
+    for (size_t b = 0; b < s.bodies.size(); ++b) {
+      const int o = static_cast<int>(b);
+      if (s.bodies[b].holder != BodyState::kFree ||
+          std::find(more.begin(), more.end(), o) != more.end())
+        continue;
+      const double r_o = bounding_radius(scene_.bodies[b].shape_in(s.bodies[b].form));
+      bool near = false;
+      for (int r : roots)
+        for (int g : body_group(s, r)) {
+          const double r_g = bounding_radius(scene_.bodies[g].shape_in(s.bodies[g].form));
+          for (const WorldState* w : {&s, &*rest})
+            if ((w->bodies[g].X_WB.translation() - s.bodies[b].X_WB.translation()).norm() <=
+                r_o + r_g + 0.01)
+              near = true;
+        }
+      if (near) more.push_back(o);
+    }
+    if (more.size() > roots.size()) {
+      roots = std::move(more);
+      rest = simulate(s, roots, false, why);
+      if (!rest) return false;
+    }
+  }
   // Every group that stayed (within the contact tolerance at every point) lies where it was:
   // physics confirms that it rests there, and letting a thing go where it was taken gives back
   // the same world bytes. Every other one takes the engine's pose.

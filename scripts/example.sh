@@ -2,8 +2,10 @@
 # Sets up and builds betty, then runs the main job: plan a geometric Betty scenario (a crow at a
 # table takes a short stick, rakes the meat in with it, lets go and takes the meat), with the
 # geometry plugin computing every reach, hook and pose against the world file and the motion
-# between them; validate the plan and show it with the world of every step; draw it (a
-# storyboard and a 3-D viewer).
+# between them; replay it in a physics engine (MuJoCo: the crow's head driven along the plan's
+# motions, every body dynamic) and say where each body ended against the plan; validate the plan
+# and show it with the world of every step; draw the plan and what physics did (a storyboard and
+# a 3-D viewer of each).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh >/dev/null
@@ -13,9 +15,9 @@ world=problems/betty/one-stick.yaml
 plan=build/one-stick.plan
 world_plan=build/one-stick.world.json
 pictures=build/one-stick.pictures
-echo "== betty plan $domain $problem --world $world --plan-file $plan --world-plan $world_plan --render $pictures"
+echo "== betty plan $domain $problem --world $world --plan-file $plan --world-plan $world_plan --render $pictures --simulate"
 build/tools/betty plan "$domain" "$problem" --world "$world" --plan-file "$plan" \
-  --world-plan "$world_plan" --render "$pictures" --stats
+  --world-plan "$world_plan" --render "$pictures" --stats --simulate
 echo "== the plan"
 cat "$plan"
 echo "== betty validate $domain $problem $plan --world $world"
@@ -36,3 +38,4 @@ PY
 echo "== the pictures ($pictures)"
 echo "the 3-D viewer: open $(pwd)/$pictures/viewer.html in a browser (works offline)"
 echo "the storyboard: $(pwd)/$pictures/storyboard.html, or step-01.svg ... final.svg (and .png) there"
+echo "what physics did (the replay): $(pwd)/$pictures/simulated/viewer.html and storyboard.html"

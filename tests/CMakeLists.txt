@@ -201,7 +201,7 @@ add_dependencies(betty_world_input_tests betty geometry)
 gtest_discover_tests(betty_world_input_tests PROPERTIES TIMEOUT 300)
 
 # The physics (geometry/physics.h) against the real MuJoCo.
-add_executable(betty_physics_tests physics_test.cc)
+add_executable(betty_physics_tests physics_test.cc replay_test.cc)
 target_link_libraries(betty_physics_tests PRIVATE betty_geometry GTest::gtest_main)
 target_compile_definitions(betty_physics_tests PRIVATE BETTY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(betty_physics_tests PRIVATE ${PROJECT_SOURCE_DIR})

@@ -882,6 +882,53 @@ TEST(CliGeometry, AValidatorBeamValidatesALongGeometricPlan) {
       << u.output;
 }
 
+// `betty simulate`: a plan replayed in MuJoCo (docs/physics.md, "Replay"). Seed Scenario 3 (the
+// crow turns its head and takes the target behind it) holds up within the tolerance; with a
+// tolerance below what soft contacts allow it does not (exit 1); the world plan carries the
+// simulated worlds; a domain without attachments and a plan that is not valid are refused.
+TEST(CliGeometry, SimulateReplaysAPlanAndJudgesIt) {
+  const std::string dir = kSource + "/problems/betty/";
+  const std::string dom = kSource + "/domains/betty/domain.pddl";
+  const std::string world = " --world " + dir + "seed-s3.yaml";
+  std::string plan = temp_file("seed-s3.plan", ""), world_plan = temp_file("seed-s3.sim.json", "");
+  Outcome p = run("plan " + dom + " " + dir + "seed-s3.pddl" + world + " --plan-file " + plan +
+                  " --quiet --simulate");
+  ASSERT_EQ(p.code, 0) << p.output;
+  EXPECT_NE(p.output.find("simulation: the plan holds up"), std::string::npos) << p.output;
+  Outcome r = run("simulate " + dom + " " + dir + "seed-s3.pddl " + plan + world +
+                  " --world-plan " + world_plan);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("(grab target base)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("the beak holds what the plan has it hold"), std::string::npos)
+      << r.output;
+  std::ifstream in(world_plan);
+  nlohmann::json wp = nlohmann::json::parse(in);
+  ASSERT_EQ(wp["steps"].size(), 1u);
+  const nlohmann::json& step = wp["steps"][0];
+  ASSERT_TRUE(step.contains("simulated")) << step.dump();
+  bool held = false;
+  for (const auto& b : step["simulated"]["geometry"]["bodies"])
+    if (b["name"] == "target") held = b["held_by"] == "base";
+  EXPECT_TRUE(held);
+  EXPECT_LE(step["replay"]["geometry"]["error"]["mm"].get<double>(), 5.0);
+  EXPECT_TRUE(wp["replay"]["geometry"]["holds"].get<bool>());
+
+  Outcome strict = run("simulate " + dom + " " + dir + "seed-s3.pddl " + plan + world +
+                       " --tolerance-mm 0.01");
+  EXPECT_EQ(strict.code, 1) << strict.output;
+  EXPECT_NE(strict.output.find("the plan does not hold up"), std::string::npos) << strict.output;
+
+  const std::string other = temp_file("seed-s3-bad.plan", "(grab t1 base)\n(grab target base)\n");
+  Outcome invalid = run("simulate " + dom + " " + dir + "seed-s3.pddl " + other + world);
+  EXPECT_EQ(invalid.code, 1) << invalid.output;
+  EXPECT_NE(invalid.output.find("plan invalid"), std::string::npos) << invalid.output;
+
+  const std::string g = kBench + "/gripper/";
+  Outcome none = run("simulate " + g + "domain.pddl " + g + "prob03.pddl " + plan);
+  EXPECT_EQ(none.code, 34) << none.output;
+  EXPECT_NE(none.output.find("nothing to simulate"), std::string::npos) << none.output;
+}
+
 // Seed Scenario 3 with a pane between the crow and the target (problems/betty/seed-s3-pane):
 // the direct grasp is a pose the beak can take but no motion reaches it. Motions required (the
 // world file's default), the part of the region the head can get to counts, and the plan takes

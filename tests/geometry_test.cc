@@ -724,20 +724,25 @@ TEST_F(Weir, OnlyTheBentWireHooksTheBucket) {
   EXPECT_NE(encode(scene, b), encode(scene, held));
   EXPECT_EQ(decode(scene, encode(scene, b)).bodies[wire].form, Body::kBent);
   EXPECT_NE(describe_json(scene, b).find("\"form\":\"bent\""), std::string::npos);
-  // Bent, it reaches the bucket's handle and hooks it, from one of the grasps at least (as the
-  // planner finds: not every grip points the hook where the bore lets it in).
+  // Bent, it reaches the bucket's handle and hooks it, from one of the grasps at least, as it is
+  // gripped or turned in the grip (as the planner finds: not every grip points the hook where
+  // the bore lets it in, and a grasp turns the wire by a quarter turn at most).
   bool hooked_once = false;
   for (const StepOutcome& g : grasped) {
     auto bg = steps.bend(g.state, wire);
     if (!bg) continue;
-    bool c = steps.connectable(bg->state, bucket, wire);
-    auto hooked = steps.hook(bg->state, bucket, wire);
-    EXPECT_EQ(c, !hooked.empty());  // connectable exactly when hook has an outcome
-    for (const StepOutcome& h : hooked) {
-      EXPECT_LE(deepest_overlap(scene, h.state), scene.tolerances.contact);
-      EXPECT_EQ(h.state.bodies[bucket].holder, wire);
+    std::vector<WorldState> grips{bg->state};
+    for (const StepOutcome& t : steps.turn(bg->state, wire)) grips.push_back(t.state);
+    for (const WorldState& w : grips) {
+      bool c = steps.connectable(w, bucket, wire);
+      auto hooked = steps.hook(w, bucket, wire);
+      EXPECT_EQ(c, !hooked.empty());  // connectable exactly when hook has an outcome
+      for (const StepOutcome& h : hooked) {
+        EXPECT_LE(deepest_overlap(scene, h.state), scene.tolerances.contact);
+        EXPECT_EQ(h.state.bodies[bucket].holder, wire);
+      }
+      hooked_once = hooked_once || !hooked.empty();
     }
-    hooked_once = hooked_once || !hooked.empty();
   }
   EXPECT_TRUE(hooked_once);
   // The reach bound of a tool that bends holds for either form (bend is no influence).

@@ -66,7 +66,7 @@ TEST(Loader, BrokenPluginsAreRefusedWithClearMessages) {
             std::string::npos);
   EXPECT_NE(error_of([] {
               LoadedPlugin::open(BROKEN_PLUGIN_1);
-            }).find("ABI version 99, betty reads versions 1 to 6"),
+            }).find("ABI version 99, betty reads versions 1 to 7"),
             std::string::npos);
   EXPECT_NE(error_of([] { LoadedPlugin::open(BROKEN_PLUGIN_2); }).find("returned no plugin info"),
             std::string::npos);

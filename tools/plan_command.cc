@@ -27,6 +27,7 @@
 #include "tools/exit_codes.h"
 #include "tools/limits.h"
 #include "tools/render_command.h"
+#include "tools/simulate_command.h"
 #include "tools/world_plan.h"
 #include "validator/validator.h"
 
@@ -145,6 +146,17 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
   plan->add_option("--render", o.render,
                    "With attachments: draw the plan into this directory, a storyboard (one SVG, "
                    "and PNG, per step) and a 3-D viewer page (docs/pictures.md)");
+  plan->add_flag("--simulate", o.simulate,
+                 "With attachments: replay the plan found in the plugins' simulation (betty "
+                 "simulate: the geometry plugin in MuJoCo) and print where every body ends "
+                 "against the plan; with --world-plan the simulated worlds are written beside "
+                 "the planned ones, with --render their pictures go to DIR/simulated");
+  plan->add_option("--tolerance-mm", o.tolerance_mm,
+                   "--simulate: how far (mm) a body may end from its planned pose (default 5)")
+      ->check(CLI::Range(0.0, 1e6));
+  plan->add_option("--tolerance-deg", o.tolerance_deg,
+                   "--simulate: how far (degrees) a body may end turned (default 5)")
+      ->check(CLI::Range(0.0, 180.0));
   plan->add_option("--time-limit", o.time_limit,
                    "Wall-clock limit for the whole run, wherever the time goes (plugin calls "
                    "included): 30, 30s, 5m, 1h; exit 23");
@@ -598,6 +610,30 @@ int run_plan(const PlanOptions& o) {
   }
   if (int rc = write_world_outputs(o, r, task, world.get(), trajectories, blocked); rc != 0)
     return rc;
+  if (o.simulate) {
+    if (!world) {
+      std::cerr << "warning: --simulate: the domain has no attachments, nothing to simulate\n";
+    } else {
+      // The plan's exit code stays the search's: the replay's verdict is its last line.
+      limits::Watchdog::phase("replaying the plan in simulation");
+      ReplayOutputs ro;
+      ro.tolerance_mm = o.tolerance_mm;
+      ro.tolerance_deg = o.tolerance_deg;
+      ro.world_plan = o.world_plan;
+      if (!o.render.empty()) ro.render = o.render + "/simulated";
+      std::vector<std::string> texts;
+      std::vector<int> actions;
+      std::vector<std::vector<int>> args;
+      for (uint32_t op : r.plan) {
+        texts.push_back(task.operator_name(op));
+        actions.push_back(task.operators[op].action);
+        args.emplace_back(task.operators[op].args.begin(), task.operators[op].args.end());
+      }
+      const int rc = replay_plan(*world, o.domain, o.problem, r.cost, texts, actions, args,
+                                 r.worlds, trajectories, ro);
+      if (rc != exit_code::kSuccess && rc != exit_code::kPlanInvalid) return rc;
+    }
+  }
   print_totals(so, since_start(), memory_allowance);
   std::printf(
       "plan length: %zu\nplan cost: %lld\nresult: solved, plan validated and written to %s\n",

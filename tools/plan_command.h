@@ -21,6 +21,8 @@ struct PlanOptions {
   std::string plan_file = "sas_plan";
   std::string world_plan;  // --world-plan FILE: the world before and after every step, as JSON
   std::string render;      // --render DIR: the storyboard and the 3-D viewer of the plan
+  bool simulate = false;   // --simulate: replay the plan found in the plugins' simulation
+  double tolerance_mm = 5, tolerance_deg = 5;  // --tolerance-mm, --tolerance-deg: its verdict's
   std::string time_limit, memory_limit;
   std::string heuristic_costs;  // empty: the algorithm's default
   bool no_preferred = false;

@@ -112,7 +112,8 @@ int replay_plan(attachments::PluginWorld& world, const std::string& domain,
         p["replay"][plugin] = {{"error", s["error"]},
                                {"error_along", s["error_along"]},
                                {"bodies", s["bodies"]},
-                               {"events", s["events"]}};
+                               {"events", s["events"]},
+                               {"simulated_seconds", s.value("simulated_seconds", 0.0)}};
         if (s.contains("world")) {
           if (i + 1 < simulated["steps"].size())
             simulated["steps"][i + 1]["world"][plugin] = s["world"];
