@@ -453,7 +453,7 @@ Caption name_and_caption(const WorldPlan& plan, size_t k, const StoryboardOption
   } else {
     pic.file = "final.svg";
     pic.caption = "The final world, after step " + std::to_string(n) + " of " + std::to_string(n) +
-                  ": the goal holds";
+                  ": " + plan.final_caption;
     detail = "Plan cost " + std::to_string(plan.cost) + ".";
   }
   Caption c;

@@ -347,6 +347,7 @@ WorldPlan parse_world_plan(std::string_view text, const std::string& file) {
   if (auto d = j.find("domain"); d != j.end() && d->is_string()) plan.domain = *d;
   if (auto p = j.find("problem"); p != j.end() && p->is_string()) plan.problem = *p;
   if (auto c = j.find("cost"); c != j.end() && c->is_number_integer()) plan.cost = *c;
+  if (auto c = j.find("final_caption"); c != j.end() && c->is_string()) plan.final_caption = *c;
   const json& steps = r.member(j, "", "steps");
   if (!steps.is_array()) r.fail("steps", "expected a list");
   for (size_t i = 0; i < steps.size(); ++i) {

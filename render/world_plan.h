@@ -103,6 +103,9 @@ struct WorldPlan {
   std::string file;  // where it was read from
   std::string domain, problem;
   int64_t cost = 0;
+  // What the final picture's title says after "The final world, after step N of N: " (the
+  // world plan's "final_caption": a replay's says what the simulation did).
+  std::string final_caption = "the goal holds";
   std::vector<Step> steps;
   WorldView final;
   Environment environment;

@@ -11,25 +11,13 @@
 #include "geometry/scene.h"
 #include "geometry/steps.h"
 #include "geometry/world_file.h"
+#include "tests/table_world.h"
 
 namespace {
 
 using namespace betty::geometry;
 
-// A table (top at z = 0.1) on a floor, a crow at its near edge, and `bodies`.
-std::string table_world(const std::string& bodies) {
-  return R"(environment:
-  resolution: 0.005
-  boxes:
-    - {name: floor, min: [-0.5, -0.5, -0.02], max: [1.0, 0.5, 0.0]}
-    - {name: table, min: [0.1, -0.2, 0.0], max: [0.5, 0.2, 0.1]}
-actor:
-  pose: {xyz: [0.05, 0, 0.15]}
-  region:
-    - {min: [0.0, -0.15, 0.13], max: [0.14, 0.15, 0.17]}
-bodies:
-)" + bodies;
-}
+using betty::testing::table_world;
 
 struct World {
   Scene scene;

@@ -102,36 +102,15 @@ int run_render(const RenderCommandOptions& o) {
     text << in.rdbuf();
     return render_world_plan(text.str(), o.world_plan, o.out, o.width, !o.no_png);
   }
-  pddl::Domain d = pddl::parse_domain_file(o.domain);
-  pddl::Problem p = pddl::parse_problem_file(o.problem, d);
-  print_warnings(d, &p);
-  validator::Plan plan = validator::parse_plan_file(o.plan);
-  std::string usage_error;
-  std::unique_ptr<attachments::PluginWorld> world = make_world(d, p, o.plugins, usage_error);
-  if (!usage_error.empty()) {
-    std::cerr << "error: " << usage_error << "\n";
-    return exit_code::kUsageError;
-  }
-  if (!world) {
-    std::cerr << "error: " << o.domain
-              << " has no semantic attachments: there is no geometry to draw\n";
-    return exit_code::kInputError;
-  }
-  validator::Result r =
-      validator::validate(d, p, plan, world.get(), nullptr, validator::Follow::kFirst);
-  if (!r.valid) {
-    std::printf("%s: %s\n", r.undecided ? "cannot validate" : "plan invalid", r.message.c_str());
-    return r.undecided ? exit_code::kUnsupported : exit_code::kPlanInvalid;
-  }
-  std::vector<std::string> actions;
-  for (const validator::PlanStep& s : plan.steps) {
-    std::string text = "(" + s.action;
-    for (const std::string& a : s.args) text += " " + a;
-    actions.push_back(text + ")");
-  }
-  std::printf("plan valid: %zu step(s), cost %lld\n", plan.steps.size(),
-              static_cast<long long>(r.cost));
-  std::string json = world_plan_json(o.domain, o.problem, r.cost, actions, *world, r.worlds);
+  ValidatedPlan v;
+  if (int rc = validate_plan_with_world(o.domain, o.problem, o.plan, o.plugins,
+                                        o.domain + " has no semantic attachments: there is no "
+                                                   "geometry to draw",
+                                        exit_code::kInputError, v);
+      rc != 0)
+    return rc;
+  std::string json =
+      world_plan_json(o.domain, o.problem, v.result.cost, v.texts, *v.world, v.result.worlds);
   return render_world_plan(json, o.plan, o.out, o.width, !o.no_png);
 }
 

@@ -6,7 +6,6 @@
 #include <nlohmann/json.hpp>
 
 #include "attachments/plugin_world.h"
-#include "pddl/parser.h"
 #include "tools/exit_codes.h"
 #include "tools/render_command.h"
 #include "tools/world_plan.h"
@@ -142,6 +141,11 @@ int replay_plan(attachments::PluginWorld& world, const std::string& domain,
                   out.world_plan.c_str());
     }
     if (!out.render.empty()) {
+      std::string caption = "as simulated, ";
+      for (const auto& [plugin, sim] : sims.items())
+        caption += sim.value("holds", false) ? "the actor holds what the plan has it hold"
+                                             : "the actor does not hold what the plan has it hold";
+      simulated["final_caption"] = caption;
       const int rc = render_world_plan(simulated.dump(), "the simulated plan", out.render, 1000,
                                        true);
       if (rc != 0) return rc;
@@ -151,38 +155,21 @@ int replay_plan(attachments::PluginWorld& world, const std::string& domain,
 }
 
 int run_simulate(const SimulateOptions& o) {
-  pddl::Domain d = pddl::parse_domain_file(o.domain);
-  pddl::Problem p = pddl::parse_problem_file(o.problem, d);
-  print_warnings(d, &p);
-  validator::Plan plan = validator::parse_plan_file(o.plan);
-  std::string usage_error;
-  std::unique_ptr<attachments::PluginWorld> world = make_world(d, p, o.plugins, usage_error);
-  if (!usage_error.empty()) {
-    std::cerr << "error: " << usage_error << "\n";
-    return exit_code::kUsageError;
-  }
-  if (!world) {
-    std::cerr << "error: the domain has no semantic attachments: there is nothing to simulate\n";
-    return exit_code::kUnsupported;
-  }
-  validator::Result r = validator::validate(d, p, plan, world.get());
-  if (!r.valid) {
-    std::printf("%s: %s\n", r.undecided ? "cannot validate" : "plan invalid", r.message.c_str());
-    return r.undecided ? exit_code::kUnsupported : exit_code::kPlanInvalid;
-  }
-  std::printf("plan valid: %zu step(s), cost %lld\n", plan.steps.size(),
-              static_cast<long long>(r.cost));
-  std::vector<std::string> texts, trajectories;
-  for (size_t i = 0; i < plan.steps.size(); ++i) {
-    std::string t = "(" + plan.steps[i].action;
-    for (const std::string& a : plan.steps[i].args) t += " " + a;
-    texts.push_back(t + ")");
-    trajectories.push_back(world->explain(r.actions[i], r.args[i], r.worlds[i], r.worlds[i + 1])
-                               .trajectory);
-  }
-  const int rc = replay_plan(*world, o.domain, o.problem, r.cost, texts, r.actions, r.args,
+  ValidatedPlan v;
+  if (int rc = validate_plan_with_world(
+          o.domain, o.problem, o.plan, o.plugins,
+          "the domain has no semantic attachments: there is nothing to simulate",
+          exit_code::kUnsupported, v);
+      rc != 0)
+    return rc;
+  const validator::Result& r = v.result;
+  std::vector<std::string> trajectories;
+  for (size_t i = 0; i < v.texts.size(); ++i)
+    trajectories.push_back(
+        v.world->explain(r.actions[i], r.args[i], r.worlds[i], r.worlds[i + 1]).trajectory);
+  const int rc = replay_plan(*v.world, o.domain, o.problem, r.cost, v.texts, r.actions, r.args,
                              r.worlds, trajectories, o.out);
-  if (o.plugins.stats) world->print_stats(std::cout);
+  if (o.plugins.stats) v.world->print_stats(std::cout);
   return rc;
 }
 
