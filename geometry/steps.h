@@ -181,6 +181,9 @@ class Steps {
   // release from where the actor holds x now, without carrying it first; and release without
   // the memo.
   std::optional<StepOutcome> release_here(const WorldState& s, int x) const;
+  std::optional<StepOutcome> release_at(const WorldState& s, int x) const;
+  bool settle_from_support(WorldState& s, int x, const std::vector<int>& group,
+                           std::string* why) const;
   std::optional<StepOutcome> carry_and_release(const WorldState& s, int x) const;
   // x, just let go, comes to rest with what hangs on it: turned back to lie as it lay in the
   // initial world (about the vertical it keeps its heading), where that is clear, then lowered
@@ -191,6 +194,13 @@ class Steps {
   // world (nothing below within 1 m, or the simulation says so) or does not come to rest (the
   // step that lets it go has no outcome; `why` says which).
   bool settle(WorldState& s, int x, std::string* why = nullptr) const;
+  // settle()'s first part: x (free in s) and its group levelled and lowered onto its support,
+  // without the physics. False where nothing is below it.
+  bool lay_down(WorldState& s, int x, std::string* why = nullptr) const;
+  // Where the actor holds x (held in s) laid down as lay_down lays it: the head moved rigidly
+  // with its chain, x still held; none where that is within 2 mm and 0.02 rad of where x is
+  // held, or the head leaves its region, or the chain collides there.
+  std::optional<WorldState> placed(const WorldState& s, int x) const;
   double motion(const WorldState& from, const Eigen::Isometry3d& X_WA) const;
   // bring's starts in a region box, and whether what it brings can be taken after it.
   std::vector<Eigen::Isometry3d> bring_starts(const Eigen::AlignedBox3d& box) const;

@@ -176,6 +176,15 @@ bool Steps::settle(WorldState& s, int x, std::string* why) const {
   for (int b : group) moved.push_back(Piece::of_body(s, b));
   // in collision where it is: the caller's check refuses it
   if (!clear_of_support(scene_, collider_, s, moved)) return true;
+  if (!lay_down(s, x, why)) return false;
+  if (!scene_.physics.settle) return true;
+  return settle_from_support(s, x, group, why);
+}
+
+bool Steps::lay_down(WorldState& s, int x, std::string* why) const {
+  const std::vector<int> group = body_group(s, x);
+  std::vector<Piece> moved;
+  for (int b : group) moved.push_back(Piece::of_body(s, b));
   // Lie as in the initial world, turned about the vertical to keep the heading.
   const Body& body = scene_.bodies[x];
   const int form = s.bodies[x].form;
@@ -198,7 +207,33 @@ bool Steps::settle(WorldState& s, int x, std::string* why) const {
     if (why) *why = "'" + body.name + "' would fall out of the world: nothing below it";
     return false;
   }
-  if (!scene_.physics.settle) return true;
+  return true;
+}
+
+std::optional<WorldState> Steps::placed(const WorldState& s, int x) const {
+  WorldState low = s;
+  low.bodies[x].holder = BodyState::kFree;
+  std::vector<Piece> group_pieces;
+  for (int b : body_group(low, x)) group_pieces.push_back(Piece::of_body(low, b));
+  if (!clear_of_support(scene_, collider_, low, group_pieces) || !lay_down(low, x))
+    return std::nullopt;
+  const Eigen::Isometry3d delta = low.bodies[x].X_WB * s.bodies[x].X_WB.inverse();
+  if (delta.translation().norm() < 0.002 && angle_between(delta, Eigen::Isometry3d::Identity()) < 0.02)
+    return std::nullopt;
+  const Eigen::Isometry3d X_WA = delta * s.X_WA;
+  if (!head_within(X_WA.translation(), 0)) return std::nullopt;
+  WorldState via = s;
+  if (!place(via, X_WA)) return std::nullopt;
+  std::vector<Piece> chain = actor_pieces();
+  for (size_t b = 0; b < via.bodies.size(); ++b)
+    if (held_by_actor(via, static_cast<int>(b))) chain.push_back(Piece::of_body(via, static_cast<int>(b)));
+  via = quantised(scene_, via);
+  if (!collider_.collisions(scene_, via, &chain).empty()) return std::nullopt;
+  return via;
+}
+
+bool Steps::settle_from_support(WorldState& s, int x, const std::vector<int>& group,
+                                std::string* why) const {
   // From there, physics: it tips, rolls or slides where nothing holds it. What it lies on among
   // the free bodies moves too (a ball under a stick rolls away from under it); the rest of the
   // world stays.
@@ -316,7 +351,20 @@ bool Steps::drag_settle(WorldState& next, int x, std::string* why) const {
   return take_engine_poses(scene_, collider_, next, *rest, moved, why);
 }
 
-std::optional<StepOutcome> Steps::release_here(const WorldState& s, int x) const {
+std::optional<StepOutcome> Steps::release_here(const WorldState& s_held, int x) const {
+  // The beak lays x down on its support first, as a hand places a thing, where it can (the
+  // step's motion then passes through that pose: StepOutcome::via), and lets go there.
+  const std::optional<WorldState> laid = placed(s_held, x);
+  const WorldState& s = laid ? *laid : s_held;
+  std::optional<StepOutcome> out = release_at(s, x);
+  if (out && laid) {
+    out->motion += motion(s_held, laid->X_WA);
+    out->via = *laid;
+  }
+  return out;
+}
+
+std::optional<StepOutcome> Steps::release_at(const WorldState& s, int x) const {
   std::optional<WorldState> next = let_go(s, Piece::head(), x);
   // With the beak empty the crow draws back to its rest pose (the world file's), so that worlds
   // differ only where things are, not where the head last stopped; where the rest pose is
@@ -392,7 +440,7 @@ std::optional<StepOutcome> Steps::carry_and_release(const WorldState& s, int x) 
       std::optional<StepOutcome> out = release_here(carried, x);
       if (!out) continue;
       out->motion += motion(s, carried.X_WA);
-      out->via = std::move(carried);
+      if (!out->via) out->via = std::move(carried);  // (else: carried, then laid down there)
       return out;
     }
   }

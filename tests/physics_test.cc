@@ -129,7 +129,13 @@ TEST(Physics, AStickLetGoOverTheTablesEdgeTipsOffWhereItsCentreIsBeyondIt) {
 TEST(Physics, AStickThatWouldTipOffIntoNothingIsCarriedOntoTheTableFirst) {
   const OverTheEdge on = let_go_over_the_edge(-0.01, false);
   ASSERT_TRUE(on.out);
-  EXPECT_FALSE(on.out->via);  // let go where it is held
+  // Over the table it is laid down straight below where it is held (the head lowered with it),
+  // not carried.
+  ASSERT_TRUE(on.out->via);
+  const int stick = 0;
+  EXPECT_EQ(on.out->via->bodies[stick].holder, BodyState::kActor);
+  EXPECT_NEAR(on.out->via->bodies[stick].X_WB.translation().x(), 0.11, 1e-3);
+  EXPECT_NEAR(on.out->via->bodies[stick].X_WB.translation().z(), 0.104, 5e-4);
   for (double over : {0.003, 0.01, 0.03}) {
     const OverTheEdge r = let_go_over_the_edge(over, false);
     ASSERT_TRUE(r.out) << over;
