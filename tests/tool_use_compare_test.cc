@@ -277,8 +277,10 @@ TEST(ToolUse, AStarWithLmCutAndBlindAgreeOnAGeometricOptimum) {
     std::string cmd = std::string(BETTY_BINARY) + " plan " + kSource +
                       "/domains/betty/domain.pddl " + problem + ".pddl --world " + problem +
                       ".yaml --search astar --heuristic " + heuristic +
-                      " --plugin-option geometry:motion=off --quiet --time-limit 120 --plan-file " +
+                      " --plugin-option geometry:motion=off --quiet --time-limit 300 --plan-file " +
                       plan.string() + " > " + out.string() + " 2>&1";
+    // (Blind search expands every state below the optimum, each letting things go in physics:
+    // a limit far above its time alone, so that a loaded machine does not fail the test.)
     int status = std::system(cmd.c_str());
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd << "\n" << read(out);
     std::smatch m;
