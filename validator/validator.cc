@@ -771,6 +771,7 @@ class PlanRun {
   // transition_cost, as the search adds it).
   // Step i's action and objects, as its executor applied them (the same in every branch).
   void note_step(size_t i, const Executor& ex) {
+    if (i < actions_.size() && actions_[i] >= 0) return;  // noted once: the same in every branch
     if (actions_.size() <= i) {
       actions_.resize(i + 1, -1);
       args_.resize(i + 1);
