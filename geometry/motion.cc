@@ -96,18 +96,22 @@ MotionPlanner::Setup MotionPlanner::setup(const WorldState& from, const WorldSta
   }
   // A pair that touches on purpose at an end of the step (the beak and what it takes or lets
   // go, a tool and what it hooks) comes no deeper on the way than it is at that end, and the
-  // tolerance (at least twice the tolerance, as every other pair).
+  // tolerance (at least twice the tolerance). What moves may touch the environment as deep as
+  // twice the tolerance (a tool dragged along the table lies on it). Every other body is not
+  // touched on the way: no deeper than at the ends of the step, and half the tolerance (deeper,
+  // the engine pushes it aside: geometry/replay.h).
   const ContactRules& rules = collider_.contacts();
   const double tol = scene_.tolerances.contact;
   for (const MovingPiece& m : out.moving)
     for (const Obstacle& o : out.obstacles) {
       Pair pair{m, o, true};
-      if (rules.joined_at_an_end(m.piece, o.piece, from, to)) {
+      const bool joined = rules.joined_at_an_end(m.piece, o.piece, from, to);
+      if (joined || o.piece.kind == Piece::kBody) {
         double end = 0;
         for (const WorldState* w : {&from, &to})
           if (auto d = collider_.overlap(m.piece, w->X_WA * m.X_AP, o.piece, o.X_WO, false))
             end = std::max(end, d->depth);
-        pair.allowed = std::max(2 * tol, end + tol);
+        pair.allowed = joined ? std::max(2 * tol, end + tol) : end + tol / 2;
       }
       out.pairs.push_back(pair);
     }

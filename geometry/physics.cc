@@ -221,6 +221,18 @@ bool statically_at_rest(const mjModel* m, const mjData* d, int body, bool ball) 
 
 }  // namespace
 
+bool Physics::rests_statically(const WorldState& s, int x) const {
+  const Scene& scene = impl_->scene;
+  Model model;
+  mjcf::load(model, model_text(s, {x}));
+  mj_forward(model.m, model.d);
+  const std::vector<int> group = body_group(s, x);
+  return model.d->ncon < model.m->nconmax &&
+         statically_at_rest(
+             model.m, model.d, mj_name2id(model.m, mjOBJ_BODY, "fall0"),
+             group.size() == 1 && std::holds_alternative<Sphere>(scene.bodies[x].shape_in(s.bodies[x].form)));
+}
+
 std::optional<WorldState> Physics::settle(const WorldState& s, const std::vector<int>& roots,
                                           SettleReport* report, bool chain_fixed) const {
   SettleReport local;

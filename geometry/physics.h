@@ -75,6 +75,12 @@ class Physics {
   std::optional<WorldState> settle(const WorldState& s, const std::vector<int>& roots,
                                    SettleReport* report = nullptr, bool chain_fixed = false) const;
 
+  // Whether the free body x (with what hangs on it) lies at rest where it is without a
+  // simulation: on level contacts with what is fixed only, its centre of mass over their convex
+  // hull by kSupportMargin (the test settle() makes first). A stick with its centre on the
+  // table's edge does not, whatever a simulation of it says.
+  bool rests_statically(const WorldState& s, int x) const;
+
   // The MJCF text settle() gives the engine (for tests and `betty simulate --mjcf`).
   std::string model_text(const WorldState& s, const std::vector<int>& roots,
                          bool chain_fixed = false) const;

@@ -185,6 +185,17 @@ class Steps {
   bool settle_from_support(WorldState& s, int x, const std::vector<int>& group,
                            std::string* why) const;
   std::optional<StepOutcome> carry_and_release(const WorldState& s, int x) const;
+  // How tidily a release of x, let go from `from` (held there), leaves things in `next`: 2 where
+  // a careful hand would leave them (x let go where it lies, within 3 mm and 0.05 rad of its
+  // laid-down pose, and lying there as it lay in the initial world; at rest there, not fallen from
+  // it, off an edge or a ball, by more than 1 cm; x and what hangs on it touching no other free
+  // body, so not left leaning on the thing it just brought; and no other body moved); 1 where only
+  // the first fails (dropped from where it is held, onto a clear place); 0 otherwise.
+  int tidy_release(const WorldState& from, const WorldState& next, int x) const;
+  // tidy_release without the physics: as x would lie laid down from `from` (2, 1 or 0).
+  int tidy_pose(const WorldState& from, int x) const;
+  // Whether, from `before` to `after`, no free body but x's group moved and none touches it.
+  bool clear_of_others(const WorldState& before, const WorldState& after, int x) const;
   // x, just let go, comes to rest with what hangs on it: turned back to lie as it lay in the
   // initial world (about the vertical it keeps its heading), where that is clear, then lowered
   // straight down until it rests on the environment or a body that stays (lower_onto_support).
@@ -197,6 +208,9 @@ class Steps {
   // settle()'s first part: x (free in s) and its group levelled and lowered onto its support,
   // without the physics. False where nothing is below it.
   bool lay_down(WorldState& s, int x, std::string* why = nullptr) const;
+  // Whether a body held at X_held, laid down to X_laid, is let go where it lies: within 3 mm
+  // and 0.05 rad of it.
+  static bool lies_as_laid(const Eigen::Isometry3d& X_held, const Eigen::Isometry3d& X_laid);
   // Where the actor holds x (held in s) laid down as lay_down lays it: the head moved rigidly
   // with its chain, x still held; none where that is within 2 mm and 0.02 rad of where x is
   // held, or the head leaves its region, or the chain collides there.

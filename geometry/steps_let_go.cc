@@ -12,6 +12,10 @@ namespace betty::geometry {
 
 using namespace steps_detail;
 
+namespace {
+constexpr double kLevelAngle = 0.05;  // rad: a body laid down lies within it of how it lay
+}  // namespace
+
 std::optional<WorldState> Steps::let_go(const WorldState& s, Piece holder, int x) const {
   WorldState next = s;
   next.bodies[x].holder = BodyState::kFree;
@@ -121,9 +125,8 @@ bool lower_onto_support(const Scene& scene, const Collider& collider, WorldState
   return true;
 }
 
-std::vector<int> moved_roots(const Scene& scene, const WorldState& before,
-                             const WorldState& after, const std::vector<int>& roots,
-                             double threshold) {
+std::vector<int> moved_roots(const Scene& scene, const WorldState& before, const WorldState& after,
+                             const std::vector<int>& roots, double threshold) {
   std::vector<std::pair<double, int>> moved;
   for (int root : roots) {
     double most = 0;
@@ -141,8 +144,7 @@ std::vector<int> moved_roots(const Scene& scene, const WorldState& before,
 }
 
 bool take_engine_poses(const Scene& scene, const Collider& collider, WorldState& s,
-                       const WorldState& engine, const std::vector<int>& roots,
-                       std::string* why) {
+                       const WorldState& engine, const std::vector<int>& roots, std::string* why) {
   WorldState out = s;
   for (int root : roots) {
     const std::vector<int> g = body_group(s, root);
@@ -153,8 +155,8 @@ bool take_engine_poses(const Scene& scene, const Collider& collider, WorldState&
     }
     bool placed = false;
     for (double lift : {1.0, 2.0, 4.0}) {
-      WorldState up = moved_by(out, g, Eigen::Isometry3d(Eigen::Translation3d(
-                                          0, 0, lift * scene.tolerances.contact)));
+      WorldState up = moved_by(
+          out, g, Eigen::Isometry3d(Eigen::Translation3d(0, 0, lift * scene.tolerances.contact)));
       if (!clear_of_support(scene, collider, up, pieces_g)) continue;
       if (!lower_onto_support(scene, collider, up, root)) break;
       out = up;
@@ -176,9 +178,22 @@ bool Steps::settle(WorldState& s, int x, std::string* why) const {
   for (int b : group) moved.push_back(Piece::of_body(s, b));
   // in collision where it is: the caller's check refuses it
   if (!clear_of_support(scene_, collider_, s, moved)) return true;
-  if (!lay_down(s, x, why)) return false;
+  WorldState laid = s;
+  if (!lay_down(laid, x, why)) return false;
+  // Let go where it lies (within lies_as_laid of the pose it is laid down to), it comes to rest
+  // from there. Let go higher (the actor could not lay it down), it falls from where it was let
+  // go, as the engine has it: so it does when the plan is replayed (geometry/replay.h).
+  if (scene_.physics.settle && !lies_as_laid(s.bodies[x].X_WB, laid.bodies[x].X_WB))
+    return settle_from_support(s, x, group, why);
+  s = std::move(laid);
   if (!scene_.physics.settle) return true;
   return settle_from_support(s, x, group, why);
+}
+
+bool Steps::lies_as_laid(const Eigen::Isometry3d& X_held, const Eigen::Isometry3d& X_laid) {
+  constexpr double kLaidDistance = 0.003, kLaidAngle = kLevelAngle;
+  return (X_held.translation() - X_laid.translation()).norm() <= kLaidDistance &&
+         angle_between(X_held, X_laid) <= kLaidAngle;
 }
 
 bool Steps::lay_down(WorldState& s, int x, std::string* why) const {
@@ -218,7 +233,8 @@ std::optional<WorldState> Steps::placed(const WorldState& s, int x) const {
   if (!clear_of_support(scene_, collider_, low, group_pieces) || !lay_down(low, x))
     return std::nullopt;
   const Eigen::Isometry3d delta = low.bodies[x].X_WB * s.bodies[x].X_WB.inverse();
-  if (delta.translation().norm() < 0.002 && angle_between(delta, Eigen::Isometry3d::Identity()) < 0.02)
+  if (delta.translation().norm() < 0.002 &&
+      angle_between(delta, Eigen::Isometry3d::Identity()) < 0.02)
     return std::nullopt;
   const Eigen::Isometry3d X_WA = delta * s.X_WA;
   if (!head_within(X_WA.translation(), 0)) return std::nullopt;
@@ -226,7 +242,8 @@ std::optional<WorldState> Steps::placed(const WorldState& s, int x) const {
   if (!place(via, X_WA)) return std::nullopt;
   std::vector<Piece> chain = actor_pieces();
   for (size_t b = 0; b < via.bodies.size(); ++b)
-    if (held_by_actor(via, static_cast<int>(b))) chain.push_back(Piece::of_body(via, static_cast<int>(b)));
+    if (held_by_actor(via, static_cast<int>(b)))
+      chain.push_back(Piece::of_body(via, static_cast<int>(b)));
   via = quantised(scene_, via);
   if (!collider_.collisions(scene_, via, &chain).empty()) return std::nullopt;
   return via;
@@ -334,8 +351,7 @@ bool Steps::drag_settle(WorldState& next, int x, std::string* why) const {
   lower_onto_support(scene_, collider_, low, x);
   std::optional<WorldState> rest = simulate(low, {x}, false, nullptr);
   if (rest) {
-    const std::vector<int> moved =
-        moved_roots(scene_, next, *rest, {x}, scene_.tolerances.contact);
+    const std::vector<int> moved = moved_roots(scene_, next, *rest, {x}, scene_.tolerances.contact);
     if (moved.empty()) return true;
     if (on_tool(*rest)) return take_engine_poses(scene_, collider_, next, *rest, moved, why);
   }
@@ -414,37 +430,147 @@ std::optional<StepOutcome> Steps::release(const WorldState& s, int x) const {
   return out;
 }
 
+int Steps::tidy_pose(const WorldState& from, int x) const {
+  // Let go where it lies (laid down first, or held there), lying as it lay in the initial world
+  // (about the vertical it may turn): else it stands or leans where it could not be levelled (a
+  // wire stood in a tube), which counts as a drop.
+  WorldState laid = from;
+  laid.bodies[x].holder = BodyState::kFree;
+  if (!lay_down(laid, x)) return 0;
+  const Eigen::Isometry3d& X_laid = laid.bodies[x].X_WB;
+  const Eigen::Matrix3d R_init = scene_.initial.bodies[x].X_WB.rotation();
+  const bool level = (X_laid.rotation() * R_init.transpose() * Eigen::Vector3d::UnitZ()).z() >
+                     std::cos(kLevelAngle);
+  if (!clear_of_others(from, laid, x)) return 0;
+  // Tidy where it is laid down: lying as it lay, and evidently at rest there (with physics: its
+  // centre of mass over its support by a margin, not balanced on a table's edge).
+  return lies_as_laid(from.bodies[x].X_WB, X_laid) && level &&
+                 (!scene_.physics.settle || physics_.rests_statically(laid, x))
+             ? 2
+             : 1;
+}
+
+bool Steps::clear_of_others(const WorldState& before, const WorldState& after, int x) const {
+  const std::vector<int> group = body_group(after, x);
+  const double tol = scene_.tolerances.contact;
+  for (size_t b = 0; b < after.bodies.size(); ++b) {
+    const int o = static_cast<int>(b);
+    if (std::find(group.begin(), group.end(), o) != group.end()) continue;
+    if (after.bodies[b].holder != BodyState::kFree || before.bodies[b].holder != BodyState::kFree)
+      continue;
+    const Eigen::Isometry3d& X0 = before.bodies[b].X_WB;
+    const Eigen::Isometry3d& X1 = after.bodies[b].X_WB;
+    if ((X1.translation() - X0.translation()).norm() > tol || angle_between(X0, X1) > 0.02)
+      return false;
+    const double r_o = bounding_radius(scene_.bodies[b].shape_in(after.bodies[b].form));
+    for (int g : group) {
+      const double r_g = bounding_radius(scene_.bodies[g].shape_in(after.bodies[g].form));
+      if ((after.bodies[g].X_WB.translation() - X1.translation()).norm() > r_o + r_g + 2 * tol)
+        continue;
+      const Proximity d = collider_.proximity(Piece::of_body(after, g), after.bodies[g].X_WB,
+                                              Piece::of_body(after, o), X1);
+      if (d.distance < 2 * tol) return false;
+    }
+  }
+  return true;
+}
+
+int Steps::tidy_release(const WorldState& from, const WorldState& next, int x) const {
+  const int pose = tidy_pose(from, x);
+  if (pose == 0) return 0;
+  // At rest where it was laid (not fallen from it, off an edge or a ball, by more than 1 cm),
+  // nothing else moved, and x touches nothing else free.
+  WorldState laid = from;
+  laid.bodies[x].holder = BodyState::kFree;
+  lay_down(laid, x);
+  constexpr double kFallDrop = 0.01;
+  if (next.bodies[x].X_WB.translation().z() < laid.bodies[x].X_WB.translation().z() - kFallDrop)
+    return 0;
+  return clear_of_others(from, next, x) ? pose : 0;
+}
+
 std::optional<StepOutcome> Steps::carry_and_release(const WorldState& s, int x) const {
-  if (std::optional<StepOutcome> here = release_here(s, x)) return here;
-  // It cannot lie where it is held: carry it first, horizontally, the nearest pose first.
+  // Where it is held, if it comes to rest there tidily (tidy_release); else carried first,
+  // horizontally, the nearest pose first, to where it does; else the tidiest outcome found.
+  std::optional<StepOutcome> best = release_here(s, x);
+  int best_level = best ? tidy_release(best->via ? *best->via : s, best->state, x) : -1;
+  if (best_level == 2) return best;
   const Body& body = scene_.bodies[x];
   const int form = s.bodies[x].form;
-  Eigen::Vector3d u = s.bodies[x].X_WB.rotation() * (body.frame("tip", form) - body.frame("handle", form));
+  Eigen::Vector3d u =
+      s.bodies[x].X_WB.rotation() * (body.frame("tip", form) - body.frame("handle", form));
   u.z() = 0;
   if (u.norm() < 1e-9) u = s.X_WA.rotation() * Eigen::Vector3d::UnitX();
   u.z() = 0;
-  if (u.norm() < 1e-9) return std::nullopt;
+  if (u.norm() < 1e-9) return best;
   u.normalize();
   std::vector<Piece> chain = actor_pieces();
   for (size_t b = 0; b < s.bodies.size(); ++b)
-    if (held_by_actor(s, static_cast<int>(b))) chain.push_back(Piece::of_body(s, static_cast<int>(b)));
+    if (held_by_actor(s, static_cast<int>(b)))
+      chain.push_back(Piece::of_body(s, static_cast<int>(b)));
+  // One carry: the head (with its chain, rigidly) turned by `yaw` about the vertical through
+  // it and moved by `shift`; none where the head leaves its region or the chain collides.
+  auto carried_to = [&](double yaw, const Eigen::Vector3d& shift) -> std::optional<WorldState> {
+    Eigen::Isometry3d X_WA = s.X_WA;
+    X_WA.linear() =
+        Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * X_WA.linear();
+    X_WA.translation() += shift;
+    if (!head_within(X_WA.translation(), 0)) return std::nullopt;
+    WorldState carried = s;
+    if (!place(carried, X_WA)) return std::nullopt;
+    if (!collider_.collisions(scene_, carried, &chain).empty()) return std::nullopt;
+    return carried;
+  };
+  // The release from there, simulated; true where it is as tidy as `want` (then `best`).
+  auto release_from = [&](WorldState carried, int want) {
+    std::optional<StepOutcome> out = release_here(carried, x);
+    if (!out) return false;
+    out->motion += motion(s, carried.X_WA);
+    if (!out->via) out->via = std::move(carried);  // (else: carried, then laid down there)
+    const int level = tidy_release(*out->via, out->state, x);
+    if (level > best_level) {
+      best_level = level;
+      best = std::move(out);
+    }
+    return level >= want;
+  };
   constexpr double kPi = 3.14159265358979323846;
-  for (double d : {0.02, 0.04, 0.07, 0.10, 0.15}) {
-    for (double turn : {0.0, kPi / 4, -kPi / 4, kPi / 2, -kPi / 2}) {
-      Eigen::Isometry3d X_WA = s.X_WA;
-      X_WA.translation() += d * (Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()) * u);
-      if (!head_within(X_WA.translation(), 0)) continue;
-      WorldState carried = s;
-      if (!place(carried, X_WA)) continue;
-      if (!collider_.collisions(scene_, carried, &chain).empty()) continue;
-      std::optional<StepOutcome> out = release_here(carried, x);
-      if (!out) continue;
-      out->motion += motion(s, carried.X_WA);
-      if (!out->via) out->via = std::move(carried);  // (else: carried, then laid down there)
-      return out;
+  // Moved horizontally, along the tool's heading or turned from it, the nearest first.
+  std::vector<std::pair<double, Eigen::Vector3d>> moves;
+  for (double d : {0.005, 0.01, 0.02, 0.04, 0.07, 0.10, 0.15})
+    for (double turn : {0.0, kPi / 4, -kPi / 4, kPi / 2, -kPi / 2, kPi})
+      moves.emplace_back(0.0, d * (Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()) * u));
+  // Turned about the vertical (to lie along a table's edge, or clear of a stick in front),
+  // then moved along the new heading or back from it.
+  for (double yaw : {kPi / 4, -kPi / 4, kPi / 2, -kPi / 2})
+    for (double d : {0.0, 0.02, 0.04, -0.02, 0.07})
+      moves.emplace_back(yaw, d * (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * u));
+  // The release is simulated only where laying the tool down there looks tidy without the
+  // physics (tidy_pose 2), in this order; where none is tidy, where it would drop onto a clear
+  // place (tidy_pose 1), the lowest drop first (a drop from higher lands less predictably).
+  std::vector<std::pair<double, WorldState>> drops;
+  for (const auto& [yaw, shift] : moves) {
+    std::optional<WorldState> carried = carried_to(yaw, shift);
+    if (!carried) continue;
+    const std::optional<WorldState> laid = placed(*carried, x);
+    const WorldState& from = laid ? *laid : *carried;
+    const int pose = tidy_pose(from, x);
+    if (pose == 2 && release_from(*carried, 2)) return best;
+    if (pose == 1 && best_level < 1) {
+      WorldState low = from;
+      low.bodies[x].holder = BodyState::kFree;
+      lay_down(low, x);
+      drops.emplace_back(
+          from.bodies[x].X_WB.translation().z() - low.bodies[x].X_WB.translation().z(),
+          std::move(*carried));
     }
   }
-  return std::nullopt;
+  if (best_level >= 1) return best;
+  std::stable_sort(drops.begin(), drops.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (auto& [height, carried] : drops)
+    if (release_from(std::move(carried), 1)) return best;
+  return best;
 }
 
 std::optional<StepOutcome> Steps::unhook(const WorldState& s, int x, int y) const {

@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -928,6 +930,45 @@ TEST(CliGeometry, SimulateReplaysAPlanAndJudgesIt) {
   EXPECT_EQ(none.code, 34) << none.output;
   EXPECT_NE(none.output.find("nothing to simulate"), std::string::npos) << none.output;
 }
+
+// Every shipped scenario that has a plan (problems/betty, crow and arm), planned with the defaults
+// and replayed in MuJoCo (betty plan --simulate): the plan holds up, every body within 5 mm and
+// 5 degrees of its planned pose after every step, and at the end the beak or hand holds the
+// target (issue 30's measure of a physical plan; docs/physics.md, "The replay"). Left out:
+// weir-2002, whose bent wire is stood in the tube when let go (it cannot be laid down from above
+// the tube's mouth); the plan's settling keeps it standing, the replay has it lean 14 degrees
+// (docs/physics.md, "Not yet").
+std::vector<std::string> shipped_scenarios() {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(kSource + "/problems/betty")) {
+    const std::string name = e.path().stem().string();
+    if (e.path().extension() == ".pddl" && name.rfind("unsolvable", 0) != 0 &&
+        name != "weir-2002")
+      names.push_back(name);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+class ShippedReplay : public testing::TestWithParam<std::string> {};
+
+TEST_P(ShippedReplay, PlanHoldsUpInSimulation) {
+  const std::string dir = kSource + "/problems/betty/", name = GetParam();
+  Outcome p = run("plan " + kSource + "/domains/betty/domain.pddl " + dir + name + ".pddl --world " +
+                  dir + name + ".yaml --quiet --simulate --plan-file " +
+                  temp_file(name + ".replay.plan", ""));
+  ASSERT_EQ(p.code, 0) << p.output;
+  EXPECT_NE(p.output.find("simulation: the plan holds up"), std::string::npos) << p.output;
+  EXPECT_NE(p.output.find("holds what the plan has it hold"), std::string::npos) << p.output;
+}
+
+INSTANTIATE_TEST_SUITE_P(CliGeometry, ShippedReplay, testing::ValuesIn(shipped_scenarios()),
+                         [](const testing::TestParamInfo<std::string>& info) {
+                           std::string n = info.param;
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
 
 // Seed Scenario 3 with a pane between the crow and the target (problems/betty/seed-s3-pane):
 // the direct grasp is a pose the beak can take but no motion reaches it. Motions required (the

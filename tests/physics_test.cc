@@ -116,13 +116,27 @@ TEST(Physics, AStickLetGoOverTheTablesEdgeStaysWhereItsCentreIsOverTheTable) {
   }
 }
 
+// Lying there free, it tips off onto the floor (the engine alone); the beak lets it go on the
+// table instead, carried or turned there first (a release lets go tidily where it can:
+// Steps::tidy_release).
 TEST(Physics, AStickLetGoOverTheTablesEdgeTipsOffWhereItsCentreIsBeyondIt) {
   for (double over : {0.003, 0.01, 0.03}) {
-    const OverTheEdge r = let_go_over_the_edge(over);
-    ASSERT_TRUE(r.out) << over;
+    World w(edge_world(true, false));
+    const int stick = w.scene.body_index("stick");
+    WorldState s = w.holding("stick", at(0.1 - over, -0.1, 0.12));
+    s.bodies[stick].holder = BodyState::kFree;
+    ASSERT_TRUE(lower_onto_support(w.scene, w.collider, s, stick));
+    const Physics physics(w.scene);
+    const std::optional<WorldState> rest = physics.settle(s, {stick});
+    ASSERT_TRUE(rest) << over;
+    const Eigen::Isometry3d& X = w.pose(*rest, "stick");
     // On the floor (z = 0), or leaning on the table's side with an end on the floor.
-    EXPECT_LT(r.X.translation().z(), 0.06) << over << ": " << r.X.translation().transpose();
-    EXPECT_LT(r.X.translation().x(), 0.1) << over;
+    EXPECT_LT(X.translation().z(), 0.06) << over << ": " << X.translation().transpose();
+    EXPECT_LT(X.translation().x(), 0.1) << over;
+    const OverTheEdge free = let_go_over_the_edge(over, true, false);
+    ASSERT_TRUE(free.out) << over;
+    EXPECT_GT(free.X.translation().x(), 0.1) << over << ": " << free.X.translation().transpose();
+    EXPECT_NEAR(free.X.translation().z(), 0.104, 3e-4) << over;
   }
 }
 
@@ -179,9 +193,32 @@ TEST(Physics, TheMotionOfACarryingReleasePassesWhereItLetsGo) {
   EXPECT_NE(none.reason.find("carrying it to where it is let go"), std::string::npos) << none.reason;
 }
 
+// Where the head cannot move, it may still turn about the vertical where it is: the stick swings
+// round onto the table. Where nothing is below within reach of any carry or turn, no outcome.
 TEST(Physics, AStickThatTipsOffIntoNothingAndCannotBeCarriedHasNoOutcome) {
   EXPECT_TRUE(let_go_over_the_edge(-0.01, false, true).out);
-  EXPECT_FALSE(let_go_over_the_edge(0.01, false, true).out);
+  const OverTheEdge turned = let_go_over_the_edge(0.01, false, true);
+  ASSERT_TRUE(turned.out);
+  ASSERT_TRUE(turned.out->via);
+  EXPECT_GT(turned.X.translation().x(), 0.1) << turned.X.translation().transpose();
+  EXPECT_NEAR(turned.X.translation().z(), 0.104, 3e-4);
+  // The table far beyond every reach (the stick lies on it at the start).
+  World w(R"(environment:
+  resolution: 0.005
+  boxes:
+    - {name: table, min: [1.5, -0.2, 0.0], max: [1.9, 0.2, 0.1]}
+actor:
+  pose: {xyz: [0.05, 0, 0.15]}
+  region:
+    - {min: [0.0, -0.15, 0.13], max: [0.14, 0.15, 0.17]}
+physics: {settle: true}
+bodies:
+  stick:
+    capsule: {radius: 0.004, length: 0.1}
+    pose: {xyz: [1.7, 0.1, 0.1045]}
+)");
+  const WorldState s = w.holding("stick", at(0.09, -0.1, 0.12));
+  EXPECT_FALSE(w.steps.release(s, w.scene.body_index("stick")));
 }
 
 
