@@ -472,8 +472,8 @@ std::string PluginWorld::simulate(const std::vector<int>& actions,
     if (text.empty()) continue;
     nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
     if (!j.is_object())
-      throw PluginError(b.library->describe() + " simulated the plan with no JSON object: " +
-                        text.substr(0, 80));
+      throw PluginError(b.library->describe() +
+                        " simulated the plan with no JSON object: " + text.substr(0, 80));
     out[b.library->name()] = std::move(j);
   }
   return out.dump();
@@ -499,6 +499,8 @@ PluginWorld::Explanation PluginWorld::explain(int action, const std::vector<int>
                         " ...) with no JSON object: " + text.substr(0, 80));
     if (j.contains("reason") && j["reason"].is_string())
       out.reasons.push_back(b.library->name() + ": " + j["reason"].get<std::string>());
+    if (j.contains("note") && j["note"].is_string())
+      out.notes.push_back(b.library->name() + ": " + j["note"].get<std::string>());
     if (!j.contains("trajectory")) continue;
     if (!j["trajectory"].is_array())
       throw PluginError(b.library->describe() + " gave a trajectory that is no JSON array");

@@ -82,6 +82,7 @@ class PluginWorld : public planner::WorldModel {
   struct Explanation {
     std::string trajectory;
     std::vector<std::string> reasons;
+    std::vector<std::string> notes;  // about a step that has its trajectory ("note")
   };
   Explanation explain(int action, const std::vector<int>& args, planner::WorldId from,
                       planner::WorldId to);

@@ -61,6 +61,12 @@ MotionPlanner::MotionPlanner(const Scene& scene, const Collider& collider, Motio
       options_(options),
       tries_(default_motion_tries(scene.arm != nullptr, options.sampled)) {}
 
+bool on_plane(const Eigen::Isometry3d& plane, const Eigen::Isometry3d& X, double height) {
+  return std::abs(X.translation().z() - plane.translation().z()) <= height &&
+         (X.rotation() * plane.rotation().transpose() * Eigen::Vector3d::UnitZ()).z() >=
+             std::cos(kPlaneTilt);
+}
+
 MotionPlanner::Setup MotionPlanner::setup(const WorldState& from, const WorldState& to) const {
   Setup out;
   out.along = from;
@@ -97,7 +103,8 @@ MotionPlanner::Setup MotionPlanner::setup(const WorldState& from, const WorldSta
   // A pair that touches on purpose at an end of the step (the beak and what it takes or lets
   // go, a tool and what it hooks) comes no deeper on the way than it is at that end, and the
   // tolerance (at least twice the tolerance). What moves may touch the environment as deep as
-  // twice the tolerance (a tool dragged along the table lies on it). Every other body is not
+  // twice the tolerance, or as at the ends and half the tolerance (a tool dragged along the
+  // table lies on it, as deep on the way as where it starts). Every other body is not
   // touched on the way: no deeper than at the ends of the step, and half the tolerance (deeper,
   // the engine pushes it aside: geometry/replay.h).
   const ContactRules& rules = collider_.contacts();
@@ -106,15 +113,24 @@ MotionPlanner::Setup MotionPlanner::setup(const WorldState& from, const WorldSta
     for (const Obstacle& o : out.obstacles) {
       Pair pair{m, o, true};
       const bool joined = rules.joined_at_an_end(m.piece, o.piece, from, to);
-      if (joined || o.piece.kind == Piece::kBody) {
-        double end = 0;
-        for (const WorldState* w : {&from, &to})
-          if (auto d = collider_.overlap(m.piece, w->X_WA * m.X_AP, o.piece, o.X_WO, false))
-            end = std::max(end, d->depth);
-        pair.allowed = joined ? std::max(2 * tol, end + tol) : end + tol / 2;
-      }
+      double end = 0;
+      for (const WorldState* w : {&from, &to})
+        if (auto d = collider_.overlap(m.piece, w->X_WA * m.X_AP, o.piece, o.X_WO, false))
+          end = std::max(end, d->depth);
+      if (joined)
+        pair.allowed = std::max(2 * tol, end + tol);
+      else if (o.piece.kind == Piece::kBody)
+        pair.allowed = end + tol / 2;
+      else
+        pair.allowed = std::max(2 * tol, end + tol / 2);
       out.pairs.push_back(pair);
     }
+  if (!scene_.arm) {
+    bool drags = false;
+    for (const MovingPiece& m : out.moving)
+      if (m.piece.kind == Piece::kBody && from.bodies[m.piece.body].holder >= 0) drags = true;
+    if (drags && on_plane(from.X_WA, to.X_WA, tol)) out.plane = from.X_WA;
+  }
   if (scene_.arm) {
     out.q_from = from.q;
     out.q_to = to.q;
@@ -235,8 +251,22 @@ void MotionAttempt::impossible(const std::string& proof) {
 }
 
 Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
-  Motion out;
   const Setup s = setup(from, to);
+  Motion out = run_tries(s, from, to);
+  if (out.found || !s.plane) return out;
+  // A drag with no path on its plane: lifted on the way (a bucket on a hook is lifted over a
+  // tube's wall), and said so.
+  Setup lifted = s;
+  lifted.plane.reset();
+  Motion up = run_tries(lifted, from, to);
+  if (!up.found) return out;
+  up.lifted = true;
+  return up;
+}
+
+Motion MotionPlanner::run_tries(const Setup& s, const WorldState& from,
+                                const WorldState& to) const {
+  Motion out;
   MotionAttempt attempt(*this, s, from, to, out);
   for (const std::shared_ptr<const MotionTry>& t : tries_) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -267,6 +297,7 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& via,
   }
   Motion second = plan(via, to);
   out.found = second.found;
+  out.lifted = out.lifted || second.lifted;
   if (second.found) {
     out.path.insert(out.path.end(), second.path.begin() + 1, second.path.end());
     out.worlds.insert(out.worlds.end(), second.worlds.begin() + 1, second.worlds.end());

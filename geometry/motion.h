@@ -87,6 +87,9 @@ struct Motion {
   int attempts = 0;                     // paths judged (straight, optimised, via the top)
   std::vector<MotionBlock> blocks;      // per path tried that failed, where it was blocked
   std::string reason;                   // for a user: why no motion was found ("" if found)
+  // A drag (MotionPlanner::Setup::plane) whose path leaves the plane of its ends, lifting what
+  // it drags, because no path on the plane was found.
+  bool lifted = false;
   struct Try {
     std::string name;  // MotionTry::name()
     bool found = false;
@@ -146,6 +149,7 @@ class MotionPlanner {
   struct Setup;
   using PairRef = size_t;
   Setup setup(const WorldState& from, const WorldState& to) const;
+  Motion run_tries(const Setup& s, const WorldState& from, const WorldState& to) const;
   // The dense check of one path (head poses, the step's start first and its end last): the first
   // block, or none. `samples` counts the samples checked.
   // An arm follows the hand by inverse kinematics along the samples, its links checked too;

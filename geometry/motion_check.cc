@@ -22,6 +22,11 @@ std::optional<MotionBlock> MotionPlanner::sample(const Setup& s, const std::vect
     MotionBlock b{Piece::head(), Piece::head(), 0, fraction, segment, head, {}};
     return b;
   }
+  if (s.plane && !on_plane(*s.plane, X, scene_.tolerances.contact)) {
+    MotionBlock b{Piece::head(), Piece::head(), 0, fraction, segment, head, {}};
+    b.note = "the head leaves the drag's plane (what it drags would leave its support)";
+    return b;
+  }
   for (size_t k : pairs) {
     const Pair& pr = s.pairs[k];
     std::optional<Overlap> o =

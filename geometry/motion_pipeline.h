@@ -17,6 +17,7 @@
 
 #include <Eigen/Geometry>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,7 +48,16 @@ struct MotionPlanner::Setup {
   // can be from a joint's axis (a joint's turn by a moves no point farther than reach * a).
   Eigen::VectorXd q_from, q_to;
   double reach = 0;
+  // A drag (a crow carries a body through a tool, and the step's ends are at one height and
+  // tilt, turned about the vertical only: bring's drag along the table): the head keeps to that
+  // plane on the way, so that what it drags stays on its support. The start's pose.
+  std::optional<Eigen::Isometry3d> plane;
 };
+
+// Whether X lies on the drag's plane (MotionPlanner::Setup::plane): at its height within
+// `height`, and turned from the plane's pose about the vertical only (within kPlaneTilt).
+constexpr double kPlaneTilt = 0.01;  // rad
+bool on_plane(const Eigen::Isometry3d& plane, const Eigen::Isometry3d& X, double height);
 
 // One plan() call: the step, and the judge of the paths its tries make.
 class MotionAttempt {
@@ -65,6 +75,8 @@ class MotionAttempt {
   int waypoints() const { return waypoints_; }
   // The most a point of what moves can be from the head (turns are weighed with it).
   double lever() const;
+  // A drag's plane (MotionPlanner::Setup::plane), where the step is one.
+  const std::optional<Eigen::Isometry3d>& plane() const { return setup_.plane; }
   // The bounding box of the actor's region (where inner waypoints are kept).
   const Eigen::AlignedBox3d& bounds() const { return bounds_; }
   // The step's pairs (moving piece x obstacle) whose obstacle the path comes near.

@@ -23,6 +23,7 @@
 #include <cstdio>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <random>
 
 #include "geometry/arm.h"
@@ -39,8 +40,16 @@ namespace og = ompl::geometric;
 // or a box of joints), from our generator.
 class SeededSampler : public ob::StateSampler {
  public:
-  SeededSampler(const ob::StateSpace* space, std::mt19937* rng, int* drawn)
-      : ob::StateSampler(space), rng_(rng), drawn_(drawn) {}
+  // plane: a drag's (MotionPlanner::Setup::plane): states at its height and tilt, turned about
+  // the vertical from it by [turn_low, turn_high].
+  SeededSampler(const ob::StateSpace* space, std::mt19937* rng, int* drawn,
+                const std::optional<Eigen::Isometry3d>& plane, double turn_low, double turn_high)
+      : ob::StateSampler(space),
+        rng_(rng),
+        drawn_(drawn),
+        plane_(plane),
+        turn_low_(turn_low),
+        turn_high_(turn_high) {}
 
   void sampleUniform(ob::State* state) override {
     ++*drawn_;
@@ -48,6 +57,19 @@ class SeededSampler : public ob::StateSampler {
       auto* s = state->as<ob::SE3StateSpace::StateType>();
       const ob::RealVectorBounds& b = se3->getBounds();
       std::uniform_real_distribution<double> u(0, 1);
+      if (plane_) {
+        s->setXYZ(b.low[0] + u(*rng_) * (b.high[0] - b.low[0]),
+                  b.low[1] + u(*rng_) * (b.high[1] - b.low[1]), plane_->translation().z());
+        const Eigen::Quaterniond q(
+            Eigen::AngleAxisd(turn_low_ + (turn_high_ - turn_low_) * u(*rng_),
+                              Eigen::Vector3d::UnitZ()) *
+            plane_->rotation());
+        s->rotation().w = q.w();
+        s->rotation().x = q.x();
+        s->rotation().y = q.y();
+        s->rotation().z = q.z();
+        return;
+      }
       s->setXYZ(b.low[0] + u(*rng_) * (b.high[0] - b.low[0]),
                 b.low[1] + u(*rng_) * (b.high[1] - b.low[1]),
                 b.low[2] + u(*rng_) * (b.high[2] - b.low[2]));
@@ -82,6 +104,8 @@ class SeededSampler : public ob::StateSampler {
  private:
   std::mt19937* rng_;
   int* drawn_;
+  std::optional<Eigen::Isometry3d> plane_;
+  double turn_low_ = 0, turn_high_ = 0;
 };
 
 Eigen::Isometry3d pose_of(const ob::State* state) {
@@ -163,9 +187,20 @@ class Sampled : public MotionTry {
     }
     std::mt19937 rng(seed_of(a));
     int drawn = 0;
-    space->setStateSamplerAllocator([&rng, &drawn](const ob::StateSpace* s) {
-      return std::make_shared<SeededSampler>(s, &rng, &drawn);
-    });
+    // A drag's states turn about the vertical from its start by as much as its end does, and
+    // half a radian either way beyond (a stick pulled out of a channel turns little).
+    const std::optional<Eigen::Isometry3d> plane = a.plane();
+    double turn_low = 0, turn_high = 0;
+    if (plane) {
+      const Eigen::Matrix3d R = a.to().X_WA.rotation() * plane->rotation().transpose();
+      const double turn = std::atan2(R(1, 0), R(0, 0));
+      turn_low = std::min(0.0, turn) - 0.5;
+      turn_high = std::max(0.0, turn) + 0.5;
+    }
+    space->setStateSamplerAllocator(
+        [&rng, &drawn, plane, turn_low, turn_high](const ob::StateSpace* s) {
+          return std::make_shared<SeededSampler>(s, &rng, &drawn, plane, turn_low, turn_high);
+        });
     auto si = std::make_shared<ob::SpaceInformation>(space);
     si->setStateValidityChecker([&](const ob::State* state) {
       if (arm) {

@@ -231,8 +231,17 @@ Through::Points top(const MotionAttempt& a) {
 Through::Points drawn_back(const MotionAttempt& a) {
   constexpr double kBackOff = 0.06;
   const Eigen::Isometry3d &X_from = a.from().X_WA, &X_to = a.to().X_WA;
-  return {X_from.translation() - kBackOff * X_from.rotation().col(0),
-          X_to.translation() - kBackOff * X_to.rotation().col(0)};
+  // A drag keeps to its plane: back along the heading's horizontal part.
+  auto back = [&](const Eigen::Isometry3d& X) -> Eigen::Vector3d {
+    Eigen::Vector3d h = X.rotation().col(0);
+    if (a.plane()) {
+      h.z() = 0;
+      if (h.norm() < 1e-9) return Eigen::Vector3d(X.translation());
+      h.normalize();
+    }
+    return Eigen::Vector3d(X.translation() - kBackOff * h);
+  };
+  return {back(X_from), back(X_to)};
 }
 
 }  // namespace

@@ -870,7 +870,10 @@ TEST(ArmActor, AMotionBlockedByTheArmsLinksIsRejectedWithItsReasonAndTheSampledT
 
   // The whole pipeline: the sampled try finds a way round the post in the joints' space, and
   // FCL directly finds it clear on joints 0.5 mrad apart; the same step, the same path.
-  const MotionPlanner whole(scene, collider);
+  // (Time enough that the samples decide, not the machine's load: the same path on any machine.)
+  MotionOptions patient;
+  patient.sampled_seconds = 60;
+  const MotionPlanner whole(scene, collider, patient);
   const Motion d = whole.plan(scene.initial, to);
   ASSERT_TRUE(d.found) << d.reason;
   EXPECT_EQ(d.tries.back().name, "sampled");

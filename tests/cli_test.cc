@@ -915,8 +915,8 @@ TEST(CliGeometry, SimulateReplaysAPlanAndJudgesIt) {
   EXPECT_LE(step["replay"]["geometry"]["error"]["mm"].get<double>(), 5.0);
   EXPECT_TRUE(wp["replay"]["geometry"]["holds"].get<bool>());
 
-  Outcome strict = run("simulate " + dom + " " + dir + "seed-s3.pddl " + plan + world +
-                       " --tolerance-mm 0.01");
+  Outcome strict =
+      run("simulate " + dom + " " + dir + "seed-s3.pddl " + plan + world + " --tolerance-mm 0.01");
   EXPECT_EQ(strict.code, 1) << strict.output;
   EXPECT_NE(strict.output.find("the plan does not hold up"), std::string::npos) << strict.output;
 
@@ -942,8 +942,7 @@ std::vector<std::string> shipped_scenarios() {
   std::vector<std::string> names;
   for (const auto& e : std::filesystem::directory_iterator(kSource + "/problems/betty")) {
     const std::string name = e.path().stem().string();
-    if (e.path().extension() == ".pddl" && name.rfind("unsolvable", 0) != 0 &&
-        name != "weir-2002")
+    if (e.path().extension() == ".pddl" && name.rfind("unsolvable", 0) != 0 && name != "weir-2002")
       names.push_back(name);
   }
   std::sort(names.begin(), names.end());
@@ -952,14 +951,36 @@ std::vector<std::string> shipped_scenarios() {
 
 class ShippedReplay : public testing::TestWithParam<std::string> {};
 
+// And a crow's drags keep what they drag on its support on the way (MotionPlanner::Setup::plane):
+// no dragged body rises by more than 2 mm above where the drag starts it, unless betty notes
+// that the drag was lifted.
 TEST_P(ShippedReplay, PlanHoldsUpInSimulation) {
   const std::string dir = kSource + "/problems/betty/", name = GetParam();
-  Outcome p = run("plan " + kSource + "/domains/betty/domain.pddl " + dir + name + ".pddl --world " +
-                  dir + name + ".yaml --quiet --simulate --plan-file " +
-                  temp_file(name + ".replay.plan", ""));
+  const std::string world_plan = temp_file(name + ".replay.json", "");
+  Outcome p = run("plan " + kSource + "/domains/betty/domain.pddl " + dir + name +
+                  ".pddl --world " + dir + name + ".yaml --simulate --world-plan " + world_plan +
+                  " --plan-file " + temp_file(name + ".replay.plan", ""));
   ASSERT_EQ(p.code, 0) << p.output;
   EXPECT_NE(p.output.find("simulation: the plan holds up"), std::string::npos) << p.output;
   EXPECT_NE(p.output.find("holds what the plan has it hold"), std::string::npos) << p.output;
+  if (name.size() > 4 && name.compare(name.size() - 4, 4, "-arm") == 0) return;
+  std::ifstream in(world_plan);
+  const nlohmann::json wp = nlohmann::json::parse(in);
+  for (size_t i = 0; i < wp["steps"].size(); ++i) {
+    const nlohmann::json& trajectory = wp["steps"][i]["trajectory"];
+    if (!trajectory.is_array() || trajectory.empty()) continue;
+    if (p.output.find("note: step " + std::to_string(i + 1) + " ") != std::string::npos) continue;
+    for (const auto& start : trajectory[0]["geometry"]["bodies"]) {
+      const nlohmann::json& holder = start["held_by"];
+      if (!holder.is_string() || holder == "base") continue;  // dragged: hangs on a tool
+      const double z0 = start["pose"]["xyz"][2].get<double>();
+      for (const auto& w : trajectory)
+        for (const auto& b : w["geometry"]["bodies"])
+          if (b["name"] == start["name"])
+            EXPECT_LE(b["pose"]["xyz"][2].get<double>(), z0 + 0.002)
+                << "step " << i + 1 << " lifts " << b["name"];
+    }
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(CliGeometry, ShippedReplay, testing::ValuesIn(shipped_scenarios()),

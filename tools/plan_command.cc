@@ -405,6 +405,10 @@ void explain_steps(const planner::SearchResult& r, const planner::Task& task,
     if (!why.empty())
       std::fprintf(stderr, "warning: step %zu %s: %s\n", i + 1,
                    task.operator_name(r.plan[i]).c_str(), why.c_str());
+    for (const std::string& note : e.notes)
+      if (!quiet)
+        std::fprintf(stderr, "note: step %zu %s: %s\n", i + 1,
+                     task.operator_name(r.plan[i]).c_str(), note.c_str());
   }
   size_t without = std::count_if(blocked.begin(), blocked.end(),
                                  [](const std::string& b) { return !b.empty(); });

@@ -28,11 +28,10 @@
 // longer: transition_cost).
 #include <glog/logging.h>
 
-#include <cstdio>
-
 #include <betty/plugin.hpp>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -296,7 +295,10 @@ class GeometryPlugin : public betty::Plugin {
       if (i > 1) out += ",";
       out += geo::describe_json(scene_, m.worlds[i]);
     }
-    return out + "]}";
+    out += "]";
+    if (m.lifted)
+      out += ",\"note\":\"a drag lifted on the way: no path along the table was found\"";
+    return out + "}";
   }
 
   // `betty simulate`: the plan's motions driven through the physics engine (geometry/replay.h).
@@ -423,11 +425,11 @@ class GeometryPlugin : public betty::Plugin {
     auto it = motion_cache_.find(key);
     if (it == motion_cache_.end()) {
       auto via = via_.find(key);
-      it = motion_cache_
-               .emplace(key, via == via_.end()
-                                 ? motions_->plan(state(from), state(to))
-                                 : motions_->plan(state(from), via->second, state(to)))
-               .first;
+      it =
+          motion_cache_
+              .emplace(key, via == via_.end() ? motions_->plan(state(from), state(to))
+                                              : motions_->plan(state(from), via->second, state(to)))
+              .first;
       if (!it->second.found) failed_.push_back(&it->second);
     }
     return it->second;
