@@ -50,7 +50,7 @@ struct MotionOptions {
   int max_iterations = 30;     // per optimisation
   bool sampled = true;         // the sampling-based try (OMPL) after the others,
   int sampled_samples = 0;     // with at most so many samples per motion (0: 10,000 for a crow's
-                               // head, 30,000 for an arm's joints)
+                               // head, 2,000 for a drag on its plane, 30,000 for an arm)
   double sampled_seconds = 2;  // and so long (a safety on a loaded machine; the samples decide)
 };
 

@@ -244,8 +244,11 @@ class Sampled : public MotionTry {
     const auto t0 = std::chrono::steady_clock::now();
     const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                    std::chrono::duration<double>(a.options().sampled_seconds));
+    // (A drag's states have three freedoms, not six, and a drag with no path on its plane is
+    // lifted instead: a fifth of the samples.)
     const int budget = a.options().sampled_samples > 0 ? a.options().sampled_samples
                        : arm                           ? 30000
+                       : plane                         ? 2000
                                                        : 10000;
     const ob::PlannerTerminationCondition stop(
         [&] { return drawn >= budget || std::chrono::steady_clock::now() > deadline; });
