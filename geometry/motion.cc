@@ -103,10 +103,11 @@ MotionPlanner::Setup MotionPlanner::setup(const WorldState& from, const WorldSta
   // A pair that touches on purpose at an end of the step (the beak and what it takes or lets
   // go, a tool and what it hooks) comes no deeper on the way than it is at that end, and the
   // tolerance (at least twice the tolerance). What moves may touch the environment as deep as
-  // twice the tolerance, or as at the ends and half the tolerance (a tool dragged along the
-  // table lies on it, as deep on the way as where it starts). Every other body is not
-  // touched on the way: no deeper than at the ends of the step, and half the tolerance (deeper,
-  // the engine pushes it aside: geometry/replay.h).
+  // twice the tolerance, or as at the ends and half the tolerance up to 2.5 tolerances (a tool
+  // dragged along the table lies on it, as deep on the way as where it starts). Every other
+  // body is not touched on the way: no deeper than at the ends of the step and half the
+  // tolerance, and at most twice the tolerance (deeper, the engine pushes it aside:
+  // geometry/replay.h).
   const ContactRules& rules = collider_.contacts();
   const double tol = scene_.tolerances.contact;
   for (const MovingPiece& m : out.moving)
@@ -120,9 +121,9 @@ MotionPlanner::Setup MotionPlanner::setup(const WorldState& from, const WorldSta
       if (joined)
         pair.allowed = std::max(2 * tol, end + tol);
       else if (o.piece.kind == Piece::kBody)
-        pair.allowed = end + tol / 2;
+        pair.allowed = std::min(end + tol / 2, 2 * tol);
       else
-        pair.allowed = std::max(2 * tol, end + tol / 2);
+        pair.allowed = std::max(2 * tol, std::min(end + tol / 2, 2.5 * tol));
       out.pairs.push_back(pair);
     }
   if (!scene_.arm) {
