@@ -66,8 +66,8 @@ struct Physics::Impl {
       while (j < leaves.size() && leaves[j][0] == leaves[i][0] && leaves[j][1] == leaves[i][1] &&
              leaves[j][2] == leaves[i][2] && leaves[j][3] == leaves[j - 1][3] + 1)
         ++j;
-      runs.push_back({leaves[i][0], leaves[i][1], leaves[i][2], leaves[i][3],
-                      static_cast<int>(j - i), 1});
+      runs.push_back(
+          {leaves[i][0], leaves[i][1], leaves[i][2], leaves[i][3], static_cast<int>(j - i), 1});
       i = j;
     }
     std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) {
@@ -85,8 +85,8 @@ struct Physics::Impl {
         ++j;
       }
       const double size = res * (1 << (depth - r.d));
-      const Eigen::Vector3d lo = Eigen::Vector3d(r.x, r.y, r.z) * size -
-                                 Eigen::Vector3d::Constant(half * res);
+      const Eigen::Vector3d lo =
+          Eigen::Vector3d(r.x, r.y, r.z) * size - Eigen::Vector3d::Constant(half * res);
       boxes.emplace_back(lo, lo + Eigen::Vector3d(r.n * size, r.rows * size, size));
       i = j;
     }
@@ -141,8 +141,7 @@ std::string Physics::model_text(const WorldState& s, const std::vector<int>& roo
     if (!reach.intersects(box)) continue;
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.translation() = box.center();
-    w.geom(w.world, Box{box.sizes()}, X, scene.physics.friction, 0, "",
-           mjcf::kRolling);
+    w.geom(w.world, Box{box.sizes()}, X, scene.physics.friction, 0, "", mjcf::kRolling);
   }
   for (size_t b = 0; b < s.bodies.size(); ++b) {
     if (falling[b] || (!chain_fixed && held_by_actor(s, static_cast<int>(b)))) continue;
@@ -176,8 +175,8 @@ using mjcf::Model;
 // lies over its support, at least Physics::kSupportMargin inside the convex hull of the contact
 // points. A support along a line (a stick lying on the table) counts where the centre is within
 // half a millimetre of it: it can roll there, but nothing pushes it. A support at a point (a
-// stick across a ball) never does, but for a ball (`ball`) on the point below its centre. The engine's contacts of mj_forward are the ones its first
-// step would use.
+// stick across a ball) never does, but for a ball (`ball`) on the point below its centre. The
+// engine's contacts of mj_forward are the ones its first step would use.
 bool statically_at_rest(const mjModel* m, const mjData* d, int body, bool ball) {
   std::vector<Eigen::Vector2d> points;
   const double cos_limit = std::cos(15.0 * 3.14159265358979323846 / 180.0);
@@ -213,8 +212,7 @@ bool statically_at_rest(const mjModel* m, const mjData* d, int body, bool ball) 
   }
   for (size_t i = 0; i < h.size(); ++i) {  // counter-clockwise: the inside is to the left
     const Eigen::Vector2d e = (h[(i + 1) % h.size()] - h[i]).normalized();
-    if (e.x() * (com - h[i]).y() - e.y() * (com - h[i]).x() < Physics::kSupportMargin)
-      return false;
+    if (e.x() * (com - h[i]).y() - e.y() * (com - h[i]).x() < Physics::kSupportMargin) return false;
   }
   return true;
 }
@@ -224,13 +222,17 @@ bool statically_at_rest(const mjModel* m, const mjData* d, int body, bool ball) 
 bool Physics::rests_statically(const WorldState& s, int x) const {
   const Scene& scene = impl_->scene;
   Model model;
-  mjcf::load(model, model_text(s, {x}));
-  mj_forward(model.m, model.d);
+  try {
+    mjcf::load(model, model_text(s, {x}));
+    mj_forward(model.m, model.d);
+  } catch (const std::runtime_error&) {  // the engine refuses the model: not evidently at rest
+    return false;
+  }
   const std::vector<int> group = body_group(s, x);
   return model.d->ncon < model.m->nconmax &&
-         statically_at_rest(
-             model.m, model.d, mj_name2id(model.m, mjOBJ_BODY, "fall0"),
-             group.size() == 1 && std::holds_alternative<Sphere>(scene.bodies[x].shape_in(s.bodies[x].form)));
+         statically_at_rest(model.m, model.d, mj_name2id(model.m, mjOBJ_BODY, "fall0"),
+                            group.size() == 1 && std::holds_alternative<Sphere>(
+                                                     scene.bodies[x].shape_in(s.bodies[x].form)));
 }
 
 std::optional<WorldState> Physics::settle(const WorldState& s, const std::vector<int>& roots,
@@ -323,8 +325,7 @@ std::optional<WorldState> Physics::settle(const WorldState& s, const std::vector
     double speed = 0;
     for (size_t g = 0; g < groups.size(); ++g) {
       const Eigen::Vector3d p(d->qpos[qadr[g]], d->qpos[qadr[g] + 1], d->qpos[qadr[g] + 2]);
-      if (!reach.contains(p) || !std::isfinite(p.squaredNorm()) ||
-          p.z() + radius[g] < bottom) {
+      if (!reach.contains(p) || !std::isfinite(p.squaredNorm()) || p.z() + radius[g] < bottom) {
         r.seconds = (r.steps + 1) * kTimestep;
         r.body = groups[g][0];
         r.why = "'" + scene.bodies[r.body].name + "' falls out of the world";

@@ -43,17 +43,17 @@ struct SettleReport {
   int steps = 0;
   bool at_rest = false;
   bool statically = false;  // at rest on its support as it lies, not simulated
-  std::string why;  // where there is no resting pose: why,
-  int body = -1;    // and about which body
+  std::string why;          // where there is no resting pose: why,
+  int body = -1;            // and about which body
 };
 
 class Physics {
  public:
-  static constexpr double kTimestep = 0.001;   // s
-  static constexpr double kMaxSeconds = 4;     // simulated time before "still moving"
-  static constexpr double kRestSpeed = 0.005;  // m/s, every point of every falling body ...
+  static constexpr double kTimestep = 0.001;    // s
+  static constexpr double kMaxSeconds = 4;      // simulated time before "still moving"
+  static constexpr double kRestSpeed = 0.005;   // m/s, every point of every falling body ...
   static constexpr double kRestSeconds = 0.05;  // ... for this long: at rest
-  static constexpr double kNudge = 0.3;       // rad/s
+  static constexpr double kNudge = 0.3;         // rad/s
   // A body whose centre of mass lies over its support by so much, on level contacts with what
   // is fixed, is at rest where it lies without a simulation.
   static constexpr double kSupportMargin = 0.002;  // m
@@ -105,9 +105,8 @@ bool lower_onto_support(const Scene& scene, const Collider& collider, WorldState
 
 // The roots (of `roots`) whose groups moved by more than `threshold` at some point from `before`
 // to `after` (the engine's poses), the lowest in `after` first.
-std::vector<int> moved_roots(const Scene& scene, const WorldState& before,
-                             const WorldState& after, const std::vector<int>& roots,
-                             double threshold);
+std::vector<int> moved_roots(const Scene& scene, const WorldState& before, const WorldState& after,
+                             const std::vector<int>& roots, double threshold);
 
 // The groups of `roots` take their poses in `engine`, in that order, each then lifted by 1, 2 or
 // 4 contact tolerances until clear and lowered onto its support again (lower_onto_support): the
