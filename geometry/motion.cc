@@ -259,9 +259,9 @@ Motion MotionPlanner::plan(const WorldState& from, const WorldState& to) const {
   // tube's wall), and said so.
   Setup lifted = s;
   lifted.plane.reset();
+  // (Where neither is found, the lifted run's reasons: those of every path, not only planar.)
   Motion up = run_tries(lifted, from, to);
-  if (!up.found) return out;
-  up.lifted = true;
+  if (up.found) up.lifted = true;
   return up;
 }
 

@@ -187,10 +187,12 @@ class Steps {
   std::optional<StepOutcome> carry_and_release(const WorldState& s, int x) const;
   // How tidily a release of x, let go from `from` (held there), leaves things in `next`: 2 where
   // a careful hand would leave them (x let go where it lies, within 3 mm and 0.05 rad of its
-  // laid-down pose, and lying there as it lay in the initial world; at rest there, not fallen from
-  // it, off an edge or a ball, by more than 1 cm; x and what hangs on it touching no other free
-  // body, so not left leaning on the thing it just brought; and no other body moved); 1 where only
-  // the first fails (dropped from where it is held, onto a clear place); 0 otherwise.
+  // laid-down pose, lying there as it lay in the initial world and evidently at rest there
+  // (Physics::rests_statically); not fallen from it, off an edge or a ball, by more than 1 cm;
+  // x and what hangs on it touching no other free body, so not left leaning on the thing it just
+  // brought; and no other body moved); 1 where only the first part fails (dropped from higher,
+  // or laid where it cannot lie as it lay or not evidently at rest, onto a clear place, and
+  // clear where it came to rest); 0 otherwise.
   int tidy_release(const WorldState& from, const WorldState& next, int x) const;
   // tidy_release without the physics: as x would lie laid down from `from` (2, 1 or 0).
   int tidy_pose(const WorldState& from, int x) const;

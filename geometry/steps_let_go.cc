@@ -438,9 +438,12 @@ int Steps::tidy_pose(const WorldState& from, int x) const {
   laid.bodies[x].holder = BodyState::kFree;
   if (!lay_down(laid, x)) return 0;
   const Eigen::Isometry3d& X_laid = laid.bodies[x].X_WB;
+  // (A ball lies as it lay whichever way it has turned.)
   const Eigen::Matrix3d R_init = scene_.initial.bodies[x].X_WB.rotation();
-  const bool level = (X_laid.rotation() * R_init.transpose() * Eigen::Vector3d::UnitZ()).z() >
-                     std::cos(kLevelAngle);
+  const bool round = std::holds_alternative<Sphere>(scene_.bodies[x].shape_in(from.bodies[x].form));
+  const bool level =
+      round || (X_laid.rotation() * R_init.transpose() * Eigen::Vector3d::UnitZ()).z() >
+                   std::cos(kLevelAngle);
   if (!clear_of_others(from, laid, x)) return 0;
   // Tidy where it is laid down: lying as it lay, and evidently at rest there (with physics: its
   // centre of mass over its support by a margin, not balanced on a table's edge).

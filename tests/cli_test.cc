@@ -940,7 +940,8 @@ TEST(CliGeometry, SimulateReplaysAPlanAndJudgesIt) {
 // (docs/physics.md, "Not yet").
 std::vector<std::string> shipped_scenarios() {
   std::vector<std::string> names;
-  for (const auto& e : std::filesystem::directory_iterator(kSource + "/problems/betty")) {
+  std::error_code ec;  // (no folder: no instances, and the suite says so; never a throw here)
+  for (const auto& e : std::filesystem::directory_iterator(kSource + "/problems/betty", ec)) {
     const std::string name = e.path().stem().string();
     if (e.path().extension() == ".pddl" && name.rfind("unsolvable", 0) != 0 && name != "weir-2002")
       names.push_back(name);
@@ -966,13 +967,15 @@ TEST_P(ShippedReplay, PlanHoldsUpInSimulation) {
   if (name.size() > 4 && name.compare(name.size() - 4, 4, "-arm") == 0) return;
   std::ifstream in(world_plan);
   const nlohmann::json wp = nlohmann::json::parse(in);
+  const std::string actor = wp["steps"][0]["world"]["geometry"]["actor"]["name"];
   for (size_t i = 0; i < wp["steps"].size(); ++i) {
     const nlohmann::json& trajectory = wp["steps"][i]["trajectory"];
     if (!trajectory.is_array() || trajectory.empty()) continue;
     if (p.output.find("note: step " + std::to_string(i + 1) + " ") != std::string::npos) continue;
-    for (const auto& start : trajectory[0]["geometry"]["bodies"]) {
+    // From the step's start (its world before; the trajectory holds the waypoints between).
+    for (const auto& start : wp["steps"][i]["world"]["geometry"]["bodies"]) {
       const nlohmann::json& holder = start["held_by"];
-      if (!holder.is_string() || holder == "base") continue;  // dragged: hangs on a tool
+      if (!holder.is_string() || holder == actor) continue;  // dragged: hangs on a tool
       const double z0 = start["pose"]["xyz"][2].get<double>();
       for (const auto& w : trajectory)
         for (const auto& b : w["geometry"]["bodies"])

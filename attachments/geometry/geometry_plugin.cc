@@ -297,7 +297,9 @@ class GeometryPlugin : public betty::Plugin {
     }
     out += "]";
     if (m.lifted)
-      out += ",\"note\":\"a drag lifted on the way: no path along the table was found\"";
+      out +=
+          ",\"note\":\"what the tool carries is lifted on the way: no path that keeps it at "
+          "its height was found\"";
     return out + "}";
   }
 
