@@ -33,24 +33,7 @@ Eigen::Isometry3d at(double x, double y, double z, double yaw = 0) {
   return X;
 }
 
-struct World {
-  Scene scene;
-  Collider collider;
-  Steps steps;
-  explicit World(const std::string& text)
-      : scene(read_world_text(text, "w.yaml")), collider(scene), steps(scene, collider) {}
-  // The beak holding body b at X_WB (the head where it is), as if it had been taken.
-  WorldState holding(const std::string& name, const Eigen::Isometry3d& X_WB) const {
-    WorldState s = scene.initial;
-    const int b = scene.body_index(name);
-    s.bodies[b].holder = BodyState::kActor;
-    s.bodies[b].X_WB = X_WB;
-    return s;
-  }
-  const Eigen::Isometry3d& pose(const WorldState& s, const std::string& name) const {
-    return s.bodies[scene.body_index(name)].X_WB;
-  }
-};
+using World = betty::testing::TableWorld;
 
 TEST(Physics, AStickLetGoOnABallEndsOnTheTable) {
   // The ball lies on the table; the stick is let go across its top, exactly above its centre

@@ -19,18 +19,13 @@ using namespace betty::geometry;
 
 using betty::testing::table_world;
 
-struct World {
-  Scene scene;
-  Collider collider;
-  Steps steps;
-  explicit World(const std::string& text)
-      : scene(read_world_text(text, "w.yaml")), collider(scene), steps(scene, collider) {}
-  int body(const std::string& name) const { return scene.body_index(name); }
+struct World : betty::testing::TableWorld {
+  using TableWorld::TableWorld;
   ReplayReport replay(const std::vector<std::vector<WorldState>>& worlds) const {
-    std::vector<ReplayStep> steps;
+    std::vector<ReplayStep> replayed;
     for (size_t i = 0; i < worlds.size(); ++i)
-      steps.push_back({"(step " + std::to_string(i + 1) + ")", worlds[i]});
-    return betty::geometry::replay(scene, this->steps.physics(), steps);
+      replayed.push_back({"(step " + std::to_string(i + 1) + ")", worlds[i]});
+    return betty::geometry::replay(scene, steps.physics(), replayed);
   }
 };
 
