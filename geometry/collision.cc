@@ -194,13 +194,19 @@ double segment_box_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
 // piece separates it from the box, and a contact point. Exact where the segment stays outside
 // the box (r less the distance); where it enters it, the least move along an axis that clears
 // the box grown by r (at least the exact depth, exact for a point; such a piece is r deep or
-// more).
+// more), or, where `outside_only`, nothing and `entered` set.
 std::optional<fcl::Contactd> segment_box_contact(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                                  double r, const Eigen::Vector3d& lo,
-                                                 const Eigen::Vector3d& hi) {
+                                                 const Eigen::Vector3d& hi,
+                                                 bool outside_only = false,
+                                                 bool* entered = nullptr) {
   double t = 0;
   const double dist = segment_box_distance(a, b, lo, hi, t);
   if (dist >= r) return std::nullopt;
+  if (dist <= 1e-12 && outside_only) {
+    if (entered) *entered = true;
+    return std::nullopt;
+  }
   if (dist > 1e-12) {
     const Eigen::Vector3d p = a + t * (b - a), q = p.cwiseMax(lo).cwiseMin(hi);
     const Eigen::Vector3d n = (p - q) / dist;
@@ -259,6 +265,9 @@ struct Collider::Impl {
   fcl::detail::GJKSolver_libccd<double> solver;  // FCL's default narrow phase
 
   // The deepest contact of geometry g at X_WG with an occupied leaf of the tree, if any.
+  // `exact`: a sphere's or a capsule's with a leaf it enters as segment_box_contact has it, else
+  // as FCL's narrow phase has it (a solve's padded pieces: its normal, not along an axis, leads
+  // the solve out).
   std::optional<fcl::Contactd> deepest_leaf_contact(const fcl::CollisionGeometryd& g,
                                                     const Eigen::Isometry3d& X_WG,
                                                     bool exact) const {
@@ -268,9 +277,27 @@ struct Collider::Impl {
     std::optional<fcl::Contactd> best;
     std::vector<fcl::ContactPoint<double>> contacts;  // reused for every leaf
     auto leaf = [&](const octomap::point3d& c, double size) {
-      if (exact && hull.exact) {
+      if (hull.exact) {
         // A sphere or a capsule against a cube: exactly, without libccd's penetration search
-        // (which took most of the time of a motion's dense check along the table).
+        // (which took most of the time of a motion's dense check along the table, and, for the
+        // padded pieces of a solve, which mostly stay outside the leaves they touch, 80% of the
+        // solve: 30 ms a solve of bring in a chain of 11 sticks, 6 ms without).
+        const Eigen::Vector3d centre(c.x(), c.y(), c.z()),
+            half = Eigen::Vector3d::Constant(size / 2);
+        bool entered = false;
+        const std::optional<fcl::Contactd> k = segment_box_contact(
+            hull.a, hull.b, hull.radius, centre - half, centre + half, !exact, &entered);
+        if (k && (!best || k->penetration_depth > best->penetration_depth)) best = k;
+        if (!entered) return;
+      }
+      fcl::Boxd box(size, size, size);
+      Eigen::Isometry3d X_WL = Eigen::Isometry3d::Identity();
+      X_WL.translation() = Eigen::Vector3d(c.x(), c.y(), c.z());
+      contacts.clear();
+      // (FCL's libccd path fills in a contact even when there is no overlap: only a hit counts.)
+      const bool hit = intersect(box, X_WL, g, X_WG, contacts);
+      if (hull.exact && (!hit || contacts.empty())) {
+        // It enters the leaf, whatever libccd found: as segment_box_contact has it.
         const Eigen::Vector3d centre(c.x(), c.y(), c.z()),
             half = Eigen::Vector3d::Constant(size / 2);
         const std::optional<fcl::Contactd> k =
@@ -278,12 +305,7 @@ struct Collider::Impl {
         if (k && (!best || k->penetration_depth > best->penetration_depth)) best = k;
         return;
       }
-      fcl::Boxd box(size, size, size);
-      Eigen::Isometry3d X_WL = Eigen::Isometry3d::Identity();
-      X_WL.translation() = Eigen::Vector3d(c.x(), c.y(), c.z());
-      contacts.clear();
-      // (FCL's libccd path fills in a contact even when there is no overlap: only a hit counts.)
-      if (!intersect(box, X_WL, g, X_WG, contacts)) return;
+      if (!hit) return;
       if (contacts.empty()) throw GeometryError("FCL reports an overlap without a contact");
       for (const auto& k : contacts) {
         if (!best || k.penetration_depth > best->penetration_depth)

@@ -85,9 +85,8 @@ double rolling_of(const Shape& shape) {
   return std::holds_alternative<Sphere>(shape) ? kRolling : kStickRolling;
 }
 
-void Writer::geom(std::string& out, const Shape& shape, const Eigen::Isometry3d& X,
-                  double friction, double density, const std::string& extra,
-                  double rolling) {
+void Writer::geom(std::string& out, const Shape& shape, const Eigen::Isometry3d& X, double friction,
+                  double density, const std::string& extra, double rolling) {
   out += "<geom" + extra;
   std::visit(
       [&](const auto& sh) {
@@ -176,18 +175,25 @@ void Writer::free_body(const Scene& scene, const WorldState& s, const std::strin
   world += "</body>\n";
 }
 
-std::string header(double timestep, int contacts) {
+std::string header(double timestep, int contacts, int dofs) {
   std::string xml;
-  xml += "<mujoco model=\"betty\">\n<compiler angle=\"radian\" boundmass=\"1e-7\" "
-         "boundinertia=\"1e-12\"/>\n<option timestep=\"";
+  xml +=
+      "<mujoco model=\"betty\">\n<compiler angle=\"radian\" boundmass=\"1e-7\" "
+      "boundinertia=\"1e-12\"/>\n<option timestep=\"";
   num(xml, timestep);
-  xml += "\" gravity=\"0 0 -9.81\" cone=\"elliptic\"><flag multiccd=\"enable\"/></option>\n"
-         "<default><geom condim=\"6\" solref=\"0.004 1\" solimp=\"0.95 0.99 0.001\"/></default>\n";
+  xml +=
+      "\" gravity=\"0 0 -9.81\" cone=\"elliptic\"><flag multiccd=\"enable\"/></option>\n"
+      "<default><geom condim=\"6\" solref=\"0.004 1\" solimp=\"0.95 0.99 0.001\"/></default>\n";
   // Room for every contact: MuJoCo 2.2's buffers have a fixed size (100 contacts by default),
   // and where they are full, contacts are dropped and bodies fall through what holds them. Its
-  // constraint matrix is dense (njmax squared): a few hundred contacts at most.
-  xml += "<size nconmax=\"" + std::to_string(contacts) + "\" njmax=\"" +
-         std::to_string(6 * contacts) + "\"/>\n";
+  // data holds a dense constraint matrix (njmax squared: 39 MB for 300 contacts, which the
+  // allocator maps fresh and the engine clears on every load, 90 ms a model), so a few hundred
+  // contacts at most; its stack, by default 5 njmax^2 numbers (137 MB for 300 contacts, 130 ms
+  // more), holds what the Newton solver needs, about 3 nefc nv numbers (measured: at most 27,720
+  // for 24 contacts of 12 bodies): room for 10 njmax (nv + 6) and 50,000 more.
+  const int njmax = 6 * contacts;
+  xml += "<size nconmax=\"" + std::to_string(contacts) + "\" njmax=\"" + std::to_string(njmax) +
+         "\" nstack=\"" + std::to_string(10 * njmax * (dofs + 6) + 50000) + "\"/>\n";
   return xml;
 }
 
@@ -216,16 +222,19 @@ void load(Model& out, const std::string& xml) {
 Eigen::Isometry3d free_pose(const mjData* d, int qadr) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = Eigen::Vector3d(d->qpos[qadr], d->qpos[qadr + 1], d->qpos[qadr + 2]);
-  X.linear() = Eigen::Quaterniond(d->qpos[qadr + 3], d->qpos[qadr + 4], d->qpos[qadr + 5],
-                                  d->qpos[qadr + 6])
-                   .normalized()
-                   .toRotationMatrix();
+  X.linear() =
+      Eigen::Quaterniond(d->qpos[qadr + 3], d->qpos[qadr + 4], d->qpos[qadr + 5], d->qpos[qadr + 6])
+          .normalized()
+          .toRotationMatrix();
   return X;
 }
 
+bool out_of_room(const mjData* d) {
+  return d->warning[mjWARN_CONTACTFULL].number > 0 || d->warning[mjWARN_CNSTRFULL].number > 0;
+}
+
 bool in_trouble(const mjData* d) {
-  return d->warning[mjWARN_CONTACTFULL].number > 0 || d->warning[mjWARN_CNSTRFULL].number > 0 ||
-         d->warning[mjWARN_BADQACC].number > 0;
+  return out_of_room(d) || d->warning[mjWARN_BADQACC].number > 0;
 }
 
 }  // namespace betty::geometry::mjcf

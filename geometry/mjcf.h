@@ -52,8 +52,8 @@ struct Writer {
 
 // The header every model of betty's starts with: compiler, options (timestep, gravity, elliptic
 // cones, multiccd), the contact defaults (condim 6, stiff soft contacts), room for `contacts`
-// contacts.
-std::string header(double timestep, int contacts);
+// contacts, and a stack for a model of at most `dofs` degrees of freedom.
+std::string header(double timestep, int contacts, int dofs);
 
 // A compiled model and its data, freed together.
 struct Model {
@@ -74,5 +74,7 @@ Eigen::Isometry3d free_pose(const mjData* d, int qadr);
 
 // Whether the engine ran out of room for contacts or constraints, or diverged.
 bool in_trouble(const mjData* d);
+// Whether it ran out of room for contacts or constraints.
+bool out_of_room(const mjData* d);
 
 }  // namespace betty::geometry::mjcf

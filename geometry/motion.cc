@@ -61,8 +61,10 @@ MotionPlanner::MotionPlanner(const Scene& scene, const Collider& collider, Motio
       options_(options),
       tries_(default_motion_tries(scene.arm != nullptr, options.sampled)) {}
 
-bool on_plane(const Eigen::Isometry3d& plane, const Eigen::Isometry3d& X, double height) {
-  return std::abs(X.translation().z() - plane.translation().z()) <= height &&
+bool on_plane(const Eigen::Isometry3d& plane, const Eigen::Isometry3d& X, double below,
+              double above) {
+  const double dz = X.translation().z() - plane.translation().z();
+  return dz >= -below && dz <= above &&
          (X.rotation() * plane.rotation().transpose() * Eigen::Vector3d::UnitZ()).z() >=
              std::cos(kPlaneTilt);
 }
@@ -130,7 +132,7 @@ MotionPlanner::Setup MotionPlanner::setup(const WorldState& from, const WorldSta
     bool drags = false;
     for (const MovingPiece& m : out.moving)
       if (m.piece.kind == Piece::kBody && from.bodies[m.piece.body].holder >= 0) drags = true;
-    if (drags && on_plane(from.X_WA, to.X_WA, tol)) out.plane = from.X_WA;
+    if (drags && on_plane(from.X_WA, to.X_WA, tol, tol)) out.plane = from.X_WA;
   }
   if (scene_.arm) {
     out.q_from = from.q;

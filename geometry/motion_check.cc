@@ -22,7 +22,8 @@ std::optional<MotionBlock> MotionPlanner::sample(const Setup& s, const std::vect
     MotionBlock b{Piece::head(), Piece::head(), 0, fraction, segment, head, {}};
     return b;
   }
-  if (s.plane && !on_plane(*s.plane, X, scene_.tolerances.contact)) {
+  if (s.plane &&
+      !on_plane(*s.plane, X, scene_.tolerances.contact, kPlaneRise * scene_.tolerances.contact)) {
     MotionBlock b{Piece::head(), Piece::head(), 0, fraction, segment, head, {}};
     b.note = "the head leaves the drag's plane (what it drags would leave its support)";
     return b;

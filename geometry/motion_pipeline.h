@@ -54,10 +54,17 @@ struct MotionPlanner::Setup {
   std::optional<Eigen::Isometry3d> plane;
 };
 
-// Whether X lies on the drag's plane (MotionPlanner::Setup::plane): at its height within
-// `height`, and turned from the plane's pose about the vertical only (within kPlaneTilt).
+// Whether X lies on the drag's plane (MotionPlanner::Setup::plane): at its height, within
+// `below` under it and `above` over it, and turned from the plane's pose about the vertical only
+// (within kPlaneTilt).
 constexpr double kPlaneTilt = 0.01;  // rad
-bool on_plane(const Eigen::Isometry3d& plane, const Eigen::Isometry3d& X, double height);
+bool on_plane(const Eigen::Isometry3d& plane, const Eigen::Isometry3d& X, double below,
+              double above);
+// On the way, a drag may rise this many contact tolerances over its plane (the hop of a drag rises
+// by 0.9 of it; the sampled try draws states on the plane): what it drags grazes
+// a stick that lies in its way (a head 0.7 mm into one lying under it, a dragged stick 1 mm into
+// another's end) and drops back by as much, less than the 2 mm that the replay counts as a lift.
+constexpr double kPlaneRise = 1.5;
 
 // One plan() call: the step, and the judge of the paths its tries make.
 class MotionAttempt {

@@ -215,12 +215,14 @@ class Through : public MotionTry {
   bool optimised_;
 };
 
-// A hop of a few centimetres (off the table), the region's top, and a retreat and approach along
-// the heading (a tool drawn back out of where it is, and pushed into where it goes, along its own
-// axis: into a channel, out of a tube).
+// A hop of a few centimetres (off the table; a drag's, as high as it may rise over its plane:
+// over a stick in its way), the region's top, and a retreat and approach along the heading (a
+// tool drawn back out of where it is, and pushed into where it goes, along its own axis: into a
+// channel, out of a tube).
 Through::Points hop(const MotionAttempt& a) {
   const Eigen::Vector3d p = a.from().X_WA.translation(), q = a.to().X_WA.translation();
-  const double z = std::min(a.bounds().max().z(), std::max(p.z(), q.z()) + 0.03);
+  const double up = a.plane() ? 0.9 * kPlaneRise * a.scene().tolerances.contact : 0.03;
+  const double z = std::min(a.bounds().max().z(), std::max(p.z(), q.z()) + up);
   return {{p.x(), p.y(), std::max(p.z(), z)}, {q.x(), q.y(), std::max(q.z(), z)}};
 }
 Through::Points top(const MotionAttempt& a) {

@@ -127,7 +127,7 @@ Eigen::AlignedBox3d reach_of(const Scene& scene, const WorldState& s,
 }  // namespace
 
 std::string Physics::model_text(const WorldState& s, const std::vector<int>& roots,
-                                bool chain_fixed) const {
+                                bool chain_fixed, int max_contacts) const {
   const Scene& scene = impl_->scene;
   std::vector<std::vector<int>> groups;
   std::vector<char> falling(s.bodies.size(), 0);
@@ -158,7 +158,8 @@ std::string Physics::model_text(const WorldState& s, const std::vector<int>& roo
   for (const auto& g : groups) falling_geoms += static_cast<int>(g.size());
   // What falls together must be a few bodies (the initial world is simulated per cluster of
   // touching ones): the engine's constraint matrix is dense.
-  std::string xml = mjcf::header(kTimestep, std::min(kMaxContacts, 60 + 30 * falling_geoms));
+  std::string xml = mjcf::header(kTimestep, std::min(max_contacts, 60 + 30 * falling_geoms),
+                                 6 * static_cast<int>(groups.size()));
   if (!w.assets.empty()) xml += "<asset>\n" + w.assets + "</asset>\n";
   xml += "<worldbody>\n" + w.world + "</worldbody>\n</mujoco>\n";
   return xml;
@@ -239,7 +240,18 @@ std::optional<WorldState> Physics::settle(const WorldState& s, const std::vector
                                           SettleReport* report, bool chain_fixed) const {
   SettleReport local;
   SettleReport& r = report ? *report : local;
+  bool out_of_room = false;
+  std::optional<WorldState> out =
+      settle_within(s, roots, r, chain_fixed, kFirstContacts, out_of_room);
+  if (out_of_room) out = settle_within(s, roots, r, chain_fixed, kMaxContacts, out_of_room);
+  return out;
+}
+
+std::optional<WorldState> Physics::settle_within(const WorldState& s, const std::vector<int>& roots,
+                                                 SettleReport& r, bool chain_fixed,
+                                                 int max_contacts, bool& out_of_room) const {
   r = SettleReport{};
+  out_of_room = false;
   const Scene& scene = impl_->scene;
   if (roots.empty()) {
     r.at_rest = true;
@@ -267,7 +279,7 @@ std::optional<WorldState> Physics::settle(const WorldState& s, const std::vector
     }
   }
   Model model;
-  mjcf::load(model, model_text(s, roots, chain_fixed));
+  mjcf::load(model, model_text(s, roots, chain_fixed, max_contacts));
   mjModel* m = model.m;
   mjData* d = model.d;
   // Each group's free joint, and the corners of boxes that hold its bodies, in its root's frame
@@ -316,6 +328,7 @@ std::optional<WorldState> Physics::settle(const WorldState& s, const std::vector
   for (r.steps = 0; r.steps < max_steps; ++r.steps) {
     mj_step(m, d);
     if (mjcf::in_trouble(d)) {
+      out_of_room = mjcf::out_of_room(d) && max_contacts < kMaxContacts;
       r.seconds = (r.steps + 1) * kTimestep;
       r.body = groups[0][0];
       r.why = "'" + scene.bodies[r.body].name +

@@ -61,6 +61,10 @@ class Physics {
   // within it are given to the engine; a body that leaves it has left the world.
   static constexpr double kReach = 0.5;
   static constexpr int kMaxContacts = 300;  // in one simulation
+  // A simulation has room for so many first (12 bodies falling together touch each other and
+  // the table at 24 points), and is run again with room for kMaxContacts only where they do not
+  // suffice: the engine's data grows with the square of its room.
+  static constexpr int kFirstContacts = 120;
 
   explicit Physics(const Scene& scene);
   ~Physics();
@@ -81,14 +85,20 @@ class Physics {
   // table's edge does not, whatever a simulation of it says.
   bool rests_statically(const WorldState& s, int x) const;
 
-  // The MJCF text settle() gives the engine (for tests and `betty simulate --mjcf`).
+  // The MJCF text settle() gives the engine (for tests and `betty simulate --mjcf`), with room
+  // for 60 contacts and 30 more per falling body, at most `max_contacts`.
   std::string model_text(const WorldState& s, const std::vector<int>& roots,
-                         bool chain_fixed = false) const;
+                         bool chain_fixed = false, int max_contacts = kMaxContacts) const;
 
   // The environment as the engine sees it: merged boxes.
   const std::vector<Eigen::AlignedBox3d>& environment_boxes() const;
 
  private:
+  // settle() with room for `max_contacts`; `out_of_room` set where the engine had too little.
+  std::optional<WorldState> settle_within(const WorldState& s, const std::vector<int>& roots,
+                                          SettleReport& r, bool chain_fixed, int max_contacts,
+                                          bool& out_of_room) const;
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

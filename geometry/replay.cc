@@ -40,8 +40,12 @@ double turn(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return Eigen::AngleAxisd(a.rotation().transpose() * b.rotation()).angle();
 }
 
-std::string body_name(int b) { return "b" + std::to_string(b); }
-std::string link_name(int l) { return "link" + std::to_string(l); }
+std::string body_name(int b) {
+  return "b" + std::to_string(b);
+}
+std::string link_name(int l) {
+  return "link" + std::to_string(l);
+}
 
 void set_mocap(mjData* d, int id, const Eigen::Isometry3d& X) {
   const Eigen::Quaterniond q(X.rotation());
@@ -69,8 +73,9 @@ class Replayer {
     if (steps.empty()) return;
     sim_ = steps.front().worlds.front();
     for (size_t b = 0; b < sim_.bodies.size(); ++b)
-      bottom_ = std::min(bottom_, sim_.bodies[b].X_WB.translation().z() -
-                                      bounding_radius(scene_.bodies[b].shape_in(sim_.bodies[b].form)));
+      bottom_ =
+          std::min(bottom_, sim_.bodies[b].X_WB.translation().z() -
+                                bounding_radius(scene_.bodies[b].shape_in(sim_.bodies[b].form)));
     for (const ReplayStep& step : steps) {
       if (step.worlds.size() < 2) throw std::invalid_argument("a replayed step needs two worlds");
       report_.steps.emplace_back();
@@ -139,10 +144,9 @@ class Replayer {
     for (size_t b = 0; b < sim_.bodies.size(); ++b) {
       const int bi = static_cast<int>(b);
       auto t = taken.find(bi);
-      BodyError e = t != taken.end()
-                        ? t->second
-                        : body_error(scene_, bi, sim_.bodies[b].form, sim_.bodies[b].X_WB,
-                                     to.bodies[b].X_WB);
+      BodyError e = t != taken.end() ? t->second
+                                     : body_error(scene_, bi, sim_.bodies[b].form,
+                                                  sim_.bodies[b].X_WB, to.bodies[b].X_WB);
       e.lost = lost_[b] != 0;
       out.errors.push_back(e);
       if (e.mm > out.worst.mm || (e.mm == out.worst.mm && e.deg > out.worst.deg)) out.worst = e;
@@ -206,9 +210,10 @@ class Replayer {
         vel_[b] = {};
       } else {
         char buf[200];
-        std::snprintf(buf, sizeof buf, "%s: '%s' is not taken: it lies %.1f mm and %.1f deg from "
-                      "where the plan takes it", step.name.c_str(),
-                      scene_.bodies[b].name.c_str(), e.mm, e.deg);
+        std::snprintf(buf, sizeof buf,
+                      "%s: '%s' is not taken: it lies %.1f mm and %.1f deg from "
+                      "where the plan takes it",
+                      step.name.c_str(), scene_.bodies[b].name.c_str(), e.mm, e.deg);
         out.events.push_back(buf);
       }
     }
@@ -223,8 +228,7 @@ class Replayer {
     for (const Eigen::AlignedBox3d& box : physics_.environment_boxes()) {
       Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
       X.translation() = box.center();
-      wr.geom(wr.world, Box{box.sizes()}, X, scene_.physics.friction, 0, "",
-              mjcf::kRolling);
+      wr.geom(wr.world, Box{box.sizes()}, X, scene_.physics.friction, 0, "", mjcf::kRolling);
     }
     int mocap = 0;
     actor_mocap_.clear();
@@ -262,8 +266,8 @@ class Replayer {
         wr.world += "<body name=\"" + body_name(static_cast<int>(b)) + "\" mocap=\"true\"";
         mjcf::placement(wr.world, w.bodies[b].X_WB);
         wr.world += ">\n";
-        wr.geom(wr.world, body.shape_in(h.form[b]), Eigen::Isometry3d::Identity(), body.friction,
-                0, kKinematic);
+        wr.geom(wr.world, body.shape_in(h.form[b]), Eigen::Isometry3d::Identity(), body.friction, 0,
+                kKinematic);
         wr.world += "</body>\n";
         body_mocap_[b] = mocap++;
       } else {
@@ -286,8 +290,7 @@ class Replayer {
       if (holder < 0 || lost_[b] || lost_[holder]) continue;
       if (o_.hook == ReplayOptions::Hook::kPin) {
         // Pinned at its hook point, where the tool holds it now.
-        const Eigen::Vector3d p_W =
-            w.bodies[b].X_WB * scene_.bodies[b].frame("hook", h.form[b]);
+        const Eigen::Vector3d p_W = w.bodies[b].X_WB * scene_.bodies[b].frame("hook", h.form[b]);
         equality += "<connect body1=\"" + body_name(holder) + "\" body2=\"" +
                     body_name(static_cast<int>(b)) + "\" anchor=\"";
         mjcf::vec(equality, w.bodies[holder].X_WB.inverse() * p_W);
@@ -299,8 +302,9 @@ class Replayer {
                     body_name(static_cast<int>(b)) + "\" solref=\"0.004 1\"/>\n";
       }
     }
+    // (The actor is kinematic: the dynamic bodies' free joints are all the freedoms.)
     std::string xml = mjcf::header(Physics::kTimestep,
-                                   std::min(Physics::kMaxContacts, 60 + 30 * dynamic));
+                                   std::min(Physics::kMaxContacts, 60 + 30 * dynamic), 6 * dynamic);
     if (!wr.assets.empty()) xml += "<asset>\n" + wr.assets + "</asset>\n";
     xml += "<worldbody>\n" + wr.world + "</worldbody>\n";
     if (!contact.empty()) xml += "<contact>\n" + contact + "</contact>\n";
@@ -352,9 +356,8 @@ class Replayer {
       if (body_mocap_[i] < 0) continue;
       // Rigid with the head, as the plan carries it (a step that turns it in the grip turns it
       // on the way).
-      const Eigen::Isometry3d X_WB =
-          X_WA * interpolate(a.X_WA.inverse() * a.bodies[i].X_WB,
-                             b.X_WA.inverse() * b.bodies[i].X_WB, t);
+      const Eigen::Isometry3d X_WB = X_WA * interpolate(a.X_WA.inverse() * a.bodies[i].X_WB,
+                                                        b.X_WA.inverse() * b.bodies[i].X_WB, t);
       set_mocap(d, body_mocap_[i], X_WB);
       sim_.bodies[i].X_WB = X_WB;
     }
