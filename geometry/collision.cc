@@ -262,7 +262,14 @@ struct Collider::Impl {
   int gripper_link = -1;  // an arm's: its shapes are the head, the other links' are pieces
   bool has_environment = false;
   std::shared_ptr<const octomap::OcTree> tree;
+  std::shared_ptr<const Environment> env;        // its merged boxes (Environment::merged_boxes)
   fcl::detail::GJKSolver_libccd<double> solver;  // FCL's default narrow phase
+
+  // With no more merged boxes than this, a sphere or a capsule that stays outside them all meets
+  // them, not the leaves: the same contact (its depth is the radius less the distance to the
+  // union of the leaves, which is theirs), found without a descent through the tree (most of the
+  // time of a solve along a 4 m table of 5 mm leaves).
+  static constexpr size_t kMaxMergedBoxes = 512;
 
   // The deepest contact of geometry g at X_WG with an occupied leaf of the tree, if any.
   // `exact`: a sphere's or a capsule's with a leaf it enters as segment_box_contact has it, else
@@ -273,6 +280,21 @@ struct Collider::Impl {
                                                     bool exact) const {
     const Hull hull = hull_of(g, X_WG);
     const double radius = hull.radius;
+    if (hull.exact && env && env->merged_boxes().size() <= kMaxMergedBoxes) {
+      Eigen::AlignedBox3d reach(hull.a.cwiseMin(hull.b), hull.a.cwiseMax(hull.b));
+      reach.min().array() -= radius;
+      reach.max().array() += radius;
+      std::optional<fcl::Contactd> nearest;
+      bool entered = false;
+      for (const Eigen::AlignedBox3d& box : env->merged_boxes()) {
+        if (!reach.intersects(box)) continue;
+        const std::optional<fcl::Contactd> k =
+            segment_box_contact(hull.a, hull.b, radius, box.min(), box.max(), true, &entered);
+        if (entered) break;
+        if (k && (!nearest || k->penetration_depth > nearest->penetration_depth)) nearest = k;
+      }
+      if (!entered) return nearest;
+    }
     auto distance_to_core = [&](const Eigen::Vector3d& p) { return hull.distance(p); };
     std::optional<fcl::Contactd> best;
     std::vector<fcl::ContactPoint<double>> contacts;  // reused for every leaf
@@ -417,6 +439,7 @@ Collider::Collider(const Scene& scene, const std::vector<LinkShape>& links)
     impl_->environment = Geom{octree, octree, Eigen::Isometry3d::Identity()};
     impl_->has_environment = true;
     impl_->tree = scene.environment->tree;
+    impl_->env = scene.environment;
   }
   const Crow& c = scene.actor;
   if (scene.arm) {

@@ -3,15 +3,12 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <limits>
-#include <mutex>
 #include <new>
 #include <stdexcept>
-#include <tuple>
 
 #include "common/convex_hull.h"
 #include "geometry/mjcf.h"
@@ -36,73 +33,17 @@ std::vector<int> body_group(const WorldState& s, int x) {
 
 struct Physics::Impl {
   const Scene& scene;
-  mutable std::once_flag merged_once;
-  mutable std::vector<Eigen::AlignedBox3d> boxes;
 
   explicit Impl(const Scene& sc) : scene(sc) {}
-
-  // The occupied leaves, per size: runs along x merged, the runs into rectangles along y.
-  void merge() const {
-    const Environment* env = scene.environment.get();
-    if (!env || !env->tree) return;
-    const octomap::OcTree& tree = *env->tree;
-    const unsigned depth = tree.getTreeDepth();
-    // (depth, z, y, x), x y z in units of the leaf's size.
-    std::vector<std::array<int, 4>> leaves;
-    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-      if (!tree.isNodeOccupied(*it)) continue;
-      const unsigned d = it.getDepth();
-      const octomap::OcTreeKey k = it.getKey();
-      const int shift = static_cast<int>(depth - d);
-      leaves.push_back({static_cast<int>(d), k[2] >> shift, k[1] >> shift, k[0] >> shift});
-    }
-    std::sort(leaves.begin(), leaves.end());
-    struct Run {
-      int d, z, y, x, n, rows;
-    };
-    std::vector<Run> runs;
-    for (size_t i = 0; i < leaves.size();) {
-      size_t j = i + 1;
-      while (j < leaves.size() && leaves[j][0] == leaves[i][0] && leaves[j][1] == leaves[i][1] &&
-             leaves[j][2] == leaves[i][2] && leaves[j][3] == leaves[j - 1][3] + 1)
-        ++j;
-      runs.push_back(
-          {leaves[i][0], leaves[i][1], leaves[i][2], leaves[i][3], static_cast<int>(j - i), 1});
-      i = j;
-    }
-    std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) {
-      return std::tie(a.d, a.z, a.x, a.n, a.y) < std::tie(b.d, b.z, b.x, b.n, b.y);
-    });
-    // The lower corner of leaf (x, y, z) of depth d: keys count voxels from -2^(depth-1).
-    const double res = tree.getResolution();
-    const int half = 1 << (depth - 1);
-    for (size_t i = 0; i < runs.size();) {
-      Run r = runs[i];
-      size_t j = i + 1;
-      while (j < runs.size() && runs[j].d == r.d && runs[j].z == r.z && runs[j].x == r.x &&
-             runs[j].n == r.n && runs[j].y == r.y + r.rows) {
-        ++r.rows;
-        ++j;
-      }
-      const double size = res * (1 << (depth - r.d));
-      const Eigen::Vector3d lo =
-          Eigen::Vector3d(r.x, r.y, r.z) * size - Eigen::Vector3d::Constant(half * res);
-      boxes.emplace_back(lo, lo + Eigen::Vector3d(r.n * size, r.rows * size, size));
-      i = j;
-    }
-  }
-
-  const std::vector<Eigen::AlignedBox3d>& environment() const {
-    std::call_once(merged_once, [this] { merge(); });
-    return boxes;
-  }
 };
 
 Physics::Physics(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
 Physics::~Physics() = default;
 
 const std::vector<Eigen::AlignedBox3d>& Physics::environment_boxes() const {
-  return impl_->environment();
+  static const std::vector<Eigen::AlignedBox3d> none;
+  const Environment* env = impl_->scene.environment.get();
+  return env ? env->merged_boxes() : none;
 }
 
 namespace {

@@ -3,11 +3,14 @@
 #include <octomap/octomap.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "geometry/arm.h"
 #include "geometry/overloaded.h"
@@ -178,6 +181,92 @@ Eigen::Vector3d Body::frame(const std::string& name, int form) const {
   if (it == in.end())
     throw std::out_of_range("body '" + this->name + "' has no frame '" + name + "'");
   return it->second;
+}
+
+struct Environment::Merged {
+  std::once_flag once;
+  std::vector<Eigen::AlignedBox3d> boxes;
+};
+
+std::shared_ptr<Environment::Merged> Environment::make_merged() {
+  return std::make_shared<Merged>();
+}
+
+namespace {
+
+// The occupied leaves of `tree`, per size: runs along x merged, the runs into rectangles along y.
+std::vector<Eigen::AlignedBox3d> merge_leaves(const octomap::OcTree& tree) {
+  std::vector<Eigen::AlignedBox3d> boxes;
+  const unsigned depth = tree.getTreeDepth();
+  if (!tree.getRoot()) return boxes;
+  // (depth, z, y, x), x y z counting nodes of that depth's size from the tree's lower corner,
+  // found by a descent (octomap's leaf iterator took 0.6 s for a 4 x 5 m table).
+  std::vector<std::array<int, 4>> leaves;
+  struct Entry {
+    const octomap::OcTreeNode* node;
+    int x, y, z;
+    unsigned d;
+  };
+  std::vector<Entry> stack{{tree.getRoot(), 0, 0, 0, 0}};
+  while (!stack.empty()) {
+    const Entry e = stack.back();
+    stack.pop_back();
+    if (e.d == depth || !tree.nodeHasChildren(e.node)) {
+      if (tree.isNodeOccupied(e.node)) leaves.push_back({static_cast<int>(e.d), e.z, e.y, e.x});
+      continue;
+    }
+    for (unsigned i = 0; i < 8; ++i) {
+      if (!tree.nodeChildExists(e.node, i)) continue;
+      stack.push_back({tree.getNodeChild(e.node, i), 2 * e.x + static_cast<int>(i & 1),
+                       2 * e.y + static_cast<int>((i >> 1) & 1),
+                       2 * e.z + static_cast<int>((i >> 2) & 1), e.d + 1});
+    }
+  }
+  std::sort(leaves.begin(), leaves.end());
+  struct Run {
+    int d, z, y, x, n, rows;
+  };
+  std::vector<Run> runs;
+  for (size_t i = 0; i < leaves.size();) {
+    size_t j = i + 1;
+    while (j < leaves.size() && leaves[j][0] == leaves[i][0] && leaves[j][1] == leaves[i][1] &&
+           leaves[j][2] == leaves[i][2] && leaves[j][3] == leaves[j - 1][3] + 1)
+      ++j;
+    runs.push_back(
+        {leaves[i][0], leaves[i][1], leaves[i][2], leaves[i][3], static_cast<int>(j - i), 1});
+    i = j;
+  }
+  std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) {
+    return std::tie(a.d, a.z, a.x, a.n, a.y) < std::tie(b.d, b.z, b.x, b.n, b.y);
+  });
+  // The lower corner of node (x, y, z) of depth d: the tree's lower corner is 2^(depth-1) leaves
+  // below the origin on every axis.
+  const double res = tree.getResolution();
+  const int half = 1 << (depth - 1);
+  for (size_t i = 0; i < runs.size();) {
+    Run r = runs[i];
+    size_t j = i + 1;
+    while (j < runs.size() && runs[j].d == r.d && runs[j].z == r.z && runs[j].x == r.x &&
+           runs[j].n == r.n && runs[j].y == r.y + r.rows) {
+      ++r.rows;
+      ++j;
+    }
+    const double size = res * (1 << (depth - r.d));
+    const Eigen::Vector3d lo =
+        Eigen::Vector3d(r.x, r.y, r.z) * size - Eigen::Vector3d::Constant(half * res);
+    boxes.emplace_back(lo, lo + Eigen::Vector3d(r.n * size, r.rows * size, size));
+    i = j;
+  }
+  return boxes;
+}
+
+}  // namespace
+
+const std::vector<Eigen::AlignedBox3d>& Environment::merged_boxes() const {
+  std::call_once(merged_->once, [this] {
+    if (tree) merged_->boxes = merge_leaves(*tree);
+  });
+  return merged_->boxes;
 }
 
 std::vector<Eigen::AlignedBox3d> Environment::occupied_boxes() const {

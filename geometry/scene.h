@@ -183,6 +183,15 @@ struct Environment {
   std::vector<Label> labels;
   // Occupied leaves as axis-aligned boxes (for pictures and tests), computed on demand.
   std::vector<Eigen::AlignedBox3d> occupied_boxes() const;
+  // The occupied leaves merged into boxes whose union is theirs (per leaf size and height: runs
+  // along x, the runs into rectangles along y): what the physics engine is given, and what the
+  // collision checks of spheres and capsules test first. Computed once, on first use.
+  const std::vector<Eigen::AlignedBox3d>& merged_boxes() const;
+
+ private:
+  struct Merged;
+  std::shared_ptr<Merged> merged_ = make_merged();
+  static std::shared_ptr<Merged> make_merged();
 };
 
 struct Scene {

@@ -571,6 +571,11 @@ std::optional<StepOutcome> Steps::carry_and_release(const WorldState& s, int x) 
   if (best_level >= 1) return best;
   std::stable_sort(drops.begin(), drops.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
+  // (The lowest few only: each is simulated, and where the lowest do not land clear, the higher
+  // ones, which land less predictably, seldom do: a bent wire over a tube simulated 60 drops,
+  // 250 ms a release.)
+  constexpr size_t kMaxDrops = 8;
+  if (drops.size() > kMaxDrops) drops.resize(kMaxDrops);
   for (auto& [height, carried] : drops)
     if (release_from(std::move(carried), 1)) return best;
   return best;

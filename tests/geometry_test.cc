@@ -988,6 +988,67 @@ TEST(Motion, TheHeadsDepthInTheEnvironmentIsExactAsTheSeparationGridNeeds) {
   EXPECT_GT(overlapping, 50);
 }
 
+// A capsule that stays outside the environment's leaves meets their merged boxes
+// (Environment::merged_boxes) in place of the leaves: its depth must be the radius less its
+// distance to the nearest leaf, computed here leaf by leaf (the distance of points along its axis
+// to each box), for a stick by a table and a step.
+TEST(Collision, ACapsuleOutsideTheLeavesHasTheDepthOfTheNearestLeaf) {
+  const Scene scene = read_world_text(R"(physics: {initial: keep}
+environment:
+  resolution: 0.01
+  boxes:
+    - {name: table, min: [-0.2, -0.2, 0.0], max: [0.2, 0.2, 0.05]}
+    - {name: step, min: [0.0, -0.2, 0.05], max: [0.2, 0.0, 0.08]}
+actor:
+  pose: {xyz: [-0.3, 0, 0.3]}
+  region:
+    - {min: [-0.4, -0.1, 0.2], max: [-0.2, 0.1, 0.4]}
+bodies:
+  stick:
+    capsule: {radius: 0.01, length: 0.16}
+    pose: {xyz: [0, 0, 0.2]}
+)",
+                                      "step.yaml");
+  const Collider collider(scene);
+  const int stick = scene.body_index("stick");
+  const std::vector<Eigen::AlignedBox3d> leaves = scene.environment->occupied_boxes();
+  ASSERT_FALSE(leaves.empty());
+  EXPECT_LT(scene.environment->merged_boxes().size(), leaves.size());
+  const double r = 0.01, half = 0.08;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> ux(-0.25, 0.25), uz(0.04, 0.11), turn(-3.14, 3.14),
+      tilt(-0.3, 0.3);
+  int touching = 0, apart = 0;
+  for (int i = 0; i < 200; ++i) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = (Eigen::AngleAxisd(turn(rng), Eigen::Vector3d::UnitZ()) *
+                  Eigen::AngleAxisd(tilt(rng), Eigen::Vector3d::UnitY()))
+                     .toRotationMatrix();
+    X.translation() = Eigen::Vector3d(ux(rng), ux(rng), uz(rng));
+    const Eigen::Vector3d a = X * Eigen::Vector3d(-half, 0, 0), b = X * Eigen::Vector3d(half, 0, 0);
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int k = 0; k <= 400; ++k) {
+      const Eigen::Vector3d p = a + (b - a) * (k / 400.0);
+      for (const Eigen::AlignedBox3d& leaf : leaves)
+        nearest = std::min(nearest, leaf.exteriorDistance(p));
+    }
+    if (nearest < 1e-4) continue;  // the axis enters a leaf: depths there are the leaves'
+    const std::optional<Overlap> o = collider.overlap(
+        Piece::of_body(stick), X, Piece::environment(), Eigen::Isometry3d::Identity(), false);
+    const double want = r - nearest;
+    if (want > 2e-4) {
+      ASSERT_TRUE(o) << X.translation().transpose() << " " << want;
+      EXPECT_NEAR(o->depth, want, 2e-4) << X.translation().transpose();
+      ++touching;
+    } else if (want < -2e-4) {
+      EXPECT_FALSE(o) << X.translation().transpose() << " " << o->depth;
+      ++apart;
+    }
+  }
+  EXPECT_GT(touching, 30);
+  EXPECT_GT(apart, 30);
+}
+
 // A motion not found is recognised in a step with the same inputs (a body far from every path
 // tried moved), without planning; a body moved onto the path makes it another step.
 TEST(Motion, AStepWithTheSameInputsIsRecognisedAndOneWithABodyInTheWayIsNot) {
@@ -1144,8 +1205,7 @@ bodies:
   ASSERT_FALSE(m.blocks.empty());
   EXPECT_EQ(m.blocks[0].obstacle.kind, Piece::kEnvironment);  // the straight path, blocked
   EXPECT_GT(m.blocks[0].depth, 2 * scene.tolerances.contact);
-  if (m.found)
-    EXPECT_LE(deepest_densely(scene, from, m.path), 2 * scene.tolerances.contact + 1e-4);
+  if (m.found) EXPECT_LE(deepest_densely(scene, from, m.path), 2 * scene.tolerances.contact + 1e-4);
 }
 
 TEST(Motion, AWayNoSamplerFindsEndsAtItsBudgetAsNotFoundNotAsImpossible) {
