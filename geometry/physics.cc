@@ -269,7 +269,9 @@ std::optional<WorldState> Physics::settle_within(const WorldState& s, const std:
   for (r.steps = 0; r.steps < max_steps; ++r.steps) {
     mj_step(m, d);
     if (mjcf::in_trouble(d)) {
-      out_of_room = mjcf::out_of_room(d) && max_contacts < kMaxContacts;
+      // (Again with more room only where max_contacts cut the model's room short.)
+      out_of_room =
+          mjcf::out_of_room(d) && m->nconmax >= max_contacts && max_contacts < kMaxContacts;
       r.seconds = (r.steps + 1) * kTimestep;
       r.body = groups[0][0];
       r.why = "'" + scene.bodies[r.body].name +

@@ -263,10 +263,11 @@ std::vector<Eigen::AlignedBox3d> merge_leaves(const octomap::OcTree& tree) {
 }  // namespace
 
 const std::vector<Eigen::AlignedBox3d>& Environment::merged_boxes() const {
-  std::call_once(merged_->once, [this] {
-    if (tree) merged_->boxes = merge_leaves(*tree);
+  Merged& m = *cache_.merged;
+  std::call_once(m.once, [this, &m] {
+    if (tree) m.boxes = merge_leaves(*tree);
   });
-  return merged_->boxes;
+  return m.boxes;
 }
 
 std::vector<Eigen::AlignedBox3d> Environment::occupied_boxes() const {

@@ -190,8 +190,17 @@ struct Environment {
 
  private:
   struct Merged;
-  std::shared_ptr<Merged> merged_ = make_merged();
   static std::shared_ptr<Merged> make_merged();
+  // The boxes once computed; a copy computes its own (its tree may be given another).
+  struct Cache {
+    std::shared_ptr<Merged> merged = make_merged();
+    Cache() = default;
+    Cache(const Cache&) : merged(make_merged()) {}
+    Cache& operator=(const Cache&) {
+      merged = make_merged();
+      return *this;
+    }
+  } cache_;
 };
 
 struct Scene {
