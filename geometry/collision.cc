@@ -298,18 +298,22 @@ struct Collider::Impl {
     auto distance_to_core = [&](const Eigen::Vector3d& p) { return hull.distance(p); };
     std::optional<fcl::Contactd> best;
     std::vector<fcl::ContactPoint<double>> contacts;  // reused for every leaf
+    // A sphere's or a capsule's contact with the leaf cube at c, as segment_box_contact has it.
+    auto exact_with = [&](const octomap::point3d& c, double size, bool outside_only,
+                          bool* entered) {
+      const Eigen::Vector3d centre(c.x(), c.y(), c.z()), half = Eigen::Vector3d::Constant(size / 2);
+      const std::optional<fcl::Contactd> k = segment_box_contact(
+          hull.a, hull.b, radius, centre - half, centre + half, outside_only, entered);
+      if (k && (!best || k->penetration_depth > best->penetration_depth)) best = k;
+    };
     auto leaf = [&](const octomap::point3d& c, double size) {
       if (hull.exact) {
         // A sphere or a capsule against a cube: exactly, without libccd's penetration search
         // (which took most of the time of a motion's dense check along the table, and, for the
         // padded pieces of a solve, which mostly stay outside the leaves they touch, 80% of the
         // solve: 30 ms a solve of bring in a chain of 11 sticks, 6 ms without).
-        const Eigen::Vector3d centre(c.x(), c.y(), c.z()),
-            half = Eigen::Vector3d::Constant(size / 2);
         bool entered = false;
-        const std::optional<fcl::Contactd> k = segment_box_contact(
-            hull.a, hull.b, hull.radius, centre - half, centre + half, !exact, &entered);
-        if (k && (!best || k->penetration_depth > best->penetration_depth)) best = k;
+        exact_with(c, size, !exact, &entered);
         if (!entered) return;
       }
       fcl::Boxd box(size, size, size);
@@ -319,12 +323,7 @@ struct Collider::Impl {
       // (FCL's libccd path fills in a contact even when there is no overlap: only a hit counts.)
       const bool hit = intersect(box, X_WL, g, X_WG, contacts);
       if (hull.exact && (!hit || contacts.empty())) {
-        // It enters the leaf, whatever libccd found: as segment_box_contact has it.
-        const Eigen::Vector3d centre(c.x(), c.y(), c.z()),
-            half = Eigen::Vector3d::Constant(size / 2);
-        const std::optional<fcl::Contactd> k =
-            segment_box_contact(hull.a, hull.b, hull.radius, centre - half, centre + half);
-        if (k && (!best || k->penetration_depth > best->penetration_depth)) best = k;
+        exact_with(c, size, false, nullptr);  // it enters the leaf, whatever libccd found
         return;
       }
       if (!hit) return;

@@ -200,7 +200,8 @@ std::vector<Eigen::AlignedBox3d> merge_leaves(const octomap::OcTree& tree) {
   const unsigned depth = tree.getTreeDepth();
   if (!tree.getRoot()) return boxes;
   // (depth, z, y, x), x y z counting nodes of that depth's size from the tree's lower corner,
-  // found by a descent (octomap's leaf iterator took 0.6 s for a 4 x 5 m table).
+  // found by a descent (with octomap's leaf iterator the merge took 0.6 s for a 4 x 5 m table of
+  // 5 mm leaves, 0.13 s so).
   std::vector<std::array<int, 4>> leaves;
   struct Entry {
     const octomap::OcTreeNode* node;
