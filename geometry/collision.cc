@@ -327,7 +327,17 @@ struct Collider::Impl {
         return;
       }
       if (!hit) return;
-      if (contacts.empty()) throw GeometryError("FCL reports an overlap without a contact");
+      if (contacts.empty()) {
+        // An overlap FCL reports without a contact: of unknown depth (depth 0 here), a collision.
+        if (!best) {
+          const Eigen::Vector3d centre(c.x(), c.y(), c.z());
+          const Eigen::Vector3d n = X_WG.translation() - centre;
+          best = fcl::Contactd(
+              nullptr, nullptr, 0, 0, centre,
+              n.norm() > 1e-12 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::UnitZ(), 0.0);
+        }
+        return;
+      }
       for (const auto& k : contacts) {
         if (!best || k.penetration_depth > best->penetration_depth)
           best = fcl::Contactd(nullptr, nullptr, 0, 0, k.pos, k.normal, k.penetration_depth);
@@ -541,7 +551,11 @@ Proximity shape_proximity(const Geom& ga, const Eigen::Isometry3d& X_Wa, const G
     const fcl::Contactd& c = cres.getContact(i);
     if (!deepest || c.penetration_depth > deepest->penetration_depth) deepest = &c;
   }
-  if (!deepest) throw GeometryError("FCL reports an overlap without a contact");
+  // An overlap FCL reports without a contact: of unknown depth, as below.
+  const fcl::Contactd unknown(nullptr, nullptr, 0, 0,
+                              Eigen::Vector3d((T1.translation() + T2.translation()) / 2),
+                              Eigen::Vector3d(T2.translation() - T1.translation()), 0.0);
+  if (!deepest) deepest = &unknown;
   // FCL's contact normal points from its first object to the second.
   Eigen::Vector3d n = deepest->normal;
   if (!(n.norm() > 1e-12)) n = (T2.translation() - T1.translation()).normalized();
@@ -644,8 +658,12 @@ std::optional<Overlap> Collider::Impl::shape_overlap(const Geom& ga, bool a_is_e
       const fcl::Contactd& c = res.getContact(i);
       if (!deepest || c.penetration_depth > deepest->penetration_depth) deepest = &c;
     }
-    if (!deepest) throw GeometryError("FCL reports an overlap without a contact");
   }
+  // An overlap FCL reports without a contact: of unknown depth (a collision, below).
+  const fcl::Contactd unknown(nullptr, nullptr, 0, 0,
+                              Eigen::Vector3d((T1.translation() + T2.translation()) / 2),
+                              Eigen::Vector3d(T2.translation() - T1.translation()), 0.0);
+  if (!deepest) deepest = &unknown;
   Overlap out;
   Eigen::Vector3d n = deepest->normal;  // from FCL's first object toward the second
   if (!(n.norm() > 1e-12)) n = T2.translation() - T1.translation();
